@@ -1,0 +1,56 @@
+"""python -m dsmc: run the DSMC check at one point and print it beside the theory."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from .runner import run
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m dsmc",
+        description="DSMC of impurities in a granular gas in the HCS: gamma, a2, zeta*, D* and "
+                    "D/D0[1] with standard errors over replicas, beside the theory.")
+    p.add_argument("--mu", type=float, required=True, help="mass ratio m1/m2")
+    p.add_argument("--omega", type=float, required=True, help="size ratio sigma1/sigma2")
+    p.add_argument("--alpha", type=float, required=True, help="impurity-gas restitution alpha12 (and alpha22 unless given)")
+    p.add_argument("--alpha22", type=float, default=None, help="gas-gas restitution (default: --alpha)")
+    p.add_argument("--phi", type=float, default=0.0, help="solid fraction for the Enskog chi factors (5.1)-(5.2)")
+    p.add_argument("--gas", type=int, default=100_000, help="gas particles (default 100000)")
+    p.add_argument("--impurities", type=int, default=50_000, help="impurities (default 50000)")
+    p.add_argument("--replicas", type=int, default=5, help="independent replicas (default 5)")
+    p.add_argument("--relax", type=float, default=None, help="relaxation, collisions per gas particle (default: automatic)")
+    p.add_argument("--measure", type=float, default=None, help="measurement, collisions per gas particle (default: automatic)")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--dt", type=float, default=0.1, help="sweep length in tau (recording interval; not a time step)")
+    p.add_argument("--workers", type=int, default=2, help="parallel processes (default 2)")
+    p.add_argument("--dir", default="runs", help="run directory root (default ./runs)")
+    p.add_argument("--json", metavar="OUT.json", default=None, help="write the flat result object")
+    p.add_argument("--series", metavar="OUT.csv", default=None, help="write D(tau) (3.28b) for Fig. 3")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv=None) -> int:
+    p = _parser()
+    a = p.parse_args(argv)
+    try:
+        res = run(a.mu, a.omega, a.alpha, alpha22=a.alpha22, phi=a.phi, gas=a.gas,
+                  impurities=a.impurities, replicas=a.replicas, relax=a.relax, measure=a.measure,
+                  seed=a.seed, dt=a.dt, workers=a.workers, dir=a.dir, progress=not a.quiet)
+    except ValueError as exc:
+        p.error(str(exc))          # exit code 2, message names the argument
+    except KeyboardInterrupt:
+        sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
+        return 130
+    print(res.summary())
+    if a.json:
+        res.write_json(a.json)
+    if a.series:
+        res.write_series(a.series)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

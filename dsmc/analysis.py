@@ -1,0 +1,152 @@
+"""From replica arrays to numbers with honest error bars (standard errors over replicas).
+
+D* is measured as the paper does, eq. (3.28b): in each measurement window the mean-square
+displacement of the impurities from the window's origin gives D(τ) = Δ⟨|ℓ − ℓ0|²⟩/(6Δτ), and
+the plateau value is its average over [τ_skip, τ_W], i.e. the chord slope of the MSD over that
+span, with (3.27) ⟨|ℓ(τ)−ℓ(0)|²⟩ → 6 D* τ.  The independent cross-check is Green–Kubo in
+scaled variables: because dℓ/dτ = c and the HCS is stationary in τ, D* = (1/3)∫0^∞ ⟨c1(0)·c1(τ)⟩dτ,
+evaluated without quadrature error as (1/3)⟨c1(0)·[ℓ(T) − ℓ(0)]⟩ at a cutoff T ≫ τ_v, averaged
+over many time origins.
+
+Errors: the standard error over independent replicas (≥ 4 of them); with fewer, pooled
+impurity groups / time blocks (see `combine`) — said so in `error_method`.
+
+Plateau test: the same chord slope over the first and the second half of [τ_skip, τ_W]; if
+they differ by more than 4 standard errors of their difference, D is reported as NaN with the
+reason (no plateau reached: lengthen the window with --measure or the skip).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+PLATEAU_SIGMAS = 4.0
+
+
+def _mean_se(x: np.ndarray) -> tuple[float, float]:
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        return math.nan, math.nan
+    if x.size == 1:
+        return float(x[0]), math.nan
+    return float(x.mean()), float(x.std(ddof=1) / math.sqrt(x.size))
+
+
+def _blocks(x: np.ndarray, nb: int = 8) -> np.ndarray:
+    """Means of nb contiguous blocks of a time series (for single-replica errors)."""
+    x = np.asarray(x, dtype=float)
+    nb = min(nb, x.size)
+    if nb == 0:
+        return x
+    return np.array([b.mean() for b in np.array_split(x, nb)])
+
+
+def chord(tau: np.ndarray, msd: np.ndarray, k0: int, k1: int) -> np.ndarray:
+    """D* from the MSD chord between sweep indices k0 < k1 (last axis): (3.28b) averaged."""
+    return (msd[..., k1] - msd[..., k0]) / (6.0 * (tau[..., k1] - tau[..., k0]))
+
+
+def replica_summary(rep: dict, skip_sweeps: int) -> dict:
+    """Per-replica scalars: D (and its halves) per group, GK per group, moments, ζ*."""
+    tau_w, msd_wg = rep["tau_w"], rep["msd_wg"]          # (W, S+1), (W, G, S+1)
+    n_win, G, S1 = msd_wg.shape
+    ks, kn = skip_sweeps, S1 - 1
+    km = (ks + kn) // 2
+    t = tau_w[:, None, :]
+    D_g = chord(t, msd_wg, ks, kn).mean(axis=0)            # (G,) averaged over windows
+    D1_g = chord(t, msd_wg, ks, km).mean(axis=0)
+    D2_g = chord(t, msd_wg, km, kn).mean(axis=0)
+    L = rep["gk_n"].size - 1
+    n_orig = rep["gk_n"][L]
+    gk_g = rep["gk_I"][:, L] / n_orig if n_orig > 0 else np.full(G, np.nan)
+    w = rep["group_size"] / rep["group_size"].sum()
+    out = {
+        "D_g": D_g, "D1_g": D1_g, "D2_g": D2_g, "gk_g": gk_g,
+        "D": float(w @ D_g), "D1": float(w @ D1_g), "D2": float(w @ D2_g), "D_gk": float(w @ gk_g),
+        "gamma": float(rep["m_gamma"].mean()), "a2_gas": float(rep["m_a2_gas"].mean()),
+        "a2_imp": float(rep["m_a2_imp"].mean()),
+        "zeta_star": float(rep["sweep_lnE"].sum() / rep["sweep_dtau"].sum()),
+        "gamma_b": _blocks(rep["m_gamma"]), "a2_gas_b": _blocks(rep["m_a2_gas"]),
+        "a2_imp_b": _blocks(rep["m_a2_imp"]),
+        "zeta_b": _blocks(rep["sweep_lnE"]) / max(rep["sweep_dtau"].mean(), 1e-300),
+    }
+    return out
+
+
+MIN_REPLICAS_FOR_REPLICA_SE = 4
+
+
+def combine(reps: list[dict], skip_sweeps: int) -> dict:
+    """Mean ± standard error of every measured quantity, plus the plateau test.
+
+    With ≥ 4 replicas the error is the standard error over replicas.  With fewer, a standard
+    error from 2 or 3 numbers is itself too uncertain to test against, so the samples are
+    pooled: impurity groups of every replica for D (groups share only the gas), contiguous
+    time blocks of every replica for γ, a2 and ζ*.  The plateau test always uses the pooled
+    group differences (R × groups samples).
+    """
+    sums = [replica_summary(r, skip_sweeps) for r in reps]
+    R = len(sums)
+    res = {}
+    if R >= MIN_REPLICAS_FOR_REPLICA_SE:
+        method = f"standard error over {R} independent replicas"
+        for key in ("gamma", "a2_gas", "a2_imp", "zeta_star", "D", "D_gk"):
+            res[key], res[key + "_err"] = _mean_se([s[key] for s in sums])
+    else:
+        method = (f"{R} replica(s): standard error over pooled impurity groups (D) and "
+                  f"time blocks (gamma, a2, zeta*)")
+        for key, blk in (("gamma", "gamma_b"), ("a2_gas", "a2_gas_b"), ("a2_imp", "a2_imp_b"),
+                         ("zeta_star", "zeta_b")):
+            res[key] = float(np.mean([s[key] for s in sums]))
+            res[key + "_err"] = _mean_se(np.concatenate([s[blk] for s in sums]))[1]
+        for key, grp in (("D", "D_g"), ("D_gk", "gk_g")):
+            res[key] = float(np.mean([s[key] for s in sums]))
+            res[key + "_err"] = _mean_se(np.concatenate([s[grp] for s in sums]))[1]
+    diff = np.concatenate([s["D2_g"] - s["D1_g"] for s in sums])
+    dmean, dse = _mean_se(diff)
+    res["plateau_drift"], res["plateau_drift_err"] = dmean, dse
+    reason = None
+    if not math.isfinite(dse):
+        reason = "cannot test the plateau (need ≥ 2 impurity groups)"
+    elif abs(dmean) > PLATEAU_SIGMAS * dse:
+        reason = (f"no plateau: D* drifts by {dmean:+.4g} ± {dse:.2g} between the halves of the "
+                  f"window (> {PLATEAU_SIGMAS:g} σ); lengthen --measure / the window")
+    res["D_reason"] = reason
+    res["error_method"] = method
+    return res
+
+
+def series(reps: list[dict], coarse: int) -> dict:
+    """D*(τ) by (3.28b) on a grid of `coarse` sweeps, averaged over windows; error over replicas."""
+    tau = np.mean([r["tau_w"].mean(axis=0) for r in reps], axis=0)
+    msd_r = np.array([r["msd_wg"].mean(axis=(0, 1)) for r in reps])          # (R, S+1)
+    S1 = tau.size
+    idx = np.arange(0, S1, max(1, coarse))
+    k0, k1 = idx[:-1], idx[1:]
+    D_r = (msd_r[:, k1] - msd_r[:, k0]) / (6.0 * (tau[k1] - tau[k0]))
+    R = len(reps)
+    if R >= MIN_REPLICAS_FOR_REPLICA_SE:
+        D_err = D_r.std(axis=0, ddof=1) / math.sqrt(R)
+        msd_err = msd_r.std(axis=0, ddof=1) / math.sqrt(R)
+    else:
+        g = np.concatenate([r["msd_wg"].mean(axis=0) for r in reps])          # (R·G, S+1)
+        Dg = (g[:, k1] - g[:, k0]) / (6.0 * (tau[k1] - tau[k0]))
+        D_err = Dg.std(axis=0, ddof=1) / math.sqrt(g.shape[0])
+        msd_err = g.std(axis=0, ddof=1) / math.sqrt(g.shape[0])
+    # VACF, normalised, and the running Green–Kubo integral (1/3)∫0^T C
+    gkC = np.array([r["gk_C"].mean(axis=0) / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
+    gkI = np.array([r["gk_I"].mean(axis=0) / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
+    gk_tau = np.array([r["gk_tau"] / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
+    return {
+        "tau": tau, "msd": msd_r.mean(axis=0), "msd_err": msd_err,
+        "tau_mid": 0.5 * (tau[k0] + tau[k1]), "D_star": D_r.mean(axis=0), "D_star_err": D_err,
+        "lag_tau": gk_tau, "vacf": gkC / gkC[0] if gkC[0] else gkC, "gk_running": gkI,
+    }
+
+
+def vacf_time(lag_tau: np.ndarray, vacf: np.ndarray) -> float:
+    """Measured velocity relaxation time: ∫ C(τ)/C(0) dτ (trapezoid) up to the cutoff."""
+    if lag_tau.size < 2:
+        return math.nan
+    return float(np.trapezoid(vacf, lag_tau))

@@ -1,0 +1,329 @@
+"""The DSMC engine: one replica of gas + impurities in the HCS, in scaled variables.
+
+Model (Sec. II and IV).  N2 gas particles (species 2) collide among themselves with α22; N1
+impurities (species 1) collide only with gas particles, with α12, and only the impurity's
+velocity changes (the tracer limit of Sec. IV: no 1–1 collisions, f2 unaffected).  Homogeneous
+state: no spatial grid, collision partners drawn from the whole population, impurity
+positions ℓ integrated only to measure their displacement.
+
+Units.  Lengths in units with n2 σ2² = 1, so ℓ = (ν0/v0) r of (3.24) is just the position.
+Velocities in units in which the gas thermal speed v0 = √(2T/m2) is 1 at the start of every
+*sweep*; at the end of each sweep all velocities (gas and impurities) are multiplied by the
+factor that restores it.  That uniform rescaling is only a change of unit, so the HCS, which
+cools forever, is simulated without drift or underflow, and the measured state is the
+stationary one of (2.13) and (2.16).  The clock is the scaled time τ of (3.24), dτ = v0 dt,
+accumulated exactly from the gas energy between collisions; dℓ/dτ = c.
+
+Scheme: exact event-driven simulation of the N-particle master equation by thinning
+(uniformisation).  Within a sweep the velocities only change at collisions, so the candidate
+events form a Poisson process with the constant majorant rate
+
+    R = χ22 π G22 N2/2 + χ12 π (σ12/σ2)² G12 N1,
+
+G22 ≥ |c_i − c_j| (gas pairs), G12 ≥ |c1 − c2| (impurity–gas), each pair drawn uniformly and
+accepted with probability g/G (per-pair rate χ π g / N, i.e. χ22 π ⟨g⟩ collisions per gas
+particle per unit τ — eq. (2.2) integrated over σ̂).  Candidates are generated in batches
+and processed in *rounds*: an event is executed once every earlier event of the batch that
+shares a particle with it has been, so disjoint events are updated together in bulk yet
+every event sees exactly the velocities it would see one at a time in time order.  There is
+no time step: the sweep length Δτ only sets how often the unit is reset and observables are
+recorded.  The one approximation is the majorant: G is set from the largest speeds at the
+sweep start times a safety factor, and any candidate found with g > G (accepted with
+probability 1) is counted in `majorant_violations` — reported, and zero in practice.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .collisions import random_unit_vectors
+
+_BIG = np.iinfo(np.int64).max
+
+
+class HCSSimulation:
+    """State and dynamics of one replica.  `observe()` then `sweep(T)`, repeatedly."""
+
+    def __init__(self, cfg: dict, rng: np.random.Generator):
+        self.rng = rng
+        self.N2 = N2 = int(cfg["n_gas"])
+        self.N1 = N1 = int(cfg["n_imp"])
+        mu, omega = float(cfg["mu"]), float(cfg["omega"])
+        self.mu = mu
+        a12, a22 = float(cfg["alpha12"]), float(cfg["alpha22"])
+        phi = float(cfg["phi"])
+        from .theory import chi12, chi22
+        self.chi22, self.chi12 = chi22(phi), chi12(phi, omega)
+        self.s2 = (0.5 * (1.0 + omega)) ** 2          # (σ12/σ2)²
+        self.f22 = 0.5 * (1.0 + a22)                   # μ(1+α22) with μ = 1/2
+        self.q22 = 0.5 * (1.0 - a22 * a22)             # energy loss per (σ̂·g)²
+        self.f12 = (1.0 + a12) / (1.0 + mu)            # μ21 (1+α12)
+        self.safety = float(cfg.get("safety", 1.05))
+        self.K = max(64, int(cfg.get("batch_frac", 0.05) * (N2 + N1)))
+        self.n_groups = int(cfg.get("n_groups", 8))
+
+        c = np.empty((N2 + N1, 3))
+        gas = rng.standard_normal((N2, 3)) * math.sqrt(0.5)
+        gas -= gas.mean(axis=0)                        # total gas momentum zero, conserved
+        c[:N2] = gas
+        g0 = float(cfg["init_gamma"])
+        c[N2:] = rng.standard_normal((N1, 3)) * math.sqrt(g0 / (2.0 * mu))   # ⟨c1²⟩ = 3γ/(2μ)
+        self.c = c
+        s2 = np.einsum("ij,ij->i", c, c)
+        lam2 = 1.5 * N2 / s2[:N2].sum()
+        c *= math.sqrt(lam2)
+        self._s2 = s2 * lam2                            # |c|² cache, valid at sweep starts
+        self.ell = np.zeros((N1, 3))
+        self.tlast = np.zeros(N1)
+        self.first = np.full(N2 + N1, _BIG, dtype=np.int64)
+        self.group = np.arange(N1) % self.n_groups
+        self.group_size = np.bincount(self.group, minlength=self.n_groups).astype(float)
+
+        self.tau = 0.0
+        self.n_gg = 0
+        self.n_ig = 0
+        self.n_cand = 0
+        self.n_viol = 0
+        self.n_rounds = 0
+        self.n_batches = 0
+
+    # ------------------------------------------------------------------ observation
+    def observe(self) -> dict:
+        """Moments of the state at a sweep boundary; also sets the majorants for the next sweep."""
+        N2 = self.N2
+        s2 = self._s2
+        sg, si = s2[:N2], s2[N2:]
+        m2g, m4g = sg.mean(), (sg * sg).mean()
+        m2i, m4i = si.mean(), (si * si).mean()
+        M2 = math.sqrt(sg.max())
+        M1 = math.sqrt(si.max())
+        self.G22 = self.safety * 2.0 * M2
+        self.G12 = self.safety * (M1 + M2)
+        return {
+            "tau": self.tau,
+            "coll": 2.0 * self.n_gg / N2,
+            "gamma": self.mu * m2i / m2g,                    # T1/T = μ⟨c1²⟩/⟨c2²⟩
+            "a2_gas": 0.6 * m4g / (m2g * m2g) - 1.0,         # (3/5)⟨c⁴⟩/⟨c²⟩² − 1 = c2/2 by (2.14)
+            "a2_imp": 0.6 * m4i / (m2i * m2i) - 1.0,
+        }
+
+    # ------------------------------------------------------------------ dynamics
+    def sweep(self, T: float) -> tuple[float, float]:
+        """Advance the clock by T in the current unit (v0 = 1 at entry); returns (Δτ, ln E0/E1)."""
+        N2, N1 = self.N2, self.N1
+        R22 = 0.5 * N2 * self.chi22 * math.pi * self.G22
+        R12 = N1 * self.chi12 * math.pi * self.s2 * self.G12
+        R = R22 + R12
+        p_imp = R12 / R
+        E0 = float(self._s2[:N2].sum())
+        E = E0
+        t = 0.0
+        dtau = 0.0
+        v0fac = 2.0 / (3.0 * N2)                      # v0² = (2/3)⟨c²⟩
+        rng = self.rng
+        K = self.K
+        while True:
+            times = t + np.cumsum(rng.standard_exponential(K)) * (1.0 / R)
+            n = int(np.searchsorted(times, T, side="right"))
+            done = n < K
+            if n:
+                times = times[:n]
+                g_idx, g_de = self._batch(times, n, p_imp)
+                # τ = ∫ v0 dt with v0 piecewise constant between energy-losing collisions
+                t_end = T if done else float(times[-1])
+                if g_idx.size:
+                    order = np.argsort(g_idx, kind="stable")
+                    tg = times[g_idx[order]]
+                    Es = E - np.concatenate(([0.0], np.cumsum(g_de[order])))
+                    bounds = np.concatenate(([t], tg, [t_end]))
+                    dtau += float(np.dot(np.sqrt(v0fac * Es), np.diff(bounds)))
+                    E = float(Es[-1])
+                else:
+                    dtau += math.sqrt(v0fac * E) * (t_end - t)
+                t = t_end
+            else:
+                dtau += math.sqrt(v0fac * E) * (T - t)
+                t = T
+            if done:
+                break
+        # flush impurity positions to the sweep end, then change unit so that v0 = 1 again
+        self.ell += self.c[N2:] * (T - self.tlast)[:, None]
+        self.tlast[:] = 0.0
+        s2 = np.einsum("ij,ij->i", self.c, self.c)
+        E1 = float(s2[:N2].sum())
+        lam2 = 1.5 * N2 / E1
+        self.c *= math.sqrt(lam2)
+        self._s2 = s2 * lam2
+        self.tau += dtau
+        return dtau, math.log(E0 / E1)
+
+    def _batch(self, times: np.ndarray, n: int, p_imp: float):
+        """Draw n candidates at the given times and execute them in dependency rounds."""
+        N2, N1 = self.N2, self.N1
+        rng = self.rng
+        r = rng.random((4, n))
+        imp = r[0] < p_imp
+        # a: first partner (gas row, or impurity row N2 + i); b: a gas partner ≠ a
+        a = (r[1] * np.where(imp, N1, N2)).astype(np.int64)
+        np.minimum(a, np.where(imp, N1 - 1, N2 - 1), out=a)
+        a += imp * N2
+        b = (r[2] * np.where(imp, N2, N2 - 1)).astype(np.int64)
+        np.minimum(b, N2 - 1, out=b)
+        b += (~imp) & (b >= a)
+        u = r[3]
+        self.n_cand += n
+        self.n_batches += 1
+
+        first = self.first
+        rem = np.arange(n)
+        ga_idx, ga_de = [], []
+        while rem.size:
+            A = a[rem]
+            B = b[rem]
+            np.minimum.at(first, A, rem)
+            np.minimum.at(first, B, rem)
+            ready = (first[A] == rem) & (first[B] == rem)
+            first[A] = _BIG
+            first[B] = _BIG
+            e = rem[ready]
+            idx, de = self._execute(e, A[ready], B[ready], imp[e], u[e], times[e])
+            if idx is not None:
+                ga_idx.append(idx)
+                ga_de.append(de)
+            rem = rem[~ready]
+            self.n_rounds += 1
+        if ga_idx:
+            return np.concatenate(ga_idx), np.concatenate(ga_de)
+        return np.empty(0, dtype=np.int64), np.empty(0)
+
+    def _execute(self, e, A, B, im, u, te):
+        """Accept/reject disjoint candidates e against current velocities; apply collisions."""
+        c = self.c
+        ca = np.take(c, A, axis=0)
+        cb = np.take(c, B, axis=0)
+        g = ca - cb
+        gn = np.sqrt(np.einsum("ij,ij->i", g, g))
+        Gt = np.where(im, self.G12, self.G22)
+        self.n_viol += int(np.count_nonzero(gn > Gt))
+        acc = np.flatnonzero(u * Gt < gn)
+        if acc.size == 0:
+            return None, None
+        nvec = random_unit_vectors(self.rng, acc.size)
+        p = 0.5 * (g[acc] - gn[acc, None] * nvec)          # (σ̂·g)σ̂ with σ̂ ∝ (σ̂·ĝ), see collisions.py
+        imp_acc = im[acc]
+        gi = np.flatnonzero(~imp_acc)
+        ii = np.flatnonzero(imp_acc)
+        out_idx = out_de = None
+        if gi.size:
+            k = acc[gi]
+            d = self.f22 * p[gi]
+            c[A[k]] = ca[k] - d
+            c[B[k]] = cb[k] + d
+            self.n_gg += gi.size
+            out_idx = e[k]
+            out_de = self.q22 * np.einsum("ij,ij->i", p[gi], p[gi])
+        if ii.size:
+            k = acc[ii]
+            i = A[k] - self.N2
+            t_k = te[k]
+            # position: exact free flight since the impurity's last velocity change
+            self.ell[i] += ca[k] * (t_k - self.tlast[i])[:, None]
+            self.tlast[i] = t_k
+            c[A[k]] = ca[k] - self.f12 * p[ii]
+            self.n_ig += ii.size
+        return out_idx, out_de
+
+
+def run_replica(cfg: dict, seed, progress=None) -> dict:
+    """Relax, then measure; return plain arrays/scalars (see `analysis` for their use).
+
+    cfg: resolved settings (see runner.Settings.resolved).  seed: a SeedSequence (or int).
+    progress: optional callable(fraction in [0, 1]).
+    """
+    rng = np.random.default_rng(seed)
+    t_wall = time.perf_counter()
+    sim = HCSSimulation(cfg, rng)
+    N2, N1, G = sim.N2, sim.N1, sim.n_groups
+    dt = float(cfg["dt"])
+    relax_coll = float(cfg["relax"])
+    n_win, ws = int(cfg["n_windows"]), int(cfg["window_sweeps"])
+    L, stride = int(cfg["gk_lag_sweeps"]), int(cfg["gk_stride"])
+    est_relax_sweeps = max(1, int(cfg.get("relax_sweeps_estimate", 1)))
+    total_est = est_relax_sweeps + n_win * ws
+
+    relax_rec = []
+    while True:
+        obs = sim.observe()
+        relax_rec.append(obs)
+        if obs["coll"] >= relax_coll:
+            break
+        sim.sweep(dt)
+        if progress:
+            progress(min(0.999, len(relax_rec) / total_est))
+    relax_sweeps = len(relax_rec) - 1
+    coll_relax = relax_rec[-1]["coll"]
+    tau_relax = relax_rec[-1]["tau"]
+    total = relax_sweeps + n_win * ws
+
+    grp, gsz = sim.group, sim.group_size
+    tau_w = np.zeros((n_win, ws + 1))
+    msd_wg = np.zeros((n_win, G, ws + 1))
+    gk_I = np.zeros((G, L + 1))
+    gk_C = np.zeros((G, L + 1))
+    gk_n = np.zeros(L + 1)
+    gk_tau = np.zeros(L + 1)
+    moments = []
+    dtaus, lnEs = [], []
+    for w in range(n_win):
+        ell0 = sim.ell.copy()
+        tau0 = sim.tau
+        origins = []   # (k0, c1 copy, ell copy, tau)
+        for k in range(ws + 1):
+            if k > 0:
+                dtau, lnE = sim.sweep(dt)
+                dtaus.append(dtau)
+                lnEs.append(lnE)
+                if progress:
+                    progress(min(0.999, (relax_sweeps + w * ws + k) / total))
+            obs = sim.observe()
+            if k < ws or w == n_win - 1:
+                moments.append(obs)   # boundaries shared by windows are counted once
+            tau_w[w, k] = sim.tau - tau0
+            d = sim.ell - ell0
+            msd_wg[w, :, k] = np.bincount(grp, weights=np.einsum("ij,ij->i", d, d), minlength=G) / gsz
+            c1 = sim.c[N2:]
+            if k % stride == 0 and k + L <= ws:
+                origins.append((k, c1.copy(), sim.ell.copy(), sim.tau))
+            keep = []
+            for (k0, c0, l0, t0) in origins:
+                m = k - k0
+                gk_C[:, m] += np.bincount(grp, weights=np.einsum("ij,ij->i", c0, c1), minlength=G) / gsz
+                gk_I[:, m] += np.bincount(grp, weights=np.einsum("ij,ij->i", c0, sim.ell - l0),
+                                          minlength=G) / (3.0 * gsz)
+                gk_n[m] += 1
+                gk_tau[m] += sim.tau - t0
+                if m < L:
+                    keep.append((k0, c0, l0, t0))
+            origins = keep
+
+    wall = time.perf_counter() - t_wall
+    if progress:
+        progress(1.0)
+    mom = {key: np.array([o[key] for o in moments]) for key in ("tau", "gamma", "a2_gas", "a2_imp")}
+    rel = {key: np.array([o[key] for o in relax_rec]) for key in ("tau", "coll", "gamma", "a2_gas", "a2_imp")}
+    return {
+        "tau_w": tau_w, "msd_wg": msd_wg,
+        "gk_I": gk_I, "gk_C": gk_C, "gk_n": gk_n, "gk_tau": gk_tau,
+        "group_size": gsz,
+        "m_tau": mom["tau"], "m_gamma": mom["gamma"], "m_a2_gas": mom["a2_gas"], "m_a2_imp": mom["a2_imp"],
+        "sweep_dtau": np.array(dtaus), "sweep_lnE": np.array(lnEs),
+        "r_tau": rel["tau"], "r_coll": rel["coll"], "r_gamma": rel["gamma"],
+        "r_a2_gas": rel["a2_gas"], "r_a2_imp": rel["a2_imp"],
+        "relax_sweeps": relax_sweeps, "coll_relax": coll_relax, "tau_relax": tau_relax,
+        "tau_total": sim.tau, "coll_total": 2.0 * sim.n_gg / N2,
+        "n_gg": sim.n_gg, "n_ig": sim.n_ig, "n_candidates": sim.n_cand,
+        "majorant_violations": sim.n_viol, "n_rounds": sim.n_rounds, "n_batches": sim.n_batches,
+        "wall_s": wall,
+    }

@@ -1,0 +1,460 @@
+"""`dsmc.run(...)`: settings, run directories, resume, parallel replicas, the result object."""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import dataclasses
+import hashlib
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import analysis, theory
+from .engine import run_replica
+
+VERSION = "1.0"
+SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
+ENGINE_VERSION = 1          # bump when a change alters the numbers a seed produces
+
+
+# ----------------------------------------------------------------------------- settings
+@dataclasses.dataclass(frozen=True)
+class Settings:
+    """Everything that determines a run's numbers (workers, dir and executor do not)."""
+
+    mu: float
+    omega: float
+    alpha: float                      # α12, impurity–gas
+    alpha22: float | None = None      # gas–gas; None → α
+    phi: float = 0.0                  # solid fraction (Enskog χ factors, (5.1)-(5.2))
+    gas: int = 100_000
+    impurities: int = 50_000
+    replicas: int = 5
+    relax: float | None = None        # collisions per gas particle; None → automatic
+    measure: float | None = None      # collisions per gas particle; None → automatic
+    seed: int = 1
+    dt: float = 0.1                   # sweep length Δτ (unit reset / recording interval)
+    batch_frac: float = 0.05          # candidates per batch / particles (speed only)
+    safety: float = 1.05              # majorant G = safety · (max speed sum)
+    init_gamma: float | None = None   # initial T1/T; None → Maxwellian estimate of γ
+    groups: int = 8                   # impurity groups for within-replica errors
+
+    def __post_init__(self):
+        _validate(self)
+
+    @property
+    def a22(self) -> float:
+        return self.alpha if self.alpha22 is None else self.alpha22
+
+    def resolved(self) -> dict:
+        """The concrete schedule: relaxation length, window, skip, GK cutoff (see module doc)."""
+        rt = theory.relaxation_times(self.mu, self.omega, self.alpha, self.a22, self.phi)
+        rate = theory.collision_rate_gas(self.phi)     # collisions per gas particle per τ
+        tau_v, tau_E = rt["tau_v"], rt["tau_E"]
+        # relax: ≥ 25 collisions per particle and 8 relaxation times of the slower of the
+        # impurity's momentum (heavy: ∝ μ) and energy (light: ∝ 1/√μ) relaxation.
+        relax = self.relax if self.relax is not None else math.ceil(rate * max(5.0, 8 * tau_v, 8 * tau_E))
+        # window: skip ≥ 5 τ_v (and ≥ 1 τ ≈ 5 collisions, the paper's transient), then
+        # ≥ 4 skips of plateau so the origin's noise is a minor part of the chord's.
+        skip_tau = max(1.0, 5.0 * tau_v)
+        win_tau = skip_tau + max(4.0 * skip_tau, 5.0)
+        if self.measure is None:
+            n_windows = 2
+        else:
+            meas_tau = self.measure / rate
+            if meas_tau < 1.5 * skip_tau:
+                raise ValueError(
+                    f"measure: {self.measure:g} collisions per particle is shorter than the plateau "
+                    f"needs here (≥ {math.ceil(1.5 * skip_tau * rate)}: the impurity velocity "
+                    f"relaxation time is τ_v ≈ {tau_v:.3g}, skip = 5 τ_v)")
+            n_windows = max(1, int(meas_tau // win_tau))
+            if meas_tau < win_tau:
+                win_tau = meas_tau
+            else:
+                win_tau = meas_tau / n_windows
+        ws = max(3, math.ceil(win_tau / self.dt))
+        skip = min(max(1, round(skip_tau / self.dt)), ws - 2)
+        L = max(1, min(ws, math.ceil(8.0 * tau_v / self.dt)))
+        init_gamma = self.init_gamma if self.init_gamma is not None else rt["gamma"]
+        return {
+            "mu": self.mu, "omega": self.omega, "alpha12": self.alpha, "alpha22": self.a22,
+            "phi": self.phi, "n_gas": self.gas, "n_imp": self.impurities, "dt": self.dt,
+            "relax": float(relax), "n_windows": n_windows, "window_sweeps": ws,
+            "skip_sweeps": skip, "gk_lag_sweeps": L, "gk_stride": max(1, L // 2),
+            "batch_frac": self.batch_frac, "safety": self.safety, "init_gamma": init_gamma,
+            "n_groups": self.groups,
+            "relax_sweeps_estimate": max(1, math.ceil(relax / rate / self.dt)),
+            "tau_v_est": tau_v, "tau_E_est": tau_E, "gamma_est": rt["gamma"],
+            "engine_version": ENGINE_VERSION, "scheme": SCHEME,
+        }
+
+    def key(self) -> str:
+        """Hash of the settings that change the numbers (not replicas: replica k is replica k)."""
+        d = dataclasses.asdict(self)
+        d.pop("replicas")
+        d["engine_version"] = ENGINE_VERSION
+        blob = json.dumps(d, sort_keys=True, default=repr).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def _validate(s: Settings) -> None:
+    def finite(name, x):
+        if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+            raise ValueError(f"{name} must be a number, got {x!r}")
+        if not math.isfinite(float(x)):
+            raise ValueError(f"{name} must be finite, got {x!r}")
+
+    for name in ("mu", "omega", "alpha", "phi", "dt", "batch_frac", "safety"):
+        finite(name, getattr(s, name))
+    for name in ("alpha22", "relax", "measure", "init_gamma"):
+        if getattr(s, name) is not None:
+            finite(name, getattr(s, name))
+    if not 0.0 < s.alpha <= 1.0:
+        raise ValueError(f"alpha must lie in (0, 1], got {s.alpha!r}")
+    if s.alpha22 is not None and not 0.0 < s.alpha22 <= 1.0:
+        raise ValueError(f"alpha22 must lie in (0, 1], got {s.alpha22!r}")
+    if s.mu <= 0:
+        raise ValueError(f"mu must be positive, got {s.mu!r}")
+    if s.omega <= 0:
+        raise ValueError(f"omega must be positive, got {s.omega!r}")
+    if not 0.0 <= s.phi < 0.5:
+        raise ValueError(f"phi must lie in [0, 0.5), got {s.phi!r}")
+    for name, lo in (("gas", 2), ("impurities", 1), ("replicas", 1), ("groups", 2)):
+        v = getattr(s, name)
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise ValueError(f"{name} must be an integer ≥ {lo}, got {v!r}")
+    if s.impurities < s.groups:
+        raise ValueError(f"impurities must be ≥ groups ({s.groups}), got {s.impurities!r}")
+    if not isinstance(s.seed, (int, np.integer)) or isinstance(s.seed, bool) or s.seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {s.seed!r}")
+    if s.relax is not None and s.relax < 0:
+        raise ValueError(f"relax must be ≥ 0, got {s.relax!r}")
+    if s.measure is not None and s.measure <= 0:
+        raise ValueError(f"measure must be positive, got {s.measure!r}")
+    if s.dt <= 0:
+        raise ValueError(f"dt must be positive, got {s.dt!r}")
+    if not 0 < s.batch_frac <= 1:
+        raise ValueError(f"batch_frac must lie in (0, 1], got {s.batch_frac!r}")
+    if s.safety < 1:
+        raise ValueError(f"safety must be ≥ 1, got {s.safety!r}")
+    if s.init_gamma is not None and s.init_gamma <= 0:
+        raise ValueError(f"init_gamma must be positive, got {s.init_gamma!r}")
+
+
+# ----------------------------------------------------------------------------- result
+@dataclasses.dataclass
+class RunResult:
+    """What a run measured (mean ± standard error), what theory says, and how it was run."""
+
+    gamma: float
+    gamma_err: float
+    a2_gas: float
+    a2_gas_err: float
+    a2_imp: float
+    a2_imp_err: float
+    zeta_star: float
+    zeta_star_err: float
+    D_star: float                 # NaN when no plateau (see D_reason)
+    D_star_err: float
+    D_over_D01: float
+    D_over_D01_err: float
+    D_star_gk: float              # Green–Kubo cross-check
+    D_star_gk_err: float
+    D_reason: str | None
+    plateau_drift: float
+    plateau_drift_err: float
+    error_method: str
+    theory: dict
+    settings: dict
+    schedule: dict
+    stats: dict
+    series: dict = dataclasses.field(repr=False)
+    run_dir: str = ""
+
+    def flat(self) -> dict:
+        """A flat JSON-able dict: results, theory (theory_*), settings, schedule and stats."""
+        out = {}
+        for f in dataclasses.fields(self):
+            if f.name in ("theory", "settings", "schedule", "stats", "series"):
+                continue
+            out[f.name] = getattr(self, f.name)
+        out["D_over_D01_gk"] = theory.d_ratio_from_dstar(self.D_star_gk, self.settings["mu"], self.settings["omega"])
+        for k, v in self.theory.items():
+            if k == "notes":
+                out["theory_notes"] = "; ".join(v)
+            else:
+                out[f"theory_{k}"] = v
+        out.update(self.settings)
+        out.update({k: v for k, v in self.schedule.items() if k not in out})
+        out.update(self.stats)
+        out["version"] = VERSION
+        out["scheme"] = SCHEME
+        return {k: (None if isinstance(v, float) and not math.isfinite(v) else _plain(v)) for k, v in out.items()}
+
+    def write_json(self, path) -> None:
+        Path(path).write_text(json.dumps(self.flat(), indent=1, sort_keys=True) + "\n")
+
+    def write_series(self, path) -> None:
+        """CSV of D(τ) by (3.28b) (for Fig. 3) and the MSD; τ measured from the window origin."""
+        s = self.series
+        mu, om = self.settings["mu"], self.settings["omega"]
+        fac = theory.d_ratio_from_dstar(1.0, mu, om)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["tau", "D_star", "D_star_err", "D_over_D01", "D_over_D01_err"])
+            for t, d, e in zip(s["tau_mid"], s["D_star"], s["D_star_err"]):
+                w.writerow([f"{t:.6g}", f"{d:.6g}", f"{e:.3g}", f"{fac * d:.6g}", f"{fac * e:.3g}"])
+
+    def summary(self) -> str:
+        th = self.theory
+
+        def fmt(name, val, err, tkey, digits=4):
+            tv = th.get(tkey) if tkey else None
+            tstr = f"{tv:.{digits}f}" if isinstance(tv, float) else "unavailable"
+            if val is None or not math.isfinite(val):
+                vstr = "NaN"
+            else:
+                vstr = f"{val:.{digits}f} ± {err:.{digits}f}" if math.isfinite(err) else f"{val:.{digits}f}"
+            return f"  {name:<12} {vstr:<24} theory: {tstr}"
+
+        st = self.settings
+        lines = [f"DSMC HCS  mu={st['mu']:g} omega={st['omega']:g} alpha={st['alpha']:g} "
+                 f"alpha22={st['alpha22']:g} phi={st['phi']:g}  N2={st['gas']} N1={st['impurities']} "
+                 f"replicas={st['replicas']} seed={st['seed']}",
+                 fmt("gamma", self.gamma, self.gamma_err, "gamma"),
+                 fmt("a2 gas", self.a2_gas, self.a2_gas_err, "a2_gas"),
+                 fmt("a2 imp", self.a2_imp, self.a2_imp_err, "a2_imp"),
+                 fmt("zeta*", self.zeta_star, self.zeta_star_err, "zeta_star"),
+                 fmt("D*", self.D_star, self.D_star_err, "D_star"),
+                 fmt("D/D0[1]", self.D_over_D01, self.D_over_D01_err, "D_over_D01"),
+                 fmt("D* (GK)", self.D_star_gk, self.D_star_gk_err, None)]
+        if self.D_reason:
+            lines.append(f"  D: {self.D_reason}")
+        if th.get("source") is None:
+            lines.append("  theory: unavailable (package `generated` not importable); "
+                         "a2 gas and zeta* from (2.15), (3.21)")
+        s = self.stats
+        lines.append(f"  errors: {self.error_method}; plateau drift {self.plateau_drift:+.2e} ± "
+                     f"{self.plateau_drift_err:.1e}; majorant violations {s['majorant_violations']}")
+        lines.append(f"  {s['collisions']:.3g} collisions, {s['collisions_per_s_core']:.3g} /s/core; "
+                     f"relax {s['coll_relax']:.0f} + measure {s['coll_measure']:.0f} collisions/particle; "
+                     f"tau_v {self.schedule['tau_v_est']:.3g} (theory) {s['tau_v_measured']:.3g} (VACF)")
+        return "\n".join(lines)
+
+
+def _plain(v):
+    if isinstance(v, (np.floating,)):
+        return float(v)
+    if isinstance(v, (np.integer,)):
+        return int(v)
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    return v
+
+
+# ----------------------------------------------------------------------------- storage
+_ARRAY_KEYS = ("tau_w", "msd_wg", "gk_I", "gk_C", "gk_n", "gk_tau", "group_size", "m_tau", "m_gamma",
+               "m_a2_gas", "m_a2_imp", "sweep_dtau", "sweep_lnE", "r_tau", "r_coll", "r_gamma",
+               "r_a2_gas", "r_a2_imp")
+
+
+def _save_replica(path: Path, rep: dict) -> None:
+    tmp = path.with_suffix(".tmp.npz")
+    np.savez(tmp, **{k: np.asarray(v) for k, v in rep.items()})
+    os.replace(tmp, path)         # atomic: a replica file is either whole or absent
+
+
+def _load_replica(path: Path) -> dict | None:
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            rep = {k: z[k] for k in z.files}
+    except Exception:
+        return None
+    out = {}
+    for k, v in rep.items():
+        out[k] = v if k in _ARRAY_KEYS else v.item()
+    return out
+
+
+def _replica_task(cfg: dict, seed_seq, progress_path: str | None):
+    """Top-level (picklable) worker: one replica; progress to a small file the parent polls."""
+    last = [0.0]
+
+    def prog(f):
+        now = time.monotonic()
+        if progress_path and (now - last[0] > 0.5 or f >= 1.0):
+            last[0] = now
+            try:
+                Path(progress_path).write_text(f"{f:.4f}")
+            except OSError:
+                pass
+
+    return run_replica(cfg, seed_seq, prog if progress_path else None)
+
+
+class _Progress:
+    """A plain-stderr progress bar over replicas (no tqdm)."""
+
+    def __init__(self, enabled: bool, total: int, done: int):
+        self.enabled, self.total, self.done0 = enabled, total, done
+        self.t0 = time.monotonic()
+        self.last = -1.0
+
+    def draw(self, fractions: list[float], done: int, force=False):
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        if not force and now - self.last < 0.5:
+            return
+        self.last = now
+        frac = (done + sum(fractions)) / self.total
+        new = max(1e-9, frac - self.done0 / self.total)
+        el = now - self.t0
+        eta = el * (1 - frac) / new if new > 1e-6 else float("nan")
+        bar = "#" * int(30 * frac) + "." * (30 - int(30 * frac))
+        eta_s = f"{eta:5.0f}s" if math.isfinite(eta) else "  ?  "
+        sys.stderr.write(f"\r[{bar}] {100 * frac:5.1f}%  replicas {done}/{self.total}  "
+                         f"elapsed {el:5.0f}s  eta {eta_s}")
+        sys.stderr.flush()
+
+    def close(self):
+        if self.enabled:
+            sys.stderr.write("\n")
+            sys.stderr.flush()
+
+
+# ----------------------------------------------------------------------------- run
+def run(mu: float, omega: float, alpha: float, *, alpha22: float | None = None, phi: float = 0.0,
+        gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
+        measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.05,
+        safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
+        workers: int = 1, executor: cf.Executor | None = None, dir: str | os.PathLike = "runs",
+        progress: bool = False, max_new: int | None = None) -> RunResult:
+    """Simulate `replicas` independent replicas (resuming finished ones) and combine them.
+
+    Replica k uses SeedSequence(seed).spawn(replicas)[k], so its numbers do not depend on
+    how many replicas are asked for or which ran first.  Each finished replica is written to
+    <dir>/<settings hash>/replica_KKK.npz the moment it completes; rerunning the same call
+    loads those instead of recomputing.  Replicas run in parallel through `executor` (any
+    concurrent.futures-style executor; default a ProcessPoolExecutor with `workers`
+    processes, or in-process when workers == 1).  `max_new` caps how many missing replicas
+    this call computes (None: all) — when fewer than all exist the result is still returned
+    from those that do.
+    """
+    if not isinstance(workers, (int, np.integer)) or isinstance(workers, bool) or workers < 1:
+        raise ValueError(f"workers must be an integer ≥ 1, got {workers!r}")
+    s = Settings(mu=mu, omega=omega, alpha=alpha, alpha22=alpha22, phi=phi, gas=gas,
+                 impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
+                 dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups)
+    cfg = s.resolved()
+    run_dir = Path(dir) / s.key()
+    run_dir.mkdir(parents=True, exist_ok=True)
+    meta = dataclasses.asdict(s)
+    meta.pop("replicas")
+    (run_dir / "settings.json").write_text(json.dumps({"settings": meta, "schedule": cfg,
+                                                       "version": VERSION}, indent=1, default=repr))
+    seeds = np.random.SeedSequence(seed).spawn(replicas)
+    paths = [run_dir / f"replica_{k:03d}.npz" for k in range(replicas)]
+    reps: dict[int, dict] = {}
+    for k, p in enumerate(paths):
+        if p.exists():
+            r = _load_replica(p)
+            if r is not None:
+                reps[k] = r
+    loaded = len(reps)
+    pending = [k for k in range(replicas) if k not in reps]
+    if max_new is not None:
+        pending = pending[:max_new]
+    bar = _Progress(progress, replicas, loaded)
+    t0 = time.monotonic()
+    if pending:
+        prog_paths = {k: str(run_dir / f".progress_{k:03d}") for k in pending}
+        own = None
+        if executor is None and workers > 1:
+            own = cf.ProcessPoolExecutor(max_workers=min(workers, len(pending)))
+        ex = executor or own
+        try:
+            if ex is None:
+                for k in pending:
+                    def cb(f, k=k):
+                        bar.draw([f], len(reps))
+                    reps[k] = run_replica(cfg, seeds[k], cb if progress else None)
+                    _save_replica(paths[k], reps[k])
+                    bar.draw([], len(reps), force=True)
+            else:
+                futs = {ex.submit(_replica_task, cfg, seeds[k], prog_paths[k] if progress else None): k
+                        for k in pending}
+                not_done = set(futs)
+                while not_done:
+                    done, not_done = cf.wait(not_done, timeout=0.5, return_when=cf.FIRST_COMPLETED)
+                    for f in done:
+                        k = futs[f]
+                        reps[k] = f.result()
+                        _save_replica(paths[k], reps[k])     # saved as soon as it finishes
+                    fr = []
+                    for f in not_done:
+                        try:
+                            fr.append(float(Path(prog_paths[futs[f]]).read_text()))
+                        except (OSError, ValueError):
+                            fr.append(0.0)
+                    bar.draw(fr, len(reps))
+        finally:
+            if own is not None:
+                own.shutdown(cancel_futures=True)
+            for pth in prog_paths.values():
+                try:
+                    os.remove(pth)
+                except OSError:
+                    pass
+    bar.draw([], len(reps), force=True)
+    bar.close()
+    if not reps:
+        raise RuntimeError("no replica finished")
+    wall = time.monotonic() - t0
+    order = sorted(reps)
+    return _result(s, cfg, [reps[k] for k in order], loaded, len(pending), wall, str(run_dir))
+
+
+def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wall: float,
+            run_dir: str) -> RunResult:
+    comb = analysis.combine(reps, cfg["skip_sweeps"])
+    ser = analysis.series(reps, coarse=max(1, round(0.2 / cfg["dt"])))
+    fac = theory.d_ratio_from_dstar(1.0, s.mu, s.omega)
+    D, De = comb["D"], comb["D_err"]
+    if comb["D_reason"]:
+        D_out, De_out = math.nan, math.nan
+    else:
+        D_out, De_out = D, De
+    th = theory.theory_values(s.alpha, s.mu, s.omega, alpha22=s.a22, phi=s.phi)
+    n_coll = sum(r["n_gg"] + r["n_ig"] for r in reps)
+    t_cpu = sum(r["wall_s"] for r in reps)
+    stats = {
+        "collisions": n_coll, "collisions_gas_gas": sum(r["n_gg"] for r in reps),
+        "collisions_impurity_gas": sum(r["n_ig"] for r in reps),
+        "candidates": sum(r["n_candidates"] for r in reps),
+        "collisions_per_s_core": n_coll / t_cpu if t_cpu > 0 else math.nan,
+        "replica_cpu_s": t_cpu, "wall_s_this_call": wall,
+        "replicas_loaded": loaded, "replicas_run": ran, "replicas_used": len(reps),
+        "majorant_violations": int(sum(r["majorant_violations"] for r in reps)),
+        "coll_relax": float(np.mean([r["coll_relax"] for r in reps])),
+        "coll_measure": float(np.mean([r["coll_total"] - r["coll_relax"] for r in reps])),
+        "tau_relax": float(np.mean([r["tau_relax"] for r in reps])),
+        "tau_measure": float(np.mean([r["tau_total"] - r["tau_relax"] for r in reps])),
+        "tau_v_measured": analysis.vacf_time(ser["lag_tau"], ser["vacf"]),
+        "D_star_raw": D, "D_star_raw_err": De,
+    }
+    settings = dataclasses.asdict(s)
+    settings["alpha22"] = s.a22
+    return RunResult(
+        gamma=comb["gamma"], gamma_err=comb["gamma_err"], a2_gas=comb["a2_gas"], a2_gas_err=comb["a2_gas_err"],
+        a2_imp=comb["a2_imp"], a2_imp_err=comb["a2_imp_err"], zeta_star=comb["zeta_star"],
+        zeta_star_err=comb["zeta_star_err"], D_star=D_out, D_star_err=De_out,
+        D_over_D01=fac * D_out, D_over_D01_err=fac * De_out, D_star_gk=comb["D_gk"],
+        D_star_gk_err=comb["D_gk_err"], D_reason=comb["D_reason"], plateau_drift=comb["plateau_drift"],
+        plateau_drift_err=comb["plateau_drift_err"], error_method=comb["error_method"], theory=th,
+        settings=settings, schedule=cfg, stats=stats, series=ser, run_dir=run_dir)
