@@ -1,0 +1,374 @@
+"""The collision-moment engine: exact moments of the Boltzmann(-Lorentz) collision operator.
+
+For distributions of the Sonine form Gaussian × polynomial — (2.14), (2.18), (3.15)-(3.16) —
+and a polynomial test function ψ, evaluates the moment (b7)
+
+    I[ψ] = ∫dv1 ∫dv2 Φ1(v1) Φ2(v2) ∫dσ̂ Θ(σ̂·g)(σ̂·g) [ψ(v1'') − ψ(v1)],
+
+with the collision rule (b8) v1'' = v1 − a (σ̂·g) σ̂ (a = μ21(1+α12) for impurity–gas,
+a = (1+α22)/2 for gas–gas), g = v1 − v2, in reduced velocities (units of v0).
+
+Method (no 6-D `integrate`):
+
+1. Rotational invariance.  The integrand, once vector indices are contracted, is invariant
+   under a common rotation of v1, v2 and σ̂, so the velocity integral does not depend on σ̂:
+   ∫dσ̂ → 4π with σ̂ = ẑ.  The step Θ(σ̂·g) becomes the half-space g_z > 0.
+2. The change of variables (b11), x = v1 − v2, y = β1 v1 + β2 v2 (Jacobian (β1+β2)^{-3};
+   the paper's y = θv1* + v2* for β1 = θ, β2 = 1), factorizes the Gaussian:
+   β1 v1² + β2 v2² = b x² + c y²,  b = β1β2/(β1+β2),  c = 1/(β1+β2).
+3. The integrand is then a polynomial in the six Cartesian components of x and y times
+   e^{-b x² - c y²}, integrated over ℝ⁵ × (0,∞) (x_z = σ̂·g > 0): a sum of products of
+   one-dimensional Gaussian moments from a table (`_line_moment`, `_half_line_moment`).
+
+The polynomial bookkeeping runs in a sparse polynomial ring over QQ (SymPy's `ring`), with
+every non-polynomial coefficient (√θ, 1/T1, ...) replaced by a numbered placeholder, so the
+expansion is fast and its result deterministic.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache, reduce
+import operator
+import random
+
+import sympy as sp
+from sympy.polys.rings import ring
+from sympy.polys.domains import QQ
+
+from . import symbols as S
+from .moments import gamma_half
+
+
+class UnsupportedIntegrand(ValueError):
+    """The moment asked for is outside what the engine evaluates exactly."""
+
+
+@dataclass(frozen=True)
+class GaussianPolynomial:
+    """Φ(v) = poly(v) · exp(−width · v²); poly is a scalar or a 3-vector (sympy Matrix)."""
+
+    poly: sp.Expr | sp.Matrix
+    width: sp.Expr
+    vec: sp.Matrix
+
+    @property
+    def is_vector(self) -> bool:
+        return isinstance(self.poly, sp.MatrixBase)
+
+
+def _components(expr):
+    if isinstance(expr, sp.MatrixBase):
+        if expr.shape not in ((3, 1), (1, 3)):
+            raise UnsupportedIntegrand(f"vector quantities must be 3-vectors, got shape {expr.shape}")
+        return list(expr)
+    return [sp.sympify(expr)]
+
+
+def _check_polynomial(expr, vec, what):
+    for comp in _components(expr):
+        if comp.has(sp.exp) or not comp.is_polynomial(*vec):
+            raise UnsupportedIntegrand(
+                f"{what} must be a polynomial in the velocity components {tuple(vec)}; got {comp}")
+
+
+def _merge_exponentials(comp, vec):
+    """Bring comp to a form with one exp per term: a product P·exp(·) is kept as it is, a
+    sum that `expand` split into exp(-v_x²)exp(-v_y²)... is merged term by term."""
+    if comp.is_Mul and sum(1 for f in comp.args if isinstance(f, sp.exp) and f.has(*vec)) == 1:
+        return comp
+    return sp.powsimp(sp.expand(comp), combine="exp")
+
+
+def gaussian_form(expr, vec) -> GaussianPolynomial:
+    """Split a distribution Φ(v) = P(v)·exp(−β v²) into P and β, or raise UnsupportedIntegrand.
+
+    `expr` is a scalar expression or a 3-vector Matrix whose components share one Gaussian.
+    """
+    if isinstance(expr, GaussianPolynomial):
+        return expr
+    comps = [_merge_exponentials(c, vec) for c in _components(expr)]
+    gaussians = set()
+    for comp in comps:
+        gaussians |= {e for e in comp.atoms(sp.exp) if e.has(*vec)}
+    if len(gaussians) != 1:
+        raise UnsupportedIntegrand(
+            "a distribution must be one Gaussian exp(-β v²) times a polynomial in v; "
+            f"found {len(gaussians)} velocity-dependent exponentials in {expr}")
+    (gauss,) = gaussians
+    q = sum(c**2 for c in vec)
+    width = sp.cancel(-gauss.args[0] / q)
+    if width.has(*vec) or width.is_positive is False:
+        raise UnsupportedIntegrand(f"exponent {gauss.args[0]} is not of the form -β v² with β > 0")
+    G = sp.Dummy("G")
+    polys = []
+    for comp in comps:
+        marked = sp.expand(comp.xreplace({gauss: G}))
+        p = sp.expand(marked / G)
+        if p.has(G) or (p.has(*vec) and (p.has(sp.exp) or not p.is_polynomial(*vec))):
+            raise UnsupportedIntegrand(
+                f"{comp} is not the Gaussian {gauss} times a polynomial in the velocity")
+        polys.append(p)
+    poly = sp.Matrix(polys) if isinstance(expr, sp.MatrixBase) else polys[0]
+    return GaussianPolynomial(poly, width, vec)
+
+
+# --- rotational invariance --------------------------------------------------------------
+
+def _cayley(p, q, r):
+    """Exact rational rotation matrix (Cayley transform of a rational skew matrix)."""
+    K = sp.Matrix([[0, -r, q], [r, 0, -p], [-q, p, 0]])
+    I3 = sp.eye(3)
+    return (I3 - K).inv() * (I3 + K)
+
+
+# Two rotations about different axes with angles incommensurate with π generate a dense
+# subgroup of SO(3); a polynomial invariant under both is invariant under all rotations.
+_ROTATIONS = (_cayley(sp.Rational(1, 2), sp.Rational(1, 3), sp.Rational(1, 5)),
+              _cayley(sp.Rational(2, 7), sp.Rational(-1, 3), sp.Rational(3, 4)))
+
+
+def _contract(p1, psi_val):
+    if isinstance(p1, sp.MatrixBase) != isinstance(psi_val, sp.MatrixBase):
+        raise UnsupportedIntegrand(
+            "the impurity polynomial and the test function must both be scalars or both be "
+            "3-vectors (a vector moment is the contraction P1(v1)·ψ)")
+    if isinstance(p1, sp.MatrixBase):
+        return (sp.Matrix(p1).T * sp.Matrix(psi_val))[0, 0]
+    return p1 * psi_val
+
+
+def _check_invariant(fn_of_vectors, vectors, what, trials=3):
+    """Rotational invariance by exact evaluation at random rational points (a polynomial
+    identity test: a nonzero polynomial vanishes at a random point with negligible chance)."""
+    rng = random.Random(20240611)
+    expr = fn_of_vectors(*vectors)
+    if not isinstance(expr, sp.Basic):
+        expr = sp.sympify(expr)
+    comps = [c for v in vectors for c in v]
+    params = sorted(expr.free_symbols - set(comps), key=sp.default_sort_key)
+    for _ in range(trials):
+        vals = [sp.Rational(rng.randint(-9, 9), rng.randint(1, 7)) for _ in comps]
+        # Squares, so that square roots of parameters (θ^{3/2}, ...) stay rational.
+        pvals = {p: sp.Rational(rng.randint(1, 9), rng.randint(1, 7)) ** 2 for p in params}
+        point = [sp.Matrix(vals[3 * i:3 * i + 3]) for i in range(len(vectors))]
+        base = expr.xreplace({**dict(zip(comps, vals)), **pvals})
+        for R in _ROTATIONS:
+            rotated = [c for v in point for c in (R * v)]
+            value = expr.xreplace({**dict(zip(comps, rotated)), **pvals})
+            if sp.expand(value - base) != 0:
+                raise UnsupportedIntegrand(
+                    f"{what} is not rotationally invariant; contract vector indices "
+                    "(e.g. use v·ψ(v) summed over components) before asking for the moment")
+
+
+# --- Gaussian moment tables (unit width; the widths come back through b and c) -----------
+
+@lru_cache(maxsize=None)
+def _line_moment(n):
+    """∫_{-∞}^{∞} t^n e^{-t²} dt as (rational, √π count), or None when it vanishes."""
+    if n % 2:
+        return None
+    return gamma_half(n)[0], 1
+
+
+@lru_cache(maxsize=None)
+def _half_line_moment(n):
+    """∫_0^∞ t^n e^{-t²} dt = Γ((n+1)/2)/2 as (rational, √π count)."""
+    r, has = gamma_half(n)
+    return r / 2, int(has)
+
+
+@lru_cache(maxsize=None)
+def _monomial_moment(nx, ny):
+    """∫ x1^.. x2^.. x3^.. y1^.. y2^.. y3^.. e^{-x²-y²} over x3 > 0: (QQ rational, √π count)."""
+    factor = sp.Integer(1)
+    root_pi = 0
+    for k in (nx[0], nx[1], ny[0], ny[1], ny[2]):
+        m = _line_moment(k)
+        if m is None:
+            return None
+        factor *= m[0]
+        root_pi += m[1]
+    hm = _half_line_moment(nx[2])
+    factor *= hm[0]
+    root_pi += hm[1]
+    return QQ(factor.p, factor.q), root_pi
+
+
+# --- the engine --------------------------------------------------------------------------
+
+def collision_moment(psi, f1, f2, *, a, v=S.V, w=S.W, truncate=None):
+    """Exact moment (b7) of the collision operator, in reduced velocity units.
+
+    psi: test function ψ(v1), scalar or 3-vector polynomial in the components of `v`.
+    f1:  first-particle distribution Φ1, Gaussian × polynomial in `v` (vector-valued when ψ
+         is, e.g. f_{1,M} v of (a3)); or a GaussianPolynomial.
+    f2:  second-particle distribution Φ2, scalar Gaussian × polynomial in `w`.
+    a:   collision-rule strength of (b8), v1'' = v1 − a(σ̂·g)σ̂.
+    truncate: optional (symbols, degree): drop terms of higher total degree in those symbols
+         (the paper keeps c1 and c2 to linear order); done during the expansion, which is
+         both the paper's rule and much cheaper than truncating afterwards.
+
+    Returns I = ∫dv1∫dv2 Φ1 Φ2 ∫dσ̂ Θ(σ̂·g)(σ̂·g)[ψ(v1'') − ψ(v1)] as an exact SymPy
+    expression: a few terms, each a rational function times powers of π and of the
+    Gaussian widths.
+    """
+    g1 = gaussian_form(f1, v)
+    g2 = gaussian_form(f2, w)
+    if g2.is_vector:
+        raise UnsupportedIntegrand("the second distribution must be scalar")
+    _check_polynomial(psi, v, "the test function ψ")
+    p1, p2 = g1.poly, g2.poly
+
+    def psi_at(u):
+        return psi.subs(dict(zip(v, u)), simultaneous=True)
+
+    def p1_at(u):
+        return p1.subs(dict(zip(v, u)), simultaneous=True)
+
+    # Invariance of P1(v)·ψ(u) as a function of two vectors, and of P2(w).
+    u = sp.Matrix(sp.symbols("u_x u_y u_z", real=True))
+    _check_invariant(lambda vv, uu: _contract(p1_at(vv), psi_at(uu)), (v, u),
+                     "the contraction of the impurity polynomial with ψ")
+    _check_invariant(lambda ww: p2.subs(dict(zip(w, ww)), simultaneous=True), (w,),
+                     "the second distribution's polynomial")
+    return _moment_core(psi, p1, p2, g1.width, g2.width, a, v, w, truncate)
+
+
+def _is_polynomial_atom(e):
+    return e.is_Symbol or e.is_Rational
+
+
+def _hide_nonpolynomial(expr, table):
+    """Replace every non-polynomial piece of expr (θ^{3/2}, 1/T1, √2, π, functions) by a
+    placeholder symbol recorded in `table`, so that expr becomes a polynomial over QQ."""
+    def visit(e):
+        if e.is_Rational or e.is_Symbol:
+            return e
+        if e.is_Add or e.is_Mul:
+            return e.func(*[visit(x) for x in e.args])
+        if e.is_Pow and e.exp.is_Integer and e.exp > 0:
+            return visit(e.base) ** e.exp
+        if e.is_Pow and e.exp.is_Rational and e.exp > 1:
+            # θ^{3/2} = θ · θ^{1/2}: only the fractional power is hidden, so the powers of θ
+            # can still cancel against the denominators.
+            whole = sp.floor(e.exp)
+            return visit(e.base) ** whole * visit(e.base ** (e.exp - whole))
+        if e not in table:
+            table[e] = None
+        return table_key(e)
+
+    def table_key(e):
+        return sp.Symbol(f"_K[{sp.srepr(e)}]")
+
+    return visit(sp.sympify(expr))
+
+
+def _moment_core(psi, p1, p2, beta1, beta2, a, v, w, truncate):
+    psi_comps = _components(psi)
+    p1_comps = _components(p1)
+    table = {}
+    coeff_exprs = {}
+
+    def coeffs_of(expr, vec):
+        poly = sp.Poly(expr, *vec)
+        return [(m, _hide_nonpolynomial(c, table)) for m, c in poly.terms()]
+
+    psi_terms = [coeffs_of(c, v) for c in psi_comps]
+    p1_terms = [coeffs_of(c, v) for c in p1_comps]
+    p2_terms = coeffs_of(p2, w)
+    hidden = [_hide_nonpolynomial(e, table) for e in (beta1, beta2, a)]
+
+    # Ring generators: x, y, then s = 1/(β1+β2), then every symbol of the coefficients, in
+    # canonical order, so that the result does not depend on hashing.
+    params = set()
+    for terms in psi_terms + p1_terms + [p2_terms]:
+        for _, c in terms:
+            params |= c.free_symbols
+    for h in hidden:
+        params |= h.free_symbols
+    params = sorted(params, key=sp.default_sort_key)
+    xs = sp.symbols("_x1:4")
+    ys = sp.symbols("_y1:4")
+    s_sym = sp.Symbol("_s")
+    R, *gens = ring(list(xs) + list(ys) + [s_sym] + params, QQ)
+    x, y, rs = gens[0:3], gens[3:6], gens[6]
+    rB1, rB2, ra = (R.from_expr(h) if h != 0 else R.zero for h in hidden)
+
+    trunc_idx, trunc_deg = (), None
+    if truncate is not None:
+        syms, trunc_deg = truncate
+        trunc_idx = tuple(7 + params.index(p) for p in syms if p in params)
+
+    def cut(elem):
+        if not trunc_idx:
+            return elem
+        return R({m: c for m, c in elem.terms() if sum(m[i] for i in trunc_idx) <= trunc_deg})
+
+    def to_ring(terms, args):
+        out = R.zero
+        for monom, coeff in terms:
+            term = R.from_expr(coeff) if not coeff.is_Rational else R(QQ(coeff.p, coeff.q))
+            for g, k in zip(args, monom):
+                if k:
+                    term = term * g**k
+            out += term
+        return cut(out)
+
+    # (b11): v1 = (β2 x + y)/(β1+β2), v2 = (y − β1 x)/(β1+β2); σ̂ = ẑ so σ̂·g = x_z.
+    v1 = [rs * (rB2 * x[i] + y[i]) for i in range(3)]
+    v2 = [rs * (y[i] - rB1 * x[i]) for i in range(3)]
+    v1pp = [v1[0], v1[1], v1[2] - ra * x[2]]
+
+    P1 = [to_ring(t, v1) for t in p1_terms]
+    gain_minus_loss = [to_ring(t, v1pp) - to_ring(t, v1) for t in psi_terms]
+    integrand = cut(reduce(operator.add, (cut(P1[i] * gain_minus_loss[i]) for i in range(len(P1)))))
+    integrand = cut(integrand * to_ring(p2_terms, v2)) * x[2]
+
+    # Integrate monomial by monomial.  A monomial's x- and y-degrees fix the powers of
+    # b = β1β2/(β1+β2) and c = 1/(β1+β2) and of √π; everything else stays in the ring.
+    groups = {}
+    for monom, coeff in integrand.terms():
+        nx, ny = monom[0:3], monom[3:6]
+        factor = _monomial_moment(nx, ny)
+        if factor is None:
+            continue
+        key = (sum(nx) + 3, sum(ny) + 3, factor[1])
+        bucket = groups.setdefault(key, {})
+        rest = (0,) * 6 + monom[6:]
+        bucket[rest] = bucket.get(rest, QQ(0)) + coeff * factor[0]
+
+    # b^{-eb/2} c^{-ec/2} = (β1β2)^{-⌊eb/2⌋} (β1+β2)^{⌊eb/2⌋+⌊ec/2⌋} × (half-integer rest).
+    # Bring each parity class over the common denominator (β1β2)^Q (β1+β2)^K, with the
+    # generator s = 1/(β1+β2) cleared the same way, and add in the ring.
+    prod_b, sum_b = rB1 * rB2, rB1 + rB2
+    Q = max((eb // 2 for eb, _, _ in groups), default=0)
+    classes = {}
+    for (eb, ec, root_pi), bucket in groups.items():
+        qb, qc = eb // 2, ec // 2
+        for monom, coeff in bucket.items():
+            k_s = monom[6]
+            cls = classes.setdefault((eb % 2, ec % 2, root_pi), {})
+            # s^{k_s} (β1+β2)^{qb+qc} = (β1+β2)^{qb+qc-k_s}: keep the exponent as a key.
+            e_sum = qb + qc - k_s
+            m = monom[:6] + (0,) + monom[7:]
+            cls.setdefault((Q - qb, e_sum), {})
+            d = cls[(Q - qb, e_sum)]
+            d[m] = d.get(m, QQ(0)) + coeff
+    total = sp.Integer(0)
+    b = beta1 * beta2 / (beta1 + beta2)
+    c = 1 / (beta1 + beta2)
+    back = {sp.Symbol(f"_K[{sp.srepr(e)}]"): e for e in table}
+    for (rb, rc, root_pi) in sorted(classes):
+        parts = classes[(rb, rc, root_pi)]
+        e_min = min(e for _, e in parts)
+        num = R.zero
+        for (pow_b, e_sum), d in sorted(parts.items()):
+            num += R(d) * prod_b**pow_b * sum_b**(e_sum - e_min)
+        # value = num · (β1β2)^{-Q} (β1+β2)^{e_min} × b^{-rb/2} c^{-rc/2} π^{root_pi/2}
+        rational = sp.cancel(num.as_expr() * (hidden[0] + hidden[1]) ** e_min
+                             / (hidden[0] * hidden[1]) ** Q)
+        rational = sp.factor_terms(rational).xreplace(back)
+        total += rational * sp.sqrt(sp.pi) ** root_pi * b ** sp.Rational(-rb, 2) * c ** sp.Rational(-rc, 2)
+    # ∫dσ̂ over the sphere (4π) and the Jacobian of (b11).
+    return 4 * sp.pi * total / (beta1 + beta2) ** 3

@@ -1,0 +1,53 @@
+"""Step 2 — the gas in its homogeneous cooling state: ζ2* and c2(α22), Sec. II A.
+
+The gas–gas moments come from the same engine as the impurity ones, with both particles
+distributed by (2.14) and the collision rule of equal masses, a = μ22(1+α22) = (1+α22)/2.
+Only terms linear in c2 are kept, as in (2.15) and (2.15bis).
+"""
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from . import symbols as S
+from .collision import collision_moment
+from .sonine import V, W, vsq, phi2, truncate, divergence_term
+
+A22 = (1 + S.alpha22) / 2
+
+
+def gas_gas_moment(psi):
+    """π^{-3} I[ψ] for J22[f2, f2]: ∫ψ(v) J22 dv = n2² σ2² v0^{1+deg ψ} × this (per (b7))."""
+    moment = collision_moment(psi, phi2(V), phi2(W), a=A22)
+    return truncate(moment / sp.pi**3, [S.c2])
+
+
+@dataclass(frozen=True)
+class GasHCS:
+    zeta_star: sp.Expr         # ζ2/ν0 as a function of α22 and c2, (2.15bis)/(3.21)
+    c2: sp.Expr                # c2(α22), (2.15)
+    v4_equation: sp.Expr       # the v⁴ moment of (2.13), linear in c2 (= 0)
+    v2_identity: sp.Expr       # the v² moment of (2.13) with ζ2 of (2.12bis): must vanish
+
+
+@lru_cache(maxsize=None)
+def gas_hcs() -> GasHCS:
+    """Derive ζ2* and c2 from the v² and v⁴ moments of (2.13) with (2.12), (2.14).
+
+    (2.12bis): ζ2 = −(1/(3 n2 T)) ∫ m2 v² J22 dv; with m2 v0² = 2T and ν0 = n2 σ2² v0 this is
+    ζ2* = −(2/3) π^{-3} I[v²].  The v⁴ moment of (2.13) in reduced units reads
+    ζ2* · ∫ v⁴ ½∂·(vΦ2) π^{-3/2} = π^{-3} I[v⁴];  keeping it linear in c2 gives c2.
+    """
+    x = vsq(V)
+    zeta_star = sp.factor(-sp.Rational(2, 3) * gas_gas_moment(x))
+    lhs_v4 = truncate(zeta_star * divergence_term(vsq(W)**2, phi2(W), W) / sp.pi**sp.Rational(3, 2), [S.c2])
+    rhs_v4 = gas_gas_moment(x**2)
+    v4_eq = sp.expand(lhs_v4 - rhs_v4)
+    c2_solution = sp.solve(v4_eq, S.c2)
+    if len(c2_solution) != 1:
+        raise RuntimeError(f"the linear v⁴ equation for c2 has {len(c2_solution)} solutions")
+    c2_expr = sp.factor(c2_solution[0])
+    # The v² moment with ζ2 from its definition must hold identically (a consistency check).
+    lhs_v2 = zeta_star * divergence_term(vsq(W), phi2(W), W) / sp.pi**sp.Rational(3, 2)
+    v2_id = sp.simplify(truncate(lhs_v2, [S.c2]) - gas_gas_moment(x))
+    return GasHCS(zeta_star=zeta_star, c2=c2_expr, v4_equation=v4_eq, v2_identity=v2_id)

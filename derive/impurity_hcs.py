@@ -1,0 +1,70 @@
+"""Step 3 — the impurities in the HCS: ζ1 (c1)-(c4), c1 (c6)-(c10), and the condition (c11).
+
+Reduced units: rates in units of n2 σ12² v0 (the paper's λ's and Ω's carry that factor),
+velocities in units of v0.  With f1 = n1 π^{-3/2} v0^{-3} Φ1 and f2 = n2 π^{-3/2} v0^{-3} Φ2,
+(b7) gives ∫ψ(v)J12 dv = n1 n2 σ12² v0^{1+deg ψ} π^{-3} I[ψ].  Everything is kept linear in
+c1 and c2, the paper's order.
+"""
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+from . import symbols as S
+from .collision import collision_moment
+from .gas_hcs import gas_hcs
+from .sonine import V, W, vsq, phi1, phi2, truncate, divergence_term
+
+LINEAR = [S.c1, S.c2]
+
+
+def impurity_gas_moment(psi, f1=None):
+    """π^{-3} I[ψ] for J12[f1, f2] with (b8), a = μ21(1+α12); linear in c1, c2."""
+    f1 = phi1(V) if f1 is None else f1
+    return truncate(collision_moment(psi, f1, phi2(W), a=S.a) / sp.pi**3, LINEAR)
+
+
+def split_linear(expr):
+    """expr = e0 + e1 c1 + e2 c2 -> (e0, e1, e2)."""
+    e = sp.expand(expr)
+    return tuple(e.coeff(S.c1, 0).coeff(S.c2, 0) if k == 0 else e.coeff(p, 1)
+                 for k, p in enumerate([None, S.c1, S.c2]))
+
+
+@dataclass(frozen=True)
+class ImpurityHCS:
+    lam: tuple          # (λ10, λ11, λ12) / (n2 σ12² v0), (c1)-(c4)
+    Omega: tuple        # (Ω10, Ω11, Ω12) / (n2 σ12² v0), defined by (c6)
+    c6_lhs: sp.Expr     # derived left side of (c6), per n2 σ12² v0
+    c1: sp.Expr         # c1 from the linearized v⁴ moment, (c10)
+    cooling_condition: sp.Expr   # ζ1* − ζ2*, in units of ν0, whose root fixes γ (c11)
+
+
+@lru_cache(maxsize=None)
+def impurity_hcs() -> ImpurityHCS:
+    """Derive the impurity HCS from the v² and v⁴ moments of (2.16).
+
+    (2.16.1bis): ζ1 = −(1/(3 n1 T1)) ∫ m1 v² J12 dv; since m1 v0²/T1 = 2θ,
+    ζ1/(n2 σ12² v0) = −(2θ/3) π^{-3} I[v²].
+    The v⁴ moment of (2.16): ζ1 ∫v⁴ ½∂·(vΦ1) π^{-3/2} = n2σ12²v0 π^{-3} I[v⁴].  The paper's
+    (c6) is this equation multiplied by μ12² (its Ω's carry that factor), which is what
+    defines the Ω's here; the derived left side is compared with the printed one.
+    """
+    x = vsq(V)
+    zeta1 = sp.expand(-sp.Rational(2, 3) * S.theta * impurity_gas_moment(x))
+    lam = tuple(sp.factor(t) for t in split_linear(zeta1))
+    zeta1_sym = sp.Symbol("zeta1")
+    m4 = divergence_term(x**2, phi1(V), V) / sp.pi**sp.Rational(3, 2)   # ∫v⁴ ½∂·(vΦ1) π^{-3/2}
+    c6_lhs = sp.factor(S.mu12**2 * zeta1_sym * m4)
+    rhs = S.mu12**2 * impurity_gas_moment(x**2)
+    Omega = tuple(sp.factor(t) for t in split_linear(rhs))
+    # Linear order: ζ1 (1 + c1/2) is expanded with ζ1 = λ10 + λ11 c1 + λ12 c2, c1·c2 dropped.
+    equation = truncate(c6_lhs.subs(zeta1_sym, zeta1) - rhs, LINEAR)
+    sol = sp.solve(equation, S.c1)
+    if len(sol) != 1:
+        raise RuntimeError("the linearized v⁴ equation does not fix c1 uniquely")
+    c1_expr = sol[0]
+    # (c11): ζ1 = ζ2 with c1 inserted (not re-linearized), in units of ν0 = n2 σ2² v0.
+    zeta2 = gas_hcs().zeta_star.subs(S.alpha22, S.alpha22)
+    cond = S.sigma_ratio**2 * (lam[0] + lam[1] * S.c1 + lam[2] * S.c2) - zeta2
+    return ImpurityHCS(lam=lam, Omega=Omega, c6_lhs=c6_lhs, c1=c1_expr, cooling_condition=cond)

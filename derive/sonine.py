@@ -1,0 +1,94 @@
+"""The Sonine forms of the distributions, in reduced velocities v* = v/v0, v0 = sqrt(2T/m2).
+
+Normalization: f_i = n_i π^{-3/2} v0^{-3} Φ_i(v*).  The paper's (2.12) and (2.17) print
+v0^{-3/2}; a three-dimensional density needs v0^{-3} (∫d³v f_i = n_i), which is what is
+used here (checked in `normalization_checks`).
+"""
+from functools import lru_cache
+
+import sympy as sp
+
+from . import symbols as S
+from .moments import velocity_average
+
+V, W = S.V, S.W
+
+
+def vsq(vec):
+    return (vec.T * vec)[0, 0]
+
+
+def sonine_poly(k, x, order=sp.Rational(3, 2)):
+    """Generalized Laguerre (Sonine) polynomial L_k^{(order)}(x)."""
+    return sp.expand(sp.assoc_laguerre(k, order, x))
+
+
+def phi2(vec=W, c2=S.c2):
+    """Gas distribution in the first Sonine approximation, (2.14)."""
+    x = vsq(vec)
+    return (1 + c2 / 4 * (x**2 - 5 * x + sp.Rational(15, 4))) * sp.exp(-x)
+
+
+def phi1(vec=V, theta=S.theta, c1=S.c1):
+    """Impurity distribution in the first Sonine approximation, (2.18)."""
+    x = vsq(vec)
+    return theta**sp.Rational(3, 2) * (
+        1 + c1 / 4 * (theta**2 * x**2 - 5 * theta * x + sp.Rational(15, 4))) * sp.exp(-theta * x)
+
+
+def maxwellian1(vec=V, theta=S.theta):
+    """Reduced impurity Maxwellian at T1, (3.15): f_{1,M} = n1 π^{-3/2} v0^{-3} θ^{3/2} e^{-θv*²}."""
+    return theta**sp.Rational(3, 2) * sp.exp(-theta * vsq(vec))
+
+
+def density(phi_expr, vec):
+    """∫ d³v* π^{-3/2} Φ(v*): must be 1 for a distribution normalized to n_i."""
+    return sp.simplify(velocity_average(phi_expr, vec) / sp.pi**sp.Rational(3, 2))
+
+
+@lru_cache(maxsize=None)
+def normalization_checks():
+    """Moments of (2.14) and (2.18) that fix their meaning: density, temperature, c_i.
+
+    Returns a dict of expressions that must vanish, keyed by what they check.
+    """
+    x1 = vsq(V)
+    x2 = vsq(W)
+    p32 = sp.pi ** sp.Rational(3, 2)
+    return {
+        "n2 (2.12)": density(phi2(), W) - 1,
+        "n1 (2.17)": density(phi1(), V) - 1,
+        # (2.6): (3/2) n2 T = ∫ (m2/2) v² f2  ->  ⟨v*²⟩ = 3/2 since m2 v0²/2 = T.
+        "T (2.6)": sp.simplify(velocity_average(x2 * phi2(), W) / p32 - sp.Rational(3, 2)),
+        # (2.6) for the impurity: m1 v0²/(2T1) = θ, so ⟨v*²⟩ = 3/(2θ).
+        "T1 (2.6)": sp.simplify(velocity_average(x1 * phi1(), V) / p32 - sp.Rational(3, 2) / S.theta),
+        # (c5): c1 = (8/15)(m1²/(4 n1 T1²) ∫ v⁴ f1 − 15/4), m1² v0⁴/(4T1²) = θ².
+        "c1 (c5)": sp.simplify(sp.Rational(8, 15) * (S.theta**2 * velocity_average(x1**2 * phi1(), V) / p32
+                                                     - sp.Rational(15, 4)) - S.c1),
+        # The same definition for the gas (a2 = c2/2 in the usual normalization).
+        "c2 (2.14)": sp.simplify(sp.Rational(8, 15) * (velocity_average(x2**2 * phi2(), W) / p32
+                                                       - sp.Rational(15, 4)) - S.c2),
+    }
+
+
+def truncate(expr, params, degree=1):
+    """Keep the terms of total degree ≤ `degree` in `params` (the paper's linear order)."""
+    poly = sp.Poly(sp.expand(expr), *params)
+    out = sp.Integer(0)
+    for monom, coeff in poly.terms():
+        if sum(monom) <= degree:
+            term = coeff
+            for p, k in zip(params, monom):
+                term *= p**k
+            out += term
+    return out
+
+
+def divergence_term(psi, phi_expr, vec):
+    """∫ d³v ψ(v) (1/2) ∂_v·(v Φ(v)): the −ζT∂T side of (2.13) and (2.16), per unit ζ."""
+    from .collision import gaussian_form, GaussianPolynomial
+    form = gaussian_form(phi_expr, vec)
+    P, beta = form.poly, form.width
+    # ∂·(v P e^{-βv²}) = e^{-βv²} [3P + v·∇P − 2β v² P]
+    div = 3 * P + sum(vec[i] * sp.diff(P, vec[i]) for i in range(3)) - 2 * beta * vsq(vec) * P
+    return velocity_average(GaussianPolynomial(sp.expand(psi * div / 2), beta, vec), vec)

@@ -1,0 +1,55 @@
+"""Physical symbols, declared once with their assumptions.
+
+Positivity assumptions let SymPy turn square roots of products into products of
+square roots, which is what keeps the closed forms in the shape the paper prints
+((1+θ)^{1/2}, θ^{-1/2}, ...).
+"""
+import sympy as sp
+
+# Reduced parameters of the tracer problem.
+theta = sp.Symbol("theta", positive=True)      # θ = m1 T / (m2 T1) = μ/γ, after (2.18)
+gamma = sp.Symbol("gamma", positive=True)      # γ = T1/T
+mu = sp.Symbol("mu", positive=True)            # μ = m1/m2
+omega = sp.Symbol("omega", positive=True)      # ω = σ1/σ2
+alpha = sp.Symbol("alpha12", positive=True)    # α12, impurity–gas restitution
+alpha22 = sp.Symbol("alpha22", positive=True)  # α22, gas–gas restitution
+c1 = sp.Symbol("c1", real=True)                # impurity Sonine coefficient (2.18)
+c2 = sp.Symbol("c2", real=True)                # gas Sonine coefficient (2.14)
+phi = sp.Symbol("phi", nonnegative=True)       # solid volume fraction (5.1)-(5.2)
+
+# Mass ratios μ12 = m1/(m1+m2), μ21 = m2/(m1+m2); they are functions of μ but the
+# paper writes its forms in them, so they are kept as symbols where that helps.
+mu12 = sp.Symbol("mu12", positive=True)
+mu21 = sp.Symbol("mu21", positive=True)
+
+# The collision-rule strength in v1'' = v1 - a (σ̂·g) σ̂ of (b8): a = μ21 (1+α12).
+a = sp.Symbol("a", positive=True)
+
+# Dimensional quantities, used only where the derivation needs them (the -ζT∂T
+# term, the link between a1 and D, the elastic limit in physical units).
+T = sp.Symbol("T", positive=True)
+T1 = sp.Symbol("T1", positive=True)
+m1 = sp.Symbol("m1", positive=True)
+m2 = sp.Symbol("m2", positive=True)
+n1 = sp.Symbol("n1", positive=True)
+n2 = sp.Symbol("n2", positive=True)
+sigma1 = sp.Symbol("sigma1", positive=True)
+sigma2 = sp.Symbol("sigma2", positive=True)
+
+# σ12/σ2 = (1+ω)/2, the only size dependence of the tracer problem.
+sigma_ratio = (1 + omega) / 2
+
+# Reduced velocity components: impurity v1* and gas v2*, velocities over v0 = sqrt(2T/m2).
+V = sp.Matrix(sp.symbols("v_x v_y v_z", real=True))
+W = sp.Matrix(sp.symbols("w_x w_y w_z", real=True))
+
+
+def mass_ratios(mu_value=mu):
+    """μ12 and μ21 as functions of μ = m1/m2."""
+    return mu_value / (1 + mu_value), 1 / (1 + mu_value)
+
+
+def in_mu(expr):
+    """Replace μ12, μ21 and a by their expressions in μ and α12."""
+    m12, m21 = mass_ratios()
+    return expr.subs({a: m21 * (1 + alpha)}).subs({mu12: m12, mu21: m21})
