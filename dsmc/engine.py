@@ -61,7 +61,7 @@ class HCSSimulation:
         self.q22 = 0.5 * (1.0 - a22 * a22)             # energy loss per (σ̂·g)²
         self.f12 = (1.0 + a12) / (1.0 + mu)            # μ21 (1+α12)
         self.safety = float(cfg.get("safety", 1.05))
-        self.K = max(64, int(cfg.get("batch_frac", 0.05) * (N2 + N1)))
+        self.K = max(int(cfg.get("batch_min", 4096)), int(cfg.get("batch_frac", 0.15) * (N2 + N1)))
         self.n_groups = int(cfg.get("n_groups", 8))
 
         c = np.empty((N2 + N1, 3))
@@ -77,7 +77,9 @@ class HCSSimulation:
         self._s2 = s2 * lam2                            # |c|² cache, valid at sweep starts
         self.ell = np.zeros((N1, 3))
         self.tlast = np.zeros(N1)
-        self.first = np.full(N2 + N1, _BIG, dtype=np.int64)
+        self.spd = np.sqrt(self._s2)                     # |c|, kept current at every collision
+        self.stamp = np.full(N2 + N1, -1, dtype=np.int64)
+        self.serial = 0
         self.group = np.arange(N1) % self.n_groups
         self.group_size = np.bincount(self.group, minlength=self.n_groups).astype(float)
 
@@ -156,58 +158,76 @@ class HCSSimulation:
         lam2 = 1.5 * N2 / E1
         self.c *= math.sqrt(lam2)
         self._s2 = s2 * lam2
+        self.spd = np.sqrt(self._s2)
         self.tau += dtau
         return dtau, math.log(E0 / E1)
 
     def _batch(self, times: np.ndarray, n: int, p_imp: float):
         """Draw n candidates at the given times and execute them in dependency rounds."""
         N2, N1 = self.N2, self.N1
-        rng = self.rng
-        r = rng.random((4, n))
-        imp = r[0] < p_imp
-        # a: first partner (gas row, or impurity row N2 + i); b: a gas partner ≠ a
-        a = (r[1] * np.where(imp, N1, N2)).astype(np.int64)
+        r = self.rng.random((3, n))
+        x = r[0]
+        imp = x < p_imp
+        # one uniform gives the event type and, rescaled, the first partner a (gas row, or
+        # impurity row N2 + i); b is a gas partner ≠ a; u decides acceptance
+        ua = np.where(imp, x * (1.0 / p_imp), (x - p_imp) * (1.0 / (1.0 - p_imp)))
+        a = (ua * np.where(imp, N1, N2)).astype(np.int64)
         np.minimum(a, np.where(imp, N1 - 1, N2 - 1), out=a)
         a += imp * N2
-        b = (r[2] * np.where(imp, N2, N2 - 1)).astype(np.int64)
+        b = (r[1] * np.where(imp, N2, N2 - 1)).astype(np.int64)
         np.minimum(b, N2 - 1, out=b)
         b += (~imp) & (b >= a)
-        u = r[3]
+        u = r[2] * np.where(imp, self.G12, self.G22)     # acceptance threshold u·G
         self.n_cand += n
         self.n_batches += 1
 
-        first = self.first
-        rem = np.arange(n)
+        # Rounds: an event is ready when it is the earliest remaining event of both its
+        # particles.  "Earliest" via a stamp array: each round gives its events serial numbers
+        # above every earlier stamp, decreasing in time, so a max-scatter leaves each
+        # particle's earliest remaining event — no reset needed between rounds.
+        stamp = self.stamp
         ga_idx, ga_de = [], []
-        while rem.size:
-            A = a[rem]
-            B = b[rem]
-            np.minimum.at(first, A, rem)
-            np.minimum.at(first, B, rem)
-            ready = (first[A] == rem) & (first[B] == rem)
-            first[A] = _BIG
-            first[B] = _BIG
-            e = rem[ready]
+        rem = None
+        A, B = a, b
+        m = n
+        while m:
+            serial = np.arange(self.serial + m - 1, self.serial - 1, -1)
+            self.serial += m
+            np.maximum.at(stamp, A, serial)
+            np.maximum.at(stamp, B, serial)
+            ready = (stamp[A] == serial) & (stamp[B] == serial)
+            if rem is None:
+                e = np.flatnonzero(ready)
+            else:
+                e = rem[ready]
             idx, de = self._execute(e, A[ready], B[ready], imp[e], u[e], times[e])
             if idx is not None:
                 ga_idx.append(idx)
                 ga_de.append(de)
-            rem = rem[~ready]
+            nr = ~ready
+            rem = np.flatnonzero(nr) if rem is None else rem[nr]
+            A, B = A[nr], B[nr]
+            m = rem.size
             self.n_rounds += 1
         if ga_idx:
             return np.concatenate(ga_idx), np.concatenate(ga_de)
         return np.empty(0, dtype=np.int64), np.empty(0)
 
-    def _execute(self, e, A, B, im, u, te):
+    def _execute(self, e, A, B, im, thr, te):
         """Accept/reject disjoint candidates e against current velocities; apply collisions."""
+        spd = self.spd
+        # cheap exact pre-rejection: g ≤ |c_a| + |c_b|, so u·G ≥ |c_a| + |c_b| means reject
+        k0 = np.flatnonzero(thr < spd[A] + spd[B])
+        if k0.size == 0:
+            return None, None
+        e, A, B, im, thr, te = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0]
         c = self.c
         ca = np.take(c, A, axis=0)
         cb = np.take(c, B, axis=0)
         g = ca - cb
         gn = np.sqrt(np.einsum("ij,ij->i", g, g))
-        Gt = np.where(im, self.G12, self.G22)
-        self.n_viol += int(np.count_nonzero(gn > Gt))
-        acc = np.flatnonzero(u * Gt < gn)
+        self.n_viol += int(np.count_nonzero(gn > np.where(im, self.G12, self.G22)))
+        acc = np.flatnonzero(thr < gn)
         if acc.size == 0:
             return None, None
         nvec = random_unit_vectors(self.rng, acc.size)
@@ -218,20 +238,30 @@ class HCSSimulation:
         out_idx = out_de = None
         if gi.size:
             k = acc[gi]
-            d = self.f22 * p[gi]
-            c[A[k]] = ca[k] - d
-            c[B[k]] = cb[k] + d
+            pg = p[gi]
+            d = self.f22 * pg
+            na = ca[k] - d
+            nb = cb[k] + d
+            Ak, Bk = A[k], B[k]
+            c[Ak] = na
+            c[Bk] = nb
+            spd[Ak] = np.sqrt(np.einsum("ij,ij->i", na, na))
+            spd[Bk] = np.sqrt(np.einsum("ij,ij->i", nb, nb))
             self.n_gg += gi.size
             out_idx = e[k]
-            out_de = self.q22 * np.einsum("ij,ij->i", p[gi], p[gi])
+            out_de = self.q22 * np.einsum("ij,ij->i", pg, pg)
         if ii.size:
             k = acc[ii]
-            i = A[k] - self.N2
+            Ak = A[k]
+            i = Ak - self.N2
             t_k = te[k]
+            cak = ca[k]
             # position: exact free flight since the impurity's last velocity change
-            self.ell[i] += ca[k] * (t_k - self.tlast[i])[:, None]
+            self.ell[i] += cak * (t_k - self.tlast[i])[:, None]
             self.tlast[i] = t_k
-            c[A[k]] = ca[k] - self.f12 * p[ii]
+            na = cak - self.f12 * p[ii]
+            c[Ak] = na
+            spd[Ak] = np.sqrt(np.einsum("ij,ij->i", na, na))
             self.n_ig += ii.size
         return out_idx, out_de
 

@@ -19,7 +19,7 @@ from .engine import run_replica
 
 VERSION = "1.0"
 SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
-ENGINE_VERSION = 1          # bump when a change alters the numbers a seed produces
+ENGINE_VERSION = 2          # bump when a change alters the numbers a seed produces
 
 
 # ----------------------------------------------------------------------------- settings
@@ -39,7 +39,7 @@ class Settings:
     measure: float | None = None      # collisions per gas particle; None → automatic
     seed: int = 1
     dt: float = 0.1                   # sweep length Δτ (unit reset / recording interval)
-    batch_frac: float = 0.05          # candidates per batch / particles (speed only)
+    batch_frac: float = 0.15          # candidates per batch / particles (speed only)
     safety: float = 1.05              # majorant G = safety · (max speed sum)
     init_gamma: float | None = None   # initial T1/T; None → Maxwellian estimate of γ
     groups: int = 8                   # impurity groups for within-replica errors
@@ -331,7 +331,7 @@ class _Progress:
 # ----------------------------------------------------------------------------- run
 def run(mu: float, omega: float, alpha: float, *, alpha22: float | None = None, phi: float = 0.0,
         gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
-        measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.05,
+        measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.15,
         safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
         workers: int = 1, executor: cf.Executor | None = None, dir: str | os.PathLike = "runs",
         progress: bool = False, max_new: int | None = None) -> RunResult:

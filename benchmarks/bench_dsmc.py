@@ -1,0 +1,200 @@
+"""Speed (and a few reference runs) of the DSMC tool.  Not a test: prints figures, writes CSVs.
+
+    python benchmarks/bench_dsmc.py speed      collisions/s/core, profile, time to 0.5 % on D/D0[1]
+    python benchmarks/bench_dsmc.py a2         gas a2(α) against c2/2 of (2.15)
+    python benchmarks/bench_dsmc.py dt         Δτ halving: results at dt = 0.2, 0.1, 0.05
+    python benchmarks/bench_dsmc.py relax      impurity relaxation times, heavy and light
+    python benchmarks/bench_dsmc.py fig3       D/D0[1](τ) for Fig. 3 (μ = 2, ω = 1, α = 0.7, 0.8, 0.9)
+    python benchmarks/bench_dsmc.py elastic    elastic self-diffusion D/D0[1]
+
+Outputs go to benchmarks/results/dsmc_*.csv; runs are cached under ./runs (resumable).
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import csv
+import io
+import math
+import pstats
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import dsmc  # noqa: E402
+from dsmc import theory  # noqa: E402
+from dsmc.engine import HCSSimulation, run_replica  # noqa: E402
+
+OUT = ROOT / "benchmarks" / "results"
+PAPER = dict(gas=100_000, impurities=50_000, replicas=5)
+
+
+def _write(name, header, rows):
+    OUT.mkdir(parents=True, exist_ok=True)
+    with open(OUT / name, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(header)
+        w.writerows(rows)
+    print(f"wrote {OUT / name}")
+
+
+def engine_rate(n_gas, n_imp, mu=2.0, omega=1.0, alpha=0.9, sweeps=20, seed=1):
+    """Accepted collisions per second of the bare engine (one core), after a short warm-up."""
+    cfg = dict(n_gas=n_gas, n_imp=n_imp, mu=mu, omega=omega, alpha12=alpha, alpha22=alpha, phi=0.0,
+               init_gamma=theory.gamma_maxwellian(mu, omega, alpha, alpha))
+    sim = HCSSimulation(cfg, np.random.default_rng(seed))
+    for _ in range(5):
+        sim.observe()
+        sim.sweep(0.1)
+    n0, c0 = sim.n_gg + sim.n_ig, sim.n_cand
+    t = time.perf_counter()
+    for _ in range(sweeps):
+        sim.observe()
+        sim.sweep(0.1)
+    w = time.perf_counter() - t
+    return (sim.n_gg + sim.n_ig - n0) / w, (sim.n_cand - c0) / w, sim
+
+
+def cmd_speed(a):
+    rows = []
+    for n2, n1 in ((100_000, 50_000), (20_000, 20_000), (5_000, 2_000)):
+        rate, crate, sim = engine_rate(n2, n1)
+        print(f"engine N2={n2} N1={n1}: {rate:.3g} accepted collisions/s/core, {crate:.3g} candidates/s, "
+              f"{sim.n_rounds / sim.n_batches:.1f} rounds/batch, violations {sim.n_viol}")
+        rows.append(["engine_collisions_per_s_core", f"{rate:.4g}", f"N2={n2} N1={n1} mu=2 alpha=0.9"])
+        rows.append(["engine_candidates_per_s_core", f"{crate:.4g}", f"N2={n2} N1={n1}"])
+    # where the time goes: profile a full replica's inner loop at the paper's sizes
+    cfg = dict(n_gas=100_000, n_imp=50_000, mu=2.0, omega=1.0, alpha12=0.9, alpha22=0.9, phi=0.0, init_gamma=1.06)
+    sim = HCSSimulation(cfg, np.random.default_rng(2))
+    pr = cProfile.Profile()
+    pr.enable()
+    for _ in range(10):
+        sim.observe()
+        sim.sweep(0.1)
+    pr.disable()
+    buf = io.StringIO()
+    pstats.Stats(pr, stream=buf).sort_stats("tottime").print_stats(12)
+    print(buf.getvalue())
+    # the paper's setup, for real: D/D0[1] at mu=2, omega=1, alpha=0.9, 5 replicas, 2 workers
+    t = time.perf_counter()
+    r = dsmc.run(2, 1, 0.9, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
+    wall = time.perf_counter() - t
+    rel = r.D_over_D01_err / r.D_over_D01
+    print(r.summary())
+    sched = r.schedule
+    ran = r.stats["replicas_run"]
+    cpu = r.stats["replica_cpu_s"]
+    per_rep = cpu / len(reps) if (reps := range(r.stats["replicas_used"])) else math.nan
+    # time needed for 0.5 %: the error of the plateau mean falls as 1/sqrt(measurement length);
+    # the relaxation stage is a fixed cost.  Per-replica cost split from the schedule.
+    t_rel = per_rep * r.stats["tau_relax"] / (r.stats["tau_relax"] + r.stats["tau_measure"])
+    t_meas = per_rep - t_rel
+    need = max(sched["window_sweeps"] / (sched["window_sweeps"] * sched["n_windows"]),
+               (rel / 0.005) ** 2)               # fraction of this run's measurement needed
+    t_needed = (t_rel + need * t_meas) * PAPER["replicas"] / a.workers
+    how = "measured" if ran == PAPER["replicas"] else "from cached replicas (cpu time recorded)"
+    print(f"paper setup: D/D0[1] = {r.D_over_D01:.4f} ± {r.D_over_D01_err:.4f} ({100 * rel:.2f} %), "
+          f"wall {wall:.0f} s this call, {cpu:.0f} cpu-s in replicas ({how})")
+    print(f"time to 0.5 %: {t_needed:.0f} s wall on {a.workers} cores "
+          f"({'this run already below 0.5 %; window-limited' if rel < 0.005 else 'extrapolated ∝ 1/err²'})")
+    rows += [["paper_D_over_D01", f"{r.D_over_D01:.5g}", "mu=2 omega=1 alpha=0.9 N2=1e5 N1=5e4 R=5"],
+             ["paper_D_over_D01_rel_err", f"{rel:.3g}", how],
+             ["paper_cpu_s", f"{cpu:.4g}", "sum over replicas"],
+             ["paper_wall_s_2cores", f"{cpu / a.workers:.4g}", "cpu/2 (5 replicas on 2 workers)"],
+             ["paper_collisions_per_s_core", f"{r.stats['collisions_per_s_core']:.4g}", "incl. measurement"],
+             ["time_to_0.5pct_s_2cores", f"{t_needed:.4g}", "relax + needed fraction of measurement"]]
+    _write("dsmc_speed.csv", ["metric", "value", "note"], rows)
+
+
+def cmd_a2(a):
+    rows = []
+    for alpha in (0.5, 0.6, 0.7, 0.8, 0.9):
+        r = dsmc.run(1, 1, alpha, gas=50_000, impurities=64, replicas=4, relax=40, measure=200, seed=3,
+                     workers=a.workers, dir=a.dir)
+        th = theory.a2_gas_sonine(alpha)
+        print(f"alpha={alpha}: a2 = {r.a2_gas:+.4f} ± {r.a2_gas_err:.4f}   c2/2 = {th:+.4f}   "
+              f"zeta* = {r.zeta_star:.4f} ± {r.zeta_star_err:.4f} ((3.21): {theory.zeta_star(alpha):.4f})")
+        rows.append([alpha, f"{r.a2_gas:.5f}", f"{r.a2_gas_err:.5f}", f"{th:.5f}", f"{r.zeta_star:.5f}",
+                     f"{r.zeta_star_err:.5f}", f"{theory.zeta_star(alpha):.5f}"])
+    _write("dsmc_a2.csv", ["alpha", "a2", "a2_err", "c2_over_2", "zeta_star", "zeta_star_err", "zeta_star_3.21"], rows)
+
+
+def cmd_dt(a):
+    rows = []
+    for dt in (0.2, 0.1, 0.05):
+        r = dsmc.run(2, 1, 0.8, gas=20_000, impurities=20_000, replicas=4, measure=150, seed=31, dt=dt,
+                     workers=a.workers, dir=a.dir)
+        print(f"dt={dt}: gamma {r.gamma:.4f}±{r.gamma_err:.4f}  a2 {r.a2_gas:+.4f}±{r.a2_gas_err:.4f}  "
+              f"zeta* {r.zeta_star:.4f}±{r.zeta_star_err:.4f}  D/D0[1] {r.D_over_D01:.4f}±{r.D_over_D01_err:.4f}")
+        rows.append([dt, r.gamma, r.gamma_err, r.a2_gas, r.a2_gas_err, r.zeta_star, r.zeta_star_err,
+                     r.D_over_D01, r.D_over_D01_err])
+    _write("dsmc_dt.csv", ["dt", "gamma", "gamma_err", "a2_gas", "a2_gas_err", "zeta_star", "zeta_star_err",
+                           "D_over_D01", "D_over_D01_err"], rows)
+
+
+def cmd_relax(a):
+    """Start impurities at γ = 1 (gas temperature) and watch γ(τ) relax; VACF time from a run."""
+    rows = []
+    for mu, om, alpha in ((1 / 20, 1, 0.9), (1 / 20, 1, 1.0), (1 / 8, 0.5, 0.9), (2, 1, 0.9), (8, 2, 0.9),
+                          (20, 1, 0.9)):
+        rt = theory.relaxation_times(mu, om, alpha, alpha)
+        rate = theory.collision_rate_gas()
+        s = dsmc.Settings(mu=mu, omega=om, alpha=alpha, gas=5000, impurities=5000, replicas=1,
+                          relax=rate * 10 * max(rt["tau_v"], rt["tau_E"], 1.0),
+                          measure=rate * max(12 * rt["tau_v"], 8.0), init_gamma=1.0)
+        cfg = s.resolved()
+        rep = run_replica(cfg, np.random.SeedSequence(1))
+        tau, gam = rep["r_tau"], rep["r_gamma"]
+        g_end = rep["m_gamma"].mean()
+        dev = np.abs(np.log(gam / g_end))
+        d0 = max(dev[0], 1e-12)
+        # e-folding time of |ln γ − ln γ_HCS| from the relaxation record
+        k = np.flatnonzero(dev < d0 / math.e)
+        tE = float(tau[k[0]]) if k.size and d0 > 0.02 else math.nan
+        from dsmc.analysis import vacf_time
+        L = rep["gk_n"].size
+        C = rep["gk_C"].mean(axis=0) / np.maximum(rep["gk_n"], 1)
+        lag = rep["gk_tau"] / np.maximum(rep["gk_n"], 1)
+        tv = vacf_time(lag, C / C[0]) if L > 1 else math.nan
+        print(f"mu={mu:g} omega={om:g} alpha={alpha}: gamma_HCS={g_end:.3f} (est {rt['gamma']:.3f}); "
+              f"tau_v {tv:.3f} (theory {rt['tau_v']:.3f}); tau_E {tE:.3f} (theory {rt['tau_E']:.3f}) "
+              f"[tau units; x{theory.collision_rate_gas():.2f} = collisions/particle]")
+        rows.append([mu, om, alpha, g_end, rt["gamma"], tv, rt["tau_v"], tE, rt["tau_E"]])
+    _write("dsmc_relaxation.csv", ["mu", "omega", "alpha", "gamma", "gamma_est", "tau_v", "tau_v_theory",
+                                   "tau_E", "tau_E_theory"], rows)
+
+
+def cmd_fig3(a):
+    for alpha in (0.7, 0.8, 0.9):
+        r = dsmc.run(2, 1, alpha, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
+        print(r.summary())
+        r.write_series(OUT / f"dsmc_fig3_alpha{alpha}.csv")
+
+
+def cmd_elastic(a):
+    r = dsmc.run(1, 1, 1, gas=50_000, impurities=50_000, replicas=6, measure=300, seed=101,
+                 workers=a.workers, dir=a.dir, progress=True)
+    print(r.summary())
+    _write("dsmc_elastic.csv", ["D_over_D01", "err", "D_over_D01_gk", "target", "second_sonine"],
+           [[r.D_over_D01, r.D_over_D01_err, dsmc.d_ratio_from_dstar(r.D_star_gk, 1, 1),
+             theory.ELASTIC_SELF_DIFFUSION, 59 / 58]])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("what", nargs="*", default=["speed"],
+                   choices=["speed", "a2", "dt", "relax", "fig3", "elastic"])
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--dir", default=str(ROOT / "runs"))
+    a = p.parse_args(argv)
+    for w in a.what:
+        globals()[f"cmd_{w}"](a)
+
+
+if __name__ == "__main__":
+    main()
