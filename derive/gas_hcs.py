@@ -11,15 +11,14 @@ import sympy as sp
 
 from . import symbols as S
 from .collision import collision_moment
-from .sonine import V, W, vsq, phi2, truncate, divergence_term
+from .sonine import V, W, vsq, phi2, truncate, divergence_term, solve_linear
 
 A22 = (1 + S.alpha22) / 2
 
 
 def gas_gas_moment(psi):
     """π^{-3} I[ψ] for J22[f2, f2]: ∫ψ(v) J22 dv = n2² σ2² v0^{1+deg ψ} × this (per (b7))."""
-    moment = collision_moment(psi, phi2(V), phi2(W), a=A22)
-    return truncate(moment / sp.pi**3, [S.c2])
+    return collision_moment(psi, phi2(V), phi2(W), a=A22, truncate=([S.c2], 1)) / sp.pi**3
 
 
 @dataclass(frozen=True)
@@ -43,10 +42,7 @@ def gas_hcs() -> GasHCS:
     lhs_v4 = truncate(zeta_star * divergence_term(vsq(W)**2, phi2(W), W) / sp.pi**sp.Rational(3, 2), [S.c2])
     rhs_v4 = gas_gas_moment(x**2)
     v4_eq = sp.expand(lhs_v4 - rhs_v4)
-    c2_solution = sp.solve(v4_eq, S.c2)
-    if len(c2_solution) != 1:
-        raise RuntimeError(f"the linear v⁴ equation for c2 has {len(c2_solution)} solutions")
-    c2_expr = sp.factor(c2_solution[0])
+    c2_expr = sp.factor(solve_linear(v4_eq, S.c2))
     # The v² moment with ζ2 from its definition must hold identically (a consistency check).
     lhs_v2 = zeta_star * divergence_term(vsq(W), phi2(W), W) / sp.pi**sp.Rational(3, 2)
     v2_id = sp.simplify(truncate(lhs_v2, [S.c2]) - gas_gas_moment(x))

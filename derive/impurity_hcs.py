@@ -13,7 +13,7 @@ import sympy as sp
 from . import symbols as S
 from .collision import collision_moment
 from .gas_hcs import gas_hcs
-from .sonine import V, W, vsq, phi1, phi2, truncate, divergence_term
+from .sonine import V, W, vsq, phi1, phi2, truncate, divergence_term, solve_linear
 
 LINEAR = [S.c1, S.c2]
 
@@ -21,7 +21,7 @@ LINEAR = [S.c1, S.c2]
 def impurity_gas_moment(psi, f1=None):
     """π^{-3} I[ψ] for J12[f1, f2] with (b8), a = μ21(1+α12); linear in c1, c2."""
     f1 = phi1(V) if f1 is None else f1
-    return truncate(collision_moment(psi, f1, phi2(W), a=S.a) / sp.pi**3, LINEAR)
+    return collision_moment(psi, f1, phi2(W), a=S.a, truncate=(LINEAR, 1)) / sp.pi**3
 
 
 def split_linear(expr):
@@ -60,11 +60,8 @@ def impurity_hcs() -> ImpurityHCS:
     Omega = tuple(sp.factor(t) for t in split_linear(rhs))
     # Linear order: ζ1 (1 + c1/2) is expanded with ζ1 = λ10 + λ11 c1 + λ12 c2, c1·c2 dropped.
     equation = truncate(c6_lhs.subs(zeta1_sym, zeta1) - rhs, LINEAR)
-    sol = sp.solve(equation, S.c1)
-    if len(sol) != 1:
-        raise RuntimeError("the linearized v⁴ equation does not fix c1 uniquely")
-    c1_expr = sol[0]
+    c1_expr = solve_linear(equation, S.c1)
     # (c11): ζ1 = ζ2 with c1 inserted (not re-linearized), in units of ν0 = n2 σ2² v0.
-    zeta2 = gas_hcs().zeta_star.subs(S.alpha22, S.alpha22)
+    zeta2 = gas_hcs().zeta_star
     cond = S.sigma_ratio**2 * (lam[0] + lam[1] * S.c1 + lam[2] * S.c2) - zeta2
     return ImpurityHCS(lam=lam, Omega=Omega, c6_lhs=c6_lhs, c1=c1_expr, cooling_condition=cond)

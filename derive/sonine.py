@@ -92,3 +92,14 @@ def divergence_term(psi, phi_expr, vec):
     # ∂·(v P e^{-βv²}) = e^{-βv²} [3P + v·∇P − 2β v² P]
     div = 3 * P + sum(vec[i] * sp.diff(P, vec[i]) for i in range(3)) - 2 * beta * vsq(vec) * P
     return velocity_average(GaussianPolynomial(sp.expand(psi * div / 2), beta, vec), vec)
+
+
+def solve_linear(equation, unknown):
+    """Root of an equation linear in `unknown` (raises if it is not), without `solve`'s
+    simplification passes: unknown = −e(0)/e'(0)."""
+    slope = sp.diff(equation, unknown)
+    if sp.cancel(sp.diff(slope, unknown)) != 0:
+        raise ValueError(f"equation is not linear in {unknown}")
+    e0 = equation.subs(unknown, 0)
+    s0 = slope.subs(unknown, 0)
+    return sp.cancel(-e0 / s0)
