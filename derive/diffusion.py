@@ -23,8 +23,7 @@ from .sonine import V, W, vsq, phi1, phi2
 U = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))
 A1, A2 = sp.symbols("a1star a2star")           # a1*, a2* of (a11)
 zeta_star = sp.Symbol("zeta_star")             # ζ* = ζ/ν0, (3.21); kept as a symbol here
-s12 = sp.Symbol("s12", positive=True)          # σ12/σ2
-chi12 = sp.Symbol("chi12", positive=True)      # Enskog χ12 of (5.2); 1 for the dilute gas
+s12, chi12 = S.s12, S.chi12
 
 # Dimensional bookkeeping: T1 = γT, m1 = μ m2 with μ = θγ (θ = μ/γ).
 v0 = sp.sqrt(2 * S.T / S.m2)

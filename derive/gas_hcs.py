@@ -17,8 +17,8 @@ A22 = (1 + S.alpha22) / 2
 
 
 def gas_gas_moment(psi):
-    """π^{-3} I[ψ] for J22[f2, f2]: ∫ψ(v) J22 dv = n2² σ2² v0^{1+deg ψ} × this (per (b7))."""
-    return collision_moment(psi, phi2(V), phi2(W), a=A22, truncate=([S.c2], 1)) / sp.pi**3
+    """χ22 π^{-3} I[ψ] for J22[f2, f2] (χ22 = 1: dilute): ∫ψ(v) J22 dv = n2² σ2² v0^{1+deg ψ} × this (per (b7))."""
+    return S.chi22 * collision_moment(psi, phi2(V), phi2(W), a=A22, truncate=([S.c2], 1)) / sp.pi**3
 
 
 @dataclass(frozen=True)

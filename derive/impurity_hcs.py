@@ -19,9 +19,9 @@ LINEAR = [S.c1, S.c2]
 
 
 def impurity_gas_moment(psi, f1=None):
-    """π^{-3} I[ψ] for J12[f1, f2] with (b8), a = μ21(1+α12); linear in c1, c2."""
+    """χ12 π^{-3} I[ψ] for J12[f1, f2] with (b8), a = μ21(1+α12); linear in c1, c2 (χ12 = 1: dilute)."""
     f1 = phi1(V) if f1 is None else f1
-    return collision_moment(psi, f1, phi2(W), a=S.a, truncate=(LINEAR, 1)) / sp.pi**3
+    return S.chi12 * collision_moment(psi, f1, phi2(W), a=S.a, truncate=(LINEAR, 1)) / sp.pi**3
 
 
 def split_linear(expr):
@@ -63,5 +63,5 @@ def impurity_hcs() -> ImpurityHCS:
     c1_expr = solve_linear(equation, S.c1)
     # (c11): ζ1 = ζ2 with c1 inserted (not re-linearized), in units of ν0 = n2 σ2² v0.
     zeta2 = gas_hcs().zeta_star
-    cond = S.sigma_ratio**2 * (lam[0] + lam[1] * S.c1 + lam[2] * S.c2) - zeta2
+    cond = S.s12**2 * (lam[0] + lam[1] * S.c1 + lam[2] * S.c2) - zeta2
     return ImpurityHCS(lam=lam, Omega=Omega, c6_lhs=c6_lhs, c1=c1_expr, cooling_condition=cond)

@@ -36,8 +36,15 @@ n2 = sp.Symbol("n2", positive=True)
 sigma1 = sp.Symbol("sigma1", positive=True)
 sigma2 = sp.Symbol("sigma2", positive=True)
 
-# σ12/σ2 = (1+ω)/2, the only size dependence of the tracer problem.
+# σ12/σ2 = (1+ω)/2, the only size dependence of the tracer problem; kept as a symbol
+# in the derivation (the paper writes (σ12/σ2)²).
+s12 = sp.Symbol("s12", positive=True)
 sigma_ratio = (1 + omega) / 2
+
+# Enskog pair correlations at contact (5.1)-(5.2): they multiply J22 and J12.  The
+# dilute gas of the paper has χ = 1.
+chi12 = sp.Symbol("chi12", positive=True)
+chi22 = sp.Symbol("chi22", positive=True)
 
 # Reduced velocity components: impurity v1* and gas v2*, velocities over v0 = sqrt(2T/m2).
 V = sp.Matrix(sp.symbols("v_x v_y v_z", real=True))
