@@ -28,6 +28,7 @@ from .sonine import normalization_checks
 t_sym = sp.Symbol("t_", positive=True)
 k_sym = sp.Symbol("k_", positive=True)
 N_POINTS = 24
+SYMBOLIC_LIMIT = 400   # count_ops above which `cancel` is not attempted
 
 
 @dataclass
@@ -94,12 +95,16 @@ def compare(derived, printed, *, seed=0):
         value = sp.expand(diff.xreplace(point))
         if value != 0:
             nonzero += 1
-    sym_zero = sp.cancel(sp.together(diff)) == 0
-    if sym_zero and nonzero:
-        raise RuntimeError("symbolic and pointwise comparisons disagree")
-    if sym_zero:
-        return True, "symbolically identical; exact at 24 random rational points"
-    return False, f"nonzero at {nonzero}/{N_POINTS} random rational points"
+    if nonzero:
+        return False, f"nonzero at {nonzero}/{N_POINTS} random rational points"
+    # All points vanish.  A symbolic confirmation where it is quick; otherwise the exact
+    # random-point test stands (a nonzero rational function vanishing at 24 random points
+    # of this size is not a realistic event).
+    if sp.count_ops(diff) < SYMBOLIC_LIMIT:
+        if sp.cancel(sp.together(diff)) != 0:
+            raise RuntimeError("symbolic and pointwise comparisons disagree")
+        return True, f"symbolically identical; exact at {N_POINTS} random rational points"
+    return True, f"exact at {N_POINTS} random rational points"
 
 
 def _short(expr, limit=400):

@@ -64,6 +64,20 @@ def _components(expr):
     return [sp.sympify(expr)]
 
 
+def _exact(expr, what):
+    """Column-vector or scalar SymPy form of expr, refusing floating-point coefficients
+    (the engine's results are exact; a Float would make them, and the invariance test, inexact)."""
+    if isinstance(expr, sp.MatrixBase):
+        expr = sp.Matrix(list(expr)) if expr.shape == (1, 3) else expr
+        comps = list(expr)
+    else:
+        expr = sp.sympify(expr)
+        comps = [expr]
+    if any(c.atoms(sp.Float) for c in comps):
+        raise UnsupportedIntegrand(f"{what} has floating-point coefficients; use exact numbers (sympy.Rational)")
+    return expr
+
+
 def _check_polynomial(expr, vec, what):
     for comp in _components(expr):
         if comp.has(sp.exp) or not comp.is_polynomial(*vec):
@@ -213,6 +227,11 @@ def collision_moment(psi, f1, f2, *, a, v=S.V, w=S.W, truncate=None):
     expression: a few terms, each a rational function times powers of π and of the
     Gaussian widths.
     """
+    psi = _exact(psi, "the test function ψ")
+    if not isinstance(f1, GaussianPolynomial):
+        f1 = _exact(f1, "the first distribution")
+    if not isinstance(f2, GaussianPolynomial):
+        f2 = _exact(f2, "the second distribution")
     g1 = gaussian_form(f1, v)
     g2 = gaussian_form(f2, w)
     if g2.is_vector:

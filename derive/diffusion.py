@@ -49,7 +49,7 @@ TESTS = {"m1v": lambda vec: M1 * vec, "S1": sonine_S1}
 
 def reduced(expr):
     """Express in the reduced variables: the dimensional symbols must cancel."""
-    out = sp.simplify(sp.factor(sp.powsimp(sp.expand_power_base(sp.sympify(expr), force=True), force=True)))
+    out = sp.factor(sp.powsimp(sp.expand_power_base(sp.sympify(expr), force=True), force=True))
     leftover = out.free_symbols & {S.T, S.m2, S.n1, S.n2, S.sigma2}
     if leftover:
         raise RuntimeError(f"dimensional symbols {leftover} did not cancel in {out}")
@@ -133,7 +133,7 @@ def sonine_system() -> SonineSystem:
             name = names[(test, basis)]
             # norm × (−∫ψ·J) × a_k, with −∫ψ·J = ν_k × scale / (row factor of its definition)
             coll = reduced(norms[test] * (-collision_projection(test, basis)) * sp.diff(amp, (A1, A2)[k]))
-            assert sp.simplify(coll / nu[name] - 1) == 0, name   # the ν's as defined in (a3)-(a10)
+            assert sp.cancel(coll / nu[name]) == 1, name   # the ν's as defined in (a3)-(a10)
             row.append(nu_sym[name] + coef_time)
             zrow.append(coef_time)
         rows.append(row)
