@@ -1,0 +1,114 @@
+"""`python -m derive`: derive, check against the paper, generate generated/, report.
+
+`python -m derive --check` regenerates into a temporary folder and compares with the
+committed generated/ (file names, then bytes); on a mismatch it prints a unified diff and
+exits 1.
+"""
+import argparse
+import difflib
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED = ROOT / "generated"
+
+
+class Timer:
+    def __init__(self):
+        self.steps = []
+
+    def run(self, name, fn, *args):
+        t = time.perf_counter()
+        out = fn(*args)
+        self.steps.append((name, time.perf_counter() - t))
+        print(f"  {name:<46s} {self.steps[-1][1]:7.2f} s", file=sys.stderr, flush=True)
+        return out
+
+
+def build(timer):
+    from .gas_hcs import gas_hcs
+    from .impurity_hcs import impurity_hcs
+    from .diffusion import sonine_system
+    from .limits import limits
+    from .check import paper_check
+    from .codegen import render_all
+    timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
+    timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
+    timer.run("step 4: Sonine system (nu_a..nu_d, a11, D[1], D[2])", sonine_system)
+    timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
+    rows = timer.run("step 6: paper check", paper_check)
+    files = timer.run("codegen: kernels + API", render_all, rows)
+    return rows, files
+
+
+def write(files, folder):
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, text in files.items():
+        (folder / name).write_text(text, encoding="utf-8")
+    # Update mode deletes what is no longer produced.
+    for old in folder.iterdir():
+        if old.is_file() and old.name not in files:
+            old.unlink()
+
+
+def compare(files, folder):
+    problems = []
+    have = {p.name for p in folder.iterdir() if p.is_file()} if folder.exists() else set()
+    want = set(files)
+    for name in sorted(want - have):
+        problems.append(f"missing from {folder}: {name}")
+    for name in sorted(have - want):
+        problems.append(f"not produced by the derivation (stale): {folder / name}")
+    for name in sorted(want & have):
+        old = (folder / name).read_text(encoding="utf-8")
+        if old != files[name]:
+            diff = difflib.unified_diff(old.splitlines(True), files[name].splitlines(True),
+                                        fromfile=f"committed/{name}", tofile=f"regenerated/{name}")
+            problems.append("".join(diff))
+    return problems
+
+
+def print_table(rows):
+    w = max(len(r.quantity) for r in rows)
+    print(f"{'equation':<9} {'quantity':<{w}}  status")
+    for r in rows:
+        print(f"{r.equation:<9} {r.quantity:<{w}}  {'agrees' if r.status == 'agrees' else 'DIFFERS'}")
+    print()
+    for r in rows:
+        if r.status == "differs":
+            print(f"({r.equation}) {r.quantity}: {r.detail}\n")
+    n_diff = sum(r.status == "differs" for r in rows)
+    print(f"{len(rows)} printed forms checked: {len(rows) - n_diff} agree, {n_diff} differ.")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true",
+                    help="regenerate into a temporary folder and diff against generated/")
+    ap.add_argument("--out", type=Path, default=GENERATED, help="where to write (default generated/)")
+    args = ap.parse_args(argv)
+    timer = Timer()
+    t0 = time.perf_counter()
+    print("derivation steps:", file=sys.stderr)
+    rows, files = build(timer)
+    if args.check:
+        with tempfile.TemporaryDirectory() as tmp:
+            write(files, Path(tmp))
+            regenerated = {p.name: p.read_text(encoding="utf-8") for p in Path(tmp).iterdir()}
+        problems = compare(regenerated, args.out)
+        if problems:
+            print("\n".join(problems))
+            print("generated/ is out of date: run `python -m derive` and commit generated/.")
+            return 1
+        print(f"generated/ is up to date ({len(files)} files); {time.perf_counter() - t0:.1f} s")
+        return 0
+    write(files, args.out)
+    print_table(rows)
+    print(f"\nwrote {len(files)} files to {args.out}; total {time.perf_counter() - t0:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,330 @@
+"""tracerdiff.generated — NumPy kernels for tracer diffusion in a granular gas (HCS).
+
+Garzó & Montanero, "Diffusion of impurities in a granular gas".  NumPy only.  Arguments
+broadcast like ufuncs; scalars in give scalars out.
+
+    temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0)       γ = T1/T, (c10)-(c11)
+    diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
+              sonine_corrections=True, equipartition=False)            D* of (3.26)
+    diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", **same)      D/D0[1] or D(α)/D(1)
+
+alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (default alpha),
+phi the solid volume fraction: phi > 0 multiplies J22 by χ22 (5.1) and J12 by χ12 (5.2).
+Pieces: c2, zeta_star, c1, nu_star, Lambda, D0_1, D0_2, and `kernels` (the emitted forms).
+
+Failure is explicit.  Out-of-domain input raises ValueError naming the argument.  Where
+the method has no answer the element is NaN; `full_output=True` returns a `Result` whose
+`status` array holds one of the codes below for every element and `reasons` the text.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _kernels as kernels
+
+OK = 0
+NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-8, μ·4^8]: no physical γ
+NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
+POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
+NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
+DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0: the second Sonine system has no physical solution
+D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
+REASONS = {
+    OK: "ok",
+    NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
+    NOT_CONVERGED: "gamma iteration did not converge",
+    POLE: "the sign change of zeta1 - zeta2 is a pole of c1 (c10), not a root: no physical gamma",
+    NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0: no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
+    DET_NONPOSITIVE: "determinant of the 2x2 Sonine system (a11) <= 0: no physical second-order solution",
+    D_NONPOSITIVE: "Sonine approximation gives D <= 0",
+}
+_EPS = np.finfo(float).eps
+
+
+@dataclass
+class Result:
+    """value: the requested quantity (NaN where status != OK); status: codes above."""
+    value: np.ndarray
+    status: np.ndarray
+    gamma: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    zeta_star: np.ndarray
+
+    @property
+    def reasons(self):
+        return np.vectorize(REASONS.get, otypes=[object])(self.status)
+
+
+# --- input ---------------------------------------------------------------------------------
+
+def _array(name, x):
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number or array, got {x!r}") from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite (got NaN or inf)")
+    return a
+
+
+def _restitution(name, x):
+    a = _array(name, x)
+    if np.any((a <= 0) | (a > 1)):
+        raise ValueError(f"{name} must lie in (0, 1], got {a[(a <= 0) | (a > 1)].ravel()[:3]}")
+    return a
+
+
+def _positive(name, x):
+    a = _array(name, x)
+    if np.any(a <= 0):
+        raise ValueError(f"{name} must be > 0, got {a[a <= 0].ravel()[:3]}")
+    return a
+
+
+def _packing(phi):
+    a = _array("phi", phi)
+    if np.any((a < 0) | (a >= 0.5)):
+        raise ValueError(f"phi (solid volume fraction) must lie in [0, 0.5), got {a.ravel()[:3]}")
+    return a
+
+
+def _inputs(alpha, mu, omega, alpha22, phi):
+    al = _restitution("alpha", alpha)
+    mu_ = _positive("mu", mu)
+    om = _positive("omega", omega)
+    al22 = al if alpha22 is None else _restitution("alpha22", alpha22)
+    ph = _packing(phi)
+    scalar = all(np.ndim(v) == 0 for v in (al, mu_, om, al22, ph))
+    al, mu_, om, al22, ph = np.broadcast_arrays(al, mu_, om, al22, ph)
+    return al, mu_, om, al22, ph, scalar
+
+
+def _out(x, scalar):
+    return x[()] if scalar else x
+
+
+# --- the gas and the impurity HCS --------------------------------------------------------
+
+def _gas(alpha22, phi, sonine):
+    c2 = kernels.c2_hcs(alpha22) if sonine else np.zeros_like(alpha22)
+    zeta = kernels.chi22(phi) * kernels.zeta_star_dilute(alpha22, c2)
+    return c2, zeta
+
+
+def _zeta1(theta, mu21, alpha, c2, sonine):
+    if sonine:
+        return kernels.zeta1_hcs(theta, mu21, alpha, c2)
+    return kernels.zeta1_gaussian(theta, mu21, alpha)
+
+
+def _solve_theta(mu, mu21, alpha, c2, target, sonine, maxiter=100):
+    """Root θ of ζ1(θ)/(n2σ12²v0) = target (c11), vectorized safeguarded Newton.
+
+    ζ1 − target is bracketed by expanding [μ/4, 4μ] geometrically, then Newton steps are
+    taken and replaced by bisection (geometric mean) whenever they leave the bracket.
+    """
+    n = mu.size
+    lo, hi = mu / 4.0, mu * 4.0
+    f_lo = _zeta1(lo, mu21, alpha, c2, sonine)[0] - target
+    f_hi = _zeta1(hi, mu21, alpha, c2, sonine)[0] - target
+    status = np.full(n, OK, dtype=np.int8)
+    for _ in range(7):        # up to [μ·4^-8, μ·4^8]
+        grow_lo = ~(f_lo > 0)
+        grow_hi = ~(f_hi < 0)
+        if not (grow_lo.any() or grow_hi.any()):
+            break
+        lo = np.where(grow_lo, lo / 4.0, lo)
+        hi = np.where(grow_hi, hi * 4.0, hi)
+        f_lo = np.where(grow_lo, _zeta1(lo, mu21, alpha, c2, sonine)[0] - target, f_lo)
+        f_hi = np.where(grow_hi, _zeta1(hi, mu21, alpha, c2, sonine)[0] - target, f_hi)
+    bracketed = (f_lo > 0) & (f_hi < 0)
+    status[~bracketed] = NO_ROOT
+    theta = np.sqrt(lo * hi)
+    active = bracketed.copy()
+    for _ in range(maxiter):
+        if not active.any():
+            break
+        idx = np.nonzero(active)[0]
+        th = theta[idx]
+        f, df = _zeta1(th, mu21[idx], alpha[idx], c2[idx], sonine)
+        f = f - target[idx]
+        # Keep the bracket: f > 0 to the left of the root.
+        lo[idx] = np.where(f > 0, th, lo[idx])
+        hi[idx] = np.where(f > 0, hi[idx], th)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            newton = th - f / df
+        inside = np.isfinite(newton) & (newton > lo[idx]) & (newton < hi[idx])
+        new = np.where(inside, newton, np.sqrt(lo[idx] * hi[idx]))
+        done = (np.abs(new - th) <= 4 * _EPS * th) | (f == 0) | (hi[idx] - lo[idx] <= 4 * _EPS * th)
+        theta[idx] = np.where(f == 0, th, new)
+        active[idx[done]] = False
+    status[active] = NOT_CONVERGED
+    if sonine:
+        # A sign change across a pole of c1 is not a root.
+        d_lo = kernels.c1_denominator(lo, mu21, alpha)
+        d_hi = kernels.c1_denominator(hi, mu21, alpha)
+        status[(status == OK) & (np.sign(d_lo) != np.sign(d_hi))] = POLE
+    theta[status != OK] = np.nan
+    return theta, status
+
+
+def _hcs(al, mu_, om, al22, ph, sonine, equipartition):
+    """γ, θ, c1, c2, ζ* (with χ22) and the flags of the impurity HCS."""
+    shape = al.shape
+    al, mu_, om, al22, ph = (np.ravel(x) for x in (al, mu_, om, al22, ph))
+    mu21 = 1.0 / (1.0 + mu_)
+    s12 = (1.0 + om) / 2.0
+    c2, zeta = _gas(al22, ph, sonine)
+    chi12 = kernels.chi12(ph, om)
+    if equipartition:
+        theta = mu_.copy()
+        status = np.zeros(mu_.size, dtype=np.int8)
+    else:
+        target = zeta / (chi12 * s12**2)
+        theta, status = _solve_theta(mu_, mu21, al, c2, target, sonine)
+    c1 = kernels.c1_hcs(theta, mu21, al, c2) if sonine else np.zeros_like(theta)
+    gamma = mu_ / theta
+    pack = dict(mu=mu_, mu21=mu21, s12=s12, alpha=al, chi12=chi12)
+    return shape, gamma, theta, c1, c2, zeta, status, pack
+
+
+def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True,
+                      full_output=False):
+    """γ = T1/T from ζ1 = ζ2 (c11) with c1 of (c10) and c2 of (2.15).
+
+    NaN with status NO_ROOT / POLE / NOT_CONVERGED where no physical root exists.
+    """
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1, c2, zeta, status, _ = _hcs(al, mu_, om, al22, ph, sonine_corrections, False)
+    if not full_output:
+        return _out(gamma.reshape(shape), scalar)
+    return _result(shape, scalar, gamma, status, gamma, c1, c2, zeta)
+
+
+def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
+    r = lambda x: _out(np.reshape(x, shape), scalar)
+    return Result(r(value), r(status), r(gamma), r(c1), r(c2), r(zeta))
+
+
+# --- diffusion ------------------------------------------------------------------------------
+
+def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
+    th, mu21, al, s12, chi12 = theta, pack["mu21"], pack["alpha"], pack["s12"], pack["chi12"]
+    status = status.copy()
+    good = status == OK
+    if order == 1:
+        na = chi12 * kernels.nu_a_star(th, mu21, al, c2, s12)
+        ce = na - zeta / 2
+        status[good & ~(ce > 0)] = NO_CE_SOLUTION
+        d = kernels.dstar_first(na, zeta, th)
+    elif order == 2:
+        if sonine:
+            nus = kernels.nu_star(th, mu21, al, c2, s12)
+        else:
+            nus = kernels.nu_star_gaussian(th, mu21, al, s12)
+        na, nb, nc, nd = (chi12 * x for x in nus)
+        ce = na - zeta / 2
+        status[good & ~(ce > 0)] = NO_CE_SOLUTION
+        det = kernels.sonine_determinant(na, nb, nc, nd, zeta, gamma)
+        status[(status == OK) & ~(det > 0)] = DET_NONPOSITIVE
+        d = kernels.dstar_second(na, nb, nc, nd, zeta, th, gamma, c1)
+    else:
+        raise ValueError(f"order must be 1 or 2, got {order!r}")
+    status[(status == OK) & ~(d > 0)] = D_NONPOSITIVE
+    d = np.where(status == OK, d, np.nan)
+    return d, status
+
+
+def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
+              equipartition=False, full_output=False):
+    """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26), first or second Sonine
+    approximation ((3.20), (3.19)), from the HCS γ of (c11).
+
+    sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
+    equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
+    """
+    if order not in (1, 2):
+        raise ValueError(f"order must be 1 or 2, got {order!r}")
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
+                                                          sonine_corrections, equipartition)
+    d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
+    if not full_output:
+        return _out(d.reshape(shape), scalar)
+    return _result(shape, scalar, d, status, gamma, c1, c2, zeta)
+
+
+def D0_1(mu, omega):
+    """Elastic first Sonine D*0[1] (reduced, dilute): the derived elastic limit of (3.20)."""
+    mu_ = _positive("mu", mu)
+    om = _positive("omega", omega)
+    return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
+
+
+def D0_2(mu, omega):
+    """Elastic second Sonine D*0[2] = D*0[1] (30μ²+16μ+13)/(30μ²+16μ+12), (3.23)."""
+    mu_ = _positive("mu", mu)
+    return (D0_1(mu, omega) * kernels.lambda_elastic(mu_))[()]
+
+
+def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=None, phi=0.0,
+                    sonine_corrections=True, equipartition=False, full_output=False):
+    """D/D0[1] (Figs. 4-6; reference="D0[1]", the dilute elastic first Sonine value derived
+    from (3.20), i.e. (3.28c) with the derived prefactor (16√π/3)(σ12/σ2)² √μ12) or
+    D(α)/D(1) (Figs. 7-9; reference="elastic": the elastic value at the same φ in the same
+    approximation, D0[1]/χ12 or D0[2]/χ12)."""
+    res = diffusion(alpha, mu, omega, order=order, alpha22=alpha22, phi=phi,
+                    sonine_corrections=sonine_corrections, equipartition=equipartition,
+                    full_output=True)
+    if reference == "D0[1]":
+        ref = D0_1(mu, omega)
+    elif reference == "elastic":
+        ref = D0_1(mu, omega) / kernels.chi12(_packing(phi), _positive("omega", omega))
+        if order == 2:
+            ref = ref * kernels.lambda_elastic(_positive("mu", mu))
+    else:
+        raise ValueError(f"reference must be 'D0[1]' or 'elastic', got {reference!r}")
+    value = res.value / ref
+    if not full_output:
+        return value
+    res.value = value
+    return res
+
+
+# --- pieces ---------------------------------------------------------------------------------
+
+def c2(alpha22):
+    """c2(α22) of (2.15)."""
+    return kernels.c2_hcs(_restitution("alpha22", alpha22))[()]
+
+
+def zeta_star(alpha22, *, phi=0.0, sonine_corrections=True):
+    """ζ* = ζ/ν0 of (3.21), times χ22 of (5.1) for phi > 0."""
+    a = _restitution("alpha22", alpha22)
+    c2_, z = _gas(np.asarray(a, dtype=float), _packing(phi), sonine_corrections)
+    return z[()]
+
+
+def c1(alpha, mu, omega, *, alpha22=None, phi=0.0):
+    """c1 of (c10) at the HCS temperature ratio."""
+    return temperature_ratio(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True).c1
+
+
+def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True):
+    """dict of ν_a*, ν_b*, ν_c*, ν_d* (b1)-(b5), (b12) at the HCS (with χ12 for phi > 0)."""
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1_, c2_, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
+                                                            sonine_corrections, False)
+    if sonine_corrections:
+        nus = kernels.nu_star(theta, pack["mu21"], pack["alpha"], c2_, pack["s12"])
+    else:
+        nus = kernels.nu_star_gaussian(theta, pack["mu21"], pack["alpha"], pack["s12"])
+    return {k: _out(np.reshape(pack["chi12"] * v, shape), scalar)
+            for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
+
+
+def Lambda(alpha, mu, omega, **options):
+    """Λ = D[2]/D[1] of (3.19)."""
+    return (diffusion(alpha, mu, omega, order=2, **options)
+            / diffusion(alpha, mu, omega, order=1, **options))
