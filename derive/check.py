@@ -137,6 +137,10 @@ def entry(quantity, equation, derived, printed, note=""):
     ratio = _sample_ratio(derived, printed)
     detail = (f"{how}. derived: {_short(sp.factor(canonical(derived)))} | printed: "
               f"{_short(canonical(printed))}")
+    d, p = canonical(derived), canonical(printed)
+    if not any(e.is_Pow and not e.exp.is_Integer for e in (d - p).atoms(sp.Pow)):
+        # A rational difference can be shown in closed form: it locates the misprint.
+        detail += f" | derived - printed = {sp.factor(sp.cancel(sp.together(d - p)))}"
     if ratio is not None:
         detail += f" | derived/printed at θ=9/16, μ21=9/25, α=0.7, c2=0.1: {ratio:.12g}"
     if note:
