@@ -114,6 +114,25 @@ def combine(reps: list[dict], skip_sweeps: int) -> dict:
                   f"window (> {PLATEAU_SIGMAS:g} σ); lengthen --measure / the window")
     res["D_reason"] = reason
     res["error_method"] = method
+    # stationarity of γ (slow impurity energy relaxation, e.g. heavy impurities): compare the
+    # halves of the measurement, blocks of each half giving the error
+    d, v = [], []
+    for r in reps:
+        b = _blocks(r["m_gamma"], 8)
+        if b.size < 8:
+            continue
+        d.append(b[4:].mean() - b[:4].mean())
+        v.append(b[:4].var(ddof=1) / 4 + b[4:].var(ddof=1) / 4)
+    warnings = []
+    if d:
+        gd, gse = float(np.mean(d)), float(math.sqrt(sum(v)) / len(v))
+        res["gamma_drift"], res["gamma_drift_err"] = gd, gse
+        if abs(gd) > PLATEAU_SIGMAS * gse:
+            warnings.append(f"gamma drifts by {gd:+.3g} ± {gse:.2g} between the halves of the "
+                            f"measurement: the impurity temperature is not stationary (relax longer)")
+    else:
+        res["gamma_drift"], res["gamma_drift_err"] = math.nan, math.nan
+    res["warnings"] = warnings
     return res
 
 

@@ -168,6 +168,9 @@ class RunResult:
     D_reason: str | None
     plateau_drift: float
     plateau_drift_err: float
+    gamma_drift: float
+    gamma_drift_err: float
+    warnings: list
     error_method: str
     theory: dict
     settings: dict
@@ -181,6 +184,9 @@ class RunResult:
         out = {}
         for f in dataclasses.fields(self):
             if f.name in ("theory", "settings", "schedule", "stats", "series"):
+                continue
+            if f.name == "warnings":
+                out["warnings"] = "; ".join(self.warnings)
                 continue
             out[f.name] = getattr(self, f.name)
         out["D_over_D01_gk"] = theory.d_ratio_from_dstar(self.D_star_gk, self.settings["mu"], self.settings["omega"])
@@ -235,6 +241,8 @@ class RunResult:
                  fmt("D* (GK)", self.D_star_gk, self.D_star_gk_err, None)]
         if self.D_reason:
             lines.append(f"  D: {self.D_reason}")
+        for w in self.warnings:
+            lines.append(f"  WARNING: {w}")
         if th.get("source") is None:
             lines.append("  theory: unavailable (package `generated` not importable); "
                          "a2 gas and zeta* from (2.15), (3.21)")
@@ -456,5 +464,7 @@ def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wal
         zeta_star_err=comb["zeta_star_err"], D_star=D_out, D_star_err=De_out,
         D_over_D01=fac * D_out, D_over_D01_err=fac * De_out, D_star_gk=comb["D_gk"],
         D_star_gk_err=comb["D_gk_err"], D_reason=comb["D_reason"], plateau_drift=comb["plateau_drift"],
-        plateau_drift_err=comb["plateau_drift_err"], error_method=comb["error_method"], theory=th,
+        plateau_drift_err=comb["plateau_drift_err"], gamma_drift=comb["gamma_drift"],
+        gamma_drift_err=comb["gamma_drift_err"], warnings=comb["warnings"],
+        error_method=comb["error_method"], theory=th,
         settings=settings, schedule=cfg, stats=stats, series=ser, run_dir=run_dir)

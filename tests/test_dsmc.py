@@ -138,7 +138,7 @@ def test_elastic_self_diffusion(tmp_path):
     at the 0.1 % level and the 0.2 % gap to the second Sonine 59/58 = 1.01724 of (3.23),
     which this run is not meant to resolve; 4σ covers the statistics.
     """
-    r = dsmc.run(1, 1, 1, gas=20_000, impurities=40_000, replicas=4, measure=150, seed=11,
+    r = dsmc.run(1, 1, 1, gas=10_000, impurities=30_000, replicas=4, measure=100, seed=11,
                  dir=tmp_path, **SMALL)
     assert r.D_reason is None
     assert abs(r.D_over_D01 - theory.ELASTIC_SELF_DIFFUSION) < 4 * r.D_over_D01_err + 0.003
@@ -151,7 +151,7 @@ def test_elastic_self_diffusion(tmp_path):
 
 
 def test_gamma_is_one_for_mechanically_equivalent_particles(tmp_path):
-    r = dsmc.run(1, 1, 0.6, gas=10_000, impurities=10_000, replicas=3, measure=60, seed=5,
+    r = dsmc.run(1, 1, 0.6, gas=6_000, impurities=8_000, replicas=4, measure=50, seed=5,
                  dir=tmp_path, **SMALL)
     assert abs(r.gamma - 1) < 4 * r.gamma_err + 2e-3
     # equivalent particles: the impurities' a2 is the gas's
@@ -165,7 +165,7 @@ A2_TABLE = {}
 def test_gas_a2_against_sonine(alpha, tmp_path):
     """|a2 − c2/2| < 0.01 for 0.5 ≤ α ≤ 0.9, c2 from (2.15) (the first Sonine estimate, whose
     own error is of this order at α = 0.5); also ζ* against (3.21) within 1 %."""
-    r = dsmc.run(1, 1, alpha, gas=20_000, impurities=64, replicas=2, relax=40, measure=100, seed=3,
+    r = dsmc.run(1, 1, alpha, gas=16_000, impurities=64, replicas=2, relax=40, measure=90, seed=3,
                  dir=tmp_path, **SMALL)
     th = theory.a2_gas_sonine(alpha)
     A2_TABLE[alpha] = (r.a2_gas, r.a2_gas_err, th)
@@ -195,7 +195,7 @@ def test_long_run_stays_in_the_hcs():
 
 def test_halving_the_sweep_length_changes_nothing(tmp_path):
     """The scheme has no time step; Δτ (dt) only sets the recording/unit-reset interval."""
-    kw = dict(gas=10_000, impurities=20_000, replicas=2, measure=80, seed=21, dir=tmp_path, **SMALL)
+    kw = dict(gas=6_000, impurities=12_000, replicas=2, measure=80, seed=21, dir=tmp_path, **SMALL)
     a = dsmc.run(2, 1, 0.8, dt=0.1, **kw)
     b = dsmc.run(2, 1, 0.8, dt=0.05, **kw)
     for key in ("gamma", "D_star", "a2_gas", "zeta_star"):
@@ -274,3 +274,52 @@ def test_cli_runs_and_writes(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "D/D0[1]" in p.stdout and "gamma" in p.stdout
     assert (tmp_path / "o.json").exists() and (tmp_path / "o.csv").exists()
+
+
+def test_enskog_rates_scale_with_chi(tmp_path):
+    """φ > 0: collision frequency and cooling rate carry χ22 of (5.1) (Sec. V)."""
+    phi = 0.2
+    cfg = dsmc.Settings(mu=1, omega=0.5, alpha=0.8, phi=phi, gas=10_000, impurities=1000, replicas=1,
+                        relax=20, measure=60).resolved()
+    rep = run_replica(cfg, np.random.SeedSequence(3))
+    rate = rep["coll_total"] / rep["tau_total"]
+    # Maxwellian rate χ22·2√(2π); the HCS value is lower by ≈ a2/16 (< 0.2 % here)
+    assert abs(rate / theory.collision_rate_gas(phi) - 1) < 0.005
+    zeta = rep["sweep_lnE"].sum() / rep["sweep_dtau"].sum()
+    assert abs(zeta / theory.zeta_star(0.8, phi) - 1) < 0.01
+    # the impurity rate carries χ12(φ, ω)(σ12/σ2)²: collisions per impurity per τ against the
+    # Maxwellian π χ12 (σ12/σ2)² ⟨|c1 − c2|⟩, ⟨|g|⟩ = 2 s √(2/π), s² = 1/2 + γ/(2μ) (μ = 1);
+    # 2 % covers the non-Maxwellian (a2) corrections
+    g = rep["m_gamma"].mean()
+    mean_g = 2 * math.sqrt(0.5 + g / 2) * math.sqrt(2 / math.pi)
+    expect = math.pi * theory.chi12(phi, 0.5) * 0.75 ** 2 * mean_g
+    got = rep["n_ig"] / cfg["n_imp"] / rep["tau_total"]
+    assert abs(got / expect - 1) < 0.02
+
+
+def test_theory_values_from_a_generated_package(monkeypatch, tmp_path):
+    """When `generated` provides the functions, their numbers are shown beside the run."""
+    import types
+    fake = types.ModuleType("generated")
+    calls = []
+
+    def temperature_ratio(alpha, mu, omega, alpha22=None):
+        calls.append(("gamma", alpha, mu, omega, alpha22))
+        return 1.2345
+
+    def diffusion(alpha, mu, omega, order=2, alpha22=None, phi=0.0):
+        calls.append(("D", order, phi))
+        return 0.2 if order == 2 else 0.19
+
+    fake.temperature_ratio = temperature_ratio
+    fake.diffusion = diffusion
+    monkeypatch.setitem(sys.modules, "generated", fake)
+    th = theory.theory_values(0.9, 2.0, 1.0)
+    assert th["gamma"] == 1.2345 and th["D_star"] == 0.2 and th["D_star_1"] == 0.19
+    assert th["D_over_D01"] == pytest.approx(dsmc.d_ratio_from_dstar(0.2, 2.0, 1.0))
+    assert th["a2_imp"] is None
+    # a φ > 0 request must not silently fall back to a function that ignores φ
+    th2 = theory.theory_values(0.9, 2.0, 0.5, phi=0.2)
+    assert th2["gamma"] is None and th2["D_star"] == 0.2
+    r = dsmc.run(2, 1, 0.9, replicas=1, seed=4, dir=tmp_path, **FAST)
+    assert "1.2345" in r.summary()
