@@ -153,6 +153,11 @@ class HCSSimulation:
         # flush impurity positions to the sweep end, then change unit so that v0 = 1 again
         self.ell += self.c[N2:] * (T - self.tlast)[:, None]
         self.tlast[:] = 0.0
+        # Collisions conserve the gas momentum only to rounding, and the unit change below
+        # multiplies it by e^{ζ*Δτ/2} every sweep: left alone, rounding noise grows into a
+        # bulk flow that swallows the fixed energy after ~35/ζ* units of τ (seen at α = 0.9,
+        # τ ≈ 230: γ → μ, a2_imp → −0.4).  A Galilean shift of every velocity removes it.
+        self.c -= self.c[:N2].mean(axis=0)
         s2 = np.einsum("ij,ij->i", self.c, self.c)
         E1 = float(s2[:N2].sum())
         lam2 = 1.5 * N2 / E1

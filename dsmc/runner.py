@@ -19,7 +19,7 @@ from .engine import run_replica
 
 VERSION = "1.0"
 SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
-ENGINE_VERSION = 2          # bump when a change alters the numbers a seed produces
+ENGINE_VERSION = 3          # bump when a change alters the numbers a seed produces
 
 
 # ----------------------------------------------------------------------------- settings
@@ -197,6 +197,10 @@ class RunResult:
                 out[f"theory_{k}"] = v
         out.update(self.settings)
         out.update({k: v for k, v in self.schedule.items() if k not in out})
+        # the automatic choices, as resolved (settings keep None for "automatic")
+        out["relax_resolved"] = self.schedule["relax"]
+        out["measure_resolved"] = (self.schedule["n_windows"] * self.schedule["window_sweeps"]
+                                   * self.schedule["dt"] * theory.collision_rate_gas(self.settings["phi"]))
         out.update(self.stats)
         out["version"] = VERSION
         out["scheme"] = SCHEME

@@ -323,3 +323,21 @@ def test_theory_values_from_a_generated_package(monkeypatch, tmp_path):
     assert th2["gamma"] is None and th2["D_star"] == 0.2
     r = dsmc.run(2, 1, 0.9, replicas=1, seed=4, dir=tmp_path, **FAST)
     assert "1.2345" in r.summary()
+
+
+def test_no_bulk_flow_grows_over_hundreds_of_collision_times():
+    """The unit change multiplies any gas momentum by e^{ζ*Δτ/2} per sweep; without removing
+    it, rounding noise becomes a bulk flow after ~35/ζ* (τ ≈ 28 at α = 0.5) and the gas speed
+    distribution collapses (a2 → −0.4).  Run far past that point."""
+    from dsmc.engine import HCSSimulation
+    cfg = dict(n_gas=600, n_imp=200, mu=20.0, omega=1.0, alpha12=0.5, alpha22=0.5, phi=0.0, init_gamma=1.0)
+    sim = HCSSimulation(cfg, np.random.default_rng(0))
+    a2 = []
+    while sim.tau < 120:
+        o = sim.observe()
+        if sim.tau > 20:
+            a2.append(o["a2_gas"])
+        sim.sweep(1.0)
+    u = sim.c[:600].mean(axis=0)
+    assert np.all(np.abs(u) < 1e-12)
+    assert -0.05 < np.mean(a2) < 0.15          # HCS value ≈ 0.05; a bulk flow would give −0.4
