@@ -1,0 +1,653 @@
+"""generated/ — the emitted NumPy kernels and the numeric API — against independent references.
+
+1. Accuracy: every kernel of derive.codegen.kernels() against a 50-digit mpmath evaluation of
+   the same SymPy expressions, at 1200 seeded random points and on a grid of probes near
+   α → 1 and at extreme θ.  The condition number of each value,
+       κ = Σ_i |x_i ∂f/∂x_i| / |f|      (inputs x_i as the kernel receives them),
+   is measured in mpmath (forward difference, relative step 1e-20 at 50 digits).  Criteria:
+     - well conditioned (κ ≤ K_WELL = 100, so rounding the inputs alone moves f by ≤ 2.2e-14):
+       relative error ≤ 1e-12;
+     - ill conditioned (κ > K_WELL): excluded from the 1e-12 bound, but the error must still be
+       explained by the conditioning: error ≤ LOSS_MAX·κ·eps (LOSS_MAX = 256);
+     - digit loss: at every point the loss factor L = error/(max(κ, 1)·eps) ≤ LOSS_MAX — a form
+       that loses more than ~2.4 digits beyond what the conditioning allows fails, however
+       small the error is in absolute terms.
+   κ is only evaluated where the error exceeds LOSS_MAX·eps (elsewhere every criterion holds
+   whatever κ is), so the exclusions reported are the ones that mattered.
+2. γ of temperature_ratio against mpmath.findroot (30+ digits) on the cooling condition (c11)
+   built here from derive's SymPy expressions (Enskog form for φ > 0).
+3. Physics limits, 4. failure regimes and bad input, 5. import isolation (no SymPy at import).
+
+A summary (max errors per kernel, exclusions, γ agreement) is printed at the end of the module.
+"""
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mpmath as mp
+import numpy as np
+import pytest
+import sympy as sp
+
+import generated as g
+from generated import _kernels as K
+
+ROOT = Path(__file__).resolve().parent.parent
+EPS = float(np.finfo(float).eps)
+RTOL = 1e-12
+K_WELL = 100.0
+LOSS_MAX = 256.0
+DPS = 50
+N_RANDOM = 1200
+SEED = 20240611
+KERNEL_NAMES = sorted(n for n, f in vars(K).items()
+                      if callable(f) and getattr(f, "__module__", None) == K.__name__)
+NU_KERNELS = {"dstar_first", "dstar_second", "sonine_determinant"}
+SUMMARY = {}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _summary(request):
+    yield
+    tr = request.config.pluginmanager.get_plugin("terminalreporter")
+    cap = request.config.pluginmanager.get_plugin("capturemanager")
+    if tr is None or not SUMMARY:
+        return
+    lines = ["", "[test_generated] kernels vs 50-digit mpmath (relative error; kappa = condition number; "
+             "L = err/(max(kappa,1) eps))"]
+    lines += ["  " + SUMMARY[k] for k in sorted(k for k in SUMMARY if k.startswith("kernel:"))]
+    lines += [f"  {k}: {SUMMARY[k]}" for k in sorted(k for k in SUMMARY if not k.startswith("kernel:"))]
+    if cap is not None:
+        with cap.global_and_fixture_disabled():
+            for line in lines:
+                tr.write_line(line)
+    else:
+        for line in lines:
+            tr.write_line(line)
+
+
+# --- the SymPy side (computed once) ---------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def codegen():
+    from derive import codegen
+    return codegen
+
+
+@pytest.fixture(scope="module")
+def kernel_set(codegen):
+    return {k.name: k for k in codegen.kernels()}
+
+
+def test_every_emitted_kernel_is_covered(kernel_set):
+    assert sorted(kernel_set) == KERNEL_NAMES
+    for k in kernel_set.values():
+        for e in k.exprs:
+            assert not sp.sympify(e).atoms(sp.Float), f"{k.name}: float constants would cap the reference"
+
+
+# --- parameter points -------------------------------------------------------------------------
+
+def _loguniform(rng, lo, hi, n):
+    return np.exp(rng.uniform(math.log(lo), math.log(hi), n))
+
+
+def _with_nus(p):
+    """Add the ν-symbol arguments: ν's from the nu_star kernel (×χ12), ζ from ζ*(α22, c2) (×χ22)."""
+    chi12 = K.chi12(p["phi"], p["omega"])
+    chi22 = K.chi22(p["phi"])
+    nus = K.nu_star(p["theta"], p["mu21"], p["alpha"], p["c2"], p["s12"])
+    for name, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus):
+        p[name] = chi12 * v
+    p["zeta"] = chi22 * K.zeta_star_dilute(p["alpha22"], p["c2"])
+    return p
+
+
+def random_points(n=N_RANDOM, seed=SEED):
+    rng = np.random.default_rng(seed)
+    mu = _loguniform(rng, 1e-3, 1e3, n)
+    gamma = _loguniform(rng, 0.2, 5.0, n)
+    omega = _loguniform(rng, 0.1, 10.0, n)
+    p = dict(mu=mu, gamma=gamma, theta=mu / gamma, mu21=1.0 / (1.0 + mu), omega=omega,
+             s12=(1.0 + omega) / 2.0, alpha=rng.uniform(0.05, 1.0, n),
+             alpha22=rng.uniform(0.05, 1.0, n), c1=rng.uniform(-0.3, 0.3, n),
+             c2=rng.uniform(-0.3, 0.3, n), phi=rng.choice([0.0, 0.2, 0.4], n))
+    return _with_nus(p)
+
+
+PROBE_THETA = (1e-3, 1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3)
+PROBE_ALPHA = (0.5, 1 - 1e-6, 1 - 1e-9, 1.0)
+PROBE_GAMMA = (0.2, 1.0, 5.0)
+PROBE_C2 = (-0.2, 0.1)
+
+
+def probe_points():
+    """θ ∈ {1e-3 … 1e3} × α = α22 ∈ {0.5, 1−1e-6, 1−1e-9, 1} × γ ∈ {0.2, 1, 5} × c2, μ = θγ."""
+    rows = [(th, al, ga, cc) for th in PROBE_THETA for al in PROBE_ALPHA
+            for ga in PROBE_GAMMA for cc in PROBE_C2]
+    th, al, ga, cc = (np.array(c, dtype=float) for c in zip(*rows))
+    n = th.size
+    mu = th * ga
+    omega = np.full(n, 1.6)
+    p = dict(mu=mu, gamma=ga, theta=th, mu21=1.0 / (1.0 + mu), omega=omega, s12=(1.0 + omega) / 2,
+             alpha=al, alpha22=al.copy(), c1=np.full(n, 0.2), c2=cc,
+             phi=np.array([0.0, 0.2, 0.4])[np.arange(n) % 3])
+    return _with_nus(p)
+
+
+# --- kernel vs mpmath -------------------------------------------------------------------------
+
+_CACHE = {}
+
+
+def _mp_function(k):
+    key = ("mpf", k.name)
+    if key not in _CACHE:
+        _CACHE[key] = sp.lambdify(k.args, list(k.exprs), modules="mpmath", cse=True)
+    return _CACHE[key]
+
+
+def _kappa(f, xi):
+    """Σ_i |x_i ∂f_j/∂x_i| / |f_j| for every output j, by forward differences in mpmath."""
+    r0 = f(*xi)
+    h = mp.mpf(10) ** -20
+    s = [mp.mpf(0)] * len(r0)
+    for a in range(len(xi)):
+        if xi[a] == 0:
+            continue
+        y = list(xi)
+        y[a] = xi[a] * (1 + h)
+        r1 = f(*y)
+        for j in range(len(r0)):
+            s[j] += abs((r1[j] - r0[j]) / h)
+    return [float(s[j] / abs(r0[j])) if r0[j] != 0 else math.inf for j in range(len(r0))]
+
+
+def compare_kernel(codegen, k, points):
+    """(err, kappa): arrays (n_outputs, n_points); kappa NaN where it was not needed."""
+    names = [codegen.ARG_NAMES[a] for a in k.args]
+    n = points["theta"].size
+    X = [np.broadcast_to(np.asarray(points[nm], dtype=float), (n,)) for nm in names]
+    with np.errstate(all="raise"):
+        out = getattr(K, k.name)(*X)
+    outs = out if isinstance(out, tuple) else (out,)
+    outs = [np.broadcast_to(np.asarray(o, dtype=float), (n,)) for o in outs]
+    assert len(outs) == len(k.exprs)
+    f = _mp_function(k)
+    err = np.zeros((len(outs), n))
+    kappa = np.full((len(outs), n), np.nan)
+    with mp.workdps(DPS):
+        for i in range(n):
+            xi = [mp.mpf(float(x[i])) for x in X]
+            ref = f(*xi)
+            for j, r in enumerate(ref):
+                o = float(outs[j][i])
+                if not math.isfinite(o):
+                    err[j, i] = math.inf
+                elif r == 0:
+                    err[j, i] = 0.0 if o == 0 else math.inf
+                else:
+                    err[j, i] = float(abs((mp.mpf(o) - r) / r))
+            if np.any(err[:, i] > LOSS_MAX * EPS):
+                kappa[:, i] = _kappa(f, xi)
+    return err, kappa
+
+
+def kernel_data(codegen, kernel_set, name, which):
+    key = (name, which)
+    if key not in _CACHE:
+        pts = random_points() if which == "random" else probe_points()
+        _CACHE[key] = (pts, *compare_kernel(codegen, kernel_set[name], pts))
+    return _CACHE[key]
+
+
+def _where(points, i, names):
+    return ", ".join(f"{nm}={points[nm][i]:.6g}" for nm in names)
+
+
+def _check_accuracy(points, err, kappa, names):
+    """Failures of the 1e-12 / conditioning criteria, as messages."""
+    bad = []
+    for j in range(err.shape[0]):
+        for i in np.nonzero(err[j] > RTOL)[0]:
+            kap = kappa[j, i]
+            if kap <= K_WELL or err[j, i] > LOSS_MAX * kap * EPS:
+                bad.append(f"output {j}: err {err[j, i]:.3e}, kappa {kap:.3e} at {_where(points, i, names)}")
+    return bad
+
+
+def _loss(err, kappa):
+    with np.errstate(invalid="ignore"):
+        return np.where(np.isnan(kappa), 0.0, err / (np.maximum(np.nan_to_num(kappa, nan=1.0), 1.0) * EPS))
+
+
+@pytest.mark.parametrize("name", KERNEL_NAMES)
+def test_kernel_accuracy_random_points(codegen, kernel_set, name):
+    """≥ 1000 random points over the physical domain: ≤ 1e-12 where κ ≤ 100, ≤ 256 κ eps elsewhere."""
+    k = kernel_set[name]
+    names = [codegen.ARG_NAMES[a] for a in k.args]
+    pts, err, kappa = kernel_data(codegen, kernel_set, name, "random")
+    assert err.shape[1] >= 1000
+    excluded = np.nansum(kappa > K_WELL)
+    well = ~(kappa > K_WELL)
+    worst_well = float(np.max(np.where(well, err, 0.0)))
+    SUMMARY[f"kernel:{name}|1random"] = (
+        f"{name:<20s} random: max err {np.max(err):.2e}, max err (kappa<=100) {worst_well:.2e}, "
+        f"{int(excluded)} pt-outputs with kappa>100 excluded from 1e-12, max L {np.max(_loss(err, kappa)):.0f}")
+    bad = _check_accuracy(pts, err, kappa, names)
+    assert not bad, f"{name}: {len(bad)} failures, e.g.\n" + "\n".join(bad[:8])
+
+
+C1_DIGIT_LOSS = (
+    "c1_hcs (ratio of expanded polynomials, 80-term numerator) loses ~2.7 digits beyond its "
+    "condition number at small theta (light impurities), where c1 is well conditioned: measured "
+    "L = err/(kappa eps) = 539 at the probe theta=0.01, mu21=0.952381, alpha=1, c2=-0.2 (err 1.20e-13, "
+    "kappa 0.97), and err 1.02e-12 > 1e-12 at kappa 95 at theta=1e-3, mu21=0.995025, alpha=1, c2=-0.2.  "
+    "The expanded numerator cancels (sum|terms|/|numerator| ~ 25 kappa near the zeros of c1); "
+    "a nested/factored emission (lambda's and Omega's of (c10) kept as factors) would avoid it.")
+
+
+@pytest.mark.parametrize("name", [
+    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=C1_DIGIT_LOSS)) if n == "c1_hcs" else n
+    for n in KERNEL_NAMES])
+def test_kernel_no_digit_loss_near_elastic_and_extreme_theta(codegen, kernel_set, name):
+    """Probes α = α22 → 1 (1−1e-6, 1−1e-9, 1) and θ from 1e-3 to 1e3 (plus the random points):
+    no loss beyond the conditioning (L ≤ 256), and ≤ 1e-12 where κ ≤ 100 at the probes."""
+    k = kernel_set[name]
+    names = [codegen.ARG_NAMES[a] for a in k.args]
+    pts, err, kappa = kernel_data(codegen, kernel_set, name, "probe")
+    rpts, rerr, rkappa = kernel_data(codegen, kernel_set, name, "random")
+    bad = _check_accuracy(pts, err, kappa, names)
+    for p, e, kap, label in ((pts, err, kappa, "probe"), (rpts, rerr, rkappa, "random")):
+        L = _loss(e, kap)
+        for j in range(L.shape[0]):
+            for i in np.nonzero(L[j] > LOSS_MAX)[0]:
+                bad.append(f"{label} output {j}: L {L[j, i]:.0f} (err {e[j, i]:.3e}, kappa {kap[j, i]:.3e}) "
+                           f"at {_where(p, i, names)}")
+    SUMMARY[f"kernel:{name}|2probe"] = (
+        f"{name:<20s} probes: max err {np.max(err):.2e}, max err (kappa<=100) "
+        f"{float(np.max(np.where(~(kappa > K_WELL), err, 0.0))):.2e}, max L {np.max(_loss(err, kappa)):.0f}")
+    assert not bad, f"{name}: {len(bad)} failures, e.g.\n" + "\n".join(bad[:8])
+
+
+@pytest.mark.parametrize("name", KERNEL_NAMES)
+def test_reference_is_converged(codegen, kernel_set, name):
+    """The 50-digit mpmath reference agrees with an 80-digit one to 1e-30 (cse'd form included)."""
+    k = kernel_set[name]
+    names = [codegen.ARG_NAMES[a] for a in k.args]
+    pts = random_points(12, seed=7)
+    f = _mp_function(k)
+    for i in range(12):
+        with mp.workdps(DPS):
+            r50 = f(*[mp.mpf(float(pts[nm][i])) for nm in names])
+        with mp.workdps(80):
+            r80 = f(*[mp.mpf(float(pts[nm][i])) for nm in names])
+            for a, b in zip(r50, r80):
+                assert abs(a - b) <= mp.mpf(10) ** -30 * abs(b), (name, i)
+
+
+# --- 2. γ against mpmath.findroot on (c11) ----------------------------------------------------
+
+@pytest.fixture(scope="module")
+def cooling(kernel_set):
+    """Residual χ12 s12² ζ1(θ) − χ22 ζ*(α22) of (c11) with c1 of (c10) and c2(α22) of (2.15)."""
+    from derive import paper as P
+    from derive import symbols as S
+    from derive.gas_hcs import gas_hcs
+    from derive.impurity_hcs import impurity_hcs
+    from derive.results import canonical
+    imp, gas = impurity_hcs(), gas_hcs()
+    cond = canonical(imp.cooling_condition, dilute=False)   # χ12 s12² (λ10+λ11c1+λ12c2) − χ22 ζ*
+    assert {S.chi12, S.chi22} <= cond.free_symbols
+    res = cond.xreplace({S.c1: canonical(imp.c1)}).xreplace({S.c2: gas.c2})
+    assert res.free_symbols == {S.theta, S.mu21, S.alpha, S.alpha22, S.s12, S.chi12, S.chi22}
+    f = sp.lambdify((S.theta, S.mu21, S.alpha, S.alpha22, S.s12, S.chi12, S.chi22), res,
+                    modules="mpmath", cse=True)
+    chi12 = sp.lambdify((S.phi, S.omega), P.chi12(), modules="mpmath")
+    chi22 = sp.lambdify((S.phi,), P.chi22(), modules="mpmath")
+
+    def gamma(alpha, mu, omega, alpha22, phi, dps=40, decades=(-18, 12)):
+        with mp.workdps(dps):
+            m, al, a22 = mp.mpf(mu), mp.mpf(alpha), mp.mpf(alpha22)
+            m21, s12 = 1 / (1 + m), (1 + mp.mpf(omega)) / 2
+            x12, x22 = chi12(mp.mpf(phi), mp.mpf(omega)), chi22(mp.mpf(phi))
+            r = lambda th: f(th, m21, al, a22, s12, x12, x22)
+            # Bracket: scan θ = μ 10^k; a sign change that is a pole of c1 fails `verify`.
+            roots = []
+            ks = [mp.mpf(k) / 2 for k in range(2 * decades[0], 2 * decades[1] + 1)]
+            vals = [r(m * mp.mpf(10) ** k) for k in ks]
+            for k0, k1, v0, v1 in zip(ks, ks[1:], vals, vals[1:]):
+                if mp.sign(v0) != mp.sign(v1):
+                    try:
+                        th = mp.findroot(r, (m * mp.mpf(10) ** k0, m * mp.mpf(10) ** k1),
+                                         solver="anderson", tol=mp.mpf(10) ** (-2 * dps + 10))
+                    except ValueError:       # not a root (a pole), or did not converge
+                        continue
+                    th = mp.findroot(r, th, solver="secant", tol=mp.mpf(10) ** (-2 * dps + 10))
+                    roots.append(m / th)
+            return roots
+    return gamma
+
+
+def test_gamma_agrees_with_mpmath_findroot(cooling):
+    rng = np.random.default_rng(SEED + 1)
+    n = 50
+    mu = _loguniform(rng, 1e-3, 1e3, n)
+    omega = _loguniform(rng, 0.1, 10.0, n)
+    al, a22 = rng.uniform(0.05, 1.0, n), rng.uniform(0.05, 1.0, n)
+    phi = rng.choice([0.0, 0.2, 0.4], n)
+    mu[:3], omega[:3], al[:3], a22[:3], phi[:3] = [1e-3, 1e3, 1.0], [0.1, 10, 1], [0.05, 0.05, 1], \
+        [0.05, 0.05, 0.3], [0, 0.4, 0]          # corners: light/heavy at strong dissipation, α12 = 1
+    with np.errstate(all="raise"):
+        r = g.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True)
+    assert np.all(r.status == g.OK)
+    worst, bad = 0.0, []
+    for i in range(n):
+        roots = cooling(al[i], mu[i], omega[i], a22[i], phi[i])
+        assert len(roots) == 1, f"{len(roots)} roots at point {i}: {roots}"
+        dev = abs(float(mp.mpf(float(r.gamma[i])) / roots[0] - 1))
+        worst = max(worst, dev)
+        if dev > 1e-13:
+            bad.append((i, al[i], mu[i], omega[i], a22[i], phi[i], float(roots[0]), dev))
+    SUMMARY["gamma vs mpmath findroot (50 points)"] = f"max relative deviation {worst:.2e}"
+    assert not bad, bad
+
+
+HEAVY_NO_ROOT = (
+    "NO_ROOT is spurious for very heavy impurities: gamma grows like mu^3 (theta = mu/gamma ~ mu^-2), "
+    "so for mu >~ 2e4 (alpha = 0.3) the root lies below the bracket [mu 4^-20, mu 4^20] of "
+    "_solve_theta; at alpha=0.3, mu=1e9, omega=1 mpmath finds the single root at theta/mu ~ 1e-25 "
+    "(gamma ~ 8e25) while the API returns NaN with 'no physical root'.")
+
+
+@pytest.fixture(scope="module")
+def heavy_root(cooling):
+    return cooling(0.3, 1e9, 1.0, 0.3, 0.0, decades=(-40, 12))
+
+
+def test_heavy_impurity_cooling_condition_has_a_root(heavy_root):
+    """(c11) at α = 0.3, μ = 1e9, ω = 1 has exactly one root, at θ/μ ~ 1e-25 (γ ∝ μ³)."""
+    assert len(heavy_root) == 1
+    assert 1e24 < heavy_root[0] < 1e27
+    SUMMARY["heavy impurity alpha=0.3 mu=1e9: mpmath gamma"] = f"{float(heavy_root[0]):.6e}"
+
+
+@pytest.mark.xfail(strict=True, reason=HEAVY_NO_ROOT)
+def test_heavy_impurity_root_beyond_the_bracket_is_found(heavy_root):
+    roots = heavy_root
+    r = g.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
+    assert r.status == g.OK, f"status {int(r.status)} ({r.reasons}) but mpmath root gamma = {float(roots[0]):.6e}"
+    assert abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1)) <= 1e-13
+
+
+# --- 3. physics -------------------------------------------------------------------------------
+
+def test_mechanically_equivalent_particles():
+    al = np.linspace(0.05, 1.0, 96)
+    r = g.temperature_ratio(al, 1.0, 1.0, full_output=True)
+    assert np.all(r.status == g.OK)
+    assert np.max(np.abs(r.gamma - 1)) <= 1e-13
+    assert np.max(np.abs(r.c1 - r.c2)) <= 1e-13
+    c1 = g.c1(al, 1.0, 1.0)
+    assert np.max(np.abs(c1 - g.c2(al))) <= 1e-13
+
+
+def _elastic_check(mu, omega):
+    r1 = g.diffusion(1.0, mu, omega, order=1, full_output=True)
+    r2 = g.diffusion(1.0, mu, omega, order=2, full_output=True)
+    lam = g.Lambda(1.0, mu, omega)
+    mason = (30 * mu**2 + 16 * mu + 13) / (30 * mu**2 + 16 * mu + 12)
+    return dict(gamma=np.max(np.abs(r1.gamma - 1)), c1=np.max(np.abs(r1.c1)),
+                D1=np.max(np.abs(r1.value / g.D0_1(mu, omega) - 1)),
+                D2=np.max(np.abs(r2.value / g.D0_2(mu, omega) - 1)),
+                Lambda=np.max(np.abs(lam / mason - 1)), status=np.all((r1.status == 0) & (r2.status == 0)))
+
+
+def test_elastic_limit():
+    """α12 = α22 = 1: γ = 1, c1 = c2 = 0, D[1] = D0[1], D[2] = D0[2], Λ = (3.23).  μ ≥ 0.1 here;
+    the light impurities are the xfail below."""
+    rng = np.random.default_rng(SEED + 2)
+    mu, omega = _loguniform(rng, 0.1, 1e3, 200), _loguniform(rng, 0.1, 10, 200)
+    d = _elastic_check(mu, omega)
+    SUMMARY["elastic limit, mu in [0.1, 1e3]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
+    assert d["status"]
+    assert g.c2(1.0) == 0 and g.zeta_star(1.0) == 0
+    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13
+    assert d["D1"] <= 1e-13 and d["D2"] <= 1e-13
+    assert d["Lambda"] <= 1e-14
+
+
+ELASTIC_LIGHT = (
+    "Elastic limit for light impurities (mu in [1e-3, 1e-2]) loses digits: measured |gamma-1| up to "
+    "3.0e-13, |c1| up to 1.1e-12 (exactly 0 in theory), |D[1]/D0[1]-1| 1.5e-13, |D[2]/D0[2]-1| 3.3e-13, "
+    "|Lambda/(3.23)-1| up to 2.2e-13 (> 1e-14), "
+    "scaling like eps/mu.  Causes: the kernels take mu21 = 1/(1+mu) so 1-mu21 = mu12 cancels "
+    "(the root theta* = (1-mu21)/mu21 of the rounded problem is already 1.5e-13 off at mu=1e-3), "
+    "plus the digit loss of the expanded c1_hcs/zeta1_hcs at small theta.  A well-conditioned "
+    "result (Lambda(mu) is a rational with positive coefficients).")
+
+
+@pytest.mark.xfail(strict=True, reason=ELASTIC_LIGHT)
+def test_elastic_limit_light_impurities():
+    rng = np.random.default_rng(SEED + 3)
+    mu, omega = _loguniform(rng, 1e-3, 1e-2, 100), _loguniform(rng, 0.1, 10, 100)
+    d = _elastic_check(mu, omega)
+    SUMMARY["elastic limit, mu in [1e-3, 1e-2] (xfail)"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
+    assert d["status"]
+    assert d["Lambda"] <= 1e-14, d
+    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13 and d["D1"] <= 1e-13 and d["D2"] <= 1e-13, d
+
+
+def test_elastic_impurity_in_inelastic_gas_is_not_in_equipartition():
+    mu = np.array([0.1, 0.5, 2.0, 10.0])
+    gam = g.temperature_ratio(1.0, mu, 1.0, alpha22=0.8)
+    assert np.all(np.abs(gam - 1) > 1e-3), gam
+    assert abs(g.temperature_ratio(1.0, 1.0, 1.0, alpha22=0.8) - 1) > 1e-3   # α12 ≠ α22 breaks symmetry
+
+
+def test_equipartition_path_skips_the_solver(monkeypatch):
+    def boom(*a, **k):
+        raise AssertionError("_solve_theta called on the equipartition path")
+    monkeypatch.setattr(g, "_solve_theta", boom)
+    r = g.diffusion(np.array([0.3, 0.7, 0.9]), 2.0, 1.0, equipartition=True, full_output=True)
+    assert np.all(r.gamma == 1.0) and np.all(r.status == g.OK)
+    with pytest.raises(AssertionError, match="equipartition"):
+        g.temperature_ratio(0.5, 2.0, 1.0)
+
+
+def test_without_sonine_corrections_c1_c2_vanish():
+    r = g.temperature_ratio([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
+    assert np.all(r.c1 == 0) and np.all(r.c2 == 0)
+    d = g.diffusion([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
+    assert np.all(d.c1 == 0) and np.all(d.c2 == 0) and np.all(d.status == g.OK)
+    # γ then solves λ10 = ζ*(c2=0)/s12²: check the residual directly.
+    mu = np.array([0.3, 2.0, 8.0])
+    th = mu / r.gamma
+    res = K.zeta1_gaussian(th, 1 / (1 + mu), np.array([0.2, 0.6, 0.95]))[0] \
+        - K.zeta_star_dilute(np.array([0.2, 0.6, 0.95]), 0.0)
+    assert np.max(np.abs(res)) <= 1e-13
+
+
+PUBLIC = {
+    "temperature_ratio": lambda a, m: g.temperature_ratio(a, m, 1.5),
+    "diffusion": lambda a, m: g.diffusion(a, m, 1.5),
+    "diffusion1": lambda a, m: g.diffusion(a, m, 1.5, order=1),
+    "diffusion_ratio": lambda a, m: g.diffusion_ratio(a, m, 1.5),
+    "diffusion_ratio_elastic": lambda a, m: g.diffusion_ratio(a, m, 1.5, reference="elastic", phi=0.2),
+    "c1": lambda a, m: g.c1(a, m, 1.5),
+    "nu_star": lambda a, m: g.nu_star(a, m, 1.5)["nu_c"],
+    "Lambda": lambda a, m: g.Lambda(a, m, 1.5),
+    "c2": lambda a, m: g.c2(a),
+    "zeta_star": lambda a, m: g.zeta_star(a, phi=0.1 * m / (1 + m)),
+    "D0_1": lambda a, m: g.D0_1(m, a + 0.5),
+    "D0_2": lambda a, m: g.D0_2(m, a + 0.5),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PUBLIC))
+def test_scalars_and_broadcasting(name):
+    fn = PUBLIC[name]
+    s = fn(0.7, 2.0)
+    assert np.ndim(s) == 0 and isinstance(s, (float, np.floating)), type(s)
+    assert np.isfinite(s)
+    a = np.array([0.5, 0.7, 0.9]).reshape(3, 1)
+    m = np.array([0.5, 1.0, 2.0, 4.0])
+    out = np.asarray(fn(a, m))
+    expect = (3, 1) if name == "c2" else (3, 4)
+    assert out.shape == expect
+    assert np.isclose(out[1, 2] if out.shape[1] > 1 else out[1, 0], s, rtol=1e-14)
+
+
+def test_full_output_shapes():
+    r = g.diffusion(np.full((3, 1), 0.6), np.array([0.5, 1.0, 2.0, 4.0]), 1.0, full_output=True)
+    for x in (r.value, r.status, r.gamma, r.c1, r.c2, r.zeta_star, r.reasons):
+        assert np.shape(x) == (3, 4)
+    assert np.all(r.reasons == "ok")
+
+
+# --- 4. failure regimes -----------------------------------------------------------------------
+
+def _assert_failure(res, code, fragment):
+    assert int(res.status) == code, (int(res.status), res.reasons)
+    assert np.isnan(res.value)
+    reason = str(res.reasons)
+    assert reason == g.REASONS[code] and fragment in reason
+
+
+def test_no_ce_solution_only_with_imposed_equipartition():
+    """With the HCS γ, ν_a* − ζ*/2 stays positive up to μ = 1e3 (heavy-impurity asymptote
+    (ν_a* − ζ*/2)/ζ* → 0.047, c1 → −0.457): NO_CE_SOLUTION never occurs on the HCS path.  It does
+    with γ = 1 imposed: at α = 0.3, ω = 1, from μ ≈ 3.39 on (order 1 and 2)."""
+    mu = np.logspace(-3, 3, 121)
+    for al in (0.05, 0.3, 0.7):
+        with np.errstate(all="raise"):
+            d1 = g.diffusion(al, mu, 1.0, order=1, full_output=True)
+            nu = g.nu_star(al, mu, 1.0)
+        assert np.all(d1.status == g.OK)
+        margin = (nu["nu_a"] - d1.zeta_star / 2) / d1.zeta_star
+        assert np.min(margin) > 0.04, np.min(margin)
+    with np.errstate(all="raise"):
+        _assert_failure(g.diffusion(0.3, 100.0, 1.0, order=1, equipartition=True, full_output=True),
+                        g.NO_CE_SOLUTION, "Chapman-Enskog")
+        _assert_failure(g.diffusion(0.3, 100.0, 1.0, order=2, equipartition=True, full_output=True),
+                        g.NO_CE_SOLUTION, "Chapman-Enskog")
+        assert int(g.diffusion(0.3, 3.3, 1.0, order=1, equipartition=True, full_output=True).status) == g.OK
+        _assert_failure(g.diffusion(0.3, 3.5, 1.0, order=1, equipartition=True, full_output=True),
+                        g.NO_CE_SOLUTION, "nu_a*")
+    assert np.isnan(g.diffusion(0.3, 100.0, 1.0, equipartition=True))
+
+
+def test_det_nonpositive_heavy_impurity_second_sonine():
+    """Second Sonine: det (a11) ≤ 0 for heavy impurities at strong dissipation (α = 0.3, ω = 1:
+    μ ≳ 9.1; α = 0.05: μ ≳ 6.3; α = 0.9: μ ≳ 32), where D[1] is still fine."""
+    with np.errstate(all="raise"):
+        _assert_failure(g.diffusion(0.3, 10.0, 1.0, full_output=True), g.DET_NONPOSITIVE, "determinant")
+        assert int(g.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == g.OK
+        assert int(g.diffusion(0.3, 8.5, 1.0, full_output=True).status) == g.OK
+        assert np.isnan(g.Lambda(0.3, 10.0, 1.0))
+        assert np.isnan(g.diffusion_ratio(0.3, 10.0, 1.0))
+
+
+def test_d_nonpositive():
+    """D[2] ≤ 0 with det > 0: small impurities at strong dissipation (α = 0.3, μ = 0.847, ω = 0.103,
+    where c1 = 1.30), and with γ = 1 imposed (α = 0.3, μ = 3, ω = 1)."""
+    with np.errstate(all="raise"):
+        r = g.diffusion(0.3, 0.847, 0.103, full_output=True)
+        _assert_failure(r, g.D_NONPOSITIVE, "D <= 0")
+        assert r.c1 > 1.0
+        assert int(g.diffusion(0.3, 0.847, 0.2, full_output=True).status) == g.OK
+        _assert_failure(g.diffusion(0.3, 3.0, 1.0, equipartition=True, full_output=True),
+                        g.D_NONPOSITIVE, "D <= 0")
+
+
+def test_no_root_status_contract():
+    """The only NO_ROOT found (a scan of 1e6 points, α ∈ [1e-6, 1], μ ∈ [1e-8, 1e8], ω ∈ [1e-3, 1e3],
+    φ ∈ {0, 0.2, 0.45}) is the heavy-impurity bracket limit (μ ≳ 4e3 at the least, see the xfail
+    above).  Its contract: NaN, status NO_ROOT, the reason, and D NaN with the same status."""
+    with np.errstate(all="raise"):
+        r = g.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
+        if int(r.status) == g.OK:
+            pytest.skip("no NO_ROOT point left: the heavy-impurity bracket was widened")
+        _assert_failure(r, g.NO_ROOT, "no physical root")
+        assert np.isnan(r.c1)
+        d = g.diffusion(0.3, 1e9, 1.0, full_output=True)
+        _assert_failure(d, g.NO_ROOT, "no physical root")
+
+
+def test_physical_domain_has_no_solver_failures():
+    """No NO_ROOT, POLE, NOT_CONVERGED or NO_CE_SOLUTION over the physical domain; every status
+    is one of OK / DET_NONPOSITIVE / D_NONPOSITIVE, and NaN exactly where status != OK."""
+    rng = np.random.default_rng(SEED + 4)
+    n = 40000
+    al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
+    mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
+    phi = rng.choice([0.0, 0.2, 0.4], n)
+    counts = {}
+    with np.errstate(all="raise"):
+        for order in (1, 2):
+            for son in (True, False):
+                r = g.diffusion(al, mu, om, alpha22=a22, phi=phi, order=order, sonine_corrections=son,
+                                full_output=True)
+                assert set(np.unique(r.status).tolist()) <= {g.OK, g.DET_NONPOSITIVE, g.D_NONPOSITIVE}
+                assert np.array_equal(np.isnan(r.value), r.status != g.OK)
+                assert np.all(r.value[r.status == g.OK] > 0)
+                counts[(order, son)] = {int(s): int(c) for s, c in zip(*np.unique(r.status, return_counts=True))}
+                if order == 1:
+                    assert np.all(r.status == g.OK)
+    SUMMARY["status counts over 40000 domain points {(order, sonine): {status: n}}"] = counts
+
+
+# --- bad input --------------------------------------------------------------------------------
+
+BAD = [
+    ("alpha", dict(alpha=0.0)), ("alpha", dict(alpha=1.5)), ("alpha", dict(alpha=float("nan"))),
+    ("alpha", dict(alpha=float("inf"))), ("alpha", dict(alpha=-0.2)), ("alpha", dict(alpha=[0.5, 0.0])),
+    ("alpha22", dict(alpha22=0.0)), ("alpha22", dict(alpha22=1.01)),
+    ("mu", dict(mu=0.0)), ("mu", dict(mu=-1.0)), ("mu", dict(mu=float("nan"))),
+    ("omega", dict(omega=0.0)), ("omega", dict(omega=-2.0)),
+    ("phi", dict(phi=-0.1)), ("phi", dict(phi=0.5)), ("phi", dict(phi=float("inf"))),
+    ("alpha", dict(alpha="abc")), ("mu", dict(mu="heavy")), ("omega", dict(omega=["x", 1.0])),
+    ("alpha", dict(alpha=None)),
+]
+GOOD = dict(alpha=0.7, mu=2.0, omega=1.0)
+
+
+@pytest.mark.parametrize("fn", ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_star", "Lambda"])
+@pytest.mark.parametrize("arg,bad", BAD, ids=[f"{a}={list(b.values())[0]!r}" for a, b in BAD])
+def test_bad_input_raises_value_error_naming_the_argument(fn, arg, bad):
+    kw = dict(GOOD, **bad)
+    pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
+    with pytest.raises(ValueError, match=rf"\b{arg}\b"):
+        getattr(g, fn)(*pos, **kw)
+
+
+@pytest.mark.parametrize("call,arg", [
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=3), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=0), "order"),
+    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=3), "order"),
+    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
+    (lambda: g.c2(0.0), "alpha22"),
+    (lambda: g.c2("x"), "alpha22"),
+    (lambda: g.zeta_star(0.0), "alpha22"),
+    (lambda: g.zeta_star(0.5, phi=0.5), "phi"),
+    (lambda: g.D0_1(0.0, 1.0), "mu"),
+    (lambda: g.D0_1(1.0, -1.0), "omega"),
+    (lambda: g.D0_2(-1.0, 1.0), "mu"),
+    (lambda: g.D0_2(1.0, "wide"), "omega"),
+])
+def test_bad_input_other_entry_points(call, arg):
+    with pytest.raises(ValueError, match=rf"\b{arg}\b"):
+        call()
+
+
+# --- 5. import isolation ----------------------------------------------------------------------
+
+def test_import_does_not_pull_in_sympy():
+    code = ("import generated, sys; assert 'sympy' not in sys.modules; "
+            "generated.diffusion(0.5, 2.0, 1.0); generated.diffusion_ratio(0.5, 2.0, 1.0, reference='elastic'); "
+            "assert 'sympy' not in sys.modules, 'sympy imported lazily'")
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
