@@ -340,6 +340,11 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
     phi = rng.choice([0.0, 0.2, 0.4], n)
     mu[:3], omega[:3], al[:3], a22[:3], phi[:3] = [1e-3, 1e3, 1.0], [0.1, 10, 1], [0.05, 0.05, 1], \
         [0.05, 0.05, 0.3], [0, 0.4, 0]          # corners: light/heavy at strong dissipation, α12 = 1
+    near = np.array([(1 - 1e-6, 0.5, 1.0, 1 - 1e-6, 0.0), (1 - 1e-9, 20.0, 2.0, 1 - 1e-9, 0.0),
+                     (1 - 1e-9, 3.0, 1.0, 0.5, 0.2), (1 - 1e-9, 1e-3, 1.0, 1 - 1e-9, 0.0),
+                     (1 - 1e-6, 1e3, 0.1, 1 - 1e-6, 0.4)])           # α → 1 probes
+    al, mu, omega, a22, phi = (np.concatenate([x, near[:, j]]) for j, x in enumerate((al, mu, omega, a22, phi)))
+    n = al.size
     with np.errstate(all="raise"):
         r = g.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True)
     assert np.all(r.status == g.OK)
@@ -351,7 +356,7 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
         worst = max(worst, dev)
         if dev > 1e-13:
             bad.append((i, al[i], mu[i], omega[i], a22[i], phi[i], float(roots[0]), dev))
-    SUMMARY["gamma vs mpmath findroot (50 points)"] = f"max relative deviation {worst:.2e}"
+    SUMMARY[f"gamma vs mpmath findroot ({n} points)"] = f"max relative deviation {worst:.2e}"
     assert not bad, bad
 
 
