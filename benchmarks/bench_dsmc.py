@@ -138,7 +138,7 @@ def cmd_dt(a):
 
 
 def cmd_relax(a):
-    """Start impurities at γ = 1 (gas temperature) and watch γ(τ) relax; VACF time from a run."""
+    """Start impurities at twice the estimated HCS γ and watch ln γ relax; VACF time from the run."""
     rows = []
     for mu, om, alpha in ((1 / 20, 1, 0.9), (1 / 20, 1, 1.0), (1 / 8, 0.5, 0.9), (2, 1, 0.9), (8, 2, 0.9),
                           (20, 1, 0.9)):
@@ -146,7 +146,7 @@ def cmd_relax(a):
         rate = theory.collision_rate_gas()
         s = dsmc.Settings(mu=mu, omega=om, alpha=alpha, gas=5000, impurities=5000, replicas=1,
                           relax=rate * 10 * max(rt["tau_v"], rt["tau_E"], 1.0),
-                          measure=rate * max(12 * rt["tau_v"], 8.0), init_gamma=1.0)
+                          measure=rate * max(12 * rt["tau_v"], 8.0), init_gamma=2.0 * rt["gamma"])
         cfg = s.resolved()
         rep = run_replica(cfg, np.random.SeedSequence(1))
         tau, gam = rep["r_tau"], rep["r_gamma"]
