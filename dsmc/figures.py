@@ -6,7 +6,8 @@ writes ``docs/figures/figN.png`` and beside each ``figN.csv`` holding every plot
 
     series, kind, mu, omega, alpha, phi, x, y, y_err
 
-kind is ``theory`` (a line) or ``dsmc`` (a symbol, y_err its standard error); x is the
+kind is ``theory`` (a line), ``dsmc`` (a symbol, y_err its standard error) or ``missing``
+(a DSMC file the figure wanted and did not find; also said in its title); x is the
 abscissa of the figure (α, μ, ω or τ) and mu, omega, alpha, phi the full parameter point.
 
 Theory: `generated` — D[1] dashed, D[2] solid; Fig. 4 dotted = D[2] with c1 = c2 = 0
@@ -93,6 +94,8 @@ class Fig:
         ax.legend(fontsize=8, loc=legend_loc, framealpha=0.9)
         self.fig.text(0.01, 0.005, caption, fontsize=7, color="0.3", ha="left", va="bottom", wrap=True)
         self.fig.tight_layout(rect=(0, 0.05, 1, 1))
+        for m in self.missing:
+            self.rows.append([f"DSMC missing: {m}", "missing", "nan", "nan", "nan", "nan", "nan", "nan", ""])
         out = Path(out)
         self.fig.savefig(out / f"{self.name}.png")
         import matplotlib.pyplot as plt
@@ -179,7 +182,7 @@ def fig3(out, data):
     sec.set_xlabel("collisions per gas particle (= 2√(2π) τ)", fontsize=8)
     F.rows = [[s.lstrip("_"), *r] for s, *r in F.rows]
     F.finish(out, "Fig. 3  D(τ)/D0[1] by (3.28b), μ=2, ω=1 (α = 0.7, 0.8, 0.9)\n"
-             + ("plateau entry (dotted): " + ", ".join(entries) if entries else ""),
+             + ("plateau entry (dotted, within 3 s.e.): " + ", ".join(entries) if entries else ""),
              "τ (3.24) from the start of the measurement window", "D(τ)/D0[1]",
              f"Shaded bands: DSMC ± 1 s.e.; horizontal bands: plateau average. Lines: D[2] solid, D[1] dashed. {D01_NOTE}.",
              legend_loc="lower right")

@@ -37,13 +37,21 @@ COLL_PER_TAU = 2.0 * math.sqrt(2.0 * math.pi)
 
 
 # ------------------------------------------------------------------------------ helpers
-def plateau_entry(tau, y, err, plateau, plateau_err, k=2.0):
+def plateau_entry(tau, y, err, plateau, plateau_err, k=3.0, smooth=5):
     """First τ from which D(τ) stays within k combined standard errors of the plateau.
 
-    Combined error at τ: √(err(τ)² + plateau_err²).  None when the last point is outside.
+    D(τ) and its error are first averaged over `smooth` consecutive points (5 × 0.2 = 1 τ;
+    the errors are averaged, not divided by √smooth, since neighbours are correlated); the
+    combined error is √(err² + plateau_err²).  k = 3 and the smoothing keep the late-window
+    noise excursions (the series is correlated in τ) from deciding instead of the transient.
+    Returns the τ of the first raw point of the first qualifying average; None when the
+    last average is outside.
     """
     tau, y, err = (np.asarray(v, float) for v in (tau, y, err))
-    inside = np.abs(y - plateau) <= k * np.sqrt(err ** 2 + plateau_err ** 2)
+    w = max(1, min(int(smooth), len(tau)))
+    ker = np.ones(w) / w
+    ys, es = np.convolve(y, ker, mode="valid"), np.convolve(err, ker, mode="valid")
+    inside = np.abs(ys - plateau) <= k * np.sqrt(es ** 2 + plateau_err ** 2)
     if not inside[-1]:
         return None
     out = np.nonzero(~inside)[0]
@@ -197,19 +205,21 @@ def rows(data=campaign.DATA) -> list[dict]:
         y = np.array([float(r["D_over_D01"]) for r in rr])
         e = np.array([float(r["D_over_D01_err"]) for r in rr])
         te = plateau_entry(t, y, e, d["D_over_D01"], d["D_over_D01_err"])
-        ent.append((a, te))
+        ent.append((a, te, float(np.interp(5.0 / COLL_PER_TAU, t, y)) / d["D_over_D01"]))
     claim = "Fig. 3: D(τ)/D0[1] reaches its plateau after each gas particle has collided about five times"
     if miss:
         R.append(_missing(claim, "≈ 5 collisions", miss))
     else:
-        colls = [COLL_PER_TAU * te for _, te in ent if te is not None]
+        colls = [COLL_PER_TAU * te for _, te, _ in ent if te is not None]
         R.append(_row(claim, "≈ 5 collisions",
                       ", ".join(f"α={a:g}: τ={te:.2f} ({COLL_PER_TAU * te:.1f} coll.)" if te is not None
-                                else f"α={a:g}: not reached" for a, te in ent),
+                                else f"α={a:g}: not reached" for a, te, _ in ent),
                       len(colls) == len(ent) and all(2.5 <= c <= 10 for c in colls),
-                      "first τ after which the series stays within 2 combined s.e. of the plateau; "
-                      "collisions per gas particle = 2√(2π) τ (dilute HCS rate per unit τ of (3.24)); "
-                      "holds if every α gives 2.5–10 collisions"))
+                      "first τ after which the series (running mean over 1 τ) stays within 3 combined s.e. of the plateau "
+                      "average (plateau_entry; the series is correlated in τ, so raw points at 2 s.e. let late noise decide); collisions per gas "
+                      "particle = 2√(2π) τ (dilute rate per unit τ of (3.24)); holds if every α gives 2.5–10 "
+                      "collisions. After 5 collisions (τ = 1.0) D(τ) is at "
+                      + ", ".join(f"{100 * fr:.0f}%" for *_, fr in ent) + " of the plateau"))
 
     # --- τ "measures the average number of collisions per gas particle" ---------------------
     d = _load(2, 1, 0.9, data=data)
