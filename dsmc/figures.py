@@ -219,8 +219,10 @@ def fig5(out, data):
     F.ax.set_xscale("log")
     F.ax.set_xticks([0.25, 0.5, 1, 2, 4])
     F.ax.set_xticklabels(["1/4", "1/2", "1", "2", "4"])
+    from matplotlib.ticker import NullFormatter
+    F.ax.xaxis.set_minor_formatter(NullFormatter())
     F.finish(out, f"Fig. 5  D/D0[1] vs mass ratio, α = 0.7, ω = 1\n{D01_NOTE}", "μ = m1/m2", "D/D0[1]",
-             "Printed (3.28c) would scale D/D0[1] by √μ21 ... differs from the derived form except at μ = 1.")
+             "Printed (3.28c) prefactor μ12/√μ21 = √μ × the derived √μ12 (equal only at μ = 1). Symbols: DSMC ± 1 s.e.")
 
 
 def fig6(out, data):
