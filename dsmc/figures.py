@@ -266,7 +266,7 @@ def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
 
 def fig7(out, data):
     def eq(F, pts):
-        F.theory("D[1]/D0[1] with T1 = T (γ = 1)", AL,
+        F.theory("D[1](α)/D[1](1) with T1 = T (γ = 1)", AL,
                  g.diffusion_ratio(AL, 8, 2, order=1, reference="elastic", equipartition=True),
                  pts, style=":", color="C0", lw=2.0)
     _elastic_fig("fig7", out, data, 8.0, 2.0, 0.0, "Fig. 7  D(α)/D(1), μ = 8, ω = 2", eq)

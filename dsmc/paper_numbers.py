@@ -130,9 +130,11 @@ def rows(data=campaign.DATA) -> list[dict]:
     # --- γ ≈ 2.35 at μ = 8, ω = 2, α = 0.8 --------------------------------------------------
     gam08 = float(g.temperature_ratio(0.8, 8, 2))
     a235 = root(lambda a: g.temperature_ratio(a, 8, 2) - 2.35, 0.2, 0.8)
-    d = _load(8, 2, 0.8, data=data)
-    sim = (f"; DSMC at α = 0.8 (committed run): γ = {d['gamma']:.4f} ± {d['gamma_err']:.4f}"
-           if d else "; DSMC run at α = 0.8 missing")
+    sim = ""
+    for a in (0.8, 0.5):
+        d = _load(8, 2, a, data=data)
+        sim += (f"; DSMC at α = {a:g}: γ = {d['gamma']:.4f} ± {d['gamma_err']:.4f} (theory "
+                f"{float(g.temperature_ratio(a, 8, 2)):.4f})" if d else f"; DSMC run at α = {a:g} missing")
     R.append(_row("γ = T1/T for μ = 8, ω = 2, α = 0.8 (Sec. V)", "≈ 2.35", f"{gam08:.4f}",
                   abs(gam08 - 2.35) < 0.005,
                   f"off by {gam08 - 2.35:+.3f} ({100 * (gam08 / 2.35 - 1):+.0f}%); our γ reaches 2.35 only at "
@@ -299,7 +301,7 @@ def rows(data=campaign.DATA) -> list[dict]:
 
     # --- Figs. 7-9: D(α)/D(1) ------------------------------------------------------------------
     for fig, mu, om, phi, claim, crit in (
-            ("fig7", 8, 2, 0.0, "Fig. 7: D[1] and D[2] practically indistinguishable and in excellent agreement with DSMC", 0.03),
+            ("fig7", 8, 2, 0.0, "Fig. 7: D[1] and D[2] in excellent agreement with DSMC (μ = 8, ω = 2)", 0.03),
             ("fig8", 0.125, 0.5, 0.0, "Fig. 8: only D[2] in (qualitative) good agreement with DSMC", None),
             ("fig9", 0.25, 0.5, 0.2, "Fig. 9 (φ = 0.2): D[2] compares very well with DSMC except at α ≈ 0.5", 0.03)):
         ref = _load(mu, om, 1.0, phi, data)
@@ -315,22 +317,28 @@ def rows(data=campaign.DATA) -> list[dict]:
             t2 = float(g.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
             out.append((a, q, qe, t1 / q - 1, t2 / q - 1))
         if miss:
-            R.append(_missing(claim, "see claim", miss))
+            R.append(_missing(claim, "agreement with DSMC", miss))
             continue
         txt = "; ".join(f"α={a:g}: DSMC {q:.3f}±{qe:.3f}, D[1] {100 * e1:+.1f}%, D[2] {100 * e2:+.1f}%"
                         for a, q, qe, e1, e2 in out)
         if fig == "fig7":
             spread = float(np.nanmax(np.abs(g.Lambda(AL_GRID, mu, om) / g.Lambda(1.0, mu, om) - 1)))
-            holds = spread < 0.03 and all(abs(e2) < crit for *_, e2 in out)
-            note = (f"max |D[2](α)/D[2](1) ÷ D[1](α)/D[1](1) − 1| over α ∈ [0.5, 1] = {100 * spread:.1f}%; "
-                    f"holds if that and every |D[2] dev| < 3%")
+            R.append(_row("Fig. 7: D[1] and D[2] practically indistinguishable (μ = 8, ω = 2)",
+                          "practically indistinguishable", f"at most {100 * spread:.1f}% apart (α ∈ [0.5, 1])",
+                          spread < 0.05, "max |D[2](α)/D[2](1) ÷ D[1](α)/D[1](1) − 1| over α ∈ [0.5, 1]; holds if "
+                          "< 5% (the figure spans D(α)/D(1) = 1 … 8)"))
+            claim = "Fig. 7: D[1] and D[2] in excellent agreement with DSMC (μ = 8, ω = 2)"
+            holds = all(abs(e1) < crit and abs(e2) < crit for *_, e1, e2 in out)
+            note = "holds if every |D[1] dev| and |D[2] dev| < 3%"
         elif fig == "fig8":
             holds = all(abs(e2) <= abs(e1) for *_, e1, e2 in out) and max(abs(e2) for *_, e2 in out) < 0.1
             note = "holds if D[2] is closer than D[1] at every α < 1 and within 10%"
         else:
             holds = all(abs(e2) < crit for a, *_, e2 in out if a > 0.5)
             note = "holds if |D[2] dev| < 3% for α ≥ 0.6 (α = 0.5 exempt, as the paper says)"
-        R.append(_row(claim, "see claim", txt, holds, note + "; ratios D(α)/D(1), error combines both runs"))
+        paper = {"fig7": "excellent agreement", "fig8": "only D[2] qualitatively good",
+                 "fig9": "D[2] very good except α ≈ 0.5"}[fig]
+        R.append(_row(claim, paper, txt, holds, note + "; ratios D(α)/D(1), error combines both runs"))
 
     eq = float(g.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic", equipartition=True)
                / g.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic"))

@@ -60,7 +60,7 @@ def test_theory_values(figdir):
     _check(theory(rows(figdir, "fig6"), "D[1]/D0[1]"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1))
     f7 = rows(figdir, "fig7")
     _check(theory(f7, "D[2](α)/D[2](1)"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, reference="elastic"))
-    _check(theory(f7, "D[1]/D0[1] with T1 = T (γ = 1)"),
+    _check(theory(f7, "D[1](α)/D[1](1) with T1 = T (γ = 1)"),
            lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1, reference="elastic", equipartition=True))
     _check(theory(rows(figdir, "fig9"), "D[1](α)/D[1](1)"),
            lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1, phi=p, reference="elastic"))
