@@ -379,8 +379,8 @@ def test_heavy_impurity_cooling_condition_has_a_root(heavy_root):
     SUMMARY["heavy impurity alpha=0.3 mu=1e9: mpmath gamma"] = f"{float(heavy_root[0]):.6e}"
 
 
-@pytest.mark.xfail(strict=True, reason=HEAVY_NO_ROOT)
 def test_heavy_impurity_root_beyond_the_bracket_is_found(heavy_root):
+    """Formerly xfail (HEAVY_NO_ROOT): the bracket now reaches μ·4^-60."""
     roots = heavy_root
     r = g.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
     assert r.status == g.OK, f"status {int(r.status)} ({r.reasons}) but mpmath root gamma = {float(roots[0]):.6e}"
@@ -569,15 +569,14 @@ def test_d_nonpositive():
 
 def test_no_root_status_contract():
     """The only NO_ROOT found (a scan of 1e6 points, α ∈ [1e-6, 1], μ ∈ [1e-8, 1e8], ω ∈ [1e-3, 1e3],
-    φ ∈ {0, 0.2, 0.45}) is the heavy-impurity bracket limit (μ ≳ 4e3 at the least, see the xfail
-    above).  Its contract: NaN, status NO_ROOT, the reason, and D NaN with the same status."""
+    φ ∈ {0, 0.2, 0.45}) was the heavy-impurity bracket limit; with the bracket at μ·4^-60 it is
+    reached only for absurd masses (γ ∝ μ³: μ = 1e20 puts the root below the bracket).  The
+    contract there: NaN, status NO_ROOT, the reason, and D NaN with the same status."""
     with np.errstate(all="raise"):
-        r = g.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
-        if int(r.status) == g.OK:
-            pytest.skip("no NO_ROOT point left: the heavy-impurity bracket was widened")
+        r = g.temperature_ratio(0.3, 1e20, 1.0, full_output=True)
         _assert_failure(r, g.NO_ROOT, "no physical root")
         assert np.isnan(r.c1)
-        d = g.diffusion(0.3, 1e9, 1.0, full_output=True)
+        d = g.diffusion(0.3, 1e20, 1.0, full_output=True)
         _assert_failure(d, g.NO_ROOT, "no physical root")
 
 

@@ -23,7 +23,7 @@ import numpy as np
 from . import _kernels as kernels
 
 OK = 0
-NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-20, μ·4^20]: no physical γ
+NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
 NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
 POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
 NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
@@ -129,7 +129,7 @@ def _solve_theta(mu, mu21, alpha, c2, target, sonine, maxiter=100):
     f_lo = _zeta1(lo, mu21, alpha, c2, sonine)[0] - target
     f_hi = _zeta1(hi, mu21, alpha, c2, sonine)[0] - target
     status = np.full(n, OK, dtype=np.int8)
-    for _ in range(19):       # up to [μ·4^-20, μ·4^20] (γ of heavy impurities grows fast)
+    for _ in range(59):       # up to [μ·4^-60, μ·4^60]: γ of heavy impurities grows like μ³
         grow_lo = ~(f_lo > 0)
         grow_hi = ~(f_hi < 0)
         if not (grow_lo.any() or grow_hi.any()):
