@@ -157,11 +157,11 @@ def paper_check():
     # normalized as (2.14), (2.18) are (checked by `normalization_checks`).
     v0 = sp.Symbol("v0", positive=True)
     assert all(sp.simplify(e) == 0 for e in normalization_checks().values())
-    for label, n_, fn in (("2.12", S.n2, P.f2_normalization), ("2.17", S.n1, P.f1_normalization)):
+    for label, species, n_, fn in (("2.12", 2, S.n2, P.f2_normalization), ("2.17", 1, S.n1, P.f1_normalization)):
         derived_pref = n_ * sp.pi ** sp.Rational(-3, 2) * v0**-3
         printed_pref = fn()
         same = sp.simplify(derived_pref - printed_pref) == 0
-        rows.append(Entry(f"normalization of f{label[-1] == '2' and 2 or 1} (density prefactor)", label,
+        rows.append(Entry(f"normalization of f{species} (density prefactor)", label,
                           "agrees" if same else "differs",
                           f"derived: {derived_pref} (∫d³v f = n with ∫d³v* π^(-3/2) Φ = 1) | printed: "
                           f"{printed_pref}: a density in 3-D needs v0^(-3)"))
