@@ -116,7 +116,6 @@ def sonine_system() -> SonineSystem:
     amplitude = a1 * U + a2 * sonine_S1(U)
     nu = collision_frequencies()
     norms = {"m1v": x1 / (3 * S.n1 * TT1), "S1": x1 * S.T * sp.Rational(2, 15) * M1 / (S.n1 * TT1**3)}
-    coll_scale = {("m1v", "v"): nu0, ("m1v", "S1"): S.T * nu0, ("S1", "v"): nu0 / S.T, ("S1", "S1"): nu0}
     nu_sym = dict(zip(["nu_a", "nu_b", "nu_c", "nu_d"], NU_SYMBOLS))
     names = {("m1v", "v"): "nu_a", ("m1v", "S1"): "nu_b", ("S1", "v"): "nu_c", ("S1", "S1"): "nu_d"}
     # ∂f1^(0)/∂x1 = f1^(0)/x1 with f1^(0) = n1 π^{-3/2} v0^{-3} Φ1(v/v0), n1 = x1 n2 (2.17).
