@@ -138,9 +138,46 @@ def render_kernels() -> str:
 
 def render_all(check_rows) -> dict:
     """File name -> content of everything under generated/."""
-    files = {"_kernels.py": render_kernels()}
+    files = {"_kernels.py": render_kernels(), "_sonine_tables.py": render_sonine_tables()}
     for template in sorted(TEMPLATE_DIR.glob("*.py")):
         name = "__init__.py" if template.name == "api.py" else template.name
         files[name] = BANNER.format(source=f"derive/templates/{template.name}") + template.read_text()
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
+
+
+def render_sonine_tables(n_max=None) -> str:
+    """generated/_sonine_tables.py: the exact order-N Galerkin entries of derive/galerkin.py,
+    as coefficient tables (rounded once, from exact rationals, to the nearest double)."""
+    from . import galerkin as G
+    n_max = G.N_MAX if n_max is None else n_max
+    f = lambda c: repr(float(c))
+    out = [BANNER.format(source="derive/codegen.py (render_sonine_tables) and derive/galerkin.py"),
+           '"""Order-N Sonine system of (3.11), exact coefficients (see derive/galerkin.py).\n\n'
+           "C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n"
+           "a = μ21(1+α12); COLLISION[(i, j)] lists (r, k, (c for p = 0, 1, ...)).\n"
+           "P[i][j]: the −ζT∂_T projections; R0[i] + c1 R1[i]: the right-hand side.\n"
+           'M = −ζ* P − χ12 (σ12/σ2)² C;  M a* = R;  D* = −a0*/(2θ).\n"""\n',
+           f"N_MAX = {n_max}\n"]
+    q = [[G.tau_form(i, j)[0] for j in range(n_max)] for i in range(n_max)]
+    out.append("Q = [\n" + "".join(f"    {row!r},\n" for row in q) + "]\n")
+    P = G.time_derivative_matrix(n_max)
+    out.append("P = [\n" + "".join("    [" + ", ".join(f(c) for c in row) + "],\n" for row in P) + "]\n")
+    R = G.rhs_table(n_max)
+    out.append("R0 = [" + ", ".join(f(r[0]) for r in R) + "]\n")
+    out.append("R1 = [" + ", ".join(f(r[1]) for r in R) + "]\n")
+    out.append("COLLISION = {\n")
+    for i in range(n_max):
+        for j in range(n_max):
+            table = G.tau_form(i, j)[1]
+            groups = {}
+            for (p, k, r), c in table.items():
+                groups.setdefault((r, k), {})[p] = c
+            out.append(f"    ({i}, {j}): (\n")
+            for (r, k) in sorted(groups):
+                d = groups[(r, k)]
+                coeffs = ", ".join(f(d.get(p, 0)) for p in range(max(d) + 1))
+                out.append(f"        ({r}, {k}, ({coeffs},)),\n")
+            out.append("    ),\n")
+    out.append("}\n")
+    return "".join(out)

@@ -7,6 +7,7 @@ broadcast like ufuncs; scalars in give scalars out.
     temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0)       γ = T1/T, (c10)-(c11)
     diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
               sonine_corrections=True, equipartition=False)            D* of (3.26)
+              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), or "auto"
     diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", **same)      D/D0[1] or D(α)/D(1)
 
 alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (default alpha),
@@ -22,6 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _kernels as kernels
+from . import galerkin
+from .galerkin import N_MAX
 
 OK = 0
 NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
@@ -30,6 +33,8 @@ POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denomin
 NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
 DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0: the second Sonine system has no physical solution
 D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
+FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
+SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
 REASONS = {
     OK: "ok",
     NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
@@ -38,19 +43,26 @@ REASONS = {
     NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0: no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
     DET_NONPOSITIVE: "determinant of the 2x2 Sonine system (a11) <= 0: no physical second-order solution",
     D_NONPOSITIVE: "Sonine approximation gives D <= 0",
+    FLOAT_LOSS: "estimated float64 rounding error of D[N] exceeds float_rtol (cancellation at high order)",
+    SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
 }
 _EPS = np.finfo(float).eps
 
 
 @dataclass
 class Result:
-    """value: the requested quantity (NaN where status != OK); status: codes above."""
+    """value: the requested quantity (NaN where status != OK); status: codes above.
+
+    For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
+    `rounding` the estimated relative float64 rounding error of D (None otherwise)."""
     value: np.ndarray
     status: np.ndarray
     gamma: np.ndarray
     c1: np.ndarray
     c2: np.ndarray
     zeta_star: np.ndarray
+    order: object = None
+    rounding: object = None
 
     @property
     def reasons(self):
@@ -231,29 +243,109 @@ def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
         status[(status == OK) & ~(det > 0)] = DET_NONPOSITIVE
         d = kernels.dstar_second(na, nb, nc, nd, zeta, th, gamma, c1)
     else:
-        raise ValueError(f"order must be 1 or 2, got {order!r}")
+        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
     status[(status == OK) & ~(d > 0)] = D_NONPOSITIVE
     d = np.where(status == OK, d, np.nan)
     return d, status
 
 
-def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
-              equipartition=False, full_output=False):
-    """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26), first or second Sonine
-    approximation ((3.20), (3.19)), from the HCS γ of (c11).
+def _order(order):
+    if isinstance(order, str):
+        if order != "auto":
+            raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+        return order
+    if isinstance(order, (bool, np.bool_)) or not isinstance(order, (int, np.integer)) \
+            or not 1 <= order <= N_MAX:
+        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+    return int(order)
 
+
+def _flag_galerkin(status, idx, d, m00, sign, err, float_rtol):
+    """Per-point statuses of one order of the N×N system, on the points idx."""
+    st = status[idx]
+    st[(st == OK) & ~(m00 > 0)] = NO_CE_SOLUTION
+    st[(st == OK) & ~(sign > 0)] = DET_NONPOSITIVE
+    st[(st == OK) & ~(d > 0)] = D_NONPOSITIVE
+    st[(st == OK) & ~(err <= float_rtol)] = FLOAT_LOSS
+    status[idx] = st
+
+
+def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
+    """D*[N] from the N×N system (generated/galerkin.py), or the auto order."""
+    status = status.copy()
+    n = theta.size
+    a = pack["mu21"] * (1.0 + pack["alpha"])
+    scale = pack["chi12"] * pack["s12"] ** 2
+    good = np.nonzero(status == OK)[0]
+    th = np.where(status == OK, theta, 1.0)
+    used = np.zeros(n, dtype=np.int16)
+    rounding = np.full(n, np.nan)
+    d = np.full(n, np.nan)
+    if order != "auto":
+        if good.size:
+            dg, m00, sign, err = galerkin.solve(order, th[good], a[good], c1[good], c2[good],
+                                                zeta[good], scale[good])
+            _flag_galerkin(status, good, dg, m00, sign, err, float_rtol)
+            d[good], rounding[good] = dg, err
+        used[good] = order
+    else:
+        inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
+        prev = np.full(n, np.nan)
+        prev_err = np.full(n, np.nan)
+        active = good
+        for N in range(1, N_MAX + 1):
+            if not active.size:
+                break
+            dN, m00, sign, err = inc.order(N, active)
+            _flag_galerkin(status, active, dN, m00, sign, err, float_rtol)
+            alive = status[active] == OK
+            if N > 1:
+                conv = alive & (np.abs(dN - prev[active]) <= rtol * np.abs(dN))
+                done = active[conv]
+                d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
+            else:
+                conv = np.zeros(active.size, dtype=bool)
+            failed = active[~alive]
+            used[failed] = N
+            prev[active], prev_err[active] = dN, err
+            active = active[alive & ~conv]
+        status[active] = SERIES_NOT_CONVERGED
+        used[active] = N_MAX
+    d = np.where(status == OK, d, np.nan)
+    return d, status, used, rounding
+
+
+def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
+              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-8):
+    """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
+
+    order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
+    (3.11) (generated/galerkin.py).  order="auto": the smallest N whose next order changes
+    D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
+    On the N×N path, FLOAT_LOSS marks elements whose estimated float64 rounding exceeds
+    float_rtol; `full_output=True` gives the order used and the rounding estimate.
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
     """
-    if order not in (1, 2):
-        raise ValueError(f"order must be 1 or 2, got {order!r}")
+    order = _order(order)
+    rtol = _positive("rtol", rtol)[()]
+    float_rtol = _positive("float_rtol", float_rtol)[()]
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
                                                           sonine_corrections, equipartition)
-    d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
+    used = rounding = None
+    if order in (1, 2):
+        d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
+    else:
+        d, status, used, rounding = _dstar_galerkin(order, theta, c1, c2, zeta, status, pack,
+                                                    rtol, float_rtol)
     if not full_output:
         return _out(d.reshape(shape), scalar)
-    return _result(shape, scalar, d, status, gamma, c1, c2, zeta)
+    res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)
+    if used is not None:
+        res.order = _out(used.reshape(shape), scalar)
+        res.rounding = _out(rounding.reshape(shape), scalar)
+    return res
 
 
 def D0_1(mu, omega):
@@ -269,21 +361,40 @@ def D0_2(mu, omega):
     return (D0_1(mu, omega) * kernels.lambda_elastic(mu_))[()]
 
 
+def _elastic_galerkin(mu, omega, phi, res, order, options):
+    """Elastic D[N] (α12 = α22 = 1, γ = 1, c1 = c2 = 0 exactly) at the order(s) of res."""
+    shape = np.shape(res.value)
+    mu_, om, ph = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (mu, omega, phi)))
+    mu_, om, ph = (np.broadcast_to(x, shape).ravel() for x in (mu_, om, ph))
+    orders = np.broadcast_to(np.asarray(res.order), shape).ravel()
+    mu21 = 1.0 / (1.0 + mu_)
+    pack = kernels.chi12(ph, om) * ((1.0 + om) / 2.0) ** 2
+    zero = np.zeros_like(mu_)
+    ref = np.full(mu_.size, np.nan)
+    for N in np.unique(orders):
+        k = np.nonzero(orders == N)[0]
+        ref[k] = galerkin.solve(int(N), mu_[k], 2.0 * mu21[k], zero[k], zero[k], zero[k], pack[k])[0]
+    return ref.reshape(shape)[()] if shape else ref[0]
+
+
 def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=None, phi=0.0,
-                    sonine_corrections=True, equipartition=False, full_output=False):
+                    sonine_corrections=True, equipartition=False, full_output=False, **options):
     """D/D0[1] (Figs. 4-6; reference="D0[1]", the dilute elastic first Sonine value derived
     from (3.20), i.e. (3.28c) with the derived prefactor (16√π/3)(σ12/σ2)² √μ12) or
     D(α)/D(1) (Figs. 7-9; reference="elastic": the elastic value at the same φ in the same
-    approximation, D0[1]/χ12 or D0[2]/χ12)."""
+    approximation, D0[1]/χ12 or D0[2]/χ12; for order ≥ 3 the N×N system at α12 = α22 = 1,
+    and for "auto" the elastic D at the order the inelastic element used)."""
     res = diffusion(alpha, mu, omega, order=order, alpha22=alpha22, phi=phi,
                     sonine_corrections=sonine_corrections, equipartition=equipartition,
-                    full_output=True)
+                    full_output=True, **options)
     if reference == "D0[1]":
         ref = D0_1(mu, omega)
     elif reference == "elastic":
         ref = D0_1(mu, omega) / kernels.chi12(_packing(phi), _positive("omega", omega))
         if order == 2:
             ref = ref * kernels.lambda_elastic(_positive("mu", mu))
+        elif order not in (1, 2):
+            ref = _elastic_galerkin(mu, omega, phi, res, order, options)
     else:
         raise ValueError(f"reference must be 'D0[1]' or 'elastic', got {reference!r}")
     value = res.value / ref

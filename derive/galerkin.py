@@ -1,0 +1,322 @@
+"""Step 4b — the N×N Sonine (Galerkin) system of (3.11), for any order N.
+
+The second Sonine approximation of Appendix A projects (3.11) on two test functions.  Here
+the unknown is expanded on the whole Sonine basis (3.14) continued,
+
+    𝒜 = f_{1,M}(v) Σ_{k<N} a_k S_k(x) v,     S_k = L_k^{(3/2)},  x = m1 v²/(2T1) = θ v*²,
+
+and (3.11) is projected on v S_i(x), i < N.  With the dimensional analysis of (a11),
+a_k = a_k*/(x1 ν0), the projected equations read  Σ_j M_ij a_j* = r_i  with
+
+    M_ij = −ζ* P_ij − C_ij,
+    P_ij = ⟨S_i [(x − 2) S_j − x S_j']⟩          (the −ζT∂_T term, exact, T∂_T x = −x),
+    C_ij = ∫ v S_i · J12[f_{1,M} v S_j, f2] dv / (ν0 n1 3T1/m1),
+    r_i  = −⟨S_i (1 + c1 σ1(x))⟩                   (−∂f1^{(0)}/∂x1 v, f1^{(0)} of (2.18)),
+
+⟨F⟩ = ∫_0^∞ x^{3/2} e^{−x} F dx / Γ(5/2), and D* = −a_0*/(2θ) (from (3.13) and (3.26)).
+D[N] is the N-term truncation; N = 1, 2 reproduce (3.17)-(3.18) and (a11) exactly
+(tests/test_galerkin.py), whatever basis normalization, since D only sees a_0.
+
+The collision integrals C_ij are the same (b7) moments as in `collision.py`, with the same
+rules (σ̂ = ẑ by rotational invariance, the change of variables (b11), exact Gaussian
+moment tables), but specialised to this family so that N = 10 is cheap: once σ̂ = ẑ, the
+Gaussians are separable in the transverse components, which enter only through
+t = θ(v_x² + v_y²) and s = w_x² + w_y² and integrate to factorials; what is left is a
+polynomial in z1 = v_z and x = g_z = σ̂·g with the two-dimensional weight
+exp(−θ z1² − (z1 − x)²) on x > 0, the one-dimensional form of (b11).  The general engine
+remains the reference: the entries for i, j ≤ 2 are compared with it exactly in the tests.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+import math
+from fractions import Fraction
+
+import sympy as sp
+from sympy.polys.domains import QQ
+from sympy.polys.rings import ring
+
+from . import symbols as S
+
+# Ring of the reduced problem: transverse t, axial z1, relative x = g_z, and the parameters.
+_R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", QQ)
+_Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
+
+
+def sonine_coefficients(k, order=QQ(3, 2)):
+    """Coefficients of L_k^{(order)}(x) = Σ_l c_l x^l (exact rationals)."""
+    # L_k^{(α)}(x) = Σ_l (−1)^l binom(k+α, k−l) x^l / l!
+    out = []
+    for l in range(k + 1):
+        num = QQ(1)
+        for m in range(k - l):          # binom(k+α, k−l) = Π_{m<k−l} (α + l + 1 + m)/(m+1)
+            num *= (order + l + 1 + m) / QQ(m + 1)
+        out.append((-1) ** l * num / QQ(math.factorial(l)))
+    return out
+
+
+def _poly_in(coeffs, arg):
+    """Σ c_l arg^l in the ring (Horner)."""
+    out = _R.zero
+    for c in reversed(coeffs):
+        out = out * arg + c
+    return out
+
+
+def _transverse_average(p):
+    """t^k → k!, i.e. ∫_0^∞ e^{−t} t^k dt: the impurity's transverse Gaussian."""
+    out = {}
+    for m, c in p.terms():
+        key = (0,) + m[1:]
+        out[key] = out.get(key, QQ(0)) + c * math.factorial(m[0])
+    return _R(out)
+
+
+@lru_cache(maxsize=None)
+def _axial_moment(m, n):
+    """∫_0^∞ dx ∫ dz1 z1^m x^{n+1} e^{−θ z1² − (z1−x)²} as (class, E1, E2, poly in θ).
+
+    The value is  π^{1/2 or 1} (1+θ)^{(n−m+1)/2} θ^{−(n+m+2)/2} · poly(θ):
+    z1 = u + x/(1+θ) separates the weight into (1+θ)u² + θx²/(1+θ) (b11 in one dimension).
+    Class 0 (n+m even): √π, (1+θ)^{1/2 + E1}, θ^{E2};  class 1 (n+m odd): π, (1+θ)^{E1}, θ^{−1/2+E2}.
+    """
+    cls = (n + m) % 2
+    poly = _Rp.zero
+    for k in range(0, m + 1, 2):
+        p = n + 1 + m - k
+        g_k = QQ(math.prod(range(1, k, 2)), 2 ** (k // 2))          # Γ((k+1)/2)/√π
+        if p % 2:                                                   # Γ((p+1)/2) integer
+            g_p = QQ(math.factorial((p - 1) // 2))
+        else:
+            g_p = QQ(math.prod(range(1, p, 2)), 2 ** (p // 2))      # /√π
+        poly += QQ(math.comb(m, k)) * g_k * g_p / 2 * _pth ** (k // 2)
+    if cls == 0:
+        E1, E2 = (n - m) // 2, -(n + m + 2) // 2
+    else:
+        E1, E2 = (n - m + 1) // 2, -(n + m + 1) // 2
+    return cls, E1, E2, poly
+
+
+@lru_cache(maxsize=None)
+def _gain_loss(i):
+    """θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring."""
+    cs = sonine_coefficients(i)
+    arg = _t + _th * _z**2
+    arg2 = _t + _th * (_z - _a * _x) ** 2
+    return (arg - _a * _th * _x * _z) * _poly_in(cs, arg2) - arg * _poly_in(cs, arg)
+
+
+@lru_cache(maxsize=None)
+def _basis(j):
+    return _poly_in(sonine_coefficients(j), _t + _th * _z**2)
+
+
+# Gas factor after its transverse average (s^k → k!): 1 + (c2/4)(w_z⁴ − 3w_z² + 3/4), (2.14).
+def _gas_factor():
+    wz = _z - _x
+    return 1 + _c2 / 4 * (wz**4 - 3 * wz**2 + QQ(3, 4))
+
+
+@lru_cache(maxsize=None)
+def collision_entry(i, j):
+    """C_ij of the module docstring (units ν0, with the factor χ12 (σ12/σ2)² left out), exact.
+
+    Returns {class: (numerator in QQ[θ, a, c2], E1, E2)}: value = Σ_class num · (1+θ)^{E1} θ^{E2}
+    × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
+    """
+    integrand = _transverse_average(_gain_loss(i) * _basis(j)) * _gas_factor()
+    groups = {}
+    for mono, c in integrand.terms():
+        _, m, n, pt, pa, pc = mono
+        key = (m, n)
+        groups.setdefault(key, {})
+        d = groups[key]
+        d[(pt, pa, pc)] = d.get((pt, pa, pc), QQ(0)) + c
+    parts = {}
+    for (m, n), d in groups.items():
+        cls, E1, E2, poly = _axial_moment(m, n)
+        parts.setdefault(cls, []).append((_Rp(d) * poly, E1, E2))
+    out = {}
+    for cls, terms in parts.items():
+        e1 = min(t[1] for t in terms)
+        e2 = min(t[2] for t in terms)
+        num = _Rp.zero
+        for p, E1, E2 in terms:
+            num += p * (1 + _pth) ** (E1 - e1) * _pth ** (E2 - e2)
+        if num:
+            out[cls] = (num, e1, e2)
+    return out
+
+
+def _prefactor(cls):
+    """(2θ/3) π^{-3} · 4π θ^{3/2} · (π/θ) · π · θ^{-1} · (√π | π): the π's and θ's outside the sums."""
+    pis = sp.sqrt(sp.pi) if cls == 0 else sp.pi
+    return sp.Rational(8, 3) * S.theta ** sp.Rational(1, 2) * pis
+
+
+def collision_entry_expr(i, j):
+    """C_ij as a SymPy expression in θ, a, c2 (χ12 (σ12/σ2)² not included)."""
+    th = S.theta
+    total = sp.Integer(0)
+    for cls, (num, e1, e2) in sorted(collision_entry(i, j).items()):
+        expr = num.as_expr().subs({sp.Symbol("theta"): th, sp.Symbol("a"): S.a, sp.Symbol("c2"): S.c2},
+                                  simultaneous=True)
+        root = sp.sqrt(1 + th) if cls == 0 else th ** sp.Rational(-1, 2)
+        total += _prefactor(cls) * expr * (1 + th) ** e1 * th ** e2 * root
+    return total
+
+
+# --- the single-velocity parts: −ζT∂_T projection and right-hand side ----------------------
+
+def _weight_moment(k):
+    """⟨x^k⟩ = Γ(k + 5/2)/Γ(5/2)."""
+    return math.prod((QQ(2 * l + 5, 2) for l in range(k)), start=QQ(1))
+
+
+def _average(coeffs):
+    return sum((c * _weight_moment(k) for k, c in enumerate(coeffs)), QQ(0))
+
+
+def _mul(p, q):
+    out = [QQ(0)] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            out[i + j] += a * b
+    return out
+
+
+@lru_cache(maxsize=None)
+def time_derivative_entry(i, j):
+    """P_ij = ⟨S_i [(x − 2) S_j − x S_j']⟩: T∂_T of a_j f_{1,M} v S_j(x) at fixed v, with
+    a_j ∝ ν0^{-1} ∝ T^{-1/2}, f_{1,M} ∝ T^{-3/2} e^{-x} and T∂_T x = −x (a11)."""
+    sj = sonine_coefficients(j)
+    d = [QQ(0)] + [k * c for k, c in enumerate(sj)][1:]          # x S_j'(x)
+    shifted = [QQ(0)] + sj                                      # x S_j
+    inner = [a - 2 * b - c for a, b, c in zip(shifted, sj + [QQ(0)], d + [QQ(0)])]
+    return _average(_mul(sonine_coefficients(i), inner))
+
+
+# σ1(x) of (2.18): Φ1 ∝ 1 + c1 (x² − 5x + 15/4)/4.
+_SIGMA1 = [QQ(15, 16), QQ(-5, 4), QQ(1, 4)]
+
+
+@lru_cache(maxsize=None)
+def rhs_entry(i):
+    """r_i = −⟨S_i (1 + c1 σ1)⟩ as (constant, coefficient of c1)."""
+    s = sonine_coefficients(i)
+    return -_average(s), -_average(_mul(s, _SIGMA1))
+
+
+zeta_star = sp.Symbol("zeta_star")
+
+
+@dataclass(frozen=True)
+class GalerkinSystem:
+    """M a* = r of order N (module docstring); M, r in θ, a, c1, c2, ζ*, χ12, s12."""
+    N: int
+    matrix: sp.Matrix
+    rhs: sp.Matrix
+
+    def dstar(self):
+        """D*[N] = −a_0*/(2θ), exact (use only for small N: a symbolic solve)."""
+        a0 = self.matrix.LUsolve(self.rhs)[0]
+        return -a0 / (2 * S.theta)
+
+
+def galerkin_system(N) -> GalerkinSystem:
+    """The order-N system, exact; entries C_ij from `collision_entry_expr`."""
+    M = sp.zeros(N, N)
+    r = sp.zeros(N, 1)
+    for i in range(N):
+        r0, r1 = rhs_entry(i)
+        r[i] = sp.Rational(r0.numerator, r0.denominator) + sp.Rational(r1.numerator, r1.denominator) * S.c1
+        for j in range(N):
+            P = time_derivative_entry(i, j)
+            M[i, j] = (-zeta_star * sp.Rational(P.numerator, P.denominator)
+                       - S.chi12 * S.s12**2 * collision_entry_expr(i, j))
+    return GalerkinSystem(N, M, r)
+
+
+# --- the emitted form: well-scaled variables ------------------------------------------------
+
+N_MAX = 10          # highest order emitted into generated/ (issue 6 asks for N_max ≥ 10)
+
+
+def _fraction(c):
+    return Fraction(int(c.numerator), int(c.denominator))
+
+
+@lru_cache(maxsize=None)
+def tau_form(i, j):
+    """C_ij = (8/3)√π τ^{-1/2} (1−τ)^{q} Σ c[p, k, r] τ^p a^k c2^r,  τ = θ/(1+θ) ∈ (0, 1).
+
+    Returns (q, {(p, k, r): Fraction}).  Why τ: θ spans many decades (θ ~ μ/γ), and the
+    polynomial in θ of `collision_entry` cancels badly in float64 at small and large θ
+    (its θ^{-22} prefactor must be compensated by the numerator).  In τ the powers of θ and
+    of 1+θ become powers of τ and 1−τ, which are divided out exactly, leaving a polynomial
+    on the unit square whose monomials are all ≤ 1 in size (measured in tests/test_galerkin.py).
+    """
+    parts = collision_entry(i, j)
+    if set(parts) != {0}:
+        raise RuntimeError(f"C_{i}{j}: unexpected θ^(-1/2) class in the collision integral")
+    num, e1, e2 = parts[0]
+    D = num.degree(0)
+    groups = {}
+    for (p, k, r), c in num.terms():
+        groups.setdefault((k, r), [Fraction(0)] * (D + 1))[p] = _fraction(c)
+    # θ = τ/(1−τ): num(θ) = (1−τ)^{-D} Σ_p c_p τ^p (1−τ)^{D−p}.
+    form = {}
+    for key, cs in groups.items():
+        t = [Fraction(0)] * (D + 1)
+        for p, c in enumerate(cs):
+            if c:
+                for m in range(p, D + 1):
+                    t[m] += c * math.comb(D - p, m - p) * (-1) ** (m - p)
+        form[key] = t
+    kmin = min(next(m for m, v in enumerate(t) if v) for t in form.values())
+    form = {key: t[kmin:] for key, t in form.items()}
+    # √θ (prefactor) θ^{e2} (1+θ)^{e1+1/2} (1−τ)^{-D} with θ = τ/(1−τ), 1+θ = 1/(1−τ):
+    p_tau = Fraction(1, 2) + e2 + kmin
+    q_om = -D - e1 - e2 - 1
+    if p_tau != Fraction(-1, 2):
+        raise RuntimeError(f"C_{i}{j}: unexpected power τ^{p_tau}")
+    while all(sum(t) == 0 for t in form.values()):      # a factor (1−τ): divide it out
+        new = {}
+        for key, t in form.items():
+            s, acc = [], Fraction(0)
+            for v in t[:-1]:
+                acc += v
+                s.append(acc)
+            new[key] = s
+        form = new
+        q_om += 1
+    table = {}
+    for (k, r), t in form.items():
+        for p, c in enumerate(t):
+            if c:
+                table[(p, k, r)] = c
+    return q_om, table
+
+
+def time_derivative_matrix(N):
+    return [[Fraction(time_derivative_entry(i, j).numerator, time_derivative_entry(i, j).denominator)
+             for j in range(N)] for i in range(N)]
+
+
+def rhs_table(N):
+    return [tuple(_fraction(x) for x in rhs_entry(i)) for i in range(N)]
+
+
+def derive_all(n_max=N_MAX):
+    """Every entry up to n_max, order by order; returns CPU seconds spent on each new order."""
+    import time
+    seconds = []
+    for N in range(1, n_max + 1):
+        t = time.process_time()
+        for i in range(N):
+            for j in range(N):
+                if i == N - 1 or j == N - 1:
+                    tau_form(i, j)
+        seconds.append(time.process_time() - t)
+    return seconds

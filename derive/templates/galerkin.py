@@ -1,0 +1,138 @@
+"""Order-N Sonine (Galerkin) solution of (3.11): D[N] for N = 1 … N_MAX, vectorized.
+
+The exact entries come from derive/galerkin.py (emitted into `_sonine_tables`); this module
+evaluates them for many points at once and solves the batched N×N systems with
+`numpy.linalg.solve`.  Only the block a call needs is evaluated: order N uses the leading
+N×N entries, and `auto` adds one row and column per order, only on the points whose series
+has not converged yet.
+
+Float64 rounding is estimated, not assumed away: every entry's rounding is bounded by
+2ε Σ|terms| (the size of its monomials), and propagated to a0* with the adjoint solution,
+δa0 ≈ Σ_ij |y_i| δM_ij |a_j| with Mᵀy = e0.  High orders cancel more (measured in
+tests/test_galerkin.py); the caller turns a large estimate into the FLOAT_LOSS status.
+"""
+import numpy as np
+
+from . import _sonine_tables as _T
+
+N_MAX = _T.N_MAX
+_EPS = np.finfo(float).eps
+_PREF = 8.0 / 3.0 * np.sqrt(np.pi)
+_DEG_A = max(k for e in _T.COLLISION.values() for (_, k, _) in e) + 1
+_DEG_T = max(len(c) for e in _T.COLLISION.values() for (_, _, c) in e)
+_P = np.array(_T.P)
+_R0 = np.array(_T.R0)
+_R1 = np.array(_T.R1)
+_Q = np.array(_T.Q)
+
+
+def _dense(i, j):
+    K = np.zeros((2, _DEG_A, _DEG_T))
+    for r, k, coeffs in _T.COLLISION[(i, j)]:
+        K[r, k, :len(coeffs)] = coeffs
+    return K
+
+
+_K = np.array([[_dense(i, j) for j in range(N_MAX)] for i in range(N_MAX)])   # (N, N, 2, A, T)
+_KABS = np.abs(_K)
+
+
+def collision_entries(pairs, tau, om, a, c2, chunk=4096):
+    """C_ij (units ν0, without χ12 (σ12/σ2)²) at the points, for the (i, j) in `pairs`.
+
+    tau = θ/(1+θ) and om = 1/(1+θ) = 1 − τ are passed separately (1 − τ would cancel for
+    heavy impurities).  Returns (values, rounding bound), both of shape (points, len(pairs)).
+    """
+    pairs = list(pairs)
+    I = np.array([p[0] for p in pairs])
+    J = np.array([p[1] for p in pairs])
+    K = _K[I, J].reshape(len(pairs), 2, _DEG_A, _DEG_T)
+    Ka = _KABS[I, J]
+    n = tau.size
+    val = np.empty((n, len(pairs)))
+    bound = np.empty((n, len(pairs)))
+    for s in range(0, n, chunk):
+        sl = slice(s, min(n, s + chunk))
+        t, w, x, c = tau[sl], om[sl], a[sl], c2[sl]
+        tp = t[:, None] ** np.arange(_DEG_T)
+        ap = x[:, None] ** np.arange(_DEG_A)
+        cp = np.stack([np.ones_like(c), c], axis=1)
+        for out, KK, cc in ((val, K, cp), (bound, Ka, np.abs(cp))):
+            inner = np.einsum("np,erkp->nerk", tp, KK, optimize=True)
+            out[sl] = np.einsum("nerk,nk,nr->ne", inner, ap, cc, optimize=True)
+        scale = _PREF / np.sqrt(t)[:, None] * w[:, None] ** _Q[I, J][None, :]
+        val[sl] *= scale
+        bound[sl] *= 2 * _EPS * np.abs(scale)
+    return val, bound
+
+
+def _blocks(N, tau, om, a, c2):
+    pairs = [(i, j) for i in range(N) for j in range(N)]
+    v, b = collision_entries(pairs, tau, om, a, c2)
+    return v.reshape(-1, N, N), b.reshape(-1, N, N)
+
+
+def solve(N, theta, a, c1, c2, zeta, pack):
+    """D*[N] = −a0*/(2θ) of the order-N system; pack = χ12 (σ12/σ2)².
+
+    Returns (D*, M00, det sign, relative rounding estimate), each of shape (points,).
+    """
+    theta = np.asarray(theta, dtype=float)
+    tau = theta / (1.0 + theta)
+    om = 1.0 / (1.0 + theta)
+    C, Cb = _blocks(N, tau, om, a, c2)
+    M = -zeta[:, None, None] * _P[:N, :N] - pack[:, None, None] * C
+    E = pack[:, None, None] * Cb + _EPS * np.abs(zeta[:, None, None] * _P[:N, :N])
+    r = _R0[:N] + c1[:, None] * _R1[:N]
+    return _finish(M, E, r, theta)
+
+
+def _finish(M, E, r, theta):
+    n, N, _ = M.shape
+    d = np.full(n, np.nan)
+    err = np.full(n, np.inf)
+    sign = np.zeros(n)
+    ok = np.all(np.isfinite(M), axis=(1, 2)) & np.all(np.isfinite(r), axis=1)
+    if ok.any():
+        Mk, Ek, rk = M[ok], E[ok], r[ok]
+        sign_k, _ = np.linalg.slogdet(Mk)
+        sign[ok] = sign_k
+        good = sign_k != 0
+        x = np.full((Mk.shape[0], N), np.nan)
+        y = np.full((Mk.shape[0], N), np.nan)
+        if good.any():
+            x[good] = np.linalg.solve(Mk[good], rk[good][..., None])[..., 0]
+            e0 = np.zeros((good.sum(), N, 1))
+            e0[:, 0] = 1.0
+            y[good] = np.linalg.solve(np.swapaxes(Mk[good], 1, 2), e0)[..., 0]
+        # Entry rounding plus the solve's own backward error (ε|M|).
+        dx0 = np.einsum("ni,nij,nj->n", np.abs(y), Ek + _EPS * np.abs(Mk), np.abs(x))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            err[ok] = dx0 / np.abs(x[:, 0])
+        d[ok] = -x[:, 0] / (2 * theta[ok])
+    return d, M[:, 0, 0], sign, err
+
+
+class Incremental:
+    """The order-by-order solve of `auto`: M grows by one row and column per order, and
+    only on the points still active."""
+
+    def __init__(self, theta, a, c1, c2, zeta, pack):
+        self.theta = np.asarray(theta, dtype=float)
+        self.tau = self.theta / (1.0 + self.theta)
+        self.om = 1.0 / (1.0 + self.theta)
+        self.a, self.c1, self.c2, self.zeta, self.pack = a, c1, c2, zeta, pack
+        n = self.theta.size
+        self.M = np.zeros((n, N_MAX, N_MAX))
+        self.E = np.zeros((n, N_MAX, N_MAX))
+
+    def order(self, N, idx):
+        """D*[N] and diagnostics on the points idx; entries of order < N must exist there."""
+        new = [(i, N - 1) for i in range(N)] + [(N - 1, j) for j in range(N - 1)]
+        v, b = collision_entries(new, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx])
+        z, pk = self.zeta[idx], self.pack[idx]
+        for k, (i, j) in enumerate(new):
+            self.M[idx, i, j] = -z * _P[i, j] - pk * v[:, k]
+            self.E[idx, i, j] = pk * b[:, k] + _EPS * np.abs(z * _P[i, j])
+        r = _R0[:N] + self.c1[idx][:, None] * _R1[:N]
+        return _finish(self.M[idx, :N, :N], self.E[idx, :N, :N], r, self.theta[idx])
