@@ -34,9 +34,13 @@ def build(timer):
     from .limits import limits
     from .check import paper_check
     from .codegen import render_all
+    from .galerkin import derive_all, N_MAX
     timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
     timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
     timer.run("step 4: Sonine system (nu_a..nu_d, a11, D[1], D[2])", sonine_system)
+    per_order = timer.run(f"step 4b: N x N Sonine entries, N = 1..{N_MAX}", derive_all)
+    print("    CPU s per new order: " + ", ".join(f"{n + 1}: {s:.2f}" for n, s in enumerate(per_order)),
+          file=sys.stderr)
     timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
     rows = timer.run("step 6: paper check", paper_check)
     files = timer.run("codegen: kernels + API", render_all, rows)
