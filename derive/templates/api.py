@@ -288,6 +288,8 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
             d[good], rounding[good] = dg, err
         used[good] = order
     else:
+        # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
+        float_rtol = max(float_rtol, rtol / 10)
         inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
         prev = np.full(n, np.nan)
         prev_err = np.full(n, np.nan)
@@ -322,7 +324,8 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     (3.11) (generated/galerkin.py).  order="auto": the smallest N whose next order changes
     D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
     On the N×N path, FLOAT_LOSS marks elements whose estimated float64 rounding exceeds
-    float_rtol; `full_output=True` gives the order used and the rounding estimate.
+    float_rtol (for "auto": max(float_rtol, rtol/10)); `full_output=True` gives the order
+    used and the rounding estimate.
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
     """
