@@ -360,3 +360,40 @@ def test_elastic_reference_at_high_order():
 def test_print_summary():
     for k, v in SUMMARY.items():
         print(f"  {k}: {v}")
+
+
+@pytest.mark.parametrize("opts", [dict(phi=0.2), dict(phi=0.4, alpha22=0.6), dict(sonine_corrections=False),
+                                  dict(equipartition=True)])
+def test_options_reach_the_nxn_path(opts):
+    """phi > 0 (χ12, χ22), the Gaussian and the equipartition variants: the N×N path at
+    N = 2 reproduces the closed form under the same options (same γ, c1, c2, ζ*, χ12)."""
+    from generated import _kernels as K
+    al = np.array([0.5, 0.8, 0.95]); mu = np.array([0.3, 1.0, 4.0]); om = np.array([0.5, 1.0, 2.0])
+    res = g.diffusion(al, mu, om, order=2, full_output=True, **opts)
+    phi = opts.get("phi", 0.0)
+    pack = K.chi12(phi, om) * ((1 + om) / 2) ** 2
+    d = GA.solve(2, mu / res.gamma, (1 + al) / (1 + mu), res.c1, res.c2, res.zeta_star, pack)[0]
+    ok = res.status == g.OK
+    assert ok.any()
+    assert np.allclose(d[ok], res.value[ok], rtol=1e-12, atol=0)
+    d5 = g.diffusion(al, mu, om, order=5, full_output=True, **opts)
+    assert np.all(d5.status[ok] == g.OK) and np.all(d5.value[ok] > 0)
+
+
+def test_pinned_series_diverging_confirmed_by_mpmath():
+    """μ = 2, ω = 1, α = 0.5: the corrections shrink to N ≈ 6 and grow again (an asymptotic
+    series at strong dissipation).  The exact (mpmath) sequence shows it; the API flags
+    D[9], D[10] as SERIES_DIVERGING and keeps D[6]."""
+    al, mu, om = 0.5, 2.0, 1.0
+    x = g.temperature_ratio(al, mu, om, full_output=True)
+    th, a = mu / x.gamma, (1 + al) / (1 + mu)
+    seq = [float(_mp_dstar(N, th, a, x.c1, x.c2, x.zeta_star, 1.0)) for N in range(1, 11)]
+    steps = [abs(seq[k] - seq[k - 1]) / abs(seq[k]) for k in range(1, 10)]      # Δ2 … Δ10
+    assert steps[-1] > 2 * min(steps[:-1]) and steps[-1] > steps[-2] > steps[-3]
+    for N, want in ((6, g.OK), (9, g.SERIES_DIVERGING), (10, g.SERIES_DIVERGING)):
+        r = g.diffusion(al, mu, om, order=N, full_output=True)
+        assert r.status == want, N
+    r6 = g.diffusion(al, mu, om, order=6)
+    assert r6 == pytest.approx(seq[5], rel=1e-12)
+    auto = g.diffusion(al, mu, om, order="auto", rtol=1e-6, full_output=True)
+    assert auto.status == g.SERIES_DIVERGING and np.isnan(auto.value)

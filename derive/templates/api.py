@@ -34,6 +34,8 @@ DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0: the second Sonine system ha
 D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
 SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
+SERIES_DIVERGING = 9   # the Sonine corrections grow again with N: D[N] no longer approximates D
+DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
     NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
@@ -44,6 +46,8 @@ REASONS = {
     D_NONPOSITIVE: "Sonine approximation gives D <= 0",
     FLOAT_LOSS: "estimated float64 rounding error of D[N] exceeds float_rtol (cancellation at high order)",
     SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
+    SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
+                      "dissipation): D[N] is not an approximation of D at this order",
 }
 _EPS = np.finfo(float).eps
 
@@ -270,7 +274,14 @@ def _flag_galerkin(status, idx, d, m00, sign, err, float_rtol):
 
 
 def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
-    """D*[N] from the N×N system (generated/galerkin.py), or the auto order."""
+    """D*[N] from the N×N system (generated/galerkin.py), or the auto order.
+
+    Both walk N = 1, 2, … (one new row and column per order), so the size of each
+    correction |D[k] − D[k−1]| is known.  At strong dissipation the sequence is asymptotic,
+    not convergent (its corrections shrink, then grow again — checked against mpmath in
+    tests/test_galerkin.py); where the last correction exceeds DIVERGENCE_FACTOR × the
+    smallest one before it, D[N] is no longer an approximation of D: SERIES_DIVERGING.
+    """
     status = status.copy()
     n = theta.size
     a = pack["mu21"] * (1.0 + pack["alpha"])
@@ -280,36 +291,44 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     used = np.zeros(n, dtype=np.int16)
     rounding = np.full(n, np.nan)
     d = np.full(n, np.nan)
-    if order != "auto":
-        if good.size:
-            dg, m00, sign, err = galerkin.solve(order, th[good], a[good], c1[good], c2[good],
-                                                zeta[good], scale[good])
-            _flag_galerkin(status, good, dg, m00, sign, err, float_rtol)
-            d[good], rounding[good] = dg, err
-        used[good] = order
-    else:
+    auto = order == "auto"
+    if auto:
         # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
         float_rtol = max(float_rtol, rtol / 10)
-        inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
-        prev = np.full(n, np.nan)
-        prev_err = np.full(n, np.nan)
-        active = good
-        for N in range(1, N_MAX + 1):
-            if not active.size:
-                break
-            dN, m00, sign, err = inc.order(N, active)
+    inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
+    prev = np.full(n, np.nan)
+    prev_err = np.full(n, np.nan)
+    smallest = np.full(n, np.inf)          # smallest relative correction seen so far
+    active = good
+    last = N_MAX if auto else order
+    for N in range(1, last + 1):
+        if not active.size:
+            break
+        dN, m00, sign, err = inc.order(N, active)
+        step = np.abs(dN - prev[active]) / np.abs(dN) if N > 1 else np.full(active.size, np.inf)
+        # Only corrections above rounding count: a converged series has noise-level steps.
+        significant = step > 2 * (err + prev_err[active]) + 64 * _EPS if N > 1 else False
+        diverging = significant & (step > DIVERGENCE_FACTOR * smallest[active])
+        if auto or N == last:
             _flag_galerkin(status, active, dN, m00, sign, err, float_rtol)
-            alive = status[active] == OK
-            if N > 1:
-                conv = alive & (np.abs(dN - prev[active]) <= rtol * np.abs(dN))
-                done = active[conv]
-                d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
-            else:
-                conv = np.zeros(active.size, dtype=bool)
-            failed = active[~alive]
-            used[failed] = N
-            prev[active], prev_err[active] = dN, err
-            active = active[alive & ~conv]
+            st = status[active]
+            st[(st == OK) & diverging] = SERIES_DIVERGING
+            status[active] = st
+        alive = status[active] == OK
+        conv = np.zeros(active.size, dtype=bool)
+        if auto and N > 1:
+            conv = alive & (step <= rtol)
+            done = active[conv]
+            d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
+        if auto or N == last:
+            used[active[~alive]] = N
+        if N == last and not auto:
+            d[active], rounding[active], used[active] = dN, err, N
+        if N > 1:
+            smallest[active] = np.minimum(smallest[active], np.where(significant, step, np.inf))
+        prev[active], prev_err[active] = dN, err
+        active = active[alive & ~conv]
+    if auto:
         status[active] = SERIES_NOT_CONVERGED
         used[active] = N_MAX
     d = np.where(status == OK, d, np.nan)
@@ -323,6 +342,10 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
     (3.11) (generated/galerkin.py).  order="auto": the smallest N whose next order changes
     D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
+    For N ≥ 3 and "auto", SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]|
+    > 2 × the smallest earlier correction): at strong dissipation the series is asymptotic.
+    The "auto" test uses the last correction as the error; where corrections shrink slowly
+    (light impurities) the true truncation error is several times rtol.
     On the N×N path, FLOAT_LOSS marks elements whose estimated float64 rounding exceeds
     float_rtol (for "auto": max(float_rtol, rtol/10)); `full_output=True` gives the order
     used and the rounding estimate.
