@@ -397,3 +397,23 @@ def test_pinned_series_diverging_confirmed_by_mpmath():
     assert r6 == pytest.approx(seq[5], rel=1e-12)
     auto = g.diffusion(al, mu, om, order="auto", rtol=1e-6, full_output=True)
     assert auto.status == g.SERIES_DIVERGING and np.isnan(auto.value)
+
+
+def test_pinned_d2_off_by_more_than_one_percent():
+    """Light impurities near elastic (μ = 1/8, ω = 1/2, α = 1): D[2] is 2.5 % below D[10]
+    (a Lorentz-like slow series); order='auto' at rtol = 1e-2 does not stop at order 2, and
+    the committed DSMC value sides with the higher orders."""
+    d2 = g.diffusion_ratio(1.0, 0.125, 0.5, order=2)
+    d10 = g.diffusion_ratio(1.0, 0.125, 0.5, order=10, float_rtol=1e-6)
+    assert d10 / d2 - 1 > 0.01
+    auto = g.diffusion(1.0, 0.125, 0.5, order="auto", rtol=1e-2, full_output=True)
+    assert auto.status == g.OK and auto.order > 2
+    data = json.loads((ROOT / "docs/data/dsmc_fig8_mu0.125_om0.5_a1.json").read_text())
+    assert abs(d10 - data["D_over_D01"]) <= 2 * data["D_over_D01_err"] < abs(d2 - data["D_over_D01"])
+
+
+def test_gamma_solve_failure_reaches_the_nxn_path():
+    """A γ-solve failure (NO_ROOT, far beyond the physical domain) propagates to order N."""
+    r = g.diffusion(0.5, 1e30, 1.0, order=6, full_output=True)
+    t = g.temperature_ratio(0.5, 1e30, 1.0, full_output=True)
+    assert t.status != g.OK and r.status == t.status and np.isnan(r.value)
