@@ -628,9 +628,9 @@ def test_bad_input_raises_value_error_naming_the_argument(fn, arg, bad):
 
 
 @pytest.mark.parametrize("call,arg", [
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order=3), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=11), "order"),
     (lambda: g.diffusion(0.7, 2.0, 1.0, order=0), "order"),
-    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=3), "order"),
+    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=11), "order"),
     (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
     (lambda: g.c2(0.0), "alpha22"),
     (lambda: g.c2("x"), "alpha22"),
