@@ -18,36 +18,48 @@ from . import _sonine_tables as _T
 N_MAX = _T.N_MAX
 _EPS = np.finfo(float).eps
 _PREF = 8.0 / 3.0 * np.sqrt(np.pi)
-_DEG_A = max(k for e in _T.COLLISION.values() for (_, k, _) in e) + 1
-_DEG_T = max(len(c) for e in _T.COLLISION.values() for (_, _, c) in e)
 _P = np.array(_T.P)
 _R0 = np.array(_T.R0)
 _R1 = np.array(_T.R1)
-_Q = np.array(_T.Q)
+_Q = {(i, j): _T.Q[i][j] for i in range(N_MAX) for j in range(N_MAX)}
 
 
-def _dense(i, j):
-    K = np.zeros((2, _DEG_A, _DEG_T))
-    for r, k, coeffs in _T.COLLISION[(i, j)]:
-        K[r, k, :len(coeffs)] = coeffs
-    return K
+# Every (entry, c2 power r, a power k) row of the tables, as one matrix over the τ powers:
+# the τ part of all entries is then a single BLAS product, the a and c2 powers a gather,
+# and each entry a contiguous run of rows (summed with reduceat).
+_ROWS = {}          # (i, j) -> (first row, one past the last)
+_RK = []
+_COEF = []
+for _i in range(N_MAX):
+    for _j in range(N_MAX):
+        _first = len(_RK)
+        for _r, _k, _c in _T.COLLISION[(_i, _j)]:
+            _RK.append((_r, _k))
+            _COEF.append(list(_c))
+        _ROWS[(_i, _j)] = (_first, len(_RK))
+_DEG_T = max(len(c) for c in _COEF)
+_KT = np.zeros((len(_COEF), _DEG_T))
+for _n, _c in enumerate(_COEF):
+    _KT[_n, :len(_c)] = _c
+_KT_ABS = np.abs(_KT)
+_R_OF = np.array([rk[0] for rk in _RK])
+_K_OF = np.array([rk[1] for rk in _RK])
+_DEG_A = int(_K_OF.max()) + 1
 
 
-_K = np.array([[_dense(i, j) for j in range(N_MAX)] for i in range(N_MAX)])   # (N, N, 2, A, T)
-_KABS = np.abs(_K)
-
-
-def collision_entries(pairs, tau, om, a, c2, chunk=4096):
+def collision_entries(pairs, tau, om, a, c2, chunk=2048):
     """C_ij (units ν0, without χ12 (σ12/σ2)²) at the points, for the (i, j) in `pairs`.
 
     tau = θ/(1+θ) and om = 1/(1+θ) = 1 − τ are passed separately (1 − τ would cancel for
     heavy impurities).  Returns (values, rounding bound), both of shape (points, len(pairs)).
     """
     pairs = list(pairs)
-    I = np.array([p[0] for p in pairs])
-    J = np.array([p[1] for p in pairs])
-    K = _K[I, J].reshape(len(pairs), 2, _DEG_A, _DEG_T)
-    Ka = _KABS[I, J]
+    rows = np.concatenate([np.arange(*_ROWS[p]) for p in pairs])
+    starts = np.cumsum([0] + [_ROWS[p][1] - _ROWS[p][0] for p in pairs])[:-1]
+    KT, KA = _KT[rows].T, _KT_ABS[rows].T
+    k_of = _K_OF[rows]
+    odd = np.nonzero(_R_OF[rows] == 1)[0]         # the rows carrying one power of c2
+    q = np.array([_Q[p] for p in pairs])
     n = tau.size
     val = np.empty((n, len(pairs)))
     bound = np.empty((n, len(pairs)))
@@ -56,13 +68,16 @@ def collision_entries(pairs, tau, om, a, c2, chunk=4096):
         t, w, x, c = tau[sl], om[sl], a[sl], c2[sl]
         tp = t[:, None] ** np.arange(_DEG_T)
         ap = x[:, None] ** np.arange(_DEG_A)
-        cp = np.stack([np.ones_like(c), c], axis=1)
-        for out, KK, cc in ((val, K, cp), (bound, Ka, np.abs(cp))):
-            inner = np.einsum("np,erkp->nerk", tp, KK, optimize=True)
-            out[sl] = np.einsum("nerk,nk,nr->ne", inner, ap, cc, optimize=True)
-        scale = _PREF / np.sqrt(t)[:, None] * w[:, None] ** _Q[I, J][None, :]
-        val[sl] *= scale
-        bound[sl] *= 2 * _EPS * np.abs(scale)
+        weight = ap[:, k_of]                      # a > 0: only the c2 factor has a sign
+        scale = _PREF / np.sqrt(t)[:, None] * w[:, None] ** q[None, :]
+        y = tp @ KT
+        y *= weight
+        y[:, odd] *= c[:, None]
+        val[sl] = np.add.reduceat(y, starts, axis=1) * scale
+        y = tp @ KA
+        y *= weight
+        y[:, odd] *= np.abs(c)[:, None]
+        bound[sl] = np.add.reduceat(y, starts, axis=1) * (2 * _EPS * scale)
     return val, bound
 
 
