@@ -31,7 +31,7 @@ NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-60, �
 NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
 POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
 NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
-DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0: the second Sonine system has no physical solution
+DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0 (order N: of the k×k system at some k ≤ N): no physical solution
 D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
 SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
@@ -43,8 +43,9 @@ REASONS = {
     NOT_CONVERGED: "gamma iteration did not converge",
     POLE: "the sign change of zeta1 - zeta2 is a pole of c1 (c10), not a root: no physical gamma",
     NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0: no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
-    DET_NONPOSITIVE: "determinant of the 2x2 Sonine system (a11) <= 0: no physical second-order solution",
-    D_NONPOSITIVE: "Sonine approximation gives D <= 0",
+    DET_NONPOSITIVE: "determinant of the Sonine system ((a11) for order 2; for order N at some order <= N) "
+                     "<= 0: no physical solution",
+    D_NONPOSITIVE: "Sonine approximation gives D <= 0 (order N: at some order <= N)",
     FLOAT_LOSS: "estimated float64 rounding error of D[N] exceeds float_rtol (cancellation at high order)",
     SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
@@ -58,7 +59,9 @@ class Result:
     """value: the requested quantity (NaN where status != OK); status: codes above.
 
     For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
-    `rounding` the estimated relative float64 rounding error of D (None otherwise)."""
+    `rounding` the estimated relative float64 rounding error of D, `correction` the size of
+    the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
+    a fixed order N does not promise convergence — "auto" does (None otherwise)."""
     value: np.ndarray
     status: np.ndarray
     gamma: np.ndarray
@@ -67,6 +70,7 @@ class Result:
     zeta_star: np.ndarray
     order: object = None
     rounding: object = None
+    correction: object = None
 
     @property
     def reasons(self):
@@ -264,24 +268,29 @@ def _order(order):
     return int(order)
 
 
-def _flag_galerkin(status, idx, d, m00, sign, err, float_rtol):
-    """Per-point statuses of one order of the N×N system, on the points idx."""
-    st = status[idx]
-    st[(st == OK) & ~(m00 > 0)] = NO_CE_SOLUTION
-    st[(st == OK) & ~(sign > 0)] = DET_NONPOSITIVE
-    st[(st == OK) & ~(d > 0)] = D_NONPOSITIVE
-    st[(st == OK) & ~(err <= float_rtol)] = FLOAT_LOSS
-    status[idx] = st
+def _galerkin_codes(d, m00, sign, err, float_rtol):
+    """Status of one order of the N×N system per point (float_rtol=None: structure only)."""
+    code = np.full(d.shape, OK, dtype=np.int8)
+    code[~(m00 > 0)] = NO_CE_SOLUTION
+    code[(code == OK) & ~(sign > 0)] = DET_NONPOSITIVE
+    code[(code == OK) & ~(d > 0)] = D_NONPOSITIVE
+    if float_rtol is not None:
+        code[(code == OK) & ~(err <= float_rtol)] = FLOAT_LOSS
+    return code
 
 
 def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     """D*[N] from the N×N system (generated/galerkin.py), or the auto order.
 
-    Both walk N = 1, 2, … (one new row and column per order), so the size of each
-    correction |D[k] − D[k−1]| is known.  At strong dissipation the sequence is asymptotic,
+    Both walk N = 1, 2, … (one new row and column per order), so every lower order is
+    checked too: D[N] counts only if every D[k], k ≤ N, is a physical solution (heavy
+    impurities at strong dissipation have det ≤ 0 up to some order and then 'recover' with
+    values that jump by tens of per cent — not an approximation of D).  The corrections
+    |D[k] − D[k−1]| are known as well.  At strong dissipation the sequence is asymptotic,
     not convergent (its corrections shrink, then grow again — checked against mpmath in
-    tests/test_galerkin.py); where the last correction exceeds DIVERGENCE_FACTOR × the
-    smallest one before it, D[N] is no longer an approximation of D: SERIES_DIVERGING.
+    tests/test_galerkin.py): SERIES_DIVERGING where, above rounding, the last correction
+    exceeds DIVERGENCE_FACTOR × the smallest earlier one, or the corrections of both
+    parities grow (|Δ_N| > |Δ_{N−2}| and |Δ_{N−1}| > |Δ_{N−3}|: a growing even/odd oscillation).
     """
     status = status.copy()
     n = theta.size
@@ -291,6 +300,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     th = np.where(status == OK, theta, 1.0)
     used = np.zeros(n, dtype=np.int16)
     rounding = np.full(n, np.nan)
+    correction = np.full(n, np.nan)
     d = np.full(n, np.nan)
     auto = order == "auto"
     if auto:
@@ -299,45 +309,61 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
     prev = np.full(n, np.nan)
     prev_err = np.full(n, np.nan)
-    smallest = np.full(n, np.inf)          # smallest relative correction seen so far
+    smallest = np.full(n, np.inf)          # smallest significant relative correction so far
+    hist = np.full((n, 3), np.nan)         # the last three corrections Δ_{N−1}, Δ_{N−2}, Δ_{N−3}
+    lower = np.full(n, OK, dtype=np.int8)  # first structural failure at an order below N
     active = good
     last = N_MAX if auto else order
     for N in range(1, last + 1):
         if not active.size:
             break
         dN, m00, sign, err = inc.order(N, active)
-        step = np.abs(dN - prev[active]) / np.abs(dN) if N > 1 else np.full(active.size, np.inf)
-        # Only corrections above rounding count: a converged series has noise-level steps.
-        significant = step > 2 * (err + prev_err[active]) + 64 * _EPS if N > 1 else False
-        diverging = significant & (step > DIVERGENCE_FACTOR * smallest[active])
+        if N > 1:
+            step = np.abs(dN - prev[active]) / np.abs(dN)
+            significant = step > 2 * (err + prev_err[active]) + 64 * _EPS
+        else:
+            step = np.full(active.size, np.inf)
+            significant = np.zeros(active.size, dtype=bool)
+        h = hist[active]
+        with np.errstate(invalid="ignore"):
+            oscillating = (step > h[:, 1]) & (h[:, 0] > h[:, 2])
+        diverging = significant & ((step > DIVERGENCE_FACTOR * smallest[active]) | oscillating)
         if auto or N == last:
-            _flag_galerkin(status, active, dN, m00, sign, err, float_rtol)
-            st = status[active]
-            st[(st == OK) & diverging] = SERIES_DIVERGING
-            status[active] = st
-        alive = status[active] == OK
+            code = _galerkin_codes(dN, m00, sign, err, float_rtol)
+            code[(code == OK) & (lower[active] != OK)] = lower[active][(code == OK) & (lower[active] != OK)]
+            code[(code == OK) & diverging] = SERIES_DIVERGING
+            status[active] = code
+        else:
+            code = _galerkin_codes(dN, m00, sign, err, None)
+            first = (lower[active] == OK) & (code != OK)
+            lower[active[first]] = code[first]
+            code = np.full(active.size, OK, dtype=np.int8)
+        alive = code == OK
         conv = np.zeros(active.size, dtype=bool)
         if auto and N > 1:
             conv = alive & (step <= rtol)
             done = active[conv]
             d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
+            correction[done] = step[conv]
         if auto or N == last:
             used[active[~alive]] = N
         if N == last and not auto:
             d[active], rounding[active], used[active] = dN, err, N
+            correction[active] = step if N > 1 else np.nan
         if N > 1:
             smallest[active] = np.minimum(smallest[active], np.where(significant, step, np.inf))
+            hist[active] = np.column_stack([np.where(significant, step, np.nan), h[:, 0], h[:, 1]])
         prev[active], prev_err[active] = dN, err
         active = active[alive & ~conv]
     if auto:
         status[active] = SERIES_NOT_CONVERGED
         used[active] = N_MAX
     d = np.where(status == OK, d, np.nan)
-    return d, status, used, rounding
+    return d, status, used, rounding, correction
 
 
 def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
-              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-8):
+              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6):
     """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
 
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
@@ -347,9 +373,11 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     > 2 × the smallest earlier correction): at strong dissipation the series is asymptotic.
     The "auto" test uses the last correction as the error; where corrections shrink slowly
     (light impurities) the true truncation error is several times rtol.
-    On the N×N path, FLOAT_LOSS marks elements whose estimated float64 rounding exceeds
-    float_rtol (for "auto": max(float_rtol, rtol/10)); `full_output=True` gives the order
-    used and the rounding estimate.
+    On the N×N path every order k ≤ N must have a physical solution (else DET_NONPOSITIVE,
+    NO_CE_SOLUTION or D_NONPOSITIVE), and FLOAT_LOSS marks elements whose estimated float64
+    rounding (a bound, typically 50-100× the actual error) exceeds float_rtol (for "auto":
+    max(float_rtol, rtol/10)); `full_output=True` gives the order used,
+    the estimate and the last correction (a fixed order N does not promise convergence).
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
     """
@@ -363,14 +391,15 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     if order in (1, 2):
         d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
     else:
-        d, status, used, rounding = _dstar_galerkin(order, theta, c1, c2, zeta, status, pack,
-                                                    rtol, float_rtol)
+        d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,
+                                                                pack, rtol, float_rtol)
     if not full_output:
         return _out(d.reshape(shape), scalar)
     res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)
     if used is not None:
         res.order = _out(used.reshape(shape), scalar)
         res.rounding = _out(rounding.reshape(shape), scalar)
+        res.correction = _out(correction.reshape(shape), scalar)
     return res
 
 

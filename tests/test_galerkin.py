@@ -304,12 +304,12 @@ def test_pinned_series_not_converged():
 
 
 def test_pinned_float_loss():
-    """μ = 1/8, ω = 1/2 at N = 10: the rounding estimate exceeds the default float_rtol =
-    1e-8, so the element is NaN with FLOAT_LOSS; a looser float_rtol returns the value,
-    which then agrees with mpmath within the estimate."""
-    res = g.diffusion(1.0, 0.125, 0.5, order=10, full_output=True)
+    """μ = 1/8, ω = 1/2 at N = 10: the rounding estimate exceeds float_rtol = 1e-8, so the
+    element is NaN with FLOAT_LOSS; the default float_rtol (1e-6) returns the value, which
+    then agrees with mpmath within the estimate."""
+    res = g.diffusion(1.0, 0.125, 0.5, order=10, float_rtol=1e-8, full_output=True)
     assert res.status == g.FLOAT_LOSS and np.isnan(res.value) and res.rounding > 1e-8
-    loose = g.diffusion(1.0, 0.125, 0.5, order=10, float_rtol=1e-6, full_output=True)
+    loose = g.diffusion(1.0, 0.125, 0.5, order=10, full_output=True)
     assert loose.status == g.OK
     mu = 0.125
     ref = float(_mp_dstar(10, mu, 2 / (1 + mu), 0.0, 0.0, 0.0, 0.75**2))
@@ -417,3 +417,33 @@ def test_gamma_solve_failure_reaches_the_nxn_path():
     r = g.diffusion(0.5, 1e30, 1.0, order=6, full_output=True)
     t = g.temperature_ratio(0.5, 1e30, 1.0, full_output=True)
     assert t.status != g.OK and r.status == t.status and np.isnan(r.value)
+
+
+def test_lower_order_failure_flags_order_n():
+    """μ = 1000, α = 0.7 (heavy impurity, strong dissipation): orders 2-6 have det ≤ 0 and
+    orders 7-10 'recover' with values 10-50 % apart; D[10] is flagged, not returned."""
+    r = g.diffusion(0.7, 1000.0, 1.0, order=10, full_output=True)
+    assert r.status == g.DET_NONPOSITIVE and np.isnan(r.value)
+    x = g.temperature_ratio(0.7, 1000.0, 1.0, full_output=True)
+    th, a = 1000.0 / x.gamma, 1.7 / 1001.0
+    seq = [GA.solve(N, *(np.array([v]) for v in (th, a, x.c1, x.c2, x.zeta_star, 1.0))) for N in range(1, 11)]
+    assert any(s[2][0] <= 0 for s in seq[1:6])           # det sign of orders 2..6
+    assert abs(seq[8][0][0] / seq[9][0][0] - 1) > 0.05    # and the 'recovered' orders jump
+
+
+def test_growing_oscillation_is_diverging():
+    """Self-diffusion at α = 0.5: the even/odd corrections both grow from N ≈ 8 (mpmath
+    agrees, test above for μ = 2): D[10] is SERIES_DIVERGING, D[6] is not."""
+    assert g.diffusion(0.5, 1.0, 1.0, order=10, full_output=True).status == g.SERIES_DIVERGING
+    assert g.diffusion(0.5, 1.0, 1.0, order=6, full_output=True).status == g.OK
+
+
+def test_correction_reports_the_last_step():
+    """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
+    hide), and for auto the step that met rtol."""
+    r = g.diffusion(0.2, 6.8, 1.0, order=10, full_output=True)
+    d9 = g.diffusion(0.2, 6.8, 1.0, order=9)
+    assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
+    a = g.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    nxt = g.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
+    assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.correction <= 1e-6
