@@ -612,38 +612,86 @@ BAD = [
     ("mu", dict(mu=0.0)), ("mu", dict(mu=-1.0)), ("mu", dict(mu=float("nan"))),
     ("omega", dict(omega=0.0)), ("omega", dict(omega=-2.0)),
     ("phi", dict(phi=-0.1)), ("phi", dict(phi=0.5)), ("phi", dict(phi=float("inf"))),
+]
+# Not a real number at all: TypeError naming the argument (numeric strings and bools are not
+# silently converted: "0.5" -> 0.5 and True -> 1.0 would be accepted by np.asarray(x, float)).
+BAD_TYPE = [
     ("alpha", dict(alpha="abc")), ("mu", dict(mu="heavy")), ("omega", dict(omega=["x", 1.0])),
-    ("alpha", dict(alpha=None)),
+    ("alpha", dict(alpha=None)), ("alpha", dict(alpha="0.5")), ("mu", dict(mu="2")),
+    ("omega", dict(omega=b"1.0")), ("alpha", dict(alpha=True)), ("mu", dict(mu=np.True_)),
+    ("alpha", dict(alpha=[True, 0.5])), ("omega", dict(omega=np.array([1.0, 2.0]) > 1.5)),
+    ("mu", dict(mu=2.0 + 0j)), ("alpha22", dict(alpha22="0.9")), ("alpha22", dict(alpha22=True)),
+    ("phi", dict(phi="0.1")), ("phi", dict(phi=False)), ("omega", dict(omega=np.array(["1.0"]))),
 ]
 GOOD = dict(alpha=0.7, mu=2.0, omega=1.0)
+ENTRY_POINTS = ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_star", "Lambda"]
 
 
-@pytest.mark.parametrize("fn", ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_star", "Lambda"])
+def _call(fn, kw):
+    kw = dict(kw)
+    pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
+    return getattr(g, fn)(*pos, **kw)
+
+
+@pytest.mark.parametrize("fn", ENTRY_POINTS)
 @pytest.mark.parametrize("arg,bad", BAD, ids=[f"{a}={list(b.values())[0]!r}" for a, b in BAD])
 def test_bad_input_raises_value_error_naming_the_argument(fn, arg, bad):
-    kw = dict(GOOD, **bad)
-    pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
     with pytest.raises(ValueError, match=rf"\b{arg}\b"):
-        getattr(g, fn)(*pos, **kw)
+        _call(fn, dict(GOOD, **bad))
+
+
+@pytest.mark.parametrize("fn", ENTRY_POINTS)
+@pytest.mark.parametrize("arg,bad", BAD_TYPE, ids=[f"{a}={list(b.values())[0]!r}" for a, b in BAD_TYPE])
+def test_non_numbers_raise_type_error_naming_the_argument(fn, arg, bad):
+    with pytest.raises(TypeError, match=rf"\b{arg}\b"):
+        _call(fn, dict(GOOD, **bad))
+
+
+def test_numbers_of_every_real_kind_are_accepted():
+    """ints, numpy ints and floats, lists and 0-d arrays are real numbers: same value as floats."""
+    ref = g.diffusion(0.5, 2.0, 1.0)
+    for args in [(0.5, 2, 1), (np.float32(0.5), np.int64(2), np.uint8(1)), ([0.5], [2.0], (1.0,)),
+                 (np.array(0.5), np.array(2), 1.0)]:
+        assert np.all(g.diffusion(*args) == ref), args
 
 
 @pytest.mark.parametrize("call,arg", [
     (lambda: g.diffusion(0.7, 2.0, 1.0, order=3), "order"),
     (lambda: g.diffusion(0.7, 2.0, 1.0, order=0), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=True), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=2.0), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order="2"), "order"),
+    (lambda: g.Lambda(0.7, 2.0, 1.0, order=1), "order"),
+    (lambda: g.Lambda(0.7, 2.0, 1.0, order=3), "order"),
     (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=3), "order"),
     (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
     (lambda: g.c2(0.0), "alpha22"),
-    (lambda: g.c2("x"), "alpha22"),
     (lambda: g.zeta_star(0.0), "alpha22"),
     (lambda: g.zeta_star(0.5, phi=0.5), "phi"),
     (lambda: g.D0_1(0.0, 1.0), "mu"),
     (lambda: g.D0_1(1.0, -1.0), "omega"),
     (lambda: g.D0_2(-1.0, 1.0), "mu"),
-    (lambda: g.D0_2(1.0, "wide"), "omega"),
 ])
 def test_bad_input_other_entry_points(call, arg):
     with pytest.raises(ValueError, match=rf"\b{arg}\b"):
         call()
+
+
+@pytest.mark.parametrize("call,arg", [
+    (lambda: g.c2("x"), "alpha22"), (lambda: g.c2(True), "alpha22"), (lambda: g.c2("0.5"), "alpha22"),
+    (lambda: g.zeta_star("0.5"), "alpha22"), (lambda: g.zeta_star(0.5, phi="0"), "phi"),
+    (lambda: g.D0_1("1", 1.0), "mu"), (lambda: g.D0_1(1.0, True), "omega"),
+    (lambda: g.D0_2(1.0, "wide"), "omega"),
+])
+def test_non_numbers_other_entry_points(call, arg):
+    with pytest.raises(TypeError, match=rf"\b{arg}\b"):
+        call()
+
+
+def test_lambda_with_order_two_is_the_default():
+    assert g.Lambda(0.7, 2.0, 1.0, order=2) == g.Lambda(0.7, 2.0, 1.0)
+    with pytest.raises(TypeError, match="full_output"):
+        g.Lambda(0.7, 2.0, 1.0, full_output=True)
 
 
 # --- 5. import isolation ----------------------------------------------------------------------

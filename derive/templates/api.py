@@ -58,14 +58,39 @@ class Result:
 
 # --- input ---------------------------------------------------------------------------------
 
+def _type_error(name, x):
+    return TypeError(f"{name} must be a real number or an array of real numbers (not a string, "
+                     f"bool, complex or None), got {x!r}")
+
+
 def _array(name, x):
+    """x as a float array; TypeError naming the argument for strings, bools, complex, None,
+    objects (a numeric string such as "0.5" is not silently converted), ValueError for NaN/inf."""
+    if isinstance(x, (str, bytes, bool, np.bool_)) or x is None:
+        raise _type_error(name, x)
+    if isinstance(x, (list, tuple)):
+        try:
+            items = np.asarray(x, dtype=object).ravel()
+        except ValueError:                     # ragged nesting
+            raise _type_error(name, x) from None
+        if any(isinstance(v, (str, bytes, bool, np.bool_)) or v is None for v in items):
+            raise _type_error(name, x)
     try:
-        a = np.asarray(x, dtype=float)
+        a0 = np.asarray(x)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number or array, got {x!r}") from None
+        raise _type_error(name, x) from None
+    if a0.dtype.kind not in "iuf":
+        raise _type_error(name, x)
+    a = a0.astype(float, copy=False)
     if not np.all(np.isfinite(a)):
         raise ValueError(f"{name} must be finite (got NaN or inf)")
     return a
+
+
+def _order(order):
+    if isinstance(order, (bool, np.bool_)) or not isinstance(order, (int, np.integer)) or order not in (1, 2):
+        raise ValueError(f"order must be 1 or 2 (the Sonine approximation of (3.20), (3.19)), got {order!r}")
+    return int(order)
 
 
 def _restitution(name, x):
@@ -244,8 +269,7 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
     """
-    if order not in (1, 2):
-        raise ValueError(f"order must be 1 or 2, got {order!r}")
+    order = _order(order)
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
                                                           sonine_corrections, equipartition)
@@ -324,7 +348,15 @@ def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True)
             for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
 
 
-def Lambda(alpha, mu, omega, **options):
-    """Λ = D[2]/D[1] of (3.19)."""
+def Lambda(alpha, mu, omega, *, order=2, **options):
+    """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first.
+
+    order names the numerator's approximation and can only be 2 (Λ is defined as D[2]/D[1];
+    order=1 would be D[1]/D[1]): any other value raises ValueError.  options: those of
+    `diffusion` (alpha22, phi, sonine_corrections, equipartition)."""
+    if _order(order) != 2:
+        raise ValueError(f"order: Lambda = D[2]/D[1] of (3.19) is defined for order=2 only, got {order!r}")
+    if "full_output" in options:
+        raise TypeError("Lambda takes no full_output argument: use diffusion(..., full_output=True)")
     return (diffusion(alpha, mu, omega, order=2, **options)
             / diffusion(alpha, mu, omega, order=1, **options))
