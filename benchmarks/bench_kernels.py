@@ -8,8 +8,9 @@ log-uniform in [0.1, 10], alpha22 = alpha, phi = 0), measured side by side in on
   (a) generated.temperature_ratio                      γ only (safeguarded Newton on (c11))
   (b) generated.diffusion(order=2)                     γ solve + ν's + D*[2]
   (c) the same two calls with every kernel of generated._kernels replaced by
-      sympy.lambdify(k.args, k.exprs, modules="numpy", cse=False) of the same SymPy
-      expressions (derive.codegen.kernels()), i.e. the same algorithm without the emitted CSE
+      sympy.lambdify(k.args, k.ref, modules="numpy", cse=False) of the derived SymPy
+      expressions (derive.codegen.kernels(): Kernel.ref, what the tests compare with), i.e. the
+      same algorithm without the emitted rearrangement (c1, ζ1 in B = μ21(1+α)(1+θ) − 2) and CSE
   (d) the same two calls with the kernels replaced by a direct NumPy transcription of the
       paper's printed closed forms (derive/paper.py, lambdified without CSE): λ10..λ12 (c2)-(c4),
       Ω10..Ω12 (c7)-(c9), c1 of (c10), c2 of (2.15), ζ* of (2.15bis), ν_a..ν_d of (b1), (b12), (b2),
@@ -75,27 +76,30 @@ def _wrap(f, n_out):
 
 
 def lambdified_kernels():
-    """(c): every kernel as sympy.lambdify(..., modules="numpy", cse=False) of its exprs."""
+    """(c): every kernel as sympy.lambdify(..., modules="numpy", cse=False) of its derived form."""
     import sympy as sp
     from derive.codegen import kernels
     out = {}
     for k in kernels():
-        exprs = list(k.exprs)
+        exprs = list(k.ref)                    # the derived expressions (no emitted rearrangement)
         f = sp.lambdify(k.args, exprs[0] if len(exprs) == 1 else exprs, modules="numpy", cse=False)
         out[k.name] = _wrap(f, len(exprs))
     return out
 
 
 def printed_kernels():
-    """(d): the kernels the γ solve and D*[2] use, from the paper's printed forms."""
+    """(d): the kernels the γ solve and D*[2] use, from the paper's printed forms.
+
+    The printed forms are written in μ12, μ21: each transcribed kernel takes the API's
+    arguments (θ, μ, α, ...), forms μ12 = μ/(1+μ), μ21 = 1/(1+μ) once and calls the lambdified
+    printed expression of (θ, μ12, μ21, α, ...)."""
     import sympy as sp
     from derive import paper as P
     from derive import symbols as S
-    th, m21, al, a22, c1, c2, s12 = S.theta, S.mu21, S.alpha, S.alpha22, S.c1, S.c2, S.s12
-    to_mu21 = lambda e: sp.sympify(e).xreplace({S.mu12: 1 - m21})
-    lam = lambda e, args: sp.lambdify(args, to_mu21(e), modules="numpy", cse=False)
-    A3 = (th, m21, al)
-    A4 = (th, m21, al, c2)
+    th, m12, m21, al, a22, c1, c2, s12 = S.theta, S.mu12, S.mu21, S.alpha, S.alpha22, S.c1, S.c2, S.s12
+    lam = lambda e, args: sp.lambdify(args, sp.sympify(e), modules="numpy", cse=False)
+    A3 = (th, m12, m21, al)
+    A4 = (th, m12, m21, al, c2)
     l10, l11, l12 = P.lambda10(), P.lambda11(), P.lambda12()
     c1p = P.c1_printed()
     num_c1, den_c1 = sp.fraction(c1p)
@@ -106,29 +110,33 @@ def printed_kernels():
     f_den = lam(den_c1, A3)
     f_c2 = lam(P.c2_printed(), (a22,))
     f_z = lam(P.zeta2_printed(), (a22, c2))
-    A5 = (th, m21, al, c2, s12)
+    A5 = (th, m12, m21, al, c2, s12)
     f_nu = [lam(x, A5) for x in (P.nu_a(), P.nu_b(), P.nu_c(), P.nu_d())]
-    f_nu0 = [lam(x.subs(c2, 0), (th, m21, al, s12)) for x in (P.nu_a(), P.nu_b(), P.nu_c(), P.nu_d())]
+    f_nu0 = [lam(x.subs(c2, 0), (th, m12, m21, al, s12)) for x in (P.nu_a(), P.nu_b(), P.nu_c(), P.nu_d())]
 
-    def zeta1_hcs(theta, mu21, alpha, c2_):
-        c = f_c1(theta, mu21, alpha, c2_)
-        dc = f_dc1(theta, mu21, alpha, c2_)
-        a, b, d = f_l10(theta, mu21, alpha), f_l11(theta, mu21, alpha), f_l12(theta, mu21, alpha)
+    def masses(mu):
+        return mu / (1 + mu), 1 / (1 + mu)
+
+    def zeta1_hcs(theta, mu, alpha, c2_):
+        x, y = masses(mu)
+        c = f_c1(theta, x, y, alpha, c2_)
+        dc = f_dc1(theta, x, y, alpha, c2_)
+        a, b, d = f_l10(theta, x, y, alpha), f_l11(theta, x, y, alpha), f_l12(theta, x, y, alpha)
         z = a + b * c + d * c2_
-        dz = f_dl10(theta, mu21, alpha) + f_dl11(theta, mu21, alpha) * c + b * dc \
-            + f_dl12(theta, mu21, alpha) * c2_
+        dz = f_dl10(theta, x, y, alpha) + f_dl11(theta, x, y, alpha) * c + b * dc \
+            + f_dl12(theta, x, y, alpha) * c2_
         return z, dz
 
     return {
         "c2_hcs": f_c2,
         "zeta_star_dilute": f_z,
-        "c1_hcs": f_c1,
-        "c1_denominator": f_den,
+        "c1_hcs": lambda t, m, a, c: f_c1(t, *masses(m), a, c),
+        "c1_denominator": lambda t, m, a: f_den(t, *masses(m), a),
         "zeta1_hcs": zeta1_hcs,
-        "zeta1_gaussian": lambda t, m, a: (f_l10(t, m, a), f_dl10(t, m, a)),
-        "nu_star": lambda *x: tuple(f(*x) for f in f_nu),
-        "nu_a_star": f_nu[0],
-        "nu_star_gaussian": lambda *x: tuple(f(*x) for f in f_nu0),
+        "zeta1_gaussian": lambda t, m, a: (f_l10(t, *masses(m), a), f_dl10(t, *masses(m), a)),
+        "nu_star": lambda t, m, a, c, s: tuple(f(t, *masses(m), a, c, s) for f in f_nu),
+        "nu_a_star": lambda t, m, a, c, s: f_nu[0](t, *masses(m), a, c, s),
+        "nu_star_gaussian": lambda t, m, a, s: tuple(f(t, *masses(m), a, s) for f in f_nu0),
     }
 
 
@@ -138,17 +146,17 @@ def mpmath_pipeline(dps=30):
     import sympy as sp
     from derive.codegen import kernels
     ks = {k.name: k for k in kernels()}
-    F = {n: sp.lambdify(k.args, list(k.exprs), modules="mpmath", cse=True) for n, k in ks.items()
+    F = {n: sp.lambdify(k.args, list(k.ref), modules="mpmath", cse=True) for n, k in ks.items()
          if n in ("c2_hcs", "zeta_star_dilute", "zeta1_hcs", "c1_hcs", "nu_star", "dstar_second", "chi12")}
 
     def one(alpha, mu, omega):
         with mp.workdps(dps):
             al, m, om = mp.mpf(alpha), mp.mpf(mu), mp.mpf(omega)
-            m21, s12 = 1 / (1 + m), (1 + om) / 2
+            s12 = (1 + om) / 2
             c2 = F["c2_hcs"](al)[0]
             z = F["zeta_star_dilute"](al, c2)[0]
             target = z / s12**2
-            r = lambda th: F["zeta1_hcs"](th, m21, al, c2)[0] - target
+            r = lambda th: F["zeta1_hcs"](th, m, al, c2)[0] - target
             lo, hi = m / 4, m * 4
             for _ in range(20):
                 if r(lo) > 0 and r(hi) < 0:
@@ -158,8 +166,8 @@ def mpmath_pipeline(dps=30):
                 return mp.nan, mp.nan
             th = mp.findroot(r, (lo, hi), solver="anderson")
             gamma = m / th
-            c1 = F["c1_hcs"](th, m21, al, c2)[0]
-            na, nb, nc, nd = F["nu_star"](th, m21, al, c2, s12)
+            c1 = F["c1_hcs"](th, m, al, c2)[0]
+            na, nb, nc, nd = F["nu_star"](th, m, al, c2, s12)
             d = F["dstar_second"](na, nb, nc, nd, z, th, gamma, c1)[0]
             return gamma, d
     return one

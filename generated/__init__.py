@@ -24,7 +24,7 @@ import numpy as np
 from . import _kernels as kernels
 
 OK = 0
-NO_ROOT = 1            # no sign change of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
+NO_ROOT = 1            # no root of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
 NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
 POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
 NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
@@ -40,6 +40,7 @@ REASONS = {
     D_NONPOSITIVE: "Sonine approximation gives D <= 0",
 }
 _EPS = np.finfo(float).eps
+_SQRT_PI = np.sqrt(np.pi)
 
 
 @dataclass
@@ -138,59 +139,116 @@ def _gas(alpha22, phi, sonine):
     return c2, zeta
 
 
-def _zeta1(theta, mu21, alpha, c2, sonine):
+def _zeta1(theta, mu, alpha, c2, sonine):
     if sonine:
-        return kernels.zeta1_hcs(theta, mu21, alpha, c2)
-    return kernels.zeta1_gaussian(theta, mu21, alpha)
+        return kernels.zeta1_hcs(theta, mu, alpha, c2)
+    return kernels.zeta1_gaussian(theta, mu, alpha)
 
 
-def _solve_theta(mu, mu21, alpha, c2, target, sonine, maxiter=100):
-    """Root θ of ζ1(θ)/(n2σ12²v0) = target (c11), vectorized safeguarded Newton.
+_WINDOW = 4.0**60         # θ is sought in [μ/_WINDOW, μ·_WINDOW]: γ of heavy impurities grows like μ³
+_TOL = 4 * _EPS           # relative step (or bracket width) at which θ is converged
 
-    ζ1 − target is bracketed by expanding [μ/4, 4μ] geometrically, then Newton steps are
-    taken and replaced by bisection (geometric mean) whenever they leave the bracket.
+
+def _theta_guess(mu, alpha, target, steps=6):
+    """Starting value: the root θ of the Gaussian cooling condition λ10(θ) = target, (c2) with
+    c1 = c2 = 0.  With a = μ21(1+α), B = a(1+θ) − 2 and τ = 3 target/(4√π a), λ10 = target reads
+    B²(B + 2) = τ²(B + 2 − a), a cubic with one root in (a − 2, 0) (the sign change there);
+    a few safeguarded Newton steps from its small-τ root B ≈ −τ √((2 − a)/2) give it, and
+    θ = (B + 2 − a)/a.  (τ = 0, the elastic gas: B = 0 and θ = (1 − α + 2μ)/(1 + α), = μ at α = 1.)"""
+    a = (alpha + 1.0) / (mu + 1.0)
+    two_a = ((1.0 - alpha) + 2.0 * mu) / (mu + 1.0)           # 2 − a without cancellation
+    tau2 = (0.75 * target / (_SQRT_PI * a)) ** 2
+    lo, hi = -two_a, np.zeros_like(a)
+    b = np.maximum(-np.sqrt(tau2 * two_a * 0.5), 0.5 * lo)
+    for _ in range(steps):
+        p = b * b * (b + 2.0) - tau2 * (b + two_a)
+        dp = b * (3.0 * b + 4.0) - tau2
+        neg = p < 0                                             # p > 0 left of the root
+        hi = np.where(neg, b, hi)
+        lo = np.where(neg, lo, b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            nb = b - p / dp
+        b = np.where((nb > lo) & (nb < hi), nb, 0.5 * (lo + hi))
+    theta = (b + two_a) / a
+    return np.clip(theta, mu / _WINDOW, mu * _WINDOW)
+
+
+def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
+    """Root θ of ζ1(θ)/(n2σ12²v0) = target, the cooling condition (c11); vectorized.
+
+    Safeguarded Newton from the root of the Gaussian condition (`_theta_guess`; the exact root
+    in the elastic limit), on the points still active only (the state arrays are compacted as
+    points converge).  Every evaluation also narrows a bracket lo < θ* < hi (ζ1 − target > 0
+    to the left of the root, < 0 to the right; lo = 0, hi = inf while unknown).  A Newton step
+    that points away from the root, leaves the bracket or would change θ by more than a
+    factor 4 is replaced by a factor-4 step towards the root while one side of the bracket is
+    unknown (this is the bracket search), and by bisection (geometric mean) once both are known.
+    Converged: the Newton step is ≤ 4 eps θ (or its predicted successor is, from the quadratic
+    rate of the last two steps), or the bracket is that narrow, or the residual is exactly 0.
+    Status per point: NO_ROOT when the search leaves [μ 4^-60, μ 4^60] without a sign change,
+    POLE when the bracket closed on a sign change of c1's denominator (a pole, not a root),
+    NOT_CONVERGED after maxiter steps.
     """
     n = mu.size
-    lo, hi = mu / 4.0, mu * 4.0
-    f_lo = _zeta1(lo, mu21, alpha, c2, sonine)[0] - target
-    f_hi = _zeta1(hi, mu21, alpha, c2, sonine)[0] - target
-    status = np.full(n, OK, dtype=np.int8)
-    for _ in range(59):       # up to [μ·4^-60, μ·4^60]: γ of heavy impurities grows like μ³
-        grow_lo = ~(f_lo > 0)
-        grow_hi = ~(f_hi < 0)
-        if not (grow_lo.any() or grow_hi.any()):
-            break
-        lo = np.where(grow_lo, lo / 4.0, lo)
-        hi = np.where(grow_hi, hi * 4.0, hi)
-        f_lo = np.where(grow_lo, _zeta1(lo, mu21, alpha, c2, sonine)[0] - target, f_lo)
-        f_hi = np.where(grow_hi, _zeta1(hi, mu21, alpha, c2, sonine)[0] - target, f_hi)
-    bracketed = (f_lo > 0) & (f_hi < 0)
-    status[~bracketed] = NO_ROOT
-    theta = np.sqrt(lo * hi)
-    active = bracketed.copy()
+    theta = np.full(n, np.nan)
+    status = np.full(n, NOT_CONVERGED, dtype=np.int8)
+    idx = np.arange(n)
+    th = _theta_guess(mu, alpha, target)
+    m, al, cc, tg = mu, alpha, c2, target
+    lo, hi = np.zeros(n), np.full(n, np.inf)
+    tmin, tmax = mu / _WINDOW, mu * _WINDOW
+    last = np.full(n, np.inf)                 # |previous Newton step| / θ (inf: not a Newton step)
+    pole_lo, pole_hi, pole_idx = [], [], []
     for _ in range(maxiter):
-        if not active.any():
+        if idx.size == 0:
             break
-        idx = np.nonzero(active)[0]
-        th = theta[idx]
-        f, df = _zeta1(th, mu21[idx], alpha[idx], c2[idx], sonine)
-        f = f - target[idx]
-        # Keep the bracket: f > 0 to the left of the root.
-        lo[idx] = np.where(f > 0, th, lo[idx])
-        hi[idx] = np.where(f > 0, hi[idx], th)
-        with np.errstate(divide="ignore", invalid="ignore"):
+        f, df = _zeta1(th, m, al, cc, sonine)
+        f = f - tg
+        pos = f > 0
+        lo = np.where(pos, th, lo)
+        hi = np.where(f < 0, th, hi)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             newton = th - f / df
-        inside = np.isfinite(newton) & (newton > lo[idx]) & (newton < hi[idx])
-        new = np.where(inside, newton, np.sqrt(lo[idx] * hi[idx]))
-        done = (np.abs(new - th) <= 4 * _EPS * th) | (f == 0) | (hi[idx] - lo[idx] <= 4 * _EPS * th)
-        theta[idx] = np.where(f == 0, th, new)
-        active[idx[done]] = False
-    status[active] = NOT_CONVERGED
-    if sonine:
-        # A sign change across a pole of c1 is not a root.
-        d_lo = kernels.c1_denominator(lo, mu21, alpha)
-        d_hi = kernels.c1_denominator(hi, mu21, alpha)
-        status[(status == OK) & (np.sign(d_lo) != np.sign(d_hi))] = POLE
+            towards = np.where(pos, newton > th, newton < th)
+            inside = np.isfinite(newton) & towards & (newton > lo) & (newton < hi) \
+                & (newton >= 0.25 * th) & (newton <= 4.0 * th)
+            step = np.abs(newton - th) / th
+            # Quadratic convergence: the next step would be about step^3/last^2.
+            fast = inside & (step <= 1e-6) & (last < 1.0) & (step * step * step <= _TOL * last * last)
+            known = (lo > 0) & (hi < np.inf)
+            search = np.where(pos, 4.0 * th, 0.25 * th)
+            new = np.where(inside, newton, np.where(known, np.sqrt(lo * hi), search))
+        out_of_window = ~known & ((new < tmin) | (new > tmax))
+        new = np.clip(new, tmin, tmax)
+        zero = f == 0
+        done_newton = inside & ((step <= _TOL) | fast)
+        done_bracket = known & ~inside & (hi - lo <= _TOL * th)
+        # Out of the window: NO_ROOT once θ already sits on the window's edge.
+        no_root = out_of_window & ((th <= tmin) | (th >= tmax)) & ~zero
+        done = zero | done_newton | done_bracket | no_root
+        if done.any():
+            res = np.where(zero, th, np.where(done_newton, newton, np.where(pos, hi, lo)))
+            theta[idx[done]] = res[done]
+            status[idx[done]] = np.where(no_root[done], NO_ROOT, OK)
+            if sonine:
+                b = done_bracket & ~zero
+                pole_idx.append(idx[b])
+                pole_lo.append(lo[b])
+                pole_hi.append(hi[b])
+            keep = ~done
+            idx, th, m, al, cc, tg = idx[keep], new[keep], m[keep], al[keep], cc[keep], tg[keep]
+            lo, hi, tmin, tmax = lo[keep], hi[keep], tmin[keep], tmax[keep]
+            last = np.where(inside, step, np.inf)[keep]
+        else:
+            th = new
+            last = np.where(inside, step, np.inf)
+    if sonine and pole_idx:
+        # A bracket that closed on a sign change of c1's denominator is a pole, not a root.
+        i = np.concatenate(pole_idx)
+        l, h = np.concatenate(pole_lo), np.concatenate(pole_hi)
+        d_lo = kernels.c1_denominator(l, mu[i], alpha[i])
+        d_hi = kernels.c1_denominator(h, mu[i], alpha[i])
+        status[i[np.sign(d_lo) != np.sign(d_hi)]] = POLE
     theta[status != OK] = np.nan
     return theta, status
 
@@ -199,7 +257,6 @@ def _hcs(al, mu_, om, al22, ph, sonine, equipartition):
     """γ, θ, c1, c2, ζ* (with χ22) and the flags of the impurity HCS."""
     shape = al.shape
     al, mu_, om, al22, ph = (np.ravel(x) for x in (al, mu_, om, al22, ph))
-    mu21 = 1.0 / (1.0 + mu_)
     s12 = (1.0 + om) / 2.0
     c2, zeta = _gas(al22, ph, sonine)
     chi12 = kernels.chi12(ph, om)
@@ -208,10 +265,10 @@ def _hcs(al, mu_, om, al22, ph, sonine, equipartition):
         status = np.zeros(mu_.size, dtype=np.int8)
     else:
         target = zeta / (chi12 * s12**2)
-        theta, status = _solve_theta(mu_, mu21, al, c2, target, sonine)
-    c1 = kernels.c1_hcs(theta, mu21, al, c2) if sonine else np.zeros_like(theta)
+        theta, status = _solve_theta(mu_, al, c2, target, sonine)
+    c1 = kernels.c1_hcs(theta, mu_, al, c2) if sonine else np.zeros_like(theta)
     gamma = mu_ / theta
-    pack = dict(mu=mu_, mu21=mu21, s12=s12, alpha=al, chi12=chi12)
+    pack = dict(mu=mu_, s12=s12, alpha=al, chi12=chi12)
     return shape, gamma, theta, c1, c2, zeta, status, pack
 
 
@@ -236,19 +293,19 @@ def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
 # --- diffusion ------------------------------------------------------------------------------
 
 def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
-    th, mu21, al, s12, chi12 = theta, pack["mu21"], pack["alpha"], pack["s12"], pack["chi12"]
+    th, mu_, al, s12, chi12 = theta, pack["mu"], pack["alpha"], pack["s12"], pack["chi12"]
     status = status.copy()
     good = status == OK
     if order == 1:
-        na = chi12 * kernels.nu_a_star(th, mu21, al, c2, s12)
+        na = chi12 * kernels.nu_a_star(th, mu_, al, c2, s12)
         ce = na - zeta / 2
         status[good & ~(ce > 0)] = NO_CE_SOLUTION
         d = kernels.dstar_first(na, zeta, th)
     elif order == 2:
         if sonine:
-            nus = kernels.nu_star(th, mu21, al, c2, s12)
+            nus = kernels.nu_star(th, mu_, al, c2, s12)
         else:
-            nus = kernels.nu_star_gaussian(th, mu21, al, s12)
+            nus = kernels.nu_star_gaussian(th, mu_, al, s12)
         na, nb, nc, nd = (chi12 * x for x in nus)
         ce = na - zeta / 2
         status[good & ~(ce > 0)] = NO_CE_SOLUTION
@@ -342,9 +399,9 @@ def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True)
     shape, gamma, theta, c1_, c2_, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
                                                             sonine_corrections, False)
     if sonine_corrections:
-        nus = kernels.nu_star(theta, pack["mu21"], pack["alpha"], c2_, pack["s12"])
+        nus = kernels.nu_star(theta, pack["mu"], pack["alpha"], c2_, pack["s12"])
     else:
-        nus = kernels.nu_star_gaussian(theta, pack["mu21"], pack["alpha"], pack["s12"])
+        nus = kernels.nu_star_gaussian(theta, pack["mu"], pack["alpha"], pack["s12"])
     return {k: _out(np.reshape(pack["chi12"] * v, shape), scalar)
             for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
 

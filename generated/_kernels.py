@@ -2,7 +2,7 @@
 """Emitted NumPy kernels of the tracer-diffusion derivation (see derive/).
 
 Arguments broadcast like ufuncs.  Reduced units: rates over ν0 = n2 σ2² v0 (λ's over
-n2 σ12² v0), D* of (3.26).  theta = μ/γ, mu21 = 1/(1+μ), alpha = α12, s12 = σ12/σ2.
+n2 σ12² v0), D* of (3.26).  theta = μ/γ, mu = m1/m2, alpha = α12, s12 = σ12/σ2.
 """
 import numpy as np
 
@@ -18,330 +18,124 @@ def zeta_star_dilute(alpha22, c2):
     return -1/48*np.sqrt(2)*np.sqrt(np.pi)*(alpha22 - 1)*(alpha22 + 1)*(3*c2 + 32)
 
 
-def c1_hcs(theta, mu21, alpha, c2):
-    """Impurity Sonine coefficient c1, eq. (c10) (linear in c1, c2)."""
-    _t0 = 155*mu21
-    _t1 = mu21*theta
-    _t2 = 371*_t1
-    _t3 = mu21**2
-    _t4 = 120*_t3
-    _t5 = mu21**3
-    _t6 = 30*_t5
-    _t7 = theta**2
-    _t8 = _t3*alpha
-    _t9 = 90*_t5
-    _t10 = _t9*alpha
-    _t11 = _t7*mu21
-    _t12 = 228*_t11
-    _t13 = theta**3
-    _t14 = 28*_t13*mu21
-    _t15 = theta**4
-    _t16 = 40*_t15*mu21
-    _t17 = _t3*theta
-    _t18 = 336*_t17
-    _t19 = _t9*theta
-    _t20 = 270*_t5
-    _t21 = _t20*alpha
-    _t22 = alpha**2
-    _t23 = _t22*_t9
-    _t24 = alpha**3
-    _t25 = _t24*_t6
-    _t26 = _t3*_t7
-    _t27 = 312*_t26
-    _t28 = 96*_t13*_t3
-    _t29 = _t7*_t9
-    _t30 = _t20*_t22
-    _t31 = 144*mu21
-    _t32 = _t31*alpha
-    _t33 = 432*_t1
-    _t34 = 32*_t5
-    _t35 = 96*_t5
-    _t36 = _t35*alpha
-    _t37 = 432*_t11
-    _t38 = 160*_t5
-    _t39 = _t38*theta
-    _t40 = 480*_t5
-    _t41 = _t40*alpha
-    _t42 = _t22*_t35
-    _t43 = _t24*_t34
-    _t44 = 320*_t5
-    _t45 = _t44*_t7
-    _t46 = _t13*_t44
-    _t47 = _t15*_t38
-    _t48 = theta**5
-    _t49 = 960*_t5
-    _t50 = _t49*alpha
-    _t51 = _t22*_t40
-    _t52 = _t7*c2
-    _t53 = _t9*c2
-    _t54 = _t13*_t53
-    _t55 = _t15*_t53
-    _t56 = _t48*c2
-    _t57 = _t21*c2
-    _t58 = _t22*_t49
-    _t59 = _t30*c2
-    return (-_t10*_t52 - _t10*_t56 + 48*_t13*_t22*_t3*c2 + 512*_t13*_t22*_t3 + 96*_t13*_t3*alpha*c2 + 1024*_t13*_t3*alpha + 48*_t13*_t3*c2 + 512*_t13*_t3 - _t13*_t31 - _t13*_t32 - _t13*_t50 - _t13*_t57 - _t13*_t58 - _t13*_t59 + 9*_t13*alpha*c2*mu21 + 9*_t13*c2*mu21 + 24*_t15*_t22*_t3*c2 + 128*_t15*_t22*_t3 + 48*_t15*_t3*alpha*c2 + 256*_t15*_t3*alpha + 24*_t15*_t3*c2 + 128*_t15*_t3 - _t15*_t41 - _t15*_t51 - _t15*_t57 - _t15*_t59 + 24*_t22*_t3*_t7*c2 + 768*_t22*_t3*_t7 + 512*_t22*_t3*theta + 128*_t22*_t3 - _t23*_t52 - _t23*_t56 - _t24*_t39 - _t24*_t45 - _t24*_t46 - _t24*_t47 - _t24*_t54 - _t24*_t55 - _t25*_t52 - _t25*_t56 + 48*_t3*_t7*alpha*c2 + 1536*_t3*_t7*alpha + 24*_t3*_t7*c2 + 768*_t3*_t7 + 1024*_t3*alpha*theta + 256*_t3*alpha + 512*_t3*theta + 128*_t3 - _t31 - _t32 - _t33*alpha - _t33 - _t34*_t48 - _t34 - _t36*_t48 - _t36 - _t37*alpha - _t37 - _t39 - _t41*theta - _t42*_t48 - _t42 - _t43*_t48 - _t43 - _t45 - _t46 - _t47 - _t50*_t7 - _t51*theta - _t52*_t6 - _t54 - _t55 - _t56*_t6 - _t58*_t7 + 9*_t7*alpha*c2*mu21 + 9*_t7*c2*mu21 + 6*_t7*c2 + 32*_t7 + 64*theta + 32)/(_t0*alpha + _t0 + _t10*_t13 + _t10 + _t12*alpha + _t12 + _t13*_t23 + _t13*_t25 + _t13*_t6 - 192*_t13*_t8 - _t14*alpha - _t14 - _t16*alpha - _t16 - 672*_t17*alpha - _t18*_t22 - _t18 + _t19*_t24 + _t19 + _t2*alpha + _t2 + _t21*_t7 + _t21*theta - _t22*_t27 - _t22*_t28 - _t22*_t4 + _t23 + _t24*_t29 + _t25 - 624*_t26*alpha - _t27 - _t28 + _t29 + _t30*_t7 + _t30*theta - _t4 + _t6 - 88*_t7 - 240*_t8 - 152*theta - 70)
+def c1_hcs(theta, mu, alpha, c2):
+    """Impurity Sonine coefficient c1, eq. (c10) (linear in c1, c2), as −N/D with N, D
+    polynomials in θ and B = μ21(1+α)(1+θ) − 2 (computed without cancellation)."""
+    B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
+    return (-16*B*(theta + 1)**2*(B*(2*B + 4) + 1) - 3*c2*theta**2*(B*(B*(10*B + 52) + 85) + 40))/(B*(B*(30*B - 96*theta + 60) + theta*(theta*(12 - 40*theta) - 168) + 35) + theta*(theta*(-80*theta - 64) - 104))
 
 
-def c1_denominator(theta, mu21, alpha):
-    """Denominator of c1 in (c10): its zero is a pole of c1 and of the cooling residual."""
-    _t0 = 155*mu21
-    _t1 = 371*mu21*theta
-    _t2 = mu21**2
-    _t3 = 120*_t2
-    _t4 = mu21**3
-    _t5 = 30*_t4
-    _t6 = theta**2
-    _t7 = _t2*alpha
-    _t8 = 90*_t4
-    _t9 = _t8*alpha
-    _t10 = 228*_t6*mu21
-    _t11 = theta**3
-    _t12 = 28*_t11*mu21
-    _t13 = 40*mu21*theta**4
-    _t14 = _t2*theta
-    _t15 = 336*_t14
-    _t16 = _t8*theta
-    _t17 = 270*_t4
-    _t18 = _t17*alpha
-    _t19 = alpha**2
-    _t20 = _t19*_t8
-    _t21 = alpha**3
-    _t22 = _t21*_t5
-    _t23 = _t2*_t6
-    _t24 = 312*_t23
-    _t25 = 96*_t11*_t2
-    _t26 = _t6*_t8
-    _t27 = _t17*_t19
-    return _t0*alpha + _t0 + _t1*alpha + _t1 + _t10*alpha + _t10 + _t11*_t20 + _t11*_t22 + _t11*_t5 - 192*_t11*_t7 + _t11*_t9 - _t12*alpha - _t12 - _t13*alpha - _t13 - 672*_t14*alpha - _t15*_t19 - _t15 + _t16*_t21 + _t16 + _t18*_t6 + _t18*theta - _t19*_t24 - _t19*_t25 - _t19*_t3 + _t20 + _t21*_t26 + _t22 - 624*_t23*alpha - _t24 - _t25 + _t26 + _t27*_t6 + _t27*theta - _t3 + _t5 - 88*_t6 - 240*_t7 + _t9 - 152*theta - 70
+def c1_denominator(theta, mu, alpha):
+    """Denominator of c1 in (c10), in θ and B: its zero is a pole of c1 and of the cooling residual."""
+    B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
+    return B*(B*(30*B - 96*theta + 60) + theta*(theta*(12 - 40*theta) - 168) + 35) + theta*(theta*(-80*theta - 64) - 104)
 
 
-def zeta1_hcs(theta, mu21, alpha, c2):
+def zeta1_hcs(theta, mu, alpha, c2):
     """Impurity cooling rate ζ1/(n2 σ12² v0) = λ10 + λ11 c1 + λ12 c2, eqs. (c1)-(c4) with c1 of
-    (c10) inserted, and its derivative d/dθ (for the Newton step of the (c11) solve)."""
-    _t0 = theta + 1
-    _t1 = np.sqrt(_t0)
-    _t2 = np.sqrt(np.pi)
-    _t3 = np.sqrt(theta)
-    _t4 = _t3**(-1.0)
-    _t5 = _t2*_t4
-    _t6 = (4/3)*_t1*_t5
-    _t7 = alpha + 1
-    _t8 = _t7*mu21
-    _t9 = _t8*theta
-    _t10 = _t8 + _t9 - 2
-    _t11 = _t10*_t8
-    _t12 = theta**(3/2)
-    _t13 = _t0**(-3/2)
-    _t14 = _t13*_t2
-    _t15 = _t14*c2
-    _t16 = _t12*_t15
-    _t17 = 3*_t8
-    _t18 = _t17 + 3*_t9
-    _t19 = _t18 + 2
-    _t20 = _t19*_t8
-    _t21 = _t18 - 8*theta - 6
-    _t22 = mu21**2
-    _t23 = 120*_t22
-    _t24 = theta**2
-    _t25 = mu21**3
-    _t26 = 30*_t25
-    _t27 = 155*mu21
-    _t28 = 336*_t22*theta
-    _t29 = _t22*_t24
-    _t30 = 312*_t29
-    _t31 = _t22*alpha
-    _t32 = alpha**2
-    _t33 = theta**3
-    _t34 = _t22*_t33
-    _t35 = 96*_t34
-    _t36 = theta**4
-    _t37 = 40*_t36*mu21
-    _t38 = _t33*mu21
-    _t39 = 28*_t38
-    _t40 = alpha**3
-    _t41 = _t26*_t40
-    _t42 = 90*_t25
-    _t43 = _t42*alpha
-    _t44 = _t42*theta
-    _t45 = _t32*_t42
-    _t46 = _t24*mu21
-    _t47 = 228*_t46
-    _t48 = 371*mu21
-    _t49 = _t48*theta
-    _t50 = _t29*alpha
-    _t51 = _t31*_t33
-    _t52 = 192*_t51
-    _t53 = _t32*_t35
-    _t54 = 270*_t25
-    _t55 = _t54*alpha
-    _t56 = _t32*_t54
-    _t57 = _t24*_t42
-    _t58 = _t24*_t25
-    _t59 = 270*_t58
-    _t60 = _t32*_t59 + _t40*_t57 + _t57 + _t59*alpha
-    _t61 = -_t23*_t32 - _t23 - 88*_t24 + _t26*_t33 + _t26 + _t27*alpha + _t27 - _t28*_t32 - _t28 - _t30*_t32 - _t30 - 672*_t31*theta - 240*_t31 + _t33*_t41 + _t33*_t43 + _t33*_t45 - _t35 - _t37*alpha - _t37 - _t39*alpha - _t39 + _t40*_t44 + _t41 + _t43 + _t44 + _t45 + _t47*alpha + _t47 + _t49*alpha + _t49 - 624*_t50 - _t52 - _t53 + _t55*theta + _t56*theta + _t60 - 152*theta - 70
-    _t62 = _t61**(-1.0)
-    _t63 = 128*_t22
-    _t64 = 32*_t25
-    _t65 = 144*mu21
-    _t66 = 768*_t29
-    _t67 = 512*_t22
-    _t68 = _t67*theta
-    _t69 = 256*_t31
-    _t70 = _t32*_t63
-    _t71 = _t24*c2
-    _t72 = _t40*_t64
-    _t73 = theta**5
-    _t74 = 96*_t25
-    _t75 = _t74*alpha
-    _t76 = _t32*_t74
-    _t77 = _t65*alpha
-    _t78 = 160*_t25
-    _t79 = _t78*theta
-    _t80 = 320*_t25
-    _t81 = _t24*_t80
-    _t82 = _t33*_t80
-    _t83 = 432*mu21
-    _t84 = _t83*theta
-    _t85 = 1536*_t29
-    _t86 = 1024*_t31
-    _t87 = 48*c2
-    _t88 = _t34*_t87
-    _t89 = 24*c2
-    _t90 = _t29*_t89
-    _t91 = _t22*_t36*_t89
-    _t92 = 9*c2
-    _t93 = _t46*_t92
-    _t94 = _t38*_t92
-    _t95 = _t73*c2
-    _t96 = _t42*c2
-    _t97 = 480*_t25
-    _t98 = _t97*alpha
-    _t99 = _t32*_t97
-    _t100 = 960*_t58
-    _t101 = _t25*_t33
-    _t102 = 960*_t101
-    _t103 = _t40*_t42
-    _t104 = _t33*c2
-    _t105 = _t36*c2
-    _t106 = _t33*_t67
-    _t107 = _t36*_t78
-    _t108 = _t24*_t83
-    _t109 = -_t106*_t32 - _t106 + _t107*_t40 + _t107 + _t108*alpha + _t108 - _t33*_t86 + _t36*_t98 + _t36*_t99 - 64*theta
-    _t110 = _t100*_t32 + _t100*alpha + _t102*_t32 + _t102*alpha + _t103*_t104 + _t103*_t105 + _t104*_t55 + _t104*_t56 + _t105*_t55 + _t105*_t56 + _t109 - 32*_t24 + _t26*_t71 + _t26*_t95 - _t31*_t36*_t87 - _t32*_t66 - _t32*_t68 - _t32*_t88 - _t32*_t90 - _t32*_t91 + _t33*_t65 + _t33*_t77 + _t33*_t96 - _t36*_t63 - _t36*_t69 - _t36*_t70 + _t36*_t96 + _t40*_t79 + _t40*_t81 + _t40*_t82 + _t41*_t71 + _t41*_t95 + _t43*_t71 + _t43*_t95 + _t45*_t71 + _t45*_t95 - _t50*_t87 - 96*_t51*c2 - _t63 + _t64*_t73 + _t64 + _t65 - _t66 - _t68 - _t69 - _t70 - 6*_t71 + _t72*_t73 + _t72 + _t73*_t75 + _t73*_t76 + _t75 + _t76 + _t77 + _t79 + _t81 + _t82 + _t84*alpha + _t84 - _t85*alpha - _t86*theta - _t88 - _t90 - _t91 - _t93*alpha - _t93 - _t94*alpha - _t94 + _t98*theta + _t99*theta - 32
-    _t111 = _t22*_t7**2
-    _t112 = _t12**(-1.0)
-    _t113 = _t0**(-5/2)
-    _t114 = _t22*theta
-    _t115 = 1536*_t114
-    _t116 = c2*theta
-    _t117 = 640*_t25
-    _t118 = _t117*theta
-    _t119 = _t117*_t33
-    _t120 = mu21*theta
-    _t121 = 864*_t120
-    _t122 = 144*_t29*c2
-    _t123 = _t114*_t87
-    _t124 = 27*_t46*c2
-    _t125 = 18*_t116*mu21
-    _t126 = _t116*_t25
-    _t127 = 60*_t126
-    _t128 = _t105*_t25
-    _t129 = 150*_t128
-    _t130 = _t54*_t71
-    _t131 = _t101*c2
-    _t132 = 360*_t131
-    _t133 = _t25*theta
-    _t134 = 1920*alpha
-    _t135 = 1920*_t32
-    _t136 = 2880*_t58
-    _t137 = 180*_t126
-    _t138 = 450*_t128
-    _t139 = 810*_t25*_t71
-    _t140 = 1080*_t131
-    _t141 = _t110*_t21*_t62*_t8
-    _t142 = 180*_t133
-    _t143 = 456*_t120
-    _t144 = 540*_t133
-    return (-_t11*_t6 + (1/12)*_t110*_t13*_t2*_t21*_t4*_t62*_t7*mu21 - 1/12*_t16*_t20, (2/3)*_t1*_t10*_t112*_t2*_t7*mu21 + (1/12)*_t110*_t13*_t2*_t21*_t4*_t7*mu21*(-_t103 - _t142*_t40 - _t142 - _t143*alpha - _t143 - _t144*_t32 - _t144*alpha + 288*_t22*_t24*_t32 + 576*_t22*_t24*alpha + 288*_t22*_t24 + 624*_t22*_t32*theta + 336*_t22*_t32 + 1248*_t22*alpha*theta + 672*_t22*alpha + 624*_t22*theta + 336*_t22 + 84*_t24*alpha*mu21 + 84*_t24*mu21 + 160*_t33*alpha*mu21 + 160*_t33*mu21 - _t42 - _t48*alpha - _t48 - _t55 - _t56 - _t60 + 176*theta + 152)/_t61**2 + (1/12)*_t110*_t13*_t2*_t4*_t62*_t7*mu21*(_t17 - 8) - 1/4*_t111*_t16 - _t111*_t6 - 1/24*_t112*_t14*_t141 + (1/8)*_t113*_t12*_t19*_t2*_t7*c2*mu21 - 1/8*_t113*_t141*_t5 + (1/12)*_t13*_t2*_t21*_t4*_t62*_t7*mu21*(_t100*_t40 + _t100 + _t101*_t134 + _t101*_t135 + _t109 - _t115*_t32 - _t115 - 96*_t116*_t31 - 12*_t116 + _t118*_t40 + _t118 + _t119*_t40 + _t119 + _t121*alpha + _t121 - _t122*_t32 - _t122 - _t123*_t32 - _t123 - _t124*alpha - _t124 - _t125*alpha - _t125 + _t127*_t40 + _t127 + _t129*_t40 + _t129 + _t130*_t40 + _t130 + _t132*_t40 + _t132 + _t133*_t134 + _t133*_t135 + _t136*_t32 + _t136*alpha + _t137*_t32 + _t137*alpha + _t138*_t32 + _t138*alpha + _t139*_t32 + _t139*alpha + _t140*_t32 + _t140*alpha - 288*_t29*alpha*c2 - 3072*_t31*theta - _t32*_t67 - _t32*_t85 - _t35*c2 + _t40*_t78 - 3072*_t50 - _t52*c2 - _t53*c2 - _t67 + _t78 + _t83*alpha + _t83 - _t85 - _t86 + _t98 + _t99 - 64) - 1/8*_t15*_t20*_t3 - 2/3*_t11*_t5/_t1)
+    (c10) inserted, and its derivative d/dθ (for the Newton step of the (c11) solve).
+    Emitted as −√π a (h10 + h11 c1 + h12 c2)/(12 √θ (1+θ)^{3/2}), h's polynomials in B, θ."""
+    a = (alpha + 1)/(mu + 1)
+    B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
+    _t0 = np.sqrt(np.pi)
+    _t1 = 1/np.sqrt(theta)
+    _t2 = theta + 1
+    _t3 = _t2**(-3/2)
+    _t4 = (1/12)*_t0*_t1*_t3
+    _t5 = 16*_t2**2
+    _t6 = B*_t5
+    _t7 = 3*B
+    _t8 = _t7 + 8
+    _t9 = c2*theta**2
+    _t10 = _t7 - 8*theta
+    _t11 = 80*theta
+    _t12 = theta*(-_t11 - 64) - 104
+    _t13 = 60 - 96*theta
+    _t14 = 12 - 40*theta
+    _t15 = B*(30*B + _t13) + theta*(_t14*theta - 168) + 35
+    _t16 = B*_t15 + _t12*theta
+    _t17 = _t16**(-1.0)
+    _t18 = B*(2*B + 4) + 1
+    _t19 = B*(10*B + 52) + 85
+    _t20 = B*_t19 + 40
+    _t21 = 3*_t9
+    _t22 = -_t18*_t6 - _t20*_t21
+    _t23 = _t17*_t22
+    _t24 = _t10*_t23 + _t6 + _t8*_t9
+    _t25 = 2*theta
+    _t26 = 16*B*(_t25 + 2)
+    _t27 = _t10*_t17
+    _t28 = _t10*_t22/_t16**2
+    return (-_t24*_t4*a, (1/8)*_t0*_t1*_t24*a/_t2**(5/2) + (1/24)*_t0*_t24*_t3*a/theta**(3/2) - _t4*a**2*(_t21 + 3*_t23 + _t27*(-_t18*_t5 - _t21*(B*(20*B + 52) + _t19) - _t6*(4*B + 4)) + _t28*(-B*(60*B + _t13) - _t15) + _t5) - _t4*a*(-8*_t23 + _t25*_t8*c2 + _t26 + _t27*(-_t18*_t26 - 6*_t20*c2*theta) + _t28*(-B*(-96*B + _t14*theta + theta*(12 - _t11) - 168) - _t12 - theta*(-160*theta - 64))))
 
 
-def zeta1_gaussian(theta, mu21, alpha):
+def zeta1_gaussian(theta, mu, alpha):
     """λ10 of (c2), the cooling rate with c1 = c2 = 0, and d/dθ."""
+    a = (alpha + 1)/(mu + 1)
+    B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
     _t0 = np.sqrt(theta + 1)
     _t1 = np.sqrt(np.pi)
     _t2 = _t1/np.sqrt(theta)
     _t3 = (4/3)*_t0*_t2
-    _t4 = alpha + 1
-    _t5 = _t4*mu21
-    _t6 = _t5*theta + _t5 - 2
-    _t7 = _t5*_t6
-    return (-_t3*_t7, (2/3)*_t0*_t1*_t4*_t6*mu21/theta**(3/2) - _t3*_t4**2*mu21**2 - 2/3*_t2*_t7/_t0)
+    _t4 = B*a
+    return (-_t3*_t4, (2/3)*B*_t0*_t1*a/theta**(3/2) - _t3*a**2 - 2/3*_t2*_t4/_t0)
 
 
-def nu_star(theta, mu21, alpha, c2, s12):
+def nu_star(theta, mu, alpha, c2, s12):
     """Reduced collision frequencies (ν_a*, ν_b*, ν_c*, ν_d*), eqs. (b1), (b12), (b2)-(b5) as
     derived (the printed (b4), (b5) carry misprints; see generated/paper_check.json)."""
+    a = (alpha + 1)/(mu + 1)
+    gamma = mu/theta
     _t0 = theta + 1
     _t1 = theta**2
     _t2 = _t1*c2
     _t3 = -_t2
     _t4 = 16*_t1 + 32*theta + 16
-    _t5 = np.sqrt(theta)
-    _t6 = alpha + 1
-    _t7 = _t6*mu21
-    _t8 = np.sqrt(np.pi)*s12**2
-    _t9 = _t7*_t8/_t5
-    _t10 = 1 - mu21
-    _t11 = _t6*_t8/_t0**(5/2)
-    _t12 = mu21**2
-    _t13 = theta**3
-    _t14 = _t13*c2
-    _t15 = theta**4
-    _t16 = _t6**2
-    _t17 = _t12*_t16
-    _t18 = 64*_t17
-    _t19 = 6*_t2*_t7
-    _t20 = _t14*_t7
-    _t21 = _t15*c2
-    _t22 = _t21*_t7
-    _t23 = 256*_t17
-    _t24 = _t1*_t17
-    _t25 = 12*_t17
-    _t26 = 192*_t17
-    _t27 = 768*_t17
-    return (-1/12*_t9*(-_t3 - _t4)/_t0**(3/2), (1/24)*_t10*_t11*(3*_t2 + _t4)/theta**(3/2), (1/60)*_t11*_t12*_t5*(-912*_t1*_t7 + 528*_t1 + _t13*_t23 - 464*_t13*_t7 + 160*_t13 + 24*_t14*_t17 - 10*_t14 + _t15*_t18 - 80*_t15*_t7 + _t18 - _t19 + _t2*_t25 - 21*_t20 + _t21*_t25 - 15*_t22 + _t23*theta + 384*_t24 + _t3 - 752*_t7*theta - 224*_t7 + 576*theta + 208)/_t10, -1/120*_t9*(12*_t1*_t12*_t16*c2 + 3600*_t1*_t6*mu21 + 9*_t1*c2 - 3888*_t1 + 24*_t12*_t13*_t16*c2 + 12*_t12*_t15*_t16*c2 - _t13*_t27 + 2256*_t13*_t6*mu21 - 2272*_t13 - 6*_t14 - _t15*_t26 + 528*_t15*_t6*mu21 + 30*_t15*c2 - 480*_t15 - _t19 - 39*_t20 - 33*_t22 - 1152*_t24 - _t26 - _t27*theta + 2544*_t6*mu21*theta + 672*_t6*mu21 - 2880*theta - 784)/_t0**(7/2))
+    _t5 = np.sqrt(np.pi)*a*s12**2/np.sqrt(theta)
+    _t6 = _t5/_t0**(5/2)
+    _t7 = a**2
+    _t8 = 64*_t7
+    _t9 = theta**3
+    _t10 = _t9*a
+    _t11 = theta**4
+    _t12 = _t11*a
+    _t13 = 256*_t7
+    _t14 = _t9*c2
+    _t15 = 6*_t2*a
+    _t16 = _t10*c2
+    _t17 = _t12*c2
+    _t18 = _t1*_t7
+    _t19 = 12*_t7
+    _t20 = 192*_t7
+    _t21 = 768*_t7
+    return (-1/12*_t5*(-_t3 - _t4)/_t0**(3/2), (1/24)*_t6*gamma*(3*_t2 + _t4), (1/60)*_t6*(-912*_t1*a + 528*_t1 - 464*_t10 + _t11*_t19*c2 + _t11*_t8 - 80*_t12 + _t13*_t9 + _t13*theta + 24*_t14*_t7 - 10*_t14 - _t15 - 21*_t16 - 15*_t17 + 384*_t18 + _t19*_t2 + _t3 + _t8 + 160*_t9 - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t5*(12*_t1*_t7*c2 + 3600*_t1*a + 9*_t1*c2 - 3888*_t1 - _t11*_t20 + 12*_t11*_t7*c2 + 528*_t11*a + 30*_t11*c2 - 480*_t11 - 6*_t14 - _t15 - 39*_t16 - 33*_t17 - 1152*_t18 - _t20 - _t21*_t9 - _t21*theta + 24*_t7*_t9*c2 + 2256*_t9*a - 2272*_t9 + 2544*a*theta + 672*a - 2880*theta - 784)/_t0**(7/2))
 
 
-def nu_a_star(theta, mu21, alpha, c2, s12):
+def nu_a_star(theta, mu, alpha, c2, s12):
     """ν_a*, eq. (b1): all that the first Sonine approximation needs."""
+    a = (alpha + 1)/(mu + 1)
     _t0 = theta**2
-    return -1/12*np.sqrt(np.pi)*mu21*s12**2*(alpha + 1)*(_t0*c2 - 16*_t0 - 32*theta - 16)/(np.sqrt(theta)*(theta + 1)**(3/2))
+    return -1/12*np.sqrt(np.pi)*a*s12**2*(_t0*c2 - 16*_t0 - 32*theta - 16)/(np.sqrt(theta)*(theta + 1)**(3/2))
 
 
-def nu_star_gaussian(theta, mu21, alpha, s12):
+def nu_star_gaussian(theta, mu, alpha, s12):
     """(ν_a*, ν_b*, ν_c*, ν_d*) at c2 = 0 (the Gaussian variant of Fig. 4)."""
+    a = (alpha + 1)/(mu + 1)
+    gamma = mu/theta
     _t0 = theta + 1
     _t1 = theta**2
     _t2 = 16*_t1 + 32*theta + 16
-    _t3 = np.sqrt(theta)
-    _t4 = alpha + 1
-    _t5 = _t4*mu21
-    _t6 = np.sqrt(np.pi)*s12**2
-    _t7 = _t5*_t6/_t3
-    _t8 = 1 - mu21
-    _t9 = _t4*_t6/_t0**(5/2)
-    _t10 = mu21**2
-    _t11 = theta**3
-    _t12 = theta**4
-    _t13 = _t10*_t4**2
-    _t14 = 64*_t13
-    _t15 = 256*_t13
-    _t16 = _t1*_t13
-    _t17 = 192*_t13
-    _t18 = 768*_t13
-    return ((1/12)*_t2*_t7/_t0**(3/2), (1/24)*_t2*_t8*_t9/theta**(3/2), (1/60)*_t10*_t3*_t9*(-912*_t1*_t5 + 528*_t1 + _t11*_t15 - 464*_t11*_t5 + 160*_t11 + _t12*_t14 - 80*_t12*_t5 + _t14 + _t15*theta + 384*_t16 - 752*_t5*theta - 224*_t5 + 576*theta + 208)/_t8, -1/120*_t7*(3600*_t1*_t4*mu21 - 3888*_t1 - _t11*_t18 + 2256*_t11*_t4*mu21 - 2272*_t11 - _t12*_t17 + 528*_t12*_t4*mu21 - 480*_t12 - 1152*_t16 - _t17 - _t18*theta + 2544*_t4*mu21*theta + 672*_t4*mu21 - 2880*theta - 784)/_t0**(7/2))
+    _t3 = np.sqrt(np.pi)*a*s12**2/np.sqrt(theta)
+    _t4 = _t3/_t0**(5/2)
+    _t5 = a**2
+    _t6 = 64*_t5
+    _t7 = theta**3
+    _t8 = theta**4
+    _t9 = 256*_t5
+    _t10 = _t1*_t5
+    _t11 = 192*_t5
+    _t12 = 768*_t5
+    return ((1/12)*_t2*_t3/_t0**(3/2), (1/24)*_t2*_t4*gamma, (1/60)*_t4*(-912*_t1*a + 528*_t1 + 384*_t10 + _t6*_t8 + _t6 + _t7*_t9 - 464*_t7*a + 160*_t7 - 80*_t8*a + _t9*theta - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t3*(3600*_t1*a - 3888*_t1 - 1152*_t10 - _t11*_t8 - _t11 - _t12*_t7 - _t12*theta + 2256*_t7*a - 2272*_t7 + 528*_t8*a - 480*_t8 + 2544*a*theta + 672*a - 2880*theta - 784)/_t0**(7/2))
 
 
 def dstar_first(nu_a, zeta, theta):

@@ -84,7 +84,7 @@ def kernel_set(codegen):
 def test_every_emitted_kernel_is_covered(kernel_set):
     assert sorted(kernel_set) == KERNEL_NAMES
     for k in kernel_set.values():
-        for e in k.exprs:
+        for e in tuple(k.exprs) + tuple(k.ref):
             assert not sp.sympify(e).atoms(sp.Float), f"{k.name}: float constants would cap the reference"
 
 
@@ -98,7 +98,7 @@ def _with_nus(p):
     """Add the ν-symbol arguments: ν's from the nu_star kernel (×χ12), ζ from ζ*(α22, c2) (×χ22)."""
     chi12 = K.chi12(p["phi"], p["omega"])
     chi22 = K.chi22(p["phi"])
-    nus = K.nu_star(p["theta"], p["mu21"], p["alpha"], p["c2"], p["s12"])
+    nus = K.nu_star(p["theta"], p["mu"], p["alpha"], p["c2"], p["s12"])
     for name, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus):
         p[name] = chi12 * v
     p["zeta"] = chi22 * K.zeta_star_dilute(p["alpha22"], p["c2"])
@@ -145,7 +145,7 @@ _CACHE = {}
 def _mp_function(k):
     key = ("mpf", k.name)
     if key not in _CACHE:
-        _CACHE[key] = sp.lambdify(k.args, list(k.exprs), modules="mpmath", cse=True)
+        _CACHE[key] = sp.lambdify(k.args, list(k.ref), modules="mpmath", cse=True)
     return _CACHE[key]
 
 
@@ -174,7 +174,7 @@ def compare_kernel(codegen, k, points):
         out = getattr(K, k.name)(*X)
     outs = out if isinstance(out, tuple) else (out,)
     outs = [np.broadcast_to(np.asarray(o, dtype=float), (n,)) for o in outs]
-    assert len(outs) == len(k.exprs)
+    assert len(outs) == len(k.ref)
     f = _mp_function(k)
     err = np.zeros((len(outs), n))
     kappa = np.full((len(outs), n), np.nan)
@@ -240,18 +240,13 @@ def test_kernel_accuracy_random_points(codegen, kernel_set, name):
     assert not bad, f"{name}: {len(bad)} failures, e.g.\n" + "\n".join(bad[:8])
 
 
-C1_DIGIT_LOSS = (
-    "c1_hcs (ratio of expanded polynomials, 80-term numerator) loses ~2.7 digits beyond its "
-    "condition number at small theta (light impurities), where c1 is well conditioned: measured "
-    "L = err/(kappa eps) = 539 at the probe theta=0.01, mu21=0.952381, alpha=1, c2=-0.2 (err 1.20e-13, "
-    "kappa 0.97), and err 1.02e-12 > 1e-12 at kappa 95 at theta=1e-3, mu21=0.995025, alpha=1, c2=-0.2.  "
-    "The expanded numerator cancels (sum|terms|/|numerator| ~ 25 kappa near the zeros of c1); "
-    "a nested/factored emission (lambda's and Omega's of (c10) kept as factors) would avoid it.")
-
-
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=C1_DIGIT_LOSS)) if n == "c1_hcs" else n
-    for n in KERNEL_NAMES])
+# c1_hcs used to be emitted as a ratio of expanded polynomials in θ, μ21, α (80-term numerator)
+# and lost ~2.7 digits beyond its condition number at small θ (light impurities): L = 539 at
+# θ = 0.01, μ = 0.05, α = 1, c2 = −0.2, and err 1.02e-12 at κ 95 at θ = 1e-3, μ = 0.001 (formerly the
+# strict xfail C1_DIGIT_LOSS).  The expanded denominator has a double zero at a(1+θ) = 2, θ = 0
+# that its terms cancel into; c1, ζ1 are now emitted in B = a(1+θ) − 2 computed from μ directly
+# (derive.codegen.LET_B), where the denominator is 35B − 104θ + ... and nothing cancels.
+@pytest.mark.parametrize("name", KERNEL_NAMES)
 def test_kernel_no_digit_loss_near_elastic_and_extreme_theta(codegen, kernel_set, name):
     """Probes α = α22 → 1 (1−1e-6, 1−1e-9, 1) and θ from 1e-3 to 1e3 (plus the random points):
     no loss beyond the conditioning (L ≤ 256), and ≤ 1e-12 where κ ≤ 100 at the probes."""
@@ -412,37 +407,32 @@ def _elastic_check(mu, omega):
 
 def test_elastic_limit():
     """α12 = α22 = 1: γ = 1, c1 = c2 = 0, D[1] = D0[1], D[2] = D0[2], Λ = (3.23).  μ ≥ 0.1 here;
-    the light impurities are the xfail below."""
+    the light impurities are the test below."""
     rng = np.random.default_rng(SEED + 2)
     mu, omega = _loguniform(rng, 0.1, 1e3, 200), _loguniform(rng, 0.1, 10, 200)
     d = _elastic_check(mu, omega)
     SUMMARY["elastic limit, mu in [0.1, 1e3]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
     assert d["status"]
     assert g.c2(1.0) == 0 and g.zeta_star(1.0) == 0
-    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13
-    assert d["D1"] <= 1e-13 and d["D2"] <= 1e-13
+    assert d["gamma"] <= 2 * EPS and d["c1"] <= 1e-15
+    assert d["D1"] <= 1e-14 and d["D2"] <= 1e-14
     assert d["Lambda"] <= 1e-14
 
 
-ELASTIC_LIGHT = (
-    "Elastic limit for light impurities (mu in [1e-3, 1e-2]) loses digits: measured |gamma-1| up to "
-    "3.0e-13, |c1| up to 1.1e-12 (exactly 0 in theory), |D[1]/D0[1]-1| 1.5e-13, |D[2]/D0[2]-1| 3.3e-13, "
-    "|Lambda/(3.23)-1| up to 2.2e-13 (> 1e-14), "
-    "scaling like eps/mu.  Causes: the kernels take mu21 = 1/(1+mu) so 1-mu21 = mu12 cancels "
-    "(the root theta* = (1-mu21)/mu21 of the rounded problem is already 1.5e-13 off at mu=1e-3), "
-    "plus the digit loss of the expanded c1_hcs/zeta1_hcs at small theta.  A well-conditioned "
-    "result (Lambda(mu) is a rational with positive coefficients).")
-
-
-@pytest.mark.xfail(strict=True, reason=ELASTIC_LIGHT)
 def test_elastic_limit_light_impurities():
+    """Formerly the strict xfail ELASTIC_LIGHT (|γ−1| up to 3.0e-13, |c1| 1.1e-12, |Λ/(3.23)−1|
+    2.2e-13 for μ in [1e-3, 1e-2], scaling like eps/μ: the kernels took μ21 = 1/(1+μ) and formed
+    μ12 = 1 − μ21).  The kernels now take μ itself: at α12 = α22 = 1 the residual of (c11) vanishes
+    exactly at θ = μ (B = 0, c2 = 0), so γ = 1 and c1 = 0 come out to the ulp, down to μ = 1e-8."""
     rng = np.random.default_rng(SEED + 3)
-    mu, omega = _loguniform(rng, 1e-3, 1e-2, 100), _loguniform(rng, 0.1, 10, 100)
+    mu, omega = _loguniform(rng, 1e-8, 1e-2, 200), _loguniform(rng, 0.1, 10, 200)
+    mu[:2] = [1e-3, 1e-2]
     d = _elastic_check(mu, omega)
-    SUMMARY["elastic limit, mu in [1e-3, 1e-2] (xfail)"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
+    SUMMARY["elastic limit, mu in [1e-8, 1e-2]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
     assert d["status"]
+    assert d["gamma"] <= 2 * EPS and d["c1"] <= 1e-15, d
+    assert d["D1"] <= 4 * EPS and d["D2"] <= 8 * EPS, d
     assert d["Lambda"] <= 1e-14, d
-    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13 and d["D1"] <= 1e-13 and d["D2"] <= 1e-13, d
 
 
 def test_elastic_impurity_in_inelastic_gas_is_not_in_equipartition():
@@ -470,7 +460,7 @@ def test_without_sonine_corrections_c1_c2_vanish():
     # γ then solves λ10 = ζ*(c2=0)/s12²: check the residual directly.
     mu = np.array([0.3, 2.0, 8.0])
     th = mu / r.gamma
-    res = K.zeta1_gaussian(th, 1 / (1 + mu), np.array([0.2, 0.6, 0.95]))[0] \
+    res = K.zeta1_gaussian(th, mu, np.array([0.2, 0.6, 0.95]))[0] \
         - K.zeta_star_dilute(np.array([0.2, 0.6, 0.95]), 0.0)
     assert np.max(np.abs(res)) <= 1e-13
 
