@@ -570,6 +570,81 @@ def test_no_root_status_contract():
         _assert_failure(d, g.NO_ROOT, "no physical root")
 
 
+def _fake_kernels(monkeypatch, f, df, den=None):
+    """Replace the residual (and c1's denominator) the γ solve sees by a synthetic one of
+    (θ, μ): the solve passes each point's μ along, so μ can carry the point's root."""
+    monkeypatch.setattr(g.kernels, "zeta1_hcs", lambda th, m, a, c: (f(th, m), df(th, m)))
+    if den is not None:
+        monkeypatch.setattr(g.kernels, "c1_denominator", lambda th, m, a: den(th, m))
+
+
+def _solve(mu, **kw):
+    mu = np.asarray(mu, dtype=float)
+    one = np.ones_like(mu)
+    return g._solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
+
+
+def test_solver_statuses_on_synthetic_residuals(monkeypatch):
+    """The status logic of _solve_theta on residuals whose answer is known by construction
+    (ζ1 − target > 0 left of a root is the convention): a root reached by Newton, a root behind
+    a derivative of the wrong sign (found by the bracket search and bisection), a sign change
+    through a pole (POLE), no sign change at all (NO_ROOT), too few iterations (NOT_CONVERGED).
+    The starting value is the Gaussian guess for α = 0.5, target 0: θ0 = (0.5 + 2μ)/1.5."""
+    r = np.array([1e-6, 0.3, 2.0, 5e4, 1e12])        # the roots, passed as μ
+    with np.errstate(all="raise"):
+        _fake_kernels(monkeypatch, lambda t, m: (m - t) * (1 + t), lambda t, m: m - 1 - 2 * t)
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 4 * EPS, (th, st)
+        _fake_kernels(monkeypatch, lambda t, m: m - t, lambda t, m: np.ones_like(t))     # wrong sign
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 8 * EPS, (th, st)
+        # Root 3μ: the solve looks for θ in [μ 4^-60, μ 4^60] only.
+        _fake_kernels(monkeypatch, lambda t, m: 3 * m - t, lambda t, m: -np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / (3 * r) - 1)) <= 4 * EPS, (th, st)
+        # A pole at θ = 1.7 μ with the sign change of a root, and no root: POLE.
+        p = lambda m: 1.7 * m
+        _fake_kernels(monkeypatch, lambda t, m: 1 / (p(m) - t), lambda t, m: 1 / (p(m) - t) ** 2,
+                      den=lambda t, m: p(m) - t)
+        th, st = _solve(r)
+        assert np.all(st == g.POLE) and np.all(np.isnan(th)), (th, st)
+        _fake_kernels(monkeypatch, lambda t, m: 1 + t, lambda t, m: np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.NO_ROOT) and np.all(np.isnan(th)), (th, st)
+        # Root beyond the window (θ = μ 4^61): NO_ROOT as well.
+        _fake_kernels(monkeypatch, lambda t, m: m * 4.0**61 - t, lambda t, m: -np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.NO_ROOT), st
+        _fake_kernels(monkeypatch, lambda t, m: 1e6 * m - t, lambda t, m: -1e-9 * np.ones_like(t))
+        th, st = _solve(r, maxiter=3)
+        assert np.all(st == g.NOT_CONVERGED) and np.all(np.isnan(th)), (th, st)
+
+
+def test_solver_root_is_a_sign_change_of_the_residual():
+    """Over 20000 domain points (α, α22 ∈ [0.01, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10], φ ∈ {0, 0.2,
+    0.4}, with and without Sonine corrections) the returned θ is a root of the emitted residual
+    ζ1 − target to 1e-13: the residual is ≥ 0 at θ(1 − 1e-13) and ≤ 0 at θ(1 + 1e-13)."""
+    rng = np.random.default_rng(SEED + 5)
+    n = 20000
+    al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
+    mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
+    phi = rng.choice([0.0, 0.2, 0.4], n)
+    al[:50] = 1.0
+    a22[:25] = 1.0
+    for son in (True, False):
+        with np.errstate(all="raise"):
+            r = g.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True)
+        assert np.all(r.status == g.OK)
+        th = mu / r.gamma
+        target = r.zeta_star / (K.chi12(phi, om) * ((1 + om) / 2) ** 2)
+        c2 = r.c2
+        res = (lambda t: K.zeta1_hcs(t, mu, al, c2)[0] - target) if son else \
+            (lambda t: K.zeta1_gaussian(t, mu, al)[0] - target)
+        left, right = res(th * (1 - 1e-13)), res(th * (1 + 1e-13))
+        bad = np.nonzero(~((left >= 0) & (right <= 0)))[0]
+        assert bad.size == 0, [(al[i], mu[i], om[i], a22[i], phi[i], left[i], right[i]) for i in bad[:5]]
+
+
 def test_physical_domain_has_no_solver_failures():
     """No NO_ROOT, POLE, NOT_CONVERGED or NO_CE_SOLUTION over the physical domain; every status
     is one of OK / DET_NONPOSITIVE / D_NONPOSITIVE, and NaN exactly where status != OK."""
