@@ -14,6 +14,7 @@ import json
 
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
 
 from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
@@ -81,8 +82,35 @@ class Kernel:
         return self.reference if self.reference is not None else self.substituted()
 
 
+class _KernelPrinter(NumPyPrinter):
+    """NumPyPrinter with cheap integer powers: x**3 -> (x*x*x), x**-1 -> (1/x), x**-4 ->
+    (1/(x*x*x*x)) (np.power with a general exponent costs several multiplications; x**2 keeps
+    NumPy's fast square).  Half-integer powers of θ and 1+θ never reach the printer: they are
+    rewritten in s = √θ, r = √(1+θ) first (`_sqrt_lets`)."""
+
+    def _print_Pow(self, expr, rational=False):
+        b, e = expr.base, expr.exp
+        if e.is_Integer and e != 2 and 1 <= abs(int(e)) <= 8:
+            n = abs(int(e))
+            base = self.parenthesize(b, PRECEDENCE["Atom"] - 1)
+            prod = "*".join([base] * n)
+            return f"({prod})" if e > 0 else f"(1/({prod}))" if n > 1 else f"(1/{base})"
+        return super()._print_Pow(expr, rational=rational)
+
+
 def _printer():
-    return NumPyPrinter({"fully_qualified_modules": True, "allow_unknown_functions": False})
+    return _KernelPrinter({"fully_qualified_modules": True, "allow_unknown_functions": False})
+
+
+S_SYM, R_SYM = sp.Symbol("s_sqrt_theta", positive=True), sp.Symbol("r_sqrt_1theta", positive=True)
+SQRT_LETS = ((S_SYM, "s", "np.sqrt(theta)"), (R_SYM, "r", "np.sqrt(theta + 1)"))
+
+
+def _sqrt_lets(e):
+    """θ^(k/2) -> s^k and (1+θ)^(k/2) -> r^k for odd k (s = √θ, r = √(1+θ), computed once)."""
+    half = lambda base: (lambda x: x.is_Pow and x.base == base and x.exp.is_Rational and x.exp.q == 2)
+    e = e.replace(half(theta), lambda x: S_SYM ** x.exp.p)
+    return e.replace(half(theta + 1), lambda x: R_SYM ** x.exp.p)
 
 
 def emit_kernel(k: Kernel) -> str:
@@ -94,8 +122,13 @@ def emit_kernel(k: Kernel) -> str:
             raise ValueError(f"kernel {k.name}: free symbols {extra} are not arguments")
         if sp.sympify(e).has(sp.Piecewise):
             raise ValueError(f"kernel {k.name}: Piecewise would evaluate every branch")
+    sqrt_lets = []
+    if theta in k.args:
+        exprs = [_sqrt_lets(e) for e in exprs]
+        sqrt_lets = [(name, code) for sym, name, code in SQRT_LETS if any(e.has(sym) for e in exprs)]
     rename = {a: sp.Symbol(ARG_NAMES[a]) for a in k.args}
     rename.update({s: sp.Symbol(LET_NAMES[s]) for s in lets})
+    rename.update({sym: sp.Symbol(name) for sym, name, _ in SQRT_LETS})
     exprs = [e.xreplace(rename) for e in exprs]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_t"), order="canonical")
     pr = _printer()
@@ -103,6 +136,8 @@ def emit_kernel(k: Kernel) -> str:
              '    """' + k.doc.strip().replace("\n", "\n    ") + '"""']
     for sym, code in k.lets:
         lines.append(f"    {LET_NAMES[sym]} = {code}")
+    for name, code in sqrt_lets:
+        lines.append(f"    {name} = {code}")
     for sym, val in temps:
         lines.append(f"    {sym} = {pr.doprint(val)}")
     outs = [pr.doprint(e) for e in reduced]

@@ -10,7 +10,7 @@ import numpy as np
 def c2_hcs(alpha22):
     """Gas Sonine coefficient c2(α22), eq. (2.15), linear order in c2."""
     _t0 = alpha22**2
-    return -32*(2*_t0 - 1)*(alpha22 - 1)/(-30*_t0 + 30*alpha22**3 + 17*alpha22 - 81)
+    return -32*(2*_t0 - 1)*(alpha22 - 1)/(-30*_t0 + 30*(alpha22*alpha22*alpha22) + 17*alpha22 - 81)
 
 
 def zeta_star_dilute(alpha22, c2):
@@ -37,48 +37,50 @@ def zeta1_hcs(theta, mu, alpha, c2):
     Emitted as −√π a (h10 + h11 c1 + h12 c2)/(12 √θ (1+θ)^{3/2}), h's polynomials in B, θ."""
     a = (alpha + 1)/(mu + 1)
     B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
+    s = np.sqrt(theta)
+    r = np.sqrt(theta + 1)
     _t0 = np.sqrt(np.pi)
-    _t1 = 1/np.sqrt(theta)
-    _t2 = theta + 1
-    _t3 = _t2**(-3/2)
-    _t4 = (1/12)*_t0*_t1*_t3
-    _t5 = 16*_t2**2
-    _t6 = B*_t5
-    _t7 = 3*B
-    _t8 = _t7 + 8
-    _t9 = c2*theta**2
-    _t10 = _t7 - 8*theta
-    _t11 = 80*theta
-    _t12 = theta*(-_t11 - 64) - 104
-    _t13 = 60 - 96*theta
-    _t14 = 12 - 40*theta
-    _t15 = B*(30*B + _t13) + theta*(_t14*theta - 168) + 35
-    _t16 = B*_t15 + _t12*theta
-    _t17 = _t16**(-1.0)
-    _t18 = B*(2*B + 4) + 1
-    _t19 = B*(10*B + 52) + 85
-    _t20 = B*_t19 + 40
-    _t21 = 3*_t9
-    _t22 = -_t18*_t6 - _t20*_t21
-    _t23 = _t17*_t22
-    _t24 = _t10*_t23 + _t6 + _t8*_t9
-    _t25 = 2*theta
-    _t26 = 16*B*(_t25 + 2)
-    _t27 = _t10*_t17
-    _t28 = _t10*_t22/_t16**2
-    return (-_t24*_t4*a, (1/8)*_t0*_t1*_t24*a/_t2**(5/2) + (1/24)*_t0*_t24*_t3*a/theta**(3/2) - _t4*a**2*(_t21 + 3*_t23 + _t27*(-_t18*_t5 - _t21*(B*(20*B + 52) + _t19) - _t6*(4*B + 4)) + _t28*(-B*(60*B + _t13) - _t15) + _t5) - _t4*a*(-8*_t23 + _t25*_t8*c2 + _t26 + _t27*(-_t18*_t26 - 6*_t20*c2*theta) + _t28*(-B*(-96*B + _t14*theta + theta*(12 - _t11) - 168) - _t12 - theta*(-160*theta - 64))))
+    _t1 = (1/(r*r*r))
+    _t2 = (1/s)
+    _t3 = (1/12)*_t0*_t1*_t2
+    _t4 = 16*(theta + 1)**2
+    _t5 = B*_t4
+    _t6 = 3*B
+    _t7 = _t6 + 8
+    _t8 = c2*theta**2
+    _t9 = _t6 - 8*theta
+    _t10 = 80*theta
+    _t11 = theta*(-_t10 - 64) - 104
+    _t12 = 60 - 96*theta
+    _t13 = 12 - 40*theta
+    _t14 = B*(30*B + _t12) + theta*(_t13*theta - 168) + 35
+    _t15 = B*_t14 + _t11*theta
+    _t16 = (1/_t15)
+    _t17 = B*(2*B + 4) + 1
+    _t18 = B*(10*B + 52) + 85
+    _t19 = B*_t18 + 40
+    _t20 = 3*_t8
+    _t21 = -_t17*_t5 - _t19*_t20
+    _t22 = _t16*_t21
+    _t23 = _t22*_t9 + _t5 + _t7*_t8
+    _t24 = 2*theta
+    _t25 = 16*B*(_t24 + 2)
+    _t26 = _t16*_t9
+    _t27 = _t21*_t9/_t15**2
+    return (-_t23*_t3*a, (1/24)*_t0*_t1*_t23*a/(s*s*s) + (1/8)*_t0*_t2*_t23*a/(r*r*r*r*r) - _t3*a**2*(_t20 + 3*_t22 + _t26*(-_t17*_t4 - _t20*(B*(20*B + 52) + _t18) - _t5*(4*B + 4)) + _t27*(-B*(60*B + _t12) - _t14) + _t4) - _t3*a*(-8*_t22 + _t24*_t7*c2 + _t25 + _t26*(-_t17*_t25 - 6*_t19*c2*theta) + _t27*(-B*(-96*B + _t13*theta + theta*(12 - _t10) - 168) - _t11 - theta*(-160*theta - 64))))
 
 
 def zeta1_gaussian(theta, mu, alpha):
     """λ10 of (c2), the cooling rate with c1 = c2 = 0, and d/dθ."""
     a = (alpha + 1)/(mu + 1)
     B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
-    _t0 = np.sqrt(theta + 1)
-    _t1 = np.sqrt(np.pi)
-    _t2 = _t1/np.sqrt(theta)
-    _t3 = (4/3)*_t0*_t2
-    _t4 = B*a
-    return (-_t3*_t4, (2/3)*B*_t0*_t1*a/theta**(3/2) - _t3*a**2 - 2/3*_t2*_t4/_t0)
+    s = np.sqrt(theta)
+    r = np.sqrt(theta + 1)
+    _t0 = np.sqrt(np.pi)
+    _t1 = _t0/s
+    _t2 = (4/3)*_t1*r
+    _t3 = B*a
+    return (-_t2*_t3, (2/3)*B*_t0*a*r/(s*s*s) - 2/3*_t1*_t3/r - _t2*a**2)
 
 
 def nu_star(theta, mu, alpha, c2, s12):
@@ -86,61 +88,65 @@ def nu_star(theta, mu, alpha, c2, s12):
     derived (the printed (b4), (b5) carry misprints; see generated/paper_check.json)."""
     a = (alpha + 1)/(mu + 1)
     gamma = mu/theta
-    _t0 = theta + 1
-    _t1 = theta**2
-    _t2 = _t1*c2
-    _t3 = -_t2
-    _t4 = 16*_t1 + 32*theta + 16
-    _t5 = np.sqrt(np.pi)*a*s12**2/np.sqrt(theta)
-    _t6 = _t5/_t0**(5/2)
-    _t7 = a**2
-    _t8 = 64*_t7
-    _t9 = theta**3
-    _t10 = _t9*a
-    _t11 = theta**4
-    _t12 = _t11*a
-    _t13 = 256*_t7
-    _t14 = _t9*c2
-    _t15 = 6*_t2*a
-    _t16 = _t10*c2
-    _t17 = _t12*c2
-    _t18 = _t1*_t7
-    _t19 = 12*_t7
-    _t20 = 192*_t7
-    _t21 = 768*_t7
-    return (-1/12*_t5*(-_t3 - _t4)/_t0**(3/2), (1/24)*_t6*gamma*(3*_t2 + _t4), (1/60)*_t6*(-912*_t1*a + 528*_t1 - 464*_t10 + _t11*_t19*c2 + _t11*_t8 - 80*_t12 + _t13*_t9 + _t13*theta + 24*_t14*_t7 - 10*_t14 - _t15 - 21*_t16 - 15*_t17 + 384*_t18 + _t19*_t2 + _t3 + _t8 + 160*_t9 - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t5*(12*_t1*_t7*c2 + 3600*_t1*a + 9*_t1*c2 - 3888*_t1 - _t11*_t20 + 12*_t11*_t7*c2 + 528*_t11*a + 30*_t11*c2 - 480*_t11 - 6*_t14 - _t15 - 39*_t16 - 33*_t17 - 1152*_t18 - _t20 - _t21*_t9 - _t21*theta + 24*_t7*_t9*c2 + 2256*_t9*a - 2272*_t9 + 2544*a*theta + 672*a - 2880*theta - 784)/_t0**(7/2))
+    s = np.sqrt(theta)
+    r = np.sqrt(theta + 1)
+    _t0 = theta**2
+    _t1 = _t0*c2
+    _t2 = -_t1
+    _t3 = 16*_t0 + 32*theta + 16
+    _t4 = np.sqrt(np.pi)*a*s12**2/s
+    _t5 = _t4/(r*r*r*r*r)
+    _t6 = a**2
+    _t7 = 64*_t6
+    _t8 = (theta*theta*theta)
+    _t9 = _t8*a
+    _t10 = (theta*theta*theta*theta)
+    _t11 = _t10*a
+    _t12 = 256*_t6
+    _t13 = _t8*c2
+    _t14 = 6*_t1*a
+    _t15 = _t9*c2
+    _t16 = _t11*c2
+    _t17 = _t0*_t6
+    _t18 = 12*_t6
+    _t19 = 192*_t6
+    _t20 = 768*_t6
+    return (-1/12*_t4*(-_t2 - _t3)/(r*r*r), (1/24)*_t5*gamma*(3*_t1 + _t3), (1/60)*_t5*(-912*_t0*a + 528*_t0 + _t1*_t18 + _t10*_t18*c2 + _t10*_t7 - 80*_t11 + _t12*_t8 + _t12*theta + 24*_t13*_t6 - 10*_t13 - _t14 - 21*_t15 - 15*_t16 + 384*_t17 + _t2 + _t7 + 160*_t8 - 464*_t9 - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t4*(12*_t0*_t6*c2 + 3600*_t0*a + 9*_t0*c2 - 3888*_t0 - _t10*_t19 + 12*_t10*_t6*c2 + 528*_t10*a + 30*_t10*c2 - 480*_t10 - 6*_t13 - _t14 - 39*_t15 - 33*_t16 - 1152*_t17 - _t19 - _t20*_t8 - _t20*theta + 24*_t6*_t8*c2 + 2256*_t8*a - 2272*_t8 + 2544*a*theta + 672*a - 2880*theta - 784)/(r*r*r*r*r*r*r))
 
 
 def nu_a_star(theta, mu, alpha, c2, s12):
     """ν_a*, eq. (b1): all that the first Sonine approximation needs."""
     a = (alpha + 1)/(mu + 1)
+    s = np.sqrt(theta)
+    r = np.sqrt(theta + 1)
     _t0 = theta**2
-    return -1/12*np.sqrt(np.pi)*a*s12**2*(_t0*c2 - 16*_t0 - 32*theta - 16)/(np.sqrt(theta)*(theta + 1)**(3/2))
+    return -1/12*np.sqrt(np.pi)*a*s12**2*(_t0*c2 - 16*_t0 - 32*theta - 16)/((r*r*r)*s)
 
 
 def nu_star_gaussian(theta, mu, alpha, s12):
     """(ν_a*, ν_b*, ν_c*, ν_d*) at c2 = 0 (the Gaussian variant of Fig. 4)."""
     a = (alpha + 1)/(mu + 1)
     gamma = mu/theta
-    _t0 = theta + 1
-    _t1 = theta**2
-    _t2 = 16*_t1 + 32*theta + 16
-    _t3 = np.sqrt(np.pi)*a*s12**2/np.sqrt(theta)
-    _t4 = _t3/_t0**(5/2)
-    _t5 = a**2
-    _t6 = 64*_t5
-    _t7 = theta**3
-    _t8 = theta**4
-    _t9 = 256*_t5
-    _t10 = _t1*_t5
-    _t11 = 192*_t5
-    _t12 = 768*_t5
-    return ((1/12)*_t2*_t3/_t0**(3/2), (1/24)*_t2*_t4*gamma, (1/60)*_t4*(-912*_t1*a + 528*_t1 + 384*_t10 + _t6*_t8 + _t6 + _t7*_t9 - 464*_t7*a + 160*_t7 - 80*_t8*a + _t9*theta - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t3*(3600*_t1*a - 3888*_t1 - 1152*_t10 - _t11*_t8 - _t11 - _t12*_t7 - _t12*theta + 2256*_t7*a - 2272*_t7 + 528*_t8*a - 480*_t8 + 2544*a*theta + 672*a - 2880*theta - 784)/_t0**(7/2))
+    s = np.sqrt(theta)
+    r = np.sqrt(theta + 1)
+    _t0 = theta**2
+    _t1 = 16*_t0 + 32*theta + 16
+    _t2 = np.sqrt(np.pi)*a*s12**2/s
+    _t3 = _t2/(r*r*r*r*r)
+    _t4 = a**2
+    _t5 = 64*_t4
+    _t6 = (theta*theta*theta)
+    _t7 = (theta*theta*theta*theta)
+    _t8 = 256*_t4
+    _t9 = _t0*_t4
+    _t10 = 192*_t4
+    _t11 = 768*_t4
+    return ((1/12)*_t1*_t2/(r*r*r), (1/24)*_t1*_t3*gamma, (1/60)*_t3*(-912*_t0*a + 528*_t0 + _t5*_t7 + _t5 + _t6*_t8 - 464*_t6*a + 160*_t6 - 80*_t7*a + _t8*theta + 384*_t9 - 752*a*theta - 224*a + 576*theta + 208)/gamma, -1/120*_t2*(3600*_t0*a - 3888*_t0 - _t10*_t7 - _t10 - _t11*_t6 - _t11*theta + 2256*_t6*a - 2272*_t6 + 528*_t7*a - 480*_t7 - 1152*_t9 + 2544*a*theta + 672*a - 2880*theta - 784)/(r*r*r*r*r*r*r))
 
 
 def dstar_first(nu_a, zeta, theta):
     """D*[1] = −a1*[1]/(2θ) of (3.26) with a1*[1] of (a6): D[1] of (3.20) in reduced form."""
-    return (2*nu_a*theta - theta*zeta)**(-1.0)
+    return (1/(2*nu_a*theta - theta*zeta))
 
 
 def dstar_second(nu_a, nu_b, nu_c, nu_d, zeta, theta, gamma, c1):
@@ -171,11 +177,11 @@ def lambda_elastic(mu):
 
 def chi22(phi):
     """Enskog pair correlation at contact for gas–gas pairs, eq. (5.1) (an input of the model)."""
-    return (1 - 1/2*phi)/(1 - phi)**3
+    return (1 - 1/2*phi)/((1 - phi)*(1 - phi)*(1 - phi))
 
 
 def chi12(phi, omega):
     """Enskog pair correlation at contact for impurity–gas pairs, eq. (5.2) (an input)."""
     _t0 = 1 - phi
     _t1 = omega + 1
-    return _t0**(-1.0) + 3*omega*phi/(_t0**2*_t1) + 2*omega**2*phi**2/(_t0**3*_t1**2)
+    return (1/_t0) + 3*omega*phi/(_t0**2*_t1) + 2*omega**2*phi**2/((_t0*_t0*_t0)*_t1**2)
