@@ -149,7 +149,7 @@ _WINDOW = 4.0**60         # θ is sought in [μ/_WINDOW, μ·_WINDOW]: γ of hea
 _TOL = 4 * _EPS           # relative step (or bracket width) at which θ is converged
 
 
-def _theta_guess(mu, alpha, target, steps=6):
+def _theta_guess(mu, alpha, target, steps=3):
     """Starting value: the root θ of the Gaussian cooling condition λ10(θ) = target, (c2) with
     c1 = c2 = 0.  With a = μ21(1+α), B = a(1+θ) − 2 and τ = 3 target/(4√π a), λ10 = target reads
     B²(B + 2) = τ²(B + 2 − a), a cubic with one root in (a − 2, 0) (the sign change there);
