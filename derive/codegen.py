@@ -5,6 +5,15 @@ elimination with numbered temporaries (`_t0`, `_t1`, ...) chosen here, never a p
 counter, so the text is the same on every run and machine.  The numeric API on top of the
 kernels (input checks, the γ solve, failure flags) is `derive/templates/api.py`, emitted
 verbatim behind the same banner: nothing in generated/ is edited by hand.
+
+Two expressions per kernel.  `Kernel.ref` is the derived expression in the kernel's arguments
+(what the tests evaluate at 50 digits and what the lambdify baseline of the benchmark uses);
+`Kernel.exprs` is what is emitted, possibly rearranged in intermediate values (`lets`, written
+out as code) for accuracy and speed: c1 (c10) and ζ1 (c1)-(c4) in B = μ21(1+α)(1+θ) − 2
+computed from μ, Horner in B and θ.  `check_identity` evaluates both at 60 digits on seeded
+points and refuses to emit a rearrangement that is not the derived expression.  The mass
+ratio enters every kernel as μ = m1/m2 (μ21 = 1/(1+μ) as an argument would make μ12 = 1 − μ21
+cancel for light impurities).
 """
 from __future__ import annotations
 

@@ -13,7 +13,8 @@ alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (d
 phi the solid volume fraction: phi > 0 multiplies J22 by χ22 (5.1) and J12 by χ12 (5.2).
 Pieces: c2, zeta_star, c1, nu_star, Lambda, D0_1, D0_2, and `kernels` (the emitted forms).
 
-Failure is explicit.  Out-of-domain input raises ValueError naming the argument.  Where
+Failure is explicit.  Out-of-domain input raises ValueError naming the argument, input that
+is not a real number (strings, even numeric ones, bools, complex, None) TypeError.  Where
 the method has no answer the element is NaN; `full_output=True` returns a `Result` whose
 `status` array holds one of the codes below for every element and `reasons` the text.
 """
