@@ -355,6 +355,24 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
     assert not bad, bad
 
 
+EXTREME = [  # (α12, μ, ω, α22, φ): far corners of the input domain, γ from 1e-8 to 2e13
+    (1e-3, 1e-6, 1.0, 0.5, 0.0), (0.9, 1e5, 3.0, 0.2, 0.0), (1e-4, 1e4, 0.01, 1e-4, 0.45),
+    (1e-6, 1e-8, 1e3, 1e-6, 0.2), (1.0, 1e-8, 1.0, 0.5, 0.0), (0.5, 1e-4, 1e-3, 1.0, 0.0),
+]
+
+
+@pytest.mark.parametrize("point", EXTREME, ids=[str(p) for p in EXTREME])
+def test_gamma_agrees_with_mpmath_findroot_at_extreme_points(cooling, point):
+    """Beyond the 1e-3..1e3 domain: μ down to 1e-8 and up to 1e5, α down to 1e-6, φ = 0.45."""
+    with np.errstate(all="raise"):
+        r = g.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True)
+    roots = cooling(*point, decades=(-20, 14))
+    assert len(roots) == 1 and int(r.status) == g.OK, (roots, int(r.status))
+    dev = abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1))
+    SUMMARY[f"gamma vs findroot at extreme point {point}"] = f"gamma {float(roots[0]):.6e}, deviation {dev:.1e}"
+    assert dev <= 1e-13
+
+
 HEAVY_NO_ROOT = (
     "NO_ROOT is spurious for very heavy impurities: gamma grows like mu^3 (theta = mu/gamma ~ mu^-2), "
     "so for mu >~ 2e4 (alpha = 0.3) the root lies below the bracket [mu 4^-20, mu 4^20] of "
