@@ -152,9 +152,11 @@ _TOL = 4 * _EPS           # relative step (or bracket width) at which θ is conv
 def _theta_guess(mu, alpha, target, steps=3):
     """Starting value: the root θ of the Gaussian cooling condition λ10(θ) = target, (c2) with
     c1 = c2 = 0.  With a = μ21(1+α), B = a(1+θ) − 2 and τ = 3 target/(4√π a), λ10 = target reads
-    B²(B + 2) = τ²(B + 2 − a), a cubic with one root in (a − 2, 0) (the sign change there);
-    a few safeguarded Newton steps from its small-τ root B ≈ −τ √((2 − a)/2) give it, and
-    θ = (B + 2 − a)/a.  (τ = 0, the elastic gas: B = 0 and θ = (1 − α + 2μ)/(1 + α), = μ at α = 1.)"""
+    B²(B + 2) = τ²(B + 2 − a), a cubic that changes sign on (a − 2, 0) (positive at a − 2,
+    negative at 0); `steps` safeguarded Newton steps (bisection when a step leaves the
+    bracket) from its small-τ root B ≈ −τ √((2 − a)/2) approximate that root, and
+    θ = (B + 2 − a)/a.  Only a guess: the solve does not depend on it for its accuracy.
+    (τ = 0, the elastic gas: B = 0 and θ = (1 − α + 2μ)/(1 + α), = μ exactly at α = 1.)"""
     a = (alpha + 1.0) / (mu + 1.0)
     two_a = ((1.0 - alpha) + 2.0 * mu) / (mu + 1.0)           # 2 − a without cancellation
     tau2 = (0.75 * target / (_SQRT_PI * a)) ** 2
@@ -180,9 +182,10 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     in the elastic limit), on the points still active only (the state arrays are compacted as
     points converge).  Every evaluation also narrows a bracket lo < θ* < hi (ζ1 − target > 0
     to the left of the root, < 0 to the right; lo = 0, hi = inf while unknown).  A Newton step
-    that points away from the root, leaves the bracket or would change θ by more than a
-    factor 4 is replaced by a factor-4 step towards the root while one side of the bracket is
-    unknown (this is the bracket search), and by bisection (geometric mean) once both are known.
+    is taken when ζ1' < 0, it stays inside the bracket and changes θ by less than 75 %;
+    otherwise (rare after the first step, handled on that subset only) θ moves by a factor 4
+    towards the root while one side of the bracket is unknown (this is the bracket search),
+    and to the geometric mean of the bracket once both sides are known (bisection).
     Converged: the Newton step is ≤ 4 eps θ (or its predicted successor is, from the quadratic
     rate of the last two steps), or the bracket is that narrow, or the residual is exactly 0.
     Status per point: NO_ROOT when the search leaves [μ 4^-60, μ 4^60] without a sign change,
@@ -196,52 +199,55 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     th = _theta_guess(mu, alpha, target)
     m, al, cc, tg = mu, alpha, c2, target
     lo, hi = np.zeros(n), np.full(n, np.inf)
-    tmin, tmax = mu / _WINDOW, mu * _WINDOW
-    last = np.full(n, np.inf)                 # |previous Newton step| / θ (inf: not a Newton step)
+    last = np.zeros(n)                        # previous Newton step / θ (0: not a Newton step)
     pole_lo, pole_hi, pole_idx = [], [], []
     for _ in range(maxiter):
         if idx.size == 0:
             break
         f, df = _zeta1(th, m, al, cc, sonine)
-        f = f - tg
+        f -= tg
         pos = f > 0
         lo = np.where(pos, th, lo)
-        hi = np.where(f < 0, th, hi)
+        hi = np.where(pos, hi, th)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            newton = th - f / df
-            towards = np.where(pos, newton > th, newton < th)
-            inside = np.isfinite(newton) & towards & (newton > lo) & (newton < hi) \
-                & (newton >= 0.25 * th) & (newton <= 4.0 * th)
-            step = np.abs(newton - th) / th
+            new = th - f / df
+            step = np.abs(new - th) / th
+            # Inside the bracket, the factor-4 limit and the window [μ 4^-60, μ 4^60].
+            inside = (df < 0) & (new > np.maximum(lo, np.maximum(0.25 * th, m * (1 / _WINDOW)))) \
+                & (new < np.minimum(hi, np.minimum(4.0 * th, m * _WINDOW)))
             # Quadratic convergence: the next step would be about step^3/last^2.
-            fast = inside & (step <= 1e-6) & (last < 1.0) & (step * step * step <= _TOL * last * last)
-            known = (lo > 0) & (hi < np.inf)
-            search = np.where(pos, 4.0 * th, 0.25 * th)
-            new = np.where(inside, newton, np.where(known, np.sqrt(lo * hi), search))
-        out_of_window = ~known & ((new < tmin) | (new > tmax))
-        new = np.clip(new, tmin, tmax)
+            done = inside & ((step <= _TOL) | ((step <= 1e-6) & (step * step * step <= _TOL * last * last)))
         zero = f == 0
-        done_newton = inside & ((step <= _TOL) | fast)
-        done_bracket = known & ~inside & (hi - lo <= _TOL * th)
-        # Out of the window: NO_ROOT once θ already sits on the window's edge.
-        no_root = out_of_window & ((th <= tmin) | (th >= tmax)) & ~zero
-        done = zero | done_newton | done_bracket | no_root
+        done |= zero
+        result = np.where(zero, th, new)
+        code = np.zeros(idx.size, dtype=np.int8)          # OK
+        rare = np.nonzero(~(inside | zero))[0]
+        if rare.size:
+            t, l, h = th[rare], lo[rare], hi[rare]
+            tmin, tmax = m[rare] / _WINDOW, m[rare] * _WINDOW
+            known = (l > 0) & (h < np.inf)
+            with np.errstate(invalid="ignore", over="ignore"):
+                nr = np.where(known, np.sqrt(l * h), np.where(pos[rare], 4.0 * t, 0.25 * t))
+            # Out of the window without a sign change: NO_ROOT once θ already sits on its edge.
+            no_root = ~known & ((nr < tmin) | (nr > tmax)) & ((t <= tmin) | (t >= tmax))
+            closed = known & (h - l <= _TOL * t)
+            new[rare] = np.clip(nr, tmin, tmax)
+            result[rare] = np.where(pos[rare], h, l)
+            code[rare] = np.where(no_root, NO_ROOT, OK)
+            done[rare] = no_root | closed
+            if sonine and closed.any():
+                pole_idx.append(idx[rare[closed]])
+                pole_lo.append(l[closed])
+                pole_hi.append(h[closed])
+        last = np.where(inside, step, 0.0)
         if done.any():
-            res = np.where(zero, th, np.where(done_newton, newton, np.where(pos, hi, lo)))
-            theta[idx[done]] = res[done]
-            status[idx[done]] = np.where(no_root[done], NO_ROOT, OK)
-            if sonine:
-                b = done_bracket & ~zero
-                pole_idx.append(idx[b])
-                pole_lo.append(lo[b])
-                pole_hi.append(hi[b])
+            theta[idx[done]] = result[done]
+            status[idx[done]] = code[done]
             keep = ~done
             idx, th, m, al, cc, tg = idx[keep], new[keep], m[keep], al[keep], cc[keep], tg[keep]
-            lo, hi, tmin, tmax = lo[keep], hi[keep], tmin[keep], tmax[keep]
-            last = np.where(inside, step, np.inf)[keep]
+            lo, hi, last = lo[keep], hi[keep], last[keep]
         else:
             th = new
-            last = np.where(inside, step, np.inf)
     if sonine and pole_idx:
         # A bracket that closed on a sign change of c1's denominator is a pole, not a root.
         i = np.concatenate(pole_idx)
