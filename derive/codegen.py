@@ -222,9 +222,11 @@ def kernels():
     # ζ1 = λ10 + λ11 c1 + λ12 c2 (c1)-(c4) = P (h10 + h11 c1 + h12 c2), P = −√π a/(12 √θ (1+θ)^{3/2}).
     P = -sp.sqrt(sp.pi) * A_SYM / (12 * sp.sqrt(theta) * (1 + theta) ** sp.Rational(3, 2))
     h = [_poly_in_B(sp.cancel(sp.powsimp(l.xreplace({S.chi12: 1}) / P, force=True))) for l in imp.lam]
-    zeta1_B = P * (h[0] + h[1] * c1 + h[2] * c2)
-    zeta1_B_c1 = zeta1_B.xreplace({c1: c1_B})
-    lam0_B = P * h[0]
+    # d/dθ: P' = −P (1 + 4θ)/(2θ(1+θ)), so (P H)' = P (H' − H (1 + 4θ)/(2θ(1+θ))).
+    dlogP = -(1 + 4 * theta) / (2 * theta * (1 + theta))
+    H = (h[0] + h[1] * c1 + h[2] * c2).xreplace({c1: c1_B})
+    zeta1_B_c1 = (P * H, P * (_total_d_dtheta(H) + dlogP * H))
+    lam0_B = (P * h[0], P * (_total_d_dtheta(h[0]) + dlogP * h[0]))
     lam = [dil(x) for x in imp.lam]
     zeta1_of_c1 = lam[0] + lam[1] * c1 + lam[2] * c2       # (c1), units n2 σ12² v0
     zeta1_full = zeta1_of_c1.subs(c1, c1_expr)
@@ -247,12 +249,12 @@ def kernels():
         Kernel("c1_denominator", th_mu_a, (D_B,),
                "Denominator of c1 in (c10), in θ and B: its zero is a pole of c1 and of the cooling residual.",
                lets=(LET_B,), reference=(in_mu(d_a),)),
-        Kernel("zeta1_hcs", th_mu_a + (c2,), (zeta1_B_c1, _total_d_dtheta(zeta1_B_c1)),
+        Kernel("zeta1_hcs", th_mu_a + (c2,), zeta1_B_c1,
                "Impurity cooling rate ζ1/(n2 σ12² v0) = λ10 + λ11 c1 + λ12 c2, eqs. (c1)-(c4) with c1 of\n"
                "(c10) inserted, and its derivative d/dθ (for the Newton step of the (c11) solve).\n"
                "Emitted as −√π a (h10 + h11 c1 + h12 c2)/(12 √θ (1+θ)^{3/2}), h's polynomials in B, θ.",
                lets=(LET_A, LET_B), reference=(ref(zeta1_full), ref(sp.diff(zeta1_full, theta)))),
-        Kernel("zeta1_gaussian", th_mu_a, (lam0_B, _total_d_dtheta(lam0_B)),
+        Kernel("zeta1_gaussian", th_mu_a, lam0_B,
                "λ10 of (c2), the cooling rate with c1 = c2 = 0, and d/dθ.",
                lets=(LET_A, LET_B), reference=(ref(lam[0]), ref(sp.diff(lam[0], theta)))),
         Kernel("nu_star", th_mu_a + (c2, s12), tuple(nu_emit),

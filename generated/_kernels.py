@@ -39,35 +39,33 @@ def zeta1_hcs(theta, mu, alpha, c2):
     B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
     s = np.sqrt(theta)
     r = np.sqrt(theta + 1)
-    _t0 = np.sqrt(np.pi)
-    _t1 = (1/(r*r*r))
-    _t2 = (1/s)
-    _t3 = (1/12)*_t0*_t1*_t2
-    _t4 = 16*(theta + 1)**2
-    _t5 = B*_t4
-    _t6 = 3*B
-    _t7 = _t6 + 8
-    _t8 = c2*theta**2
-    _t9 = _t6 - 8*theta
-    _t10 = 80*theta
-    _t11 = theta*(-_t10 - 64) - 104
-    _t12 = 60 - 96*theta
-    _t13 = 12 - 40*theta
-    _t14 = B*(30*B + _t12) + theta*(_t13*theta - 168) + 35
-    _t15 = B*_t14 + _t11*theta
-    _t16 = (1/_t15)
-    _t17 = B*(2*B + 4) + 1
-    _t18 = B*(10*B + 52) + 85
-    _t19 = B*_t18 + 40
-    _t20 = 3*_t8
-    _t21 = -_t17*_t5 - _t19*_t20
-    _t22 = _t16*_t21
-    _t23 = _t22*_t9 + _t5 + _t7*_t8
-    _t24 = 2*theta
-    _t25 = 16*B*(_t24 + 2)
-    _t26 = _t16*_t9
-    _t27 = _t21*_t9/_t15**2
-    return (-_t23*_t3*a, (1/24)*_t0*_t1*_t23*a/(s*s*s) + (1/8)*_t0*_t2*_t23*a/(r*r*r*r*r) - _t3*a**2*(_t20 + 3*_t22 + _t26*(-_t17*_t4 - _t20*(B*(20*B + 52) + _t18) - _t5*(4*B + 4)) + _t27*(-B*(60*B + _t12) - _t14) + _t4) - _t3*a*(-8*_t22 + _t24*_t7*c2 + _t25 + _t26*(-_t17*_t25 - 6*_t19*c2*theta) + _t27*(-B*(-96*B + _t13*theta + theta*(12 - _t10) - 168) - _t11 - theta*(-160*theta - 64))))
+    _t0 = theta + 1
+    _t1 = 16*_t0**2
+    _t2 = B*_t1
+    _t3 = 3*B
+    _t4 = _t3 + 8
+    _t5 = c2*theta**2
+    _t6 = _t3 - 8*theta
+    _t7 = 80*theta
+    _t8 = theta*(-_t7 - 64) - 104
+    _t9 = 60 - 96*theta
+    _t10 = 12 - 40*theta
+    _t11 = B*(30*B + _t9) + theta*(_t10*theta - 168) + 35
+    _t12 = B*_t11 + _t8*theta
+    _t13 = (1/_t12)
+    _t14 = B*(2*B + 4) + 1
+    _t15 = B*(10*B + 52) + 85
+    _t16 = B*_t15 + 40
+    _t17 = 3*_t5
+    _t18 = -_t14*_t2 - _t16*_t17
+    _t19 = _t13*_t18
+    _t20 = _t19*_t6 + _t2 + _t4*_t5
+    _t21 = (1/12)*np.sqrt(np.pi)*a/((r*r*r)*s)
+    _t22 = 2*theta
+    _t23 = 16*B*(_t22 + 2)
+    _t24 = _t13*_t6
+    _t25 = _t18*_t6/_t12**2
+    return (-_t20*_t21, -_t21*(-8*_t19 + _t22*_t4*c2 + _t23 + _t24*(-_t14*_t23 - 6*_t16*c2*theta) + _t25*(-B*(-96*B + _t10*theta + theta*(12 - _t7) - 168) - _t8 - theta*(-160*theta - 64)) + a*(_t1 + _t17 + 3*_t19 + _t24*(-_t1*_t14 - _t17*(B*(20*B + 52) + _t15) - _t2*(4*B + 4)) + _t25*(-B*(60*B + _t9) - _t11)) + (1/2)*_t20*(-4*theta - 1)/(_t0*theta)))
 
 
 def zeta1_gaussian(theta, mu, alpha):
@@ -76,11 +74,9 @@ def zeta1_gaussian(theta, mu, alpha):
     B = ((alpha + 1)*theta - 2*mu + (alpha - 1))/(mu + 1)
     s = np.sqrt(theta)
     r = np.sqrt(theta + 1)
-    _t0 = np.sqrt(np.pi)
-    _t1 = _t0/s
-    _t2 = (4/3)*_t1*r
-    _t3 = B*a
-    return (-_t2*_t3, (2/3)*B*_t0*a*r/(s*s*s) - 2/3*_t1*_t3/r - _t2*a**2)
+    _t0 = np.sqrt(np.pi)*a/s
+    _t1 = theta + 1
+    return (-4/3*B*_t0*r, -1/12*_t0*(8*B*_t1*(-4*theta - 1)/theta + 16*B*(2*theta + 2) + 16*_t1**2*a)/(r*r*r))
 
 
 def nu_star(theta, mu, alpha, c2, s12):
