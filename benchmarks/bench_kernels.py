@@ -11,6 +11,8 @@ log-uniform in [0.1, 10], alpha22 = alpha, phi = 0), measured side by side in on
       sympy.lambdify(k.args, k.ref, modules="numpy", cse=False) of the derived SymPy
       expressions (derive.codegen.kernels(): Kernel.ref, what the tests compare with), i.e. the
       same algorithm without the emitted rearrangement (c1, ζ1 in B = μ21(1+α)(1+θ) − 2) and CSE
+  (c') as (c) with the emitted forms instead of the derived ones (Kernel.exprs with the lets
+      substituted, lambdified without CSE): what CSE and the emitted code layout alone buy
   (d) the same two calls with the kernels replaced by a direct NumPy transcription of the
       paper's printed closed forms (derive/paper.py, lambdified without CSE): λ10..λ12 (c2)-(c4),
       Ω10..Ω12 (c7)-(c9), c1 of (c10), c2 of (2.15), ζ* of (2.15bis), ν_a..ν_d of (b1), (b12), (b2),
@@ -75,13 +77,15 @@ def _wrap(f, n_out):
     return lambda *a: tuple(f(*a))
 
 
-def lambdified_kernels():
-    """(c): every kernel as sympy.lambdify(..., modules="numpy", cse=False) of its derived form."""
+def lambdified_kernels(emitted=False):
+    """(c): every kernel as sympy.lambdify(..., modules="numpy", cse=False) of its derived form;
+    (c'), emitted=True: of its emitted form (lets substituted)."""
     import sympy as sp
     from derive.codegen import kernels
     out = {}
     for k in kernels():
-        exprs = list(k.ref)                    # the derived expressions (no emitted rearrangement)
+        # the derived expressions (no emitted rearrangement), or the emitted ones
+        exprs = list(k.substituted() if emitted else k.ref)
         f = sp.lambdify(k.args, exprs[0] if len(exprs) == 1 else exprs, modules="numpy", cse=False)
         out[k.name] = _wrap(f, len(exprs))
     return out
@@ -186,6 +190,7 @@ def main(argv=None):
           f"python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} cpus")
     t0 = time.perf_counter()
     lam_c = lambdified_kernels()
+    lam_ce = lambdified_kernels(emitted=True)
     t_lam_c = time.perf_counter() - t0
     t0 = time.perf_counter()
     lam_d = printed_kernels()
@@ -200,6 +205,8 @@ def main(argv=None):
              ("(b)", "generated", "diffusion(order=2)", df, None),
              ("(c)", "sympy.lambdify(cse=False)", "temperature_ratio", tr, lam_c),
              ("(c)", "sympy.lambdify(cse=False)", "diffusion(order=2)", df, lam_c),
+             ("(c')", "lambdify(cse=False), emitted forms", "temperature_ratio", tr, lam_ce),
+             ("(c')", "lambdify(cse=False), emitted forms", "diffusion(order=2)", df, lam_ce),
              ("(d)", "printed forms (paper.py)", "temperature_ratio", tr, lam_d),
              ("(d)", "printed forms (paper.py)", "diffusion(order=2)", df, lam_d)]
     # Interleaved: every repeat runs all cases in turn, so a change of machine load hits all.
@@ -221,14 +228,17 @@ def main(argv=None):
         rows.append(dict(method=method, quantity=quantity, label=label, n_points=n, seconds=t,
                          ns_per_point=1e9 * t / n, finite_fraction=float(ok.mean()),
                          spread=(max(times[c]) - min(times[c])) / t))
-        print(f"{label:<4s} {method:<34s} {quantity:<22s} {1e9 * t / n:12.0f} ns/point "
+        print(f"{label:<4s} {method:<36s} {quantity:<22s} {1e9 * t / n:12.0f} ns/point "
               f"(median {t:8.2f} s of {', '.join(f'{x:.1f}' for x in times[c])}; finite {ok.mean():.4f})")
-    ga, da, gc, dc, gd, dd = outs
+    ga, da, gc, dc, gce, dce, gd, dd = outs
 
     # Same numbers from (a)/(c): same expressions, different evaluation order.
     both = np.isfinite(ga) & np.isfinite(gc)
     print(f"#   (c) vs (a): max |Δγ/γ| = {np.max(np.abs(gc[both] / ga[both] - 1)):.1e}; "
           f"D: {np.nanmax(np.abs(dc / da - 1)):.1e}")
+    both = np.isfinite(ga) & np.isfinite(gce)
+    print(f"#   (c') vs (a): max |Δγ/γ| = {np.max(np.abs(gce[both] / ga[both] - 1)):.1e}; "
+          f"D: {np.nanmax(np.abs(dce / da - 1)):.1e}")
     both = np.isfinite(gd) & np.isfinite(ga)
     print(f"#   (d) vs (a): max |Δγ/γ| = {np.max(np.abs(gd[both] / ga[both] - 1)):.1e} "
           f"(printed (c10) agrees with the derivation); D differs by up to "
