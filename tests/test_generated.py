@@ -84,7 +84,7 @@ def kernel_set(codegen):
 def test_every_emitted_kernel_is_covered(kernel_set):
     assert sorted(kernel_set) == KERNEL_NAMES
     for k in kernel_set.values():
-        for e in k.exprs:
+        for e in tuple(k.exprs) + tuple(k.ref):
             assert not sp.sympify(e).atoms(sp.Float), f"{k.name}: float constants would cap the reference"
 
 
@@ -98,7 +98,7 @@ def _with_nus(p):
     """Add the ν-symbol arguments: ν's from the nu_star kernel (×χ12), ζ from ζ*(α22, c2) (×χ22)."""
     chi12 = K.chi12(p["phi"], p["omega"])
     chi22 = K.chi22(p["phi"])
-    nus = K.nu_star(p["theta"], p["mu21"], p["alpha"], p["c2"], p["s12"])
+    nus = K.nu_star(p["theta"], p["mu"], p["alpha"], p["c2"], p["s12"])
     for name, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus):
         p[name] = chi12 * v
     p["zeta"] = chi22 * K.zeta_star_dilute(p["alpha22"], p["c2"])
@@ -145,7 +145,7 @@ _CACHE = {}
 def _mp_function(k):
     key = ("mpf", k.name)
     if key not in _CACHE:
-        _CACHE[key] = sp.lambdify(k.args, list(k.exprs), modules="mpmath", cse=True)
+        _CACHE[key] = sp.lambdify(k.args, list(k.ref), modules="mpmath", cse=True)
     return _CACHE[key]
 
 
@@ -174,7 +174,7 @@ def compare_kernel(codegen, k, points):
         out = getattr(K, k.name)(*X)
     outs = out if isinstance(out, tuple) else (out,)
     outs = [np.broadcast_to(np.asarray(o, dtype=float), (n,)) for o in outs]
-    assert len(outs) == len(k.exprs)
+    assert len(outs) == len(k.ref)
     f = _mp_function(k)
     err = np.zeros((len(outs), n))
     kappa = np.full((len(outs), n), np.nan)
@@ -240,18 +240,13 @@ def test_kernel_accuracy_random_points(codegen, kernel_set, name):
     assert not bad, f"{name}: {len(bad)} failures, e.g.\n" + "\n".join(bad[:8])
 
 
-C1_DIGIT_LOSS = (
-    "c1_hcs (ratio of expanded polynomials, 80-term numerator) loses ~2.7 digits beyond its "
-    "condition number at small theta (light impurities), where c1 is well conditioned: measured "
-    "L = err/(kappa eps) = 539 at the probe theta=0.01, mu21=0.952381, alpha=1, c2=-0.2 (err 1.20e-13, "
-    "kappa 0.97), and err 1.02e-12 > 1e-12 at kappa 95 at theta=1e-3, mu21=0.995025, alpha=1, c2=-0.2.  "
-    "The expanded numerator cancels (sum|terms|/|numerator| ~ 25 kappa near the zeros of c1); "
-    "a nested/factored emission (lambda's and Omega's of (c10) kept as factors) would avoid it.")
-
-
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=C1_DIGIT_LOSS)) if n == "c1_hcs" else n
-    for n in KERNEL_NAMES])
+# c1_hcs used to be emitted as a ratio of expanded polynomials in θ, μ21, α (80-term numerator)
+# and lost ~2.7 digits beyond its condition number at small θ (light impurities): L = 539 at
+# θ = 0.01, μ = 0.05, α = 1, c2 = −0.2, and err 1.02e-12 at κ 95 at θ = 1e-3, μ = 0.001 (formerly the
+# strict xfail C1_DIGIT_LOSS).  The expanded denominator has a double zero at a(1+θ) = 2, θ = 0
+# that its terms cancel into; c1, ζ1 are now emitted in B = a(1+θ) − 2 computed from μ directly
+# (derive.codegen.LET_B), where the denominator is 35B − 104θ + ... and nothing cancels.
+@pytest.mark.parametrize("name", KERNEL_NAMES)
 def test_kernel_no_digit_loss_near_elastic_and_extreme_theta(codegen, kernel_set, name):
     """Probes α = α22 → 1 (1−1e-6, 1−1e-9, 1) and θ from 1e-3 to 1e3 (plus the random points):
     no loss beyond the conditioning (L ≤ 256), and ≤ 1e-12 where κ ≤ 100 at the probes."""
@@ -360,6 +355,24 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
     assert not bad, bad
 
 
+EXTREME = [  # (α12, μ, ω, α22, φ): far corners of the input domain, γ from 1e-8 to 2e13
+    (1e-3, 1e-6, 1.0, 0.5, 0.0), (0.9, 1e5, 3.0, 0.2, 0.0), (1e-4, 1e4, 0.01, 1e-4, 0.45),
+    (1e-6, 1e-8, 1e3, 1e-6, 0.2), (1.0, 1e-8, 1.0, 0.5, 0.0), (0.5, 1e-4, 1e-3, 1.0, 0.0),
+]
+
+
+@pytest.mark.parametrize("point", EXTREME, ids=[str(p) for p in EXTREME])
+def test_gamma_agrees_with_mpmath_findroot_at_extreme_points(cooling, point):
+    """Beyond the 1e-3..1e3 domain: μ down to 1e-8 and up to 1e5, α down to 1e-6, φ = 0.45."""
+    with np.errstate(all="raise"):
+        r = g.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True)
+    roots = cooling(*point, decades=(-20, 14))
+    assert len(roots) == 1 and int(r.status) == g.OK, (roots, int(r.status))
+    dev = abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1))
+    SUMMARY[f"gamma vs findroot at extreme point {point}"] = f"gamma {float(roots[0]):.6e}, deviation {dev:.1e}"
+    assert dev <= 1e-13
+
+
 HEAVY_NO_ROOT = (
     "NO_ROOT is spurious for very heavy impurities: gamma grows like mu^3 (theta = mu/gamma ~ mu^-2), "
     "so for mu >~ 2e4 (alpha = 0.3) the root lies below the bracket [mu 4^-20, mu 4^20] of "
@@ -412,37 +425,32 @@ def _elastic_check(mu, omega):
 
 def test_elastic_limit():
     """α12 = α22 = 1: γ = 1, c1 = c2 = 0, D[1] = D0[1], D[2] = D0[2], Λ = (3.23).  μ ≥ 0.1 here;
-    the light impurities are the xfail below."""
+    the light impurities are the test below."""
     rng = np.random.default_rng(SEED + 2)
     mu, omega = _loguniform(rng, 0.1, 1e3, 200), _loguniform(rng, 0.1, 10, 200)
     d = _elastic_check(mu, omega)
     SUMMARY["elastic limit, mu in [0.1, 1e3]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
     assert d["status"]
     assert g.c2(1.0) == 0 and g.zeta_star(1.0) == 0
-    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13
-    assert d["D1"] <= 1e-13 and d["D2"] <= 1e-13
+    assert d["gamma"] <= 2 * EPS and d["c1"] <= 1e-15
+    assert d["D1"] <= 1e-14 and d["D2"] <= 1e-14
     assert d["Lambda"] <= 1e-14
 
 
-ELASTIC_LIGHT = (
-    "Elastic limit for light impurities (mu in [1e-3, 1e-2]) loses digits: measured |gamma-1| up to "
-    "3.0e-13, |c1| up to 1.1e-12 (exactly 0 in theory), |D[1]/D0[1]-1| 1.5e-13, |D[2]/D0[2]-1| 3.3e-13, "
-    "|Lambda/(3.23)-1| up to 2.2e-13 (> 1e-14), "
-    "scaling like eps/mu.  Causes: the kernels take mu21 = 1/(1+mu) so 1-mu21 = mu12 cancels "
-    "(the root theta* = (1-mu21)/mu21 of the rounded problem is already 1.5e-13 off at mu=1e-3), "
-    "plus the digit loss of the expanded c1_hcs/zeta1_hcs at small theta.  A well-conditioned "
-    "result (Lambda(mu) is a rational with positive coefficients).")
-
-
-@pytest.mark.xfail(strict=True, reason=ELASTIC_LIGHT)
 def test_elastic_limit_light_impurities():
+    """Formerly the strict xfail ELASTIC_LIGHT (|γ−1| up to 3.0e-13, |c1| 1.1e-12, |Λ/(3.23)−1|
+    2.2e-13 for μ in [1e-3, 1e-2], scaling like eps/μ: the kernels took μ21 = 1/(1+μ) and formed
+    μ12 = 1 − μ21).  The kernels now take μ itself: at α12 = α22 = 1 the residual of (c11) vanishes
+    exactly at θ = μ (B = 0, c2 = 0), so γ = 1 and c1 = 0 come out to the ulp, down to μ = 1e-8."""
     rng = np.random.default_rng(SEED + 3)
-    mu, omega = _loguniform(rng, 1e-3, 1e-2, 100), _loguniform(rng, 0.1, 10, 100)
+    mu, omega = _loguniform(rng, 1e-8, 1e-2, 200), _loguniform(rng, 0.1, 10, 200)
+    mu[:2] = [1e-3, 1e-2]
     d = _elastic_check(mu, omega)
-    SUMMARY["elastic limit, mu in [1e-3, 1e-2] (xfail)"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
+    SUMMARY["elastic limit, mu in [1e-8, 1e-2]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
     assert d["status"]
+    assert d["gamma"] <= 2 * EPS and d["c1"] <= 1e-15, d
+    assert d["D1"] <= 4 * EPS and d["D2"] <= 8 * EPS, d
     assert d["Lambda"] <= 1e-14, d
-    assert d["gamma"] <= 1e-13 and d["c1"] <= 1e-13 and d["D1"] <= 1e-13 and d["D2"] <= 1e-13, d
 
 
 def test_elastic_impurity_in_inelastic_gas_is_not_in_equipartition():
@@ -470,7 +478,7 @@ def test_without_sonine_corrections_c1_c2_vanish():
     # γ then solves λ10 = ζ*(c2=0)/s12²: check the residual directly.
     mu = np.array([0.3, 2.0, 8.0])
     th = mu / r.gamma
-    res = K.zeta1_gaussian(th, 1 / (1 + mu), np.array([0.2, 0.6, 0.95]))[0] \
+    res = K.zeta1_gaussian(th, mu, np.array([0.2, 0.6, 0.95]))[0] \
         - K.zeta_star_dilute(np.array([0.2, 0.6, 0.95]), 0.0)
     assert np.max(np.abs(res)) <= 1e-13
 
@@ -580,6 +588,81 @@ def test_no_root_status_contract():
         _assert_failure(d, g.NO_ROOT, "no physical root")
 
 
+def _fake_kernels(monkeypatch, f, df, den=None):
+    """Replace the residual (and c1's denominator) the γ solve sees by a synthetic one of
+    (θ, μ): the solve passes each point's μ along, so μ can carry the point's root."""
+    monkeypatch.setattr(g.kernels, "zeta1_hcs", lambda th, m, a, c: (f(th, m), df(th, m)))
+    if den is not None:
+        monkeypatch.setattr(g.kernels, "c1_denominator", lambda th, m, a: den(th, m))
+
+
+def _solve(mu, **kw):
+    mu = np.asarray(mu, dtype=float)
+    one = np.ones_like(mu)
+    return g._solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
+
+
+def test_solver_statuses_on_synthetic_residuals(monkeypatch):
+    """The status logic of _solve_theta on residuals whose answer is known by construction
+    (ζ1 − target > 0 left of a root is the convention): a root reached by Newton, a root behind
+    a derivative of the wrong sign (found by the bracket search and bisection), a sign change
+    through a pole (POLE), no sign change at all (NO_ROOT), too few iterations (NOT_CONVERGED).
+    The starting value is the Gaussian guess for α = 0.5, target 0: θ0 = (0.5 + 2μ)/1.5."""
+    r = np.array([1e-6, 0.3, 2.0, 5e4, 1e12])        # the roots, passed as μ
+    with np.errstate(all="raise"):
+        _fake_kernels(monkeypatch, lambda t, m: (m - t) * (1 + t), lambda t, m: m - 1 - 2 * t)
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 4 * EPS, (th, st)
+        _fake_kernels(monkeypatch, lambda t, m: m - t, lambda t, m: np.ones_like(t))     # wrong sign
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 8 * EPS, (th, st)
+        # Root 3μ: the solve looks for θ in [μ 4^-60, μ 4^60] only.
+        _fake_kernels(monkeypatch, lambda t, m: 3 * m - t, lambda t, m: -np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.OK) and np.max(np.abs(th / (3 * r) - 1)) <= 4 * EPS, (th, st)
+        # A pole at θ = 1.7 μ with the sign change of a root, and no root: POLE.
+        p = lambda m: 1.7 * m
+        _fake_kernels(monkeypatch, lambda t, m: 1 / (p(m) - t), lambda t, m: 1 / (p(m) - t) ** 2,
+                      den=lambda t, m: p(m) - t)
+        th, st = _solve(r)
+        assert np.all(st == g.POLE) and np.all(np.isnan(th)), (th, st)
+        _fake_kernels(monkeypatch, lambda t, m: 1 + t, lambda t, m: np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.NO_ROOT) and np.all(np.isnan(th)), (th, st)
+        # Root beyond the window (θ = μ 4^61): NO_ROOT as well.
+        _fake_kernels(monkeypatch, lambda t, m: m * 4.0**61 - t, lambda t, m: -np.ones_like(t))
+        th, st = _solve(r)
+        assert np.all(st == g.NO_ROOT), st
+        _fake_kernels(monkeypatch, lambda t, m: 1e6 * m - t, lambda t, m: -1e-9 * np.ones_like(t))
+        th, st = _solve(r, maxiter=3)
+        assert np.all(st == g.NOT_CONVERGED) and np.all(np.isnan(th)), (th, st)
+
+
+def test_solver_root_is_a_sign_change_of_the_residual():
+    """Over 20000 domain points (α, α22 ∈ [0.01, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10], φ ∈ {0, 0.2,
+    0.4}, with and without Sonine corrections) the returned θ is a root of the emitted residual
+    ζ1 − target to 1e-13: the residual is ≥ 0 at θ(1 − 1e-13) and ≤ 0 at θ(1 + 1e-13)."""
+    rng = np.random.default_rng(SEED + 5)
+    n = 20000
+    al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
+    mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
+    phi = rng.choice([0.0, 0.2, 0.4], n)
+    al[:50] = 1.0
+    a22[:25] = 1.0
+    for son in (True, False):
+        with np.errstate(all="raise"):
+            r = g.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True)
+        assert np.all(r.status == g.OK)
+        th = mu / r.gamma
+        target = r.zeta_star / (K.chi12(phi, om) * ((1 + om) / 2) ** 2)
+        c2 = r.c2
+        res = (lambda t: K.zeta1_hcs(t, mu, al, c2)[0] - target) if son else \
+            (lambda t: K.zeta1_gaussian(t, mu, al)[0] - target)
+        left, right = res(th * (1 - 1e-13)), res(th * (1 + 1e-13))
+        bad = np.nonzero(~((left >= 0) & (right <= 0)))[0]
+        assert bad.size == 0, [(al[i], mu[i], om[i], a22[i], phi[i], left[i], right[i]) for i in bad[:5]]
+
+
 def test_physical_domain_has_no_solver_failures():
     """No NO_ROOT, POLE, NOT_CONVERGED or NO_CE_SOLUTION over the physical domain; every status
     is one of OK / DET_NONPOSITIVE / D_NONPOSITIVE, and NaN exactly where status != OK."""
@@ -612,38 +695,86 @@ BAD = [
     ("mu", dict(mu=0.0)), ("mu", dict(mu=-1.0)), ("mu", dict(mu=float("nan"))),
     ("omega", dict(omega=0.0)), ("omega", dict(omega=-2.0)),
     ("phi", dict(phi=-0.1)), ("phi", dict(phi=0.5)), ("phi", dict(phi=float("inf"))),
+]
+# Not a real number at all: TypeError naming the argument (numeric strings and bools are not
+# silently converted: "0.5" -> 0.5 and True -> 1.0 would be accepted by np.asarray(x, float)).
+BAD_TYPE = [
     ("alpha", dict(alpha="abc")), ("mu", dict(mu="heavy")), ("omega", dict(omega=["x", 1.0])),
-    ("alpha", dict(alpha=None)),
+    ("alpha", dict(alpha=None)), ("alpha", dict(alpha="0.5")), ("mu", dict(mu="2")),
+    ("omega", dict(omega=b"1.0")), ("alpha", dict(alpha=True)), ("mu", dict(mu=np.True_)),
+    ("alpha", dict(alpha=[True, 0.5])), ("omega", dict(omega=np.array([1.0, 2.0]) > 1.5)),
+    ("mu", dict(mu=2.0 + 0j)), ("alpha22", dict(alpha22="0.9")), ("alpha22", dict(alpha22=True)),
+    ("phi", dict(phi="0.1")), ("phi", dict(phi=False)), ("omega", dict(omega=np.array(["1.0"]))),
 ]
 GOOD = dict(alpha=0.7, mu=2.0, omega=1.0)
+ENTRY_POINTS = ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_star", "Lambda"]
 
 
-@pytest.mark.parametrize("fn", ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_star", "Lambda"])
+def _call(fn, kw):
+    kw = dict(kw)
+    pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
+    return getattr(g, fn)(*pos, **kw)
+
+
+@pytest.mark.parametrize("fn", ENTRY_POINTS)
 @pytest.mark.parametrize("arg,bad", BAD, ids=[f"{a}={list(b.values())[0]!r}" for a, b in BAD])
 def test_bad_input_raises_value_error_naming_the_argument(fn, arg, bad):
-    kw = dict(GOOD, **bad)
-    pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
     with pytest.raises(ValueError, match=rf"\b{arg}\b"):
-        getattr(g, fn)(*pos, **kw)
+        _call(fn, dict(GOOD, **bad))
+
+
+@pytest.mark.parametrize("fn", ENTRY_POINTS)
+@pytest.mark.parametrize("arg,bad", BAD_TYPE, ids=[f"{a}={list(b.values())[0]!r}" for a, b in BAD_TYPE])
+def test_non_numbers_raise_type_error_naming_the_argument(fn, arg, bad):
+    with pytest.raises(TypeError, match=rf"\b{arg}\b"):
+        _call(fn, dict(GOOD, **bad))
+
+
+def test_numbers_of_every_real_kind_are_accepted():
+    """ints, numpy ints and floats, lists and 0-d arrays are real numbers: same value as floats."""
+    ref = g.diffusion(0.5, 2.0, 1.0)
+    for args in [(0.5, 2, 1), (np.float32(0.5), np.int64(2), np.uint8(1)), ([0.5], [2.0], (1.0,)),
+                 (np.array(0.5), np.array(2), 1.0)]:
+        assert np.all(g.diffusion(*args) == ref), args
 
 
 @pytest.mark.parametrize("call,arg", [
     (lambda: g.diffusion(0.7, 2.0, 1.0, order=11), "order"),
     (lambda: g.diffusion(0.7, 2.0, 1.0, order=0), "order"),
     (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=11), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=True), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order=2.0), "order"),
+    (lambda: g.diffusion(0.7, 2.0, 1.0, order="2"), "order"),
+    (lambda: g.Lambda(0.7, 2.0, 1.0, order=1), "order"),
+    (lambda: g.Lambda(0.7, 2.0, 1.0, order=3), "order"),
     (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
     (lambda: g.c2(0.0), "alpha22"),
-    (lambda: g.c2("x"), "alpha22"),
     (lambda: g.zeta_star(0.0), "alpha22"),
     (lambda: g.zeta_star(0.5, phi=0.5), "phi"),
     (lambda: g.D0_1(0.0, 1.0), "mu"),
     (lambda: g.D0_1(1.0, -1.0), "omega"),
     (lambda: g.D0_2(-1.0, 1.0), "mu"),
-    (lambda: g.D0_2(1.0, "wide"), "omega"),
 ])
 def test_bad_input_other_entry_points(call, arg):
     with pytest.raises(ValueError, match=rf"\b{arg}\b"):
         call()
+
+
+@pytest.mark.parametrize("call,arg", [
+    (lambda: g.c2("x"), "alpha22"), (lambda: g.c2(True), "alpha22"), (lambda: g.c2("0.5"), "alpha22"),
+    (lambda: g.zeta_star("0.5"), "alpha22"), (lambda: g.zeta_star(0.5, phi="0"), "phi"),
+    (lambda: g.D0_1("1", 1.0), "mu"), (lambda: g.D0_1(1.0, True), "omega"),
+    (lambda: g.D0_2(1.0, "wide"), "omega"),
+])
+def test_non_numbers_other_entry_points(call, arg):
+    with pytest.raises(TypeError, match=rf"\b{arg}\b"):
+        call()
+
+
+def test_lambda_with_order_two_is_the_default():
+    assert g.Lambda(0.7, 2.0, 1.0, order=2) == g.Lambda(0.7, 2.0, 1.0)
+    with pytest.raises(TypeError, match="full_output"):
+        g.Lambda(0.7, 2.0, 1.0, full_output=True)
 
 
 # --- 5. import isolation ----------------------------------------------------------------------
