@@ -183,7 +183,8 @@ class MpReference:
         self.mp, self.dps = mp, dps
         t0 = time.perf_counter()
         ks = {k.name: k for k in kernels()}
-        self.F = {n: sp.lambdify(ks[n].args, list(ks[n].exprs), modules="mpmath", cse=True)
+        # The derived forms (Kernel.reference), not the emitted rearrangements with let symbols.
+        self.F = {n: sp.lambdify(ks[n].args, list(ks[n].reference or ks[n].exprs), modules="mpmath", cse=True)
                   for n in ("c2_hcs", "zeta_star_dilute", "zeta1_hcs", "c1_hcs")}
         t1 = time.perf_counter()
         with mp.workdps(400):             # coefficients stored exactly enough for any guard
@@ -209,10 +210,10 @@ class MpReference:
         mp, F = self.mp, self.F
         z = F["zeta_star_dilute"](al, c2)[0]
         target = z / s12**2
-        f = lambda th: F["zeta1_hcs"](th, m21, al, c2)[0] - target
+        f = lambda th: F["zeta1_hcs"](th, m, al, c2)[0] - target
         th = mp.mpf(theta0)
         for _ in range(60):            # Newton from the float64 root (quadratic: a few steps)
-            val, der = F["zeta1_hcs"](th, m21, al, c2)
+            val, der = F["zeta1_hcs"](th, m, al, c2)
             step = (val - target) / der
             new = th - step
             if not new > 0:
@@ -220,7 +221,7 @@ class MpReference:
             th = new
             if abs(step) <= mp.mpf(10) ** (-self.dps - 5) * abs(th):
                 break
-        scale = abs(target) + abs(F["zeta1_hcs"](th, m21, al, c2)[1] * th)     # natural size of ζ1
+        scale = abs(target) + abs(F["zeta1_hcs"](th, m, al, c2)[1] * th)     # natural size of ζ1
         if not abs(f(th)) <= mp.mpf(10) ** (-self.dps + 10) * scale:
             raise ArithmeticError("mpmath Newton on (c11): residual too large")
         return th, z
@@ -267,7 +268,7 @@ class MpReference:
             m21, s12 = 1 / (1 + m), (1 + om) / 2
             c2 = self.F["c2_hcs"](al)[0]
             th, z = self._theta(al, m, m21, s12, c2, theta0)
-            c1 = self.F["c1_hcs"](th, m21, al, c2)[0]
+            c1 = self.F["c1_hcs"](th, m, al, c2)[0]
             a = m21 * (1 + al)
         guard = 10
         while True:
