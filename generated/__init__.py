@@ -390,6 +390,8 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
         # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
         float_rtol = max(float_rtol, rtol / 10)
     inc = galerkin.Incremental(th, a, c1, c2, zeta, scale)
+    if not auto and good.size:
+        inc.fill(order, good)                # a fixed order needs every entry: one evaluation
     prev = np.full(n, np.nan)
     prev_err = np.full(n, np.nan)
     smallest = np.full(n, np.inf)          # smallest significant relative correction so far

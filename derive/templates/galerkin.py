@@ -47,7 +47,7 @@ _K_OF = np.array([rk[1] for rk in _RK])
 _DEG_A = int(_K_OF.max()) + 1
 
 
-def collision_entries(pairs, tau, om, a, c2, chunk=2048):
+def collision_entries(pairs, tau, om, a, c2, chunk=None):
     """C_ij (units ν0, without χ12 (σ12/σ2)²) at the points, for the (i, j) in `pairs`.
 
     tau = θ/(1+θ) and om = 1/(1+θ) = 1 − τ are passed separately (1 − τ would cancel for
@@ -57,10 +57,11 @@ def collision_entries(pairs, tau, om, a, c2, chunk=2048):
     rows = np.concatenate([np.arange(*_ROWS[p]) for p in pairs])
     starts = np.cumsum([0] + [_ROWS[p][1] - _ROWS[p][0] for p in pairs])[:-1]
     KT, KA = _KT[rows].T, _KT_ABS[rows].T
-    k_of = _K_OF[rows]
-    odd = np.nonzero(_R_OF[rows] == 1)[0]         # the rows carrying one power of c2
+    kr = _K_OF[rows] + _DEG_A * _R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
     q = np.array([_Q[p] for p in pairs])
     n = tau.size
+    if chunk is None:        # points per block: keep the (points × rows) work arrays in cache
+        chunk = int(np.clip(2**18 // rows.size, 64, 4096))
     val = np.empty((n, len(pairs)))
     bound = np.empty((n, len(pairs)))
     for s in range(0, n, chunk):
@@ -68,15 +69,13 @@ def collision_entries(pairs, tau, om, a, c2, chunk=2048):
         t, w, x, c = tau[sl], om[sl], a[sl], c2[sl]
         tp = t[:, None] ** np.arange(_DEG_T)
         ap = x[:, None] ** np.arange(_DEG_A)
-        weight = ap[:, k_of]                      # a > 0: only the c2 factor has a sign
+        # a^k c2^r for every row by one gather from [a^k, a^k c2] (a > 0: only c2 has a sign).
         scale = _PREF / np.sqrt(t)[:, None] * w[:, None] ** q[None, :]
         y = tp @ KT
-        y *= weight
-        y[:, odd] *= c[:, None]
+        y *= np.concatenate([ap, ap * c[:, None]], axis=1)[:, kr]
         val[sl] = np.add.reduceat(y, starts, axis=1) * scale
         y = tp @ KA
-        y *= weight
-        y[:, odd] *= np.abs(c)[:, None]
+        y *= np.concatenate([ap, ap * np.abs(c)[:, None]], axis=1)[:, kr]
         bound[sl] = np.add.reduceat(y, starts, axis=1) * (2 * _EPS * scale)
     return val, bound
 
@@ -129,8 +128,8 @@ def _finish(M, E, r, theta):
 
 
 class Incremental:
-    """The order-by-order solve of `auto`: M grows by one row and column per order, and
-    only on the points still active."""
+    """The order-by-order solve: M grows by one row and column per order, only on the points
+    still active (`auto`), or is filled once up to a known order (`fill`, for order=N)."""
 
     def __init__(self, theta, a, c1, c2, zeta, pack):
         self.theta = np.asarray(theta, dtype=float)
@@ -140,14 +139,23 @@ class Incremental:
         n = self.theta.size
         self.M = np.zeros((n, N_MAX, N_MAX))
         self.E = np.zeros((n, N_MAX, N_MAX))
+        self.filled = 0
+
+    def _store(self, pairs, idx):
+        v, b = collision_entries(pairs, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx])
+        z, pk = self.zeta[idx], self.pack[idx]
+        for k, (i, j) in enumerate(pairs):
+            self.M[idx, i, j] = -z * _P[i, j] - pk * v[:, k]
+            self.E[idx, i, j] = pk * b[:, k] + _EPS * np.abs(z * _P[i, j])
+
+    def fill(self, N, idx):
+        """Every entry below order N on the points idx, in one evaluation."""
+        self._store([(i, j) for i in range(N) for j in range(N)], idx)
+        self.filled = N
 
     def order(self, N, idx):
         """D*[N] and diagnostics on the points idx; entries of order < N must exist there."""
-        new = [(i, N - 1) for i in range(N)] + [(N - 1, j) for j in range(N - 1)]
-        v, b = collision_entries(new, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx])
-        z, pk = self.zeta[idx], self.pack[idx]
-        for k, (i, j) in enumerate(new):
-            self.M[idx, i, j] = -z * _P[i, j] - pk * v[:, k]
-            self.E[idx, i, j] = pk * b[:, k] + _EPS * np.abs(z * _P[i, j])
+        if N > self.filled:
+            self._store([(i, N - 1) for i in range(N)] + [(N - 1, j) for j in range(N - 1)], idx)
         r = _R0[:N] + self.c1[idx][:, None] * _R1[:N]
         return _finish(self.M[idx, :N, :N], self.E[idx, :N, :N], r, self.theta[idx])
