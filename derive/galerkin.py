@@ -34,14 +34,18 @@ import math
 from fractions import Fraction
 
 import sympy as sp
-from sympy.polys.domains import QQ
+from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
 from . import symbols as S
 
 # Ring of the reduced problem: transverse t, axial z1, relative x = g_z, and the parameters.
-_R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", QQ)
+# Over ZZ: the Sonine polynomials are scaled to integer coefficients (`_integer_sonine`) and
+# the scale divided out when the moments are taken — the expansion, most of the cost, then
+# runs on Python integers instead of rationals.
+_R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", ZZ)
 _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
+_Rz, _zth, _za, _zc2 = ring("theta a c2", ZZ)
 
 
 def sonine_coefficients(k, order=QQ(3, 2)):
@@ -54,6 +58,15 @@ def sonine_coefficients(k, order=QQ(3, 2)):
             num *= (order + l + 1 + m) / QQ(m + 1)
         out.append((-1) ** l * num / QQ(math.factorial(l)))
     return out
+
+
+@lru_cache(maxsize=None)
+def _integer_sonine(k):
+    """(d_k, d_k × coefficients of L_k^{(3/2)}): d_k = 2^k k! clears every denominator."""
+    d = 2**k * math.factorial(k)
+    cs = [c * d for c in sonine_coefficients(k)]
+    assert all(c.denominator == 1 for c in cs)
+    return d, [int(c.numerator) for c in cs]
 
 
 def _poly_in(coeffs, arg):
@@ -69,7 +82,7 @@ def _transverse_average(p):
     out = {}
     for m, c in p.terms():
         key = (0,) + m[1:]
-        out[key] = out.get(key, QQ(0)) + c * math.factorial(m[0])
+        out[key] = out.get(key, 0) + c * math.factorial(m[0])
     return _R(out)
 
 
@@ -100,8 +113,8 @@ def _axial_moment(m, n):
 
 @lru_cache(maxsize=None)
 def _gain_loss(i):
-    """θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring."""
-    cs = sonine_coefficients(i)
+    """d_i θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring."""
+    cs = _integer_sonine(i)[1]
     arg = _t + _th * _z**2
     arg2 = _t + _th * (_z - _a * _x) ** 2
     return (arg - _a * _th * _x * _z) * _poly_in(cs, arg2) - arg * _poly_in(cs, arg)
@@ -109,13 +122,18 @@ def _gain_loss(i):
 
 @lru_cache(maxsize=None)
 def _basis(j):
-    return _poly_in(sonine_coefficients(j), _t + _th * _z**2)
+    """d_j S_j(θ v1²)."""
+    return _poly_in(_integer_sonine(j)[1], _t + _th * _z**2)
 
 
-# Gas factor after its transverse average (s^k → k!): 1 + (c2/4)(w_z⁴ − 3w_z² + 3/4), (2.14).
+# Gas factor after its transverse average (s^k → k!): 1 + (c2/4)(w_z⁴ − 3w_z² + 3/4), (2.14),
+# times 16 (integer coefficients).
+_GAS_SCALE = 16
+
+
 def _gas_factor():
     wz = _z - _x
-    return 1 + _c2 / 4 * (wz**4 - 3 * wz**2 + QQ(3, 4))
+    return 16 + 4 * _c2 * (wz**4 - 3 * wz**2) + 3 * _c2
 
 
 @lru_cache(maxsize=None)
@@ -126,26 +144,36 @@ def collision_entry(i, j):
     × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
     """
     integrand = _transverse_average(_gain_loss(i) * _basis(j)) * _gas_factor()
+    scale = _integer_sonine(i)[0] * _integer_sonine(j)[0] * _GAS_SCALE
     groups = {}
     for mono, c in integrand.terms():
         _, m, n, pt, pa, pc = mono
-        key = (m, n)
-        groups.setdefault(key, {})
-        d = groups[key]
-        d[(pt, pa, pc)] = d.get((pt, pa, pc), QQ(0)) + c
+        d = groups.setdefault((m, n), {})
+        d[(pt, pa, pc)] = d.get((pt, pa, pc), 0) + c
+    # The moments' denominators are powers of 2 (Γ of half-integers): scale them by a common
+    # 2^E so that this sum, too, runs over ZZ; divide by 2^E × scale once at the end.
+    E = max((m + n) // 2 + 3 for m, n in groups)
     parts = {}
     for (m, n), d in groups.items():
         cls, E1, E2, poly = _axial_moment(m, n)
-        parts.setdefault(cls, []).append((_Rp(d) * poly, E1, E2))
+        pz = {mono: c * 2**E for mono, c in poly.terms()}
+        assert all(c.denominator == 1 for c in pz.values())
+        pz = _Rz({mono: int(c.numerator) for mono, c in pz.items()})
+        parts.setdefault(cls, []).append((_Rz(d) * pz, E1, E2))
     out = {}
+    powers = {}
     for cls, terms in parts.items():
         e1 = min(t[1] for t in terms)
         e2 = min(t[2] for t in terms)
-        num = _Rp.zero
+        num = _Rz.zero
         for p, E1, E2 in terms:
-            num += p * (1 + _pth) ** (E1 - e1) * _pth ** (E2 - e2)
+            key = (E1 - e1, E2 - e2)
+            if key not in powers:
+                powers[key] = (1 + _zth) ** key[0] * _zth ** key[1]
+            num += p * powers[key]
         if num:
-            out[cls] = (num, e1, e2)
+            den = scale * 2**E
+            out[cls] = (_Rp({mono: QQ(c, den) for mono, c in num.terms()}), e1, e2)
     return out
 
 
