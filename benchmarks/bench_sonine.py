@@ -687,17 +687,22 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
     return res
 
 
-def status_panel(ax, X, Y, st, title, xlabel, ylabel, ylog):
-    codes = sorted(STATUS_NAMES)
-    cmap = ListedColormap([STATUS_COLORS[c] for c in codes])
-    norm = BoundaryNorm(np.arange(-0.5, len(codes) + 0.5), len(codes))
-    ax.pcolormesh(X, Y, st, cmap=cmap, norm=norm, shading="nearest")
+def map_axes(ax, title, xlabel, ylabel, ylog):
+    """The common dress of a stability-map panel: log μ, optional log y, labels."""
     ax.set_xscale("log")
     if ylog:
         ax.set_yscale("log")
     ax.set_title(title, fontsize=10)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
+
+
+def status_panel(ax, X, Y, st, title, xlabel, ylabel, ylog):
+    codes = sorted(STATUS_NAMES)
+    cmap = ListedColormap([STATUS_COLORS[c] for c in codes])
+    norm = BoundaryNorm(np.arange(-0.5, len(codes) + 0.5), len(codes))
+    ax.pcolormesh(X, Y, st, cmap=cmap, norm=norm, shading="nearest")
+    map_axes(ax, title, xlabel, ylabel, ylog)
     present = sorted(set(np.unique(st).tolist()))
     ax.legend(handles=[Patch(color=STATUS_COLORS[c], label=STATUS_NAMES[c]) for c in present],
               fontsize=7, loc="lower left", framealpha=0.85)
@@ -717,22 +722,12 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     fig.colorbar(cs, ax=ax, label="log10 |D[2]/D[10] − 1|")
     if np.nanmax(L) > -2:
         ax.contour(X, Y, L, levels=[-2], colors="r", linewidths=1.5)
-    ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    ax.set_title("|D[2]/D[10] − 1| (red: 1 %); blank: no D[2] or D[10]", fontsize=10)
-    ax.set_xlabel("μ = m1/m2")
-    ax.set_ylabel(ylabel)
+    map_axes(ax, "|D[2]/D[10] − 1| (red: 1 %); blank: no D[2] or D[10]", "μ = m1/m2", ylabel, ylog)
     ax = axes[1, 1]
     om = np.where(res["sta"] == g.OK, res["order"], np.nan)
     pm = ax.pcolormesh(X, Y, om, cmap="plasma", vmin=1, vmax=10, shading="nearest")
     fig.colorbar(pm, ax=ax, label="auto order used (OK points)")
-    ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    ax.set_title("order chosen by 'auto' (white: not OK)", fontsize=10)
-    ax.set_xlabel("μ = m1/m2")
-    ax.set_ylabel(ylabel)
+    map_axes(ax, "order chosen by 'auto' (white: not OK)", "μ = m1/m2", ylabel, ylog)
     ax = axes[1, 2]
     ok = np.isfinite(res["err"])
     E = np.log10(np.maximum(res["err"], 1e-18))
@@ -741,12 +736,7 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     ax.scatter(X[worse], Y[worse], facecolors="none", edgecolors="c", s=110, lw=1.5,
                label="actual > estimate")
     fig.colorbar(sc, ax=ax, label="log10 |D[10]_float64 / D[10]_mpmath − 1| (0 drawn at 1e-18)")
-    ax.set_xscale("log")
-    if ylog:
-        ax.set_yscale("log")
-    ax.set_title("float64 error of D[10] against 50-digit mpmath (sub-grid)", fontsize=10)
-    ax.set_xlabel("μ = m1/m2")
-    ax.set_ylabel(ylabel)
+    map_axes(ax, "float64 error of D[10] against 50-digit mpmath (sub-grid)", "μ = m1/m2", ylabel, ylog)
     if worse.any():
         ax.legend(fontsize=7, loc="lower left")
     fig.suptitle(f"Where methods fail: {fixed}")

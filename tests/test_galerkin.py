@@ -172,8 +172,9 @@ def test_orders_one_two_match_closed_form_kernels():
         assert np.all(rel <= 1e-13 + 2 * est)
 
 
-def _mp_dstar(N, th, a, c1, c2, zeta, pack):
-    mp.mp.dps = 100
+def _mp_system(N, th, a, c1, c2, zeta, pack, dps=100):
+    """The order-N system at dps digits, from the exact θ-form entries (not the τ tables)."""
+    mp.mp.dps = dps
     th, a, c1, c2, zeta, pack = (mp.mpf(float(x)) for x in (th, a, c1, c2, zeta, pack))
     M = mp.matrix(N, N)
     r = mp.matrix(N, 1)
@@ -187,6 +188,11 @@ def _mp_dstar(N, th, a, c1, c2, zeta, pack):
             C = mp.mpf(8) / 3 * mp.sqrt(mp.pi) * mp.sqrt(th) * val * (1 + th) ** e1 * th ** e2 * mp.sqrt(1 + th)
             P = G.time_derivative_entry(i, j)
             M[i, j] = -zeta * mp.mpf(P.numerator) / P.denominator - pack * C
+    return M, r, th
+
+
+def _mp_dstar(N, th, a, c1, c2, zeta, pack):
+    M, r, th = _mp_system(N, th, a, c1, c2, zeta, pack)
     return -mp.lu_solve(M, r)[0] / (2 * th)
 
 
@@ -335,19 +341,8 @@ def test_pinned_det_nonpositive_at_high_order():
     # The flag is right: the exact (mpmath) determinant is ≤ 0 there.
     k = int(np.argmax(flagged))
     r = g.temperature_ratio(0.2, mus[k], 1.0, full_output=True)
-    mp.mp.dps = 60
     th = mus[k] / r.gamma
-    a = 1.2 / (1 + mus[k])
-    M = mp.matrix(4, 4)
-    for i in range(4):
-        for j in range(4):
-            num, e1, e2 = G.collision_entry(i, j)[0]
-            thm, am, cm = mp.mpf(float(th)), mp.mpf(a), mp.mpf(float(r.c2))
-            val = mp.fsum(mp.mpf(c.numerator) / c.denominator * thm ** m[0] * am ** m[1] * cm ** m[2]
-                          for m, c in num.terms())
-            C = mp.mpf(8) / 3 * mp.sqrt(mp.pi * thm * (1 + thm)) * val * (1 + thm) ** e1 * thm ** e2
-            P = G.time_derivative_entry(i, j)
-            M[i, j] = -mp.mpf(float(r.zeta_star)) * mp.mpf(P.numerator) / P.denominator - C
+    M, _, _ = _mp_system(4, th, 1.2 / (1 + mus[k]), 0.0, r.c2, r.zeta_star, 1.0, dps=60)
     assert mp.det(M) <= 0
 
 

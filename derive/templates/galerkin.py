@@ -80,25 +80,15 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None):
     return val, bound
 
 
-def _blocks(N, tau, om, a, c2):
-    pairs = [(i, j) for i in range(N) for j in range(N)]
-    v, b = collision_entries(pairs, tau, om, a, c2)
-    return v.reshape(-1, N, N), b.reshape(-1, N, N)
-
-
 def solve(N, theta, a, c1, c2, zeta, pack):
     """D*[N] = −a0*/(2θ) of the order-N system; pack = χ12 (σ12/σ2)².
 
     Returns (D*, M00, det sign, relative rounding estimate), each of shape (points,).
     """
-    theta = np.asarray(theta, dtype=float)
-    tau = theta / (1.0 + theta)
-    om = 1.0 / (1.0 + theta)
-    C, Cb = _blocks(N, tau, om, a, c2)
-    M = -zeta[:, None, None] * _P[:N, :N] - pack[:, None, None] * C
-    E = pack[:, None, None] * Cb + _EPS * np.abs(zeta[:, None, None] * _P[:N, :N])
-    r = _R0[:N] + c1[:, None] * _R1[:N]
-    return _finish(M, E, r, theta)
+    inc = Incremental(theta, a, c1, c2, zeta, pack)
+    every = np.arange(inc.theta.size)
+    inc.fill(N, every)
+    return inc.order(N, every)
 
 
 def _finish(M, E, r, theta):
