@@ -5,8 +5,8 @@
 On the same N parameter points (alpha ~ U[0.05, 1], mu log-uniform in [1e-3, 1e3], omega
 log-uniform in [0.1, 10], alpha22 = alpha, phi = 0), measured side by side in one run:
 
-  (a) generated.temperature_ratio                      γ only (safeguarded Newton on (c11))
-  (b) generated.diffusion(order=2)                     γ solve + ν's + D*[2]
+  (a) tracerdiff.temperature_ratio                      γ only (safeguarded Newton on (c11))
+  (b) tracerdiff.diffusion(order=2)                     γ solve + ν's + D*[2]
   (c) the same two calls with every kernel of generated._kernels replaced by
       sympy.lambdify(k.args, k.ref, modules="numpy", cse=False) of the derived SymPy
       expressions (derive.codegen.kernels(): Kernel.ref, what the tests compare with), i.e. the
@@ -45,7 +45,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-import generated as g                      # noqa: E402
+import tracerdiff as td                      # noqa: E402
 from generated import _kernels as K        # noqa: E402
 
 RESULTS = ROOT / "benchmarks" / "results" / "kernels_speed.csv"
@@ -199,8 +199,8 @@ def main(argv=None):
           f"of the printed forms {t_lam_d:.1f} s")
 
     rows = []
-    tr = lambda: g.temperature_ratio(alpha, mu, omega)
-    df = lambda: g.diffusion(alpha, mu, omega, order=2)
+    tr = lambda: td.temperature_ratio(alpha, mu, omega)
+    df = lambda: td.diffusion(alpha, mu, omega, order=2)
     cases = [("(a)", "generated", "temperature_ratio", tr, None),
              ("(b)", "generated", "diffusion(order=2)", df, None),
              ("(c)", "sympy.lambdify(cse=False)", "temperature_ratio", tr, lam_c),

@@ -8,7 +8,7 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
 (sonine_*.csv, sonine_*.png; --out changes the folder).
 
 1. --convergence      D[N]/D[N_MAX], N = 1 … 10, for the paper's (μ, ω) = (1, 1), (1/8, 1/2),
-   (125/64, 5/4), (8, 2), (1/4, 1/2) and α = 0.5, 0.7, 0.9, 1.0, from generated.diffusion(order=N);
+   (125/64, 5/4), (8, 2), (1/4, 1/2) and α = 0.5, 0.7, 0.9, 1.0, from tracerdiff.diffusion(order=N);
    beside it the 50-digit mpmath D[N] and the committed DSMC D* (docs/data/*.json matched on
    the JSON fields mu, omega, alpha with phi = 0).  Values are taken with float_rtol=1e300 so
    that an element flagged FLOAT_LOSS still shows its number; the API's status with the
@@ -16,14 +16,14 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
 2. --speed-accuracy   per parameter point: x = cost of one evaluation, y = relative error
    against (a) the committed DSMC D* (its own 1σ error drawn as a band) and (b) the 50-digit
    mpmath D[N_MAX] (the converged high-order value; the band is its truncation |D[9]/D[10] − 1|).
-   Points: D[1] … D[10] and order="auto" from generated.diffusion — cost = median over
+   Points: D[1] … D[10] and order="auto" from tracerdiff.diffusion — cost = median over
    --repeats of one vectorized call on --copies copies of the point, divided by the number
    of copies (the orders interleaved within each repeat); the mpmath evaluation (γ by
    Newton on (c11), the 10×10 system from the exact entries of derive/galerkin.py,
    mpmath.lu_solve; one point, median of 3 timings, setup excluded); DSMC (dsmc.run, one
    worker, N1 = N2/2, automatic windows, fresh run directory) at several N2 — cost = wall
    seconds of the run, error = its own standard error and its deviation from the reference.
-3. --stability        status codes of generated.diffusion at order 2, order 10 and "auto"
+3. --stability        status codes of tracerdiff.diffusion at order 2, order 10 and "auto"
    (rtol 1e-6, float_rtol 1e-8: the defaults) over (μ, α) at ω = 1 and (μ, ω) at α = 0.7,
    |D[2]/D[10] − 1|, the auto order, and on a sub-grid the actual float64 error of D[10]
    against mpmath next to the API's own estimate Result.rounding.
@@ -66,11 +66,11 @@ import matplotlib.pyplot as plt                  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap   # noqa: E402
 from matplotlib.patches import Patch             # noqa: E402
 
-import generated as g                            # noqa: E402
+import tracerdiff as td                            # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 DATA = ROOT / "docs" / "data"
-N_MAX = g.N_MAX
+N_MAX = td.N_MAX
 NO_FLAG = 1e300          # float_rtol that never triggers FLOAT_LOSS (to see the number anyway)
 
 SETS = [("self-diffusion", 1.0, 1.0, "(1, 1)"),
@@ -83,7 +83,7 @@ SPEED_POINTS = [(1.0, 1.0, 0.9), (0.125, 0.5, 0.7), (8.0, 2.0, 0.5)]
 
 # Status codes as generated/__init__.py defines them (read from the module: the set may grow).
 STATUS_NAMES = {val: name for name, val in vars(g).items()
-                if name.isupper() and type(val) is int and val in g.REASONS}
+                if name.isupper() and type(val) is int and val in td.REASONS}
 _COLORS = {"OK": "#d9f0d3", "NO_ROOT": "#404040", "NOT_CONVERGED": "#969696", "POLE": "#8c510a",
            "NO_CE_SOLUTION": "#d73027", "DET_NONPOSITIVE": "#fc8d59", "D_NONPOSITIVE": "#fee090",
            "FLOAT_LOSS": "#4575b4", "SERIES_NOT_CONVERGED": "#91bfdb", "SERIES_DIVERGING": "#762a83"}
@@ -91,11 +91,11 @@ STATUS_COLORS = {c: _COLORS.get(n, "#e7298a") for c, n in STATUS_NAMES.items()}
 
 
 def raw_dstar(N, alpha, mu, omega):
-    """D*[N] and its rounding estimate straight from generated.galerkin.solve (no status checks):
-    the number behind a flag.  γ, c1, c2, ζ* from generated.temperature_ratio; φ = 0."""
+    """D*[N] and its rounding estimate straight from tracerdiff.sonine.solve (no status checks):
+    the number behind a flag.  γ, c1, c2, ζ* from tracerdiff.temperature_ratio; φ = 0."""
     al, m, w = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (alpha, mu, omega)))
     shape = al.shape
-    r = g.temperature_ratio(al, m, w, full_output=True)
+    r = td.temperature_ratio(al, m, w, full_output=True)
     gam = np.broadcast_to(r.gamma, shape).ravel()
     c1 = np.broadcast_to(r.c1, shape).ravel()
     c2 = np.broadcast_to(r.c2, shape).ravel()
@@ -107,8 +107,8 @@ def raw_dstar(N, alpha, mu, omega):
     err = np.full(al.size, np.nan)
     if ok.any():
         a = (1.0 / (1.0 + m) * (1.0 + al))[ok]
-        pack = (g.kernels.chi12(np.zeros_like(w), w) * ((1.0 + w) / 2.0) ** 2)[ok]
-        d[ok], _, _, err[ok] = g.galerkin.solve(N, theta[ok], a, c1[ok], c2[ok], z[ok], pack)
+        pack = (td.kernels.chi12(np.zeros_like(w), w) * ((1.0 + w) / 2.0) ** 2)[ok]
+        d[ok], _, _, err[ok] = td.sonine.solve(N, theta[ok], a, c1[ok], c2[ok], z[ok], pack)
     return d.reshape(shape)[()], err.reshape(shape)[()]
 
 
@@ -312,7 +312,7 @@ def mp_reference():
 
 
 def float_theta(alpha, mu, omega):
-    r = g.temperature_ratio(alpha, mu, omega, full_output=True)
+    r = td.temperature_ratio(alpha, mu, omega, full_output=True)
     return mu / float(r.value), int(r.status)
 
 
@@ -332,7 +332,7 @@ def pattern(d):
 
 
 def cmd_convergence(a):
-    print("\n## 1. Convergence: D[N]/D[10] from generated.diffusion(order=N)")
+    print("\n## 1. Convergence: D[N]/D[10] from tracerdiff.diffusion(order=N)")
     mp = mp_reference()
     alphas = ALPHAS if not a.quick else (0.5, 1.0)
     sets = SETS if not a.quick else SETS[:2]
@@ -345,16 +345,16 @@ def cmd_convergence(a):
         for alpha in alphas:
             vals, st_def, rnd, src = [], [], [], []
             for N in range(1, N_MAX + 1):
-                r0 = g.diffusion(alpha, mu, om, order=N, full_output=True)
+                r0 = td.diffusion(alpha, mu, om, order=N, full_output=True)
                 raw, raw_err = raw_dstar(N, alpha, mu, om)
                 v = float(r0.value)
                 src.append("api" if math.isfinite(v) else "galerkin.solve (flagged)")
                 vals.append(v if math.isfinite(v) else float(raw))
                 st_def.append(int(r0.status))
                 rnd.append(float(r0.rounding) if r0.rounding is not None else float(raw_err))
-            auto = g.diffusion(alpha, mu, om, order="auto", full_output=True)
+            auto = td.diffusion(alpha, mu, om, order="auto", full_output=True)
             th0, st_g = float_theta(alpha, mu, om)
-            ref = mp.point(alpha, mu, om, th0) if st_g == g.OK else None
+            ref = mp.point(alpha, mu, om, th0) if st_g == td.OK else None
             dmp = [float(x) for x in ref["D"]] if ref else [math.nan] * N_MAX
             dv = np.array(vals)
             ratio = dv / dv[-1]
@@ -376,8 +376,8 @@ def cmd_convergence(a):
             s = dict(set=label, alpha=alpha, D1=dv[0], D2=dv[1], D10=dv[-1], D9_over_D10_m1=conv9,
                      D2_over_D10_m1=ratio[1] - 1, pattern=pattern(vals), first_N_within_1e3=first_1e3,
                      step_ratio=rate, auto=f"{int(auto.order)}/{STATUS_NAMES[int(auto.status)]}",
-                     flagged=[N for N in range(1, N_MAX + 1) if st_def[N - 1] != g.OK],
-                     flags=sorted({STATUS_NAMES[x] for x in st_def if x != g.OK}),
+                     flagged=[N for N in range(1, N_MAX + 1) if st_def[N - 1] != td.OK],
+                     flags=sorted({STATUS_NAMES[x] for x in st_def if x != td.OK}),
                      max_float_err=np.nanmax(np.abs(dv / np.array(dmp) - 1)),
                      rounding10=rnd[-1], dsmc=ds)
             summary.append(s)
@@ -407,16 +407,16 @@ def cmd_convergence(a):
         axl.set_ylabel("|D[N]/D[10] − 1|")
         axl.set_ylim(1e-9, 0.3)
         axl.grid(alpha=0.3, which="both")
-    fig.suptitle("Sonine convergence D[N]/D[N_max], N_max = 10, from generated.diffusion(order=N)\n(where the API "
-                 "flags an order, the number behind the flag from generated.galerkin.solve); squares: committed DSMC D* ± 1σ (docs/data) "
+    fig.suptitle("Sonine convergence D[N]/D[N_max], N_max = 10, from tracerdiff.diffusion(order=N)\n(where the API "
+                 "flags an order, the number behind the flag from tracerdiff.sonine.solve); squares: committed DSMC D* ± 1σ (docs/data) "
                  "/ D[10]", fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out / "sonine_convergence.png", dpi=120)
     plt.close(fig)
     print(f"# wrote {a.out / 'sonine_convergence.png'}")
     write_csv(a.out / "sonine_convergence.csv", rows,
-              [f"code {code_version()}; D_N: generated.diffusion(order=N) (defaults), or where that is flagged "
-               "(NaN) the number behind the flag from generated.galerkin.solve (value_source); status_default: the "
+              [f"code {code_version()}; D_N: tracerdiff.diffusion(order=N) (defaults), or where that is flagged "
+               "(NaN) the number behind the flag from tracerdiff.sonine.solve (value_source); status_default: the "
                "API status", "D_N_mpmath: 50-digit evaluation of the same N x N system; dsmc_*: "
                "committed campaign value (docs/data), phi = 0"])
     print(f"\n{'(mu, omega)':<15} {'α':>4} {'D[1]/D10-1':>11} {'D[2]/D10-1':>11} {'|D9/D10-1|':>11} "
@@ -443,18 +443,18 @@ def cmd_convergence(a):
 
 # ------------------------------------------------------------------------------ 2. speed / accuracy
 def time_api(mu, om, alpha, copies, repeats):
-    """Median seconds per evaluation of generated.diffusion(order=…) on `copies` copies."""
+    """Median seconds per evaluation of tracerdiff.diffusion(order=…) on `copies` copies."""
     al = np.full(copies, alpha)
     m = np.full(copies, mu)
     w = np.full(copies, om)
     orders = list(range(1, N_MAX + 1)) + ["auto"]
     times = {o: [] for o in orders}
     for o in orders:                                  # warm-up (first-call overheads)
-        g.diffusion(al[:10], m[:10], w[:10], order=o)
+        td.diffusion(al[:10], m[:10], w[:10], order=o)
     for _ in range(repeats):
         for o in orders:                               # interleaved within each repeat
             t0 = time.perf_counter()
-            g.diffusion(al, m, w, order=o)
+            td.diffusion(al, m, w, order=o)
             times[o].append(time.perf_counter() - t0)
     return {o: (statistics.median(t) / copies, (max(t) - min(t)) / statistics.median(t)) for o, t in times.items()}
 
@@ -493,7 +493,7 @@ def cmd_speed(a):
                 rows.append(row)
 
             for o in list(range(1, N_MAX + 1)) + ["auto"]:
-                r = g.diffusion(alpha, mu, om, order=o, full_output=True)
+                r = td.diffusion(alpha, mu, om, order=o, full_output=True)
                 val = float(r.value)
                 if not math.isfinite(val):           # flagged: show the number behind the flag
                     used = int(r.order) if (o == "auto" and r.order is not None) else (N_MAX if o == "auto" else o)
@@ -528,7 +528,7 @@ def cmd_speed(a):
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     write_csv(a.out / "sonine_speed_accuracy.csv", rows,
-              [f"code {code_version()}; api cost: median of {repeats} vectorized generated.diffusion calls on {copies} copies of the "
+              [f"code {code_version()}; api cost: median of {repeats} vectorized tracerdiff.diffusion calls on {copies} copies of the "
                "point, divided by the copy count (orders interleaved); mpmath: one point at 50 digits, median of 3; "
                "dsmc: wall seconds of one dsmc.run on 1 worker",
                "rel_err_vs_D10: against the 50-digit mpmath D[10]; truncation_D9_D10 = |D[9]/D[10] - 1| (mpmath)",
@@ -564,7 +564,7 @@ def plot_speed(a, tag, mu, om, alpha, rows, ds, d_ref, trunc):
         api = [r for r in rows if r["kind"] == "api" and r["label"] != "auto"]
         xs = [r["cost_s"] for r in api]
         ys = [max(r[key], floor) for r in api]
-        ax.plot(xs, ys, "o-", color="#4575b4", ms=5, label="generated.diffusion D[N]")
+        ax.plot(xs, ys, "o-", color="#4575b4", ms=5, label="tracerdiff.diffusion D[N]")
         for r, x, y in zip(api, xs, ys):
             ax.annotate(r["label"].replace("D[", "").replace("]", ""), (x, y), textcoords="offset points",
                         xytext=(4, 3), fontsize=7)
@@ -631,24 +631,24 @@ def intervals(xs, mask, f="{:.3g}"):
 def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
     """Every grid point: statuses, D[2], D[10], auto order, float error (sub-grid)."""
     shape = alpha.shape
-    r2 = g.diffusion(alpha, mu, omega, order=2, full_output=True)
-    r10 = g.diffusion(alpha, mu, omega, order=N_MAX, full_output=True)
-    r10v = g.diffusion(alpha, mu, omega, order=N_MAX, full_output=True, float_rtol=NO_FLAG)
-    ra = g.diffusion(alpha, mu, omega, order="auto", full_output=True)
+    r2 = td.diffusion(alpha, mu, omega, order=2, full_output=True)
+    r10 = td.diffusion(alpha, mu, omega, order=N_MAX, full_output=True)
+    r10v = td.diffusion(alpha, mu, omega, order=N_MAX, full_output=True, float_rtol=NO_FLAG)
+    ra = td.diffusion(alpha, mu, omega, order="auto", full_output=True)
     d9 = np.asarray(raw_dstar(N_MAX - 1, alpha, mu, omega)[0])
     d10, err10 = (np.asarray(x) for x in raw_dstar(N_MAX, alpha, mu, omega))
     d2 = np.asarray(r2.value)
     with np.errstate(invalid="ignore"):
         diff = np.abs(d2 / d10 - 1)
         step = np.abs(d9 / d10 - 1)
-    gam = g.temperature_ratio(alpha, mu, omega, full_output=True)
+    gam = td.temperature_ratio(alpha, mu, omega, full_output=True)
     err = np.full(shape, np.nan)
     dmp = np.full(shape, np.nan)
     guard = np.full(shape, np.nan)
     t_mp = 0.0
     n_mp = 0
     for idx in zip(*np.nonzero(sub)):
-        if gam.status[idx] != g.OK or not np.isfinite(d10[idx]) or not d10[idx] > 0:
+        if gam.status[idx] != td.OK or not np.isfinite(d10[idx]) or not d10[idx] > 0:
             continue
         try:
             ref = mp.point(float(alpha[idx]), float(mu[idx]), float(omega[idx]),
@@ -724,7 +724,7 @@ def plot_stability(a, res, ylabel, ylog, fixed):
         ax.contour(X, Y, L, levels=[-2], colors="r", linewidths=1.5)
     map_axes(ax, "|D[2]/D[10] − 1| (red: 1 %); blank: no D[2] or D[10]", "μ = m1/m2", ylabel, ylog)
     ax = axes[1, 1]
-    om = np.where(res["sta"] == g.OK, res["order"], np.nan)
+    om = np.where(res["sta"] == td.OK, res["order"], np.nan)
     pm = ax.pcolormesh(X, Y, om, cmap="plasma", vmin=1, vmax=10, shading="nearest")
     fig.colorbar(pm, ax=ax, label="auto order used (OK points)")
     map_axes(ax, "order chosen by 'auto' (white: not OK)", "μ = m1/m2", ylabel, ylog)
@@ -779,7 +779,7 @@ def summarize(res, xname, xs, ylab, ys):
     # where: per status, the region
     for key, lab in (("st2", "order 2"), ("st10", "order 10"), ("sta", "auto")):
         st = res[key]
-        for code in sorted(set(np.unique(st).tolist()) - {g.OK}):
+        for code in sorted(set(np.unique(st).tolist()) - {td.OK}):
             m = st == code
             ii, jj = np.nonzero(m)            # rows: y, columns: μ
             print(f"    {lab} {STATUS_NAMES[code]}: μ ∈ [{xs[jj.min()]:.3g}, {xs[jj.max()]:.3g}], "
@@ -792,11 +792,11 @@ def summarize(res, xname, xs, ylab, ys):
     print(f"    {ylab} values where > 1 %, per μ:")
     for j in np.unique(np.linspace(0, len(xs) - 1, 7).round().astype(int)):
         print(f"      μ = {xs[j]:<8.3g}: {intervals(ys, big[:, j])}")
-    nc = res["sta"] == g.SERIES_NOT_CONVERGED
+    nc = res["sta"] == td.SERIES_NOT_CONVERGED
     print(f"  auto SERIES_NOT_CONVERGED (|D[10] − D[9]| > 1e-6 D): {100 * nc.mean():.1f} %; {ylab} values per μ:")
     for j in np.unique(np.linspace(0, len(xs) - 1, 7).round().astype(int)):
         print(f"      μ = {xs[j]:<8.3g}: {intervals(ys, nc[:, j])}")
-    okm = res["sta"] == g.OK
+    okm = res["sta"] == td.OK
     if okm.any():
         o = res["order"][okm]
         print(f"  auto order on OK points: median {np.median(o):.0f}, max {o.max()}, "
@@ -811,7 +811,7 @@ def summarize(res, xname, xs, ylab, ys):
               f"digits beyond ε) at μ={xs[np.unravel_index(k, err.shape)[1]]:.3g}, {ylab}={ys[np.unravel_index(k, err.shape)[0]]:.3g}; "
               f"estimate there {est.flat[k]:.2e}; max estimate {np.nanmax(est[ok]):.2e}; "
               f"median actual/estimate {np.median(err[ok] / est[ok]):.2e}; actual > estimate at {worse.sum()} points")
-        fl = ok & (res["st10"] == g.FLOAT_LOSS)
+        fl = ok & (res["st10"] == td.FLOAT_LOSS)
         if fl.any():
             print(f"  FLOAT_LOSS points on the sub-grid: {fl.sum()}; their actual error: max {err[fl].max():.2e}, "
                   f"median {np.median(err[fl]):.2e} (flag threshold 1e-8)")
@@ -849,8 +849,8 @@ def cmd_stability(a):
         hdr = [f"grid: mu logspace(1e-3, 1e3, {n_mu}) x " +
                (f"alpha linspace(0.05, 1, {n_al}), omega = 1" if res is resA else
                 f"omega logspace(0.1, 10, {n_om}), alpha = 0.7"),
-               f"code {code_version()}; statuses of generated.diffusion with the defaults (rtol 1e-6, float_rtol "
-               "1e-8); D9, D10 from generated.galerkin.solve (the number behind any flag); rounding_estimate_D10 = "
+               f"code {code_version()}; statuses of tracerdiff.diffusion with the defaults (rtol 1e-6, float_rtol "
+               "1e-8); D9, D10 from tracerdiff.sonine.solve (the number behind any flag); rounding_estimate_D10 = "
                "Result.rounding of order 10 (the API's estimate), _raw the same from galerkin.solve",
                f"D10_mpmath / float_rel_err_D10 on the sub-grid (every {step_mu}th mu, every {step_y}th "
                f"{'alpha' if res is resA else 'omega'}, plus the last); float_digits_lost = log10(err / eps)"]
@@ -862,21 +862,21 @@ def cmd_stability(a):
     summarize(resB, "μ", mus, "ω", oms)
     # plausible-looking but wrong: OK with a big order-2 error, or OK order 10 where the series moves
     for res, ylab in ((resA, "α"), (resB, "ω")):
-        ok2 = (res["st2"] == g.OK) & (res["st10"] == g.OK)
+        ok2 = (res["st2"] == td.OK) & (res["st10"] == td.OK)
         bad = ok2 & (res["diff"] > 0.05)
         print(f"  [{res['name']}] order 2 OK and order 10 OK but |D[2]/D[10] − 1| > 5 %: {bad.sum()} points"
               + (f" (max {np.nanmax(res['diff'][bad]):.2f})" if bad.any() else ""))
-        okd = (res["st10"] == g.OK) & (res["sta"] != g.OK)
+        okd = (res["st10"] == td.OK) & (res["sta"] != td.OK)
         print(f"  [{res['name']}] order 10 returns OK where auto is not OK: {okd.sum()} points "
               f"({100 * okd.mean():.1f} %): " + ", ".join(
                   f"{STATUS_NAMES[c]} {int(np.sum(okd & (res['sta'] == c)))}" for c in sorted(set(res['sta'][okd].tolist()))))
         for thr in (1e-3, 1e-2, 0.1):
-            m = (res["st10"] == g.OK) & (res["step"] > thr)
+            m = (res["st10"] == td.OK) & (res["step"] > thr)
             print(f"  [{res['name']}] order 10 OK but |D[9]/D[10] − 1| > {thr:g}: {m.sum()} points"
                   + (f"; μ ∈ [{res['X'][m].min():.3g}, {res['X'][m].max():.3g}], {ylab} ∈ "
                      f"[{res['Y'][m].min():.3g}, {res['Y'][m].max():.3g}], max {res['step'][m].max():.3g}" if m.any() else ""))
-        st2bad = (res["st2"] != g.OK) & (res["st10"] == g.OK)
-        st10bad = (res["st2"] == g.OK) & (res["st10"] != g.OK) & (res["st10v"] != g.OK)
+        st2bad = (res["st2"] != td.OK) & (res["st10"] == td.OK)
+        st10bad = (res["st2"] == td.OK) & (res["st10"] != td.OK) & (res["st10v"] != td.OK)
         print(f"  [{res['name']}] order 2 fails but order 10 OK: {st2bad.sum()}; order 2 OK but order 10 fails "
               f"(not just FLOAT_LOSS): {st10bad.sum()}")
     return resA, resB

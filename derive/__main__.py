@@ -2,7 +2,10 @@
 
 `python -m derive --check` regenerates into a temporary folder and compares with the
 committed generated/ (file names, then bytes); on a mismatch it prints a unified diff and
-exits 1.
+exits 1.  generated/ is emitted with the SymPy release `derive.SYMPY_PIN`: under another
+release the printed text may differ everywhere, so `--check` then says so and exits 2
+without a diff, and the default mode derives and reports but writes generated/ only with
+--force (or into another folder with --out).
 """
 import argparse
 import difflib
@@ -10,6 +13,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from . import SYMPY_PIN
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -92,7 +97,16 @@ def main(argv=None):
     ap.add_argument("--check", action="store_true",
                     help="regenerate into a temporary folder and diff against generated/")
     ap.add_argument("--out", type=Path, default=GENERATED, help="where to write (default generated/)")
+    ap.add_argument("--force", action="store_true",
+                    help=f"write generated/ even when the installed SymPy is not {SYMPY_PIN}")
     args = ap.parse_args(argv)
+    import sympy
+    pinned = sympy.__version__ == SYMPY_PIN
+    if args.check and not pinned:
+        print(f"cannot check generated/: it is emitted with SymPy {SYMPY_PIN} and SymPy "
+              f"{sympy.__version__} is installed (its printing differs, so a diff would say nothing). "
+              f"Install the pinned version: python -m pip install -e '.[test]'")
+        return 2
     timer = Timer()
     t0 = time.perf_counter()
     print("derivation steps:", file=sys.stderr)
@@ -108,8 +122,13 @@ def main(argv=None):
             return 1
         print(f"generated/ is up to date ({len(files)} files); {time.perf_counter() - t0:.1f} s")
         return 0
-    write(files, args.out)
     print_table(rows)
+    if not pinned and args.out == GENERATED and not args.force:
+        print(f"\ngenerated/ left as committed: it is emitted with SymPy {SYMPY_PIN}, SymPy "
+              f"{sympy.__version__} is installed (use --out DIR, or --force to overwrite); "
+              f"total {time.perf_counter() - t0:.1f} s")
+        return 0
+    write(files, args.out)
     print(f"\nwrote {len(files)} files to {args.out}; total {time.perf_counter() - t0:.1f} s")
     return 0
 

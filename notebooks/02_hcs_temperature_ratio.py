@@ -33,10 +33,10 @@ for name, lam, printed in zip(("lambda10", "lambda11", "lambda12"), imp.lam,
 # The generated kernels solve (c11) point by point, vectorized.
 
 # %%
-import generated as g
+import tracerdiff as td
 alpha = np.linspace(0.5, 1.0, 11)
 for mu, om in ((2, 1), (0.25, 0.5)):
-    gam = g.temperature_ratio(alpha, mu, om)
+    gam = td.temperature_ratio(alpha, mu, om)
     print(f"mu={mu}, omega={om}:", np.round(gam, 4))
     assert abs(gam[-1] - 1) < 1e-12                   # elastic: equipartition
     assert (gam[:-1] > 1).all() if mu > 1 else (gam[:-1] < 1).all()
@@ -45,6 +45,6 @@ for mu, om in ((2, 1), (0.25, 0.5)):
 # Mechanically equivalent particles stay at γ = 1 with c1 = c2 at every α (self-diffusion):
 
 # %%
-r = g.temperature_ratio(alpha, 1, 1, full_output=True)
+r = td.temperature_ratio(alpha, 1, 1, full_output=True)
 assert np.allclose(r.gamma, 1, atol=1e-13) and np.allclose(r.c1, r.c2, atol=1e-13)
 print("self-diffusion: gamma = 1, c1 = c2 at all alpha")

@@ -32,12 +32,12 @@ print("D0[1] =", lim["D01_physical"], "\n   = n2 x Chapman-Cowling:", sp.simplif
 # ## Fig. 2: Λ vs α for (μ, ω) = (1/8, 1/2), (125/64, 5/4), (8, 2)
 
 # %%
-import generated as g
+import tracerdiff as td
 alpha = np.linspace(0.5, 1.0, 11)
 for mu_, om in ((1/8, 1/2), (125/64, 5/4), (8, 2)):
-    lam = g.Lambda(alpha, mu_, om)
+    lam = td.Lambda(alpha, mu_, om)
     print(f"mu={mu_:.4g}, omega={om}:", np.round(lam, 5))
-lam1 = g.Lambda(1.0, 1/8, 1/2)
-lam8 = g.Lambda(1.0, 8, 2)
+lam1 = td.Lambda(1.0, 1/8, 1/2)
+lam8 = td.Lambda(1.0, 8, 2)
 print(f"Lambda(1): {lam1:.5f} (paper: 1.069), {lam8:.6f} (paper: 1.00049)")
 assert round(lam1, 3) == 1.069 and round(lam8, 5) == 1.00049

@@ -1,9 +1,9 @@
 # %% [markdown]
 # # 4. Theory vs DSMC
 #
-# Sec. IV of Garzó & Montanero: the committed DSMC campaign (`python -m dsmc.campaign`,
+# Sec. IV of Garzó & Montanero: the committed DSMC campaign (`python -m paper.campaign`,
 # files in `docs/data/`) beside the generated kernels.  Nothing is simulated here; the
-# figures themselves are `python -m dsmc.figures` (docs/figures/).  D0[1] is the derived
+# figures themselves are `python -m paper.figures` (docs/figures/).  D0[1] is the derived
 # elastic first Sonine value — the printed (3.22)/(3.28c) has m1 where √(m1 m2) belongs —
 # so D/D0[1] = (16√π/3)(σ12/σ2)² √μ12 D*.
 
@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-import generated as g
-from dsmc import campaign
+import tracerdiff as td
+from paper import campaign
 
 man = json.loads((campaign.DATA / "manifest.json").read_text())
 print("campaign settings:", man["settings"])
@@ -29,11 +29,11 @@ print("points on file:", len(man["points"]), " logged wall time: %.0f s" % man["
 for mu, om in ((2, 1), (0.25, 0.5)):
     for a in campaign.ALPHAS:
         d = campaign.load(mu, om, a)
-        th = float(g.temperature_ratio(a, mu, om))
+        th = float(td.temperature_ratio(a, mu, om))
         print(f"mu={mu:<5g} omega={om:<4g} alpha={a:.1f}  DSMC {d['gamma']:.4f} ± {d['gamma_err']:.4f}   theory {th:.4f}")
         assert abs(d["gamma"] / th - 1) < 0.01
 d = campaign.load(2, 1, 0.9)
-assert abs(d["gamma"] - float(g.temperature_ratio(0.9, 2, 1))) < 3 * d["gamma_err"]
+assert abs(d["gamma"] - float(td.temperature_ratio(0.9, 2, 1))) < 3 * d["gamma_err"]
 
 # %% [markdown]
 # ## Figs. 4–6: D/D0[1], DSMC vs the second Sonine approximation D[2]
@@ -45,13 +45,13 @@ pts = (campaign.figure_points()["fig4"] + campaign.figure_points()["fig5"] + cam
 for p in dict.fromkeys(pts):
     mu, om, a, phi = p
     d = campaign.load(*p)
-    d1 = float(g.diffusion_ratio(a, mu, om, order=1))
-    d2 = float(g.diffusion_ratio(a, mu, om, order=2))
+    d1 = float(td.diffusion_ratio(a, mu, om, order=1))
+    d2 = float(td.diffusion_ratio(a, mu, om, order=2))
     print(f"mu={mu:<5g} omega={om:<4g} alpha={a:.1f}  DSMC {d['D_over_D01']:.4f} ± {d['D_over_D01_err']:.4f}"
           f"   D[1] {d1:.4f}   D[2] {d2:.4f}   D[2]/DSMC-1 = {100 * (d2 / d['D_over_D01'] - 1):+.2f}%")
     assert abs(d2 / d["D_over_D01"] - 1) < 0.03
 d = campaign.load(1, 1, 0.5)
-assert abs(g.diffusion_ratio(0.5, 1, 1, order=2) - d["D_over_D01"]) < abs(g.diffusion_ratio(0.5, 1, 1, order=1) - d["D_over_D01"])
+assert abs(td.diffusion_ratio(0.5, 1, 1, order=2) - d["D_over_D01"]) < abs(td.diffusion_ratio(0.5, 1, 1, order=1) - d["D_over_D01"])
 
 # %% [markdown]
 # ## Figs. 7–9: D(α)/D(1), DSMC reduced by its own α = 1 run
@@ -65,19 +65,19 @@ for mu, om, phi in ((8, 2, 0.0), (0.125, 0.5, 0.0), (0.25, 0.5, 0.2)):
         d = campaign.load(mu, om, a, phi)
         q = d["D_star"] / ref["D_star"]
         qe = q * math.hypot(d["D_star_err"] / d["D_star"], ref["D_star_err"] / ref["D_star"])
-        t1 = float(g.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
-        t2 = float(g.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
+        t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
+        t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
         print(f"mu={mu:<5g} omega={om:<4g} phi={phi:<4g} alpha={a:.1f}  DSMC {q:.4f} ± {qe:.4f}   D[1] {t1:.4f}   D[2] {t2:.4f}")
         if mu == 8:
             assert abs(t2 / q - 1) < 0.03
 
 # %% [markdown]
 # ## The paper's numbers
-# `docs/paper_numbers.md` (from `python -m dsmc.paper_numbers`): recomputed here, the rows must
+# `docs/paper_numbers.md` (from `python -m paper.paper_numbers`): recomputed here, the rows must
 # agree with the committed table.
 
 # %%
-from dsmc import paper_numbers as pn
+from paper import paper_numbers as pn
 rows = pn.rows()
 committed = json.loads((campaign.ROOT / "docs" / "paper_numbers.json").read_text())
 for r in rows:

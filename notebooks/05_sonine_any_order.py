@@ -60,7 +60,7 @@ print(f"C_{nmax-1}{nmax-1}: (1-tau)^{q} x polynomial with {len(table)} terms")
 # D[N]/D[1] = M_00 (M_N⁻¹)_00: 1, 13/12, 425/384, … → 32/(9π).  The package at μ = 1e-7:
 
 # %%
-import generated as g
+import tracerdiff as td
 x = sp.Symbol("x")
 
 def lorentz(N):
@@ -69,10 +69,10 @@ def lorentz(N):
                                           for p, ci in enumerate(L[i]) for q, cj in enumerate(L[j])))
     return M.inv()[0, 0] * M[0, 0]
 
-d1 = g.diffusion(1.0, 1e-7, 1.0, order=1)
+d1 = td.diffusion(1.0, 1e-7, 1.0, order=1)
 for N in range(1, nmax + 1):
     exact = lorentz(N)
-    dN = g.diffusion(1.0, 1e-7, 1.0, order=N, float_rtol=1e-6)
+    dN = td.diffusion(1.0, 1e-7, 1.0, order=N, float_rtol=1e-6)
     print(f"N={N}: exact {str(exact):>22s} = {float(exact):.8f}   package {dN / d1:.8f}")
     assert abs(dN / d1 / float(exact) - 1) < 1e-6
 print("N -> infinity: 32/(9 pi) =", 32 / (9 * np.pi))
@@ -84,8 +84,8 @@ print("N -> infinity: 32/(9 pi) =", 32 / (9 * np.pi))
 
 # %%
 for mu, om in ((1, 1), (1 / 8, 1 / 2), (125 / 64, 5 / 4), (8, 2), (1 / 4, 1 / 2)):
-    d = np.array([g.diffusion(0.7, mu, om, order=N, float_rtol=1e-6) for N in range(1, nmax + 1)])
+    d = np.array([td.diffusion(0.7, mu, om, order=N, float_rtol=1e-6) for N in range(1, nmax + 1)])
     print(f"mu={mu:<7.4g} omega={om:<5}", " ".join(f"{v:.6f}" for v in d / d[-1]))
-auto = g.diffusion(0.7, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+auto = td.diffusion(0.7, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
 print("self-diffusion, order='auto' (rtol 1e-6): order", auto.order, "D* =", auto.value)
-assert auto.status == g.OK
+assert auto.status == td.OK

@@ -38,21 +38,39 @@ def test_tampered_file_fails_the_check(files, tmp_path):
     assert any("missing" in p for p in compare(files, tmp_path))
 
 
-def test_check_command_exits_nonzero_on_mismatch(files, tmp_path):
+def test_check_under_another_hash_seed_finds_exactly_the_tampered_file(files, tmp_path):
+    """One subprocess, two checks: `python -m derive --check` exits 1 and diffs the tampered
+    file, and under PYTHONHASHSEED=4242 every other emitted file is byte-identical."""
     write(files, tmp_path)
     (tmp_path / "__init__.py").write_text("tampered\n")
-    r = subprocess.run([sys.executable, "-m", "derive", "--check", "--out", str(tmp_path)],
-                       cwd=ROOT, capture_output=True, text=True)
-    assert r.returncode == 1
-    assert "+++ regenerated/__init__.py" in r.stdout
-
-
-def test_kernels_identical_under_another_hash_seed(files):
-    code = "from derive.codegen import render_kernels; import sys; sys.stdout.write(render_kernels())"
     env = dict(os.environ, PYTHONHASHSEED="4242")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
-                         text=True, check=True).stdout
-    assert out == files["_kernels.py"]
+    r = subprocess.run([sys.executable, "-m", "derive", "--check", "--out", str(tmp_path)],
+                       cwd=ROOT, env=env, capture_output=True, text=True)
+    assert r.returncode == 1
+    assert r.stdout.count("+++ regenerated/") == 1 and "+++ regenerated/__init__.py" in r.stdout
+    assert "missing from" not in r.stdout and "stale" not in r.stdout
+
+
+def test_check_refuses_to_diff_under_another_sympy(tmp_path, monkeypatch):
+    import sympy
+    from derive import __main__ as M
+    monkeypatch.setattr(sympy, "__version__", "0.0.0")
+    assert M.main(["--check", "--out", str(tmp_path)]) == 2
+
+
+def test_sympy_pin_matches_the_test_extra():
+    import re
+    from derive import SYMPY_PIN
+    text = (ROOT / "pyproject.toml").read_text()
+    assert re.search(r'"sympy==([0-9.]+)"', text).group(1) == SYMPY_PIN
+
+
+def test_no_generated_file_is_a_copy_of_a_hand_written_one():
+    written = {p.read_bytes() for p in ROOT.rglob("*.py")
+               if "generated" not in p.parts and ".git" not in p.parts}
+    for p in GENERATED.iterdir():
+        if p.is_file():
+            assert p.read_bytes() not in written, p.name
 
 
 def test_generated_files_carry_the_banner(files):

@@ -1,4 +1,4 @@
-"""python -m dsmc.figures: nine PNG + CSV pairs from committed data, theory columns = generated."""
+"""python -m paper.figures: nine PNG + CSV pairs from committed data, theory columns = generated."""
 import csv
 import os
 import subprocess
@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import generated as g
+import tracerdiff as td
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 def figdir(tmp_path_factory):
     out = tmp_path_factory.mktemp("figs")
     env = dict(os.environ, MPLBACKEND="Agg")
-    r = subprocess.run([sys.executable, "-m", "dsmc.figures", "--out", str(out)], cwd=ROOT, env=env,
+    r = subprocess.run([sys.executable, "-m", "paper.figures", "--out", str(out)], cwd=ROOT, env=env,
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-3000:]
     return out
@@ -49,26 +49,26 @@ def _check(sel, fn, k=(0, 7, -1)):
 
 
 def test_theory_values(figdir):
-    _check(theory(rows(figdir, "fig1"), "theory μ=2, ω=1"), lambda a, m, w, p: g.temperature_ratio(a, m, w))
-    _check(theory(rows(figdir, "fig2"), "(a) μ=1/8, ω=1/2"), lambda a, m, w, p: g.Lambda(a, m, w))
+    _check(theory(rows(figdir, "fig1"), "theory μ=2, ω=1"), lambda a, m, w, p: td.temperature_ratio(a, m, w))
+    _check(theory(rows(figdir, "fig2"), "(a) μ=1/8, ω=1/2"), lambda a, m, w, p: td.Lambda(a, m, w))
     f4 = rows(figdir, "fig4")
-    _check(theory(f4, "D[1]/D0[1] (first Sonine)"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1))
-    _check(theory(f4, "D[2]/D0[1] (second Sonine)"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=2))
+    _check(theory(f4, "D[1]/D0[1] (first Sonine)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1))
+    _check(theory(f4, "D[2]/D0[1] (second Sonine)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=2))
     _check(theory(f4, "D[2]/D0[1] with c1 = c2 = 0"),
-           lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=2, sonine_corrections=False))
-    _check(theory(rows(figdir, "fig5"), "D[2]/D0[1]"), lambda a, m, w, p: g.diffusion_ratio(a, m, w))
-    _check(theory(rows(figdir, "fig6"), "D[1]/D0[1]"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1))
+           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=2, sonine_corrections=False))
+    _check(theory(rows(figdir, "fig5"), "D[2]/D0[1]"), lambda a, m, w, p: td.diffusion_ratio(a, m, w))
+    _check(theory(rows(figdir, "fig6"), "D[1]/D0[1]"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1))
     f7 = rows(figdir, "fig7")
-    _check(theory(f7, "D[2](α)/D[2](1)"), lambda a, m, w, p: g.diffusion_ratio(a, m, w, reference="elastic"))
+    _check(theory(f7, "D[2](α)/D[2](1)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, reference="elastic"))
     _check(theory(f7, "D[1](α)/D[1](1) with T1 = T (γ = 1)"),
-           lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1, reference="elastic", equipartition=True))
+           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1, reference="elastic", equipartition=True))
     _check(theory(rows(figdir, "fig9"), "D[1](α)/D[1](1)"),
-           lambda a, m, w, p: g.diffusion_ratio(a, m, w, order=1, phi=p, reference="elastic"))
+           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1, phi=p, reference="elastic"))
 
 
 def test_dsmc_symbols_are_the_committed_data(figdir):
     import json
-    from dsmc import campaign
+    from paper import campaign
     f1 = [r for r in rows(figdir, "fig1") if r["kind"] == "dsmc"]
     for r in f1:
         d = campaign.load(float(r["mu"]), float(r["omega"]), float(r["alpha"]))
@@ -83,7 +83,7 @@ def test_missing_data_is_said(tmp_path):
     env = dict(os.environ, MPLBACKEND="Agg")
     empty = tmp_path / "nodata"
     empty.mkdir()
-    r = subprocess.run([sys.executable, "-m", "dsmc.figures", "--out", str(tmp_path), "--data", str(empty),
+    r = subprocess.run([sys.executable, "-m", "paper.figures", "--out", str(tmp_path), "--data", str(empty),
                         "--only", "fig8"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr[-3000:]
     rs = rows(tmp_path, "fig8")

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import generated as g
-from generated import galerkin as GA
+import tracerdiff as td
+from tracerdiff import sonine as GA
 from derive import galerkin as G
 from derive import symbols as S
 
@@ -159,8 +159,8 @@ def test_orders_one_two_match_closed_form_kernels():
     checked against mpmath in test_closed_form_loses_more_where_ill_conditioned)."""
     al, mu, om, al22 = _random_points(1000, 5)
     for N in (1, 2):
-        res = g.diffusion(al, mu, om, alpha22=al22, order=N, full_output=True)
-        ok = res.status == g.OK
+        res = td.diffusion(al, mu, om, alpha22=al22, order=N, full_output=True)
+        ok = res.status == td.OK
         th = mu / res.gamma
         d, _, _, est = GA.solve(N, th[ok], ((1 + al) / (1 + mu))[ok], res.c1[ok], res.c2[ok],
                                 res.zeta_star[ok], ((1 + om) / 2)[ok] ** 2)
@@ -200,8 +200,8 @@ def test_high_orders_against_mpmath_and_rounding_estimate():
     """D[N], N = 3 … 10, from the float64 tables vs 100-digit mpmath of the exact entries at
     random physical points; the API's rounding estimate must bound the actual error."""
     al, mu, om, al22 = _random_points(25, 9)
-    res = g.temperature_ratio(al, mu, om, alpha22=al22, full_output=True)
-    ok = np.nonzero(res.status == g.OK)[0]
+    res = td.temperature_ratio(al, mu, om, alpha22=al22, full_output=True)
+    ok = np.nonzero(res.status == td.OK)[0]
     worst = {}
     for k in ok:
         th = mu[k] / res.gamma[k]
@@ -225,7 +225,7 @@ def test_closed_form_loses_more_where_ill_conditioned():
     a strongly cooling gas, the (a11) system ill conditioned), the N×N path is the accurate
     one against mpmath."""
     al, mu, om, al22 = 0.6665952401780251, 12.74181438656319, 1.223547823674994, 0.11870445050619413
-    res = g.diffusion(al, mu, om, alpha22=al22, order=2, full_output=True)
+    res = td.diffusion(al, mu, om, alpha22=al22, order=2, full_output=True)
     th = mu / res.gamma
     a = (1 + al) / (1 + mu)
     pack = ((1 + om) / 2) ** 2
@@ -251,7 +251,7 @@ def test_lorentz_gas_sequence():
     assert seq[1] == sp.Rational(13, 12)
     assert float(seq[-1]) < 32 / (9 * math.pi) and float(seq[-1]) > float(seq[-2])
     mu = 1e-7
-    d = [g.diffusion(1.0, mu, 1.0, order=N, float_rtol=1e-6) for N in range(1, G.N_MAX + 1)]
+    d = [td.diffusion(1.0, mu, 1.0, order=N, float_rtol=1e-6) for N in range(1, G.N_MAX + 1)]
     dev = [abs(d[N] / d[0] / float(seq[N]) - 1) for N in range(G.N_MAX)]
     SUMMARY["Lorentz mu=1e-7: max |D[N]/D[1] / exact - 1|"] = f"{max(dev):.1e}"
     assert max(dev) <= 1e-6           # the O(μ) corrections of a finite mass
@@ -260,7 +260,7 @@ def test_lorentz_gas_sequence():
 def test_elastic_self_diffusion_converges_to_dsmc():
     """α = 1, μ = ω = 1: the orders converge (Cauchy) and D[10]/D0[1] agrees with the
     committed DSMC value within 3σ."""
-    d = np.array([g.diffusion_ratio(1.0, 1.0, 1.0, order=N) for N in range(1, G.N_MAX + 1)])
+    d = np.array([td.diffusion_ratio(1.0, 1.0, 1.0, order=N) for N in range(1, G.N_MAX + 1)])
     assert abs(d[-1] / d[-2] - 1) < 1e-6
     data = json.loads((ROOT / "docs/data/dsmc_fig4_mu1_om1_a1.json").read_text())
     val, err = data["D_over_D01"], data["D_over_D01_err"]
@@ -272,9 +272,9 @@ def test_elastic_self_diffusion_converges_to_dsmc():
 def test_heavy_tracer_elastic_orders_collapse():
     """α = 1, μ → ∞ (Brownian limit): Sonine corrections vanish like 1/(30μ²) (3.23)."""
     for mu in (30.0, 300.0):
-        d1 = g.diffusion(1.0, mu, 1.0, order=1)
-        d2 = g.diffusion(1.0, mu, 1.0, order=2)
-        d10 = g.diffusion(1.0, mu, 1.0, order=10)
+        d1 = td.diffusion(1.0, mu, 1.0, order=1)
+        d2 = td.diffusion(1.0, mu, 1.0, order=2)
+        d10 = td.diffusion(1.0, mu, 1.0, order=10)
         assert d2 / d1 == pytest.approx((30 * mu**2 + 16 * mu + 13) / (30 * mu**2 + 16 * mu + 12), rel=1e-13)
         assert abs(d10 / d1 - 1) <= 2 / (30 * mu**2)
 
@@ -284,28 +284,28 @@ def test_heavy_tracer_elastic_orders_collapse():
 @pytest.mark.parametrize("bad", [0, 11, 2.5, True, "3", "best", None])
 def test_order_validation(bad):
     with pytest.raises(ValueError, match="order"):
-        g.diffusion(0.9, 1.0, 1.0, order=bad)
+        td.diffusion(0.9, 1.0, 1.0, order=bad)
 
 
 def test_auto_order_self_diffusion():
     """Self-diffusion at α = 0.9: converges at a low order; the value is within rtol of the
     next order by construction, and within a few rtol of D[10]."""
-    res = g.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
-    assert res.status == g.OK and 2 <= res.order <= 6
+    res = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    assert res.status == td.OK and 2 <= res.order <= 6
     n = int(res.order)
-    nxt = g.diffusion(0.9, 1.0, 1.0, order=n + 1)
+    nxt = td.diffusion(0.9, 1.0, 1.0, order=n + 1)
     assert abs(nxt / res.value - 1) <= 1e-6
-    assert abs(g.diffusion(0.9, 1.0, 1.0, order=10) / res.value - 1) <= 1e-5
-    loose = g.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-2, full_output=True)
+    assert abs(td.diffusion(0.9, 1.0, 1.0, order=10) / res.value - 1) <= 1e-5
+    loose = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-2, full_output=True)
     assert loose.order < res.order
 
 
 def test_pinned_series_not_converged():
     """μ = 8, ω = 2, α = 0.5: the series oscillates at the 1e-4 level up to N = 10 —
     'auto' at rtol 1e-6 says so instead of returning a number."""
-    res = g.diffusion(0.5, 8.0, 2.0, order="auto", rtol=1e-6, full_output=True)
-    assert res.status == g.SERIES_NOT_CONVERGED and np.isnan(res.value)
-    d = [g.diffusion(0.5, 8.0, 2.0, order=N) for N in (8, 9, 10)]
+    res = td.diffusion(0.5, 8.0, 2.0, order="auto", rtol=1e-6, full_output=True)
+    assert res.status == td.SERIES_NOT_CONVERGED and np.isnan(res.value)
+    d = [td.diffusion(0.5, 8.0, 2.0, order=N) for N in (8, 9, 10)]
     assert abs(d[1] / d[2] - 1) > 1e-6 and abs(d[0] / d[1] - 1) > 1e-6
 
 
@@ -313,10 +313,10 @@ def test_pinned_float_loss():
     """μ = 1/8, ω = 1/2 at N = 10: the rounding estimate exceeds float_rtol = 1e-8, so the
     element is NaN with FLOAT_LOSS; the default float_rtol (1e-6) returns the value, which
     then agrees with mpmath within the estimate."""
-    res = g.diffusion(1.0, 0.125, 0.5, order=10, float_rtol=1e-8, full_output=True)
-    assert res.status == g.FLOAT_LOSS and np.isnan(res.value) and res.rounding > 1e-8
-    loose = g.diffusion(1.0, 0.125, 0.5, order=10, full_output=True)
-    assert loose.status == g.OK
+    res = td.diffusion(1.0, 0.125, 0.5, order=10, float_rtol=1e-8, full_output=True)
+    assert res.status == td.FLOAT_LOSS and np.isnan(res.value) and res.rounding > 1e-8
+    loose = td.diffusion(1.0, 0.125, 0.5, order=10, full_output=True)
+    assert loose.status == td.OK
     mu = 0.125
     ref = float(_mp_dstar(10, mu, 2 / (1 + mu), 0.0, 0.0, 0.0, 0.75**2))
     assert abs(loose.value / ref - 1) <= loose.rounding
@@ -326,21 +326,21 @@ def test_pinned_no_ce_solution_at_high_order():
     """Equipartition, α = 0.3, μ = 5: ν_a* − ζ*/2 ≤ 0 (the heavy-impurity divergence);
     the N×N path flags it (M_00 is ν_a* − ζ*/2) like the closed form does."""
     for order in (1, 5):
-        res = g.diffusion(0.3, 5.0, 1.0, order=order, equipartition=True, full_output=True)
-        assert res.status == g.NO_CE_SOLUTION and np.isnan(res.value)
+        res = td.diffusion(0.3, 5.0, 1.0, order=order, equipartition=True, full_output=True)
+        assert res.status == td.NO_CE_SOLUTION and np.isnan(res.value)
 
 
 def test_pinned_det_nonpositive_at_high_order():
     """Heavy impurities at strong dissipation: the order-N determinant changes sign —
     DET_NONPOSITIVE, never a number."""
     mus = np.geomspace(5, 1000, 60)
-    res = g.diffusion(0.2, mus, 1.0, order=4, full_output=True)
-    flagged = res.status == g.DET_NONPOSITIVE
+    res = td.diffusion(0.2, mus, 1.0, order=4, full_output=True)
+    flagged = res.status == td.DET_NONPOSITIVE
     assert flagged.any()
     assert np.all(np.isnan(res.value[flagged]))
     # The flag is right: the exact (mpmath) determinant is ≤ 0 there.
     k = int(np.argmax(flagged))
-    r = g.temperature_ratio(0.2, mus[k], 1.0, full_output=True)
+    r = td.temperature_ratio(0.2, mus[k], 1.0, full_output=True)
     th = mus[k] / r.gamma
     M, _, _ = _mp_system(4, th, 1.2 / (1 + mus[k]), 0.0, r.c2, r.zeta_star, 1.0, dps=60)
     assert mp.det(M) <= 0
@@ -348,7 +348,7 @@ def test_pinned_det_nonpositive_at_high_order():
 
 def test_elastic_reference_at_high_order():
     """diffusion_ratio(reference='elastic') at order N divides by the elastic D[N]: = 1 at α = 1."""
-    v = g.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order=5)
+    v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order=5)
     assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
 
 
@@ -364,15 +364,15 @@ def test_options_reach_the_nxn_path(opts):
     N = 2 reproduces the closed form under the same options (same γ, c1, c2, ζ*, χ12)."""
     from generated import _kernels as K
     al = np.array([0.5, 0.8, 0.95]); mu = np.array([0.3, 1.0, 4.0]); om = np.array([0.5, 1.0, 2.0])
-    res = g.diffusion(al, mu, om, order=2, full_output=True, **opts)
+    res = td.diffusion(al, mu, om, order=2, full_output=True, **opts)
     phi = opts.get("phi", 0.0)
     pack = K.chi12(phi, om) * ((1 + om) / 2) ** 2
     d = GA.solve(2, mu / res.gamma, (1 + al) / (1 + mu), res.c1, res.c2, res.zeta_star, pack)[0]
-    ok = res.status == g.OK
+    ok = res.status == td.OK
     assert ok.any()
     assert np.allclose(d[ok], res.value[ok], rtol=1e-12, atol=0)
-    d5 = g.diffusion(al, mu, om, order=5, full_output=True, **opts)
-    assert np.all(d5.status[ok] == g.OK) and np.all(d5.value[ok] > 0)
+    d5 = td.diffusion(al, mu, om, order=5, full_output=True, **opts)
+    assert np.all(d5.status[ok] == td.OK) and np.all(d5.value[ok] > 0)
 
 
 def test_pinned_series_diverging_confirmed_by_mpmath():
@@ -380,46 +380,46 @@ def test_pinned_series_diverging_confirmed_by_mpmath():
     series at strong dissipation).  The exact (mpmath) sequence shows it; the API flags
     D[9], D[10] as SERIES_DIVERGING and keeps D[6]."""
     al, mu, om = 0.5, 2.0, 1.0
-    x = g.temperature_ratio(al, mu, om, full_output=True)
+    x = td.temperature_ratio(al, mu, om, full_output=True)
     th, a = mu / x.gamma, (1 + al) / (1 + mu)
     seq = [float(_mp_dstar(N, th, a, x.c1, x.c2, x.zeta_star, 1.0)) for N in range(1, 11)]
     steps = [abs(seq[k] - seq[k - 1]) / abs(seq[k]) for k in range(1, 10)]      # Δ2 … Δ10
     assert steps[-1] > 2 * min(steps[:-1]) and steps[-1] > steps[-2] > steps[-3]
-    for N, want in ((6, g.OK), (9, g.SERIES_DIVERGING), (10, g.SERIES_DIVERGING)):
-        r = g.diffusion(al, mu, om, order=N, full_output=True)
+    for N, want in ((6, td.OK), (9, td.SERIES_DIVERGING), (10, td.SERIES_DIVERGING)):
+        r = td.diffusion(al, mu, om, order=N, full_output=True)
         assert r.status == want, N
-    r6 = g.diffusion(al, mu, om, order=6)
+    r6 = td.diffusion(al, mu, om, order=6)
     assert r6 == pytest.approx(seq[5], rel=1e-12)
-    auto = g.diffusion(al, mu, om, order="auto", rtol=1e-6, full_output=True)
-    assert auto.status == g.SERIES_DIVERGING and np.isnan(auto.value)
+    auto = td.diffusion(al, mu, om, order="auto", rtol=1e-6, full_output=True)
+    assert auto.status == td.SERIES_DIVERGING and np.isnan(auto.value)
 
 
 def test_pinned_d2_off_by_more_than_one_percent():
     """Light impurities near elastic (μ = 1/8, ω = 1/2, α = 1): D[2] is 2.5 % below D[10]
     (a Lorentz-like slow series); order='auto' at rtol = 1e-2 does not stop at order 2, and
     the committed DSMC value sides with the higher orders."""
-    d2 = g.diffusion_ratio(1.0, 0.125, 0.5, order=2)
-    d10 = g.diffusion_ratio(1.0, 0.125, 0.5, order=10, float_rtol=1e-6)
+    d2 = td.diffusion_ratio(1.0, 0.125, 0.5, order=2)
+    d10 = td.diffusion_ratio(1.0, 0.125, 0.5, order=10, float_rtol=1e-6)
     assert d10 / d2 - 1 > 0.01
-    auto = g.diffusion(1.0, 0.125, 0.5, order="auto", rtol=1e-2, full_output=True)
-    assert auto.status == g.OK and auto.order > 2
+    auto = td.diffusion(1.0, 0.125, 0.5, order="auto", rtol=1e-2, full_output=True)
+    assert auto.status == td.OK and auto.order > 2
     data = json.loads((ROOT / "docs/data/dsmc_fig8_mu0.125_om0.5_a1.json").read_text())
     assert abs(d10 - data["D_over_D01"]) <= 2 * data["D_over_D01_err"] < abs(d2 - data["D_over_D01"])
 
 
 def test_gamma_solve_failure_reaches_the_nxn_path():
     """A γ-solve failure (NO_ROOT, far beyond the physical domain) propagates to order N."""
-    r = g.diffusion(0.5, 1e30, 1.0, order=6, full_output=True)
-    t = g.temperature_ratio(0.5, 1e30, 1.0, full_output=True)
-    assert t.status != g.OK and r.status == t.status and np.isnan(r.value)
+    r = td.diffusion(0.5, 1e30, 1.0, order=6, full_output=True)
+    t = td.temperature_ratio(0.5, 1e30, 1.0, full_output=True)
+    assert t.status != td.OK and r.status == t.status and np.isnan(r.value)
 
 
 def test_lower_order_failure_flags_order_n():
     """μ = 1000, α = 0.7 (heavy impurity, strong dissipation): orders 2-6 have det ≤ 0 and
     orders 7-10 'recover' with values 10-50 % apart; D[10] is flagged, not returned."""
-    r = g.diffusion(0.7, 1000.0, 1.0, order=10, full_output=True)
-    assert r.status == g.DET_NONPOSITIVE and np.isnan(r.value)
-    x = g.temperature_ratio(0.7, 1000.0, 1.0, full_output=True)
+    r = td.diffusion(0.7, 1000.0, 1.0, order=10, full_output=True)
+    assert r.status == td.DET_NONPOSITIVE and np.isnan(r.value)
+    x = td.temperature_ratio(0.7, 1000.0, 1.0, full_output=True)
     th, a = 1000.0 / x.gamma, 1.7 / 1001.0
     seq = [GA.solve(N, *(np.array([v]) for v in (th, a, x.c1, x.c2, x.zeta_star, 1.0))) for N in range(1, 11)]
     assert any(s[2][0] <= 0 for s in seq[1:6])           # det sign of orders 2..6
@@ -429,16 +429,16 @@ def test_lower_order_failure_flags_order_n():
 def test_growing_oscillation_is_diverging():
     """Self-diffusion at α = 0.5: the even/odd corrections both grow from N ≈ 8 (mpmath
     agrees, test above for μ = 2): D[10] is SERIES_DIVERGING, D[6] is not."""
-    assert g.diffusion(0.5, 1.0, 1.0, order=10, full_output=True).status == g.SERIES_DIVERGING
-    assert g.diffusion(0.5, 1.0, 1.0, order=6, full_output=True).status == g.OK
+    assert td.diffusion(0.5, 1.0, 1.0, order=10, full_output=True).status == td.SERIES_DIVERGING
+    assert td.diffusion(0.5, 1.0, 1.0, order=6, full_output=True).status == td.OK
 
 
 def test_correction_reports_the_last_step():
     """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
     hide), and for auto the step that met rtol."""
-    r = g.diffusion(0.2, 6.8, 1.0, order=10, full_output=True)
-    d9 = g.diffusion(0.2, 6.8, 1.0, order=9)
+    r = td.diffusion(0.2, 6.8, 1.0, order=10, full_output=True)
+    d9 = td.diffusion(0.2, 6.8, 1.0, order=9)
     assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
-    a = g.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
-    nxt = g.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
+    a = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
     assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.correction <= 1e-6

@@ -1,4 +1,4 @@
-"""generated/ — the emitted NumPy kernels and the numeric API — against independent references.
+"""generated/ (the emitted NumPy kernels) and tracerdiff (the API over them) against independent references.
 
 1. Accuracy: every kernel of derive.codegen.kernels() against a 50-digit mpmath evaluation of
    the same SymPy expressions, at 1200 seeded random points and on a grid of probes near
@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-import generated as g
+import tracerdiff as td
 from generated import _kernels as K
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -341,8 +341,8 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
     al, mu, omega, a22, phi = (np.concatenate([x, near[:, j]]) for j, x in enumerate((al, mu, omega, a22, phi)))
     n = al.size
     with np.errstate(all="raise"):
-        r = g.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True)
-    assert np.all(r.status == g.OK)
+        r = td.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True)
+    assert np.all(r.status == td.OK)
     worst, bad = 0.0, []
     for i in range(n):
         roots = cooling(al[i], mu[i], omega[i], a22[i], phi[i])
@@ -365,9 +365,9 @@ EXTREME = [  # (α12, μ, ω, α22, φ): far corners of the input domain, γ fro
 def test_gamma_agrees_with_mpmath_findroot_at_extreme_points(cooling, point):
     """Beyond the 1e-3..1e3 domain: μ down to 1e-8 and up to 1e5, α down to 1e-6, φ = 0.45."""
     with np.errstate(all="raise"):
-        r = g.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True)
+        r = td.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True)
     roots = cooling(*point, decades=(-20, 14))
-    assert len(roots) == 1 and int(r.status) == g.OK, (roots, int(r.status))
+    assert len(roots) == 1 and int(r.status) == td.OK, (roots, int(r.status))
     dev = abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1))
     SUMMARY[f"gamma vs findroot at extreme point {point}"] = f"gamma {float(roots[0]):.6e}, deviation {dev:.1e}"
     assert dev <= 1e-13
@@ -395,8 +395,8 @@ def test_heavy_impurity_cooling_condition_has_a_root(heavy_root):
 def test_heavy_impurity_root_beyond_the_bracket_is_found(heavy_root):
     """Formerly xfail (HEAVY_NO_ROOT): the bracket now reaches μ·4^-60."""
     roots = heavy_root
-    r = g.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
-    assert r.status == g.OK, f"status {int(r.status)} ({r.reasons}) but mpmath root gamma = {float(roots[0]):.6e}"
+    r = td.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
+    assert r.status == td.OK, f"status {int(r.status)} ({r.reasons}) but mpmath root gamma = {float(roots[0]):.6e}"
     assert abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1)) <= 1e-13
 
 
@@ -404,22 +404,22 @@ def test_heavy_impurity_root_beyond_the_bracket_is_found(heavy_root):
 
 def test_mechanically_equivalent_particles():
     al = np.linspace(0.05, 1.0, 96)
-    r = g.temperature_ratio(al, 1.0, 1.0, full_output=True)
-    assert np.all(r.status == g.OK)
+    r = td.temperature_ratio(al, 1.0, 1.0, full_output=True)
+    assert np.all(r.status == td.OK)
     assert np.max(np.abs(r.gamma - 1)) <= 1e-13
     assert np.max(np.abs(r.c1 - r.c2)) <= 1e-13
-    c1 = g.c1(al, 1.0, 1.0)
-    assert np.max(np.abs(c1 - g.c2(al))) <= 1e-13
+    c1 = td.c1(al, 1.0, 1.0)
+    assert np.max(np.abs(c1 - td.c2(al))) <= 1e-13
 
 
 def _elastic_check(mu, omega):
-    r1 = g.diffusion(1.0, mu, omega, order=1, full_output=True)
-    r2 = g.diffusion(1.0, mu, omega, order=2, full_output=True)
-    lam = g.Lambda(1.0, mu, omega)
+    r1 = td.diffusion(1.0, mu, omega, order=1, full_output=True)
+    r2 = td.diffusion(1.0, mu, omega, order=2, full_output=True)
+    lam = td.Lambda(1.0, mu, omega)
     mason = (30 * mu**2 + 16 * mu + 13) / (30 * mu**2 + 16 * mu + 12)
     return dict(gamma=np.max(np.abs(r1.gamma - 1)), c1=np.max(np.abs(r1.c1)),
-                D1=np.max(np.abs(r1.value / g.D0_1(mu, omega) - 1)),
-                D2=np.max(np.abs(r2.value / g.D0_2(mu, omega) - 1)),
+                D1=np.max(np.abs(r1.value / td.D0_1(mu, omega) - 1)),
+                D2=np.max(np.abs(r2.value / td.D0_2(mu, omega) - 1)),
                 Lambda=np.max(np.abs(lam / mason - 1)), status=np.all((r1.status == 0) & (r2.status == 0)))
 
 
@@ -431,7 +431,7 @@ def test_elastic_limit():
     d = _elastic_check(mu, omega)
     SUMMARY["elastic limit, mu in [0.1, 1e3]"] = {k: f"{v:.1e}" for k, v in d.items() if k != "status"}
     assert d["status"]
-    assert g.c2(1.0) == 0 and g.zeta_star(1.0) == 0
+    assert td.c2(1.0) == 0 and td.zeta_star(1.0) == 0
     assert d["gamma"] <= 2 * EPS and d["c1"] <= 1e-15
     assert d["D1"] <= 1e-14 and d["D2"] <= 1e-14
     assert d["Lambda"] <= 1e-14
@@ -455,26 +455,26 @@ def test_elastic_limit_light_impurities():
 
 def test_elastic_impurity_in_inelastic_gas_is_not_in_equipartition():
     mu = np.array([0.1, 0.5, 2.0, 10.0])
-    gam = g.temperature_ratio(1.0, mu, 1.0, alpha22=0.8)
+    gam = td.temperature_ratio(1.0, mu, 1.0, alpha22=0.8)
     assert np.all(np.abs(gam - 1) > 1e-3), gam
-    assert abs(g.temperature_ratio(1.0, 1.0, 1.0, alpha22=0.8) - 1) > 1e-3   # α12 ≠ α22 breaks symmetry
+    assert abs(td.temperature_ratio(1.0, 1.0, 1.0, alpha22=0.8) - 1) > 1e-3   # α12 ≠ α22 breaks symmetry
 
 
 def test_equipartition_path_skips_the_solver(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("_solve_theta called on the equipartition path")
-    monkeypatch.setattr(g, "_solve_theta", boom)
-    r = g.diffusion(np.array([0.3, 0.7, 0.9]), 2.0, 1.0, equipartition=True, full_output=True)
-    assert np.all(r.gamma == 1.0) and np.all(r.status == g.OK)
+    monkeypatch.setattr(td.hcs, "_solve_theta", boom)
+    r = td.diffusion(np.array([0.3, 0.7, 0.9]), 2.0, 1.0, equipartition=True, full_output=True)
+    assert np.all(r.gamma == 1.0) and np.all(r.status == td.OK)
     with pytest.raises(AssertionError, match="equipartition"):
-        g.temperature_ratio(0.5, 2.0, 1.0)
+        td.temperature_ratio(0.5, 2.0, 1.0)
 
 
 def test_without_sonine_corrections_c1_c2_vanish():
-    r = g.temperature_ratio([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
+    r = td.temperature_ratio([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
     assert np.all(r.c1 == 0) and np.all(r.c2 == 0)
-    d = g.diffusion([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
-    assert np.all(d.c1 == 0) and np.all(d.c2 == 0) and np.all(d.status == g.OK)
+    d = td.diffusion([0.2, 0.6, 0.95], [0.3, 2.0, 8.0], 1.0, sonine_corrections=False, full_output=True)
+    assert np.all(d.c1 == 0) and np.all(d.c2 == 0) and np.all(d.status == td.OK)
     # γ then solves λ10 = ζ*(c2=0)/s12²: check the residual directly.
     mu = np.array([0.3, 2.0, 8.0])
     th = mu / r.gamma
@@ -484,18 +484,18 @@ def test_without_sonine_corrections_c1_c2_vanish():
 
 
 PUBLIC = {
-    "temperature_ratio": lambda a, m: g.temperature_ratio(a, m, 1.5),
-    "diffusion": lambda a, m: g.diffusion(a, m, 1.5),
-    "diffusion1": lambda a, m: g.diffusion(a, m, 1.5, order=1),
-    "diffusion_ratio": lambda a, m: g.diffusion_ratio(a, m, 1.5),
-    "diffusion_ratio_elastic": lambda a, m: g.diffusion_ratio(a, m, 1.5, reference="elastic", phi=0.2),
-    "c1": lambda a, m: g.c1(a, m, 1.5),
-    "nu_star": lambda a, m: g.nu_star(a, m, 1.5)["nu_c"],
-    "Lambda": lambda a, m: g.Lambda(a, m, 1.5),
-    "c2": lambda a, m: g.c2(a),
-    "zeta_star": lambda a, m: g.zeta_star(a, phi=0.1 * m / (1 + m)),
-    "D0_1": lambda a, m: g.D0_1(m, a + 0.5),
-    "D0_2": lambda a, m: g.D0_2(m, a + 0.5),
+    "temperature_ratio": lambda a, m: td.temperature_ratio(a, m, 1.5),
+    "diffusion": lambda a, m: td.diffusion(a, m, 1.5),
+    "diffusion1": lambda a, m: td.diffusion(a, m, 1.5, order=1),
+    "diffusion_ratio": lambda a, m: td.diffusion_ratio(a, m, 1.5),
+    "diffusion_ratio_elastic": lambda a, m: td.diffusion_ratio(a, m, 1.5, reference="elastic", phi=0.2),
+    "c1": lambda a, m: td.c1(a, m, 1.5),
+    "nu_star": lambda a, m: td.nu_star(a, m, 1.5)["nu_c"],
+    "Lambda": lambda a, m: td.Lambda(a, m, 1.5),
+    "c2": lambda a, m: td.c2(a),
+    "zeta_star": lambda a, m: td.zeta_star(a, phi=0.1 * m / (1 + m)),
+    "D0_1": lambda a, m: td.D0_1(m, a + 0.5),
+    "D0_2": lambda a, m: td.D0_2(m, a + 0.5),
 }
 
 
@@ -514,7 +514,7 @@ def test_scalars_and_broadcasting(name):
 
 
 def test_full_output_shapes():
-    r = g.diffusion(np.full((3, 1), 0.6), np.array([0.5, 1.0, 2.0, 4.0]), 1.0, full_output=True)
+    r = td.diffusion(np.full((3, 1), 0.6), np.array([0.5, 1.0, 2.0, 4.0]), 1.0, full_output=True)
     for x in (r.value, r.status, r.gamma, r.c1, r.c2, r.zeta_star, r.reasons):
         assert np.shape(x) == (3, 4)
     assert np.all(r.reasons == "ok")
@@ -526,7 +526,7 @@ def _assert_failure(res, code, fragment):
     assert int(res.status) == code, (int(res.status), res.reasons)
     assert np.isnan(res.value)
     reason = str(res.reasons)
-    assert reason == g.REASONS[code] and fragment in reason
+    assert reason == td.REASONS[code] and fragment in reason
 
 
 def test_no_ce_solution_only_with_imposed_equipartition():
@@ -536,43 +536,43 @@ def test_no_ce_solution_only_with_imposed_equipartition():
     mu = np.logspace(-3, 3, 121)
     for al in (0.05, 0.3, 0.7):
         with np.errstate(all="raise"):
-            d1 = g.diffusion(al, mu, 1.0, order=1, full_output=True)
-            nu = g.nu_star(al, mu, 1.0)
-        assert np.all(d1.status == g.OK)
+            d1 = td.diffusion(al, mu, 1.0, order=1, full_output=True)
+            nu = td.nu_star(al, mu, 1.0)
+        assert np.all(d1.status == td.OK)
         margin = (nu["nu_a"] - d1.zeta_star / 2) / d1.zeta_star
         assert np.min(margin) > 0.04, np.min(margin)
     with np.errstate(all="raise"):
-        _assert_failure(g.diffusion(0.3, 100.0, 1.0, order=1, equipartition=True, full_output=True),
-                        g.NO_CE_SOLUTION, "Chapman-Enskog")
-        _assert_failure(g.diffusion(0.3, 100.0, 1.0, order=2, equipartition=True, full_output=True),
-                        g.NO_CE_SOLUTION, "Chapman-Enskog")
-        assert int(g.diffusion(0.3, 3.3, 1.0, order=1, equipartition=True, full_output=True).status) == g.OK
-        _assert_failure(g.diffusion(0.3, 3.5, 1.0, order=1, equipartition=True, full_output=True),
-                        g.NO_CE_SOLUTION, "nu_a*")
-    assert np.isnan(g.diffusion(0.3, 100.0, 1.0, equipartition=True))
+        _assert_failure(td.diffusion(0.3, 100.0, 1.0, order=1, equipartition=True, full_output=True),
+                        td.NO_CE_SOLUTION, "Chapman-Enskog")
+        _assert_failure(td.diffusion(0.3, 100.0, 1.0, order=2, equipartition=True, full_output=True),
+                        td.NO_CE_SOLUTION, "Chapman-Enskog")
+        assert int(td.diffusion(0.3, 3.3, 1.0, order=1, equipartition=True, full_output=True).status) == td.OK
+        _assert_failure(td.diffusion(0.3, 3.5, 1.0, order=1, equipartition=True, full_output=True),
+                        td.NO_CE_SOLUTION, "nu_a*")
+    assert np.isnan(td.diffusion(0.3, 100.0, 1.0, equipartition=True))
 
 
 def test_det_nonpositive_heavy_impurity_second_sonine():
     """Second Sonine: det (a11) ≤ 0 for heavy impurities at strong dissipation (α = 0.3, ω = 1:
     μ ≳ 9.1; α = 0.05: μ ≳ 6.3; α = 0.9: μ ≳ 32), where D[1] is still fine."""
     with np.errstate(all="raise"):
-        _assert_failure(g.diffusion(0.3, 10.0, 1.0, full_output=True), g.DET_NONPOSITIVE, "determinant")
-        assert int(g.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == g.OK
-        assert int(g.diffusion(0.3, 8.5, 1.0, full_output=True).status) == g.OK
-        assert np.isnan(g.Lambda(0.3, 10.0, 1.0))
-        assert np.isnan(g.diffusion_ratio(0.3, 10.0, 1.0))
+        _assert_failure(td.diffusion(0.3, 10.0, 1.0, full_output=True), td.DET_NONPOSITIVE, "determinant")
+        assert int(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == td.OK
+        assert int(td.diffusion(0.3, 8.5, 1.0, full_output=True).status) == td.OK
+        assert np.isnan(td.Lambda(0.3, 10.0, 1.0))
+        assert np.isnan(td.diffusion_ratio(0.3, 10.0, 1.0))
 
 
 def test_d_nonpositive():
     """D[2] ≤ 0 with det > 0: small impurities at strong dissipation (α = 0.3, μ = 0.847, ω = 0.103,
     where c1 = 1.30), and with γ = 1 imposed (α = 0.3, μ = 3, ω = 1)."""
     with np.errstate(all="raise"):
-        r = g.diffusion(0.3, 0.847, 0.103, full_output=True)
-        _assert_failure(r, g.D_NONPOSITIVE, "D <= 0")
+        r = td.diffusion(0.3, 0.847, 0.103, full_output=True)
+        _assert_failure(r, td.D_NONPOSITIVE, "D <= 0")
         assert r.c1 > 1.0
-        assert int(g.diffusion(0.3, 0.847, 0.2, full_output=True).status) == g.OK
-        _assert_failure(g.diffusion(0.3, 3.0, 1.0, equipartition=True, full_output=True),
-                        g.D_NONPOSITIVE, "D <= 0")
+        assert int(td.diffusion(0.3, 0.847, 0.2, full_output=True).status) == td.OK
+        _assert_failure(td.diffusion(0.3, 3.0, 1.0, equipartition=True, full_output=True),
+                        td.D_NONPOSITIVE, "D <= 0")
 
 
 def test_no_root_status_contract():
@@ -581,25 +581,25 @@ def test_no_root_status_contract():
     reached only for absurd masses (γ ∝ μ³: μ = 1e20 puts the root below the bracket).  The
     contract there: NaN, status NO_ROOT, the reason, and D NaN with the same status."""
     with np.errstate(all="raise"):
-        r = g.temperature_ratio(0.3, 1e20, 1.0, full_output=True)
-        _assert_failure(r, g.NO_ROOT, "no physical root")
+        r = td.temperature_ratio(0.3, 1e20, 1.0, full_output=True)
+        _assert_failure(r, td.NO_ROOT, "no physical root")
         assert np.isnan(r.c1)
-        d = g.diffusion(0.3, 1e20, 1.0, full_output=True)
-        _assert_failure(d, g.NO_ROOT, "no physical root")
+        d = td.diffusion(0.3, 1e20, 1.0, full_output=True)
+        _assert_failure(d, td.NO_ROOT, "no physical root")
 
 
 def _fake_kernels(monkeypatch, f, df, den=None):
     """Replace the residual (and c1's denominator) the γ solve sees by a synthetic one of
     (θ, μ): the solve passes each point's μ along, so μ can carry the point's root."""
-    monkeypatch.setattr(g.kernels, "zeta1_hcs", lambda th, m, a, c: (f(th, m), df(th, m)))
+    monkeypatch.setattr(td.kernels, "zeta1_hcs", lambda th, m, a, c: (f(th, m), df(th, m)))
     if den is not None:
-        monkeypatch.setattr(g.kernels, "c1_denominator", lambda th, m, a: den(th, m))
+        monkeypatch.setattr(td.kernels, "c1_denominator", lambda th, m, a: den(th, m))
 
 
 def _solve(mu, **kw):
     mu = np.asarray(mu, dtype=float)
     one = np.ones_like(mu)
-    return g._solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
+    return td.hcs._solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
 
 
 def test_solver_statuses_on_synthetic_residuals(monkeypatch):
@@ -612,30 +612,30 @@ def test_solver_statuses_on_synthetic_residuals(monkeypatch):
     with np.errstate(all="raise"):
         _fake_kernels(monkeypatch, lambda t, m: (m - t) * (1 + t), lambda t, m: m - 1 - 2 * t)
         th, st = _solve(r)
-        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 4 * EPS, (th, st)
+        assert np.all(st == td.OK) and np.max(np.abs(th / r - 1)) <= 4 * EPS, (th, st)
         _fake_kernels(monkeypatch, lambda t, m: m - t, lambda t, m: np.ones_like(t))     # wrong sign
         th, st = _solve(r)
-        assert np.all(st == g.OK) and np.max(np.abs(th / r - 1)) <= 8 * EPS, (th, st)
+        assert np.all(st == td.OK) and np.max(np.abs(th / r - 1)) <= 8 * EPS, (th, st)
         # Root 3μ: the solve looks for θ in [μ 4^-60, μ 4^60] only.
         _fake_kernels(monkeypatch, lambda t, m: 3 * m - t, lambda t, m: -np.ones_like(t))
         th, st = _solve(r)
-        assert np.all(st == g.OK) and np.max(np.abs(th / (3 * r) - 1)) <= 4 * EPS, (th, st)
+        assert np.all(st == td.OK) and np.max(np.abs(th / (3 * r) - 1)) <= 4 * EPS, (th, st)
         # A pole at θ = 1.7 μ with the sign change of a root, and no root: POLE.
         p = lambda m: 1.7 * m
         _fake_kernels(monkeypatch, lambda t, m: 1 / (p(m) - t), lambda t, m: 1 / (p(m) - t) ** 2,
                       den=lambda t, m: p(m) - t)
         th, st = _solve(r)
-        assert np.all(st == g.POLE) and np.all(np.isnan(th)), (th, st)
+        assert np.all(st == td.POLE) and np.all(np.isnan(th)), (th, st)
         _fake_kernels(monkeypatch, lambda t, m: 1 + t, lambda t, m: np.ones_like(t))
         th, st = _solve(r)
-        assert np.all(st == g.NO_ROOT) and np.all(np.isnan(th)), (th, st)
+        assert np.all(st == td.NO_ROOT) and np.all(np.isnan(th)), (th, st)
         # Root beyond the window (θ = μ 4^61): NO_ROOT as well.
         _fake_kernels(monkeypatch, lambda t, m: m * 4.0**61 - t, lambda t, m: -np.ones_like(t))
         th, st = _solve(r)
-        assert np.all(st == g.NO_ROOT), st
+        assert np.all(st == td.NO_ROOT), st
         _fake_kernels(monkeypatch, lambda t, m: 1e6 * m - t, lambda t, m: -1e-9 * np.ones_like(t))
         th, st = _solve(r, maxiter=3)
-        assert np.all(st == g.NOT_CONVERGED) and np.all(np.isnan(th)), (th, st)
+        assert np.all(st == td.NOT_CONVERGED) and np.all(np.isnan(th)), (th, st)
 
 
 def test_solver_root_is_a_sign_change_of_the_residual():
@@ -651,8 +651,8 @@ def test_solver_root_is_a_sign_change_of_the_residual():
     a22[:25] = 1.0
     for son in (True, False):
         with np.errstate(all="raise"):
-            r = g.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True)
-        assert np.all(r.status == g.OK)
+            r = td.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True)
+        assert np.all(r.status == td.OK)
         th = mu / r.gamma
         target = r.zeta_star / (K.chi12(phi, om) * ((1 + om) / 2) ** 2)
         c2 = r.c2
@@ -675,14 +675,14 @@ def test_physical_domain_has_no_solver_failures():
     with np.errstate(all="raise"):
         for order in (1, 2):
             for son in (True, False):
-                r = g.diffusion(al, mu, om, alpha22=a22, phi=phi, order=order, sonine_corrections=son,
+                r = td.diffusion(al, mu, om, alpha22=a22, phi=phi, order=order, sonine_corrections=son,
                                 full_output=True)
-                assert set(np.unique(r.status).tolist()) <= {g.OK, g.DET_NONPOSITIVE, g.D_NONPOSITIVE}
-                assert np.array_equal(np.isnan(r.value), r.status != g.OK)
-                assert np.all(r.value[r.status == g.OK] > 0)
+                assert set(np.unique(r.status).tolist()) <= {td.OK, td.DET_NONPOSITIVE, td.D_NONPOSITIVE}
+                assert np.array_equal(np.isnan(r.value), r.status != td.OK)
+                assert np.all(r.value[r.status == td.OK] > 0)
                 counts[(order, son)] = {int(s): int(c) for s, c in zip(*np.unique(r.status, return_counts=True))}
                 if order == 1:
-                    assert np.all(r.status == g.OK)
+                    assert np.all(r.status == td.OK)
     SUMMARY["status counts over 40000 domain points {(order, sonine): {status: n}}"] = counts
 
 
@@ -732,28 +732,28 @@ def test_non_numbers_raise_type_error_naming_the_argument(fn, arg, bad):
 
 def test_numbers_of_every_real_kind_are_accepted():
     """ints, numpy ints and floats, lists and 0-d arrays are real numbers: same value as floats."""
-    ref = g.diffusion(0.5, 2.0, 1.0)
+    ref = td.diffusion(0.5, 2.0, 1.0)
     for args in [(0.5, 2, 1), (np.float32(0.5), np.int64(2), np.uint8(1)), ([0.5], [2.0], (1.0,)),
                  (np.array(0.5), np.array(2), 1.0)]:
-        assert np.all(g.diffusion(*args) == ref), args
+        assert np.all(td.diffusion(*args) == ref), args
 
 
 @pytest.mark.parametrize("call,arg", [
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order=11), "order"),
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order=0), "order"),
-    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, order=11), "order"),
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order=True), "order"),
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order=2.0), "order"),
-    (lambda: g.diffusion(0.7, 2.0, 1.0, order="2"), "order"),
-    (lambda: g.Lambda(0.7, 2.0, 1.0, order=1), "order"),
-    (lambda: g.Lambda(0.7, 2.0, 1.0, order=3), "order"),
-    (lambda: g.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
-    (lambda: g.c2(0.0), "alpha22"),
-    (lambda: g.zeta_star(0.0), "alpha22"),
-    (lambda: g.zeta_star(0.5, phi=0.5), "phi"),
-    (lambda: g.D0_1(0.0, 1.0), "mu"),
-    (lambda: g.D0_1(1.0, -1.0), "omega"),
-    (lambda: g.D0_2(-1.0, 1.0), "mu"),
+    (lambda: td.diffusion(0.7, 2.0, 1.0, order=11), "order"),
+    (lambda: td.diffusion(0.7, 2.0, 1.0, order=0), "order"),
+    (lambda: td.diffusion_ratio(0.7, 2.0, 1.0, order=11), "order"),
+    (lambda: td.diffusion(0.7, 2.0, 1.0, order=True), "order"),
+    (lambda: td.diffusion(0.7, 2.0, 1.0, order=2.0), "order"),
+    (lambda: td.diffusion(0.7, 2.0, 1.0, order="2"), "order"),
+    (lambda: td.Lambda(0.7, 2.0, 1.0, order=1), "order"),
+    (lambda: td.Lambda(0.7, 2.0, 1.0, order=3), "order"),
+    (lambda: td.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
+    (lambda: td.c2(0.0), "alpha22"),
+    (lambda: td.zeta_star(0.0), "alpha22"),
+    (lambda: td.zeta_star(0.5, phi=0.5), "phi"),
+    (lambda: td.D0_1(0.0, 1.0), "mu"),
+    (lambda: td.D0_1(1.0, -1.0), "omega"),
+    (lambda: td.D0_2(-1.0, 1.0), "mu"),
 ])
 def test_bad_input_other_entry_points(call, arg):
     with pytest.raises(ValueError, match=rf"\b{arg}\b"):
@@ -761,10 +761,10 @@ def test_bad_input_other_entry_points(call, arg):
 
 
 @pytest.mark.parametrize("call,arg", [
-    (lambda: g.c2("x"), "alpha22"), (lambda: g.c2(True), "alpha22"), (lambda: g.c2("0.5"), "alpha22"),
-    (lambda: g.zeta_star("0.5"), "alpha22"), (lambda: g.zeta_star(0.5, phi="0"), "phi"),
-    (lambda: g.D0_1("1", 1.0), "mu"), (lambda: g.D0_1(1.0, True), "omega"),
-    (lambda: g.D0_2(1.0, "wide"), "omega"),
+    (lambda: td.c2("x"), "alpha22"), (lambda: td.c2(True), "alpha22"), (lambda: td.c2("0.5"), "alpha22"),
+    (lambda: td.zeta_star("0.5"), "alpha22"), (lambda: td.zeta_star(0.5, phi="0"), "phi"),
+    (lambda: td.D0_1("1", 1.0), "mu"), (lambda: td.D0_1(1.0, True), "omega"),
+    (lambda: td.D0_2(1.0, "wide"), "omega"),
 ])
 def test_non_numbers_other_entry_points(call, arg):
     with pytest.raises(TypeError, match=rf"\b{arg}\b"):
@@ -772,16 +772,16 @@ def test_non_numbers_other_entry_points(call, arg):
 
 
 def test_lambda_with_order_two_is_the_default():
-    assert g.Lambda(0.7, 2.0, 1.0, order=2) == g.Lambda(0.7, 2.0, 1.0)
+    assert td.Lambda(0.7, 2.0, 1.0, order=2) == td.Lambda(0.7, 2.0, 1.0)
     with pytest.raises(TypeError, match="full_output"):
-        g.Lambda(0.7, 2.0, 1.0, full_output=True)
+        td.Lambda(0.7, 2.0, 1.0, full_output=True)
 
 
 # --- 5. import isolation ----------------------------------------------------------------------
 
 def test_import_does_not_pull_in_sympy():
-    code = ("import generated, sys; assert 'sympy' not in sys.modules; "
-            "generated.diffusion(0.5, 2.0, 1.0); generated.diffusion_ratio(0.5, 2.0, 1.0, reference='elastic'); "
+    code = ("import tracerdiff, generated, sys; assert 'sympy' not in sys.modules; "
+            "tracerdiff.diffusion(0.5, 2.0, 1.0); tracerdiff.diffusion_ratio(0.5, 2.0, 1.0, reference='elastic'); "
             "assert 'sympy' not in sys.modules, 'sympy imported lazily'")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True)

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pytest
 
-from dsmc import paper_numbers as pn
+from paper import paper_numbers as pn
 
 ROOT = Path(__file__).resolve().parent.parent
 COMMITTED = json.loads((ROOT / "docs" / "paper_numbers.json").read_text())

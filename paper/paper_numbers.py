@@ -1,11 +1,11 @@
-"""Every number and checkable claim of Secs. IV–V, recomputed: ``python -m dsmc.paper_numbers``.
+"""Every number and checkable claim of Secs. IV–V, recomputed: ``python -m paper.paper_numbers``.
 
 Writes ``docs/paper_numbers.json`` (a list of objects with keys claim, paper, ours, holds,
-note) and ``docs/paper_numbers.md`` (the same as a table) from `generated` and the committed
-DSMC data in ``docs/data`` (``python -m dsmc.campaign``).  Nothing is typed in: every "ours"
+note) and ``docs/paper_numbers.md`` (the same as a table) from `tracerdiff` and the committed
+DSMC data in ``docs/data`` (``python -m paper.campaign``).  Nothing is typed in: every "ours"
 is computed here, and ``holds`` is decided by the rule stated in the row's note.
 
-The Lorentz-gas row is derived here, independently of `generated`: for an elastic light
+The Lorentz-gas row is derived here, independently of `tracerdiff`: for an elastic light
 impurity among fixed hard-sphere scatterers the collision operator acting on the vector
 part of the distribution is a pure loss term with rate ν(v) = n2 π σ12² v (isotropic
 scattering: the transport cross-section equals the total one), so the Chapman–Enskog
@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-import generated as g
+import tracerdiff as td
 
 from . import campaign
 
@@ -121,20 +121,20 @@ def rows(data=campaign.DATA) -> list[dict]:
 
     # --- Λ at α = 1 -----------------------------------------------------------------------
     for mu, om, paper, digits in ((0.125, 0.5, "1.069", 3), (8.0, 2.0, "1.00049", 5)):
-        lam = float(g.Lambda(1.0, mu, om))
+        lam = float(td.Lambda(1.0, mu, om))
         R.append(_row(f"Λ = D[2]/D[1] at α = 1, μ = {mu:g}, ω = {om:g}", f"≈ {paper}", f"{lam:.6f}",
                       round(lam, digits) == float(paper),
-                      f"generated.Lambda; holds if it rounds to the printed {digits} decimals "
+                      f"tracerdiff.Lambda; holds if it rounds to the printed {digits} decimals "
                       f"(elastic closed form (3.23): (30μ²+16μ+13)/(30μ²+16μ+12))"))
 
     # --- γ ≈ 2.35 at μ = 8, ω = 2, α = 0.8 --------------------------------------------------
-    gam08 = float(g.temperature_ratio(0.8, 8, 2))
-    a235 = root(lambda a: g.temperature_ratio(a, 8, 2) - 2.35, 0.2, 0.8)
+    gam08 = float(td.temperature_ratio(0.8, 8, 2))
+    a235 = root(lambda a: td.temperature_ratio(a, 8, 2) - 2.35, 0.2, 0.8)
     sim = ""
     for a in (0.8, 0.5):
         d = _load(8, 2, a, data=data)
         sim += (f"; DSMC at α = {a:g}: γ = {d['gamma']:.4f} ± {d['gamma_err']:.4f} (theory "
-                f"{float(g.temperature_ratio(a, 8, 2)):.4f})" if d else f"; DSMC run at α = {a:g} missing")
+                f"{float(td.temperature_ratio(a, 8, 2)):.4f})" if d else f"; DSMC run at α = {a:g} missing")
     R.append(_row("γ = T1/T for μ = 8, ω = 2, α = 0.8 (Sec. V)", "≈ 2.35", f"{gam08:.4f}",
                   abs(gam08 - 2.35) < 0.005,
                   f"off by {gam08 - 2.35:+.3f} ({100 * (gam08 / 2.35 - 1):+.0f}%); our γ reaches 2.35 only at "
@@ -147,7 +147,7 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             R.append(_missing(claim, f"{paper}%", [campaign.data_file(1, 1, 0.5).name]))
             continue
-        th = float(g.diffusion(0.5, 1, 1, order=order))
+        th = float(td.diffusion(0.5, 1, 1, order=order))
         dev = 100 * (th / d["D_star"] - 1)
         err = 100 * th / d["D_star"] * d["D_star_err"] / d["D_star"]
         R.append(_row(claim, f"{paper}%", f"{dev:+.2f}% ± {err:.2f}%", abs(abs(dev) - paper) <= 2 * err + 0.05,
@@ -155,7 +155,7 @@ def rows(data=campaign.DATA) -> list[dict]:
                       f"{d['replicas_used']} replicas); holds if |ours| is within 2 s.e. (+ rounding) of the printed value"))
 
     # --- D[2] > D[1] iff μ ≲ 0.45 (α = 0.7, ω = 1) ---------------------------------------------
-    f = lambda m: g.Lambda(0.7, m, 1.0) - 1.0
+    f = lambda m: td.Lambda(0.7, m, 1.0) - 1.0
     grid = np.geomspace(0.02, 50, 400)
     vals = f(grid)
     ok = np.isfinite(vals)
@@ -168,7 +168,7 @@ def rows(data=campaign.DATA) -> list[dict]:
     rest = [r for r in roots if r > 5.0]
     R.append(_row("D[2] > D[1] iff μ ≲ 0.45 (α = 0.7, ω = 1)", "μ ≲ 0.45", f"μ* = {mu_star:.4f}",
                   len(in_fig) == 1 and vv[0] > 0 and float(f(np.array([5.0]))[0]) < 0 and abs(mu_star - 0.45) <= 0.05,
-                  f"root of generated.Lambda(0.7, μ, 1) − 1 (grid bracketing); one crossing for μ ∈ [0.02, 5] "
+                  f"root of tracerdiff.Lambda(0.7, μ, 1) − 1 (grid bracketing); one crossing for μ ∈ [0.02, 5] "
                   f"(Fig. 5's range), Λ > 1 below, < 1 above; holds if single there and within 0.05 of 0.45 (≲)"
                   + (f". Beyond Fig. 5: Λ crosses 1 again at μ = {', '.join(f'{r:.3f}' for r in rest)} and grows "
                      f"as the determinant of (a11) heads to 0; no second-Sonine solution above μ ≈ {mu_max:.3g}"
@@ -176,10 +176,10 @@ def rows(data=campaign.DATA) -> list[dict]:
 
     # --- Lorentz gas -------------------------------------------------------------------------
     lr = lorentz_ratios(3)
-    lam0 = float(g.Lambda(1.0, 1e-9, 1.0))
+    lam0 = float(td.Lambda(1.0, 1e-9, 1.0))
     s = 1.0                                          # ω = 1: σ12/σ2 = 1
     dstar_exact = (1 / s ** 2) * 2 / (3 * math.pi ** 1.5 * math.sqrt(1e-9))
-    k1 = dstar_exact / float(g.D0_1(1e-9, 1.0))     # D_exact/D[1] from the kernels
+    k1 = dstar_exact / float(td.D0_1(1e-9, 1.0))     # D_exact/D[1] from the kernels
     for order, paper, ours_ratio in ((1, 13, k1), (2, 5, k1 / lam0)):
         off_son = 100 * (ours_ratio - 1)                 # (D_exact − D[k]) / D[k]
         off_ex = 100 * (1 - 1 / ours_ratio)              # (D_exact − D[k]) / D_exact
@@ -241,7 +241,7 @@ def rows(data=campaign.DATA) -> list[dict]:
             if d is None:
                 miss.append(campaign.data_file(mu, om, a).name)
                 continue
-            th = float(g.temperature_ratio(a, mu, om))
+            th = float(td.temperature_ratio(a, mu, om))
             devs.append((abs(d["gamma"] / th - 1), abs(d["gamma"] - th) / max(d["gamma_err"], 1e-12), mu, a))
     claim = "Fig. 1: excellent agreement between theory and DSMC for γ"
     if miss:
@@ -259,8 +259,8 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             miss.append(campaign.data_file(1, 1, a).name)
             continue
-        pts.append((a, float(g.diffusion(a, 1, 1, order=1)) / d["D_star"] - 1,
-                    float(g.diffusion(a, 1, 1, order=2)) / d["D_star"] - 1, d["D_star_err"] / d["D_star"]))
+        pts.append((a, float(td.diffusion(a, 1, 1, order=1)) / d["D_star"] - 1,
+                    float(td.diffusion(a, 1, 1, order=2)) / d["D_star"] - 1, d["D_star_err"] / d["D_star"]))
     claim = "Fig. 4: D[2] agrees better with DSMC than D[1] over the whole α range (α < 1)"
     if miss:
         R.append(_missing(claim, "D[2] better for all α", miss))
@@ -272,8 +272,8 @@ def rows(data=campaign.DATA) -> list[dict]:
         good = max(abs(e1) for a, e1, _, _ in pts if a >= 0.8)
         R.append(_row("Fig. 4: D[1] agrees quite well with DSMC for α ≥ 0.8", "quite good", f"max |dev| = {100 * good:.2f}%",
                       good < 0.02, "holds if D[1] is within 2% of DSMC at α = 0.8, 0.9, 1"))
-    c0 = float(g.diffusion_ratio(0.5, 1, 1, sonine_corrections=False) / g.diffusion_ratio(0.5, 1, 1) - 1)
-    c9 = float(g.diffusion_ratio(0.9, 1, 1, sonine_corrections=False) / g.diffusion_ratio(0.9, 1, 1) - 1)
+    c0 = float(td.diffusion_ratio(0.5, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.5, 1, 1) - 1)
+    c9 = float(td.diffusion_ratio(0.9, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.9, 1, 1) - 1)
     R.append(_row("Fig. 4: c1 = c2 = 0 changes D[2] negligibly except at strong dissipation",
                   "negligible except large dissipation", f"{100 * c9:+.2f}% at α=0.9, {100 * c0:+.2f}% at α=0.5",
                   abs(c9) < 0.005 and abs(c0) > abs(c9), "holds if < 0.5% at α = 0.9 and larger at α = 0.5"))
@@ -287,8 +287,8 @@ def rows(data=campaign.DATA) -> list[dict]:
             if d is None or d.get("D_star") is None:
                 miss.append(campaign.data_file(*p).name)
                 continue
-            devs.append((p, float(g.diffusion(p[2], p[0], p[1], order=2)) / d["D_star"] - 1,
-                         float(g.diffusion(p[2], p[0], p[1], order=1)) / d["D_star"] - 1))
+            devs.append((p, float(td.diffusion(p[2], p[0], p[1], order=2)) / d["D_star"] - 1,
+                         float(td.diffusion(p[2], p[0], p[1], order=1)) / d["D_star"] - 1))
         if miss:
             R.append(_missing(claim, "excellent agreement", miss))
             continue
@@ -313,8 +313,8 @@ def rows(data=campaign.DATA) -> list[dict]:
                 continue
             q = d["D_star"] / ref["D_star"]
             qe = q * math.hypot(d["D_star_err"] / d["D_star"], ref["D_star_err"] / ref["D_star"])
-            t1 = float(g.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
-            t2 = float(g.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
+            t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
+            t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
             out.append((a, q, qe, t1 / q - 1, t2 / q - 1))
         if miss:
             R.append(_missing(claim, "agreement with DSMC", miss))
@@ -322,7 +322,7 @@ def rows(data=campaign.DATA) -> list[dict]:
         txt = "; ".join(f"α={a:g}: DSMC {q:.3f}±{qe:.3f}, D[1] {100 * e1:+.1f}%, D[2] {100 * e2:+.1f}%"
                         for a, q, qe, e1, e2 in out)
         if fig == "fig7":
-            spread = float(np.nanmax(np.abs(g.Lambda(AL_GRID, mu, om) / g.Lambda(1.0, mu, om) - 1)))
+            spread = float(np.nanmax(np.abs(td.Lambda(AL_GRID, mu, om) / td.Lambda(1.0, mu, om) - 1)))
             R.append(_row("Fig. 7: D[1] and D[2] practically indistinguishable (μ = 8, ω = 2)",
                           "practically indistinguishable", f"at most {100 * spread:.1f}% apart (α ∈ [0.5, 1])",
                           spread < 0.05, "max |D[2](α)/D[2](1) ÷ D[1](α)/D[1](1) − 1| over α ∈ [0.5, 1]; holds if "
@@ -340,14 +340,14 @@ def rows(data=campaign.DATA) -> list[dict]:
                  "fig9": "D[2] very good except α ≈ 0.5"}[fig]
         R.append(_row(claim, paper, txt, holds, note + "; ratios D(α)/D(1), error combines both runs"))
 
-    eq = float(g.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic", equipartition=True)
-               / g.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic"))
+    eq = float(td.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic", equipartition=True)
+               / td.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic"))
     R.append(_row("Fig. 7: neglecting T1 ≠ T makes a significant difference to D[1] (μ = 8, ω = 2)",
                   "significant difference", f"D[1](γ=1)/D[1] = {eq:.3f} at α = 0.8",
                   abs(eq - 1) > 0.1, "holds if more than 10% at α = 0.8"))
 
     # --- Fig. 2 ---------------------------------------------------------------------------------
-    dev = {lab: float(np.max(np.abs(g.Lambda(AL_GRID, mu, om) - 1)))
+    dev = {lab: float(np.max(np.abs(td.Lambda(AL_GRID, mu, om) - 1)))
            for lab, mu, om in (("1/8,1/2", 0.125, 0.5), ("125/64,5/4", 125 / 64, 1.25), ("8,2", 8.0, 2.0))}
     v = list(dev.values())
     R.append(_row("Fig. 2: Λ departs from 1 for light/small impurities; convergence improves with μ, ω",
@@ -374,8 +374,8 @@ def write(rows_, docs=DOCS):
     (docs / "paper_numbers.json").write_text(json.dumps(rows_, indent=1, ensure_ascii=False) + "\n")
     lines = ["# Paper numbers: Garzó & Montanero, Secs. IV–V, recomputed",
              "",
-             "Generated by `python -m dsmc.paper_numbers` from `generated` and the committed DSMC data "
-             "(`docs/data`, `python -m dsmc.campaign`). Do not edit by hand.",
+             "Generated by `python -m paper.paper_numbers` from `tracerdiff` and the committed DSMC data "
+             "(`docs/data`, `python -m paper.campaign`). Do not edit by hand.",
              "",
              "| claim | paper | ours | holds | note |", "|---|---|---|---|---|"]
     for r in rows_:
@@ -386,7 +386,7 @@ def write(rows_, docs=DOCS):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dsmc.paper_numbers")
+    ap = argparse.ArgumentParser(prog="python -m paper.paper_numbers")
     ap.add_argument("--data", default=str(campaign.DATA))
     ap.add_argument("--docs", default=str(DOCS))
     a = ap.parse_args(argv)

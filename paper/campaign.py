@@ -1,4 +1,4 @@
-"""The DSMC campaign behind the figures: ``python -m dsmc.campaign [--quick] [--only figN]``.
+"""The DSMC campaign behind the figures: ``python -m paper.campaign [--quick] [--only figN]``.
 
 Every parameter point of the paper's Figs. 1 and 3–9 is simulated once, with the same
 settings, and its flat result object (every setting, the resolved schedule, the seed and
@@ -34,7 +34,7 @@ import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .runner import run
+from dsmc import run
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = ROOT / "docs" / "data"
@@ -124,7 +124,7 @@ def load(mu, omega, alpha, phi=0.0, data_dir: Path | str = DATA) -> dict | None:
 
 def run_point(p: Point, sizes: dict, out: Path, runs_dir: Path, workers: int, progress: bool) -> dict:
     t0 = time.monotonic()
-    res = run(p.mu, p.omega, p.alpha, phi=p.phi, seed=p.seed, workers=workers, dir=runs_dir,
+    res = run(alpha=p.alpha, mu=p.mu, omega=p.omega, phi=p.phi, seed=p.seed, workers=workers, dir=runs_dir,
               progress=progress, **sizes)
     wall = time.monotonic() - t0
     out.mkdir(parents=True, exist_ok=True)
@@ -138,7 +138,7 @@ def run_point(p: Point, sizes: dict, out: Path, runs_dir: Path, workers: int, pr
 def write_manifest(out: Path, sizes: dict, log: dict, workers: int, quick: bool) -> None:
     fp = figure_points()
     man = {
-        "command": "python -m dsmc.campaign" + (" --quick" if quick else ""),
+        "command": "python -m paper.campaign" + (" --quick" if quick else ""),
         "settings": dict(sizes, workers=workers, relax="automatic", measure="automatic",
                          seed="crc32 of the point's parameter string"),
         "figures": {fig: [data_file(*pt, data_dir=out).name for pt in pts] for fig, pts in fp.items()},
@@ -150,7 +150,7 @@ def write_manifest(out: Path, sizes: dict, log: dict, workers: int, quick: bool)
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dsmc.campaign", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m paper.campaign", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="tiny sizes, into runs/campaign_quick_data")
     ap.add_argument("--only", action="append", default=None, metavar="figN",
                     help="only the points of this figure (repeatable)")

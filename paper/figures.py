@@ -1,6 +1,6 @@
-"""Figs. 1–9 of Garzó & Montanero from `generated` and the committed DSMC data.
+"""Figs. 1–9 of Garzó & Montanero from `tracerdiff` and the committed DSMC data.
 
-    MPLBACKEND=Agg python -m dsmc.figures [--rerun] [--out DIR] [--data DIR]
+    MPLBACKEND=Agg python -m paper.figures [--rerun] [--out DIR] [--data DIR]
 
 writes ``docs/figures/figN.png`` and beside each ``figN.csv`` holding every plotted number:
 
@@ -10,7 +10,7 @@ kind is ``theory`` (a line), ``dsmc`` (a symbol, y_err its standard error) or ``
 (a DSMC file the figure wanted and did not find; also said in its title); x is the
 abscissa of the figure (α, μ, ω or τ) and mu, omega, alpha, phi the full parameter point.
 
-Theory: `generated` — D[1] dashed, D[2] solid; Fig. 4 dotted = D[2] with c1 = c2 = 0
+Theory: `tracerdiff` — D[1] dashed, D[2] solid; Fig. 4 dotted = D[2] with c1 = c2 = 0
 (``sonine_corrections=False``); Fig. 7 dotted = D[1] with T1 = T (``equipartition=True``);
 Figs. 7–9 are D(α)/D(1) with D(1) the elastic value in the same approximation
 (``reference="elastic"``), the DSMC points D(α)/D(1) with D(1) the α = 1 run, error bars
@@ -18,7 +18,7 @@ combining both standard errors (independent seeds).  D0[1] is the *derived* elas
 Sonine value: the printed (3.22)/(3.28c) has m1 where √(m1 m2) belongs (see
 ``generated/paper_check.json``), so D/D0[1] = (16√π/3)(σ12/σ2)² √μ12 D*.
 
-Data are only read (``docs/data``, written by ``python -m dsmc.campaign``); a missing file
+Data are only read (``docs/data``, written by ``python -m paper.campaign``); a missing file
 is named in the figure's legend/title and left out — nothing is simulated unless
 ``--rerun`` is given, which runs (or resumes) the campaign for the figures asked for first.
 """
@@ -35,7 +35,7 @@ import numpy as np
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
-import generated as g  # noqa: E402
+import tracerdiff as td  # noqa: E402
 
 from . import campaign  # noqa: E402
 
@@ -118,7 +118,7 @@ AL = np.round(np.linspace(0.5, 1.0, 51), 4)
 def fig1(out, data):
     F = Fig("fig1", data)
     for (mu, om), filled, c in (((2.0, 1.0), False, "C0"), ((0.25, 0.5), True, "C3")):
-        F.theory(f"theory μ={mu:g}, ω={om:g}", AL, g.temperature_ratio(AL, mu, om),
+        F.theory(f"theory μ={mu:g}, ω={om:g}", AL, td.temperature_ratio(AL, mu, om),
                  [(mu, om, a, 0) for a in AL], color=c)
         xs, ys, es, ps = [], [], [], []
         for a in campaign.ALPHAS:
@@ -128,17 +128,17 @@ def fig1(out, data):
         F.dsmc(f"DSMC μ={mu:g}, ω={om:g}", xs, ys, es, ps, color=c, filled=filled)
     F.ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
     F.finish(out, "Fig. 1  temperature ratio γ = T1/T in the HCS (α12 = α22 = α)", "α", "γ = T1/T",
-             "Lines: generated.temperature_ratio ((c10)-(c11), c2 of (2.15)). Symbols: DSMC, ± 1 s.e. over replicas.")
+             "Lines: tracerdiff.temperature_ratio ((c10)-(c11), c2 of (2.15)). Symbols: DSMC, ± 1 s.e. over replicas.")
 
 
 def fig2(out, data):
     F = Fig("fig2", data)
     for (mu, om, lab), c in zip(((0.125, 0.5, "(a) μ=1/8, ω=1/2"), (125 / 64, 1.25, "(b) μ=125/64, ω=5/4"),
                                  (8.0, 2.0, "(c) μ=8, ω=2")), ("C3", "C2", "C0")):
-        F.theory(lab, AL, g.Lambda(AL, mu, om), [(mu, om, a, 0) for a in AL], color=c)
+        F.theory(lab, AL, td.Lambda(AL, mu, om), [(mu, om, a, 0) for a in AL], color=c)
     F.ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
     F.finish(out, "Fig. 2  Λ = D[2]/D[1] (3.19), μ = ω³ (theory only)", "α", "Λ = D[2]/D[1]",
-             "generated.Lambda; ν_c*, ν_d* from the derivation ((b4), (b5) are misprinted; see paper_check.json).")
+             "tracerdiff.Lambda; ν_c*, ν_d* from the derivation ((b4), (b5) are misprinted; see paper_check.json).")
 
 
 def fig3(out, data):
@@ -171,8 +171,8 @@ def fig3(out, data):
             F.missing.append(sfile.name)
         tmax = float(t.max()) if d and sfile.exists() else 10.0
         xs = np.array([0.0, tmax])
-        v2 = float(g.diffusion_ratio(a, 2, 1, order=2))
-        v1 = float(g.diffusion_ratio(a, 2, 1, order=1))
+        v2 = float(td.diffusion_ratio(a, 2, 1, order=2))
+        v1 = float(td.diffusion_ratio(a, 2, 1, order=1))
         F.theory(f"_D[2]/D0[1] α={a:g}", xs, [v2, v2], [p, p], color=c, lw=1.2)
         F.theory(f"_D[1]/D0[1] α={a:g}", xs, [v1, v1], [p, p], style="--", color=c, lw=1.0)
     ax.plot([], [], "-", color="k", lw=1.2, label="D[2]/D0[1] (theory)")
@@ -200,9 +200,9 @@ def _d_over_d01(F, pts, xkey, label, color, marker="o"):
 def fig4(out, data):
     F = Fig("fig4", data)
     pts = [(1, 1, a, 0) for a in AL]
-    F.theory("D[1]/D0[1] (first Sonine)", AL, g.diffusion_ratio(AL, 1, 1, order=1), pts, style="--")
-    F.theory("D[2]/D0[1] (second Sonine)", AL, g.diffusion_ratio(AL, 1, 1, order=2), pts)
-    F.theory("D[2]/D0[1] with c1 = c2 = 0", AL, g.diffusion_ratio(AL, 1, 1, order=2, sonine_corrections=False),
+    F.theory("D[1]/D0[1] (first Sonine)", AL, td.diffusion_ratio(AL, 1, 1, order=1), pts, style="--")
+    F.theory("D[2]/D0[1] (second Sonine)", AL, td.diffusion_ratio(AL, 1, 1, order=2), pts)
+    F.theory("D[2]/D0[1] with c1 = c2 = 0", AL, td.diffusion_ratio(AL, 1, 1, order=2, sonine_corrections=False),
              pts, style=":", lw=2.0)
     _d_over_d01(F, [(1.0, 1.0, a, 0.0) for a in campaign.ALPHAS], 2, "DSMC", "C3")
     F.finish(out, "Fig. 4  self-diffusion D/D0[1], μ = ω = 1", "α", "D/D0[1]",
@@ -213,8 +213,8 @@ def fig5(out, data):
     F = Fig("fig5", data)
     mus = np.round(np.geomspace(0.2, 5.0, 61), 6)
     pts = [(m, 1, 0.7, 0) for m in mus]
-    F.theory("D[1]/D0[1]", mus, g.diffusion_ratio(0.7, mus, 1, order=1), pts, style="--")
-    F.theory("D[2]/D0[1]", mus, g.diffusion_ratio(0.7, mus, 1, order=2), pts)
+    F.theory("D[1]/D0[1]", mus, td.diffusion_ratio(0.7, mus, 1, order=1), pts, style="--")
+    F.theory("D[2]/D0[1]", mus, td.diffusion_ratio(0.7, mus, 1, order=2), pts)
     _d_over_d01(F, [tuple(map(float, p)) for p in campaign.figure_points()["fig5"]], 0, "DSMC", "C3")
     F.ax.set_xscale("log")
     F.ax.set_xticks([0.25, 0.5, 1, 2, 4])
@@ -229,19 +229,19 @@ def fig6(out, data):
     F = Fig("fig6", data)
     oms = np.round(np.linspace(0.3, 2.2, 58), 6)
     pts = [(0.25, w, 0.7, 0) for w in oms]
-    F.theory("D[1]/D0[1]", oms, g.diffusion_ratio(0.7, 0.25, oms, order=1), pts, style="--")
-    F.theory("D[2]/D0[1]", oms, g.diffusion_ratio(0.7, 0.25, oms, order=2), pts)
+    F.theory("D[1]/D0[1]", oms, td.diffusion_ratio(0.7, 0.25, oms, order=1), pts, style="--")
+    F.theory("D[2]/D0[1]", oms, td.diffusion_ratio(0.7, 0.25, oms, order=2), pts)
     _d_over_d01(F, [tuple(map(float, p)) for p in campaign.figure_points()["fig6"]], 1, "DSMC", "C3")
     F.finish(out, f"Fig. 6  D/D0[1] vs size ratio, α = 0.7, μ = 1/4\n{D01_NOTE}", "ω = σ1/σ2", "D/D0[1]",
-             "Lines: generated.diffusion_ratio(reference='D0[1]'). Symbols: DSMC ± 1 s.e.")
+             "Lines: tracerdiff.diffusion_ratio(reference='D0[1]'). Symbols: DSMC ± 1 s.e.")
 
 
 def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
     F = Fig(name, data)
     pts = [(mu, om, a, phi) for a in AL]
-    F.theory("D[1](α)/D[1](1)", AL, g.diffusion_ratio(AL, mu, om, order=1, phi=phi, reference="elastic"),
+    F.theory("D[1](α)/D[1](1)", AL, td.diffusion_ratio(AL, mu, om, order=1, phi=phi, reference="elastic"),
              pts, style="--")
-    F.theory("D[2](α)/D[2](1)", AL, g.diffusion_ratio(AL, mu, om, order=2, phi=phi, reference="elastic"), pts)
+    F.theory("D[2](α)/D[2](1)", AL, td.diffusion_ratio(AL, mu, om, order=2, phi=phi, reference="elastic"), pts)
     if extra:
         extra(F, pts)
     ref = F.load(mu, om, 1.0, phi)
@@ -267,7 +267,7 @@ def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
 def fig7(out, data):
     def eq(F, pts):
         F.theory("D[1](α)/D[1](1) with T1 = T (γ = 1)", AL,
-                 g.diffusion_ratio(AL, 8, 2, order=1, reference="elastic", equipartition=True),
+                 td.diffusion_ratio(AL, 8, 2, order=1, reference="elastic", equipartition=True),
                  pts, style=":", color="C0", lw=2.0)
     _elastic_fig("fig7", out, data, 8.0, 2.0, 0.0, "Fig. 7  D(α)/D(1), μ = 8, ω = 2", eq)
 
@@ -297,7 +297,7 @@ def make(out=OUT, data=campaign.DATA, only=None):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m dsmc.figures", description="Figs. 1-9 from generated + docs/data")
+    ap = argparse.ArgumentParser(prog="python -m paper.figures", description="Figs. 1-9 from generated + docs/data")
     ap.add_argument("--out", default=str(OUT))
     ap.add_argument("--data", default=str(campaign.DATA))
     ap.add_argument("--only", action="append", default=None, metavar="figN")

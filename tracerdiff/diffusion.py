@@ -1,0 +1,274 @@
+"""Diffusion: D* of (3.26) in the first and second Sonine approximations (3.20), (3.19)
+(closed-form kernels) and at any order N ≤ N_MAX (the N×N system of (3.11), `sonine.py`),
+with the converged `auto` order, the ratios of Figs. 4-9 and the collision frequencies.
+"""
+import numpy as np
+
+from generated import _kernels as kernels
+
+from . import sonine
+from ._inputs import _inputs, _out, _packing, _positive
+from .hcs import _hcs, _result
+from .sonine import N_MAX
+from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
+                     SERIES_DIVERGING, SERIES_NOT_CONVERGED)
+
+_EPS = np.finfo(float).eps
+
+
+def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
+    th, mu_, al, s12, chi12 = theta, pack["mu"], pack["alpha"], pack["s12"], pack["chi12"]
+    status = status.copy()
+    good = status == OK
+    if order == 1:
+        na = chi12 * kernels.nu_a_star(th, mu_, al, c2, s12)
+        ce = na - zeta / 2
+        status[good & ~(ce > 0)] = NO_CE_SOLUTION
+        d = kernels.dstar_first(na, zeta, th)
+    elif order == 2:
+        if sonine:
+            nus = kernels.nu_star(th, mu_, al, c2, s12)
+        else:
+            nus = kernels.nu_star_gaussian(th, mu_, al, s12)
+        na, nb, nc, nd = (chi12 * x for x in nus)
+        ce = na - zeta / 2
+        status[good & ~(ce > 0)] = NO_CE_SOLUTION
+        det = kernels.sonine_determinant(na, nb, nc, nd, zeta, gamma)
+        status[(status == OK) & ~(det > 0)] = DET_NONPOSITIVE
+        d = kernels.dstar_second(na, nb, nc, nd, zeta, th, gamma, c1)
+    else:
+        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+    status[(status == OK) & ~(d > 0)] = D_NONPOSITIVE
+    d = np.where(status == OK, d, np.nan)
+    return d, status
+
+
+def _order(order):
+    if isinstance(order, str):
+        if order != "auto":
+            raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+        return order
+    if isinstance(order, (bool, np.bool_)) or not isinstance(order, (int, np.integer)) \
+            or not 1 <= order <= N_MAX:
+        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+    return int(order)
+
+
+def _galerkin_codes(d, m00, sign, err, float_rtol):
+    """Status of one order of the N×N system per point (float_rtol=None: structure only)."""
+    code = np.full(d.shape, OK, dtype=np.int8)
+    code[~(m00 > 0)] = NO_CE_SOLUTION
+    code[(code == OK) & ~(sign > 0)] = DET_NONPOSITIVE
+    code[(code == OK) & ~(d > 0)] = D_NONPOSITIVE
+    if float_rtol is not None:
+        code[(code == OK) & ~(err <= float_rtol)] = FLOAT_LOSS
+    return code
+
+
+def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
+    """D*[N] from the N×N system (tracerdiff/sonine.py), or the auto order.
+
+    Both walk N = 1, 2, … (one new row and column per order), so every lower order is
+    checked too: D[N] counts only if every D[k], k ≤ N, is a physical solution (heavy
+    impurities at strong dissipation have det ≤ 0 up to some order and then 'recover' with
+    values that jump by tens of per cent — not an approximation of D).  The corrections
+    |D[k] − D[k−1]| are known as well.  At strong dissipation the sequence is asymptotic,
+    not convergent (its corrections shrink, then grow again — checked against mpmath in
+    tests/test_galerkin.py): SERIES_DIVERGING where, above rounding, the last correction
+    exceeds DIVERGENCE_FACTOR × the smallest earlier one, or the corrections of both
+    parities grow (|Δ_N| > |Δ_{N−2}| and |Δ_{N−1}| > |Δ_{N−3}|: a growing even/odd oscillation).
+    """
+    status = status.copy()
+    n = theta.size
+    a = (1.0 + pack["alpha"]) / (1.0 + pack["mu"])
+    scale = pack["chi12"] * pack["s12"] ** 2
+    good = np.nonzero(status == OK)[0]
+    th = np.where(status == OK, theta, 1.0)
+    used = np.zeros(n, dtype=np.int16)
+    rounding = np.full(n, np.nan)
+    correction = np.full(n, np.nan)
+    d = np.full(n, np.nan)
+    auto = order == "auto"
+    if auto:
+        # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
+        float_rtol = max(float_rtol, rtol / 10)
+    inc = sonine.Incremental(th, a, c1, c2, zeta, scale)
+    if not auto and good.size:
+        inc.fill(order, good)                # a fixed order needs every entry: one evaluation
+    prev = np.full(n, np.nan)
+    prev_err = np.full(n, np.nan)
+    smallest = np.full(n, np.inf)          # smallest significant relative correction so far
+    hist = np.full((n, 3), np.nan)         # the last three corrections Δ_{N−1}, Δ_{N−2}, Δ_{N−3}
+    lower = np.full(n, OK, dtype=np.int8)  # first structural failure at an order below N
+    active = good
+    last = N_MAX if auto else order
+    for N in range(1, last + 1):
+        if not active.size:
+            break
+        dN, m00, sign, err = inc.order(N, active)
+        if N > 1:
+            step = np.abs(dN - prev[active]) / np.abs(dN)
+            significant = step > 2 * (err + prev_err[active]) + 64 * _EPS
+        else:
+            step = np.full(active.size, np.inf)
+            significant = np.zeros(active.size, dtype=bool)
+        h = hist[active]
+        with np.errstate(invalid="ignore"):
+            oscillating = (step > h[:, 1]) & (h[:, 0] > h[:, 2])
+        diverging = significant & ((step > DIVERGENCE_FACTOR * smallest[active]) | oscillating)
+        if auto or N == last:
+            code = _galerkin_codes(dN, m00, sign, err, float_rtol)
+            code[(code == OK) & (lower[active] != OK)] = lower[active][(code == OK) & (lower[active] != OK)]
+            code[(code == OK) & diverging] = SERIES_DIVERGING
+            status[active] = code
+        else:
+            code = _galerkin_codes(dN, m00, sign, err, None)
+            first = (lower[active] == OK) & (code != OK)
+            lower[active[first]] = code[first]
+            code = np.full(active.size, OK, dtype=np.int8)
+        alive = code == OK
+        conv = np.zeros(active.size, dtype=bool)
+        if auto and N > 1:
+            conv = alive & (step <= rtol)
+            done = active[conv]
+            d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
+            correction[done] = step[conv]
+        if auto or N == last:
+            used[active[~alive]] = N
+        if N == last and not auto:
+            d[active], rounding[active], used[active] = dN, err, N
+            correction[active] = step if N > 1 else np.nan
+        if N > 1:
+            smallest[active] = np.minimum(smallest[active], np.where(significant, step, np.inf))
+            hist[active] = np.column_stack([np.where(significant, step, np.nan), h[:, 0], h[:, 1]])
+        prev[active], prev_err[active] = dN, err
+        active = active[alive & ~conv]
+    if auto:
+        status[active] = SERIES_NOT_CONVERGED
+        used[active] = N_MAX
+    d = np.where(status == OK, d, np.nan)
+    return d, status, used, rounding, correction
+
+
+def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
+              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6):
+    """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
+
+    order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
+    (3.11) (tracerdiff/sonine.py).  order="auto": the smallest N whose next order changes
+    D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
+    For N ≥ 3 and "auto", SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]|
+    > 2 × the smallest earlier correction): at strong dissipation the series is asymptotic.
+    The "auto" test uses the last correction as the error; where corrections shrink slowly
+    (light impurities) the true truncation error is several times rtol.
+    On the N×N path every order k ≤ N must have a physical solution (else DET_NONPOSITIVE,
+    NO_CE_SOLUTION or D_NONPOSITIVE), and FLOAT_LOSS marks elements whose estimated float64
+    rounding (a bound, typically 50-100× the actual error) exceeds float_rtol (for "auto":
+    max(float_rtol, rtol/10)); `full_output=True` gives the order used,
+    the estimate and the last correction (a fixed order N does not promise convergence).
+    sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
+    equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
+    """
+    order = _order(order)
+    rtol = _positive("rtol", rtol)[()]
+    float_rtol = _positive("float_rtol", float_rtol)[()]
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
+                                                          sonine_corrections, equipartition)
+    used = rounding = None
+    if order in (1, 2):
+        d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
+    else:
+        d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,
+                                                                pack, rtol, float_rtol)
+    if not full_output:
+        return _out(d.reshape(shape), scalar)
+    res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)
+    if used is not None:
+        res.order = _out(used.reshape(shape), scalar)
+        res.rounding = _out(rounding.reshape(shape), scalar)
+        res.correction = _out(correction.reshape(shape), scalar)
+    return res
+
+
+def D0_1(mu, omega):
+    """Elastic first Sonine D*0[1] (reduced, dilute): the derived elastic limit of (3.20)."""
+    mu_ = _positive("mu", mu)
+    om = _positive("omega", omega)
+    return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
+
+
+def D0_2(mu, omega):
+    """Elastic second Sonine D*0[2] = D*0[1] (30μ²+16μ+13)/(30μ²+16μ+12), (3.23)."""
+    mu_ = _positive("mu", mu)
+    return (D0_1(mu, omega) * kernels.lambda_elastic(mu_))[()]
+
+
+def _elastic_galerkin(mu, omega, phi, res, order, options):
+    """Elastic D[N] (α12 = α22 = 1, γ = 1, c1 = c2 = 0 exactly) at the order(s) of res."""
+    shape = np.shape(res.value)
+    mu_, om, ph = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (mu, omega, phi)))
+    mu_, om, ph = (np.broadcast_to(x, shape).ravel() for x in (mu_, om, ph))
+    orders = np.broadcast_to(np.asarray(res.order), shape).ravel()
+    mu21 = 1.0 / (1.0 + mu_)
+    pack = kernels.chi12(ph, om) * ((1.0 + om) / 2.0) ** 2
+    zero = np.zeros_like(mu_)
+    ref = np.full(mu_.size, np.nan)
+    for N in np.unique(orders):
+        k = np.nonzero(orders == N)[0]
+        ref[k] = sonine.solve(int(N), mu_[k], 2.0 * mu21[k], zero[k], zero[k], zero[k], pack[k])[0]
+    return ref.reshape(shape)[()] if shape else ref[0]
+
+
+def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=None, phi=0.0,
+                    sonine_corrections=True, equipartition=False, full_output=False, **options):
+    """D/D0[1] (Figs. 4-6; reference="D0[1]", the dilute elastic first Sonine value derived
+    from (3.20), i.e. (3.28c) with the derived prefactor (16√π/3)(σ12/σ2)² √μ12) or
+    D(α)/D(1) (Figs. 7-9; reference="elastic": the elastic value at the same φ in the same
+    approximation, D0[1]/χ12 or D0[2]/χ12; for order ≥ 3 the N×N system at α12 = α22 = 1,
+    and for "auto" the elastic D at the order the inelastic element used)."""
+    res = diffusion(alpha, mu, omega, order=order, alpha22=alpha22, phi=phi,
+                    sonine_corrections=sonine_corrections, equipartition=equipartition,
+                    full_output=True, **options)
+    if reference == "D0[1]":
+        ref = D0_1(mu, omega)
+    elif reference == "elastic":
+        ref = D0_1(mu, omega) / kernels.chi12(_packing(phi), _positive("omega", omega))
+        if order == 2:
+            ref = ref * kernels.lambda_elastic(_positive("mu", mu))
+        elif order not in (1, 2):
+            ref = _elastic_galerkin(mu, omega, phi, res, order, options)
+    else:
+        raise ValueError(f"reference must be 'D0[1]' or 'elastic', got {reference!r}")
+    value = res.value / ref
+    if not full_output:
+        return value
+    res.value = value
+    return res
+
+
+def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True):
+    """dict of ν_a*, ν_b*, ν_c*, ν_d* (b1)-(b5), (b12) at the HCS (with χ12 for phi > 0)."""
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1_, c2_, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
+                                                            sonine_corrections, False)
+    if sonine_corrections:
+        nus = kernels.nu_star(theta, pack["mu"], pack["alpha"], c2_, pack["s12"])
+    else:
+        nus = kernels.nu_star_gaussian(theta, pack["mu"], pack["alpha"], pack["s12"])
+    return {k: _out(np.reshape(pack["chi12"] * v, shape), scalar)
+            for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
+
+
+def Lambda(alpha, mu, omega, *, order=2, **options):
+    """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first.
+
+    order names the numerator's approximation and can only be 2 (Λ is defined as D[2]/D[1];
+    order=1 would be D[1]/D[1]): any other value raises ValueError.  options: those of
+    `diffusion` (alpha22, phi, sonine_corrections, equipartition)."""
+    if _order(order) != 2:
+        raise ValueError(f"order: Lambda = D[2]/D[1] of (3.19) is defined for order=2 only, got {order!r}")
+    if "full_output" in options:
+        raise TypeError("Lambda takes no full_output argument: use diffusion(..., full_output=True)")
+    return (diffusion(alpha, mu, omega, order=2, **options)
+            / diffusion(alpha, mu, omega, order=1, **options))

@@ -1,0 +1,59 @@
+"""Status codes of every tracerdiff solve, their reasons, and the `Result` object.
+
+Every element of a vectorized call carries one code: OK, or the reason the method has no
+answer there (the value is then NaN).  The codes are ints so that status arrays are compact
+and comparable; `Result.reasons` turns them into text.
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+OK = 0
+NO_ROOT = 1            # no root of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
+NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
+POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
+NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
+DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0 (order N: of the k×k system at some k ≤ N): no physical solution
+D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
+FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
+SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
+SERIES_DIVERGING = 9   # the Sonine corrections grow again with N: D[N] no longer approximates D
+DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
+REASONS = {
+    OK: "ok",
+    NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
+    NOT_CONVERGED: "gamma iteration did not converge",
+    POLE: "the sign change of zeta1 - zeta2 is a pole of c1 (c10), not a root: no physical gamma",
+    NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0: no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
+    DET_NONPOSITIVE: "determinant of the Sonine system ((a11) for order 2; for order N at some order <= N) "
+                     "<= 0: no physical solution",
+    D_NONPOSITIVE: "Sonine approximation gives D <= 0 (order N: at some order <= N)",
+    FLOAT_LOSS: "estimated float64 rounding error of D[N] exceeds float_rtol (cancellation at high order)",
+    SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
+    SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
+                      "dissipation): D[N] is not an approximation of D at this order",
+}
+
+
+@dataclass
+class Result:
+    """value: the requested quantity (NaN where status != OK); status: codes above.
+
+    For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
+    `rounding` the estimated relative float64 rounding error of D, `correction` the size of
+    the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
+    a fixed order N does not promise convergence — "auto" does (None otherwise)."""
+    value: np.ndarray
+    status: np.ndarray
+    gamma: np.ndarray
+    c1: np.ndarray
+    c2: np.ndarray
+    zeta_star: np.ndarray
+    order: object = None
+    rounding: object = None
+    correction: object = None
+
+    @property
+    def reasons(self):
+        return np.vectorize(REASONS.get, otypes=[object])(self.status)
+
