@@ -81,8 +81,8 @@ SETS = [("self-diffusion", 1.0, 1.0, "(1, 1)"),
 ALPHAS = (0.5, 0.7, 0.9, 1.0)
 SPEED_POINTS = [(1.0, 1.0, 0.9), (0.125, 0.5, 0.7), (8.0, 2.0, 0.5)]
 
-# Status codes as generated/__init__.py defines them (read from the module: the set may grow).
-STATUS_NAMES = {val: name for name, val in vars(g).items()
+# Status codes as tracerdiff.status defines them (read from the module: the set may grow).
+STATUS_NAMES = {val: name for name, val in vars(td).items()
                 if name.isupper() and type(val) is int and val in td.REASONS}
 _COLORS = {"OK": "#d9f0d3", "NO_ROOT": "#404040", "NOT_CONVERGED": "#969696", "POLE": "#8c510a",
            "NO_CE_SOLUTION": "#d73027", "DET_NONPOSITIVE": "#fc8d59", "D_NONPOSITIVE": "#fee090",

@@ -12,14 +12,13 @@ evaluation of the defining integral.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 import random
 
 import sympy as sp
 
 from . import symbols as S
 from . import paper as P
-from .diffusion import sonine_system, s12, zeta_star, NU_SYMBOLS
+from .diffusion import sonine_system, s12
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical
@@ -155,7 +154,7 @@ def paper_check():
     rows = []
     # Normalizations (2.12), (2.17): ∫ f d³v = n needs π^{-3/2} v0^{-3} once Φ is
     # normalized as (2.14), (2.18) are (checked by `normalization_checks`).
-    v0 = sp.Symbol("v0", positive=True)
+    v0 = S.v0
     assert all(sp.simplify(e) == 0 for e in normalization_checks().values())
     for label, species, n_, fn in (("2.12", 2, S.n2, P.f2_normalization), ("2.17", 1, S.n1, P.f1_normalization)):
         derived_pref = n_ * sp.pi ** sp.Rational(-3, 2) * v0**-3

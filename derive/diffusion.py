@@ -14,15 +14,13 @@ import sympy as sp
 
 from . import symbols as S
 from .collision import collision_moment
-from .gas_hcs import gas_hcs
-from .impurity_hcs import impurity_hcs
 from .moments import velocity_average
 from .sonine import V, W, vsq, phi1, phi2
 
 # Physical velocity (not reduced) for the single-velocity projections.
-U = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))
-A1, A2 = sp.symbols("a1star a2star")           # a1*, a2* of (a11)
-zeta_star = sp.Symbol("zeta_star")             # ζ* = ζ/ν0, (3.21); kept as a symbol here
+U = S.U
+A1, A2 = S.a1_star, S.a2_star                 # a1*, a2* of (a11)
+zeta_star = S.zeta_star                       # ζ* = ζ/ν0, (3.21); kept as a symbol here
 s12, chi12 = S.s12, S.chi12
 
 # Dimensional bookkeeping: T1 = γT, m1 = μ m2 with μ = θγ (θ = μ/γ).
@@ -105,7 +103,7 @@ class SonineSystem:
     Lambda: sp.Expr              # Λ = D[2]/D[1], (3.19), in ν symbols
 
 
-NU_SYMBOLS = sp.symbols("nu_a nu_b nu_c nu_d")
+NU_SYMBOLS = S.NU_SYMBOLS
 
 
 @lru_cache(maxsize=None)

@@ -236,7 +236,7 @@ def rhs_entry(i):
     return -_average(s), -_average(_mul(s, _SIGMA1))
 
 
-zeta_star = sp.Symbol("zeta_star")
+zeta_star = S.zeta_star
 
 
 @dataclass(frozen=True)

@@ -53,7 +53,7 @@ def impurity_hcs() -> ImpurityHCS:
     x = vsq(V)
     zeta1 = sp.expand(-sp.Rational(2, 3) * S.theta * impurity_gas_moment(x))
     lam = tuple(sp.factor(t) for t in split_linear(zeta1))
-    zeta1_sym = sp.Symbol("zeta1")
+    zeta1_sym = S.zeta1
     m4 = divergence_term(x**2, phi1(V), V) / sp.pi**sp.Rational(3, 2)   # ∫v⁴ ½∂·(vΦ1) π^{-3/2}
     c6_lhs = sp.factor(S.mu12**2 * zeta1_sym * m4)
     rhs = S.mu12**2 * impurity_gas_moment(x**2)

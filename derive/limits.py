@@ -5,7 +5,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
-from .diffusion import sonine_system, zeta_star, NU_SYMBOLS, A1, x1, nu0, v0
+from .diffusion import sonine_system, zeta_star, NU_SYMBOLS, x1, nu0, v0
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical
@@ -46,8 +46,8 @@ def limits():
     # D0[1]: the elastic limit of D[1], in physical units, with μ = m1/m2, σ12 = s12 σ2.
     Dstar0 = _in_nu(son.Dstar_first, nu).xreplace(el)
     D0 = S.n2 * v0**2 * Dstar0 / nu0
-    D0 = D0.xreplace({S.mu: S.m1 / S.m2, S.s12: sp.Symbol("sigma12", positive=True) / S.sigma2})
-    out["D01_physical"] = sp.simplify(D0.xreplace({sp.Symbol("sigma12", positive=True): S.s12 * S.sigma2}))
+    D0 = D0.xreplace({S.mu: S.m1 / S.m2, S.s12: S.sigma12 / S.sigma2})
+    out["D01_physical"] = sp.simplify(D0.xreplace({S.sigma12: S.s12 * S.sigma2}))
     sigma12 = S.s12 * S.sigma2
     # Chapman & Cowling, rigid elastic spheres, first approximation: n [D12]_1 =
     # (3/(8 σ12²)) (kT (m1+m2)/(2π m1 m2))^{1/2}; D of (3.12) is n2 [D12] in the tracer limit.

@@ -8,6 +8,8 @@ structure rather than by asking `integrate` to discover them.
 """
 import sympy as sp
 
+from .gaussian import gaussian_form
+
 
 def gamma_half(n):
     """Γ((n+1)/2) for an integer n ≥ 0, as (rational part, whether a factor √π is present)."""
@@ -32,7 +34,6 @@ def velocity_average(expr, vec):
     equations (2.13), (2.16), the projections of the −ζT∂T term of (3.11) and its
     right-hand side.
     """
-    from .collision import gaussian_form   # the same validation as the collision engine
     form = gaussian_form(expr, vec)   # accepts an already split GaussianPolynomial too
     if form.is_vector:
         raise ValueError("velocity_average takes a scalar integrand; contract vector indices first")

@@ -10,7 +10,7 @@ Conventions of the transcription:
 import sympy as sp
 
 from . import symbols as S
-from .diffusion import s12, zeta_star, NU_SYMBOLS
+s12, zeta_star, NU_SYMBOLS = S.s12, S.zeta_star, S.NU_SYMBOLS
 
 th, al, al22, c1, c2 = S.theta, S.alpha, S.alpha22, S.c1, S.c2
 m12, m21, g = S.mu12, S.mu21, S.gamma
@@ -64,7 +64,7 @@ def lambda12():
 
 @printed("c6 left side", "c6")
 def c6_lhs():
-    return -R(15, 2) * m12**2 / th**2 * sp.Symbol("zeta1") * (1 + c1 / 2)
+    return -R(15, 2) * m12**2 / th**2 * S.zeta1 * (1 + c1 / 2)
 
 
 @printed("Omega10", "c7")
@@ -221,23 +221,11 @@ def D_over_D01_factor():
 
 @printed("f2 normalization prefactor", "2.12")
 def f2_normalization():
-    v0 = sp.Symbol("v0", positive=True)
+    v0 = S.v0
     return S.n2 * pi ** R(-3, 2) * v0 ** R(-3, 2)
 
 
 @printed("f1 normalization prefactor", "2.17")
 def f1_normalization():
-    v0 = sp.Symbol("v0", positive=True)
+    v0 = S.v0
     return S.n1 * pi ** R(-3, 2) * v0 ** R(-3, 2)
-
-
-@printed("chi22", "5.1")
-def chi22():
-    return (1 - S.phi / 2) / (1 - S.phi) ** 3
-
-
-@printed("chi12", "5.2")
-def chi12():
-    """(5.2) with σ1/σ12 = 2ω/(1+ω)."""
-    r = 2 * S.omega / (1 + S.omega)
-    return 1 / (1 - S.phi) + R(3, 2) * S.phi / (1 - S.phi) ** 2 * r + R(1, 2) * S.phi**2 / (1 - S.phi) ** 3 * r**2

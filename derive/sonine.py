@@ -9,6 +9,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
+from .gaussian import GaussianPolynomial, gaussian_form
 from .moments import velocity_average
 
 V, W = S.V, S.W
@@ -86,7 +87,6 @@ def truncate(expr, params, degree=1):
 
 def divergence_term(psi, phi_expr, vec):
     """∫ d³v ψ(v) (1/2) ∂_v·(v Φ(v)): the −ζT∂T side of (2.13) and (2.16), per unit ζ."""
-    from .collision import gaussian_form, GaussianPolynomial
     form = gaussian_form(phi_expr, vec)
     P, beta = form.poly, form.width
     # ∂·(v P e^{-βv²}) = e^{-βv²} [3P + v·∇P − 2β v² P]

@@ -60,3 +60,16 @@ def in_mu(expr):
     """Replace μ12, μ21 and a by their expressions in μ and α12."""
     m12, m21 = mass_ratios()
     return expr.subs({a: m21 * (1 + alpha)}).subs({mu12: m12, mu21: m21})
+
+# Symbols that stand for results of earlier steps, kept unevaluated where a later step only
+# needs their name (every symbol of the derivation is declared here, once).
+zeta_star = sp.Symbol("zeta_star")             # ζ* = ζ/ν0, (3.21), inside the Sonine system
+zeta1 = sp.Symbol("zeta1")                     # ζ1 of the impurity, inside (c6) before (c1)-(c4)
+nu_a, nu_b, nu_c, nu_d = sp.symbols("nu_a nu_b nu_c nu_d")   # ν_a* … ν_d* of (a3)-(a10), (b1)-(b12)
+NU_SYMBOLS = (nu_a, nu_b, nu_c, nu_d)
+a1_star, a2_star = sp.symbols("a1star a2star")  # a1*, a2* of (a11)
+v0 = sp.Symbol("v0", positive=True)            # the gas thermal speed √(2T/m2), as a symbol (2.12), (2.17)
+sigma12 = sp.Symbol("sigma12", positive=True)  # σ12 = (σ1+σ2)/2, in physical units (3.22)
+U = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))   # a second reduced impurity velocity
+# B = μ21(1+α)(1+θ) − 2, the variable in which c1 (c10) and ζ1 (c1)-(c4) are emitted (codegen)
+B = sp.Symbol("B")

@@ -1,3 +1,13 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # 1. The collision-moment engine
 #
@@ -15,6 +25,7 @@
 
 # %%
 import sympy as sp
+from IPython.display import Math, display
 from derive import symbols as S
 from derive.collision import collision_moment, UnsupportedIntegrand
 from derive.sonine import V, W, vsq, phi1, phi2
@@ -42,7 +53,7 @@ assert sp.simplify(exponent - (theta * x**2 + y**2) / (1 + theta)) == 0
 fM = theta**sp.Rational(3, 2) * sp.exp(-theta * vsq(V))
 S1 = (theta * vsq(V) - sp.Rational(5, 2)) * V
 I_b = collision_moment(V, fM * S1, phi2(W), a=a)
-print(sp.factor(I_b))
+display(Math(r"I_b = " + sp.latex(sp.factor(I_b))))
 
 # %% [markdown]
 # With the reduction ν_b* = ν_b/(Tν0) = −(2θ/3)(σ12/σ2)²(T1/T)π^{-3} I, this is (b12):
@@ -51,7 +62,6 @@ print(sp.factor(I_b))
 from derive.diffusion import collision_frequencies
 nu_b = collision_frequencies()["nu_b"]
 from derive import paper as P
-from derive.results import canonical
 from derive.check import compare
 print(compare(nu_b, P.nu_b()))
 assert compare(nu_b, P.nu_b())[0]

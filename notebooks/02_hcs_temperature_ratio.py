@@ -1,3 +1,13 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # 2. The homogeneous cooling state and the temperature ratio
 #
@@ -9,6 +19,7 @@
 # %%
 import numpy as np
 import sympy as sp
+from IPython.display import Math, display
 from derive import symbols as S
 from derive.gas_hcs import gas_hcs
 from derive.impurity_hcs import impurity_hcs
@@ -16,8 +27,8 @@ from derive.check import compare
 from derive import paper as P
 
 gas = gas_hcs()
-print("zeta2* =", gas.zeta_star.subs(S.chi22, 1))
-print("c2     =", gas.c2)
+display(Math(r"\zeta_2^* = " + sp.latex(gas.zeta_star.subs(S.chi22, 1))))
+display(Math(r"c_2 = " + sp.latex(sp.factor(gas.c2))))
 assert compare(gas.c2, P.c2_printed())[0]
 
 # %%
@@ -35,11 +46,18 @@ for name, lam, printed in zip(("lambda10", "lambda11", "lambda12"), imp.lam,
 # %%
 import tracerdiff as td
 alpha = np.linspace(0.5, 1.0, 11)
+import matplotlib.pyplot as plt
+fig, ax = plt.subplots(figsize=(5, 3.4))
 for mu, om in ((2, 1), (0.25, 0.5)):
     gam = td.temperature_ratio(alpha, mu, om)
     print(f"mu={mu}, omega={om}:", np.round(gam, 4))
+    fine = np.linspace(0.5, 1.0, 101)
+    ax.plot(fine, td.temperature_ratio(fine, mu, om), label=f"μ = {mu}, ω = {om}")
     assert abs(gam[-1] - 1) < 1e-12                   # elastic: equipartition
     assert (gam[:-1] > 1).all() if mu > 1 else (gam[:-1] < 1).all()
+ax.set(xlabel="α", ylabel="γ = T1/T", title="Fig. 1: temperature ratio (first Sonine HCS)")
+ax.legend()
+plt.show()
 
 # %% [markdown]
 # Mechanically equivalent particles stay at γ = 1 with c1 = c2 at every α (self-diffusion):

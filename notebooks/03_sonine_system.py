@@ -1,3 +1,13 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # 3. The Sonine system, its elastic limit, and Λ = D[2]/D[1]
 #
@@ -8,6 +18,7 @@
 # %%
 import numpy as np
 import sympy as sp
+from IPython.display import Math, display
 from derive import symbols as S
 from derive.diffusion import sonine_system
 from derive.limits import limits
@@ -15,7 +26,7 @@ from derive.limits import limits
 son = sonine_system()
 print("matrix of (a11):", son.matrix)
 print("right-hand side:", son.rhs.T)
-assert son.zeta_parts[0, 0] == -sp.Symbol("zeta_star") / 2
+assert son.zeta_parts[0, 0] == -S.zeta_star / 2
 
 # %% [markdown]
 # ## The elastic limit
@@ -23,7 +34,7 @@ assert son.zeta_parts[0, 0] == -sp.Symbol("zeta_star") / 2
 
 # %%
 lim = limits()
-print("Lambda(alpha=1) =", lim["Lambda_elastic"])
+display(Math(r"\Lambda(\alpha=1) = " + sp.latex(sp.factor(lim["Lambda_elastic"]))))
 mu = S.mu
 assert sp.cancel(lim["Lambda_elastic"] - (30*mu**2 + 16*mu + 13) / (30*mu**2 + 16*mu + 12)) == 0
 print("D0[1] =", lim["D01_physical"], "\n   = n2 x Chapman-Cowling:", sp.simplify(lim["D01_physical"] - lim["chapman_cowling"]) == 0)

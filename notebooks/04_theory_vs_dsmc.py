@@ -1,3 +1,13 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # 4. Theory vs DSMC
 #
@@ -8,10 +18,11 @@
 # so D/D0[1] = (16√π/3)(σ12/σ2)² √μ12 D*.
 
 # %%
+import sys
+from pathlib import Path
+sys.path.insert(0, str(Path.cwd().parent))   # paper/ (the reproduction scripts) lives in the checkout, not installed
 import json
-import math
 
-import numpy as np
 
 import tracerdiff as td
 from paper import campaign
@@ -63,8 +74,7 @@ for mu, om, phi in ((8, 2, 0.0), (0.125, 0.5, 0.0), (0.25, 0.5, 0.2)):
     ref = campaign.load(mu, om, 1.0, phi)
     for a in campaign.ALPHAS[:-1]:
         d = campaign.load(mu, om, a, phi)
-        q = d["D_star"] / ref["D_star"]
-        qe = q * math.hypot(d["D_star_err"] / d["D_star"], ref["D_star_err"] / ref["D_star"])
+        q, qe = campaign.elastic_ratio(d, ref)
         t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
         t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
         print(f"mu={mu:<5g} omega={om:<4g} phi={phi:<4g} alpha={a:.1f}  DSMC {q:.4f} ± {qe:.4f}   D[1] {t1:.4f}   D[2] {t2:.4f}")

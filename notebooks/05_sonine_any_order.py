@@ -1,3 +1,13 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#   kernelspec:
+#     display_name: Python 3
+#     language: python
+#     name: python3
+# ---
+
 # %% [markdown]
 # # 5. Beyond the paper: the Sonine system of any order N
 #
@@ -61,13 +71,7 @@ print(f"C_{nmax-1}{nmax-1}: (1-tau)^{q} x polynomial with {len(table)} terms")
 
 # %%
 import tracerdiff as td
-x = sp.Symbol("x")
-
-def lorentz(N):
-    L = [sp.Poly(sp.assoc_laguerre(k, sp.Rational(3, 2), x), x).all_coeffs()[::-1] for k in range(N)]
-    M = sp.Matrix(N, N, lambda i, j: sum(ci * cj * sp.factorial(p + q + 2)
-                                          for p, ci in enumerate(L[i]) for q, cj in enumerate(L[j])))
-    return M.inv()[0, 0] * M[0, 0]
+from derive.reference import lorentz_sequence as lorentz   # the exact sequence (derive/reference)
 
 d1 = td.diffusion(1.0, 1e-7, 1.0, order=1)
 for N in range(1, nmax + 1):
@@ -83,9 +87,15 @@ print("N -> infinity: 32/(9 pi) =", 32 / (9 * np.pi))
 # ## Convergence at the paper's parameter sets, α = 0.7
 
 # %%
+import matplotlib.pyplot as plt
+fig, ax = plt.subplots(figsize=(5, 3.4))
 for mu, om in ((1, 1), (1 / 8, 1 / 2), (125 / 64, 5 / 4), (8, 2), (1 / 4, 1 / 2)):
     d = np.array([td.diffusion(0.7, mu, om, order=N, float_rtol=1e-6) for N in range(1, nmax + 1)])
     print(f"mu={mu:<7.4g} omega={om:<5}", " ".join(f"{v:.6f}" for v in d / d[-1]))
+    ax.semilogy(range(2, nmax + 1), np.abs(np.diff(d)) / d[1:], "o-", ms=3, label=f"μ = {mu:.4g}, ω = {om}")
+ax.set(xlabel="Sonine order N", ylabel="|D[N] − D[N−1]| / D[N]", title="α = 0.7: size of the Sonine corrections")
+ax.legend(fontsize=7)
+plt.show()
 auto = td.diffusion(0.7, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
 print("self-diffusion, order='auto' (rtol 1e-6): order", auto.order, "D* =", auto.value)
 assert auto.status == td.OK

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 import zlib
@@ -120,6 +121,13 @@ def load(mu, omega, alpha, phi=0.0, data_dir: Path | str = DATA) -> dict | None:
     """The flat result dict of a point, or None when its file is not there."""
     p = data_file(mu, omega, alpha, phi, data_dir)
     return json.loads(p.read_text()) if p.exists() else None
+
+
+def elastic_ratio(d: dict, ref: dict) -> tuple[float, float]:
+    """D(α)/D(1) of Figs. 7-9 from two DSMC runs (each reduced by its own α = 1 run) and its
+    standard error: the relative errors of independent runs (own seeds) add in quadrature."""
+    q = d["D_star"] / ref["D_star"]
+    return q, abs(q) * math.hypot(d["D_star_err"] / d["D_star"], ref["D_star_err"] / ref["D_star"])
 
 
 def run_point(p: Point, sizes: dict, out: Path, runs_dir: Path, workers: int, progress: bool) -> dict:

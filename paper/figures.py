@@ -106,11 +106,6 @@ class Fig:
             w.writerows(self.rows)
 
 
-def _ratio_err(d, d_err, r, r_err):
-    q = d / r
-    return q, abs(q) * math.sqrt((d_err / d) ** 2 + (r_err / r) ** 2)
-
-
 AL = np.round(np.linspace(0.5, 1.0, 51), 4)
 
 
@@ -252,7 +247,7 @@ def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
             if a == 1.0:
                 q, e = 1.0, 0.0          # identically 1: the same run on both sides
             else:
-                q, e = _ratio_err(d["D_star"], d["D_star_err"], ref["D_star"], ref["D_star_err"])
+                q, e = campaign.elastic_ratio(d, ref)
             xs.append(a), ys.append(q), es.append(e), ps.append((mu, om, a, phi))
     lab = "DSMC D(α)/D(1) (D(1): α=1 run)"
     if ref is None:

@@ -5,13 +5,13 @@ note) and ``docs/paper_numbers.md`` (the same as a table) from `tracerdiff` and 
 DSMC data in ``docs/data`` (``python -m paper.campaign``).  Nothing is typed in: every "ours"
 is computed here, and ``holds`` is decided by the rule stated in the row's note.
 
-The Lorentz-gas row is derived here, independently of `tracerdiff`: for an elastic light
+The Lorentz-gas row uses the exact sequence of derive.reference, independent of `tracerdiff`: for an elastic light
 impurity among fixed hard-sphere scatterers the collision operator acting on the vector
 part of the distribution is a pure loss term with rate ν(v) = n2 π σ12² v (isotropic
 scattering: the transport cross-section equals the total one), so the Chapman–Enskog
 equation ν(v) A(v) = −f_M(v) v is solved exactly by A = −f_M v/ν(v):
 
-    D_exact ∝ ⟨v²/ν(v)⟩/3,       D[k] ∝ bᵀ M⁻¹ b / 3 (Galerkin on v, S1(v) = (v²/2 − 5/2) v, …)
+    D_exact ∝ ⟨v²/ν(v)⟩/3,       D[k] ∝ bᵀ M⁻¹ b / 3 (Galerkin on v S_k, D[k]/D[1] = lorentz_sequence(k))
     M_ij = ⟨φ_i · ν φ_j⟩,  b_i = ⟨φ_i · v⟩,   ⟨·⟩ over the Maxwellian (m1 = T = 1).
 
 The moments are Gamma functions, so D_exact/D[1] = ⟨v⟩⟨v³⟩/⟨v²⟩² = 32/(9π) exactly.
@@ -76,30 +76,10 @@ def root(fv, a, b, tol=1e-12, n=64):
 
 
 def lorentz_ratios(order_max=3):
-    """D[k]/D_exact for the elastic hard-sphere Lorentz gas, k = 1..order_max (see module doc)."""
-    def mom(n):          # ∫_0^∞ v^(n+2) e^{−v²/2} dv  (Maxwellian radial weight, m1 = T = 1)
-        return 2 ** ((n + 1) / 2) * math.gamma((n + 3) / 2)
-
-    # basis p_k(v) v with p_k Sonine polynomials S_{3/2}^{(k)}(v²/2) (p_0 = 1, p_1 = v²/2 − 5/2, …)
-    def sonine(k):       # coefficients in powers of x = v²/2: L_k^{(3/2)}(x) (sign irrelevant)
-        return [(-1) ** j * math.comb(k, j) * math.gamma(k + 2.5) / math.gamma(j + 2.5) / math.factorial(j) * 1.0
-                for j in range(k + 1)]
-
-    def poly_mom(ci, cj, extra):       # ⟨p_i p_j v^extra v²⟩ radial (φ_i·φ_j = p_i p_j v²)
-        s = 0.0
-        for a, x in enumerate(ci):
-            for b, y in enumerate(cj):
-                s += x * y * 0.5 ** (a + b) * mom(2 * a + 2 * b + 2 + extra)
-        return s
-
-    exact = mom(1) / 3.0              # ⟨v² / v⟩ with ν = v
-    out = {}
-    for K in range(1, order_max + 1):
-        cs = [sonine(k) for k in range(K)]
-        M = np.array([[poly_mom(ci, cj, 1) for cj in cs] for ci in cs])      # ν = v: one extra power
-        b = np.array([poly_mom(ci, [1.0], 0) for ci in cs])
-        out[K] = float(b @ np.linalg.solve(M, b) / 3.0) / exact
-    return out
+    """D[k]/D_exact for the elastic hard-sphere Lorentz gas, k = 1..order_max:
+    D[k]/D[1] from the exact sequence of derive.reference, D[1]/D_exact = 9π/32."""
+    from derive.reference import lorentz_sequence
+    return {K: float(lorentz_sequence(K)) * 9 * math.pi / 32 for K in range(1, order_max + 1)}
 
 
 def _load(mu, om, a, phi=0.0, data=campaign.DATA):
@@ -311,8 +291,7 @@ def rows(data=campaign.DATA) -> list[dict]:
             if d is None or ref is None or d.get("D_star") is None or ref.get("D_star") is None:
                 miss.append(campaign.data_file(mu, om, a, phi).name)
                 continue
-            q = d["D_star"] / ref["D_star"]
-            qe = q * math.hypot(d["D_star_err"] / d["D_star"], ref["D_star_err"] / ref["D_star"])
+            q, qe = campaign.elastic_ratio(d, ref)
             t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
             t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
             out.append((a, q, qe, t1 / q - 1, t2 / q - 1))

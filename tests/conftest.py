@@ -1,5 +1,35 @@
+"""Shared test fixtures: `report`, a place for the accuracy figures a test measured.
+
+A test that measures a number (an error against mpmath, a deviation from an exact sequence)
+asserts its bound and may also record the figure in `report`; the figures are printed once
+in the terminal summary (`pytest -q` shows them), so nothing that only prints is a test.
+"""
 import sys
 from pathlib import Path
 
-# The reference quadrature lives beside the tests and is imported as a plain module.
-sys.path.insert(0, str(Path(__file__).parent))
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:           # the checkout's scripts (paper/, benchmarks/) import from here
+    sys.path.insert(0, str(ROOT))
+
+_REPORT = {}
+
+
+@pytest.fixture
+def report(request):
+    """dict-like: report[key] = value records a measured figure under the test's module."""
+    class _Section(dict):
+        def __setitem__(self, key, value):
+            _REPORT.setdefault(request.module.__name__, {})[key] = value
+    return _Section()
+
+
+def pytest_terminal_summary(terminalreporter):
+    if not _REPORT:
+        return
+    terminalreporter.section("measured accuracy (recorded by the tests that assert it)")
+    for module, rows in sorted(_REPORT.items()):
+        terminalreporter.write_line(f"[{module}]")
+        for k, v in rows.items():
+            terminalreporter.write_line(f"  {k}: {v}")

@@ -1,7 +1,7 @@
 """The derivation (derive/) against the paper, the limits, and independent quadrature.
 
 Expected values come from: the paper's closed forms, limits derived by hand (Mason's
-ratio, Chapman–Cowling), and `reference_quadrature` (tensor-product Gauss rules sharing no
+ratio, Chapman–Cowling), and `derive.reference.quadrature` (tensor-product Gauss rules sharing no
 code with the engine) for the entries where the derivation and the print differ.
 """
 import math
@@ -18,7 +18,7 @@ from derive.gas_hcs import gas_hcs
 from derive.impurity_hcs import impurity_hcs
 from derive.limits import limits
 from derive.results import canonical
-from reference_quadrature import collision_moment_quadrature
+from derive.reference.quadrature import collision_moment_quadrature
 
 
 @pytest.fixture(scope="module")

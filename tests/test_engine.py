@@ -1,5 +1,5 @@
 """The symbolic collision-moment engine (derive.collision, eqs. b7, b8, b11) against the
-independent numerical reference of tests/reference_quadrature.py.
+independent numerical reference of derive/reference/quadrature.py.
 
 Every collision integral the derivation asks the engine for is checked at several
 parameter points (θ from 0.05 to 20, μ21 from 0.01 to 0.99 with a = μ21(1+α), α from 0
@@ -26,7 +26,7 @@ import sympy as sp
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from reference_quadrature import (  # noqa: E402
+from derive.reference.quadrature import (  # noqa: E402
     collision_moment_montecarlo,
     collision_moment_quadrature,
 )

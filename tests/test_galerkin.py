@@ -4,7 +4,7 @@ Independent references used here:
 * the closed forms of the second Sonine approximation (derive/diffusion.py, itself checked
   against the paper's (3.17)-(3.19), (a11));
 * the general collision engine (derive/collision.py) for the entries with i, j ≤ 2;
-* the brute-force product quadrature of tests/reference_quadrature.py (no σ̂ = ẑ, no moment
+* the brute-force product quadrature of derive/reference/quadrature.py (no σ̂ = ẑ, no moment
   tables) for higher entries;
 * the exact Lorentz-gas Sonine sequence, derived below from ν(v) = π n2 σ12² v;
 * mpmath at 100 digits of the exact θ-form entries (not the emitted τ tables);
@@ -25,9 +25,9 @@ import tracerdiff as td
 from tracerdiff import sonine as GA
 from derive import galerkin as G
 from derive import symbols as S
+from derive.reference import lorentz_sequence, mp_sonine
 
 ROOT = Path(__file__).resolve().parent.parent
-SUMMARY = {}
 
 
 def _rational_point(rng):
@@ -77,12 +77,15 @@ def test_entries_match_general_engine(i, j):
 @pytest.mark.parametrize("i,j,theta,a,c2", [(3, 3, 0.7, 1.3, 0.05), (4, 2, 2.5, 0.6, -0.03),
                                             (1, 4, 0.2, 1.8, 0.0)])
 def test_entries_match_product_quadrature(i, j, theta, a, c2):
-    """Higher entries against tests/reference_quadrature.py (shares no code or trick)."""
-    from reference_quadrature import collision_moment_quadrature
-    from scipy.special import eval_genlaguerre
-
+    """Higher entries against derive/reference/quadrature.py (shares no code or trick)."""
+    from derive.reference import collision_moment_quadrature
     def S_k(k, v):
-        return eval_genlaguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
+        # L_k^{(3/2)} by its three-term recurrence (independent of the engine's coefficients)
+        x = theta * np.sum(v * v, axis=-1)
+        prev, cur = np.zeros_like(x), np.ones_like(x)
+        for n in range(k):
+            prev, cur = cur, ((2 * n + 2.5 - x) * cur - (n + 1.5) * prev) / (n + 1)
+        return cur
 
     psi = lambda v: v * S_k(i, v)[..., None]
     P1 = lambda v: v * S_k(j, v)[..., None]
@@ -119,13 +122,6 @@ def test_time_derivative_and_rhs_are_the_sonine_relations():
     assert all(x[1] == 0 for x in r[3:])
 
 
-def test_derivation_cost_per_order_is_reported():
-    """Seconds per order (printed; the whole N_max = 10 set must fit CI comfortably)."""
-    secs = G.derive_all()
-    SUMMARY["derivation CPU s per order"] = [round(s, 2) for s in secs]
-    assert len(secs) == G.N_MAX and G.N_MAX >= 10
-
-
 def test_emitted_tables_are_the_derived_entries():
     """The float tables in generated/_sonine_tables.py are the exact τ-form coefficients,
     each rounded once."""
@@ -152,7 +148,7 @@ def _random_points(n, seed):
     return al, mu, om, al22
 
 
-def test_orders_one_two_match_closed_form_kernels():
+def test_orders_one_two_match_closed_form_kernels(report):
     """galerkin.solve at N = 1, 2 vs the closed-form kernels at 1000 points: ≤ 1e-13 where the
     problem is well conditioned (rounding estimate ≤ 1e-14), within the estimate elsewhere
     (near a sign change of the determinant both forms lose digits; the closed form more,
@@ -166,37 +162,17 @@ def test_orders_one_two_match_closed_form_kernels():
                                 res.zeta_star[ok], ((1 + om) / 2)[ok] ** 2)
         rel = np.abs(d / res.value[ok] - 1)
         well = est <= 1e-14
-        SUMMARY[f"N={N} vs closed form, max rel (well conditioned: {well.mean():.0%})"] = (
+        report[f"N={N} vs closed form, max rel (well conditioned: {well.mean():.0%})"] = (
             f"{rel[well].max():.1e}; elsewhere {rel[~well].max() if (~well).any() else 0:.1e}")
         assert rel[well].max() <= 1e-13
         assert np.all(rel <= 1e-13 + 2 * est)
 
 
-def _mp_system(N, th, a, c1, c2, zeta, pack, dps=100):
-    """The order-N system at dps digits, from the exact θ-form entries (not the τ tables)."""
-    mp.mp.dps = dps
-    th, a, c1, c2, zeta, pack = (mp.mpf(float(x)) for x in (th, a, c1, c2, zeta, pack))
-    M = mp.matrix(N, N)
-    r = mp.matrix(N, 1)
-    for i in range(N):
-        r0, r1 = G.rhs_entry(i)
-        r[i] = mp.mpf(r0.numerator) / r0.denominator + c1 * mp.mpf(r1.numerator) / r1.denominator
-        for j in range(N):
-            num, e1, e2 = G.collision_entry(i, j)[0]
-            val = mp.fsum(mp.mpf(c.numerator) / c.denominator * th ** m[0] * a ** m[1] * c2 ** m[2]
-                          for m, c in num.terms())
-            C = mp.mpf(8) / 3 * mp.sqrt(mp.pi) * mp.sqrt(th) * val * (1 + th) ** e1 * th ** e2 * mp.sqrt(1 + th)
-            P = G.time_derivative_entry(i, j)
-            M[i, j] = -zeta * mp.mpf(P.numerator) / P.denominator - pack * C
-    return M, r, th
-
-
 def _mp_dstar(N, th, a, c1, c2, zeta, pack):
-    M, r, th = _mp_system(N, th, a, c1, c2, zeta, pack)
-    return -mp.lu_solve(M, r)[0] / (2 * th)
+    return mp_sonine(100).dstar(N, th, a, c1, c2, zeta, pack)
 
 
-def test_high_orders_against_mpmath_and_rounding_estimate():
+def test_high_orders_against_mpmath_and_rounding_estimate(report):
     """D[N], N = 3 … 10, from the float64 tables vs 100-digit mpmath of the exact entries at
     random physical points; the API's rounding estimate must bound the actual error."""
     al, mu, om, al22 = _random_points(25, 9)
@@ -215,7 +191,7 @@ def test_high_orders_against_mpmath_and_rounding_estimate():
             w = worst.setdefault(N, [0.0, 0.0])
             w[0], w[1] = max(w[0], err), max(w[1], est[0])
             assert err <= max(est[0], 4e-16), (N, mu[k], al[k], err, est[0])
-    SUMMARY["D[N] float64 vs mpmath (max rel err, max estimate)"] = {
+    report["D[N] float64 vs mpmath (max rel err, max estimate)"] = {
         N: f"{e:.1e} / {b:.1e}" for N, (e, b) in worst.items()}
     assert worst[3][0] <= 1e-13
 
@@ -235,36 +211,26 @@ def test_closed_form_loses_more_where_ill_conditioned():
     assert abs(d[0] / ref - 1) <= abs(res.value / ref - 1) + 1e-15
 
 
-def _lorentz_sequence(N):
-    """Exact D[N]/D[1] of the elastic Lorentz gas: −J[v h] = π n2 σ12² v · v h, so
-    M_ij ∝ ∫ x² e^{-x} S_i S_j dx (x = m1v²/2T1) and D[N]/D[1] = M_00 (M_N^{-1})_00."""
-    x = sp.Symbol("x")
-    L = [sp.Poly(sp.assoc_laguerre(k, sp.Rational(3, 2), x), x).all_coeffs()[::-1] for k in range(N)]
-    M = sp.Matrix(N, N, lambda i, j: sum(ci * cj * sp.factorial(p + q + 2)
-                                          for p, ci in enumerate(L[i]) for q, cj in enumerate(L[j])))
-    return M.inv()[0, 0] * M[0, 0]
-
-
-def test_lorentz_gas_sequence():
+def test_lorentz_gas_sequence(report):
     """α = 1, μ → 0: D[N]/D[1] follows 1, 13/12, 425/384, … → 32/(9π) (exact Lorentz gas)."""
-    seq = [_lorentz_sequence(N) for N in range(1, G.N_MAX + 1)]
+    seq = [lorentz_sequence(N) for N in range(1, G.N_MAX + 1)]
     assert seq[1] == sp.Rational(13, 12)
     assert float(seq[-1]) < 32 / (9 * math.pi) and float(seq[-1]) > float(seq[-2])
     mu = 1e-7
     d = [td.diffusion(1.0, mu, 1.0, order=N, float_rtol=1e-6) for N in range(1, G.N_MAX + 1)]
     dev = [abs(d[N] / d[0] / float(seq[N]) - 1) for N in range(G.N_MAX)]
-    SUMMARY["Lorentz mu=1e-7: max |D[N]/D[1] / exact - 1|"] = f"{max(dev):.1e}"
+    report["Lorentz mu=1e-7: max |D[N]/D[1] / exact - 1|"] = f"{max(dev):.1e}"
     assert max(dev) <= 1e-6           # the O(μ) corrections of a finite mass
 
 
-def test_elastic_self_diffusion_converges_to_dsmc():
+def test_elastic_self_diffusion_converges_to_dsmc(report):
     """α = 1, μ = ω = 1: the orders converge (Cauchy) and D[10]/D0[1] agrees with the
     committed DSMC value within 3σ."""
     d = np.array([td.diffusion_ratio(1.0, 1.0, 1.0, order=N) for N in range(1, G.N_MAX + 1)])
     assert abs(d[-1] / d[-2] - 1) < 1e-6
     data = json.loads((ROOT / "docs/data/dsmc_fig4_mu1_om1_a1.json").read_text())
     val, err = data["D_over_D01"], data["D_over_D01_err"]
-    SUMMARY["elastic self-diffusion D[10]/D0[1] vs DSMC"] = f"{d[-1]:.5f} vs {val:.4f}±{err:.4f}"
+    report["elastic self-diffusion D[10]/D0[1] vs DSMC"] = f"{d[-1]:.5f} vs {val:.4f}±{err:.4f}"
     assert abs(d[-1] - val) <= 3 * err
     assert d[1] == pytest.approx(59 / 58, rel=1e-13)      # (3.23) at μ = 1
 
@@ -342,19 +308,17 @@ def test_pinned_det_nonpositive_at_high_order():
     k = int(np.argmax(flagged))
     r = td.temperature_ratio(0.2, mus[k], 1.0, full_output=True)
     th = mus[k] / r.gamma
-    M, _, _ = _mp_system(4, th, 1.2 / (1 + mus[k]), 0.0, r.c2, r.zeta_star, 1.0, dps=60)
-    assert mp.det(M) <= 0
+    ref = mp_sonine(60)
+    C, _, _ = ref.entries(th, 1.2 / (1 + mus[k]), r.c2)
+    with mp.workdps(60):
+        M, _ = ref.system(4, mp.mpf(th), 0, mp.mpf(r.zeta_star), 1, C)
+        assert mp.det(M) <= 0
 
 
 def test_elastic_reference_at_high_order():
     """diffusion_ratio(reference='elastic') at order N divides by the elastic D[N]: = 1 at α = 1."""
     v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order=5)
     assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
-
-
-def test_print_summary():
-    for k, v in SUMMARY.items():
-        print(f"  {k}: {v}")
 
 
 @pytest.mark.parametrize("opts", [dict(phi=0.2), dict(phi=0.4, alpha22=0.6), dict(sonine_corrections=False),

@@ -288,7 +288,7 @@ def test_reference_is_converged(codegen, kernel_set, name):
 @pytest.fixture(scope="module")
 def cooling(kernel_set):
     """Residual χ12 s12² ζ1(θ) − χ22 ζ*(α22) of (c11) with c1 of (c10) and c2(α22) of (2.15)."""
-    from derive import paper as P
+    from derive import enskog
     from derive import symbols as S
     from derive.gas_hcs import gas_hcs
     from derive.impurity_hcs import impurity_hcs
@@ -300,8 +300,8 @@ def cooling(kernel_set):
     assert res.free_symbols == {S.theta, S.mu21, S.alpha, S.alpha22, S.s12, S.chi12, S.chi22}
     f = sp.lambdify((S.theta, S.mu21, S.alpha, S.alpha22, S.s12, S.chi12, S.chi22), res,
                     modules="mpmath", cse=True)
-    chi12 = sp.lambdify((S.phi, S.omega), P.chi12(), modules="mpmath")
-    chi22 = sp.lambdify((S.phi,), P.chi22(), modules="mpmath")
+    chi12 = sp.lambdify((S.phi, S.omega), enskog.chi12(), modules="mpmath")
+    chi22 = sp.lambdify((S.phi,), enskog.chi22(), modules="mpmath")
 
     def gamma(alpha, mu, omega, alpha22, phi, dps=40, decades=(-18, 12)):
         with mp.workdps(dps):
@@ -713,7 +713,7 @@ ENTRY_POINTS = ["temperature_ratio", "diffusion", "diffusion_ratio", "c1", "nu_s
 def _call(fn, kw):
     kw = dict(kw)
     pos = (kw.pop("alpha"), kw.pop("mu"), kw.pop("omega"))
-    return getattr(g, fn)(*pos, **kw)
+    return getattr(td, fn)(*pos, **kw)
 
 
 @pytest.mark.parametrize("fn", ENTRY_POINTS)

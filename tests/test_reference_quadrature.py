@@ -1,4 +1,4 @@
-"""Validation of tests/reference_quadrature.py against hand-derived closed forms.
+"""Validation of derive/reference/quadrature.py against hand-derived closed forms.
 
 Notation: s = theta + beta2, b = theta*beta2/s, and the change of variables
 (paper eq. b11, generalised to beta2 != 1)
@@ -29,7 +29,7 @@ import pytest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from reference_quadrature import (  # noqa: E402
+from derive.reference.quadrature import (  # noqa: E402
     collision_moment_montecarlo,
     collision_moment_quadrature,
     halfrange_gauss_rule,

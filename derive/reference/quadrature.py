@@ -16,7 +16,7 @@ It deliberately shares NO code and NO reduction trick with the symbolic engine
 integration dimensions is done numerically with rules that are exact for the
 polynomial x Gaussian integrands that occur.
 
-Only NumPy, scipy.special and the standard library (``decimal`` for one
+Only NumPy (its Gauss-Hermite and Gauss-Legendre rules) and the standard library (``decimal`` for one
 high-precision recurrence) are used.
 
 Quadrature layout (``n`` = total polynomial degree deg P1 + deg P2 + deg psi
@@ -52,7 +52,8 @@ from decimal import Decimal, localcontext
 from functools import lru_cache
 
 import numpy as np
-from scipy.special import roots_hermite, roots_legendre
+from numpy.polynomial.hermite import hermgauss as roots_hermite
+from numpy.polynomial.legendre import leggauss as roots_legendre
 
 __all__ = [
     "collision_moment_quadrature",
