@@ -28,7 +28,7 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
    |D[2]/D[10] − 1|, the auto order, and on a sub-grid the actual float64 error of D[10]
    against mpmath next to the API's own estimate Result.rounding.
 
-The mpmath reference (class MpReference): θ = m1/(m2 γ) by Newton's iteration in mpmath (started
+The mpmath reference (derive.reference.MpSonine): θ = m1/(m2 γ) by Newton's iteration in mpmath (started
 at the float64 root, iterated to 55 digits) on ζ1(θ) = ζ*/s12² with the derived kernels lambdified to mpmath
 (derive.codegen.kernels()); the collision entries C_ij from derive.galerkin.collision_entry
 (the exact polynomial in θ, a, c2), −ζ T∂T from time_derivative_entry, the right-hand side from
@@ -51,7 +51,6 @@ import sys
 import tempfile
 import time
 import zlib
-from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -172,131 +171,6 @@ def dsmc_reference(mu, omega, alpha):
     return None
 
 
-class MpReference:
-    """D*[1 … N_MAX] at 50 digits from the exact entries (see the module docstring)."""
-
-    def __init__(self, dps=50):
-        import mpmath as mp
-        import sympy as sp
-        from derive import galerkin as G
-        from derive.codegen import kernels
-        self.mp, self.dps = mp, dps
-        t0 = time.perf_counter()
-        ks = {k.name: k for k in kernels()}
-        # The derived forms (Kernel.reference), not the emitted rearrangements with let symbols.
-        self.F = {n: sp.lambdify(ks[n].args, list(ks[n].reference or ks[n].exprs), modules="mpmath", cse=True)
-                  for n in ("c2_hcs", "zeta_star_dilute", "zeta1_hcs", "c1_hcs")}
-        t1 = time.perf_counter()
-        with mp.workdps(400):             # coefficients stored exactly enough for any guard
-            self.C = {}
-            for i in range(N_MAX):
-                for j in range(N_MAX):
-                    parts = []
-                    for cls, (num, e1, e2) in sorted(G.collision_entry(i, j).items()):
-                        terms = [(mp.mpf(int(c.numerator)) / int(c.denominator), p, k, r)
-                                 for (p, k, r), c in num.terms()]
-                        parts.append((cls, e1, e2, terms))
-                    self.C[(i, j)] = parts
-            P = G.time_derivative_matrix(N_MAX)
-            self.P = [[mp.mpf(x.numerator) / x.denominator for x in row] for row in P]
-            self.R = [tuple(mp.mpf(x.numerator) / x.denominator for x in pair) for pair in G.rhs_table(N_MAX)]
-        self.deg_t = max(p for parts in self.C.values() for (_, _, _, ts) in parts for (_, p, _, _) in ts)
-        self.deg_a = max(k for parts in self.C.values() for (_, _, _, ts) in parts for (_, _, k, _) in ts)
-        self.setup_kernels_s = t1 - t0
-        self.setup_entries_s = time.perf_counter() - t1
-        self.n_terms = sum(len(ts) for parts in self.C.values() for (_, _, _, ts) in parts)
-
-    def _theta(self, al, m, m21, s12, c2, theta0):
-        mp, F = self.mp, self.F
-        z = F["zeta_star_dilute"](al, c2)[0]
-        target = z / s12**2
-        f = lambda th: F["zeta1_hcs"](th, m, al, c2)[0] - target
-        th = mp.mpf(theta0)
-        for _ in range(60):            # Newton from the float64 root (quadratic: a few steps)
-            val, der = F["zeta1_hcs"](th, m, al, c2)
-            step = (val - target) / der
-            new = th - step
-            if not new > 0:
-                new = th / 2 if step > 0 else th * 2
-            th = new
-            if abs(step) <= mp.mpf(10) ** (-self.dps - 5) * abs(th):
-                break
-        scale = abs(target) + abs(F["zeta1_hcs"](th, m, al, c2)[1] * th)     # natural size of ζ1
-        if not abs(f(th)) <= mp.mpf(10) ** (-self.dps + 10) * scale:
-            raise ArithmeticError("mpmath Newton on (c11): residual too large")
-        return th, z
-
-    def _entries(self, th, a, c2, guard):
-        mp = self.mp
-        tp = [mp.mpf(1)]
-        for _ in range(self.deg_t):
-            tp.append(tp[-1] * th)
-        ap = [mp.mpf(1)]
-        for _ in range(self.deg_a):
-            ap.append(ap[-1] * a)
-        cp = (mp.mpf(1), c2)
-        pref0 = mp.mpf(8) / 3 * mp.sqrt(th) * mp.sqrt(mp.pi)
-        pref1 = mp.mpf(8) / 3 * mp.sqrt(th) * mp.pi
-        C, worst = {}, 1.0
-        for key, parts in self.C.items():
-            total, size = mp.mpf(0), mp.mpf(0)
-            for cls, e1, e2, terms in parts:
-                s = mp.mpf(0)
-                sa = mp.mpf(0)
-                for c, p, k, r in terms:
-                    t = c * tp[p] * ap[k] * cp[r]
-                    s += t
-                    sa += abs(t)
-                fac = (1 + th) ** e1 * th ** e2 * (mp.sqrt(1 + th) * pref0 if cls == 0 else pref1 / mp.sqrt(th))
-                total += s * fac
-                size += sa * abs(fac)
-            C[key] = total
-            if total != 0:
-                worst = max(worst, float(size / abs(total)))
-            elif size != 0:
-                worst = max(worst, 10.0 ** (self.dps + guard))
-        return C, worst
-
-    def point(self, alpha, mu, omega, theta0):
-        """dict: D (list of mpf for N = 1 … N_MAX), theta, gamma, c1, c2, zeta, guard digits, seconds.
-
-        `seconds` covers the γ solve, the entries and the N_MAX solve only."""
-        mp = self.mp
-        t0 = time.perf_counter()
-        with mp.workdps(self.dps):
-            al, m, om = mp.mpf(alpha), mp.mpf(mu), mp.mpf(omega)
-            m21, s12 = 1 / (1 + m), (1 + om) / 2
-            c2 = self.F["c2_hcs"](al)[0]
-            th, z = self._theta(al, m, m21, s12, c2, theta0)
-            c1 = self.F["c1_hcs"](th, m, al, c2)[0]
-            a = m21 * (1 + al)
-        guard = 10
-        while True:
-            with mp.workdps(self.dps + guard):
-                C, worst = self._entries(th, a, c2, guard)
-            need = math.ceil(math.log10(worst)) + 10 if worst > 1e5 else 10
-            if need <= guard:
-                break
-            guard = need
-        with mp.workdps(self.dps):
-            def solve(N):
-                M = mp.matrix(N, N)
-                r = mp.matrix(N, 1)
-                for i in range(N):
-                    r[i] = self.R[i][0] + c1 * self.R[i][1]
-                    for j in range(N):
-                        M[i, j] = -z * self.P[i][j] - s12**2 * C[(i, j)]
-                x = mp.lu_solve(M, r)
-                return -x[0] / (2 * th)
-            D = [None] * N_MAX
-            D[N_MAX - 1] = solve(N_MAX)
-            seconds = time.perf_counter() - t0
-            for N in range(1, N_MAX):
-                D[N - 1] = solve(N)
-        return dict(D=D, theta=th, gamma=m / th, c1=c1, c2=c2, zeta=z, guard=guard, seconds=seconds,
-                    cancellation=worst)
-
-
 _MP = None
 
 
@@ -305,7 +179,9 @@ def mp_reference():
     if _MP is None:
         print("# mpmath reference: deriving the exact entries (derive.galerkin.collision_entry) and "
               "lambdifying the γ kernels …", flush=True)
-        _MP = MpReference()
+        from derive.reference import MpSonine
+        _MP = MpSonine(50)
+        _MP.F                       # the γ-chain kernels, lambdified before any timing
         print(f"#   setup {_MP.setup_kernels_s:.1f} s (kernels) + {_MP.setup_entries_s:.1f} s (entries, "
               f"{_MP.n_terms} monomials for the 10×10 block); not included in any per-point cost", flush=True)
     return _MP
