@@ -18,6 +18,7 @@ import numpy as np
 
 __all__ = [
     "random_unit_vectors",
+    "unit_vectors_from_uniforms",
     "sigma_hat",
     "normal_transfer",
     "collide_gas_gas",
@@ -28,8 +29,18 @@ __all__ = [
 def random_unit_vectors(rng: np.random.Generator, m: int) -> np.ndarray:
     """(m, 3) vectors uniform on the unit sphere (Archimedes: z uniform, azimuth uniform)."""
     u = rng.random((2, m))
-    z = 2.0 * u[0] - 1.0
-    phi = (2.0 * np.pi) * u[1]
+    return unit_vectors_from_uniforms(u[0], u[1])
+
+
+def unit_vectors_from_uniforms(u0: np.ndarray, u1: np.ndarray) -> np.ndarray:
+    """The unit vectors of `random_unit_vectors` from given uniforms: z = 2u0 − 1, φ = 2πu1.
+
+    The engines draw these uniforms per candidate event, so that a collision's outcome does
+    not depend on the order in which an engine processes the events (dsmc/_numba.py).
+    """
+    m = u0.shape[0]
+    z = 2.0 * u0 - 1.0
+    phi = (2.0 * np.pi) * u1
     r = np.sqrt(np.maximum(0.0, 1.0 - z * z))
     out = np.empty((m, 3))
     out[:, 0] = r * np.cos(phi)

@@ -38,9 +38,66 @@ import time
 
 import numpy as np
 
-from .collisions import random_unit_vectors
+from .collisions import unit_vectors_from_uniforms
 
-_BIG = np.iinfo(np.int64).max
+ENGINES = ("numpy", "numba")
+
+
+# The random numbers of a sweep: candidate j uses the six uniforms number 6j+1 … 6j+6 of the
+# splitmix64 sequence started at the sweep's key (Steele, Lea & Flood 2014; it passes BigCrush).
+# Counter-based, so the NumPy rounds (in bulk, out of time order) and the compiled loop (one
+# candidate at a time) use the same numbers for the same candidate.  Slot 0 gives the waiting
+# time −ln(1 − u), slots 1–5 the event type/partners, the acceptance and the direction.
+SPLITMIX_GAMMA = 0x9E3779B97F4A7C15
+SPLITMIX_M1 = 0xBF58476D1CE4E5B9
+SPLITMIX_M2 = 0x94D049BB133111EB
+UNIFORMS_PER_CANDIDATE = 6
+
+
+def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
+    """(m, 6) uniforms in [0, 1) of candidates j0 … j0+m−1 of the sweep with this key."""
+    k = UNIFORMS_PER_CANDIDATE
+    z = np.arange(k * j0 + 1, k * (j0 + m) + 1, dtype=np.uint64)
+    z *= np.uint64(SPLITMIX_GAMMA)                 # uint64 arithmetic wraps modulo 2⁶⁴
+    z += np.uint64(key)
+    z ^= z >> np.uint64(30)
+    z *= np.uint64(SPLITMIX_M1)
+    z ^= z >> np.uint64(27)
+    z *= np.uint64(SPLITMIX_M2)
+    z ^= z >> np.uint64(31)
+    z >>= np.uint64(11)
+    return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).reshape(m, k)
+
+
+def resolve_engine(engine: str) -> str:
+    """'auto' → 'numba' when numba imports, else 'numpy'; 'numba' without numba is an error."""
+    from . import _numba
+    if engine == "auto":
+        return "numba" if _numba.available() else "numpy"
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be 'auto', 'numpy' or 'numba', got {engine!r}")
+    if engine == "numba" and not _numba.available():
+        raise ValueError("engine='numba' needs numba: pip install 'tracerdiff[fast]' "
+                         "(or use engine='numpy', the same scheme, about 4x slower)")
+    return engine
+
+
+# Sonine coefficients of f = f_M(x)[1 + Σ_k a_k S_k(x)], S_k = L_k^{(1/2)} (associated Laguerre),
+# x = c²/(2⟨c²⟩/3), i.e. each species scaled by its own temperature.  Orthogonality with weight
+# x^{1/2} e^{−x} gives a_k = ⟨S_k⟩ / ⟨S_k²⟩_M, ⟨S_k²⟩_M = Γ(k + 3/2)/(k! Γ(3/2)); with
+# ⟨x⟩ = 3/2 exactly this is
+#   a2 = (4/15)⟨x²⟩ − 1                 = (3/5)⟨c⁴⟩/⟨c²⟩² − 1,
+#   a3 = 1 + 3 a2 − (8/105)⟨x³⟩         = 1 + 3 a2 − (9/35)⟨c⁶⟩/⟨c²⟩³.
+# The paper's (2.14) is [1 + (c2/4)(x² − 5x + 15/4)] = [1 + (c2/2) L_2^{(1/2)}(x)], so c2 = 2 a2
+# for the gas and, by (2.18) with x = θ v*², c1 = 2 b2 for the impurity (b_k: the a_k of f1).
+def sonine_a2(m2: float, m4: float) -> float:
+    """a2 from ⟨c²⟩, ⟨c⁴⟩ (normalisation in the comment above): c2 = 2 a2 of (2.14)."""
+    return 0.6 * m4 / (m2 * m2) - 1.0
+
+
+def sonine_a3(m2: float, m4: float, m6: float) -> float:
+    """a3 from ⟨c²⟩, ⟨c⁴⟩, ⟨c⁶⟩ (normalisation in the comment above)."""
+    return 1.0 + 3.0 * sonine_a2(m2, m4) - (9.0 / 35.0) * m6 / (m2 * m2 * m2)
 
 
 class HCSSimulation:
@@ -63,21 +120,32 @@ class HCSSimulation:
         self.safety = float(cfg.get("safety", 1.05))
         self.K = max(int(cfg.get("batch_min", 4096)), int(cfg.get("batch_frac", 0.15) * (N2 + N1)))
         self.n_groups = int(cfg.get("n_groups", 8))
+        self.v0fac = 2.0 / (3.0 * N2)                  # v0² = (2/3)⟨c²⟩ over the gas
+        self.engine = resolve_engine(cfg.get("engine", "auto"))
+        if self.engine == "numba":
+            from . import _numba
+            self._nb_sweep = _numba.sweep_kernel()
+            self._counts = np.zeros(5, dtype=np.int64)
 
-        c = np.empty((N2 + N1, 3))
+        # velocities and speeds side by side, one 32-byte row per particle: a candidate's
+        # pre-rejection reads |c_a|, |c_b| and an accepted one then finds c_a, c_b in the same
+        # cache lines (the compiled loop is bound by these random reads at 1e5 particles)
+        self._c4 = np.zeros((N2 + N1, 4))
+        c = self._c4[:, :3]
         gas = rng.standard_normal((N2, 3)) * math.sqrt(0.5)
         gas -= gas.mean(axis=0)                        # total gas momentum zero, conserved
         c[:N2] = gas
         g0 = float(cfg["init_gamma"])
         c[N2:] = rng.standard_normal((N1, 3)) * math.sqrt(g0 / (2.0 * mu))   # ⟨c1²⟩ = 3γ/(2μ)
-        self.c = c
+        self.c = c                                       # view of _c4
         s2 = np.einsum("ij,ij->i", c, c)
         lam2 = 1.5 * N2 / s2[:N2].sum()
         c *= math.sqrt(lam2)
         self._s2 = s2 * lam2                            # |c|² cache, valid at sweep starts
         self.ell = np.zeros((N1, 3))
         self.tlast = np.zeros(N1)
-        self.spd = np.sqrt(self._s2)                     # |c|, kept current at every collision
+        self.spd = self._c4[:, 3]                        # |c|, kept current at every collision
+        self.spd[:] = np.sqrt(self._s2)
         self.stamp = np.full(N2 + N1, -1, dtype=np.int64)
         self.serial = 0
         self.group = np.arange(N1) % self.n_groups
@@ -97,8 +165,8 @@ class HCSSimulation:
         N2 = self.N2
         s2 = self._s2
         sg, si = s2[:N2], s2[N2:]
-        m2g, m4g = sg.mean(), (sg * sg).mean()
-        m2i, m4i = si.mean(), (si * si).mean()
+        m2g, m4g, m6g = sg.mean(), (sg * sg).mean(), (sg * sg * sg).mean()
+        m2i, m4i, m6i = si.mean(), (si * si).mean(), (si * si * si).mean()
         M2 = math.sqrt(sg.max())
         M1 = math.sqrt(si.max())
         self.G22 = self.safety * 2.0 * M2
@@ -107,8 +175,10 @@ class HCSSimulation:
             "tau": self.tau,
             "coll": 2.0 * self.n_gg / N2,
             "gamma": self.mu * m2i / m2g,                    # T1/T = μ⟨c1²⟩/⟨c2²⟩
-            "a2_gas": 0.6 * m4g / (m2g * m2g) - 1.0,         # (3/5)⟨c⁴⟩/⟨c²⟩² − 1 = c2/2 by (2.14)
-            "a2_imp": 0.6 * m4i / (m2i * m2i) - 1.0,
+            "a2_gas": sonine_a2(m2g, m4g),
+            "a2_imp": sonine_a2(m2i, m4i),
+            "a3_gas": sonine_a3(m2g, m4g, m6g),
+            "a3_imp": sonine_a3(m2i, m4i, m6i),
         }
 
     # ------------------------------------------------------------------ dynamics
@@ -123,33 +193,39 @@ class HCSSimulation:
         E = E0
         t = 0.0
         dtau = 0.0
-        v0fac = 2.0 / (3.0 * N2)                      # v0² = (2/3)⟨c²⟩
-        rng = self.rng
         K = self.K
-        while True:
-            times = t + np.cumsum(rng.standard_exponential(K)) * (1.0 / R)
-            n = int(np.searchsorted(times, T, side="right"))
-            done = n < K
-            if n:
-                times = times[:n]
-                g_idx, g_de = self._batch(times, n, p_imp)
-                # τ = ∫ v0 dt with v0 piecewise constant between energy-losing collisions
-                t_end = T if done else float(times[-1])
-                if g_idx.size:
-                    order = np.argsort(g_idx, kind="stable")
-                    tg = times[g_idx[order]]
-                    Es = E - np.concatenate(([0.0], np.cumsum(g_de[order])))
-                    bounds = np.concatenate(([t], tg, [t_end]))
-                    dtau += float(np.dot(np.sqrt(v0fac * Es), np.diff(bounds)))
-                    E = float(Es[-1])
+        # one key per sweep from the replica's generator; every candidate's random numbers
+        # are then a function of (key, candidate index) — see `candidate_uniforms`
+        key = int(self.rng.integers(0, 2 ** 64, dtype=np.uint64))
+        if self.engine == "numba":
+            cnt = self._counts
+            cnt[:] = 0
+            dtau, E = self._nb_sweep(np.uint64(key), T, R, self._c4, self.ell, self.tlast, cnt,
+                                     N2, N1, p_imp, self.G12, self.G22, self.f22, self.q22,
+                                     self.f12, self.v0fac, E)
+            self.n_gg += int(cnt[0])
+            self.n_ig += int(cnt[1])
+            self.n_viol += int(cnt[2])
+            self.n_cand += int(cnt[3])
+            self.n_batches += 1
+        else:
+            j0 = 0
+            while True:
+                u = candidate_uniforms(key, j0, K)
+                j0 += K
+                times = t + np.cumsum(-np.log1p(-u[:, 0])) * (1.0 / R)
+                n = int(np.searchsorted(times, T, side="right"))
+                done = n < K
+                if n:
+                    t_end = T if done else float(times[-1])
+                    d, E = self._numpy_batch(times[:n], u[:n], p_imp, t, t_end, E)
+                    dtau += d
+                    t = t_end
                 else:
-                    dtau += math.sqrt(v0fac * E) * (t_end - t)
-                t = t_end
-            else:
-                dtau += math.sqrt(v0fac * E) * (T - t)
-                t = T
-            if done:
-                break
+                    dtau += math.sqrt(self.v0fac * E) * (T - t)
+                    t = T
+                if done:
+                    break
         # flush impurity positions to the sweep end, then change unit so that v0 = 1 again
         self.ell += self.c[N2:] * (T - self.tlast)[:, None]
         self.tlast[:] = 0.0
@@ -163,14 +239,27 @@ class HCSSimulation:
         lam2 = 1.5 * N2 / E1
         self.c *= math.sqrt(lam2)
         self._s2 = s2 * lam2
-        self.spd = np.sqrt(self._s2)
+        self.spd[:] = np.sqrt(self._s2)
         self.tau += dtau
         return dtau, math.log(E0 / E1)
 
-    def _batch(self, times: np.ndarray, n: int, p_imp: float):
-        """Draw n candidates at the given times and execute them in dependency rounds."""
+    def _numpy_batch(self, times, u, p_imp, t, t_end, E):
+        """Execute the candidates of one batch (NumPy rounds); return (Δτ over [t, t_end], E)."""
+        g_idx, g_de = self._batch(times, u, p_imp)
+        # τ = ∫ v0 dt with v0 piecewise constant between energy-losing collisions
+        if g_idx.size:
+            order = np.argsort(g_idx, kind="stable")
+            tg = times[g_idx[order]]
+            Es = E - np.concatenate(([0.0], np.cumsum(g_de[order])))
+            bounds = np.concatenate(([t], tg, [t_end]))
+            return float(np.dot(np.sqrt(self.v0fac * Es), np.diff(bounds))), float(Es[-1])
+        return math.sqrt(self.v0fac * E) * (t_end - t), E
+
+    def _batch(self, times: np.ndarray, u: np.ndarray, p_imp: float):
+        """Decode the candidates of a batch and execute them in dependency rounds."""
         N2, N1 = self.N2, self.N1
-        r = self.rng.random((3, n))
+        n = times.size
+        r = u.T[1:]                  # (5, n): type/first partner, second partner, accept, direction
         x = r[0]
         imp = x < p_imp
         # one uniform gives the event type and, rescaled, the first partner a (gas row, or
@@ -205,7 +294,7 @@ class HCSSimulation:
                 e = np.flatnonzero(ready)
             else:
                 e = rem[ready]
-            idx, de = self._execute(e, A[ready], B[ready], imp[e], u[e], times[e])
+            idx, de = self._execute(e, A[ready], B[ready], imp[e], u[e], times[e], r[3, e], r[4, e])
             if idx is not None:
                 ga_idx.append(idx)
                 ga_de.append(de)
@@ -218,14 +307,14 @@ class HCSSimulation:
             return np.concatenate(ga_idx), np.concatenate(ga_de)
         return np.empty(0, dtype=np.int64), np.empty(0)
 
-    def _execute(self, e, A, B, im, thr, te):
+    def _execute(self, e, A, B, im, thr, te, w0, w1):
         """Accept/reject disjoint candidates e against current velocities; apply collisions."""
         spd = self.spd
         # cheap exact pre-rejection: g ≤ |c_a| + |c_b|, so u·G ≥ |c_a| + |c_b| means reject
         k0 = np.flatnonzero(thr < spd[A] + spd[B])
         if k0.size == 0:
             return None, None
-        e, A, B, im, thr, te = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0]
+        e, A, B, im, thr, te, w0, w1 = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0], w0[k0], w1[k0]
         c = self.c
         ca = np.take(c, A, axis=0)
         cb = np.take(c, B, axis=0)
@@ -235,7 +324,7 @@ class HCSSimulation:
         acc = np.flatnonzero(thr < gn)
         if acc.size == 0:
             return None, None
-        nvec = random_unit_vectors(self.rng, acc.size)
+        nvec = unit_vectors_from_uniforms(w0[acc], w1[acc])
         p = 0.5 * (g[acc] - gn[acc, None] * nvec)          # (σ̂·g)σ̂ with σ̂ ∝ (σ̂·ĝ), see collisions.py
         imp_acc = im[acc]
         gi = np.flatnonzero(~imp_acc)
@@ -269,6 +358,18 @@ class HCSSimulation:
             spd[Ak] = np.sqrt(np.einsum("ij,ij->i", na, na))
             self.n_ig += ii.size
         return out_idx, out_de
+
+
+#: bin edges of the impurity speed histogram, in x = |c1|/√⟨c1²⟩ (scaled by its own temperature)
+HIST_EDGES = np.linspace(0.0, 4.0, 81)
+
+
+def speed_histogram(s2: np.ndarray) -> np.ndarray:
+    """Counts of x = |c|/√⟨c²⟩ in HIST_EDGES (speeds beyond the last edge go to the last bin)."""
+    nb = HIST_EDGES.size - 1
+    x = np.sqrt(s2 / s2.mean())
+    k = np.minimum((x * (nb / HIST_EDGES[-1])).astype(np.int64), nb - 1)
+    return np.bincount(k, minlength=nb).astype(float)
 
 
 def run_replica(cfg: dict, seed, progress=None) -> dict:
@@ -310,6 +411,7 @@ def run_replica(cfg: dict, seed, progress=None) -> dict:
     gk_n = np.zeros(L + 1)
     gk_tau = np.zeros(L + 1)
     moments = []
+    hist = np.zeros(HIST_EDGES.size - 1)
     dtaus, lnEs = [], []
     for w in range(n_win):
         ell0 = sim.ell.copy()
@@ -325,6 +427,7 @@ def run_replica(cfg: dict, seed, progress=None) -> dict:
             obs = sim.observe()
             if k < ws or w == n_win - 1:
                 moments.append(obs)   # boundaries shared by windows are counted once
+                hist += speed_histogram(sim._s2[N2:])
             tau_w[w, k] = sim.tau - tau0
             d = sim.ell - ell0
             msd_wg[w, :, k] = np.bincount(grp, weights=np.einsum("ij,ij->i", d, d), minlength=G) / gsz
@@ -346,13 +449,16 @@ def run_replica(cfg: dict, seed, progress=None) -> dict:
     wall = time.perf_counter() - t_wall
     if progress:
         progress(1.0)
-    mom = {key: np.array([o[key] for o in moments]) for key in ("tau", "gamma", "a2_gas", "a2_imp")}
+    mom = {key: np.array([o[key] for o in moments])
+           for key in ("tau", "gamma", "a2_gas", "a2_imp", "a3_gas", "a3_imp")}
     rel = {key: np.array([o[key] for o in relax_rec]) for key in ("tau", "coll", "gamma", "a2_gas", "a2_imp")}
     return {
         "tau_w": tau_w, "msd_wg": msd_wg,
         "gk_I": gk_I, "gk_C": gk_C, "gk_n": gk_n, "gk_tau": gk_tau,
         "group_size": gsz,
         "m_tau": mom["tau"], "m_gamma": mom["gamma"], "m_a2_gas": mom["a2_gas"], "m_a2_imp": mom["a2_imp"],
+        "m_a3_gas": mom["a3_gas"], "m_a3_imp": mom["a3_imp"], "speed_hist": hist,
+        "speed_hist_edges": HIST_EDGES, "engine": sim.engine,
         "sweep_dtau": np.array(dtaus), "sweep_lnE": np.array(lnEs),
         "r_tau": rel["tau"], "r_coll": rel["coll"], "r_gamma": rel["gamma"],
         "r_a2_gas": rel["a2_gas"], "r_a2_imp": rel["a2_imp"],

@@ -19,7 +19,7 @@ from .engine import run_replica
 
 VERSION = "1.0"
 SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
-ENGINE_VERSION = 3          # bump when a change alters the numbers a seed produces
+ENGINE_VERSION = 4          # bump when a change alters the numbers a seed produces
 
 
 # ----------------------------------------------------------------------------- settings
@@ -272,7 +272,7 @@ def _plain(v):
 # ----------------------------------------------------------------------------- storage
 _ARRAY_KEYS = ("tau_w", "msd_wg", "gk_I", "gk_C", "gk_n", "gk_tau", "group_size", "m_tau", "m_gamma",
                "m_a2_gas", "m_a2_imp", "sweep_dtau", "sweep_lnE", "r_tau", "r_coll", "r_gamma",
-               "r_a2_gas", "r_a2_imp")
+               "r_a2_gas", "r_a2_imp", "m_a3_gas", "m_a3_imp", "speed_hist", "speed_hist_edges")
 
 
 def _save_replica(path: Path, rep: dict) -> None:
