@@ -66,6 +66,8 @@ def replica_summary(rep: dict, skip_sweeps: int) -> dict:
         "D": float(w @ D_g), "D1": float(w @ D1_g), "D2": float(w @ D2_g), "D_gk": float(w @ gk_g),
         "gamma": float(rep["m_gamma"].mean()), "a2_gas": float(rep["m_a2_gas"].mean()),
         "a2_imp": float(rep["m_a2_imp"].mean()),
+        "a3_gas": float(rep["m_a3_gas"].mean()), "a3_imp": float(rep["m_a3_imp"].mean()),
+        "a3_gas_b": _blocks(rep["m_a3_gas"]), "a3_imp_b": _blocks(rep["m_a3_imp"]),
         "zeta_star": float(rep["sweep_lnE"].sum() / rep["sweep_dtau"].sum()),
         "gamma_b": _blocks(rep["m_gamma"]), "a2_gas_b": _blocks(rep["m_a2_gas"]),
         "a2_imp_b": _blocks(rep["m_a2_imp"]),
@@ -91,13 +93,13 @@ def combine(reps: list[dict], skip_sweeps: int) -> dict:
     res = {}
     if R >= MIN_REPLICAS_FOR_REPLICA_SE:
         method = f"standard error over {R} independent replicas"
-        for key in ("gamma", "a2_gas", "a2_imp", "zeta_star", "D", "D_gk"):
+        for key in ("gamma", "a2_gas", "a2_imp", "a3_gas", "a3_imp", "zeta_star", "D", "D_gk"):
             res[key], res[key + "_err"] = _mean_se([s[key] for s in sums])
     else:
         method = (f"{R} replica(s): standard error over pooled impurity groups (D) and "
                   f"time blocks (gamma, a2, zeta*)")
         for key, blk in (("gamma", "gamma_b"), ("a2_gas", "a2_gas_b"), ("a2_imp", "a2_imp_b"),
-                         ("zeta_star", "zeta_b")):
+                         ("a3_gas", "a3_gas_b"), ("a3_imp", "a3_imp_b"), ("zeta_star", "zeta_b")):
             res[key] = float(np.mean([s[key] for s in sums]))
             res[key + "_err"] = _mean_se(np.concatenate([s[blk] for s in sums]))[1]
         for key, grp in (("D", "D_g"), ("D_gk", "gk_g")):

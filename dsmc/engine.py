@@ -111,7 +111,7 @@ class HCSSimulation:
         self.mu = mu
         a12, a22 = float(cfg["alpha12"]), float(cfg["alpha22"])
         phi = float(cfg["phi"])
-        from .theory import chi12, chi22
+        from .estimates import chi12, chi22
         self.chi22, self.chi12 = chi22(phi), chi12(phi, omega)
         self.s2 = (0.5 * (1.0 + omega)) ** 2          # (σ12/σ2)²
         self.f22 = 0.5 * (1.0 + a22)                   # μ(1+α22) with μ = 1/2

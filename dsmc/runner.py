@@ -8,14 +8,13 @@ import hashlib
 import json
 import math
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
-from . import analysis, theory
-from .engine import run_replica
+from . import analysis, estimates, progress as _progress, theory
+from .engine import resolve_engine, run_replica
 
 VERSION = "1.0"
 SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
@@ -27,9 +26,9 @@ ENGINE_VERSION = 4          # bump when a change alters the numbers a seed produ
 class Settings:
     """Everything that determines a run's numbers (workers, dir and executor do not)."""
 
-    mu: float
-    omega: float
     alpha: float                      # α12, impurity–gas
+    mu: float                         # m1/m2
+    omega: float                      # σ1/σ2
     alpha22: float | None = None      # gas–gas; None → α
     phi: float = 0.0                  # solid fraction (Enskog χ factors, (5.1)-(5.2))
     gas: int = 100_000
@@ -43,6 +42,7 @@ class Settings:
     safety: float = 1.05              # majorant G = safety · (max speed sum)
     init_gamma: float | None = None   # initial T1/T; None → Maxwellian estimate of γ
     groups: int = 8                   # impurity groups for within-replica errors
+    window: float | None = None       # MSD window length in τ (skip = window/5); None → from τ_v
 
     def __post_init__(self):
         _validate(self)
@@ -53,8 +53,8 @@ class Settings:
 
     def resolved(self) -> dict:
         """The concrete schedule: relaxation length, window, skip, GK cutoff (see module doc)."""
-        rt = theory.relaxation_times(self.mu, self.omega, self.alpha, self.a22, self.phi)
-        rate = theory.collision_rate_gas(self.phi)     # collisions per gas particle per τ
+        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.a22, self.phi)
+        rate = estimates.collision_rate_gas(self.phi)  # collisions per gas particle per τ
         tau_v, tau_E = rt["tau_v"], rt["tau_E"]
         # relax: ≥ 25 collisions per particle and 8 relaxation times of the slower of the
         # impurity's momentum (heavy: ∝ μ) and energy (light: ∝ 1/√μ) relaxation.
@@ -63,6 +63,8 @@ class Settings:
         # ≥ 4 skips of plateau so the origin's noise is a minor part of the chord's.
         skip_tau = max(1.0, 5.0 * tau_v)
         win_tau = skip_tau + max(4.0 * skip_tau, 5.0)
+        if self.window is not None:
+            win_tau, skip_tau = self.window, self.window / 5.0
         if self.measure is None:
             n_windows = 2
         else:
@@ -111,7 +113,7 @@ def _validate(s: Settings) -> None:
 
     for name in ("mu", "omega", "alpha", "phi", "dt", "batch_frac", "safety"):
         finite(name, getattr(s, name))
-    for name in ("alpha22", "relax", "measure", "init_gamma"):
+    for name in ("alpha22", "relax", "measure", "init_gamma", "window"):
         if getattr(s, name) is not None:
             finite(name, getattr(s, name))
     if not 0.0 < s.alpha <= 1.0:
@@ -142,6 +144,8 @@ def _validate(s: Settings) -> None:
         raise ValueError(f"batch_frac must lie in (0, 1], got {s.batch_frac!r}")
     if s.safety < 1:
         raise ValueError(f"safety must be ≥ 1, got {s.safety!r}")
+    if s.window is not None and s.window <= 0:
+        raise ValueError(f"window must be positive, got {s.window!r}")
     if s.init_gamma is not None and s.init_gamma <= 0:
         raise ValueError(f"init_gamma must be positive, got {s.init_gamma!r}")
 
@@ -155,8 +159,12 @@ class RunResult:
     gamma_err: float
     a2_gas: float
     a2_gas_err: float
-    a2_imp: float
+    a2_imp: float                 # b2 of the impurity: c1 = 2 b2 (engine.sonine_a2)
     a2_imp_err: float
+    a3_gas: float
+    a3_gas_err: float
+    a3_imp: float                 # b3
+    a3_imp_err: float
     zeta_star: float
     zeta_star_err: float
     D_star: float                 # NaN when no plateau (see D_reason)
@@ -200,7 +208,7 @@ class RunResult:
         # the automatic choices, as resolved (settings keep None for "automatic")
         out["relax_resolved"] = self.schedule["relax"]
         out["measure_resolved"] = (self.schedule["n_windows"] * self.schedule["window_sweeps"]
-                                   * self.schedule["dt"] * theory.collision_rate_gas(self.settings["phi"]))
+                                   * self.schedule["dt"] * estimates.collision_rate_gas(self.settings["phi"]))
         out.update(self.stats)
         out["version"] = VERSION
         out["scheme"] = SCHEME
@@ -233,12 +241,14 @@ class RunResult:
             return f"  {name:<12} {vstr:<24} theory: {tstr}"
 
         st = self.settings
-        lines = [f"DSMC HCS  mu={st['mu']:g} omega={st['omega']:g} alpha={st['alpha']:g} "
+        lines = [f"DSMC HCS  alpha={st['alpha']:g} mu={st['mu']:g} omega={st['omega']:g} "
                  f"alpha22={st['alpha22']:g} phi={st['phi']:g}  N2={st['gas']} N1={st['impurities']} "
                  f"replicas={st['replicas']} seed={st['seed']}",
                  fmt("gamma", self.gamma, self.gamma_err, "gamma"),
                  fmt("a2 gas", self.a2_gas, self.a2_gas_err, "a2_gas"),
-                 fmt("a2 imp", self.a2_imp, self.a2_imp_err, "a2_imp"),
+                 fmt("a3 gas", self.a3_gas, self.a3_gas_err, None),
+                 fmt("b2 imp", self.a2_imp, self.a2_imp_err, "a2_imp"),
+                 fmt("b3 imp", self.a3_imp, self.a3_imp_err, None),
                  fmt("zeta*", self.zeta_star, self.zeta_star_err, "zeta_star"),
                  fmt("D*", self.D_star, self.D_star_err, "D_star"),
                  fmt("D/D0[1]", self.D_over_D01, self.D_over_D01_err, "D_over_D01"),
@@ -247,9 +257,6 @@ class RunResult:
             lines.append(f"  D: {self.D_reason}")
         for w in self.warnings:
             lines.append(f"  WARNING: {w}")
-        if th.get("source") is None:
-            lines.append("  theory: unavailable (package `generated` not importable); "
-                         "a2 gas and zeta* from (2.15), (3.21)")
         s = self.stats
         lines.append(f"  errors: {self.error_method}; plateau drift {self.plateau_drift:+.2e} ± "
                      f"{self.plateau_drift_err:.1e}; majorant violations {s['majorant_violations']}")
@@ -293,77 +300,54 @@ def _load_replica(path: Path) -> dict | None:
     return out
 
 
-def _replica_task(cfg: dict, seed_seq, progress_path: str | None):
-    """Top-level (picklable) worker: one replica; progress to a small file the parent polls."""
-    last = [0.0]
-
-    def prog(f):
-        now = time.monotonic()
-        if progress_path and (now - last[0] > 0.5 or f >= 1.0):
-            last[0] = now
-            try:
-                Path(progress_path).write_text(f"{f:.4f}")
-            except OSError:
-                pass
-
-    return run_replica(cfg, seed_seq, prog if progress_path else None)
+def _replica_task(cfg: dict, seed_seq):
+    """Top-level (picklable) worker: one replica."""
+    return run_replica(cfg, seed_seq)
 
 
-class _Progress:
-    """A plain-stderr progress bar over replicas (no tqdm)."""
-
-    def __init__(self, enabled: bool, total: int, done: int):
-        self.enabled, self.total, self.done0 = enabled, total, done
-        self.t0 = time.monotonic()
-        self.last = -1.0
-
-    def draw(self, fractions: list[float], done: int, force=False):
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if not force and now - self.last < 0.5:
-            return
-        self.last = now
-        frac = (done + sum(fractions)) / self.total
-        new = max(1e-9, frac - self.done0 / self.total)
-        el = now - self.t0
-        eta = el * (1 - frac) / new if new > 1e-6 else float("nan")
-        bar = "#" * int(30 * frac) + "." * (30 - int(30 * frac))
-        eta_s = f"{eta:5.0f}s" if math.isfinite(eta) else "  ?  "
-        sys.stderr.write(f"\r[{bar}] {100 * frac:5.1f}%  replicas {done}/{self.total}  "
-                         f"elapsed {el:5.0f}s  eta {eta_s}")
-        sys.stderr.flush()
-
-    def close(self):
-        if self.enabled:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+def _is_dask_client(executor) -> bool:
+    return type(executor).__module__.split(".")[0] == "distributed"
 
 
-# ----------------------------------------------------------------------------- run
-def run(mu: float, omega: float, alpha: float, *, alpha22: float | None = None, phi: float = 0.0,
+def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, phi: float = 0.0,
         gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
         measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.15,
         safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
-        workers: int = 1, executor: cf.Executor | None = None, dir: str | os.PathLike = "runs",
-        progress: bool = False, max_new: int | None = None) -> RunResult:
-    """Simulate `replicas` independent replicas (resuming finished ones) and combine them.
+        window: float | None = None, engine: str = "auto", workers: int = 1, executor=None, scheduler: str | None = None,
+        dir: str | os.PathLike = "runs", progress: bool = False, max_new: int | None = None,
+        with_theory: bool = True) -> RunResult:
+    """Simulate `replicas` independent replicas of the HCS at (α, μ, ω) and combine them.
 
-    Replica k uses SeedSequence(seed).spawn(replicas)[k], so its numbers do not depend on
-    how many replicas are asked for or which ran first.  Each finished replica is written to
-    <dir>/<settings hash>/replica_KKK.npz the moment it completes; rerunning the same call
-    loads those instead of recomputing.  Replicas run in parallel through `executor` (any
-    concurrent.futures-style executor; default a ProcessPoolExecutor with `workers`
-    processes, or in-process when workers == 1).  `max_new` caps how many missing replicas
-    this call computes (None: all) — when fewer than all exist the result is still returned
-    from those that do.
+    Arguments follow the package's convention: α (= α12, and α22 unless given), μ = m1/m2,
+    ω = σ1/σ2, then keywords.  Replica k uses SeedSequence(seed).spawn(replicas)[k], so its
+    numbers do not depend on how many replicas are asked for, which ran first, or where.  Each
+    finished replica is written to <dir>/<settings hash>/replica_KKK.npz the moment it
+    arrives; rerunning the same call loads those instead of recomputing.
+
+    engine: 'auto' (numba when installed, else NumPy), 'numpy' or 'numba' — the same scheme
+        and the same random numbers, so not part of the settings hash (engine.py).
+    executor: where replicas run — None (in-process when workers == 1, else a process pool of
+        `workers`), any concurrent.futures executor, or a dask `distributed.Client`.
+    scheduler: instead of executor, 'local' (a LocalCluster of `workers` processes) or the
+        address of a running dask scheduler (extra ``[distributed]``).
+    max_new: cap on how many missing replicas this call computes (None: all); the result
+        comes from the replicas that exist.
+    with_theory: put the runtime's numbers beside the measurement (`dsmc.theory`).
     """
     if not isinstance(workers, (int, np.integer)) or isinstance(workers, bool) or workers < 1:
         raise ValueError(f"workers must be an integer ≥ 1, got {workers!r}")
-    s = Settings(mu=mu, omega=omega, alpha=alpha, alpha22=alpha22, phi=phi, gas=gas,
+    if executor is not None and scheduler is not None:
+        raise ValueError("scheduler: give either executor or scheduler, not both")
+    s = Settings(alpha=alpha, mu=mu, omega=omega, alpha22=alpha22, phi=phi, gas=gas,
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
-                 dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups)
+                 dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
+                 window=window)
+    if engine != "auto":
+        resolve_engine(engine)            # a clear error here, not in a worker
+    elif scheduler is None and executor is None:
+        engine = resolve_engine(engine)   # tell the user once if numba is missing
     cfg = s.resolved()
+    cfg["engine"] = engine
     run_dir = Path(dir) / s.key()
     run_dir.mkdir(parents=True, exist_ok=True)
     meta = dataclasses.asdict(s)
@@ -382,58 +366,67 @@ def run(mu: float, omega: float, alpha: float, *, alpha22: float | None = None, 
     pending = [k for k in range(replicas) if k not in reps]
     if max_new is not None:
         pending = pending[:max_new]
-    bar = _Progress(progress, replicas, loaded)
     t0 = time.monotonic()
     if pending:
-        prog_paths = {k: str(run_dir / f".progress_{k:03d}") for k in pending}
-        own = None
-        if executor is None and workers > 1:
-            own = cf.ProcessPoolExecutor(max_workers=min(workers, len(pending)))
-        ex = executor or own
+        bar = _progress.bar(replicas, initial=loaded, desc="replicas", enabled=progress)
         try:
-            if ex is None:
+            if scheduler is not None:
+                from .distributed import client_for
+                with client_for(scheduler, workers) as client:
+                    _run_pool(client, cfg, seeds, pending, paths, reps, bar, s.key())
+            elif executor is None and workers == 1:
                 for k in pending:
-                    def cb(f, k=k):
-                        bar.draw([f], len(reps))
+                    done = [0.0]
+
+                    def cb(f, done=done):
+                        bar.update(f - done[0])
+                        done[0] = f
+
                     reps[k] = run_replica(cfg, seeds[k], cb if progress else None)
                     _save_replica(paths[k], reps[k])
-                    bar.draw([], len(reps), force=True)
+                    bar.update(1.0 - done[0])
+                    if hasattr(bar, "n"):
+                        bar.n = len(reps)       # no drift from summing fractions
+            elif executor is None:
+                with cf.ProcessPoolExecutor(max_workers=min(workers, len(pending))) as own:
+                    _run_pool(own, cfg, seeds, pending, paths, reps, bar, s.key())
             else:
-                futs = {ex.submit(_replica_task, cfg, seeds[k], prog_paths[k] if progress else None): k
-                        for k in pending}
-                not_done = set(futs)
-                while not_done:
-                    done, not_done = cf.wait(not_done, timeout=0.5, return_when=cf.FIRST_COMPLETED)
-                    for f in done:
-                        k = futs[f]
-                        reps[k] = f.result()
-                        _save_replica(paths[k], reps[k])     # saved as soon as it finishes
-                    fr = []
-                    for f in not_done:
-                        try:
-                            fr.append(float(Path(prog_paths[futs[f]]).read_text()))
-                        except (OSError, ValueError):
-                            fr.append(0.0)
-                    bar.draw(fr, len(reps))
+                _run_pool(executor, cfg, seeds, pending, paths, reps, bar, s.key())
         finally:
-            if own is not None:
-                own.shutdown(cancel_futures=True)
-            for pth in prog_paths.values():
-                try:
-                    os.remove(pth)
-                except OSError:
-                    pass
-    bar.draw([], len(reps), force=True)
-    bar.close()
+            bar.close()
     if not reps:
         raise RuntimeError("no replica finished")
     wall = time.monotonic() - t0
     order = sorted(reps)
-    return _result(s, cfg, [reps[k] for k in order], loaded, len(pending), wall, str(run_dir))
+    return _result(s, cfg, [reps[k] for k in order], loaded, len(pending), wall, str(run_dir),
+                   with_theory=with_theory)
+
+
+def _run_pool(ex, cfg, seeds, pending, paths, reps, bar, run_key):
+    """Submit the pending replicas to `ex`; store each one as soon as its result arrives.
+
+    A replica is stored under its index k, once: a task the pool reruns (dask does, when a
+    worker dies) is the same seed and the same numbers, and arrives through one future.
+    """
+    if _is_dask_client(ex):
+        import distributed
+        futs = {ex.submit(_replica_task, cfg, seeds[k], key=f"dsmc-{run_key}-replica-{k:03d}",
+                          pure=False): k for k in pending}
+        it = distributed.as_completed(list(futs))
+    else:
+        futs = {ex.submit(_replica_task, cfg, seeds[k]): k for k in pending}
+        it = cf.as_completed(list(futs))
+    for f in it:
+        k = futs[f]
+        if k in reps:
+            continue
+        reps[k] = f.result()
+        _save_replica(paths[k], reps[k])
+        bar.update(1)
 
 
 def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wall: float,
-            run_dir: str) -> RunResult:
+            run_dir: str, with_theory: bool = True) -> RunResult:
     comb = analysis.combine(reps, cfg["skip_sweeps"])
     ser = analysis.series(reps, coarse=max(1, round(0.2 / cfg["dt"])))
     fac = theory.d_ratio_from_dstar(1.0, s.mu, s.omega)
@@ -442,7 +435,7 @@ def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wal
         D_out, De_out = math.nan, math.nan
     else:
         D_out, De_out = D, De
-    th = theory.theory_values(s.alpha, s.mu, s.omega, alpha22=s.a22, phi=s.phi)
+    th = theory.theory_values(s.alpha, s.mu, s.omega, alpha22=s.a22, phi=s.phi) if with_theory else {}
     n_coll = sum(r["n_gg"] + r["n_ig"] for r in reps)
     t_cpu = sum(r["wall_s"] for r in reps)
     stats = {
@@ -464,7 +457,8 @@ def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wal
     settings["alpha22"] = s.a22
     return RunResult(
         gamma=comb["gamma"], gamma_err=comb["gamma_err"], a2_gas=comb["a2_gas"], a2_gas_err=comb["a2_gas_err"],
-        a2_imp=comb["a2_imp"], a2_imp_err=comb["a2_imp_err"], zeta_star=comb["zeta_star"],
+        a2_imp=comb["a2_imp"], a2_imp_err=comb["a2_imp_err"], a3_gas=comb["a3_gas"],
+        a3_gas_err=comb["a3_gas_err"], a3_imp=comb["a3_imp"], a3_imp_err=comb["a3_imp_err"], zeta_star=comb["zeta_star"],
         zeta_star_err=comb["zeta_star_err"], D_star=D_out, D_star_err=De_out,
         D_over_D01=fac * D_out, D_over_D01_err=fac * De_out, D_star_gk=comb["D_gk"],
         D_star_gk_err=comb["D_gk_err"], D_reason=comb["D_reason"], plateau_drift=comb["plateau_drift"],

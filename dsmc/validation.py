@@ -1,0 +1,384 @@
+"""The high-precision DSMC validation set (issue 13 item 3, issue 11): one command reruns it.
+
+    python -m dsmc.validation                 # every point, resuming finished replicas
+    python -m dsmc.validation --plan          # the points, their sizes and estimated cost
+    python -m dsmc.validation --only normal   # or: transition, or a point name
+    python -m dsmc.validation --scheduler local --workers 2     # on dask (extra [distributed])
+
+Every replica is stored the moment it finishes (<runs>/<settings hash>/replica_KKK.npz, default
+runs/validation/), so an interrupted campaign resumes where it stopped; after every point
+docs/data/validation/<name>.json is rewritten from the replicas that exist (with `complete`
+saying whether all are there).  Settings, seeds and per-replica values are in each file, so
+anyone can recompute the means and errors.
+
+Measured per point (mean ± standard error over independent replicas):
+  gamma = T1/T;  zeta_star = ζ/ν0 from the energy loss per unit τ (3.21);
+  a2, a3 of the gas and b2, b3 of the impurities: Sonine coefficients of
+  f = f_M(x)[1 + Σ_k a_k L_k^{(1/2)}(x)], x = c²/(2⟨c²⟩/3) (each species by its own
+  temperature), a2 = (3/5)⟨c⁴⟩/⟨c²⟩² − 1, a3 = 1 + 3a2 − (9/35)⟨c⁶⟩/⟨c²⟩³ (engine.py).  The
+  paper's (2.14), (2.18) cumulants are c2 = 2 a2 and c1 = 2 b2;
+  D_star from the MSD chord (3.28b) over [window/5, window], and D/D0[1];
+  for the transition set also γ/μ, the impurity kurtosis excess of a Cartesian component
+  (= 3 b2), the velocity decorrelation time ∫ C(τ)/C(0) dτ, the histogram of the scaled speed
+  |c1|/√⟨c1²⟩, and D*(τ) = Δ MSD/(6 Δτ) at the longest lags with whether it still rises.
+
+Sizes (from the Maxwellian estimates of dsmc.estimates, calibrated on the committed
+docs/data runs): the relative variance of D* times N1 times the measured τ is ≈ 20 τ_v, that of
+γ ≈ 5 τ_E, so s.e. 0.1 % on D* and 0.05 % on γ need ≈ 400 max(τ_v, τ_E) of τ in total at
+N1 = 5·10⁴ (a2 ± 2·10⁻⁴ needs far less).  That total is split over 8 replicas.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import estimates, progress as _progress
+from .runner import ENGINE_VERSION, SCHEME, VERSION, Settings, run
+
+OUT = Path("docs") / "data" / "validation"
+RUNS = Path("runs") / "validation"
+
+#: targets of issue 13: s.e. of γ and D* relative, of a2 absolute
+TARGETS = {"gamma_rel": 5e-4, "D_star_rel": 1e-3, "a2_gas_abs": 2e-4}
+
+
+@dataclasses.dataclass(frozen=True)
+class Point:
+    name: str
+    alpha: float
+    mu: float
+    omega: float
+    seed: int
+    kind: str = "normal"              # or "transition"
+    gas: int = 50_000
+    impurities: int = 50_000
+    replicas: int = 8
+    dt: float = 0.1
+    tau_total: float | None = None    # measured τ summed over replicas; None → 400 max(τ_v, τ_E)
+    relax_tau: float | None = None    # relaxation per replica in τ; None → the run's default
+    window: float | None = None       # MSD window in τ; None → the run's default
+
+    def sizing(self) -> dict:
+        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.alpha)
+        rate = estimates.collision_rate_gas()
+        tot = self.tau_total if self.tau_total is not None else max(100.0, 400.0 * max(rt["tau_v"], rt["tau_E"]))
+        per = tot / self.replicas
+        skip = self.window / 5 if self.window else max(1.0, 5.0 * rt["tau_v"])
+        per = max(per, 1.6 * skip)            # the run needs ≥ 1.5 skips of plateau
+        relax_tau = self.relax_tau if self.relax_tau is not None else max(5.0, 8 * rt["tau_v"], 8 * rt["tau_E"])
+        # collisions per τ: gas–gas 2√(2π) N2/2, impurity–gas π (σ12/σ2)² ⟨|c1 − c2|⟩ N1
+        s2 = (0.5 * (1 + self.omega)) ** 2
+        g_mean = 2.0 * math.sqrt(0.5 + rt["gamma"] / (2 * self.mu)) * math.sqrt(2 / math.pi)
+        per_tau = 0.5 * rate * self.gas + math.pi * s2 * g_mean * self.impurities
+        coll = per_tau * (per + relax_tau) * self.replicas
+        return {"tau_v_est": rt["tau_v"], "tau_E_est": rt["tau_E"], "gamma_est": rt["gamma"],
+                "measure_tau_per_replica": per, "relax_tau_per_replica": relax_tau,
+                "measure": per * rate, "relax": relax_tau * rate, "collisions_est": coll}
+
+    def run_kwargs(self) -> dict:
+        sz = self.sizing()
+        return dict(alpha=self.alpha, mu=self.mu, omega=self.omega, gas=self.gas,
+                    impurities=self.impurities, replicas=self.replicas, dt=self.dt, seed=self.seed,
+                    measure=round(sz["measure"], 1), relax=round(sz["relax"], 1), window=self.window)
+
+
+def _normal(name, alpha, mu, omega, seed, **kw):
+    return Point(name, alpha, mu, omega, seed, **kw)
+
+
+#: ≥ 12 points: light (μ = 1/8, 1/4), equal (μ = 1), heavy (μ = 4, 8, 15); α 0.5…0.9; ω ½…2.
+#: Ordered cheap first.
+NORMAL = [
+    _normal("light_mu0.125_om0.5_a0.9", 0.9, 0.125, 0.5, 1001),
+    _normal("light_mu0.125_om0.5_a0.7", 0.7, 0.125, 0.5, 1002),
+    _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003),
+    _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
+    _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
+    _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006),
+    _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007),
+    _normal("equal_mu1_om1_a0.7", 0.7, 1.0, 1.0, 1008),
+    _normal("equal_mu1_om1_a0.5", 0.5, 1.0, 1.0, 1009),
+    _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2),
+    _normal("heavy_mu8_om2_a0.8", 0.8, 8.0, 2.0, 1011, dt=0.2),
+    _normal("heavy_mu8_om2_a0.5", 0.5, 8.0, 2.0, 1012, dt=0.2),
+    _normal("heavy_mu4_om0.5_a0.7", 0.7, 4.0, 0.5, 1013, dt=0.2),
+    _normal("heavy_mu15_om1_a0.9", 0.9, 15.0, 1.0, 1014, dt=0.2),
+]
+
+#: Across the Santos–Dufty transition: small systems (the quantities are single-particle
+#: statistics, the gas is only the bath), long windows for the MSD slope at long lags.
+TRANSITION = [
+    Point(f"transition_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 2000 + i, kind="transition",
+          gas=20_000, impurities=10_000, replicas=2, dt=0.5, tau_total=2 * 400.0, relax_tau=150.0,
+          window=400.0)
+    for i, (a, m) in enumerate([(0.9, 20), (0.9, 25), (0.9, 30), (0.9, 35), (0.9, 40),
+                                (0.7, 6), (0.7, 8), (0.7, 10), (0.7, 12), (0.7, 15)])
+]
+
+#: run order: the cheap normal points, then the transition set, then the three costly heavy points
+_COSTLY = ("heavy_mu8_om2_a0.5", "heavy_mu4_om0.5_a0.7", "heavy_mu15_om1_a0.9")
+POINTS = ([p for p in NORMAL if p.name not in _COSTLY] + TRANSITION
+          + [p for p in NORMAL if p.name in _COSTLY])
+
+
+def _seeds(point: Point) -> dict:
+    ss = np.random.SeedSequence(point.seed)
+    return {"seed": point.seed, "replica_seeds": "numpy.random.SeedSequence(seed).spawn(replicas)[k]",
+            "entropy": int(ss.entropy)}
+
+
+def _se(x):
+    x = np.asarray(x, float)
+    return float(x.std(ddof=1) / math.sqrt(x.size)) if x.size > 1 else math.nan
+
+
+def summarize(point: Point, res) -> dict:
+    """The JSON record of a point from a RunResult (all replicas that exist)."""
+    from . import analysis
+    from .runner import _load_replica
+    run_dir = Path(res.run_dir)
+    reps = []
+    for k in range(point.replicas):
+        r = _load_replica(run_dir / f"replica_{k:03d}.npz")
+        if r is not None:
+            reps.append((k, r))
+    skip = res.schedule["skip_sweeps"]
+    per = []
+    for k, r in reps:
+        sm = analysis.replica_summary(r, skip)
+        per.append({"replica": k, "engine": str(r.get("engine", "numpy")), "gamma": sm["gamma"],
+                    "zeta_star": sm["zeta_star"], "a2_gas": sm["a2_gas"], "a3_gas": sm["a3_gas"],
+                    "b2_imp": sm["a2_imp"], "b3_imp": sm["a3_imp"], "D_star": sm["D"],
+                    "D_star_gk": sm["D_gk"], "cpu_s": float(r["wall_s"]),
+                    "collisions": int(r["n_gg"] + r["n_ig"]),
+                    "majorant_violations": int(r["majorant_violations"])})
+    f = res.flat()
+    out = {
+        "name": point.name, "kind": point.kind, "complete": len(reps) == point.replicas,
+        "replicas_done": len(reps), "replicas": point.replicas,
+        "alpha": point.alpha, "mu": point.mu, "omega": point.omega,
+        "gamma": res.gamma, "gamma_err": res.gamma_err,
+        "zeta_star": res.zeta_star, "zeta_star_err": res.zeta_star_err,
+        "a2_gas": res.a2_gas, "a2_gas_err": res.a2_gas_err,
+        "a3_gas": res.a3_gas, "a3_gas_err": res.a3_gas_err,
+        "b2_imp": res.a2_imp, "b2_imp_err": res.a2_imp_err,
+        "b3_imp": res.a3_imp, "b3_imp_err": res.a3_imp_err,
+        "c1_paper": 2 * res.a2_imp, "c1_paper_err": 2 * res.a2_imp_err,
+        "c2_paper": 2 * res.a2_gas, "c2_paper_err": 2 * res.a2_gas_err,
+        "D_star": f["D_star"], "D_star_err": f["D_star_err"],
+        "D_star_raw": res.stats["D_star_raw"], "D_star_raw_err": res.stats["D_star_raw_err"],
+        "D_over_D01": f["D_over_D01"], "D_over_D01_err": f["D_over_D01_err"],
+        "D_star_gk": res.D_star_gk, "D_star_gk_err": res.D_star_gk_err, "D_reason": res.D_reason,
+        "tau_v_measured": res.stats["tau_v_measured"], "error_method": res.error_method,
+        "warnings": res.warnings,
+        "normalisation": ("f = f_M(x)[1 + sum_k a_k L_k^(1/2)(x)], x = c^2/(2<c^2>/3) per species; "
+                          "a2 = (3/5)<c^4>/<c^2>^2 - 1, a3 = 1 + 3 a2 - (9/35)<c^6>/<c^2>^3; "
+                          "paper (2.14)/(2.18): c2 = 2 a2 (gas), c1 = 2 b2 (impurity)"),
+        "theory_first_sonine": res.theory,
+        "targets": TARGETS,
+        "settings": dataclasses.asdict(Settings(**{k: v for k, v in point.run_kwargs().items()})),
+        "schedule": res.schedule, "seeds": _seeds(point), "point": dataclasses.asdict(point),
+        "per_replica": per, "cpu_s": float(sum(p["cpu_s"] for p in per)),
+        "collisions": int(sum(p["collisions"] for p in per)),
+        "majorant_violations": int(sum(p["majorant_violations"] for p in per)),
+        "version": VERSION, "engine_version": ENGINE_VERSION, "scheme": SCHEME,
+    }
+    g, ge = res.gamma, res.gamma_err
+    out["meets_targets"] = {
+        "gamma": bool(ge / g <= TARGETS["gamma_rel"]) if math.isfinite(ge) else False,
+        "D_star": bool(f["D_star_err"] is not None and f["D_star"]
+                       and f["D_star_err"] / f["D_star"] <= TARGETS["D_star_rel"]),
+        "a2_gas": bool(res.a2_gas_err <= TARGETS["a2_gas_abs"]) if math.isfinite(res.a2_gas_err) else False,
+    }
+    if point.kind == "transition":
+        out.update(_transition(point, res, [r for _, r in reps]))
+    return _clean(out)
+
+
+def _transition(point: Point, res, reps) -> dict:
+    hist = np.sum([r["speed_hist"] for r in reps], axis=0)
+    edges = reps[0]["speed_hist_edges"]
+    dens = hist / (hist.sum() * np.diff(edges))
+    s = res.series
+    tm, D, De = s["tau_mid"], s["D_star"], s["D_star_err"]
+    n = tm.size
+    q = max(1, n // 10)
+    last, half = slice(n - q, n), slice(n // 2 - q // 2, n // 2 + q - q // 2)
+    d_last, d_half = float(D[last].mean()), float(D[half].mean())
+    e_last = float(np.sqrt(np.mean(De[last] ** 2) / q))
+    e_half = float(np.sqrt(np.mean(De[half] ** 2) / q))
+    rising = bool(d_last - d_half > 3 * math.hypot(e_last, e_half))
+    return {
+        "gamma_over_mu": res.gamma / point.mu, "gamma_over_mu_err": res.gamma_err / point.mu,
+        "kurtosis_excess_imp": 3 * res.a2_imp, "kurtosis_excess_imp_err": 3 * res.a2_imp_err,
+        "velocity_decorrelation_time": res.stats["tau_v_measured"],
+        "speed_hist_edges": edges, "speed_hist_density": dens,
+        "msd_slope_longest_lag": d_last, "msd_slope_longest_lag_err": e_last,
+        "msd_slope_half_lag": d_half, "msd_slope_half_lag_err": e_half,
+        "longest_lag_tau": float(tm[-1]), "msd_slope_still_rising": rising,
+    }
+
+
+def _clean(v):
+    if isinstance(v, dict):
+        return {k: _clean(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_clean(x) for x in v]
+    if isinstance(v, np.ndarray):
+        return [_clean(x) for x in v.tolist()]
+    if isinstance(v, (np.floating, float)):
+        v = float(v)
+        return v if math.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    return v
+
+
+def select(only: str | None) -> list[Point]:
+    if only is None:
+        return list(POINTS)
+    if only in ("normal", "transition"):
+        return [p for p in POINTS if p.kind == only]
+    pts = [p for p in POINTS if p.name == only or p.name.startswith(only)]
+    if not pts:
+        raise ValueError(f"only: no point or kind named {only!r}")
+    return pts
+
+
+def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor=None,
+               scheduler=None, progress=True, max_new=None) -> list[dict]:
+    """Run (or resume) the points; write each point's JSON as soon as its replicas are done."""
+    out, runs = Path(out), Path(runs)
+    out.mkdir(parents=True, exist_ok=True)
+    if scheduler is not None:
+        from .distributed import client_for
+        with client_for(scheduler, workers) as client:
+            return run_points(points, out=out, runs=runs, engine=engine, executor=client,
+                              progress=progress, max_new=max_new)
+    recs = []
+    bar = _progress.bar(len(points), desc="points", enabled=progress)
+    try:
+        for p in points:
+            t0 = time.monotonic()
+            res = run(**p.run_kwargs(), engine=engine, workers=workers, executor=executor,
+                      dir=runs, progress=progress, max_new=max_new)
+            rec = summarize(p, res)
+            rec["wall_s_last_call"] = time.monotonic() - t0
+            (out / f"{p.name}.json").write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
+            recs.append(rec)
+            bar.update(1)
+            bar.set_postfix_str(p.name)
+    finally:
+        bar.close()
+    write_table(out)
+    return recs
+
+
+def write_table(out=OUT) -> Path:
+    """docs/data/validation/TABLE.md from every point file present, theory beside DSMC."""
+    out = Path(out)
+    rows = []
+    for p in POINTS:
+        f = out / f"{p.name}.json"
+        if f.exists():
+            rows.append(json.loads(f.read_text()))
+
+    def pm(d, k, digits=4, scale=1.0):
+        v, e = d.get(k), d.get(k + "_err")
+        if v is None:
+            return "—"
+        es = f"{e * scale:.{digits}f}" if e is not None else "?"
+        return f"{v * scale:.{digits}f} ± {es}"
+
+    def th(d, k, digits=4):
+        v = (d.get("theory_first_sonine") or {}).get(k)
+        return "—" if v is None else f"{v:.{digits}f}"
+
+    lines = ["# DSMC validation set (generated by `python -m dsmc.validation`; do not edit)", "",
+             "Mean ± standard error over independent replicas.  Sonine normalisation: "
+             "f = f_M(x)[1 + Σ a_k L_k^(1/2)(x)], x = c²/(2⟨c²⟩/3) per species; a2, a3 gas; b2, b3 "
+             "impurity; paper c2 = 2 a2, c1 = 2 b2.  `theory` = the runtime `tracerdiff` "
+             "(first Sonine reference state, D second Sonine).", "",
+             "| point | reps | γ | γ theory | ζ* | ζ* theory | a2 gas | a2 theory | a3 gas | b2 imp | "
+             "b2 theory | b3 imp | D* | D* theory | targets γ/D*/a2 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for d in rows:
+        if d["kind"] != "normal":
+            continue
+        mt = d.get("meets_targets", {})
+        flags = "/".join("✓" if mt.get(k) else "✗" for k in ("gamma", "D_star", "a2_gas"))
+        lines.append(f"| {d['name']} | {d['replicas_done']}/{d['replicas']} | {pm(d, 'gamma', 5)} | "
+                     f"{th(d, 'gamma', 5)} | {pm(d, 'zeta_star', 5)} | {th(d, 'zeta_star', 5)} | "
+                     f"{pm(d, 'a2_gas', 5)} | {th(d, 'a2_gas', 5)} | {pm(d, 'a3_gas', 5)} | "
+                     f"{pm(d, 'b2_imp', 5)} | {th(d, 'a2_imp', 5)} | {pm(d, 'b3_imp', 5)} | "
+                     f"{pm(d, 'D_star', 5)} | {th(d, 'D_star', 5)} | {flags} |")
+    tr = [d for d in rows if d["kind"] == "transition"]
+    if tr:
+        lines += ["", "## Across the Santos–Dufty transition", "",
+                  "| point | reps | γ/μ | kurtosis excess (3 b2) | τ decorrelation | D*(longest lag) | "
+                  "lag τ | still rising | D* chord |", "|---|---|---|---|---|---|---|---|---|"]
+        for d in tr:
+            lines.append(f"| {d['name']} | {d['replicas_done']}/{d['replicas']} | {pm(d, 'gamma_over_mu', 4)} | "
+                         f"{pm(d, 'kurtosis_excess_imp', 4)} | {d.get('velocity_decorrelation_time') or float('nan'):.3g} | "
+                         f"{pm(d, 'msd_slope_longest_lag', 4)} | {d.get('longest_lag_tau') or float('nan'):.0f} | "
+                         f"{d.get('msd_slope_still_rising')} | {pm(d, 'D_star_raw', 4)} |")
+    path = out / "TABLE.md"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def plan(points) -> str:
+    rows = [f"{'point':<32} {'reps':>4} {'tau_v':>7} {'tau_E':>6} {'meas τ/rep':>10} {'relax τ':>8} "
+            f"{'collisions':>11} {'h @1e6/s':>8}"]
+    tot = 0.0
+    for p in points:
+        sz = p.sizing()
+        tot += sz["collisions_est"]
+        rows.append(f"{p.name:<32} {p.replicas:>4} {sz['tau_v_est']:7.2f} {sz['tau_E_est']:6.2f} "
+                    f"{sz['measure_tau_per_replica']:10.1f} {sz['relax_tau_per_replica']:8.1f} "
+                    f"{sz['collisions_est']:11.3g} {sz['collisions_est'] / 1e6 / 3600:8.2f}")
+    rows.append(f"total {tot:.3g} collisions = {tot / 1e6 / 3600:.2f} core-hours at 1e6 collisions/s")
+    return "\n".join(rows)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m dsmc.validation", description=__doc__.split("\n")[0])
+    ap.add_argument("--only", default=None, help="'normal', 'transition' or a point name (prefix)")
+    ap.add_argument("--plan", action="store_true", help="print the points and their estimated cost")
+    ap.add_argument("--out", default=str(OUT), help=f"result folder (default {OUT})")
+    ap.add_argument("--runs", default=str(RUNS), help=f"replica store (default {RUNS})")
+    ap.add_argument("--engine", default="auto", choices=("auto", "numpy", "numba"))
+    ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
+    ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
+    ap.add_argument("--max-new", type=int, default=None, help="at most this many new replicas per point")
+    ap.add_argument("--table", action="store_true", help="only rewrite TABLE.md from the point files")
+    ap.add_argument("--quiet", action="store_true", help="no progress bars")
+    a = ap.parse_args(argv)
+    try:
+        pts = select(a.only)
+        if a.plan:
+            print(plan(pts))
+            return 0
+        if a.table:
+            print(write_table(a.out))
+            return 0
+        run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
+                   scheduler=a.scheduler, progress=not a.quiet, max_new=a.max_new)
+    except ValueError as exc:
+        ap.error(str(exc))
+    except KeyboardInterrupt:
+        sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
+        return 130
+    print(write_table(a.out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
