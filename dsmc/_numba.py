@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 _KERNEL = None
+_END = None
 _COMPILE_S = None
 
 
@@ -30,6 +31,35 @@ def available() -> bool:
 def compile_seconds() -> float | None:
     """Wall time the first `sweep_kernel()` call spent compiling or loading its cache."""
     return _COMPILE_S
+
+
+def _prefetch_intrinsic():
+    """prefetch(array2d, row): a read hint for the row's cache line (llvm.prefetch)."""
+    from llvmlite import ir
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def prefetch(typingctx, arr, idx):
+        sig = types.void(arr, idx)
+
+        def codegen(context, builder, signature, args):
+            aryty = signature.args[0]
+            ary = context.make_array(aryty)(context, builder, args[0])
+            zero = context.get_constant(types.intp, 0)
+            ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1], zero])
+            i8p = ir.IntType(8).as_pointer()
+            i32 = ir.IntType(32)
+            fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+            fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+            builder.call(fn, [builder.bitcast(ptr, i8p), ir.Constant(i32, 0), ir.Constant(i32, 3),
+                              ir.Constant(i32, 1)])
+            return context.get_dummy_value()
+
+        return sig, codegen
+
+    return prefetch
 
 
 def sweep_kernel():
@@ -58,6 +88,34 @@ def sweep_kernel():
         z = z ^ (z >> S31)
         return float(z >> S11) * TO_UNIT
 
+    LOOK = 8                    # candidates decoded ahead (a power of 2)
+
+    @numba.njit(inline="always")
+    def decode(base, p_imp, inv_p, inv_q, N1, N2):
+        """Partners (a, b) of the candidate at `base`, exactly as engine.HCSSimulation._batch."""
+        x = uniform(base + GAM * np.uint64(2))
+        r1 = uniform(base + GAM * np.uint64(3))
+        if x < p_imp:
+            a = int((x * inv_p) * N1)
+            if a > N1 - 1:
+                a = N1 - 1
+            a += N2
+            b = int(r1 * N2)
+            if b > N2 - 1:
+                b = N2 - 1
+        else:
+            a = int(((x - p_imp) * inv_q) * N2)
+            if a > N2 - 1:
+                a = N2 - 1
+            b = int(r1 * (N2 - 1))
+            if b > N2 - 1:
+                b = N2 - 1
+            if b >= a:
+                b += 1
+        return a, b
+
+    prefetch = _prefetch_intrinsic()
+
     @numba.njit(cache=True, boundscheck=False)
     def sweep(key, T, R, c, ell, tlast, cnt, N2, N1, p_imp,
               G12, G22, f22, q22, f12, v0fac, E):
@@ -78,6 +136,16 @@ def sweep_kernel():
         RT = R * T
         P_end = math.exp(-RT)
         ncand = 0
+        # Software pipeline: the partners of candidate j + LOOK are decoded (and their rows
+        # prefetched) while candidate j is processed, so the random reads of several
+        # candidates are in flight together instead of one cache miss after another.
+        ring_a = np.empty(LOOK, dtype=np.int64)
+        ring_b = np.empty(LOOK, dtype=np.int64)
+        ahead = np.uint64(key)
+        for k in range(LOOK):
+            ring_a[k], ring_b[k] = decode(ahead, p_imp, inv_p, inv_q, N1, N2)
+            ahead += step
+        slot = 0
         while True:
             P *= 1.0 - uniform(base + GAM)
             if P < P_end:
@@ -87,32 +155,20 @@ def sweep_kernel():
                 P = 1.0
                 P_end = math.exp(S_fold - RT)
             ncand += 1
-            x = uniform(base + GAM * np.uint64(2))
-            r1 = uniform(base + GAM * np.uint64(3))
+            a = ring_a[slot]
+            b = ring_b[slot]
+            na, nb = decode(ahead, p_imp, inv_p, inv_q, N1, N2)
+            ring_a[slot] = na
+            ring_b[slot] = nb
+            prefetch(c, na)
+            prefetch(c, nb)
+            ahead += step
+            slot = (slot + 1) & (LOOK - 1)
             r2 = uniform(base + GAM * np.uint64(4))
             cb = base
             base += step
-            imp = x < p_imp
-            # decode exactly as engine.HCSSimulation._batch does
-            if imp:
-                a = int((x * inv_p) * N1)
-                if a > N1 - 1:
-                    a = N1 - 1
-                a += N2
-                b = int(r1 * N2)
-                if b > N2 - 1:
-                    b = N2 - 1
-                G = G12
-            else:
-                a = int(((x - p_imp) * inv_q) * N2)
-                if a > N2 - 1:
-                    a = N2 - 1
-                b = int(r1 * (N2 - 1))
-                if b > N2 - 1:
-                    b = N2 - 1
-                if b >= a:
-                    b += 1
-                G = G22
+            imp = a >= N2
+            G = G12 if imp else G22
             thr = r2 * G
             if not thr < c[a, 3] + c[b, 3]:
                 continue
@@ -171,3 +227,73 @@ def sweep_kernel():
     _COMPILE_S = time.perf_counter() - t0
     _KERNEL = sweep
     return sweep
+
+
+def end_sweep_kernel():
+    """Compiled end of a sweep: the same steps as the NumPy branch of HCSSimulation.sweep."""
+    global _END, _COMPILE_S
+    if _END is not None:
+        return _END
+    import time
+
+    import numba
+    import numpy as np
+
+    @numba.njit(cache=True, boundscheck=False)
+    def end_sweep(c, ell, tlast, T, N2, s2, mom):
+        N = c.shape[0]
+        for i in range(N2, N):
+            k = i - N2
+            dt = T - tlast[k]
+            ell[k, 0] += c[i, 0] * dt
+            ell[k, 1] += c[i, 1] * dt
+            ell[k, 2] += c[i, 2] * dt
+            tlast[k] = 0.0
+        u0 = 0.0
+        u1 = 0.0
+        u2 = 0.0
+        for i in range(N2):
+            u0 += c[i, 0]
+            u1 += c[i, 1]
+            u2 += c[i, 2]
+        u0 /= N2
+        u1 /= N2
+        u2 /= N2
+        E1 = 0.0
+        for i in range(N):
+            c[i, 0] -= u0
+            c[i, 1] -= u1
+            c[i, 2] -= u2
+            q = c[i, 0] * c[i, 0] + c[i, 1] * c[i, 1] + c[i, 2] * c[i, 2]
+            s2[i] = q
+            if i < N2:
+                E1 += q
+        lam2 = 1.5 * N2 / E1
+        lam = math.sqrt(lam2)
+        for k in range(8):
+            mom[k] = 0.0
+        for i in range(N):
+            c[i, 0] *= lam
+            c[i, 1] *= lam
+            c[i, 2] *= lam
+            q = s2[i] * lam2
+            s2[i] = q
+            c[i, 3] = math.sqrt(q)
+            o = 0 if i < N2 else 4
+            q2 = q * q
+            mom[o] += q
+            mom[o + 1] += q2
+            mom[o + 2] += q2 * q
+            if q > mom[o + 3]:
+                mom[o + 3] = q
+        for o, n in ((0, N2), (4, N - N2)):
+            mom[o] /= n
+            mom[o + 1] /= n
+            mom[o + 2] /= n
+        return E1
+
+    t0 = time.perf_counter()
+    end_sweep(np.arange(12.0).reshape(3, 4), np.zeros((1, 3)), np.zeros(1), 1.0, 2, np.zeros(3), np.zeros(8))
+    _COMPILE_S = (_COMPILE_S or 0.0) + time.perf_counter() - t0
+    _END = end_sweep
+    return end_sweep

@@ -125,6 +125,7 @@ class HCSSimulation:
         if self.engine == "numba":
             from . import _numba
             self._nb_sweep = _numba.sweep_kernel()
+            self._nb_end = _numba.end_sweep_kernel()
             self._counts = np.zeros(5, dtype=np.int64)
 
         # velocities and speeds side by side, one 32-byte row per particle: a candidate's
@@ -146,6 +147,7 @@ class HCSSimulation:
         self.tlast = np.zeros(N1)
         self.spd = self._c4[:, 3]                        # |c|, kept current at every collision
         self.spd[:] = np.sqrt(self._s2)
+        self._mom = _moments(self._s2, N2)               # for observe(), refreshed every sweep
         self.stamp = np.full(N2 + N1, -1, dtype=np.int64)
         self.serial = 0
         self.group = np.arange(N1) % self.n_groups
@@ -163,12 +165,9 @@ class HCSSimulation:
     def observe(self) -> dict:
         """Moments of the state at a sweep boundary; also sets the majorants for the next sweep."""
         N2 = self.N2
-        s2 = self._s2
-        sg, si = s2[:N2], s2[N2:]
-        m2g, m4g, m6g = sg.mean(), (sg * sg).mean(), (sg * sg * sg).mean()
-        m2i, m4i, m6i = si.mean(), (si * si).mean(), (si * si * si).mean()
-        M2 = math.sqrt(sg.max())
-        M1 = math.sqrt(si.max())
+        m2g, m4g, m6g, M2sq, m2i, m4i, m6i, M1sq = self._mom
+        M2 = math.sqrt(M2sq)
+        M1 = math.sqrt(M1sq)
         self.G22 = self.safety * 2.0 * M2
         self.G12 = self.safety * (M1 + M2)
         return {
@@ -189,7 +188,7 @@ class HCSSimulation:
         R12 = N1 * self.chi12 * math.pi * self.s2 * self.G12
         R = R22 + R12
         p_imp = R12 / R
-        E0 = float(self._s2[:N2].sum())
+        E0 = self._mom[0] * N2
         E = E0
         t = 0.0
         dtau = 0.0
@@ -226,20 +225,24 @@ class HCSSimulation:
                     t = T
                 if done:
                     break
-        # flush impurity positions to the sweep end, then change unit so that v0 = 1 again
-        self.ell += self.c[N2:] * (T - self.tlast)[:, None]
-        self.tlast[:] = 0.0
-        # Collisions conserve the gas momentum only to rounding, and the unit change below
+        # flush impurity positions to the sweep end, then change unit so that v0 = 1 again.
+        # Collisions conserve the gas momentum only to rounding, and the unit change
         # multiplies it by e^{ζ*Δτ/2} every sweep: left alone, rounding noise grows into a
         # bulk flow that swallows the fixed energy after ~35/ζ* units of τ (seen at α = 0.9,
         # τ ≈ 230: γ → μ, a2_imp → −0.4).  A Galilean shift of every velocity removes it.
-        self.c -= self.c[:N2].mean(axis=0)
-        s2 = np.einsum("ij,ij->i", self.c, self.c)
-        E1 = float(s2[:N2].sum())
-        lam2 = 1.5 * N2 / E1
-        self.c *= math.sqrt(lam2)
-        self._s2 = s2 * lam2
-        self.spd[:] = np.sqrt(self._s2)
+        if self.engine == "numba":
+            E1 = self._nb_end(self._c4, self.ell, self.tlast, T, N2, self._s2, self._mom)
+        else:
+            self.ell += self.c[N2:] * (T - self.tlast)[:, None]
+            self.tlast[:] = 0.0
+            self.c -= self.c[:N2].mean(axis=0)
+            s2 = np.einsum("ij,ij->i", self.c, self.c)
+            E1 = float(s2[:N2].sum())
+            lam2 = 1.5 * N2 / E1
+            self.c *= math.sqrt(lam2)
+            self._s2 = s2 * lam2
+            self.spd[:] = np.sqrt(self._s2)
+            self._mom = _moments(self._s2, N2)
         self.tau += dtau
         return dtau, math.log(E0 / E1)
 
@@ -358,6 +361,15 @@ class HCSSimulation:
             spd[Ak] = np.sqrt(np.einsum("ij,ij->i", na, na))
             self.n_ig += ii.size
         return out_idx, out_de
+
+
+def _moments(s2: np.ndarray, N2: int) -> np.ndarray:
+    """⟨c²⟩, ⟨c⁴⟩, ⟨c⁶⟩, max c² of the gas, then of the impurities (the numba path: _numba.py)."""
+    out = np.empty(8)
+    for k, x in ((0, s2[:N2]), (4, s2[N2:])):
+        x2 = x * x
+        out[k:k + 4] = x.mean(), x2.mean(), (x2 * x).mean(), x.max()
+    return out
 
 
 #: bin edges of the impurity speed histogram, in x = |c1|/√⟨c1²⟩ (scaled by its own temperature)
