@@ -1,4 +1,7 @@
-"""python -m dsmc: run the DSMC check at one point and print it beside the theory."""
+"""python -m dsmc: run the DSMC check at one point and print it beside the theory.
+
+Arguments in the package's order: --alpha, --mu, --omega (then options), as dsmc.run(alpha, mu, omega).
+"""
 from __future__ import annotations
 
 import argparse
@@ -10,11 +13,12 @@ from .runner import run
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m dsmc",
-        description="DSMC of impurities in a granular gas in the HCS: gamma, a2, zeta*, D* and "
-                    "D/D0[1] with standard errors over replicas, beside the theory.")
+        description="DSMC of impurities in a granular gas in the HCS: gamma, zeta*, Sonine a2, a3 "
+                    "(gas) and b2, b3 (impurities), D* and D/D0[1] with standard errors over "
+                    "replicas, beside the theory of the runtime package tracerdiff.")
+    p.add_argument("--alpha", type=float, required=True, help="impurity-gas restitution alpha12 (and alpha22 unless given)")
     p.add_argument("--mu", type=float, required=True, help="mass ratio m1/m2")
     p.add_argument("--omega", type=float, required=True, help="size ratio sigma1/sigma2")
-    p.add_argument("--alpha", type=float, required=True, help="impurity-gas restitution alpha12 (and alpha22 unless given)")
     p.add_argument("--alpha22", type=float, default=None, help="gas-gas restitution (default: --alpha)")
     p.add_argument("--phi", type=float, default=0.0, help="solid fraction for the Enskog chi factors (5.1)-(5.2)")
     p.add_argument("--gas", type=int, default=100_000, help="gas particles (default 100000)")
@@ -22,9 +26,15 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--replicas", type=int, default=5, help="independent replicas (default 5)")
     p.add_argument("--relax", type=float, default=None, help="relaxation, collisions per gas particle (default: automatic)")
     p.add_argument("--measure", type=float, default=None, help="measurement, collisions per gas particle (default: automatic)")
+    p.add_argument("--window", type=float, default=None, help="MSD window in tau (default: from the velocity relaxation time)")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--dt", type=float, default=0.1, help="sweep length in tau (recording interval; not a time step)")
-    p.add_argument("--workers", type=int, default=2, help="parallel processes (default 2)")
+    p.add_argument("--engine", default="auto", choices=("auto", "numpy", "numba"),
+                   help="auto: numba when installed (extra [fast]), else NumPy; same scheme and numbers")
+    p.add_argument("--workers", type=int, default=2, help="parallel processes (default 2; with --scheduler local: cluster workers)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS|local",
+                   help="run replicas on dask distributed: a scheduler address, or 'local' for a LocalCluster "
+                        "of --workers processes (extra [distributed])")
     p.add_argument("--dir", default="runs", help="run directory root (default ./runs)")
     p.add_argument("--json", metavar="OUT.json", default=None, help="write the flat result object")
     p.add_argument("--series", metavar="OUT.csv", default=None, help="write D(tau) (3.28b) for Fig. 3")
@@ -36,9 +46,10 @@ def main(argv=None) -> int:
     p = _parser()
     a = p.parse_args(argv)
     try:
-        res = run(a.mu, a.omega, a.alpha, alpha22=a.alpha22, phi=a.phi, gas=a.gas,
+        res = run(a.alpha, a.mu, a.omega, alpha22=a.alpha22, phi=a.phi, gas=a.gas,
                   impurities=a.impurities, replicas=a.replicas, relax=a.relax, measure=a.measure,
-                  seed=a.seed, dt=a.dt, workers=a.workers, dir=a.dir, progress=not a.quiet)
+                  window=a.window, seed=a.seed, dt=a.dt, engine=a.engine, workers=a.workers,
+                  scheduler=a.scheduler, dir=a.dir, progress=not a.quiet)
     except ValueError as exc:
         p.error(str(exc))          # exit code 2, message names the argument
     except KeyboardInterrupt:

@@ -391,8 +391,8 @@ def run_replica(cfg: dict, seed, progress=None) -> dict:
     progress: optional callable(fraction in [0, 1]).
     """
     rng = np.random.default_rng(seed)
-    t_wall = time.perf_counter()
     sim = HCSSimulation(cfg, rng)
+    t_wall = time.perf_counter()          # after the constructor: numba's compile time excluded
     N2, N1, G = sim.N2, sim.N1, sim.n_groups
     dt = float(cfg["dt"])
     relax_coll = float(cfg["relax"])

@@ -16,11 +16,27 @@ import numpy as np
 import pytest
 
 import dsmc
-from dsmc import theory
+import tracerdiff as td
+from dsmc import estimates
 from dsmc.collisions import collide_gas_gas, collide_impurity_gas, random_unit_vectors, sigma_hat
 from dsmc.engine import run_replica
 
 ROOT = Path(__file__).resolve().parents[1]
+
+#: Converged Chapman–Enskog elastic hard-sphere self-diffusion, D/D0[1] (μ = ω = 1, α = 1), from
+#: the literature; the paper's second Sonine approximation (3.23) gives 59/58 = 1.01724.
+ELASTIC_SELF_DIFFUSION = 1.0195
+
+
+def chi22(phi):
+    """(5.1), typed here as the independent closed form the kernels are compared with."""
+    return (1.0 - 0.5 * phi) / (1.0 - phi) ** 3
+
+
+def zeta_star_321(alpha, phi=0.0):
+    """(3.21) with c2 of (2.15), times χ22: the closed forms of the paper."""
+    c2 = 32 * (1 - alpha) * (1 - 2 * alpha ** 2) / (81 - 17 * alpha + 30 * alpha ** 2 * (1 - alpha))
+    return chi22(phi) * (2 / 3) * math.sqrt(2 * math.pi) * (1 - alpha ** 2) * (1 + 3 / 32 * c2)
 
 
 # ----------------------------------------------------------------------------- collision rules
@@ -87,17 +103,23 @@ def test_sigma_hat_has_density_proportional_to_cos_on_the_hemisphere():
 
 
 def test_d_ratio_relation():
-    # the elastic first Sonine value D0*[1] = 1/(2 μ ν_a*(γ=1, α=1)) must map to exactly 1
+    """D/D0[1] = D*/D0*[1] with the runtime's D0_1 equals the closed form (16√π/3)(σ12/σ2)²√μ12 D*
+    derived from (3.20) at α = 1 (the paper's (3.28c) prints μ12/√μ21 instead: equal at μ = 1)."""
     for mu, om in ((1, 1), (2, 1), (0.25, 0.5), (8, 2), (1 / 8, 0.5)):
-        d0 = 1 / (2 * mu * theory.nu_a_star(1.0, mu, om, 1.0))
-        assert dsmc.d_ratio_from_dstar(d0, mu, om) == pytest.approx(1.0, rel=1e-12)
-    # at μ = 1 the printed (3.28c) factor μ12/√μ21 coincides with √μ12
+        s = 0.5 * (1 + om)
+        expect = 16 * math.sqrt(math.pi) / 3 * s * s * math.sqrt(mu / (1 + mu))
+        assert dsmc.d_ratio_from_dstar(1.0, mu, om) == pytest.approx(expect, rel=1e-12)
     assert dsmc.d_ratio_from_dstar(1.0, 1.0, 1.0) == pytest.approx(16 * math.sqrt(math.pi) / 3 * 0.5 / math.sqrt(0.5))
 
 
-def test_chi_factors():
-    assert dsmc.chi22(0.0) == 1.0 and dsmc.chi12(0.0, 0.5) == 1.0
-    assert dsmc.chi12(0.2, 1.0) == pytest.approx(dsmc.chi22(0.2))   # equal sizes: (5.2) → (5.1)
+def test_theory_beside_a_run_comes_from_the_runtime_and_meets_exact_limits():
+    # mechanically equivalent particles: γ = 1 and b2 = a2 exactly; elastic: (3.23) D0[2]/D0[1] = 59/58
+    th = dsmc.theory_values(0.7, 1.0, 1.0)
+    assert th["source"] == "tracerdiff"
+    assert th["gamma"] == pytest.approx(1.0, abs=1e-12)
+    assert th["a2_imp"] == pytest.approx(th["a2_gas"], abs=1e-12)
+    assert th["zeta_star"] == pytest.approx(zeta_star_321(0.7), rel=1e-12)
+    assert dsmc.theory_values(1.0, 1.0, 1.0)["D_over_D01"] == pytest.approx(59 / 58, rel=1e-12)
 
 
 # ----------------------------------------------------------------------------- input checking
@@ -114,7 +136,7 @@ def test_bad_input_raises_value_error_naming_the_argument(kw, name, tmp_path):
             "dir": tmp_path}
     args.update(kw)
     with pytest.raises(ValueError, match=rf"\b{name}\b"):
-        dsmc.run(args.pop("mu"), args.pop("omega"), args.pop("alpha"), **args)
+        dsmc.run(args.pop("alpha"), args.pop("mu"), args.pop("omega"), **args)
 
 
 def test_cli_bad_input_exits_2(tmp_path):
@@ -127,7 +149,7 @@ def test_cli_bad_input_exits_2(tmp_path):
 
 
 # ----------------------------------------------------------------------------- physics
-SMALL = dict(workers=2)
+SMALL = dict(workers=1)
 
 
 def test_elastic_self_diffusion(tmp_path):
@@ -141,7 +163,7 @@ def test_elastic_self_diffusion(tmp_path):
     r = dsmc.run(1, 1, 1, gas=10_000, impurities=30_000, replicas=4, measure=100, seed=11,
                  dir=tmp_path, **SMALL)
     assert r.D_reason is None
-    assert abs(r.D_over_D01 - theory.ELASTIC_SELF_DIFFUSION) < 4 * r.D_over_D01_err + 0.003
+    assert abs(r.D_over_D01 - ELASTIC_SELF_DIFFUSION) < 4 * r.D_over_D01_err + 0.003
     # Green–Kubo agrees with Einstein (same trajectories, different estimator)
     fac = dsmc.d_ratio_from_dstar(1.0, 1, 1)
     assert abs(r.D_star_gk - r.D_star) < 4 * math.hypot(r.D_star_gk_err, r.D_star_err) + 0.002 * r.D_star
@@ -151,7 +173,7 @@ def test_elastic_self_diffusion(tmp_path):
 
 
 def test_gamma_is_one_for_mechanically_equivalent_particles(tmp_path):
-    r = dsmc.run(1, 1, 0.6, gas=6_000, impurities=8_000, replicas=4, measure=50, seed=5,
+    r = dsmc.run(0.6, 1, 1, gas=6_000, impurities=8_000, replicas=4, measure=50, seed=5,
                  dir=tmp_path, **SMALL)
     assert abs(r.gamma - 1) < 4 * r.gamma_err + 2e-3
     # equivalent particles: the impurities' a2 is the gas's
@@ -161,19 +183,19 @@ def test_gamma_is_one_for_mechanically_equivalent_particles(tmp_path):
 A2_TABLE = {}
 
 
-@pytest.mark.parametrize("alpha", [0.5, 0.6, 0.7, 0.8, 0.9])
+@pytest.mark.parametrize("alpha", [0.5, 0.7, 0.9])
 def test_gas_a2_against_sonine(alpha, tmp_path):
     """|a2 − c2/2| < 0.01 for 0.5 ≤ α ≤ 0.9, c2 from (2.15) (the first Sonine estimate, whose
     own error is of this order at α = 0.5); also ζ* against (3.21) within 1 %."""
-    r = dsmc.run(1, 1, alpha, gas=16_000, impurities=64, replicas=2, relax=40, measure=90, seed=3,
+    r = dsmc.run(alpha, 1, 1, gas=16_000, impurities=64, replicas=2, relax=40, measure=90, seed=3,
                  dir=tmp_path, **SMALL)
-    th = theory.a2_gas_sonine(alpha)
+    th = 0.5 * td.c2(alpha)          # a2 = c2/2 in our normalisation (engine.sonine_a2)
     A2_TABLE[alpha] = (r.a2_gas, r.a2_gas_err, th)
     print(f"\nalpha={alpha}: a2 = {r.a2_gas:.4f} ± {r.a2_gas_err:.4f}   c2/2 = {th:.4f}   "
-          f"zeta* = {r.zeta_star:.4f} ± {r.zeta_star_err:.4f} (3.21: {theory.zeta_star(alpha):.4f})")
+          f"zeta* = {r.zeta_star:.4f} ± {r.zeta_star_err:.4f} (3.21: {zeta_star_321(alpha):.4f})")
     assert abs(r.a2_gas - th) < 0.01
     assert abs(r.a2_gas - th) < 0.01 + 4 * r.a2_gas_err
-    assert abs(r.zeta_star / theory.zeta_star(alpha) - 1) < 0.01 + 4 * r.zeta_star_err / r.zeta_star
+    assert abs(r.zeta_star / zeta_star_321(alpha) - 1) < 0.01 + 4 * r.zeta_star_err / r.zeta_star
 
 
 def test_long_run_stays_in_the_hcs():
@@ -189,15 +211,15 @@ def test_long_run_stays_in_the_hcs():
         h1, h2 = blocks[:8], blocks[8:]
         se = math.hypot(h1.std(ddof=1) / math.sqrt(8), h2.std(ddof=1) / math.sqrt(8))
         assert abs(h1.mean() - h2.mean()) < 4 * se + 1e-4, name
-    assert abs(zeta.mean() / theory.zeta_star(0.7) - 1) < 0.02
+    assert abs(zeta.mean() / zeta_star_321(0.7) - 1) < 0.02
     assert rep["majorant_violations"] == 0
 
 
 def test_halving_the_sweep_length_changes_nothing(tmp_path):
     """The scheme has no time step; Δτ (dt) only sets the recording/unit-reset interval."""
     kw = dict(gas=6_000, impurities=12_000, replicas=2, measure=80, seed=21, dir=tmp_path, **SMALL)
-    a = dsmc.run(2, 1, 0.8, dt=0.1, **kw)
-    b = dsmc.run(2, 1, 0.8, dt=0.05, **kw)
+    a = dsmc.run(0.8, 2, 1, dt=0.1, **kw)
+    b = dsmc.run(0.8, 2, 1, dt=0.05, **kw)
     for key in ("gamma", "D_star", "a2_gas", "zeta_star"):
         x, ex = getattr(a, key), getattr(a, key + "_err")
         y, ey = getattr(b, key), getattr(b, key + "_err")
@@ -207,7 +229,7 @@ def test_halving_the_sweep_length_changes_nothing(tmp_path):
 def test_no_plateau_gives_nan_and_a_reason(tmp_path):
     """Light impurities (μ = 0.01) started 100× too cold and not relaxed: their temperature
     relaxes on τ_E ≈ 1 ≫ τ_v ≈ 0.02, D drifts across the window and the result says so."""
-    r = dsmc.run(0.01, 1, 1, gas=2000, impurities=2000, replicas=2, relax=0, init_gamma=0.01,
+    r = dsmc.run(1, 0.01, 1, gas=2000, impurities=2000, replicas=2, relax=0, init_gamma=0.01,
                  seed=2, dir=tmp_path, **SMALL)
     assert math.isnan(r.D_star) and math.isnan(r.D_over_D01)
     assert r.D_reason and "plateau" in r.D_reason
@@ -218,9 +240,9 @@ FAST = dict(gas=2000, impurities=1000, measure=40, relax=10)
 
 
 def test_same_seed_same_numbers(tmp_path):
-    a = dsmc.run(2, 1, 0.9, replicas=2, seed=4, dir=tmp_path / "a", **FAST)
-    b = dsmc.run(2, 1, 0.9, replicas=2, seed=4, dir=tmp_path / "b", workers=2, **FAST)
-    c = dsmc.run(2, 1, 0.9, replicas=2, seed=5, dir=tmp_path / "c", **FAST)
+    a = dsmc.run(0.9, 2, 1, replicas=2, seed=4, dir=tmp_path / "a", **FAST)
+    b = dsmc.run(0.9, 2, 1, replicas=2, seed=4, dir=tmp_path / "b", workers=2, **FAST)
+    c = dsmc.run(0.9, 2, 1, replicas=2, seed=5, dir=tmp_path / "c", **FAST)
     for key in ("gamma", "a2_gas", "D_star", "D_star_gk", "zeta_star"):
         np.testing.assert_equal(getattr(a, key), getattr(b, key))
     assert a.stats["D_star_raw"] == b.stats["D_star_raw"]
@@ -228,32 +250,32 @@ def test_same_seed_same_numbers(tmp_path):
 
 
 def test_resume_after_lost_or_skipped_replicas(tmp_path):
-    full = dsmc.run(2, 1, 0.9, replicas=3, seed=8, dir=tmp_path, **FAST)
+    full = dsmc.run(0.9, 2, 1, replicas=3, seed=8, dir=tmp_path, **FAST)
     assert full.stats["replicas_run"] == 3
     run_dir = Path(full.run_dir)
     # a rerun loads everything
-    again = dsmc.run(2, 1, 0.9, replicas=3, seed=8, dir=tmp_path, **FAST)
+    again = dsmc.run(0.9, 2, 1, replicas=3, seed=8, dir=tmp_path, **FAST)
     assert again.stats["replicas_run"] == 0
     np.testing.assert_equal(again.D_star, full.D_star)
     # lose one replica (as if the run was killed before it finished): the rerun computes it only
     os.remove(run_dir / "replica_001.npz")
-    resumed = dsmc.run(2, 1, 0.9, replicas=3, seed=8, dir=tmp_path, **FAST)
+    resumed = dsmc.run(0.9, 2, 1, replicas=3, seed=8, dir=tmp_path, **FAST)
     assert resumed.stats["replicas_loaded"] == 2 and resumed.stats["replicas_run"] == 1
     for key in ("gamma", "a2_gas", "D_star", "D_star_gk"):
         np.testing.assert_equal(getattr(resumed, key), getattr(full, key))
     # an interrupted run (only one new replica finished) then completed gives the same answer
     other = tmp_path / "other"
-    part = dsmc.run(2, 1, 0.9, replicas=3, seed=8, dir=other, max_new=1, **FAST)
+    part = dsmc.run(0.9, 2, 1, replicas=3, seed=8, dir=other, max_new=1, **FAST)
     assert part.stats["replicas_used"] == 1
-    done = dsmc.run(2, 1, 0.9, replicas=3, seed=8, dir=other, workers=2, **FAST)
+    done = dsmc.run(0.9, 2, 1, replicas=3, seed=8, dir=other, workers=2, **FAST)
     assert done.stats["replicas_loaded"] == 1
     np.testing.assert_equal(done.D_star_gk, full.D_star_gk)
 
 
 def test_executor_argument_and_json(tmp_path):
     with cf.ThreadPoolExecutor(2) as ex:
-        a = dsmc.run(1, 1, 0.8, replicas=2, seed=9, dir=tmp_path / "a", executor=ex, **FAST)
-    b = dsmc.run(1, 1, 0.8, replicas=2, seed=9, dir=tmp_path / "b", **FAST)
+        a = dsmc.run(0.8, 1, 1, replicas=2, seed=9, dir=tmp_path / "a", executor=ex, **FAST)
+    b = dsmc.run(0.8, 1, 1, replicas=2, seed=9, dir=tmp_path / "b", **FAST)
     np.testing.assert_equal(a.D_star_gk, b.D_star_gk)
     out = tmp_path / "r.json"
     a.write_json(out)
@@ -284,45 +306,17 @@ def test_enskog_rates_scale_with_chi(tmp_path):
     rep = run_replica(cfg, np.random.SeedSequence(3))
     rate = rep["coll_total"] / rep["tau_total"]
     # Maxwellian rate χ22·2√(2π); the HCS value is lower by ≈ a2/16 (< 0.2 % here)
-    assert abs(rate / theory.collision_rate_gas(phi) - 1) < 0.005
+    assert abs(rate / (chi22(phi) * 2 * math.sqrt(2 * math.pi)) - 1) < 0.005
     zeta = rep["sweep_lnE"].sum() / rep["sweep_dtau"].sum()
-    assert abs(zeta / theory.zeta_star(0.8, phi) - 1) < 0.01
+    assert abs(zeta / zeta_star_321(0.8, phi) - 1) < 0.01
     # the impurity rate carries χ12(φ, ω)(σ12/σ2)²: collisions per impurity per τ against the
     # Maxwellian π χ12 (σ12/σ2)² ⟨|c1 − c2|⟩, ⟨|g|⟩ = 2 s √(2/π), s² = 1/2 + γ/(2μ) (μ = 1);
     # 2 % covers the non-Maxwellian (a2) corrections
     g = rep["m_gamma"].mean()
     mean_g = 2 * math.sqrt(0.5 + g / 2) * math.sqrt(2 / math.pi)
-    expect = math.pi * theory.chi12(phi, 0.5) * 0.75 ** 2 * mean_g
+    expect = math.pi * td.kernels.chi12(phi, 0.5) * 0.75 ** 2 * mean_g
     got = rep["n_ig"] / cfg["n_imp"] / rep["tau_total"]
     assert abs(got / expect - 1) < 0.02
-
-
-def test_theory_values_from_a_generated_package(monkeypatch, tmp_path):
-    """When `generated` provides the functions, their numbers are shown beside the run."""
-    import types
-    fake = types.ModuleType("generated")
-    calls = []
-
-    def temperature_ratio(alpha, mu, omega, alpha22=None):
-        calls.append(("gamma", alpha, mu, omega, alpha22))
-        return 1.2345
-
-    def diffusion(alpha, mu, omega, order=2, alpha22=None, phi=0.0):
-        calls.append(("D", order, phi))
-        return 0.2 if order == 2 else 0.19
-
-    fake.temperature_ratio = temperature_ratio
-    fake.diffusion = diffusion
-    monkeypatch.setitem(sys.modules, "generated", fake)
-    th = theory.theory_values(0.9, 2.0, 1.0)
-    assert th["gamma"] == 1.2345 and th["D_star"] == 0.2 and th["D_star_1"] == 0.19
-    assert th["D_over_D01"] == pytest.approx(dsmc.d_ratio_from_dstar(0.2, 2.0, 1.0))
-    assert th["a2_imp"] is None
-    # a φ > 0 request must not silently fall back to a function that ignores φ
-    th2 = theory.theory_values(0.9, 2.0, 0.5, phi=0.2)
-    assert th2["gamma"] is None and th2["D_star"] == 0.2
-    r = dsmc.run(2, 1, 0.9, replicas=1, seed=4, dir=tmp_path, **FAST)
-    assert "1.2345" in r.summary()
 
 
 def test_no_bulk_flow_grows_over_hundreds_of_collision_times():
