@@ -116,16 +116,25 @@ NORMAL = [
 #: statistics, the gas is only the bath), long windows for the MSD slope at long lags.
 TRANSITION = [
     Point(f"transition_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 2000 + i, kind="transition",
-          gas=20_000, impurities=10_000, replicas=2, dt=0.5, tau_total=2 * 400.0, relax_tau=150.0,
+          gas=10_000, impurities=5_000, replicas=2, dt=0.5, tau_total=2 * 400.0, relax_tau=150.0,
           window=400.0)
     for i, (a, m) in enumerate([(0.9, 20), (0.9, 25), (0.9, 30), (0.9, 35), (0.9, 40),
                                 (0.7, 6), (0.7, 8), (0.7, 10), (0.7, 12), (0.7, 15)])
 ]
 
-#: run order: the cheap normal points, then the transition set, then the three costly heavy points
+#: Run order: value per cost on one shared core — one point of each kind first, then the rest
+#: of the cheap ones, the transition set, and the costly heavy points last.
+_FIRST = ("light_mu0.125_om0.5_a0.9", "light_mu0.125_om0.5_a0.7", "equal_mu1_om1_a0.9",
+          "heavy_mu4_om1_a0.9", "transition_mu30_om1_a0.9", "equal_mu1_om1_a0.5",
+          "transition_mu10_om1_a0.7", "light_mu0.25_om2_a0.7", "transition_mu40_om1_a0.9",
+          "transition_mu20_om1_a0.9", "light_mu0.25_om0.5_a0.9")
 _COSTLY = ("heavy_mu8_om2_a0.5", "heavy_mu4_om0.5_a0.7", "heavy_mu15_om1_a0.9")
-POINTS = ([p for p in NORMAL if p.name not in _COSTLY] + TRANSITION
-          + [p for p in NORMAL if p.name in _COSTLY])
+_BY_NAME = {p.name: p for p in NORMAL + TRANSITION}
+POINTS = ([_BY_NAME[n] for n in _FIRST]
+          + [p for p in NORMAL if p.name not in _FIRST + _COSTLY]
+          + [p for p in TRANSITION if p.name not in _FIRST]
+          + [_BY_NAME[n] for n in _COSTLY])
+assert len(POINTS) == len(_BY_NAME)
 
 
 def _seeds(point: Point) -> dict:
