@@ -387,7 +387,7 @@ def cmd_speed(a):
                 n1 = max(8, n2 // 2)
                 seed = seed_for(f"bench_sonine_{tag}_N2_{n2}")
                 t0 = time.perf_counter()
-                r = dsmc.run(mu, om, alpha, gas=n2, impurities=n1, replicas=a.dsmc_replicas, seed=seed,
+                r = dsmc.run(alpha=alpha, mu=mu, omega=om, gas=n2, impurities=n1, replicas=a.dsmc_replicas, seed=seed,
                              workers=1, dir=scratch)
                 wall = time.perf_counter() - t0
                 t_dsmc_total += wall

@@ -33,6 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
+from dsmc.estimates import DILUTE_COLLISION_RATE
+
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 import tracerdiff as td  # noqa: E402
@@ -41,7 +43,7 @@ from . import campaign  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "docs" / "figures"
-COLL_PER_TAU = 2.0 * math.sqrt(2.0 * math.pi)   # gas collisions per particle per unit τ (dilute)
+COLL_PER_TAU = DILUTE_COLLISION_RATE   # gas collisions per particle per unit τ (dilute Maxwellian)
 D01_NOTE = "D0[1]: derived (√(m1m2) form; printed (3.22) has m1)"
 FIELDS = ["series", "kind", "mu", "omega", "alpha", "phi", "x", "y", "y_err"]
 

@@ -27,13 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
+from dsmc.estimates import DILUTE_COLLISION_RATE
+
 import tracerdiff as td
 
 from . import campaign
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
-COLL_PER_TAU = 2.0 * math.sqrt(2.0 * math.pi)
+COLL_PER_TAU = DILUTE_COLLISION_RATE   # gas collisions per particle per unit τ (dilute Maxwellian)
 
 
 # ------------------------------------------------------------------------------ helpers
