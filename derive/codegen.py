@@ -306,7 +306,7 @@ def render_index(ks) -> str:
             + '"""Emitted NumPy kernels and tables of the tracer-diffusion derivation (NumPy only).\n\n'
             'Only what `python -m derive` writes lives here; the hand-written API over these kernels\n'
             '(γ solve, N×N solve, statuses, input checks) is the package `tracerdiff`.\n"""\n'
-            "from . import _kernels, _sonine_tables\n"
+            "from . import _hcs_tables, _kernels, _sonine_tables\n"
             "from ._kernels import (\n"
             + "".join(f"    {n},\n" for n in names) + ")\n\n"
             "__all__ = [\n" + "".join(f"    {n!r},\n" for n in names) + "]\n")
@@ -316,7 +316,7 @@ def render_all(check_rows) -> dict:
     """File name -> content of everything under generated/."""
     ks = kernels()
     files = {"_kernels.py": render_kernels(ks), "_sonine_tables.py": render_sonine_tables(),
-             "__init__.py": render_index(ks)}
+             "_hcs_tables.py": render_hcs_tables(), "__init__.py": render_index(ks)}
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 
@@ -354,5 +354,53 @@ def render_sonine_tables(n_max=None) -> str:
                 coeffs = ", ".join(f(d.get(p, 0)) for p in range(max(d) + 1))
                 out.append(f"        ({r}, {k}, ({coeffs},)),\n")
             out.append("    ),\n")
+    out.append("}\n")
+    return "".join(out)
+
+
+def render_hcs_tables(order=None) -> str:
+    """generated/_hcs_tables.py: the HCS moment tables of derive/hcs_sonine.py to Sonine
+    order HCS_MAX (rounded once, from exact rationals, to the nearest double)."""
+    from . import hcs_sonine as H
+    order = H.HCS_MAX if order is None else order
+    f = lambda c: repr(float(c))
+    idx = [0] + list(range(2, order + 1))
+    out = [BANNER.format(source="derive/codegen.py (render_hcs_tables) and derive/hcs_sonine.py"),
+           '"""HCS Sonine moment tables to order HCS_MAX, exact coefficients (see derive/hcs_sonine.py).\n\n'
+           "Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)], Φ1 ∝ e^{-θc²}[1 + Σ b_k S_k(θc²)], S_k = L_k^(1/2);\n"
+           "π^-3 I[x^p] = Σ_ij b_i a_j T_p[i, j] (x = θc² for the impurity, c² for the gas).\n"
+           "MOMENT[p][k] = <x^p S_k(x)> over the Maxwellian speed weight x^(1/2) e^-x / Γ(3/2).\n"
+           "GAS[(p, i, j)] = (g_0, g_1, ...): T_p[i, j] at θ = 1 is 4√(2π) Σ_l g_l a^l, a = (1+α22)/2.\n"
+           "IMPURITY[(p, i)] = (A, B, ((j, l, (c_0, c_1, ...)), ...)): T_p[i, j] =\n"
+           "    4√π τ^(A+1/2) (1−τ)^B Σ_{l,k} c_k τ^k a^l,  τ = θ/(1+θ), a = μ21(1+α12).\n"
+           "Gas: p ζ* <x^p> + π^-3 I22[x^p] = 0 (p = 2..K), ζ* = −(2/3) π^-3 I22[x];\n"
+           "impurity: p ζ*/(χ12 (σ12/σ2)²) <x^p> + π^-3 I12[x^p] = 0 (p = 2..M), ζ1 = −(2/3) π^-3 I12[x].\n"
+           '"""\n',
+           f"HCS_MAX = {order}\n"]
+    out.append("MOMENT = [\n" + "".join(
+        "    [" + ", ".join(f(H.weight_moment(p, k)) for k in range(order + 1)) + "],\n"
+        for p in range(order + 1)) + "]\n")
+    out.append("GAS = {\n")
+    for p in range(1, order + 1):
+        for i in idx:
+            for j in idx:
+                g = H.gas_table(p, i, j)
+                coeffs = ", ".join(f(g.get(l, 0)) for l in range(max(g) + 1)) if g else ""
+                out.append(f"    ({p}, {i}, {j}): ({coeffs}{',' if g else ''}),\n")
+    out.append("}\n")
+    out.append("IMPURITY = {\n")
+    for p in range(1, order + 1):
+        for i in idx:
+            A, B, rows = H.impurity_row(p, i, order)
+            out.append(f"    ({p}, {i}): ({A}, {B}, (\n")
+            for j in sorted(rows):
+                by_l = {}
+                for (k, l), c in rows[j].items():
+                    by_l.setdefault(l, {})[k] = c
+                for l in sorted(by_l):
+                    d = by_l[l]
+                    coeffs = ", ".join(f(d.get(k, 0)) for k in range(max(d) + 1))
+                    out.append(f"        ({j}, {l}, ({coeffs},)),\n")
+            out.append("    )),\n")
     out.append("}\n")
     return "".join(out)

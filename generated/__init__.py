@@ -4,7 +4,7 @@
 Only what `python -m derive` writes lives here; the hand-written API over these kernels
 (γ solve, N×N solve, statuses, input checks) is the package `tracerdiff`.
 """
-from . import _kernels, _sonine_tables
+from . import _hcs_tables, _kernels, _sonine_tables
 from ._kernels import (
     c2_hcs,
     zeta_star_dilute,

@@ -9,7 +9,7 @@ import numpy as np
 
 from generated import _kernels as kernels
 
-from ._inputs import _inputs, _out, _packing, _restitution
+from ._inputs import _inputs, _out, _packing, _positive, _restitution
 from .status import NO_ROOT, NOT_CONVERGED, OK, POLE, Result
 
 _EPS = np.finfo(float).eps
@@ -142,8 +142,12 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     return theta, status
 
 
-def _hcs(al, mu_, om, al22, ph, sonine, equipartition):
-    """γ, θ, c1, c2, ζ* (with χ22) and the flags of the impurity HCS."""
+def _hcs(al, mu_, om, al22, ph, sonine, equipartition, hcs_order=1, hcs_rtol=1e-4):
+    """γ, θ, c1, c2, ζ* (with χ22) and the flags of the impurity HCS.
+
+    hcs_order=1: the paper's first Sonine approximation (this path, unchanged).  hcs_order=M
+    or "auto": the Sonine order-M HCS of tracerdiff/hcs_sonine.py, started from this path's θ;
+    c1 = 2 b2 and c2 = 2 a2 then, and pack["hcs"] holds every coefficient."""
     shape = al.shape
     al, mu_, om, al22, ph = (np.ravel(x) for x in (al, mu_, om, al22, ph))
     s12 = (1.0 + om) / 2.0
@@ -156,22 +160,66 @@ def _hcs(al, mu_, om, al22, ph, sonine, equipartition):
         target = zeta / (chi12 * s12**2)
         theta, status = _solve_theta(mu_, al, c2, target, sonine)
     c1 = kernels.c1_hcs(theta, mu_, al, c2) if sonine else np.zeros_like(theta)
-    gamma = mu_ / theta
     pack = dict(mu=mu_, s12=s12, alpha=al, chi12=chi12)
+    if hcs_order != 1 and not equipartition:
+        theta, c1, c2, zeta, status, pack["hcs"] = _hcs_higher(al, mu_, al22, ph, chi12, s12, target,
+                                                               theta, hcs_order, hcs_rtol)
+    elif hcs_order != 1:
+        raise ValueError("hcs_order: equipartition=True imposes gamma = 1; use hcs_order=1 with it")
+    gamma = mu_ / theta
     return shape, gamma, theta, c1, c2, zeta, status, pack
 
 
-def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True,
-                      full_output=False):
-    """γ = T1/T from ζ1 = ζ2 (c11) with c1 of (c10) and c2 of (2.15).
+def _hcs_higher(al, mu_, al22, ph, chi12, s12, target1, theta1, order, rtol):
+    """The Sonine order-M HCS (tracerdiff/hcs_sonine.py) from the first-Sonine root theta1
+    (the Gaussian root where the first Sonine approximation has none)."""
+    from . import hcs_sonine
+    chi22 = kernels.chi22(ph)
+    start = np.where(np.isfinite(theta1), theta1, _theta_guess(mu_, al, target1))
 
-    NaN with status NO_ROOT / POLE / NOT_CONVERGED where no physical root exists.
+    def target_of(zeta_dilute, k):
+        z = chi22[k] * zeta_dilute
+        return z / (chi12[k] * s12[k] ** 2), z
+    theta, zeta, a, b, status, used = hcs_sonine.solve(al, mu_, al22, target_of, start, order, rtol)
+    return theta, 2.0 * b[:, 2], 2.0 * a[:, 2], zeta, status, dict(a=a, b=b, order=used)
+
+
+def _hcs_order(hcs_order, sonine):
+    """Validate hcs_order: 1, 2 … HCS_MAX or "auto" (ValueError naming the maximum)."""
+    from .hcs_sonine import HCS_MAX
+    msg = f"hcs_order must be 1 … {HCS_MAX} (the highest Sonine order emitted) or 'auto', got {hcs_order!r}"
+    if isinstance(hcs_order, str):
+        if hcs_order != "auto":
+            raise ValueError(msg)
+    elif isinstance(hcs_order, (bool, np.bool_)) or not isinstance(hcs_order, (int, np.integer)) \
+            or not 1 <= hcs_order <= HCS_MAX:
+        raise ValueError(msg)
+    if hcs_order != 1 and not sonine:
+        raise ValueError("hcs_order: sonine_corrections=False sets c1 = c2 = 0 (Gaussian HCS); "
+                         "use hcs_order=1 with it")
+    return hcs_order if isinstance(hcs_order, str) else int(hcs_order)
+
+
+def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True,
+                      full_output=False, hcs_order=1, hcs_rtol=1e-4):
+    """γ = T1/T from ζ1 = ζ2 (c11) with c1 of (c10) and c2 of (2.15) (hcs_order=1), or from the
+    Sonine order-M HCS (hcs_order=M ≤ HCS_MAX, tracerdiff/hcs_sonine.py), or the smallest M whose
+    γ changes by ≤ hcs_rtol from M − 1 (hcs_order="auto").
+
+    NaN with status NO_ROOT / POLE / NOT_CONVERGED (and HCS_* for hcs_order > 1) where no
+    physical root exists.  full_output: a Result with .gas_sonine (a_k) and
+    .impurity_sonine (b_k), index k = 0 … HCS_MAX (a_0 = 1, a_1 = 0), and .hcs_order.
     """
+    hcs_order = _hcs_order(hcs_order, sonine_corrections)
+    hcs_rtol = _positive("hcs_rtol", hcs_rtol)[()]
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
-    shape, gamma, theta, c1, c2, zeta, status, _ = _hcs(al, mu_, om, al22, ph, sonine_corrections, False)
+    shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph, sonine_corrections, False,
+                                                          hcs_order, hcs_rtol)
     if not full_output:
         return _out(gamma.reshape(shape), scalar)
-    return _result(shape, scalar, gamma, status, gamma, c1, c2, zeta)
+    res = _result(shape, scalar, gamma, status, gamma, c1, c2, zeta)
+    _attach_sonine(res, shape, scalar, pack, c1, c2)
+    return res
 
 
 def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
@@ -179,20 +227,55 @@ def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
     return Result(r(value), r(status), r(gamma), r(c1), r(c2), r(zeta))
 
 
+def _attach_sonine(res, shape, scalar, pack, c1, c2):
+    """Every HCS Sonine coefficient on the Result: a_k, b_k (k = 0 … HCS_MAX) and the order."""
+    from .hcs_sonine import HCS_MAX
+    if "hcs" in pack:
+        a, b, used = pack["hcs"]["a"], pack["hcs"]["b"], pack["hcs"]["order"]
+    else:                                   # first Sonine: a2 = c2/2, b2 = c1/2 (linear)
+        n = np.size(c1)
+        a, b = np.zeros((n, HCS_MAX + 1)), np.zeros((n, HCS_MAX + 1))
+        a[:, 0] = b[:, 0] = 1.0
+        a[:, 2], b[:, 2] = np.ravel(c2) / 2.0, np.ravel(c1) / 2.0
+        used = np.ones(n, dtype=np.int16)
+    res.gas_sonine = a.reshape(tuple(shape) + (HCS_MAX + 1,))
+    res.impurity_sonine = b.reshape(tuple(shape) + (HCS_MAX + 1,))
+    res.hcs_order = _out(used.reshape(shape), scalar)
 
-def c2(alpha22):
-    """c2(α22) of (2.15)."""
-    return kernels.c2_hcs(_restitution("alpha22", alpha22))[()]
+
+def _gas_order(alpha22, hcs_order):
+    """(c2 = 2 a2, ζ* dilute) of the Sonine order-M gas HCS; NaN where it has no solution."""
+    from . import hcs_sonine
+    a = np.asarray(alpha22, dtype=float)
+    if hcs_order == "auto":
+        raise ValueError("hcs_order: the gas alone has no 'auto' order here (it needs gamma's "
+                         "convergence); use temperature_ratio(..., hcs_order='auto', full_output=True)")
+    coef, zd, status = hcs_sonine.gas(a, hcs_order)
+    return (2.0 * coef[:, 1]).reshape(a.shape), zd.reshape(a.shape)
 
 
-def zeta_star(alpha22, *, phi=0.0, sonine_corrections=True):
-    """ζ* = ζ/ν0 of (3.21), times χ22 of (5.1) for phi > 0."""
+def c2(alpha22, *, hcs_order=1):
+    """c2(α22) of (2.15) (hcs_order=1), or 2 a2 of the Sonine order-M gas HCS (hcs_order=M)."""
+    hcs_order = _hcs_order(hcs_order, True)
     a = _restitution("alpha22", alpha22)
-    c2_, z = _gas(np.asarray(a, dtype=float), _packing(phi), sonine_corrections)
-    return z[()]
+    if hcs_order == 1:
+        return kernels.c2_hcs(a)[()]
+    return _gas_order(a, hcs_order)[0][()]
 
 
-def c1(alpha, mu, omega, *, alpha22=None, phi=0.0):
-    """c1 of (c10) at the HCS temperature ratio."""
-    return temperature_ratio(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True).c1
+def zeta_star(alpha22, *, phi=0.0, sonine_corrections=True, hcs_order=1):
+    """ζ* = ζ/ν0 of (3.21), times χ22 of (5.1) for phi > 0; hcs_order=M: with the order-M gas."""
+    hcs_order = _hcs_order(hcs_order, sonine_corrections)
+    a = _restitution("alpha22", alpha22)
+    ph = _packing(phi)
+    if hcs_order == 1:
+        c2_, z = _gas(np.asarray(a, dtype=float), ph, sonine_corrections)
+        return z[()]
+    a, ph = np.broadcast_arrays(a, ph)
+    return (kernels.chi22(ph) * _gas_order(a, hcs_order)[1])[()]
 
+
+def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=1, hcs_rtol=1e-4):
+    """c1 of (c10) at the HCS temperature ratio (hcs_order=1), or 2 b2 at Sonine order M."""
+    return temperature_ratio(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True,
+                             hcs_order=hcs_order, hcs_rtol=hcs_rtol).c1

@@ -18,6 +18,10 @@ D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
 SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
 SERIES_DIVERGING = 9   # the Sonine corrections grow again with N: D[N] no longer approximates D
+HCS_NOT_CONVERGED = 10    # hcs_order > 1: the Newton solve of the HCS moment equations did not converge
+HCS_NO_SOLUTION = 11      # hcs_order > 1: the HCS moment equations have no physical solution at this order
+HCS_SERIES_DIVERGING = 12     # hcs_order="auto": the changes of γ grow with the Sonine order (asymptotic)
+HCS_SERIES_NOT_CONVERGED = 13  # hcs_order="auto": γ still changes by more than rtol at HCS_MAX
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
@@ -32,6 +36,14 @@ REASONS = {
     SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
                       "dissipation): D[N] is not an approximation of D at this order",
+    HCS_NOT_CONVERGED: "the Newton solve of the HCS Sonine moment equations (gas or impurity, hcs_order > 1) "
+                       "did not converge",
+    HCS_NO_SOLUTION: "the HCS Sonine moment equations at this hcs_order have no physical solution "
+                     "(singular system, or no root of the cooling condition near the first-Sonine one)",
+    HCS_SERIES_DIVERGING: "hcs_order='auto': the change of gamma grows with the Sonine order (asymptotic "
+                          "HCS expansion: strong dissipation, or a heavy impurity beyond the Santos-Dufty "
+                          "point mu_c + 1 = (1+alpha12)(1+omega)^2/(sqrt(2)(1-alpha22^2)))",
+    HCS_SERIES_NOT_CONVERGED: "hcs_order='auto': gamma still changes by more than rtol at HCS_MAX",
 }
 
 
@@ -42,7 +54,8 @@ class Result:
     For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
     `rounding` the estimated relative float64 rounding error of D, `correction` the size of
     the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
-    a fixed order N does not promise convergence — "auto" does (None otherwise)."""
+    a fixed order N does not promise convergence — "auto" does (None otherwise).
+    Every HCS coefficient: `gas_sonine`, `impurity_sonine` (S_k = L_k^{(1/2)}), `hcs_order`."""
     value: np.ndarray
     status: np.ndarray
     gamma: np.ndarray
@@ -52,6 +65,9 @@ class Result:
     order: object = None
     rounding: object = None
     correction: object = None
+    gas_sonine: object = None        # a_k, k = 0 … HCS_MAX (last axis): Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)]
+    impurity_sonine: object = None   # b_k likewise (Φ1 in θc²); c2 = 2 a2, c1 = 2 b2
+    hcs_order: object = None         # the HCS Sonine order used per element (1: first Sonine)
 
     @property
     def reasons(self):

@@ -1,0 +1,221 @@
+"""Step 2b — the homogeneous cooling state beyond the first Sonine approximation (issue 11).
+
+Gas and impurity distributions to Sonine order K and M,
+
+    Φ2(c) = π^{-3/2} e^{-c²} [1 + Σ_{k=2}^{K} a_k S_k(c²)],              c = v/v0,
+    Φ1(c) = π^{-3/2} θ^{3/2} e^{-θc²} [1 + Σ_{k=2}^{M} b_k S_k(θ c²)],   θ c² = m1 v²/(2T1),
+
+S_k = L_k^{(1/2)} (the Sonine polynomials of the speed distribution; a_1 = b_1 = 0 by the
+definition of the temperatures).  With this normalization the paper's cumulants are
+c2 = 2 a2 of (2.14) and c1 = 2 b2 of (2.18): c_i/4 (x² − 5x + 15/4) = (c_i/2) L_2^{(1/2)}(x).
+
+The moment equations.  Multiplying the scaled HCS equations (2.13), (2.16),
+(ζ2/2) ∂_v·(v f_i) = J_i, by x^p (x = m_i v²/(2T_i)) and integrating by parts gives
+
+    p ζ* ⟨x^p⟩_2 + π^{-3} I22[x^p] = 0,                 (gas, p = 2 … K; χ22 cancels)
+    p ζ*/(χ12 (σ12/σ2)²) ⟨x^p⟩_1 + π^{-3} I12[x^p] = 0, (impurity, p = 2 … M)
+
+with I the collision moment (b7) in reduced velocities, ζ* = −(2/3) π^{-3} I22[x] (2.12bis)
+and ζ1/(n2 σ12² v0) = −(2/3) π^{-3} I12[x] (the p = 1 rows; (c1) with ψ = θ v²).  The
+impurity equations use the gas cooling rate ζ2, so for a given gas they are linear in the
+b_k at fixed θ; the cooling condition ζ1 = ζ2 (c11) then fixes θ.  Nothing is linearized:
+both collision moments are bilinear in the coefficients,
+
+    π^{-3} I[x^p] = Σ_{i, j} b_i a_j T_p[i, j](θ, a)      (b_0 = a_0 = 1),
+
+and T_p[i, j] is derived here exactly for every p, i, j; the gas uses the same tables at
+θ = 1 (equal masses) and a = (1 + α22)/2.
+
+The engine is specialised the way derive/galerkin.py is: σ̂ = ẑ by rotational invariance,
+and then the Gaussians are separable in the transverse components, which enter only through
+t1 = θ(v_x² + v_y²) and t2 = w_x² + w_y² (both averaged to factorials: neither the
+collision rule nor σ̂·g touches them), leaving polynomials in z1 = v_z and x = g_z with the
+weight exp(−θ z1² − (z1 − x)²) on x > 0 (`galerkin._axial_moment`).  The general engine
+derive/collision.py is the reference (tests compare the low entries exactly), and the tables
+are compared with an independent product quadrature in tests/test_hcs_sonine.py.
+"""
+from __future__ import annotations
+
+from fractions import Fraction
+from functools import lru_cache
+import math
+
+from sympy.polys.domains import QQ, ZZ
+from sympy.polys.rings import ring
+
+from .galerkin import _axial_moment, sonine_coefficients
+
+# Highest Sonine order emitted (gas a_2 … a_K and impurity b_2 … b_M, K, M ≤ HCS_MAX).
+HCS_MAX = 5
+
+# Ring: impurity transverse t1, gas transverse t2, axial z1, relative x = g_z, θ and a.
+_R, _t1, _t2, _z, _x, _th, _a = ring("t1 t2 z x theta a", ZZ)
+_Rax = ring("z x theta a", ZZ)[0]
+_Rza, _ztau, _za = ring("tau a", ZZ)
+
+
+def speed_sonine(k):
+    """Coefficients of S_k = L_k^{(1/2)}, exact (Σ_l c_l x^l)."""
+    return sonine_coefficients(k, order=QQ(1, 2))
+
+
+@lru_cache(maxsize=None)
+def _integer_speed_sonine(k):
+    """(d_k, d_k × coefficients of L_k^{(1/2)}): d_k = 2^k k! clears every denominator."""
+    d = 2**k * math.factorial(k)
+    cs = [c * d for c in speed_sonine(k)]
+    assert all(c.denominator == 1 for c in cs)
+    return d, [int(c.numerator) for c in cs]
+
+
+def _poly_in(coeffs, arg):
+    out = _R.zero
+    for c in reversed(coeffs):
+        out = out * arg + c
+    return out
+
+
+def _average_out(p, var):
+    """var^k → k! (∫_0^∞ e^{-t} t^k dt): the transverse Gaussian average of generator `var`."""
+    out = {}
+    for m, c in p.terms():
+        k = m[var]
+        key = m[:var] + (0,) + m[var + 1:]
+        out[key] = out.get(key, 0) + c * math.factorial(k)
+    return _R(out)
+
+
+def _to_axial(p):
+    """The averaged polynomial (t1, t2 gone) in the smaller ring of z1, x, θ, a."""
+    return _Rax({m[2:]: c for m, c in p.terms()})
+
+
+@lru_cache(maxsize=None)
+def _impurity_part(p, i):
+    """avg_t1 { d_i S_i(θ v1²) [(θ v1''²)^p − (θ v1²)^p] }, v1'' = v1 − a x ẑ (b8)."""
+    x1 = _t1 + _th * _z**2
+    x1pp = _t1 + _th * (_z - _a * _x) ** 2
+    return _to_axial(_average_out(_poly_in(_integer_speed_sonine(i)[1], x1) * (x1pp**p - x1**p), 0))
+
+
+@lru_cache(maxsize=None)
+def _gas_part(j):
+    """avg_t2 { d_j S_j(v2²) },  v2_z = z1 − x."""
+    return _to_axial(_average_out(_poly_in(_integer_speed_sonine(j)[1], _t2 + (_z - _x) ** 2), 1))
+
+
+@lru_cache(maxsize=None)
+def _axial_integer(m, n, E):
+    """`galerkin._axial_moment(m, n)` with its θ-polynomial scaled by 2^E to integers:
+    (E1, E2, {θ power: int}); the denominators of Γ at half-integers are powers of 2."""
+    cls, E1, E2, poly = _axial_moment(m, n)
+    if cls != 0:
+        raise RuntimeError(f"axial moment ({m}, {n}): unexpected class-1 (π) term")
+    out = {}
+    for (qt, _, _), w in poly.terms():
+        v = w * 2**E
+        assert v.denominator == 1
+        out[qt] = int(v.numerator)
+    return E1, E2, out
+
+
+@lru_cache(maxsize=None)
+def moment_table(p, i, j):
+    """T_p[i, j] of the module docstring, exact, in τ = θ/(1+θ) and a:
+
+        T_p[i, j] = (4√π) τ^{A + 1/2} (1 − τ)^{B} Σ_{k, l} c[k, l] τ^k a^l.
+
+    Returns (A, B, {(k, l): Fraction}) with the factors τ and 1 − τ divided out of the sum as
+    far as they go (so the sum is O(1) on τ ∈ (0, 1): θ spans decades, θ ~ μ/γ).
+    Derivation: π^{-3} · 4π (σ̂ integral) · π θ^{1/2} (impurity transverse, θ^{3/2}/θ) · π (gas
+    transverse) × the axial moments, √π (1+θ)^{1/2+E1} θ^{E2} poly(θ) each.  Integer
+    arithmetic throughout (Sonine polynomials scaled by d_i d_j, moments by 2^E)."""
+    integrand = _impurity_part(p, i) * _gas_part(j)
+    groups = {}
+    for (m, n, pt, pa), c in integrand.terms():
+        d = groups.setdefault((m, n), {})
+        d[(pt, pa)] = d.get((pt, pa), 0) + c
+    E = max(((m + n) // 2 + 3 for m, n in groups), default=0)
+    scale = _integer_speed_sonine(i)[0] * _integer_speed_sonine(j)[0] * 2**E
+    # Each (m, n) group is num(θ, a) θ^{E2} (1+θ)^{1/2+E1} × poly(θ); in τ, θ^k (1+θ)^l =
+    # τ^k (1−τ)^{−k−l}.  Collect Σ c τ^A (1−τ)^B a^l, then bring to the smallest A, B.
+    terms = {}
+    for (m, n), d in groups.items():
+        E1, E2, poly = _axial_integer(m, n, E)
+        for (pt, pa), c in d.items():
+            for qt, w in poly.items():
+                k = pt + qt + E2
+                key = (k, -k - E1, pa)
+                terms[key] = terms.get(key, 0) + c * w
+    terms = {k: v for k, v in terms.items() if v}
+    if not terms:
+        return 0, 0, {}
+    A0 = min(k[0] for k in terms)
+    B0 = min(k[1] for k in terms)
+    by_power = {}                      # (1 − τ) power above B0 -> {(τ power, a power): c}
+    for (A, B, l), c in terms.items():
+        by_power.setdefault(B - B0, {})[(A - A0, l)] = c
+    total = _Rza.zero
+    for k in sorted(by_power):
+        total += _Rza(by_power[k]) * (1 - _ztau) ** k
+    # Divide out factors (1 − τ) (the sum vanishes at τ = 1 for every power of a) and τ.
+    while total and total.evaluate(_ztau, 1) == 0:
+        total = total.quo(1 - _ztau)
+        B0 += 1
+    while total and all(m[0] > 0 for m in total.monoms()):
+        total = total.quo(_ztau)
+        A0 += 1
+    # θ^{1/2} of the impurity Gaussian with (1+θ)^{1/2} of the axial moment: τ^{1/2} (1−τ)^{-1}.
+    return A0, B0 - 1, {m: Fraction(int(c), scale) for m, c in total.terms()}
+
+
+def gas_table(p, i, j):
+    """T_p[i, j] at θ = 1 (τ = 1/2), equal masses: 4√(2π) Σ_l g_l a^l; returns {l: g_l}."""
+    A, B, tab = moment_table(p, i, j)
+    out = {}
+    for (k, l), c in tab.items():
+        out[l] = out.get(l, Fraction(0)) + c * Fraction(1, 2) ** (k + A + B + 1)
+    # τ^{A+1/2}(1−τ)^B τ^k at τ = 1/2 is 2^{-1/2} 2^{-A-B-k} = √2 · 2^{-A-B-k-1}.
+    return {l: c for l, c in out.items() if c}
+
+
+def weight_moment(p, k):
+    """⟨x^p S_k(x)⟩ over the Maxwellian speed weight x^{1/2} e^{-x}/Γ(3/2), exact."""
+    return sum((c * _gamma_ratio(p + l) for l, c in enumerate(speed_sonine(k))), QQ(0))
+
+
+def _gamma_ratio(n):
+    """Γ(n + 3/2)/Γ(3/2)."""
+    return math.prod((QQ(2 * l + 3, 2) for l in range(n)), start=QQ(1))
+
+
+def derive_all(order=HCS_MAX):
+    """Every table up to `order` (p = 1 … order, i, j ∈ {0, 2, …, order}); CPU seconds."""
+    import time
+    t = time.process_time()
+    idx = [0] + list(range(2, order + 1))
+    for p in range(1, order + 1):
+        for i in idx:
+            for j in idx:
+                moment_table(p, i, j)
+    return time.process_time() - t
+
+
+def impurity_row(p, i, order=HCS_MAX):
+    """T_p[i, j] for every gas index j ∈ {0, 2, …, order} on a common τ^{A+1/2} (1−τ)^B:
+    (A, B, {j: {(k, l): Fraction}}), so that Σ_j a_j T_p[i, j] is one polynomial in τ per
+    point (the runtime contracts the gas coefficients and the powers of a first)."""
+    tabs = {j: moment_table(p, i, j) for j in [0] + list(range(2, order + 1))}
+    tabs = {j: t for j, t in tabs.items() if t[2]}
+    A = min(t[0] for t in tabs.values())
+    B = min(t[1] for t in tabs.values())
+    out = {}
+    for j, (Aj, Bj, tab) in tabs.items():
+        # τ^{Aj−A} (1−τ)^{Bj−B} × the table, expanded (exact).
+        poly = {}
+        for (k, l), c in tab.items():
+            for r in range(Bj - B + 1):
+                key = (k + Aj - A + r, l)
+                poly[key] = poly.get(key, Fraction(0)) + c * math.comb(Bj - B, r) * (-1) ** r
+        out[j] = {m: c for m, c in poly.items() if c}
+    return A, B, out
