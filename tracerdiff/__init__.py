@@ -4,6 +4,8 @@ Garzó & Montanero, "Diffusion of impurities in a granular gas".  NumPy only.  A
 broadcast like ufuncs; scalars in give scalars out.
 
     temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0)       γ = T1/T, (c10)-(c11)
+              hcs_order = 1 (first Sonine, the paper), 2 … HCS_MAX or "auto" (Sonine HCS to order M,
+              tracerdiff/hcs_sonine.py; the same keyword on diffusion, diffusion_ratio, c1, c2, zeta_star)
     diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
               sonine_corrections=True, equipartition=False)            D* of (3.26)
               order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), or "auto"
@@ -24,7 +26,9 @@ from generated import _kernels as kernels
 from .diffusion import D0_1, D0_2, Lambda, diffusion, diffusion_ratio, nu_star
 from .hcs import c1, c2, temperature_ratio, zeta_star
 from .sonine import N_MAX
-from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, NO_ROOT,
+from .hcs_sonine import HCS_MAX
+from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, HCS_NO_SOLUTION,
+                     HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING, HCS_SERIES_NOT_CONVERGED, NO_CE_SOLUTION, NO_ROOT,
                      NOT_CONVERGED, OK, POLE, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
 
 __all__ = [
@@ -32,4 +36,5 @@ __all__ = [
     "D0_1", "D0_2", "Result", "REASONS", "N_MAX", "kernels",
     "OK", "NO_ROOT", "NOT_CONVERGED", "POLE", "NO_CE_SOLUTION", "DET_NONPOSITIVE", "D_NONPOSITIVE",
     "FLOAT_LOSS", "SERIES_NOT_CONVERGED", "SERIES_DIVERGING", "DIVERGENCE_FACTOR",
+    "HCS_MAX", "HCS_NOT_CONVERGED", "HCS_NO_SOLUTION", "HCS_SERIES_DIVERGING", "HCS_SERIES_NOT_CONVERGED",
 ]

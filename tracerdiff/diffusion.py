@@ -8,7 +8,7 @@ from generated import _kernels as kernels
 
 from . import sonine
 from ._inputs import _inputs, _out, _packing, _positive
-from .hcs import _hcs, _result
+from .hcs import _attach_sonine, _hcs, _hcs_order, _result
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
                      SERIES_DIVERGING, SERIES_NOT_CONVERGED)
@@ -151,7 +151,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
 
 
 def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
-              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6):
+              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6, hcs_order=1, hcs_rtol=1e-4):
     """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
 
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
@@ -168,13 +168,19 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     the estimate and the last correction (a fixed order N does not promise convergence).
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
+    hcs_order: the HCS reference state (γ, ζ*, c1 = 2 b2, c2 = 2 a2), 1 (the paper's first
+    Sonine approximation), 2 … HCS_MAX or "auto" (`temperature_ratio`); every coefficient on
+    the full output.
     """
     order = _order(order)
+    hcs_order = _hcs_order(hcs_order, sonine_corrections)
+    hcs_rtol = _positive("hcs_rtol", hcs_rtol)[()]
     rtol = _positive("rtol", rtol)[()]
     float_rtol = _positive("float_rtol", float_rtol)[()]
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
-                                                          sonine_corrections, equipartition)
+                                                          sonine_corrections, equipartition,
+                                                          hcs_order, hcs_rtol)
     used = rounding = None
     if order in (1, 2):
         d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
@@ -184,6 +190,7 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     if not full_output:
         return _out(d.reshape(shape), scalar)
     res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)
+    _attach_sonine(res, shape, scalar, pack, c1, c2)
     if used is not None:
         res.order = _out(used.reshape(shape), scalar)
         res.rounding = _out(rounding.reshape(shape), scalar)

@@ -95,6 +95,11 @@ def gas(alpha22, order):
         coef[sl] = np.where(fine[:, None], c, np.nan)
         zeta[sl] = np.where(fine, z, np.nan)
         status[sl] = np.where(fine, OK, HCS_NOT_CONVERGED)
+    # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
+    # coefficients of 1e-17 instead of the exact zeros.
+    el = al == 1.0
+    coef[el], zeta[el], status[el] = 0.0, 0.0, OK
+    coef[el, 0] = 1.0
     return coef, zeta, status
 
 
@@ -170,7 +175,7 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
         P, A, B = _impurity_polys(a, gas_coef[sl, :M], M)
         th, tg = theta0[sl].copy(), target[sl]
         done = np.zeros(th.size, dtype=bool)
-        last = np.full(th.size, np.inf)
+        last = np.full(th.size, np.nan)     # previous relative step (NaN: none yet)
         with np.errstate(all="ignore"):
             for _ in range(maxiter):
                 act = np.nonzero(~done)[0]
@@ -190,14 +195,20 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
                     | ((step <= 1e-11) & (step >= 0.5 * last[act])) | (f == 0)
                 last[act] = step
                 bad = ~np.isfinite(new)
-                th[act] = np.where(conv, t, new)
+                th[act] = np.where(f == 0, t, new)
                 fin = conv & ~bad & np.all(np.isfinite(b), axis=1)
-                theta[idx[act[fin]]] = t[fin]
-                coef[idx[act[fin]], 0] = 1.0
-                coef[idx[act[fin]], 1:] = b[fin]
+                theta[idx[act[fin]]] = th[act[fin]]
                 status[idx[act[fin]]] = OK
                 status[idx[act[bad]]] = HCS_NO_SOLUTION
                 done[act[conv | bad]] = True
+            # The b's at the final θ (the last Newton step moved θ after they were computed).
+            good = np.nonzero(status[idx] == OK)[0]
+            if good.size:
+                t = theta[idx[good]]
+                W, dW = _evaluate(P[good], A, B, t / (1.0 + t), 1.0 / (1.0 + t))
+                b = _cooling(W, dW, tg[good], mom, pw)[0]
+                coef[idx[good], 0] = 1.0
+                coef[idx[good], 1:] = b
     return theta, coef, status
 
 
@@ -263,6 +274,9 @@ def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
         th_prev[k[go]] = th[go]
         gamma_prev[k[go]] = gamma[go]
         active = k[go]
+    # Elastic collisions (α12 = α22 = 1): Maxwellians at equal temperatures are exact, θ = μ.
+    el = (alpha == 1.0) & (alpha22 == 1.0)
+    theta[el], status[el], a_out[el, 1:], b_out[el, 1:] = mu[el], OK, 0.0, 0.0
     bad = status != OK
     theta[bad] = np.nan
     a_out[bad, 2:] = np.nan

@@ -1,0 +1,227 @@
+"""The HCS beyond the first Sonine approximation (issue 11): derive/hcs_sonine.py tables,
+the runtime tracerdiff/hcs_sonine.py, and the hcs_order keyword.
+
+Independent numbers: a product quadrature of the defining integral (b7)
+(tests/reference_quadrature.py, no σ̂ = ẑ reduction), the general exact engine
+derive/collision.py, the van Noije–Ernst closed form of the linear a2 (the paper's (2.15) is
+2·a2), an mpmath solution of the moment equations at 30 digits from the exact rational tables
+(with a continuation in α from the elastic point for the root's identity), and the elastic and
+self-diffusion limits (exact by symmetry).
+"""
+from fractions import Fraction
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+import sympy as sp
+
+import tracerdiff as td
+from derive import hcs_sonine as H
+from reference_quadrature import collision_moment_quadrature
+from tracerdiff import hcs_sonine as HS
+
+IDX = lambda order: [0] + list(range(2, order + 1))
+
+
+def table_value(p, i, j, theta, a):
+    """T_p[i, j] from the exact table, in mpmath."""
+    A, B, tab = H.moment_table(p, i, j)
+    tau = mp.mpf(theta) / (1 + mp.mpf(theta))
+    s = sum(mp.mpf(c.numerator) / c.denominator * tau**k * mp.mpf(a) ** l for (k, l), c in tab.items())
+    return 4 * mp.sqrt(mp.pi) * tau ** (A + mp.mpf(1) / 2) * (1 - tau) ** B * s
+
+
+def sonine_np(k, x):
+    return sum(float(c) * x**l for l, c in enumerate(H.speed_sonine(k)))
+
+
+@pytest.mark.parametrize("p, i, j, theta, a", [(1, 0, 0, 0.7, 0.8), (2, 0, 2, 1.0, 0.9), (2, 2, 0, 0.3, 1.1),
+                                               (3, 2, 3, 2.5, 0.6), (2, 3, 2, 0.2, 1.4)])
+def test_tables_against_product_quadrature(p, i, j, theta, a):
+    """T_p[i, j] = π^{-3} θ^{3/2} I with I the quadrature of (b7), P1 = S_i(θv²), P2 = S_j(w²)."""
+    sq = lambda v: np.sum(v * v, axis=-1)
+    I = collision_moment_quadrature(lambda v: (theta * sq(v)) ** p, lambda v: sonine_np(i, theta * sq(v)),
+                                    lambda w: sonine_np(j, sq(w)), theta=theta, a=a, n=2 * (p + i + j))
+    ref = I * theta**1.5 / math.pi**3
+    assert float(table_value(p, i, j, theta, a)) == pytest.approx(ref, rel=1e-9, abs=1e-12)
+
+
+def test_tables_against_general_engine():
+    """Low entries equal the general engine (b7)/(b11) of derive/collision.py, exactly."""
+    from derive.collision import collision_moment
+    from derive.sonine import V, W, vsq
+    th, a = sp.Rational(3, 4), sp.Rational(7, 5)
+    for p, i, j in [(1, 0, 2), (2, 2, 0)]:
+        Si = sum(sp.Rational(c.numerator, c.denominator) * (th * vsq(V)) ** l for l, c in enumerate(H.speed_sonine(i)))
+        Sj = sum(sp.Rational(c.numerator, c.denominator) * vsq(W) ** l for l, c in enumerate(H.speed_sonine(j)))
+        exact = collision_moment((th * vsq(V)) ** p, th ** sp.Rational(3, 2) * Si * sp.exp(-th * vsq(V)),
+                                 Sj * sp.exp(-vsq(W)), a=a) / sp.pi**3
+        with mp.workdps(40):
+            assert abs(table_value(p, i, j, th, a) - mp.mpf(sp.N(exact, 50))) < mp.mpf(10) ** -35
+
+
+# --- the gas: mpmath at 30 digits from the exact tables ---------------------------------------
+
+def gas_system(alpha, K):
+    a = (1 + mp.mpf(alpha)) / 2
+    G = {(p, i, j): 4 * mp.sqrt(2 * mp.pi) * sum(mp.mpf(c.numerator) / c.denominator * a**l
+                                                 for l, c in H.gas_table(p, i, j).items())
+         for p in range(1, K + 1) for i in IDX(K) for j in IDX(K)}
+    mom = {(p, k): mp.mpf(H.weight_moment(p, k).numerator) / H.weight_moment(p, k).denominator
+           for p in range(K + 1) for k in IDX(K)}
+
+    def parts(x):
+        c = dict(zip(IDX(K), [mp.mpf(1)] + list(x)))
+        Q = lambda p: sum(c[i] * c[j] * G[(p, i, j)] for i in IDX(K) for j in IDX(K))
+        z = -mp.mpf(2) / 3 * Q(1)
+        return [p * z * sum(c[k] * mom[(p, k)] for k in IDX(K)) + Q(p) for p in range(2, K + 1)], z
+    return parts
+
+
+def gas_mp(alpha, K, steps=6):
+    """The gas root by continuation from the elastic point a_k = 0 (α = 1) in `steps` steps."""
+    x = [mp.mpf(0)] * (K - 1)
+    with mp.workdps(30):
+        for s in range(1, steps + 1):
+            al = 1 - (1 - mp.mpf(alpha)) * s / steps
+            f = gas_system(al, K)
+            x = mp.findroot(lambda *y: f(y)[0], x)
+            x = [x[r] for r in range(K - 1)] if isinstance(x, mp.matrix) else [x]
+        return [float(v) for v in x], float(gas_system(alpha, K)(x)[1])
+
+
+@pytest.mark.parametrize("K", [2, 3, 4, 5])
+def test_gas_against_mpmath_continuation(K):
+    alphas = np.array([0.9, 0.5, 0.2])
+    coef, zeta, status = HS.gas(alphas, K)
+    assert np.all(status == td.OK)
+    for n, al in enumerate(alphas):
+        x, z = gas_mp(al, K)
+        np.testing.assert_allclose(coef[n, 1:], x, rtol=1e-10, atol=1e-13)
+        assert zeta[n] == pytest.approx(z, rel=1e-12)
+
+
+def test_gas_linear_a2_is_van_noije_ernst_and_paper():
+    """Linearizing the K = 2 system (a2² and a2·ζ terms dropped) gives the van Noije–Ernst a2
+    = 16(1−α)(1−2α²)/(81 − 17α + 30α²(1−α)), i.e. the paper's c2 of (2.15) over 2, exactly."""
+    from derive.gas_hcs import gas_hcs
+    for al in [Fraction(1, 2), Fraction(4, 5), Fraction(1, 10)]:
+        a = (1 + al) / 2
+        G = lambda p, i, j: sum(c * a**l for l, c in H.gas_table(p, i, j).items())
+        m = lambda p, k: Fraction(H.weight_moment(p, k).numerator, H.weight_moment(p, k).denominator)
+        z0, z1 = -Fraction(2, 3) * G(1, 0, 0), -Fraction(2, 3) * (G(1, 0, 2) + G(1, 2, 0))
+        # 2 ζ(a2) ⟨x²⟩(a2) + Q_2(a2) = 0, linear part: R0 + R1 a2.
+        R0 = 2 * z0 * m(2, 0) + G(2, 0, 0)
+        R1 = 2 * (z1 * m(2, 0) + z0 * m(2, 2)) + G(2, 0, 2) + G(2, 2, 0)
+        a2 = -R0 / R1
+        assert a2 == 16 * (1 - al) * (1 - 2 * al**2) / (81 - 17 * al + 30 * al**2 * (1 - al))
+        c2 = gas_hcs().c2.subs(sp.Symbol("alpha22", positive=True), sp.Rational(al.numerator, al.denominator))
+        assert sp.Rational(2 * a2.numerator, a2.denominator) == sp.nsimplify(c2)
+
+
+def test_gas_zeta_linear_part_is_the_paper_zeta():
+    """ζ* of the tables, to linear order in a2, is the derived (2.15bis)/(3.21) with c2 = 2 a2."""
+    from generated import _kernels as kernels
+    for al in [0.3, 0.7, 0.95]:
+        a = (1 + al) / 2
+        G = lambda p, i, j: 4 * math.sqrt(2 * math.pi) * sum(float(c) * a**l for l, c in H.gas_table(p, i, j).items())
+        z0, z1 = -2 / 3 * G(1, 0, 0), -2 / 3 * (G(1, 0, 2) + G(1, 2, 0))
+        assert z0 == pytest.approx(kernels.zeta_star_dilute(al, 0.0), rel=1e-14)
+        assert z0 + z1 * 0.05 == pytest.approx(kernels.zeta_star_dilute(al, 0.1), rel=1e-14)
+
+
+# --- the impurity: mpmath cooling condition from the exact tables -----------------------------
+
+def impurity_mp(alpha, mu, omega, M, theta0):
+    """θ and b from the exact tables at 30 digits (gas from the continuation), dilute."""
+    with mp.workdps(30):
+        x, z = gas_mp(alpha, M)
+        ac = dict(zip(IDX(M), [mp.mpf(1)] + [mp.mpf(v) for v in x]))
+        a = (1 + mp.mpf(alpha)) / (1 + mp.mpf(mu))
+        target = mp.mpf(z) / ((1 + mp.mpf(omega)) / 2) ** 2
+        mom = lambda p, k: mp.mpf(H.weight_moment(p, k).numerator) / H.weight_moment(p, k).denominator
+
+        def solve_b(th):
+            W = {(p, i): sum(ac[j] * table_value(p, i, j, th, a) for j in IDX(M))
+                 for p in range(1, M + 1) for i in IDX(M)}
+            A = mp.matrix([[p * target * mom(p, k) + W[(p, k)] for k in IDX(M)[1:]] for p in range(2, M + 1)])
+            r = mp.matrix([-(p * target * mom(p, 0) + W[(p, 0)]) for p in range(2, M + 1)])
+            b = mp.lu_solve(A, r)
+            zeta1 = -mp.mpf(2) / 3 * (W[(1, 0)] + sum(W[(1, k)] * b[n] for n, k in enumerate(IDX(M)[1:])))
+            return b, zeta1 - target
+        th = mp.findroot(lambda t: solve_b(t)[1], mp.mpf(theta0))
+        return float(th), [float(v) for v in solve_b(th)[0]]
+
+
+@pytest.mark.parametrize("pt", [(0.5, 0.125, 0.5), (0.7, 4.0, 1.0), (0.9, 2.0, 2.0)])
+def test_impurity_against_mpmath(pt):
+    alpha, mu, omega = pt
+    for M in (2, 4):
+        r = td.temperature_ratio(alpha, mu, omega, hcs_order=M, full_output=True)
+        assert r.status == td.OK
+        th, b = impurity_mp(alpha, mu, omega, M, mu / r.gamma)
+        assert mu / r.gamma == pytest.approx(th, rel=1e-11)
+        np.testing.assert_allclose(r.impurity_sonine[2:M + 1], b, rtol=1e-8, atol=1e-12)
+        assert r.c1 == pytest.approx(2 * b[0], rel=1e-8)
+
+
+# --- limits -----------------------------------------------------------------------------------
+
+def test_elastic_limit_exact():
+    """α12 = α22 = 1: the Maxwellians are the exact HCS; every coefficient 0 and γ = 1 exactly."""
+    mu = np.array([1e-3, 0.125, 1.0, 7.0, 50.0])
+    for M in (2, 3, 4, 5, "auto"):
+        r = td.temperature_ratio(1.0, mu, 0.7, hcs_order=M, full_output=True)
+        assert np.all(r.status == td.OK)
+        assert np.all(r.value == 1.0)
+        assert np.all(r.gas_sonine[:, 1:] == 0) and np.all(r.impurity_sonine[:, 1:] == 0)
+
+
+@pytest.mark.parametrize("M", [2, 3, 4, 5])
+def test_self_diffusion_b_equals_a(M):
+    """μ = ω = 1, α12 = α22: the impurity is a gas particle, b_k = a_k at every order, γ = 1."""
+    al = np.array([0.95, 0.8, 0.6, 0.4, 0.2])
+    r = td.temperature_ratio(al, 1.0, 1.0, hcs_order=M, full_output=True)
+    assert np.all(r.status == td.OK)
+    np.testing.assert_allclose(r.value, 1.0, rtol=1e-13)
+    # Two float paths (the gas tables at θ = 1, the impurity tables in τ): rounding-level absolute
+    # differences (the coefficients are corrections to 1).
+    np.testing.assert_allclose(r.impurity_sonine, r.gas_sonine, rtol=1e-9, atol=1e-11)
+
+
+def test_order_one_is_todays_path_bit_for_bit():
+    rng = np.random.default_rng(7)
+    al, mu, om = rng.uniform(0.2, 1, 200), 10 ** rng.uniform(-2, 1.5, 200), rng.uniform(0.3, 3, 200)
+    for f in (td.temperature_ratio, td.c1):
+        assert np.array_equal(f(al, mu, om), f(al, mu, om, hcs_order=1), equal_nan=True)
+    assert np.array_equal(td.c2(al), td.c2(al, hcs_order=1))
+    assert np.array_equal(td.zeta_star(al), td.zeta_star(al, hcs_order=1))
+    from generated import _kernels as kernels
+    assert np.array_equal(td.c2(al, hcs_order=1), kernels.c2_hcs(al))
+    for order in (1, 2, 4):
+        assert np.array_equal(td.diffusion(al, mu, om, order=order),
+                              td.diffusion(al, mu, om, order=order, hcs_order=1), equal_nan=True)
+
+
+def test_bad_orders():
+    with pytest.raises(ValueError, match="1 … 5"):
+        td.temperature_ratio(0.5, 1, 1, hcs_order=H.HCS_MAX + 1)
+    for bad in (0, "best", True, 2.0):
+        with pytest.raises(ValueError, match="hcs_order"):
+            td.temperature_ratio(0.5, 1, 1, hcs_order=bad)
+    with pytest.raises(ValueError, match="hcs_order"):
+        td.temperature_ratio(0.5, 1, 1, hcs_order=3, sonine_corrections=False)
+
+
+def test_auto_converges_or_says_why():
+    """Weak dissipation: auto converges to rtol; strong dissipation with a heavy impurity (the
+    γ changes grow with M: asymptotic expansion) or not converged by HCS_MAX: NaN with a status."""
+    r = td.temperature_ratio(0.95, 2.0, 1.0, hcs_order="auto", hcs_rtol=1e-5, full_output=True)
+    assert r.status == td.OK
+    g = [td.temperature_ratio(0.95, 2.0, 1.0, hcs_order=M) for M in range(2, H.HCS_MAX + 1)]
+    M = int(r.hcs_order)
+    assert r.value == pytest.approx(g[M - 2], rel=1e-13) and abs(g[M - 2] - g[M - 3]) <= 1e-5 * g[M - 2]
+    r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
+    assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
+    assert "gamma" in r.reasons
