@@ -224,4 +224,4 @@ def test_auto_converges_or_says_why():
     assert r.value == pytest.approx(g[M - 2], rel=1e-13) and abs(g[M - 2] - g[M - 3]) <= 1e-5 * g[M - 2]
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
     assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
-    assert "gamma" in r.reasons
+    assert "gamma" in str(r.reasons)
