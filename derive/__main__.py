@@ -48,6 +48,8 @@ def build(timer):
           file=sys.stderr)
     timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
     rows = timer.run("step 6: paper check", paper_check)
+    from .freegas import checks as freegas_checks
+    timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)
     return rows, files
 

@@ -317,6 +317,8 @@ def render_all(check_rows) -> dict:
     ks = kernels()
     files = {"_kernels.py": render_kernels(ks), "_sonine_tables.py": render_sonine_tables(),
              "__init__.py": render_index(ks)}
+    from .freegas import render as render_freegas
+    files["_freegas.py"] = render_freegas()      # the free-gas speed kernel of tracerdiff/exact.py
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 

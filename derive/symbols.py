@@ -60,3 +60,17 @@ def in_mu(expr):
     """Replace μ12, μ21 and a by their expressions in μ and α12."""
     m12, m21 = mass_ratios()
     return expr.subs({a: m21 * (1 + alpha)}).subs({mu12: m12, mu21: m21})
+
+# Free-gas (tail-resolving) tracer kernel, derive/freegas.py: the gas HCS as a Sonine form
+# f2 = f_M [1 + a2 S2(c²) + a3 S3(c²)] (S_k = L_k^{(1/2)}; a2 = c2/2 of (2.14)), the impurity
+# speeds c (after) and c' (before a collision), u = |v' − v|, w the gas velocity component
+# along q̂ = (v' − v)/u, r the gas speed perpendicular to q̂, and E = erf(c) (NumPy has no
+# erf: the runtime passes it in).
+a2_gas, a3_gas = sp.symbols("a2 a3", real=True)
+c_speed = sp.Symbol("c", positive=True)
+cp_speed = sp.Symbol("cp", positive=True)
+u_transfer = sp.Symbol("u", positive=True)
+w_parallel = sp.Symbol("w", real=True)
+r_perp = sp.Symbol("r", positive=True)
+v_gas = sp.Symbol("v", positive=True)
+erf_c = sp.Symbol("erf_c", positive=True)

@@ -1,0 +1,235 @@
+"""The tracer collision operator as a speed kernel: the free-gas scattering kernel.
+
+Step 7 of `python -m derive`; emitted into generated/_freegas.py for the tail-resolving
+solver tracerdiff/exact.py (issue 12).
+
+Collision rule (b8), reduced velocities (units v0 = √(2T/m2)): an impurity of velocity v'
+meeting a gas particle v2 leaves with
+
+    v = v' − a (σ̂·g') σ̂,   g' = v' − v2,   a = μ21 (1 + α12),   rate Θ(σ̂·g')(σ̂·g') dσ̂ dv2 f2(v2),
+
+per unit n2 σ12² (the Boltzmann–Lorentz operator J12 of (2.16), (3.1) with the restituting
+Jacobian α12^{-2} absorbed: this is the transition-rate, i.e. gain-from-v', form).  The rule
+depends on μ and α12 only through a, and a = 2/(1 + μ_eff) is the elastic rule (α12 = 1) of
+an impurity of mass ratio μ_eff = 2(1+μ)/(1+α12) − 1: the effective-mass identity.  The
+kernel is the hard-sphere free-gas kernel of neutron thermalization (Wigner & Wilkins 1944)
+for that mass, over a gas that need not be Maxwellian.
+
+Transition rate.  With q = v' − v = a (σ̂·g') σ̂ (so σ̂ = q̂, |q| = u = a σ̂·g'), the gas
+component along q̂ is fixed, q̂·v2 = q̂·v' − u/a; with s = σ̂·g' = q̂·v' − q̂·v2 and
+d³q = u² du dq̂, du = a ds:  dv2 dσ̂ Θ(s) s f2 → d³q (1/(a u²)) (u/a) F∥(q̂·v' − u/a), i.e.
+
+    K(v' → v) = F∥(w) / (a² u),    w = q̂·v' − u/a,                                      (K)
+
+F∥ the one-dimensional marginal of the gas distribution along q̂ (derived below).  The loss
+is the collision frequency ν(c) = ∫dv2 f2 ∫dσ̂ Θ(σ̂·g)(σ̂·g) = π ∫dv2 f2 |v − v2|.
+
+Angular reduction (Funk–Hecke).  For isotropic K, ∫dv' K(v'→v) Ψ(c') P_l(ĉ'·ẑ) =
+P_l(ĉ·ẑ) ∫dc' K_l(c, c') Ψ(c') with K_l = 2π c'² ∫dμ K P_l(μ), μ = ĉ·ĉ'.  In u
+(u² = c² + c'² − 2cc'μ, dμ = −u du/(cc')) the 1/u of (K) cancels:
+
+    K_l(c, c') = (2π c'/(a² c)) ∫_{|c−c'|}^{c+c'} F∥(w(u)) P_l(μ(u)) du,
+    w(u) = (c'² − c²)/(2u) + u (a − 2)/(2a),   μ(u) = (c² + c'² − u²)/(2cc').
+
+The runtime integrates the (smooth) u-integrand by Gauss–Legendre on the interval where
+|w| < its cut; the integrands and ν(c) are emitted here.
+"""
+from functools import lru_cache
+
+import sympy as sp
+
+from . import symbols as S
+from .sonine import sonine_poly, phi2 as paper_phi2, vsq
+
+a2, a3 = S.a2_gas, S.a3_gas
+c, cp, u, w, r, v, E = S.c_speed, S.cp_speed, S.u_transfer, S.w_parallel, S.r_perp, S.v_gas, S.erf_c
+A = S.a
+P32 = sp.pi ** sp.Rational(3, 2)
+
+
+def gas_density(x):
+    """f2/(n2 v0^{-3}) at reduced speed² x: π^{-3/2} e^{-x} [1 + a2 S2(x) + a3 S3(x)],
+    S_k = L_k^{(1/2)} the scalar Sonine polynomials (normalized to 1; ⟨c²⟩ = 3/2 needs no
+    S1 term)."""
+    half = sp.Rational(1, 2)
+    return (1 + a2 * sonine_poly(2, x, half) + a3 * sonine_poly(3, x, half)) * sp.exp(-x) / P32
+
+
+def _poly_gauss_radial(poly_in_r2, power):
+    """∫_0^∞ r^power · poly(r²) e^{-r²} dr for odd power, term by term (Γ integrals)."""
+    p = sp.Poly(sp.expand(poly_in_r2), r)
+    out = sp.Integer(0)
+    for (k,), coeff in p.terms():
+        n = k + power                       # ∫ r^n e^{-r²} dr = Γ((n+1)/2)/2
+        out += coeff * sp.gamma(sp.Rational(n + 1, 2)) / 2
+    return sp.expand(out)
+
+
+@lru_cache(maxsize=None)
+def marginal():
+    """F∥(w) = ∫ d²v⊥ f2(w q̂ + v⊥) = ∫_0^∞ 2π r f2(w² + r²) dr, in the form e^{-w²} · poly(w²)."""
+    poly = sp.expand(gas_density(w**2 + r**2) * sp.exp(w**2 + r**2))
+    return sp.expand(2 * sp.pi * _poly_gauss_radial(poly, 1)) * sp.exp(-w**2)
+
+
+@lru_cache(maxsize=None)
+def geometry():
+    """w(u) and μ(u) from the vectors: v' = c' ê', v = c ê, ê·ê' = μ, q = v' − v, |q| = u."""
+    mu_ = sp.Symbol("mu_angle", real=True)
+    u2 = c**2 + cp**2 - 2 * c * cp * mu_              # |v' − v|²
+    mu_of_u = sp.solve(sp.Eq(u2, u**2), mu_)[0]
+    qv = (cp**2 - c * cp * mu_) / u                    # q̂·v' = (v' − v)·v'/u
+    w_of_u = sp.factor(sp.expand(qv.subs(mu_, mu_of_u) - u / A))
+    dmu_du = sp.diff(mu_of_u, u)                       # = −u/(c c')
+    return w_of_u, sp.factor(mu_of_u), sp.factor(dmu_du)
+
+
+@lru_cache(maxsize=None)
+def gain_integrands():
+    """(g0, g1): K_l(c, c') = ∫ g_l du over u ∈ [|c − c'|, c + c'], l = 0, 1 (see the module
+    docstring): g_l = 2π c'² |dμ/du| F∥(w(u)) P_l(μ(u)) / (a² u)."""
+    w_u, mu_u, dmu = geometry()
+    F = marginal().subs(w, w_u)
+    base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    return base * F, base * F * mu_u
+
+
+def _gain_emitted():
+    """The gain integrands with w(u) as an intermediate value (emitted first): the same
+    expressions (checked), F∥ evaluated once per node."""
+    w_u, mu_u, dmu = geometry()
+    base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    exprs = (base * marginal(), base * marginal() * mu_u)
+    for e, ref in zip(exprs, gain_integrands()):
+        assert sp.simplify(e.subs(w, w_u) - ref) == 0
+    return exprs, ((w, w_u),)
+
+
+def _gauss_moment_0c(n):
+    """∫_0^c v^n e^{-v²} dv with erf(c) → E: I_0 = (√π/2) E, I_1 = (1 − e^{-c²})/2,
+    I_n = ((n−1)/2) I_{n−2} − c^{n−1} e^{-c²}/2 (integration by parts)."""
+    if n == 0:
+        return sp.sqrt(sp.pi) / 2 * E
+    if n == 1:
+        return (1 - sp.exp(-c**2)) / 2
+    return sp.Rational(n - 1, 2) * _gauss_moment_0c(n - 2) - c**(n - 1) * sp.exp(-c**2) / 2
+
+
+def _gauss_moment_0inf(n):
+    """∫_0^∞ v^n e^{-v²} dv = Γ((n+1)/2)/2."""
+    return sp.gamma(sp.Rational(n + 1, 2)) / 2
+
+
+def _radial(poly_v, lo_c):
+    """∫ poly(v) e^{-v²} dv over [0, c] (lo_c=True) or [c, ∞), poly a polynomial in v (with c)."""
+    p = sp.Poly(sp.expand(poly_v), v)
+    out = sp.Integer(0)
+    for (n,), coeff in p.terms():
+        inner = _gauss_moment_0c(n)
+        out += coeff * (inner if lo_c else _gauss_moment_0inf(n) - inner)
+    return out
+
+
+def _radial_inf(poly_v):
+    """∫_0^∞ poly(v) e^{-v²} dv."""
+    p = sp.Poly(sp.expand(poly_v), v)
+    return sp.Add(*(coeff * _gauss_moment_0inf(n) for (n,), coeff in p.terms()))
+
+
+def _shell_mean():
+    """(1/2)∫_{-1}^{1} |c ê − v n̂| dt, t = ê·n̂, for v < c and v > c: the primitive of
+    √(c² + v² − 2cvt) is −(c² + v² − 2cvt)^{3/2}/(3cv), and at t = ±1 the root is |c ∓ v|."""
+    t = sp.Symbol("t_angle", real=True)
+    prim = lambda root3: -root3 / (3 * c * v)
+    out = {}
+    for name, absdiff in (("in", c - v), ("out", v - c)):
+        at1 = prim(absdiff**3)            # t = 1: (c² + v² − 2cv)^{3/2} = |c − v|³
+        atm1 = prim((c + v)**3)           # t = −1
+        out[name] = sp.expand(sp.cancel((at1 - atm1) / 2))
+    # the primitive is what it says: d/dt of −(c²+v²−2cvt)^{3/2}/(3cv) is the integrand
+    assert sp.simplify(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
+                       - sp.sqrt(c**2 + v**2 - 2 * c * v * t)) == 0
+    return out
+
+
+@lru_cache(maxsize=None)
+def loss_rate():
+    """ν(c) = π ∫ d³v f2(v) |c − v| (units n2 σ12² v0): the angular mean of |c − v| over a shell
+    of radius v (`_shell_mean`), then the radial Gaussian integrals on [0, c] and [c, ∞).
+    Returned with erf(c) → the symbol erf_c."""
+    shell = _shell_mean()
+    radial = sp.expand(4 * sp.pi * v**2 * gas_density(v**2) * sp.exp(v**2))   # × e^{-v²}
+    nu = sp.pi * (_radial(radial * shell["in"], True) + _radial(radial * shell["out"], False))
+    return sp.collect(sp.expand(nu), [E, sp.exp(-c**2)], sp.factor)
+
+
+@lru_cache(maxsize=None)
+def checks():
+    """Identities the derivation must satisfy (each must be 0): normalization and temperature
+    of the gas form, a2 = c2/2 for (2.14), the marginal's moments and its Laguerre form
+    L_k^{(-1/2)}(w²) (the Sonine terms as temperature derivatives of a Maxwellian), dμ/du,
+    and ν(c) against its large-c and Maxwellian small-c limits."""
+    x = sp.Symbol("x", positive=True)
+    half = sp.Rational(1, 2)
+    rad = lambda e: _radial_inf(4 * sp.pi * v**2 * e * sp.exp(v**2))
+    F = marginal()
+    line = lambda e: 2 * _radial_inf(sp.expand(e * sp.exp(w**2)).subs(w, v))  # e even in w
+    out = {
+        "density": sp.simplify(rad(gas_density(v**2)) - 1),
+        "temperature <c^2> = 3/2": sp.simplify(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
+        "a2 = c2/2 (2.14)": sp.simplify(gas_density(x).subs({a2: S.c2 / 2, a3: 0})
+                                        - paper_phi2(sp.Matrix([sp.sqrt(x), 0, 0])) / P32),
+        "marginal norm": sp.simplify(line(F) - 1),
+        "marginal <w^2> = 1/2": sp.simplify(line(w**2 * F) - half),
+        "marginal Laguerre(-1/2)": sp.simplify(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * (
+            1 + a2 * sonine_poly(2, w**2, -half) + a3 * sonine_poly(3, w**2, -half))),
+        "dmu/du": sp.simplify(geometry()[2] + u / (c * cp)),
+    }
+    nu = loss_rate().subs(E, sp.erf(c))
+    # Maxwellian gas: π ⟨|c − v|⟩ = π [(c + 1/(2c)) erf c + e^{-c²}/√π] (textbook hard-sphere result)
+    out["nu Maxwellian"] = sp.simplify(nu.subs({a2: 0, a3: 0})
+                                       - sp.pi * ((c + 1 / (2 * c)) * sp.erf(c) + sp.exp(-c**2) / sp.sqrt(sp.pi)))
+    # ν(0) = π ⟨v⟩ of the gas form
+    erf_series = 2 / sp.sqrt(sp.pi) * (c - c**3 / 3 + c**5 / 10)
+    nu0 = sp.expand(sp.series(loss_rate().subs(E, erf_series), c, 0, 1).removeO())
+    out["nu(0) = pi <v>"] = sp.simplify(nu0 - sp.pi * rad(v * gas_density(v**2)))
+    return out
+
+
+def _emit(name, args, exprs, doc, lets=()):
+    from .codegen import _printer
+    temps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols("_t"), order="canonical")
+    pr = _printer()
+    lines = [f"def {name}({', '.join(str(a) for a in args)}):",
+             '    """' + doc.strip().replace("\n", "\n    ") + '"""']
+    lines += [f"    {s} = {pr.doprint(e)}" for s, e in lets]
+    lines += [f"    {s} = {pr.doprint(e)}" for s, e in temps]
+    outs = [pr.doprint(e) for e in reduced]
+    lines.append("    return " + (outs[0] if len(outs) == 1 else "(" + ", ".join(outs) + ")"))
+    return "\n".join(lines).replace("numpy.", "np.") + "\n"
+
+
+def render():
+    """generated/_freegas.py: the emitted marginal, gain integrands and loss rate."""
+    from .codegen import BANNER
+    bad = {k: v for k, v in checks().items() if v != 0}
+    if bad:
+        raise AssertionError(f"free-gas kernel identities fail: {bad}")
+    (g0, g1), lets = _gain_emitted()
+    out = [BANNER.format(source="derive/freegas.py (render)"),
+           '"""The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n'
+           "f_M[1 + a2 S2 + a3 S3] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
+           'rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n"""\n',
+           "import numpy as np\n\n\n",
+           _emit("gas_marginal", (w, a2, a3), (marginal(),),
+                 "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
+           "\n\n",
+           _emit("gain_integrands", (u, c, cp, A, a2, a3), (g0, g1),
+                 "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
+                 "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).", lets),
+           "\n\n",
+           _emit("loss_rate", (c, E, a2, a3), (loss_rate(),),
+                 "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
+                 "(erf_c = erf(c), passed in: NumPy has no erf)."),
+           ]
+    return "".join(out)
