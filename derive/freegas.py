@@ -99,10 +99,16 @@ def _gain_emitted():
     expressions (checked), F∥ evaluated once per node."""
     w_u, mu_u, dmu = geometry()
     base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
-    exprs = (base * marginal(), base * marginal() * mu_u)
+    t = sp.Symbol("t")                               # t = w², F∥ = e^{-t} · (Horner polynomial in t)
+    poly = sp.Poly(sp.expand(marginal() * sp.exp(w**2)).subs(w**2, t), t)
+    F = sp.horner(poly.as_expr(), wrt=t) * sp.exp(-t)
+    g0 = base * F
+    exprs = (g0, g0 * mu_u)
     for e, ref in zip(exprs, gain_integrands()):
-        assert sp.simplify(e.subs(w, w_u) - ref) == 0
-    return exprs, ((w, w_u),)
+        assert sp.simplify(e.subs(t, w_u**2) - ref) == 0
+    w_split = (cp**2 - c**2) / (2 * u) + u * (A - 2) / (2 * A)      # the same w, two terms
+    assert sp.simplify(w_split - w_u) == 0
+    return exprs, ((w, w_split), (t, w**2))
 
 
 def _gauss_moment_0c(n):

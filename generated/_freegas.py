@@ -19,15 +19,14 @@ def gas_marginal(w, a2, a3):
 def gain_integrands(u, c, cp, a, a2, a3):
     """(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the
     transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c)."""
-    w = (1/2)*(-a*c**2 + a*cp**2 + a*u**2 - 2*u**2)/(a*u)
+    w = (1/2)*(-c**2 + cp**2)/u + (1/2)*u*(a - 2)/a
+    t = w**2
     _t0 = 1/np.sqrt(np.pi)
     _t1 = _t0*a2
     _t2 = _t0*a3
-    _t3 = w**2
-    _t4 = (w*w*w*w)
-    _t5 = np.pi*(_t0 - 3/2*_t1*_t3 + (1/2)*_t1*_t4 + (3/8)*_t1 - 15/8*_t2*_t3 + (5/4)*_t2*_t4 - 1/6*_t2*(w*w*w*w*w*w) + (5/16)*_t2)*np.exp(-_t3)/a**2
-    _t6 = c**2
-    return (2*_t5*cp/c, -_t5*(-_t6 - cp**2 + u**2)/_t6)
+    _t3 = np.pi*(_t0 + (3/8)*_t1 + (5/16)*_t2 + t*(-3/2*_t1 - 15/8*_t2 + t*((1/2)*_t1 - 1/6*_t2*t + (5/4)*_t2)))*np.exp(-t)/a**2
+    _t4 = c**2
+    return (2*_t3*cp/c, -_t3*(-_t4 - cp**2 + u**2)/_t4)
 
 
 def loss_rate(c, erf_c, a2, a3):

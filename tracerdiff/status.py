@@ -18,6 +18,9 @@ D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
 SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
 SERIES_DIVERGING = 9   # the Sonine corrections grow again with N: D[N] no longer approximates D
+EXACT_UNRESOLVED = 10  # exact solver (tracerdiff/exact.py): the speed grid does not resolve Φ1 (tail or sign)
+ORDERED_PHASE = 11     # Sonine order beyond the Santos–Dufty point: Φ1's maximum has left c = 0
+SLOW_RELAXATION = 12   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
@@ -32,6 +35,14 @@ REASONS = {
     SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
                       "dissipation): D[N] is not an approximation of D at this order",
+    EXACT_UNRESOLVED: "exact solver: the speed grid does not resolve the impurity distribution "
+                      "(tail not decayed at the last node, or negative values): raise n or change scale",
+    ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
+                   "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
+                   "use order='exact'",
+    SLOW_RELAXATION: "exact solver: velocity relaxation time tau_v > 100 collision times; D is the "
+                     "normal-solution value (kept, not NaN) but diffusion sets in only after ~tau_v, "
+                     "so a hydrodynamic description is doubtful on shorter scales",
 }
 
 

@@ -1,0 +1,385 @@
+"""Tail-resolving solution of the tracer problem: γ and D* without Sonine truncation (issue 12).
+
+The scaled impurity distribution f1 = n1 v0^{-3} Φ1(c), c = v/v0, v0 = √(2T/m2), obeys the
+stationary Boltzmann–Lorentz equation (2.16) in reduced units (rates over ν0 = n2 σ2² v0):
+
+    (ζ*/2) c^{-2} d(c³ Φ1)/dc = s J*[Φ1],   s = χ12 (σ12/σ2)²,                          (H)
+
+J* the collision operator per n2 σ12² v0 written as the free-gas speed kernel of
+derive/freegas.py (gain ∫dc' K_0(c, c') Φ1(c'), loss ν(c) Φ1(c)).  (H) is linear in Φ1 for a
+given gas: Φ1 is the null vector of L0 = s(K_0 − ν) − (ζ*/2)(3 + c d/dc), normalized to
+∫Φ1 d³c = 1; γ = T1/T = (2μ/3)⟨c²⟩.  Multiplying (H) by c² gives ζ1 = ζ*: the cooling
+condition (c11) holds by construction, no root search.
+
+Diffusion.  With f1^(1) = 𝒜·∇x1 of (3.10) and 𝒜 = n2 ν0^{-1} v0^{-2} Ψ(c) ĉ, the l = 1 part of
+(3.11) in the same units is, since −ζT∂T acts on v0^{-3}F(v/v0) as (ζ/2)(3 + c d/dc),
+
+    L1 Ψ = c Φ1,   L1 = s(K_1 − ν) − (ζ*/2)(3 + c d/dc),    D* = −(4π/3) ∫ c³ Ψ dc     (D)
+
+((3.13), (3.26)).  τ_v = −1/λ, λ the eigenvalue of L1 closest to 0 (the slowest l = 1 mode,
+in units 1/ν0: the scaled velocity correlation decays like e^{λτ}, τ of (3.24)); where
+λ ≥ 0 there is no normal solution (Santos & Dufty, PRL 87, 254301 (2001): D diverges).
+
+Discretization (spectral collocation).  Φ1 and Ψ are represented by their values at N
+Gauss–Legendre nodes x_j of (0, 1), c = L x/(1 − x) (the map reaches the exponential tail;
+L is the impurity thermal speed √(γ/μ) of the first-Sonine γ times `scale`), Lagrange
+interpolation in x (barycentric), d/dc by the collocation derivative.  The kernel K_l(c_i, c')
+has a kink at c' = c_i and a support |c' − c_i| ≤ a (c' + W) (|w| ≤ W = 7 of the gas
+marginal), so the c' integral at each node is split at c_i and done by Gauss–Legendre (M
+nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
+(Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
+benchmarks/bench_exact.py for the refinement table).
+"""
+from dataclasses import dataclass, field
+from functools import lru_cache
+import math
+
+import numpy as np
+
+from generated import _freegas as fg
+from generated import _kernels as kernels
+
+from ._inputs import _inputs, _out
+from .status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION, REASONS
+
+W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
+SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
+CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavy
+# impurities, a < 1/4, whose net collision term is an O(a²) difference of the gain and the
+# loss), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
+REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
+
+
+@lru_cache(maxsize=None)
+def _gl(n, top=1.0):
+    """Gauss–Legendre nodes and weights on (0, 1), and the barycentric weights of the nodes
+    ((−1)^j √((1 − t_j²) w_j) for Gauss–Legendre points t_j of (−1, 1))."""
+    t, w = np.polynomial.legendre.leggauss(n)
+    lam = (-1.0) ** np.arange(n) * np.sqrt((1 - t * t) * w)
+    x = 0.5 * (t + 1) * top
+    return x, 0.5 * w * top, lam
+
+
+def _gl01(n):
+    return _gl(n)
+
+
+def _interp_matrix(xs, x, lam):
+    """Rows: barycentric Lagrange interpolation from the nodes x to the points xs."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = lam / (xs[..., None] - x)
+        r /= r.sum(-1, keepdims=True)
+    bad = ~np.isfinite(r).all(-1)
+    if bad.any():                              # a point on a node: that node's value
+        r[bad] = (xs[bad][:, None] == x).astype(float)
+    return r
+
+
+def _diff_matrix(n, top=1.0):
+    return _diff_unit(n) / top
+
+
+@lru_cache(maxsize=None)
+def _diff_unit(n):
+    x, _, lam = _gl01(n)
+    d = x[:, None] - x
+    np.fill_diagonal(d, 1.0)
+    D = (lam[None, :] / lam[:, None]) / d
+    np.fill_diagonal(D, 0.0)
+    np.fill_diagonal(D, -D.sum(1))
+    return D
+
+
+_erf = np.frompyfunc(math.erf, 1, 1)
+
+
+@dataclass
+class Grid:
+    c: np.ndarray          # collocation speeds
+    weight: np.ndarray     # quadrature weights in c (∫ g dc ≈ Σ weight g(c))
+    L: float
+    ddc: np.ndarray        # collocation d/dc
+    x: np.ndarray          # nodes in x = c/(L + c), on (0, x_max)
+    lam: np.ndarray        # their barycentric weights
+    x_max: float
+
+
+def _grid(n, L, c_max):
+    """N Gauss–Legendre nodes on x ∈ (0, x_max), c = L x/(1 − x), c_max = L x_max/(1 − x_max):
+    the speed range ends where Φ1 has decayed by hundreds of e-folds (an outflow end of the
+    drift c d/dc: it needs no boundary condition), so Φ1(c(x)) is analytic on the interval."""
+    x_max = c_max / (L + c_max)
+    x, w, lam = _gl(n, x_max)
+    c = L * x / (1 - x)
+    dcdx = L / (1 - x) ** 2
+    return Grid(c, w * dcdx, L, _diff_matrix(n, x_max) / dcdx[:, None], x, lam, x_max)
+
+
+def _gain_matrices(grid, a, a2, a3, m, q):
+    """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1."""
+    n = grid.c.size
+    L, c = grid.L, grid.c
+    x, lam = grid.x, grid.lam
+    tm, wm, _ = _gl01(m)
+    tq, wq, _ = _gl01(q)
+    # support of K(c_i, ·): |c' − c| ≤ a (c' + W)
+    c_lo = np.maximum(0.0, (c - W_CUT * a) / (1 + a))
+    x_lo = c_lo / (L + c_lo)
+    if a < 1:
+        c_hi = (c + W_CUT * a) / (1 - a)
+        x_hi = c_hi / (L + c_hi)
+    else:
+        x_hi = np.ones(n)
+    x_cut = grid.x_max
+    x_hi = np.minimum(x_hi, x_cut)
+    x_mid = np.minimum(x, x_cut)
+    x_lo = np.minimum(x_lo, x_mid)
+    # c' nodes: M on [x_lo, x_i], M on [x_i, x_hi] (in x, where Φ is smooth)
+    x_hi = np.maximum(x_hi, x_mid)
+    xp = np.concatenate([x_lo[:, None] + (x_mid - x_lo)[:, None] * tm,
+                         x_mid[:, None] + (x_hi - x_mid)[:, None] * tm], axis=1)  # (n, 2m)
+    wx = np.concatenate([(x_mid - x_lo)[:, None] * wm, (x_hi - x_mid)[:, None] * wm], axis=1)
+    with np.errstate(divide="ignore"):
+        cp = L * xp / (1 - xp)
+        wcp = wx * L / (1 - xp) ** 2
+    ok = xp < 1
+    cp = np.where(ok, cp, 0.0)
+    wcp = np.where(ok, wcp, 0.0)
+    ci = c[:, None]
+    # u interval: [|c − c'|, c + c'] ∩ {|w(u)| ≤ W}, w = A/u − b u
+    A = 0.5 * (cp - ci) * (cp + ci)
+    b = (2 - a) / (2 * a)
+    disc = W_CUT**2 + 4 * b * A
+    root = np.sqrt(np.maximum(disc, 0.0))
+    u_lo = np.maximum(np.abs(ci - cp), 2 * np.abs(A) / (W_CUT + root))
+    u_hi = np.minimum(ci + cp, (W_CUT + root) / (2 * b))
+    # Gauss–Legendre in ln u on two pieces split at u_c = √(|A|/b), where w = 0 (A > 0: the
+    # peak of F∥) or |w| is smallest (A < 0): near c' = c the integrand has a layer of width
+    # ~|c − c'| at u_lo (w ≈ A/u there), which the logarithm spreads evenly; the split keeps
+    # the Gaussian peak, narrow for heavy impurities (b ≈ 1/a), at a piece's end.
+    live = (disc > 0) & (u_hi > u_lo) & ok
+    u_lo = np.where(live, np.maximum(u_lo, 1e-14 * u_hi), 1.0)
+    u_hi = np.where(live, u_hi, 2.0)
+    u_c = np.clip(np.sqrt(np.abs(A) / b), u_lo, u_hi)
+    k0 = np.zeros(u_lo.shape)
+    k1 = np.zeros(u_lo.shape)
+    for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
+        span = np.where(live & (hi > lo), np.log(hi / lo), 0.0)
+        uu = lo[..., None] * np.exp(span[..., None] * tq)                           # (n, 2m, q)
+        g0, g1 = fg.gain_integrands(uu, ci[..., None], cp[..., None], a, a2, a3)
+        k0 += (g0 * uu * wq).sum(-1) * span
+        k1 += (g1 * uu * wq).sum(-1) * span
+    P = _interp_matrix(xp, x, lam)                                                   # (n, 2m, n)
+    P = np.where(ok[..., None], P, 0.0)
+    G0 = np.einsum("im,imj->ij", k0 * wcp, P)
+    G1 = np.einsum("im,imj->ij", k1 * wcp, P)
+    return G0, G1
+
+
+def _loss(c, a2, a3):
+    return fg.loss_rate(c, _erf(c).astype(float), a2, a3)
+
+
+@dataclass
+class ExactHCS:
+    """γ = T1/T and the scaled impurity distribution Φ1 (∫Φ1 d³c = 1) at the grid speeds."""
+    gamma: float
+    status: int
+    c: np.ndarray
+    phi1: np.ndarray
+    grid: Grid = field(repr=False)
+    ops: dict = field(repr=False, default=None)
+
+    @property
+    def reason(self):
+        return REASONS[self.status]
+
+    def peak_speed(self, points=2001):
+        """Speed of the maximum of Φ1 (0 below the Santos–Dufty transition), on a fine c grid."""
+        c = np.linspace(0, self.c[np.argmax(self.c ** 2 * self.phi1)] * 3, points)
+        v = self.evaluate(c)
+        return c[int(np.argmax(v))]
+
+    def curvature0(self):
+        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
+        n = self.c.size
+        x, lam = self.grid.x, self.grid.lam
+        Dx = _diff_matrix(n, self.grid.x_max)
+        row = _interp_matrix(np.array([0.0]), x, lam)[0]
+        f0 = row @ self.phi1
+        fx = row @ (Dx @ self.phi1)
+        fxx = row @ (Dx @ (Dx @ self.phi1))
+        L = self.grid.L
+        # c = Lx/(1−x): c_x = L, c_xx = 2L at x = 0, so Φ_cc = (Φ_xx − 2Φ_x)/L²
+        return (fxx - 2 * fx) / L**2 / f0
+
+    def evaluate(self, c):
+        """Φ1 at arbitrary speeds (interpolated in x = c/(L + c))."""
+        x, lam = self.grid.x, self.grid.lam
+        c = np.asarray(c, dtype=float)
+        return _interp_matrix(c / (self.grid.L + c), x, lam) @ self.phi1
+
+
+def _gas_defaults(alpha22, phi, gas, zeta):
+    c2 = float(kernels.c2_hcs(alpha22))
+    a2, a3 = (c2 / 2, 0.0) if gas is None else (float(gas[0]), float(gas[1]) if len(gas) > 1 else 0.0)
+    if zeta is None:
+        zeta = float(kernels.chi22(phi) * kernels.zeta_star_dilute(alpha22, c2))
+    return a2, a3, float(zeta)
+
+
+def _scale_guess(alpha, mu, s, zeta):
+    """Impurity thermal speed √(γ/μ) = θ^{-1/2} (in v0) from the Maxwellian cooling condition
+    (hcs._theta_guess): only a length scale of the map, the solve does not depend on it for
+    its accuracy."""
+    from .hcs import _theta_guess
+    th = float(_theta_guess(np.array([mu]), np.array([alpha]), np.array([zeta / s]))[0])
+    return 1.0 / math.sqrt(th)
+
+
+def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CUT, refine=REFINE):
+    """One point; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up to `refine` times."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    if q is None:
+        q = 12 if a >= 0.25 else 24
+    res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
+    for _ in range(refine):
+        if res.status != EXACT_UNRESOLVED:
+            break
+        n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
+        res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
+    return res
+
+
+def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
+    a = (1.0 + alpha) / (1.0 + mu)
+    a2, a3, zeta = _gas_defaults(alpha22, phi, gas, zeta)
+    s = float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+    thermal = _scale_guess(alpha, mu, s, zeta)
+    L = scale * thermal
+    grid = _grid(n, L, cut * thermal)
+    G0, G1 = _gain_matrices(grid, a, a2, a3, m, q)
+    nu = _loss(grid.c, a2, a3)
+    drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
+    L0 = s * (G0 - np.diag(nu)) - drift
+    L1 = s * (G1 - np.diag(nu)) - drift
+    norm = 4 * np.pi * grid.weight * grid.c**2
+    # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
+    # it is implied by the others through number conservation (1 is a left null vector).
+    k = int(np.argmin(np.abs(grid.c - L / scale)))
+    M = L0.copy()
+    M[k] = norm
+    rhs = np.zeros(n)
+    rhs[k] = 1.0
+    phi1 = np.linalg.solve(M, rhs)
+    gamma = 2 * mu / 3 * float(norm @ (grid.c**2 * phi1))
+    status = OK
+    peak = np.max(np.abs(phi1))
+    # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
+    if not (np.all(np.isfinite(phi1)) and np.abs(phi1[-1]) < 1e-8 * peak
+            and phi1.min() > -1e-8 * peak):
+        status = EXACT_UNRESOLVED
+    res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=a2, a3=a3, nu=nu, n=n, m=m, q=q))
+    return res
+
+
+def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
+    """The impurity HCS of (2.16) solved without Sonine truncation: `ExactHCS` (γ, Φ1, status).
+
+    gas = (a2, a3): the gas Sonine coefficients of f2 = f_M[1 + a2 S2 + a3 S3] (default
+    a2 = c2/2 of (2.15), a3 = 0); zeta: ζ* (default (3.21) with that c2, times χ22 (5.1)).
+    grid: n (speed nodes), m (c' nodes per side), q (u nodes), scale (map length over √(γ/μ)).
+    Scalar arguments only (one point)."""
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    if not scalar:
+        raise ValueError("solve_hcs takes one point (scalar alpha, mu, omega): use diffusion_exact for arrays")
+    g = dict(DEFAULT_GRID, **grid)
+    return _hcs_point(float(al), float(mu_), float(om), float(al22), float(ph), gas, zeta,
+                      g["n"], g["m"], g["q"], g["scale"], g["cut"])
+
+
+def _slowest(L1, inv, start):
+    """Eigenvalue of L1 closest to 0 by inverse iteration (power iteration on L1^{-1}) from
+    `start` (the diffusion solution Ψ, already dominated by the slowest mode); the dense
+    eigenvalue solve where it does not settle to 1e-9 in 60 steps."""
+    y = start / math.sqrt(float(start @ start))
+    prev = 0.0
+    for it in range(60):
+        z = inv @ y
+        new = float(z @ y)
+        y = z / math.sqrt(float(z @ z))
+        if abs(new - prev) <= 1e-9 * abs(new):
+            return 1.0 / new
+        prev = new
+    ev = np.linalg.eigvals(L1)
+    return float(ev[np.argmin(np.abs(ev))].real)
+
+
+@dataclass
+class ExactDiffusion:
+    dstar: float
+    gamma: float
+    tau_v: float
+    status: int
+    hcs: ExactHCS = field(repr=False)
+
+    @property
+    def reason(self):
+        return REASONS[self.status]
+
+
+def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid):
+    g = dict(DEFAULT_GRID, **grid)
+    h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
+    if h.status != OK:
+        return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h)
+    L1 = h.ops["L1"]
+    inv = np.linalg.inv(L1)
+    psi = inv @ (h.c * h.phi1)
+    dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
+    lam = _slowest(L1, inv, psi)
+    tau = -1.0 / lam if lam < 0 else np.inf
+    status = OK
+    if not lam < 0 or not dstar > 0:
+        status, dstar = NO_CE_SOLUTION, np.nan
+    elif tau > SLOW_TAU:
+        status = SLOW_RELAXATION
+    return ExactDiffusion(dstar, h.gamma, tau, status, h)
+
+
+def diffusion_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None,
+                    full_output=False, **grid):
+    """D* of (3.26) from the l = 1 Chapman–Enskog equation (3.11) on the exact HCS (module
+    docstring, (D)); arrays broadcast, one solve per point.
+
+    full_output=True: dict of arrays dstar, gamma, tau_v (slowest l = 1 relaxation time, units
+    1/ν0), status.  Status SLOW_RELAXATION keeps its value (τ_v > SLOW_TAU: hydrodynamics only
+    after that many collision times); NO_CE_SOLUTION (no normal solution) and EXACT_UNRESOLVED
+    give NaN.  gas, zeta, grid: as for `solve_hcs` (gas and zeta for one gas only)."""
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape = al.shape
+    out = {k: np.full(al.size, np.nan) for k in ("dstar", "gamma", "tau_v")}
+    out["status"] = np.zeros(al.size, dtype=np.int8)
+    for i, args in enumerate(zip(al.ravel(), mu_.ravel(), om.ravel(), al22.ravel(), ph.ravel())):
+        r = _diffusion_point(*(float(v) for v in args), gas, zeta, grid)
+        out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["status"][i] = r.dstar, r.gamma, r.tau_v, r.status
+    out = {k: _out(v.reshape(shape), scalar) for k, v in out.items()}
+    return out if full_output else out["dstar"]
+
+
+def temperature_ratio_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, full_output=False, **options):
+    """γ = T1/T from the exact HCS (`solve_hcs`), arrays broadcast: the hook for
+    temperature_ratio(..., hcs_order="exact").  full_output: (gamma, status) arrays."""
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    gam = np.full(al.size, np.nan)
+    st = np.zeros(al.size, dtype=np.int8)
+    g = dict(DEFAULT_GRID, **{k: v for k, v in options.items() if k in DEFAULT_GRID})
+    for i, args in enumerate(zip(al.ravel(), mu_.ravel(), om.ravel(), al22.ravel(), ph.ravel())):
+        h = _hcs_point(*(float(v) for v in args), options.get("gas"), options.get("zeta"),
+                       g["n"], g["m"], g["q"], g["scale"], g["cut"])
+        gam[i], st[i] = h.gamma, h.status
+    gam, st = _out(gam.reshape(al.shape), scalar), _out(st.reshape(al.shape), scalar)
+    return (gam, st) if full_output else gam
