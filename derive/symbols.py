@@ -73,3 +73,17 @@ sigma12 = sp.Symbol("sigma12", positive=True)  # σ12 = (σ1+σ2)/2, in physical
 U = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))   # a second reduced impurity velocity
 # B = μ21(1+α)(1+θ) − 2, the variable in which c1 (c10) and ζ1 (c1)-(c4) are emitted (codegen)
 B = sp.Symbol("B")
+
+# Free-gas (tail-resolving) tracer kernel, derive/freegas.py: the gas HCS as a Sonine form
+# f2 = f_M [1 + a2 S2(c²) + a3 S3(c²)] (S_k = L_k^{(1/2)}; a2 = c2/2 of (2.14)), the impurity
+# speeds c (after) and c' (before a collision), u = |v' − v|, w the gas velocity component
+# along q̂ = (v' − v)/u, r the gas speed perpendicular to q̂, and E = erf(c) (NumPy has no
+# erf: the runtime passes it in).
+a2_gas, a3_gas = sp.symbols("a2 a3", real=True)
+c_speed = sp.Symbol("c", positive=True)
+cp_speed = sp.Symbol("cp", positive=True)
+u_transfer = sp.Symbol("u", positive=True)
+w_parallel = sp.Symbol("w", real=True)
+r_perp = sp.Symbol("r", positive=True)
+v_gas = sp.Symbol("v", positive=True)
+erf_c = sp.Symbol("erf_c", positive=True)

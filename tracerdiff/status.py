@@ -22,6 +22,9 @@ HCS_NOT_CONVERGED = 10    # hcs_order > 1: the Newton solve of the HCS moment eq
 HCS_NO_SOLUTION = 11      # hcs_order > 1: the HCS moment equations have no physical solution at this order
 HCS_SERIES_DIVERGING = 12     # hcs_order="auto": the changes of γ grow with the Sonine order (asymptotic)
 HCS_SERIES_NOT_CONVERGED = 13  # hcs_order="auto": γ still changes by more than rtol at HCS_MAX
+EXACT_UNRESOLVED = 14  # exact solver (tracerdiff/exact.py): the speed grid does not resolve Φ1 (tail or sign)
+ORDERED_PHASE = 15     # Sonine order beyond the Santos–Dufty point: Φ1's maximum has left c = 0
+SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
@@ -44,6 +47,14 @@ REASONS = {
                           "HCS expansion: strong dissipation, or a heavy impurity beyond the Santos-Dufty "
                           "point mu_c + 1 = (1+alpha12)(1+omega)^2/(sqrt(2)(1-alpha22^2)))",
     HCS_SERIES_NOT_CONVERGED: "hcs_order='auto': gamma still changes by more than rtol at HCS_MAX",
+    EXACT_UNRESOLVED: "exact solver: the speed grid does not resolve the impurity distribution "
+                      "(tail not decayed at the last node, or negative values): raise n or change scale",
+    ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
+                   "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
+                   "use order='exact'",
+    SLOW_RELAXATION: "exact solver: velocity relaxation time tau_v > 100 collision times; D is the "
+                     "normal-solution value (kept, not NaN) but diffusion sets in only after ~tau_v, "
+                     "so a hydrodynamic description is doubtful on shorter scales",
 }
 
 
