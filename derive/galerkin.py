@@ -38,6 +38,7 @@ from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
 from . import symbols as S
+from .sonine import sonine_coefficients
 
 # Ring of the reduced problem: transverse t, axial z1, relative x = g_z, and the parameters.
 # Over ZZ: the Sonine polynomials are scaled to integer coefficients (`_integer_sonine`) and
@@ -46,18 +47,6 @@ from . import symbols as S
 _R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", ZZ)
 _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
 _Rz, _zth, _za, _zc2 = ring("theta a c2", ZZ)
-
-
-def sonine_coefficients(k, order=QQ(3, 2)):
-    """Coefficients of L_k^{(order)}(x) = Σ_l c_l x^l (exact rationals)."""
-    # L_k^{(α)}(x) = Σ_l (−1)^l binom(k+α, k−l) x^l / l!
-    out = []
-    for l in range(k + 1):
-        num = QQ(1)
-        for m in range(k - l):          # binom(k+α, k−l) = Π_{m<k−l} (α + l + 1 + m)/(m+1)
-            num *= (order + l + 1 + m) / QQ(m + 1)
-        out.append((-1) ** l * num / QQ(math.factorial(l)))
-    return out
 
 
 @lru_cache(maxsize=None)

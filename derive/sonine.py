@@ -6,7 +6,10 @@ used here (checked in `normalization_checks`).
 """
 from functools import lru_cache
 
+import math
+
 import sympy as sp
+from sympy.polys.domains import QQ
 
 from . import symbols as S
 from .gaussian import GaussianPolynomial, gaussian_form
@@ -19,9 +22,24 @@ def vsq(vec):
     return (vec.T * vec)[0, 0]
 
 
+def sonine_coefficients(k, order=QQ(3, 2)):
+    """Coefficients c_l of the Sonine (generalized Laguerre) polynomial L_k^{(order)}(x) = Σ_l c_l x^l,
+    exact rationals: L_k^{(α)}(x) = Σ_l (−1)^l binom(k+α, k−l) x^l / l!.  The one definition
+    every derivation step uses (the forms (2.14), (2.18), (3.14) and their higher orders)."""
+    out = []
+    for l in range(k + 1):
+        num = QQ(1)
+        for m in range(k - l):          # binom(k+α, k−l) = Π_{m<k−l} (α + l + 1 + m)/(m+1)
+            num *= (order + l + 1 + m) / QQ(m + 1)
+        out.append((-1) ** l * num / QQ(math.factorial(l)))
+    return out
+
+
 def sonine_poly(k, x, order=sp.Rational(3, 2)):
-    """Generalized Laguerre (Sonine) polynomial L_k^{(order)}(x)."""
-    return sp.expand(sp.assoc_laguerre(k, order, x))
+    """L_k^{(order)}(x) as a SymPy polynomial expression in x."""
+    q = QQ(int(sp.Rational(order).p), int(sp.Rational(order).q))
+    return sp.Add(*[sp.Rational(int(c.numerator), int(c.denominator)) * x**l
+                    for l, c in enumerate(sonine_coefficients(k, q))])
 
 
 def phi2(vec=W, c2=S.c2):
