@@ -2,7 +2,7 @@
 the runtime tracerdiff/hcs_sonine.py, and the hcs_order keyword.
 
 Independent numbers: a product quadrature of the defining integral (b7)
-(tests/reference_quadrature.py, no σ̂ = ẑ reduction), the general exact engine
+(derive/reference/quadrature.py, no σ̂ = ẑ reduction), the general exact engine
 derive/collision.py, the van Noije–Ernst closed form of the linear a2 (the paper's (2.15) is
 2·a2), an mpmath solution of the moment equations at 30 digits from the exact rational tables
 (with a continuation in α from the elastic point for the root's identity), and the elastic and
@@ -18,7 +18,7 @@ import sympy as sp
 
 import tracerdiff as td
 from derive import hcs_sonine as H
-from reference_quadrature import collision_moment_quadrature
+from derive.reference import collision_moment_quadrature
 from tracerdiff import hcs_sonine as HS
 
 IDX = lambda order: [0] + list(range(2, order + 1))
