@@ -16,6 +16,11 @@ if str(ROOT) not in sys.path:           # the checkout's scripts (paper/, benchm
 _REPORT = {}
 
 
+def record(module, key, value):
+    """Record a measured figure from outside a test function (a module fixture's teardown)."""
+    _REPORT.setdefault(module, {})[key] = value
+
+
 @pytest.fixture
 def report(request):
     """dict-like: report[key] = value records a measured figure under the test's module."""

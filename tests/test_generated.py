@@ -49,23 +49,12 @@ SUMMARY = {}
 
 
 @pytest.fixture(scope="module", autouse=True)
-def _summary(request):
+def _summary():
+    """The module's measured figures go to the shared report (tests/conftest.py)."""
     yield
-    tr = request.config.pluginmanager.get_plugin("terminalreporter")
-    cap = request.config.pluginmanager.get_plugin("capturemanager")
-    if tr is None or not SUMMARY:
-        return
-    lines = ["", "[test_generated] kernels vs 50-digit mpmath (relative error; kappa = condition number; "
-             "L = err/(max(kappa,1) eps))"]
-    lines += ["  " + SUMMARY[k] for k in sorted(k for k in SUMMARY if k.startswith("kernel:"))]
-    lines += [f"  {k}: {SUMMARY[k]}" for k in sorted(k for k in SUMMARY if not k.startswith("kernel:"))]
-    if cap is not None:
-        with cap.global_and_fixture_disabled():
-            for line in lines:
-                tr.write_line(line)
-    else:
-        for line in lines:
-            tr.write_line(line)
+    import conftest
+    for k in sorted(SUMMARY):
+        conftest.record(__name__, k.removeprefix("kernel:"), SUMMARY[k])
 
 
 # --- the SymPy side (computed once) ---------------------------------------------------------
