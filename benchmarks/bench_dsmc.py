@@ -1,6 +1,8 @@
 """Speed (and a few reference runs) of the DSMC tool.  Not a test: prints figures, writes CSVs.
 
-    python benchmarks/bench_dsmc.py speed      collisions/s/core, profile, time to 0.5 % on D/D0[1]
+    python benchmarks/bench_dsmc.py speed      compiled (numba) vs NumPy collisions/s/core side by
+                                               side, compile time, profile, time to 0.5 % on D/D0[1]
+    python benchmarks/bench_dsmc.py speed --quick   only the rates and the compile time
     python benchmarks/bench_dsmc.py a2         gas a2(α) against c2/2 of (2.15)
     python benchmarks/bench_dsmc.py dt         Δτ halving: results at dt = 0.2, 0.1, 0.05
     python benchmarks/bench_dsmc.py relax      impurity relaxation times, heavy and light
@@ -27,7 +29,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import dsmc  # noqa: E402
-from dsmc import theory  # noqa: E402
+from dsmc import estimates  # noqa: E402
+import tracerdiff as td  # noqa: E402
 from dsmc.engine import HCSSimulation, run_replica  # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
@@ -43,33 +46,73 @@ def _write(name, header, rows):
     print(f"wrote {OUT / name}")
 
 
-def engine_rate(n_gas, n_imp, mu=2.0, omega=1.0, alpha=0.9, sweeps=20, seed=1):
-    """Accepted collisions per second of the bare engine (one core), after a short warm-up."""
+def engine_rate(n_gas, n_imp, engine, mu=2.0, omega=1.0, alpha=0.9, min_coll=3e6, seed=1, dt=0.1):
+    """Accepted collisions per second of the bare engine on one core, after a warm-up sweep.
+
+    Returns (per wall second, per CPU second of this process, sim): on a shared machine the CPU
+    rate is the fairer figure (the wall rate counts time other processes held the core).
+    """
     cfg = dict(n_gas=n_gas, n_imp=n_imp, mu=mu, omega=omega, alpha12=alpha, alpha22=alpha, phi=0.0,
-               init_gamma=theory.gamma_maxwellian(mu, omega, alpha, alpha))
-    sim = HCSSimulation(cfg, np.random.default_rng(seed))
-    for _ in range(5):
+               init_gamma=estimates.gamma_maxwellian(alpha, mu, omega, alpha), engine=engine)
+    sim = HCSSimulation(cfg, np.random.default_rng(seed))     # numba compiles here, not timed
+    sim.observe()
+    sim.sweep(dt)
+    n0 = sim.n_gg + sim.n_ig
+    t, c = time.perf_counter(), time.process_time()
+    while sim.n_gg + sim.n_ig - n0 < min_coll:
         sim.observe()
-        sim.sweep(0.1)
-    n0, c0 = sim.n_gg + sim.n_ig, sim.n_cand
-    t = time.perf_counter()
-    for _ in range(sweeps):
-        sim.observe()
-        sim.sweep(0.1)
-    w = time.perf_counter() - t
-    return (sim.n_gg + sim.n_ig - n0) / w, (sim.n_cand - c0) / w, sim
+        sim.sweep(dt)
+    w, cpu = time.perf_counter() - t, time.process_time() - c
+    n = sim.n_gg + sim.n_ig - n0
+    return n / w, n / cpu, sim
+
+
+def compile_time():
+    """Seconds to compile the numba kernels from scratch (cache removed) and to load the cache."""
+    import subprocess
+    code = ("import time; t = time.perf_counter(); from dsmc import _numba; _numba.sweep_kernel(); "
+            "print(time.perf_counter() - t)")
+    cache = ROOT / "dsmc" / "__pycache__"
+    for f in cache.glob("_nbkernels*.nb*"):
+        f.unlink()
+    out = []
+    for _ in range(2):                          # first: compile and write the cache; then: load it
+        p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+        out.append(float(p.stdout.strip().splitlines()[-1]))
+    return out
 
 
 def cmd_speed(a):
     rows = []
+    from dsmc import _numba
+    have_numba = _numba.available()
+    if have_numba:
+        t_compile, t_load = compile_time()
+        print(f"numba: compile {t_compile:.1f} s from scratch, {t_load:.1f} s to load the cache "
+              f"(both excluded from the rates; per process, once)")
+        rows += [["numba_compile_s", f"{t_compile:.3g}", "fresh process, no cache (incl. numba import)"],
+                 ["numba_cache_load_s", f"{t_load:.3g}", "fresh process, cache present"]]
+    else:
+        print("numba not installed (pip install 'tracerdiff[fast]'): NumPy rates only")
+    print(f"{'N2':>7} {'N1':>7} {'engine':>6} {'wall /s':>10} {'cpu /s':>10}   ratio (cpu)")
     for n2, n1 in ((100_000, 50_000), (20_000, 20_000), (5_000, 2_000)):
-        rate, crate, sim = engine_rate(n2, n1)
-        print(f"engine N2={n2} N1={n1}: {rate:.3g} accepted collisions/s/core, {crate:.3g} candidates/s, "
-              f"{sim.n_rounds / sim.n_batches:.1f} rounds/batch, violations {sim.n_viol}")
-        rows.append(["engine_collisions_per_s_core", f"{rate:.4g}", f"N2={n2} N1={n1} mu=2 alpha=0.9"])
-        rows.append(["engine_candidates_per_s_core", f"{crate:.4g}", f"N2={n2} N1={n1}"])
-    # where the time goes: profile a full replica's inner loop at the paper's sizes
-    cfg = dict(n_gas=100_000, n_imp=50_000, mu=2.0, omega=1.0, alpha12=0.9, alpha22=0.9, phi=0.0, init_gamma=1.06)
+        res = {}
+        for eng in (("numpy", "numba") if have_numba else ("numpy",)):
+            w, c, sim = engine_rate(n2, n1, eng, min_coll=3e6 if eng == "numba" else 1e6)
+            res[eng] = c
+            print(f"{n2:7d} {n1:7d} {eng:>6} {w:10.3g} {c:10.3g}"
+                  + (f"   {c / res['numpy']:.2f}x" if eng == "numba" else "")
+                  + f"   violations {sim.n_viol}")
+            rows.append([f"{eng}_collisions_per_s_core", f"{c:.4g}", f"N2={n2} N1={n1} mu=2 alpha=0.9 (cpu time)"])
+            rows.append([f"{eng}_collisions_per_s_wall", f"{w:.4g}", f"N2={n2} N1={n1}"])
+        if have_numba:
+            rows.append(["numba_over_numpy", f"{res['numba'] / res['numpy']:.3g}", f"N2={n2} N1={n1}"])
+    if a.quick:
+        _write("dsmc_speed.csv", ["metric", "value", "note"], rows)
+        return
+    # where the NumPy path's time goes: profile its inner loop at the paper's sizes
+    cfg = dict(n_gas=100_000, n_imp=50_000, mu=2.0, omega=1.0, alpha12=0.9, alpha22=0.9, phi=0.0,
+               init_gamma=1.06, engine="numpy")
     sim = HCSSimulation(cfg, np.random.default_rng(2))
     pr = cProfile.Profile()
     pr.enable()
@@ -82,7 +125,7 @@ def cmd_speed(a):
     print(buf.getvalue())
     # the paper's setup, for real: D/D0[1] at mu=2, omega=1, alpha=0.9, 5 replicas, 2 workers
     t = time.perf_counter()
-    r = dsmc.run(2, 1, 0.9, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
+    r = dsmc.run(0.9, 2, 1, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
     wall = time.perf_counter() - t
     rel = r.D_over_D01_err / r.D_over_D01
     print(r.summary())
@@ -114,20 +157,21 @@ def cmd_speed(a):
 def cmd_a2(a):
     rows = []
     for alpha in (0.5, 0.6, 0.7, 0.8, 0.9):
-        r = dsmc.run(1, 1, alpha, gas=50_000, impurities=64, replicas=4, relax=40, measure=200, seed=3,
+        r = dsmc.run(alpha, 1, 1, gas=50_000, impurities=64, replicas=4, relax=40, measure=200, seed=3,
                      workers=a.workers, dir=a.dir)
-        th = theory.a2_gas_sonine(alpha)
+        th = 0.5 * td.c2(alpha)
+        z = float(td.zeta_star(alpha))
         print(f"alpha={alpha}: a2 = {r.a2_gas:+.4f} ± {r.a2_gas_err:.4f}   c2/2 = {th:+.4f}   "
-              f"zeta* = {r.zeta_star:.4f} ± {r.zeta_star_err:.4f} ((3.21): {theory.zeta_star(alpha):.4f})")
+              f"zeta* = {r.zeta_star:.4f} ± {r.zeta_star_err:.4f} ((3.21): {z:.4f})")
         rows.append([alpha, f"{r.a2_gas:.5f}", f"{r.a2_gas_err:.5f}", f"{th:.5f}", f"{r.zeta_star:.5f}",
-                     f"{r.zeta_star_err:.5f}", f"{theory.zeta_star(alpha):.5f}"])
+                     f"{r.zeta_star_err:.5f}", f"{z:.5f}"])
     _write("dsmc_a2.csv", ["alpha", "a2", "a2_err", "c2_over_2", "zeta_star", "zeta_star_err", "zeta_star_3.21"], rows)
 
 
 def cmd_dt(a):
     rows = []
     for dt in (0.2, 0.1, 0.05):
-        r = dsmc.run(2, 1, 0.8, gas=20_000, impurities=20_000, replicas=4, measure=150, seed=31, dt=dt,
+        r = dsmc.run(0.8, 2, 1, gas=20_000, impurities=20_000, replicas=4, measure=150, seed=31, dt=dt,
                      workers=a.workers, dir=a.dir)
         print(f"dt={dt}: gamma {r.gamma:.4f}±{r.gamma_err:.4f}  a2 {r.a2_gas:+.4f}±{r.a2_gas_err:.4f}  "
               f"zeta* {r.zeta_star:.4f}±{r.zeta_star_err:.4f}  D/D0[1] {r.D_over_D01:.4f}±{r.D_over_D01_err:.4f}")
@@ -142,8 +186,8 @@ def cmd_relax(a):
     rows = []
     for mu, om, alpha in ((1 / 20, 1, 0.9), (1 / 20, 1, 1.0), (1 / 8, 0.5, 0.9), (2, 1, 0.9), (8, 2, 0.9),
                           (20, 1, 0.9)):
-        rt = theory.relaxation_times(mu, om, alpha, alpha)
-        rate = theory.collision_rate_gas()
+        rt = estimates.relaxation_times(alpha, mu, om, alpha)
+        rate = estimates.collision_rate_gas()
         s = dsmc.Settings(mu=mu, omega=om, alpha=alpha, gas=5000, impurities=5000, replicas=1,
                           relax=rate * 10 * max(rt["tau_v"], rt["tau_E"], 1.0),
                           measure=rate * max(12 * rt["tau_v"], 8.0), init_gamma=2.0 * rt["gamma"])
@@ -163,7 +207,7 @@ def cmd_relax(a):
         tv = vacf_time(lag, C / C[0]) if L > 1 else math.nan
         print(f"mu={mu:g} omega={om:g} alpha={alpha}: gamma_HCS={g_end:.3f} (est {rt['gamma']:.3f}); "
               f"tau_v {tv:.3f} (theory {rt['tau_v']:.3f}); tau_E {tE:.3f} (theory {rt['tau_E']:.3f}) "
-              f"[tau units; x{theory.collision_rate_gas():.2f} = collisions/particle]")
+              f"[tau units; x{rate:.2f} = collisions/particle]")
         rows.append([mu, om, alpha, g_end, rt["gamma"], tv, rt["tau_v"], tE, rt["tau_E"]])
     _write("dsmc_relaxation.csv", ["mu", "omega", "alpha", "gamma", "gamma_est", "tau_v", "tau_v_theory",
                                    "tau_E", "tau_E_theory"], rows)
@@ -171,7 +215,7 @@ def cmd_relax(a):
 
 def cmd_fig3(a):
     for alpha in (0.7, 0.8, 0.9):
-        r = dsmc.run(2, 1, alpha, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
+        r = dsmc.run(alpha, 2, 1, **PAPER, seed=1, workers=a.workers, dir=a.dir, progress=True)
         print(r.summary())
         r.write_series(OUT / f"dsmc_fig3_alpha{alpha}.csv")
 
@@ -182,7 +226,7 @@ def cmd_elastic(a):
     print(r.summary())
     _write("dsmc_elastic.csv", ["D_over_D01", "err", "D_over_D01_gk", "target", "second_sonine"],
            [[r.D_over_D01, r.D_over_D01_err, dsmc.d_ratio_from_dstar(r.D_star_gk, 1, 1),
-             theory.ELASTIC_SELF_DIFFUSION, 59 / 58]])
+             1.0195, 59 / 58]])
 
 
 def main(argv=None):
@@ -190,6 +234,7 @@ def main(argv=None):
     p.add_argument("what", nargs="*", default=["speed"],
                    choices=["speed", "a2", "dt", "relax", "fig3", "elastic"])
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--quick", action="store_true", help="speed: only the engine rates and compile time")
     p.add_argument("--dir", default=str(ROOT / "runs"))
     a = p.parse_args(argv)
     for w in a.what:

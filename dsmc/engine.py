@@ -55,9 +55,15 @@ UNIFORMS_PER_CANDIDATE = 6
 
 
 def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
-    """(m, 6) uniforms in [0, 1) of candidates j0 … j0+m−1 of the sweep with this key."""
+    """(m, 6) uniforms in [0, 1) of candidates j0 … j0+m−1 of the sweep with this key.
+
+    Column k of row j is number 6(j0 + j) + k + 1 of the sequence; the array is laid out
+    column-major (each slot contiguous), the order the NumPy rounds read it in.
+    """
     k = UNIFORMS_PER_CANDIDATE
-    z = np.arange(k * j0 + 1, k * (j0 + m) + 1, dtype=np.uint64)
+    z = np.empty((k, m), dtype=np.uint64)
+    z[:] = np.arange(k * j0 + 1, k * (j0 + m) + 1, k, dtype=np.uint64)
+    z += np.arange(k, dtype=np.uint64)[:, None]
     z *= np.uint64(SPLITMIX_GAMMA)                 # uint64 arithmetic wraps modulo 2⁶⁴
     z += np.uint64(key)
     z ^= z >> np.uint64(30)
@@ -66,7 +72,7 @@ def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
     z *= np.uint64(SPLITMIX_M2)
     z ^= z >> np.uint64(31)
     z >>= np.uint64(11)
-    return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).reshape(m, k)
+    return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).T
 
 
 def resolve_engine(engine: str) -> str:
@@ -319,8 +325,9 @@ class HCSSimulation:
             return None, None
         e, A, B, im, thr, te, w0, w1 = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0], w0[k0], w1[k0]
         c = self.c
-        ca = np.take(c, A, axis=0)
-        cb = np.take(c, B, axis=0)
+        # rows of the contiguous (N, 4) array: np.take on the strided (N, 3) view is ~5x slower
+        ca = np.take(self._c4, A, axis=0)[:, :3]
+        cb = np.take(self._c4, B, axis=0)[:, :3]
         g = ca - cb
         gn = np.sqrt(np.einsum("ij,ij->i", g, g))
         self.n_viol += int(np.count_nonzero(gn > np.where(im, self.G12, self.G22)))
