@@ -199,11 +199,11 @@ def test_gas_a2_against_sonine(alpha, tmp_path):
 
 
 def test_long_run_stays_in_the_hcs():
-    """Hundreds of collisions per particle: γ, a2 and ζ* do not drift (halves agree to 4σ)."""
+    """≥ 200 τ (over 1000 collisions per particle): γ, a2 and ζ* do not drift (halves agree to 4σ)."""
     cfg = dsmc.Settings(mu=2, omega=1, alpha=0.7, gas=5000, impurities=2000, replicas=1,
-                        relax=50, measure=400).resolved()
+                        relax=50, measure=1150, dt=0.5).resolved()
     rep = run_replica(cfg, np.random.SeedSequence(7))
-    assert rep["coll_total"] > 400
+    assert rep["tau_total"] - rep["tau_relax"] > 200
     zeta = rep["sweep_lnE"] / rep["sweep_dtau"]
     for name, x in (("gamma", rep["m_gamma"]), ("a2_gas", rep["m_a2_gas"]), ("a2_imp", rep["m_a2_imp"]),
                     ("zeta", zeta)):
