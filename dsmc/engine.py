@@ -30,6 +30,13 @@ no time step: the sweep length Δτ only sets how often the unit is reset and ob
 recorded.  The one approximation is the majorant: G is set from the largest speeds at the
 sweep start times a safety factor, and any candidate found with g > G (accepted with
 probability 1) is counted in `majorant_violations` — reported, and zero in practice.
+
+Random numbers: one key per sweep from the replica's generator, and for candidate j of the
+sweep the six uniforms number 6j+1 … 6j+6 of the splitmix64 sequence from that key
+(`candidate_uniforms`).  Tying every number to its candidate makes the trajectory independent
+of the order in which events are processed, so the compiled path (dsmc/_numba.py, extra
+[fast]: one candidate at a time in time order) and these NumPy rounds give the same numbers
+for the same seed, up to floating-point rounding.  engine='auto' picks numba when installed.
 """
 from __future__ import annotations
 
