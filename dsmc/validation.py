@@ -185,6 +185,11 @@ def summarize(point: Point, res) -> dict:
         "D_star_raw": res.stats["D_star_raw"], "D_star_raw_err": res.stats["D_star_raw_err"],
         "D_over_D01": f["D_over_D01"], "D_over_D01_err": f["D_over_D01_err"],
         "D_star_gk": res.D_star_gk, "D_star_gk_err": res.D_star_gk_err, "D_reason": res.D_reason,
+        # (3.28) at lag L: (1/6) d⟨|Δℓ|²⟩/dL = (1/3)⟨c(0)·Δℓ(0, L)⟩ by stationarity, averaged over
+        # time origins every L/2 sweeps — the MSD slope itself, with far more origins than the
+        # chord of (3.28b) from each window's start (same trajectories, lower variance)
+        "D_star_slope": res.D_star_gk, "D_star_slope_err": res.D_star_gk_err,
+        "D_star_slope_lag_tau": res.schedule["gk_lag_sweeps"] * res.schedule["dt"],
         "tau_v_measured": res.stats["tau_v_measured"], "error_method": res.error_method,
         "warnings": res.warnings,
         "normalisation": ("f = f_M(x)[1 + sum_k a_k L_k^(1/2)(x)], x = c^2/(2<c^2>/3) per species; "
@@ -200,10 +205,12 @@ def summarize(point: Point, res) -> dict:
         "version": VERSION, "engine_version": ENGINE_VERSION, "scheme": SCHEME,
     }
     g, ge = res.gamma, res.gamma_err
+    chord_ok = bool(f["D_star_err"] is not None and f["D_star"]
+                    and f["D_star_err"] / f["D_star"] <= TARGETS["D_star_rel"])
+    slope_ok = bool(math.isfinite(res.D_star_gk_err) and res.D_star_gk_err / res.D_star_gk <= TARGETS["D_star_rel"])
     out["meets_targets"] = {
         "gamma": bool(ge / g <= TARGETS["gamma_rel"]) if math.isfinite(ge) else False,
-        "D_star": bool(f["D_star_err"] is not None and f["D_star"]
-                       and f["D_star_err"] / f["D_star"] <= TARGETS["D_star_rel"]),
+        "D_star": chord_ok or slope_ok, "D_star_chord": chord_ok, "D_star_slope": slope_ok,
         "a2_gas": bool(res.a2_gas_err <= TARGETS["a2_gas_abs"]) if math.isfinite(res.a2_gas_err) else False,
     }
     if point.kind == "transition":
@@ -290,6 +297,17 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
     return recs
 
 
+def refresh(points, *, out=OUT, runs=RUNS) -> None:
+    """Rewrite the point files from whatever replicas are stored (no new simulation)."""
+    out = Path(out)
+    for p in points:
+        try:
+            res = run(**p.run_kwargs(), dir=runs, max_new=0)
+        except RuntimeError:          # no replica of this point yet
+            continue
+        (out / f"{p.name}.json").write_text(json.dumps(summarize(p, res), indent=1, sort_keys=True) + "\n")
+
+
 def write_table(out=OUT) -> Path:
     """docs/data/validation/TABLE.md from every point file present, theory beside DSMC."""
     out = Path(out)
@@ -314,10 +332,12 @@ def write_table(out=OUT) -> Path:
              "Mean ± standard error over independent replicas.  Sonine normalisation: "
              "f = f_M(x)[1 + Σ a_k L_k^(1/2)(x)], x = c²/(2⟨c²⟩/3) per species; a2, a3 gas; b2, b3 "
              "impurity; paper c2 = 2 a2, c1 = 2 b2.  `theory` = the runtime `tracerdiff` "
-             "(first Sonine reference state, D second Sonine).", "",
+             "(first Sonine reference state, D second Sonine).  D* slope: (3.28) at lag L "
+             "(D_star_slope_lag_tau), (1/3)⟨c(0)·Δℓ(0,L)⟩ over time origins every L/2; D* chord: "
+             "the (3.28b) plateau from each window's origin, as in the paper.", "",
              "| point | reps | γ | γ theory | ζ* | ζ* theory | a2 gas | a2 theory | a3 gas | b2 imp | "
-             "b2 theory | b3 imp | D* | D* theory | targets γ/D*/a2 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "b2 theory | b3 imp | D* slope (3.28) | D* chord (3.28b) | D* theory | targets γ/D*/a2 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in rows:
         if d["kind"] != "normal":
             continue
@@ -327,7 +347,7 @@ def write_table(out=OUT) -> Path:
                      f"{th(d, 'gamma', 5)} | {pm(d, 'zeta_star', 5)} | {th(d, 'zeta_star', 5)} | "
                      f"{pm(d, 'a2_gas', 5)} | {th(d, 'a2_gas', 5)} | {pm(d, 'a3_gas', 5)} | "
                      f"{pm(d, 'b2_imp', 5)} | {th(d, 'a2_imp', 5)} | {pm(d, 'b3_imp', 5)} | "
-                     f"{pm(d, 'D_star', 5)} | {th(d, 'D_star', 5)} | {flags} |")
+                     f"{pm(d, 'D_star_slope', 5)} | {pm(d, 'D_star_raw', 5)} | {th(d, 'D_star', 5)} | {flags} |")
     tr = [d for d in rows if d["kind"] == "transition"]
     if tr:
         lines += ["", "## Across the Santos–Dufty transition", "",
@@ -368,6 +388,8 @@ def main(argv=None) -> int:
     ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
     ap.add_argument("--max-new", type=int, default=None, help="at most this many new replicas per point")
     ap.add_argument("--table", action="store_true", help="only rewrite TABLE.md from the point files")
+    ap.add_argument("--refresh", action="store_true",
+                    help="rewrite every point file from the stored replicas, running nothing new")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     a = ap.parse_args(argv)
     try:
@@ -376,6 +398,10 @@ def main(argv=None) -> int:
             print(plan(pts))
             return 0
         if a.table:
+            print(write_table(a.out))
+            return 0
+        if a.refresh:
+            refresh(pts, out=a.out, runs=a.runs)
             print(write_table(a.out))
             return 0
         run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
