@@ -122,6 +122,15 @@ TRANSITION = [
                                 (0.7, 6), (0.7, 8), (0.7, 10), (0.7, 12), (0.7, 15)])
 ]
 
+#: The same beyond the transition with windows long enough for the MSD slope to level off
+#: (velocity decorrelation ≈ 70 τ at μ = 30, α = 0.9): 1600 τ windows.
+TRANSITION_LONG = [
+    Point(f"transition_long_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 3000 + i, kind="transition",
+          gas=10_000, impurities=5_000, replicas=2, dt=0.5, tau_total=2 * 1600.0, relax_tau=300.0,
+          window=1600.0)
+    for i, (a, m) in enumerate([(0.9, 20), (0.9, 30), (0.9, 40), (0.7, 10), (0.7, 15)])
+]
+
 #: Run order: value per cost on one shared core — one point of each kind first, then the rest
 #: of the cheap ones, the transition set, and the costly heavy points last.
 _FIRST = ("light_mu0.125_om0.5_a0.9", "light_mu0.125_om0.5_a0.7", "equal_mu1_om1_a0.9",
@@ -129,10 +138,11 @@ _FIRST = ("light_mu0.125_om0.5_a0.9", "light_mu0.125_om0.5_a0.7", "equal_mu1_om1
           "transition_mu10_om1_a0.7", "light_mu0.25_om2_a0.7", "transition_mu40_om1_a0.9",
           "transition_mu20_om1_a0.9", "light_mu0.25_om0.5_a0.9")
 _COSTLY = ("heavy_mu8_om2_a0.5", "heavy_mu4_om0.5_a0.7", "heavy_mu15_om1_a0.9")
-_BY_NAME = {p.name: p for p in NORMAL + TRANSITION}
+_BY_NAME = {p.name: p for p in NORMAL + TRANSITION + TRANSITION_LONG}
 POINTS = ([_BY_NAME[n] for n in _FIRST]
           + [p for p in NORMAL if p.name not in _FIRST + _COSTLY]
           + [p for p in TRANSITION if p.name not in _FIRST]
+          + TRANSITION_LONG
           + [_BY_NAME[n] for n in _COSTLY])
 assert len(POINTS) == len(_BY_NAME)
 
