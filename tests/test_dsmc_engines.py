@@ -117,5 +117,23 @@ def test_validation_point_writes_its_record_and_resumes(tmp_path, monkeypatch):
     again = validation.run_points([p], out=tmp_path / "out", runs=tmp_path / "runs", progress=False)
     assert again[0]["gamma"] == recs[0]["gamma"]
     assert "tiny" in (tmp_path / "out" / "TABLE.md").read_text()
+    # --refresh rebuilds the record from the stored replicas alone
+    (tmp_path / "out" / "tiny.json").unlink()
+    validation.refresh([p], out=tmp_path / "out", runs=tmp_path / "runs")
+    assert json.loads((tmp_path / "out" / "tiny.json").read_text())["gamma"] == d["gamma"]
     with pytest.raises(ValueError, match="only"):
         validation.select("no-such-point")
+
+
+def test_validation_set_covers_what_issue_13_asks(capsys):
+    normal = [p for p in validation.POINTS if p.kind == "normal"]
+    assert len(normal) >= 12
+    mus = {p.mu for p in normal}
+    assert {0.125, 0.25, 1.0, 4.0, 8.0, 15.0} <= mus
+    assert min(p.alpha for p in normal) == 0.5 and max(p.alpha for p in normal) == 0.9
+    assert {0.5, 2.0} <= {p.omega for p in normal}
+    tr = {(p.alpha, p.mu) for p in validation.POINTS if p.kind == "transition"}
+    assert {(0.9, m) for m in (20, 25, 30, 35, 40)} | {(0.7, m) for m in (6, 8, 10, 12, 15)} <= tr
+    assert len({p.seed for p in validation.POINTS}) == len(validation.POINTS)     # one seed each
+    assert validation.main(["--plan"]) == 0
+    assert "core-hours" in capsys.readouterr().out
