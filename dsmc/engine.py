@@ -82,11 +82,23 @@ def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
     return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).T
 
 
+_WARNED = []
+
+
 def resolve_engine(engine: str) -> str:
-    """'auto' → 'numba' when numba imports, else 'numpy'; 'numba' without numba is an error."""
+    """'auto' → 'numba' when numba imports, else 'numpy' (with a warning, once per process);
+    'numba' without numba is an error."""
     from . import _numba
     if engine == "auto":
-        return "numba" if _numba.available() else "numpy"
+        if _numba.available():
+            return "numba"
+        if not _WARNED:
+            _WARNED.append(True)
+            import warnings
+            warnings.warn("numba is not installed: DSMC runs on the NumPy engine (the same scheme "
+                          "and numbers, about 5x slower); pip install 'tracerdiff[fast]' for the "
+                          "compiled one", RuntimeWarning, stacklevel=3)
+        return "numpy"
     if engine not in ENGINES:
         raise ValueError(f"engine must be 'auto', 'numpy' or 'numba', got {engine!r}")
     if engine == "numba" and not _numba.available():

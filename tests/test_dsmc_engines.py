@@ -64,7 +64,9 @@ def test_candidate_uniforms_are_uniform_and_independent():
 
 def test_engine_choice_and_the_message_without_numba(monkeypatch):
     monkeypatch.setattr(_numba, "available", lambda: False)
-    assert engine.resolve_engine("auto") == "numpy"
+    monkeypatch.setattr(engine, "_WARNED", [])
+    with pytest.warns(RuntimeWarning, match=r"numba is not installed.*\[fast\]"):
+        assert engine.resolve_engine("auto") == "numpy"
     with pytest.raises(ValueError, match=r"numba.*\[fast\]"):
         engine.resolve_engine("numba")
     with pytest.raises(ValueError, match="engine"):
