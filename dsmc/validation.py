@@ -34,7 +34,6 @@ import dataclasses
 import json
 import math
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -292,11 +291,9 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
     bar = _progress.bar(len(points), desc="points", enabled=progress)
     try:
         for p in points:
-            t0 = time.monotonic()
             res = run(**p.run_kwargs(), engine=engine, workers=workers, executor=executor,
                       dir=runs, progress=progress, max_new=max_new)
-            rec = summarize(p, res)
-            rec["wall_s_last_call"] = time.monotonic() - t0
+            rec = summarize(p, res)          # no wall time of this call: a rerun rewrites the same file
             (out / f"{p.name}.json").write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
             recs.append(rec)
             bar.update(1)
