@@ -102,8 +102,9 @@ NORMAL = [
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
     _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006),
     # 12 replicas: with 8, s.e. of D* (slope) 0.11 % and of a2 2.1e-4, just above the targets;
-    # replica k is the same whatever the count, so the first 8 are kept
-    _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007, replicas=12),
+    # replica k is the same whatever the count, so the first 8 are kept (same τ per replica)
+    _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007, replicas=12,
+            tau_total=12 / 8 * 400.0 * estimates.relaxation_times(0.9, 1.0, 1.0, 0.9)["tau_v"]),
     _normal("equal_mu1_om1_a0.7", 0.7, 1.0, 1.0, 1008),
     _normal("equal_mu1_om1_a0.5", 0.5, 1.0, 1.0, 1009),
     _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2),
