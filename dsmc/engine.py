@@ -30,6 +30,13 @@ no time step: the sweep length Δτ only sets how often the unit is reset and ob
 recorded.  The one approximation is the majorant: G is set from the largest speeds at the
 sweep start times a safety factor, and any candidate found with g > G (accepted with
 probability 1) is counted in `majorant_violations` — reported, and zero in practice.
+
+Random numbers: one key per sweep from the replica's generator, and for candidate j of the
+sweep the six uniforms number 6j+1 … 6j+6 of the splitmix64 sequence from that key
+(`candidate_uniforms`).  Tying every number to its candidate makes the trajectory independent
+of the order in which events are processed, so the compiled path (dsmc/_numba.py, extra
+[fast]: one candidate at a time in time order) and these NumPy rounds give the same numbers
+for the same seed, up to floating-point rounding.  engine='auto' picks numba when installed.
 """
 from __future__ import annotations
 
@@ -55,9 +62,15 @@ UNIFORMS_PER_CANDIDATE = 6
 
 
 def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
-    """(m, 6) uniforms in [0, 1) of candidates j0 … j0+m−1 of the sweep with this key."""
+    """(m, 6) uniforms in [0, 1) of candidates j0 … j0+m−1 of the sweep with this key.
+
+    Column k of row j is number 6(j0 + j) + k + 1 of the sequence; the array is laid out
+    column-major (each slot contiguous), the order the NumPy rounds read it in.
+    """
     k = UNIFORMS_PER_CANDIDATE
-    z = np.arange(k * j0 + 1, k * (j0 + m) + 1, dtype=np.uint64)
+    z = np.empty((k, m), dtype=np.uint64)
+    z[:] = np.arange(k * j0 + 1, k * (j0 + m) + 1, k, dtype=np.uint64)
+    z += np.arange(k, dtype=np.uint64)[:, None]
     z *= np.uint64(SPLITMIX_GAMMA)                 # uint64 arithmetic wraps modulo 2⁶⁴
     z += np.uint64(key)
     z ^= z >> np.uint64(30)
@@ -66,14 +79,26 @@ def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
     z *= np.uint64(SPLITMIX_M2)
     z ^= z >> np.uint64(31)
     z >>= np.uint64(11)
-    return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).reshape(m, k)
+    return (z.astype(np.float64) * (1.0 / 9007199254740992.0)).T
+
+
+_WARNED = []
 
 
 def resolve_engine(engine: str) -> str:
-    """'auto' → 'numba' when numba imports, else 'numpy'; 'numba' without numba is an error."""
+    """'auto' → 'numba' when numba imports, else 'numpy' (with a warning, once per process);
+    'numba' without numba is an error."""
     from . import _numba
     if engine == "auto":
-        return "numba" if _numba.available() else "numpy"
+        if _numba.available():
+            return "numba"
+        if not _WARNED:
+            _WARNED.append(True)
+            import warnings
+            warnings.warn("numba is not installed: DSMC runs on the NumPy engine (the same scheme "
+                          "and numbers, about 5x slower); pip install 'tracerdiff[fast]' for the "
+                          "compiled one", RuntimeWarning, stacklevel=3)
+        return "numpy"
     if engine not in ENGINES:
         raise ValueError(f"engine must be 'auto', 'numpy' or 'numba', got {engine!r}")
     if engine == "numba" and not _numba.available():
@@ -319,8 +344,9 @@ class HCSSimulation:
             return None, None
         e, A, B, im, thr, te, w0, w1 = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0], w0[k0], w1[k0]
         c = self.c
-        ca = np.take(c, A, axis=0)
-        cb = np.take(c, B, axis=0)
+        # rows of the contiguous (N, 4) array: np.take on the strided (N, 3) view is ~5x slower
+        ca = np.take(self._c4, A, axis=0)[:, :3]
+        cb = np.take(self._c4, B, axis=0)[:, :3]
         g = ca - cb
         gn = np.sqrt(np.einsum("ij,ij->i", g, g))
         self.n_viol += int(np.count_nonzero(gn > np.where(im, self.G12, self.G22)))

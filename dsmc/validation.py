@@ -34,7 +34,6 @@ import dataclasses
 import json
 import math
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -102,7 +101,10 @@ NORMAL = [
     _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
     _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006),
-    _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007),
+    # 12 replicas: with 8, s.e. of D* (slope) 0.11 % and of a2 2.1e-4, just above the targets;
+    # replica k is the same whatever the count, so the first 8 are kept (same τ per replica)
+    _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007, replicas=12,
+            tau_total=12 / 8 * 400.0 * estimates.relaxation_times(0.9, 1.0, 1.0, 0.9)["tau_v"]),
     _normal("equal_mu1_om1_a0.7", 0.7, 1.0, 1.0, 1008),
     _normal("equal_mu1_om1_a0.5", 0.5, 1.0, 1.0, 1009),
     _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2),
@@ -122,6 +124,15 @@ TRANSITION = [
                                 (0.7, 6), (0.7, 8), (0.7, 10), (0.7, 12), (0.7, 15)])
 ]
 
+#: The same beyond the transition with windows long enough for the MSD slope to level off
+#: (velocity decorrelation ≈ 70 τ at μ = 30, α = 0.9): 1600 τ windows.
+TRANSITION_LONG = [
+    Point(f"transition_long_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 3000 + i, kind="transition",
+          gas=10_000, impurities=5_000, replicas=2, dt=0.5, tau_total=2 * 1600.0, relax_tau=300.0,
+          window=1600.0)
+    for i, (a, m) in enumerate([(0.9, 20), (0.9, 30), (0.9, 40), (0.7, 10), (0.7, 15)])
+]
+
 #: Run order: value per cost on one shared core — one point of each kind first, then the rest
 #: of the cheap ones, the transition set, and the costly heavy points last.
 _FIRST = ("light_mu0.125_om0.5_a0.9", "light_mu0.125_om0.5_a0.7", "equal_mu1_om1_a0.9",
@@ -129,10 +140,11 @@ _FIRST = ("light_mu0.125_om0.5_a0.9", "light_mu0.125_om0.5_a0.7", "equal_mu1_om1
           "transition_mu10_om1_a0.7", "light_mu0.25_om2_a0.7", "transition_mu40_om1_a0.9",
           "transition_mu20_om1_a0.9", "light_mu0.25_om0.5_a0.9")
 _COSTLY = ("heavy_mu8_om2_a0.5", "heavy_mu4_om0.5_a0.7", "heavy_mu15_om1_a0.9")
-_BY_NAME = {p.name: p for p in NORMAL + TRANSITION}
+_BY_NAME = {p.name: p for p in NORMAL + TRANSITION + TRANSITION_LONG}
 POINTS = ([_BY_NAME[n] for n in _FIRST]
           + [p for p in NORMAL if p.name not in _FIRST + _COSTLY]
           + [p for p in TRANSITION if p.name not in _FIRST]
+          + TRANSITION_LONG
           + [_BY_NAME[n] for n in _COSTLY])
 assert len(POINTS) == len(_BY_NAME)
 
@@ -185,6 +197,11 @@ def summarize(point: Point, res) -> dict:
         "D_star_raw": res.stats["D_star_raw"], "D_star_raw_err": res.stats["D_star_raw_err"],
         "D_over_D01": f["D_over_D01"], "D_over_D01_err": f["D_over_D01_err"],
         "D_star_gk": res.D_star_gk, "D_star_gk_err": res.D_star_gk_err, "D_reason": res.D_reason,
+        # (3.28) at lag L: (1/6) d⟨|Δℓ|²⟩/dL = (1/3)⟨c(0)·Δℓ(0, L)⟩ by stationarity, averaged over
+        # time origins every L/2 sweeps — the MSD slope itself, with far more origins than the
+        # chord of (3.28b) from each window's start (same trajectories, lower variance)
+        "D_star_slope": res.D_star_gk, "D_star_slope_err": res.D_star_gk_err,
+        "D_star_slope_lag_tau": res.schedule["gk_lag_sweeps"] * res.schedule["dt"],
         "tau_v_measured": res.stats["tau_v_measured"], "error_method": res.error_method,
         "warnings": res.warnings,
         "normalisation": ("f = f_M(x)[1 + sum_k a_k L_k^(1/2)(x)], x = c^2/(2<c^2>/3) per species; "
@@ -200,10 +217,12 @@ def summarize(point: Point, res) -> dict:
         "version": VERSION, "engine_version": ENGINE_VERSION, "scheme": SCHEME,
     }
     g, ge = res.gamma, res.gamma_err
+    chord_ok = bool(f["D_star_err"] is not None and f["D_star"]
+                    and f["D_star_err"] / f["D_star"] <= TARGETS["D_star_rel"])
+    slope_ok = bool(math.isfinite(res.D_star_gk_err) and res.D_star_gk_err / res.D_star_gk <= TARGETS["D_star_rel"])
     out["meets_targets"] = {
         "gamma": bool(ge / g <= TARGETS["gamma_rel"]) if math.isfinite(ge) else False,
-        "D_star": bool(f["D_star_err"] is not None and f["D_star"]
-                       and f["D_star_err"] / f["D_star"] <= TARGETS["D_star_rel"]),
+        "D_star": chord_ok or slope_ok, "D_star_chord": chord_ok, "D_star_slope": slope_ok,
         "a2_gas": bool(res.a2_gas_err <= TARGETS["a2_gas_abs"]) if math.isfinite(res.a2_gas_err) else False,
     }
     if point.kind == "transition":
@@ -275,11 +294,9 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
     bar = _progress.bar(len(points), desc="points", enabled=progress)
     try:
         for p in points:
-            t0 = time.monotonic()
             res = run(**p.run_kwargs(), engine=engine, workers=workers, executor=executor,
                       dir=runs, progress=progress, max_new=max_new)
-            rec = summarize(p, res)
-            rec["wall_s_last_call"] = time.monotonic() - t0
+            rec = summarize(p, res)          # no wall time of this call: a rerun rewrites the same file
             (out / f"{p.name}.json").write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
             recs.append(rec)
             bar.update(1)
@@ -288,6 +305,17 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
         bar.close()
     write_table(out)
     return recs
+
+
+def refresh(points, *, out=OUT, runs=RUNS) -> None:
+    """Rewrite the point files from whatever replicas are stored (no new simulation)."""
+    out = Path(out)
+    for p in points:
+        try:
+            res = run(**p.run_kwargs(), dir=runs, max_new=0)
+        except RuntimeError:          # no replica of this point yet
+            continue
+        (out / f"{p.name}.json").write_text(json.dumps(summarize(p, res), indent=1, sort_keys=True) + "\n")
 
 
 def write_table(out=OUT) -> Path:
@@ -314,10 +342,12 @@ def write_table(out=OUT) -> Path:
              "Mean ± standard error over independent replicas.  Sonine normalisation: "
              "f = f_M(x)[1 + Σ a_k L_k^(1/2)(x)], x = c²/(2⟨c²⟩/3) per species; a2, a3 gas; b2, b3 "
              "impurity; paper c2 = 2 a2, c1 = 2 b2.  `theory` = the runtime `tracerdiff` "
-             "(first Sonine reference state, D second Sonine).", "",
+             "(first Sonine reference state, D second Sonine).  D* slope: (3.28) at lag L "
+             "(D_star_slope_lag_tau), (1/3)⟨c(0)·Δℓ(0,L)⟩ over time origins every L/2; D* chord: "
+             "the (3.28b) plateau from each window's origin, as in the paper.", "",
              "| point | reps | γ | γ theory | ζ* | ζ* theory | a2 gas | a2 theory | a3 gas | b2 imp | "
-             "b2 theory | b3 imp | D* | D* theory | targets γ/D*/a2 |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "b2 theory | b3 imp | D* slope (3.28) | D* chord (3.28b) | D* theory | targets γ/D*/a2 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for d in rows:
         if d["kind"] != "normal":
             continue
@@ -327,7 +357,7 @@ def write_table(out=OUT) -> Path:
                      f"{th(d, 'gamma', 5)} | {pm(d, 'zeta_star', 5)} | {th(d, 'zeta_star', 5)} | "
                      f"{pm(d, 'a2_gas', 5)} | {th(d, 'a2_gas', 5)} | {pm(d, 'a3_gas', 5)} | "
                      f"{pm(d, 'b2_imp', 5)} | {th(d, 'a2_imp', 5)} | {pm(d, 'b3_imp', 5)} | "
-                     f"{pm(d, 'D_star', 5)} | {th(d, 'D_star', 5)} | {flags} |")
+                     f"{pm(d, 'D_star_slope', 5)} | {pm(d, 'D_star_raw', 5)} | {th(d, 'D_star', 5)} | {flags} |")
     tr = [d for d in rows if d["kind"] == "transition"]
     if tr:
         lines += ["", "## Across the Santos–Dufty transition", "",
@@ -368,6 +398,8 @@ def main(argv=None) -> int:
     ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
     ap.add_argument("--max-new", type=int, default=None, help="at most this many new replicas per point")
     ap.add_argument("--table", action="store_true", help="only rewrite TABLE.md from the point files")
+    ap.add_argument("--refresh", action="store_true",
+                    help="rewrite every point file from the stored replicas, running nothing new")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     a = ap.parse_args(argv)
     try:
@@ -376,6 +408,10 @@ def main(argv=None) -> int:
             print(plan(pts))
             return 0
         if a.table:
+            print(write_table(a.out))
+            return 0
+        if a.refresh:
+            refresh(pts, out=a.out, runs=a.runs)
             print(write_table(a.out))
             return 0
         run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
