@@ -26,7 +26,7 @@ HCS_MAX = _H.HCS_MAX
 _EPS = np.finfo(float).eps
 _G_PREF = 4.0 * np.sqrt(2.0 * np.pi)
 _I_PREF = 4.0 * np.sqrt(np.pi)
-_BLOCK = 8192
+_BLOCK = 2048         # points per block: the [p, i, n] work arrays stay in cache
 
 
 def _index(order):
@@ -48,71 +48,108 @@ def _moments(order):
     return _MOM[:order + 1][:, _index(order)]
 
 
+def _lu(A):
+    """In-place LU factors (no pivoting) of a stack of small matrices, points last: A[i, j, n].
+
+    The HCS matrices are dominated by their diagonals (the collision "eigenvalue" of S_k plus
+    k ζ* ⟨x^k S_k⟩, upper triangle of the moments zero), which is what makes elimination
+    without pivoting safe here; a zero or non-finite pivot gives NaN, turned into a status.
+    numpy.linalg.solve on 3×3 stacks costs more per point than the whole of the rest."""
+    m = A.shape[0]
+    for k in range(m):
+        for i in range(k + 1, m):
+            A[i, k] /= A[k, k]
+            A[i, k + 1:] -= A[i, k] * A[k, k + 1:]
+    return A
+
+
+def _lu_solve(LU, r):
+    """Solve with `_lu` factors; r[i, n] (overwritten)."""
+    m = LU.shape[0]
+    for i in range(1, m):
+        r[i] -= np.sum(LU[i, :i] * r[:i], axis=0)
+    for i in range(m - 1, -1, -1):
+        r[i] = (r[i] - np.sum(LU[i, i + 1:] * r[i + 1:], axis=0)) / LU[i, i]
+    return r
+
+
+def _lu_solve_transposed(LU, r):
+    """Solve Aᵀ y = r with the `_lu` factors of A (A = L U: Uᵀ z = r, then Lᵀ y = z)."""
+    m = LU.shape[0]
+    for i in range(m):
+        r[i] = (r[i] - np.sum(LU[:i, i] * r[:i], axis=0)) / LU[i, i]
+    for i in range(m - 2, -1, -1):
+        r[i] -= np.sum(LU[i + 1:, i] * r[i + 1:], axis=0)
+    return r
+
+
 def gas(alpha22, order):
     """Gas HCS to order K = `order`: (coefficients (n, K) with a_0 = 1 in column 0 and a_2 …
-    a_K after it, ζ* of the dilute gas (χ22 not applied), status)."""
-    al = np.ravel(np.asarray(alpha22, dtype=float))
+    a_K after it, ζ* of the dilute gas (χ22 not applied), status).  Solved once per distinct
+    α22 (the gas does not know the impurity)."""
+    al_all = np.ravel(np.asarray(alpha22, dtype=float))
+    al, inverse = np.unique(al_all, return_inverse=True)
     n, K = al.size, order
-    coef = np.full((n, K), np.nan)
+    coef = np.full((K, n), np.nan)
     zeta = np.full(n, np.nan)
     status = np.full(n, HCS_NOT_CONVERGED, dtype=np.int8)
     mom = _moments(K)[1:]                                   # [p−1, k'], p = 1 … K
-    pw = np.arange(2, K + 1, dtype=float)                   # the p of the rows p = 2 … K
-    G = _GAS[:K, :K, :K]
+    pw = np.arange(2, K + 1, dtype=float)[:, None]          # the p of the rows p = 2 … K
+    G = np.ascontiguousarray(_GAS[:K, :K, :K]).reshape(-1, _GDEG)
     for s in range(0, n, _BLOCK):
         sl = slice(s, min(n, s + _BLOCK))
         a = (1.0 + al[sl]) / 2.0
-        T = np.einsum("nl,pijl->npij", a[:, None] ** np.arange(_GDEG), G) * _G_PREF
-        S = T + np.swapaxes(T, 2, 3)
-        c = np.zeros((a.size, K))
-        c[:, 0] = 1.0
+        T = (_G_PREF * G @ (a[None, :] ** np.arange(_GDEG)[:, None])).reshape(K, K, K, a.size)
+        S = T + np.swapaxes(T, 1, 2)
+        c = np.zeros((K, a.size))
+        c[0] = 1.0
 
         def residual(c):
-            Q = np.einsum("npij,ni,nj->np", T, c, c)
-            dQ = np.einsum("npij,nj->npi", S, c)             # ∂Q_p/∂c_i
-            z = -2.0 / 3.0 * Q[:, 0]
-            dz = -2.0 / 3.0 * dQ[:, 0]
-            m = c @ mom.T                                    # ⟨x^p⟩, p = 1 … K
-            R = pw * z[:, None] * m[:, 1:] + Q[:, 1:]
-            J = (pw[None, :, None] * (dz[:, None, :] * m[:, 1:, None] + z[:, None, None] * mom[None, 1:, :])
-                 + dQ[:, 1:, :])
-            return R, J[:, :, 1:], z
+            Tc = np.sum(T * c[None, None], axis=2)           # Σ_j T_pij c_j
+            Q = np.sum(Tc * c[None], axis=1)
+            dQ = np.sum(S * c[None, None], axis=2)           # ∂Q_p/∂c_i
+            z = -2.0 / 3.0 * Q[0]
+            dz = -2.0 / 3.0 * dQ[0]
+            m = mom @ c                                      # ⟨x^p⟩, p = 1 … K
+            R = pw * z * m[1:] + Q[1:]
+            J = pw[:, :, None] * (dz[None, :, :] * m[1:, None, :] + z * mom[1:, :, None]) + dQ[1:]
+            return R, np.ascontiguousarray(J[:, 1:]), z
 
         ok = np.zeros(a.size, dtype=bool)
         with np.errstate(all="ignore"):
             # First step from the elastic point: the linearized solution (van Noije–Ernst for K = 2).
             for it in range(30):
                 R, J, z = residual(c)
-                step = np.linalg.solve(J, R[..., None])[..., 0]
-                c[:, 1:] -= step
+                step = _lu_solve(_lu(J), R)
+                c[1:] -= step
                 # The a_k are corrections to 1: an absolute step of a few eps is rounding.
-                size = np.max(np.abs(step), axis=1)
+                size = np.max(np.abs(step), axis=0)
                 ok = size <= 64 * _EPS
                 if np.all(ok | ~np.isfinite(size)):
                     break
             R, J, z = residual(c)
-        fine = ok & np.all(np.isfinite(c), axis=1) & (z > 0)
-        coef[sl] = np.where(fine[:, None], c, np.nan)
+        fine = ok & np.all(np.isfinite(c), axis=0) & (z > 0)
+        coef[:, sl] = np.where(fine, c, np.nan)
         zeta[sl] = np.where(fine, z, np.nan)
         status[sl] = np.where(fine, OK, HCS_NOT_CONVERGED)
     # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
     # coefficients of 1e-17 instead of the exact zeros.
     el = al == 1.0
-    coef[el], zeta[el], status[el] = 0.0, 0.0, OK
-    coef[el, 0] = 1.0
-    return coef, zeta, status
+    coef[:, el], zeta[el], status[el] = 0.0, 0.0, OK
+    coef[0, el] = 1.0
+    return coef.T[inverse], zeta[inverse], status[inverse]
 
 
 # --- the impurity tables: T_p[i, j] = 4√π τ^{A+1/2} (1−τ)^B Σ_{l,k} c τ^k a^l ------------------
 _ROWS = [(p, i) for p in range(1, HCS_MAX + 1) for i in _index(HCS_MAX)]
-_IDEG = 1 + max(len(c) for v in _H.IMPURITY.values() for _, _, c in v[2])
+_IDEG = max(len(c) for v in _H.IMPURITY.values() for _, _, c in v[2])
 _LDEG = 1 + max(l for v in _H.IMPURITY.values() for _, l, _ in v[2])
 _IMP = np.zeros((len(_ROWS), HCS_MAX, _LDEG, _IDEG))        # [row, j', l, k]
-_IMP_A = np.zeros(len(_ROWS))
-_IMP_B = np.zeros(len(_ROWS))
+_IMP_A = np.zeros(len(_ROWS), dtype=int)
+_IMP_B = np.zeros(len(_ROWS), dtype=int)
 for _r, (_p, _i) in enumerate(_ROWS):
     _A, _B, _entries = _H.IMPURITY[(_p, _i)]
-    _IMP_A[_r], _IMP_B[_r] = _A + 0.5, _B
+    _IMP_A[_r], _IMP_B[_r] = _A, _B
     for _j, _l, _c in _entries:
         _IMP[_r, _index(HCS_MAX).index(_j), _l, :len(_c)] = _c
 
@@ -121,95 +158,138 @@ def _rows(order):
     return [r for r, (p, i) in enumerate(_ROWS) if p <= order and i <= order]
 
 
+_CONTRACT = {}
+
+
+def _contraction(order):
+    """(k, (row, j', l)) matrix of the order's tables and the rows' τ, 1−τ powers (cached)."""
+    if order not in _CONTRACT:
+        rows = _rows(order)
+        C = _IMP[rows][:, :order]                            # [row, j', l, k]
+        deg = 1 + max(np.nonzero(np.any(C != 0, axis=(0, 1, 2)))[0])   # this order's τ degree
+        C = C[..., :deg]
+        mat = np.ascontiguousarray(C.transpose(3, 0, 1, 2).reshape(deg * len(rows), -1))
+        A, B = _IMP_A[rows], _IMP_B[rows]
+        _CONTRACT[order] = (mat, A - A.min(), B - B.min(), A.min(), B.min())
+    return _CONTRACT[order]
+
+
 def _impurity_polys(a, gas_coef, order):
     """Per point, the τ-polynomial coefficients of W_p[i] = Σ_j a_j T_p[i, j] (τ prefactors
-    apart) for p = 1 … M, i ∈ _index(M): (n, M, M, deg)."""
-    rows = _rows(order)
-    C = _IMP[rows][:, :order]                                # [row, j', l, k]
-    u = gas_coef[:, :, None] * (a[:, None] ** np.arange(_LDEG))[:, None, :]     # a_j a^l
-    P = u.reshape(a.size, -1) @ C.transpose(1, 2, 0, 3).reshape(order * _LDEG, -1)
-    return P.reshape(a.size, order, order, _IDEG), _IMP_A[rows].reshape(order, order), \
-        _IMP_B[rows].reshape(order, order)
+    apart) for p = 1 … M, i ∈ _index(M): [k, p, i, n]."""
+    mat, *_ = _contraction(order)
+    u = (gas_coef.T[:, None, :] * (a[None, :] ** np.arange(_LDEG)[:, None])[None]).reshape(-1, a.size)
+    return (mat @ u).reshape(-1, order, order, a.size)
 
 
-def _evaluate(P, A, B, tau, om):
-    """W and dW/dθ at τ (om = 1 − τ passed separately: it cancels for heavy impurities)."""
-    k = np.arange(P.shape[-1])
-    tp = tau[:, None] ** k
-    val = np.einsum("npik,nk->npi", P, tp)
-    der = np.einsum("npik,nk->npi", P[..., 1:] * k[1:], tp[:, :-1])
-    pref = _I_PREF * tau[:, None, None] ** A * om[:, None, None] ** B
-    # d/dθ = (1−τ)² d/dτ of τ^A' (1−τ)^B P(τ).
-    dval = pref * (om[:, None, None] ** 2) * (der + val * (A / tau[:, None, None] - B / om[:, None, None]))
+def _evaluate(P, order, tau, om):
+    """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
+    impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
+    _, dA, dB, A0, B0 = _contraction(order)
+    val = P[-1].copy()
+    der = np.zeros_like(val)
+    for k in range(P.shape[0] - 2, -1, -1):
+        der = der * tau + val
+        val = val * tau + P[k]
+    # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × τ^{dA} (1−τ)^{dB}.
+    tp = tau[None, :] ** np.arange(dA.max() + 1)[:, None]
+    op = om[None, :] ** np.arange(dB.max() + 1)[:, None]
+    base = _I_PREF * np.sqrt(tau) * tau**A0 * om**B0
+    pref = (tp[dA] * op[dB]).reshape(order, order, -1) * base
+    Ah = (A0 + dA + 0.5).reshape(order, order, 1)
+    Bh = (B0 + dB).reshape(order, order, 1)
+    # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ).
+    dval = pref * (om * om) * (der + val * (Ah / tau - Bh / om))
     return pref * val, dval
 
 
 def _cooling(W, dW, target, mom, pw):
-    """b(θ) from the p = 2 … M rows, ζ1 − target and its θ-derivative (adjoint)."""
-    Amat = pw[None, :, None] * target[:, None, None] * mom[None, 2:, 1:] + W[:, 1:, 1:]
-    rhs = -(pw[None, :] * target[:, None] * mom[None, 2:, 0] + W[:, 1:, 0])
-    b = np.linalg.solve(Amat, rhs[..., None])[..., 0]
-    w1 = W[:, 0, 1:]
-    y = np.linalg.solve(np.swapaxes(Amat, 1, 2), w1[..., None])[..., 0]
+    """b(θ) from the p = 2 … M rows, ζ1 − target and its θ-derivative (adjoint); [.., n]."""
+    Amat = pw[:, None, None] * target * mom[2:, 1:, None] + W[1:, 1:]
+    rhs = -(pw[:, None] * target * mom[2:, 0, None] + W[1:, 0])
+    LU = _lu(Amat)
+    b = _lu_solve(LU, rhs)
+    w1 = W[0, 1:]
+    y = _lu_solve_transposed(LU, w1.copy())
     # dζ1/dθ = −(2/3)[W'_10 + W'_1·b + w1·b'],  A b' = r' − A' b,  w1·b' = y·(r' − A' b).
-    dr = -dW[:, 1:, 0] - np.einsum("npk,nk->np", dW[:, 1:, 1:], b)
-    zeta1 = -2.0 / 3.0 * (W[:, 0, 0] + np.einsum("nk,nk->n", w1, b))
-    dzeta1 = -2.0 / 3.0 * (dW[:, 0, 0] + np.einsum("nk,nk->n", dW[:, 0, 1:], b) + np.einsum("nk,nk->n", y, dr))
-    return b, zeta1 - target, dzeta1
+    dr = -dW[1:, 0] - np.sum(dW[1:, 1:] * b[None], axis=1)
+    zeta1 = -2.0 / 3.0 * (W[0, 0] + np.sum(w1 * b, axis=0))
+    dzeta1 = -2.0 / 3.0 * (dW[0, 0] + np.sum(dW[0, 1:] * b, axis=0) + np.sum(y * dr, axis=0))
+    db = _lu_solve(LU, dr.copy())            # db/dθ: moves b with the last Newton step
+    return b, zeta1 - target, dzeta1, db
 
 
 def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
     """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the first-Sonine
     root, or the Gaussian one where that has none).  Returns (theta, coefficients (n, M) with
-    b_0 = 1 in column 0, status)."""
+    b_0 = 1 in column 0, status).  A first pass of 8 steps per block converges nearly every
+    point (quadratic convergence from the first-Sonine root); the rest run to maxiter together,
+    so that a few slow points do not keep every block iterating."""
     n, M = theta0.size, order
     theta = np.full(n, np.nan)
     coef = np.full((n, M), np.nan)
     status = np.full(n, HCS_NOT_CONVERGED, dtype=np.int8)
+    th = theta0.astype(float).copy()
+    last = np.full(n, np.nan)                # previous relative step (NaN: none yet)
+    todo = np.arange(n)
+    for steps in (8, maxiter - 8):
+        left = []
+        for s in range(0, todo.size, _BLOCK):
+            idx = todo[s:s + _BLOCK]
+            left.append(_newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef,
+                                      target, M, steps))
+        todo = np.concatenate(left) if left else todo[:0]
+        if not todo.size:
+            break
+    return theta, coef, status
+
+
+def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, target, M, steps):
+    """`steps` Newton steps on the points idx (state arrays updated in place); returns the
+    indices still unconverged."""
     mom = _moments(M)
     pw = np.arange(2, M + 1, dtype=float)
-    for s in range(0, n, _BLOCK):
-        sl = slice(s, min(n, s + _BLOCK))
-        idx = np.arange(sl.start, sl.stop)
-        a = (1.0 + alpha[sl]) / (1.0 + mu[sl])
-        P, A, B = _impurity_polys(a, gas_coef[sl, :M], M)
-        th, tg = theta0[sl].copy(), target[sl]
-        done = np.zeros(th.size, dtype=bool)
-        last = np.full(th.size, np.nan)     # previous relative step (NaN: none yet)
-        with np.errstate(all="ignore"):
-            for _ in range(maxiter):
-                act = np.nonzero(~done)[0]
-                if not act.size:
-                    break
-                t = th[act]
-                W, dW = _evaluate(P[act], A, B, t / (1.0 + t), 1.0 / (1.0 + t))
-                b, f, df = _cooling(W, dW, tg[act], mom, pw)
-                new = t - f / df
-                # Safeguard: at most a factor 2 per step (θ > 0).
-                new = np.clip(new, 0.5 * t, 2.0 * t)
-                step = np.abs(new - t) / t
-                # Converged: a step at rounding level, or (quadratic convergence) the next one
-                # would be, or the steps stopped shrinking at a level the tables' rounding
-                # explains (ζ1 is a sum of terms that cancel: its noise is ~1e-14 relative).
-                conv = (step <= 8 * _EPS) | ((step <= 1e-6) & (step**3 <= 8 * _EPS * last[act]**2)) \
-                    | ((step <= 1e-11) & (step >= 0.5 * last[act])) | (f == 0)
-                last[act] = step
-                bad = ~np.isfinite(new)
-                th[act] = np.where(f == 0, t, new)
-                fin = conv & ~bad & np.all(np.isfinite(b), axis=1)
-                theta[idx[act[fin]]] = th[act[fin]]
-                status[idx[act[fin]]] = OK
-                status[idx[act[bad]]] = HCS_NO_SOLUTION
-                done[act[conv | bad]] = True
-            # The b's at the final θ (the last Newton step moved θ after they were computed).
-            good = np.nonzero(status[idx] == OK)[0]
-            if good.size:
-                t = theta[idx[good]]
-                W, dW = _evaluate(P[good], A, B, t / (1.0 + t), 1.0 / (1.0 + t))
-                b = _cooling(W, dW, tg[good], mom, pw)[0]
-                coef[idx[good], 0] = 1.0
-                coef[idx[good], 1:] = b
-    return theta, coef, status
+    a = (1.0 + alpha[idx]) / (1.0 + mu[idx])
+    P = _impurity_polys(a, gas_coef[idx, :M], M)
+    tg = target[idx]
+    done = np.zeros(idx.size, dtype=bool)
+    live = np.arange(idx.size)               # the columns of P (compacted as points converge)
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            act = np.nonzero(~done)[0]
+            if not act.size:
+                break
+            if act.size < live.size // 2:        # compact P: copying it costs about one evaluation
+                keep = np.searchsorted(live, act)
+                P, live = P[..., keep], act
+            cols = np.searchsorted(live, act)
+            Pa = P if cols.size == live.size else P[..., cols]
+            k = idx[act]
+            t = th[k]
+            W, dW = _evaluate(Pa, M, t / (1.0 + t), 1.0 / (1.0 + t))
+            b, f, df, db = _cooling(W, dW, tg[act], mom, pw)
+            new = t - f / df
+            # Safeguard: at most a factor 2 per step (θ > 0).
+            new = np.clip(new, 0.5 * t, 2.0 * t)
+            step = np.abs(new - t) / t
+            # Converged: a step at rounding level, or (quadratic convergence) the next one
+            # would be, or the steps stopped shrinking at a level the tables' rounding
+            # explains (ζ1 is a sum of terms that cancel: its noise is ~1e-14 relative).
+            conv = (step <= 8 * _EPS) | ((step <= 1e-6) & (step**3 <= 8 * _EPS * last[k]**2)) \
+                | ((step <= 1e-11) & (step >= 0.5 * last[k])) | (f == 0)
+            last[k] = step
+            bad = ~np.isfinite(new)
+            th[k] = np.where(f == 0, t, new)
+            # The b's at the final θ: b + (db/dθ) Δθ (Δθ ≤ 1e-6 θ here, so the error is O(Δθ²)).
+            b = b + db * (th[k] - t)
+            fin = conv & ~bad & np.all(np.isfinite(b), axis=0)
+            theta[k[fin]] = th[k[fin]]
+            status[k[fin]] = OK
+            coef[k[fin], 0] = 1.0
+            coef[k[fin], 1:] = b[:, fin].T
+            status[k[bad]] = HCS_NO_SOLUTION
+            done[act[conv | bad]] = True
+    return idx[~done]
 
 
 def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
