@@ -403,4 +403,24 @@ def render_hcs_tables(order=None) -> str:
                     out.append(f"        ({j}, {l}, ({coeffs},)),\n")
             out.append("    )),\n")
     out.append("}\n")
+    # The Chapman–Enskog (D) system on the improved reference: extra entries and RHS.
+    from .galerkin import N_MAX, tau_form
+    out.append(f"GAS_K_D = {tuple(H.GAS_K_D)!r}\nN_GAS_D = {H.N_GAS_D}\n")
+    out.append("# C^(k)[i, j] = (8/3)√π τ^(-1/2) (1−τ)^q Σ_l Σ_p c τ^p a^l: (q, ((l, (c_0, ...)), ...))\n")
+    out.append("GAS_COLLISION_D = {\n")
+    for k in H.GAS_K_D:
+        for i in range(H.N_GAS_D):
+            for j in range(H.N_GAS_D):
+                q, table = tau_form(i, j, k)
+                by_l = {}
+                for (p, l, r), c in table.items():
+                    by_l.setdefault(l, {})[p] = c
+                rows = "".join(f"({l}, ({', '.join(f(by_l[l].get(p, 0)) for p in range(max(by_l[l]) + 1))},)), "
+                               for l in sorted(by_l))
+                out.append(f"    ({k}, {i}, {j}): ({q}, ({rows})),\n")
+    out.append("}\n")
+    out.append("# R_D[i][k] = −<S_i^(3/2) S_k^(1/2)>: the D right-hand side per unit b_k\n")
+    out.append("R_D = [\n" + "".join(
+        "    [" + ", ".join(f(H.rhs_entry(i, k)) for k in range(order + 1)) + "],\n"
+        for i in range(N_MAX)) + "]\n")
     return "".join(out)

@@ -137,14 +137,36 @@ def _gas_factor():
 
 
 @lru_cache(maxsize=None)
-def collision_entry(i, j):
+def _gas_sonine_factor(k):
+    """(d_k, d_k × S_k(w²) averaged over the gas's transverse Gaussian), S_k = L_k^{(1/2)},
+    w_z = z1 − x: the a_k S_k term of the gas beyond (2.14) (issue 11; derive/hcs_sonine.py).
+    ⟨(s + w_z²)^l⟩ = Σ_m binom(l, m) m! w_z^{2(l−m)} (s^m → m!)."""
+    d = 2**k * math.factorial(k)
+    cs = [c * d for c in sonine_coefficients(k, order=QQ(1, 2))]
+    wz2 = (_z - _x) ** 2
+    out = _R.zero
+    for l, c in enumerate(cs):
+        assert c.denominator == 1
+        out += int(c.numerator) * sum((math.comb(l, m) * math.factorial(m) * wz2 ** (l - m)
+                                      for m in range(l + 1)), _R.zero)
+    return d, out
+
+
+@lru_cache(maxsize=None)
+def collision_entry(i, j, gas_k=None):
     """C_ij of the module docstring (units ν0, with the factor χ12 (σ12/σ2)² left out), exact.
 
+    gas_k=k ≥ 2: the same entry with the gas distribution f_M S_k(w²) alone (its coefficient
+    a_k; Φ2 = f_M[1 + Σ a_k S_k], derive/hcs_sonine.py) instead of (2.14).
     Returns {class: (numerator in QQ[θ, a, c2], E1, E2)}: value = Σ_class num · (1+θ)^{E1} θ^{E2}
     × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
     """
-    integrand = _transverse_average(_gain_loss(i) * _basis(j)) * _gas_factor()
-    scale = _integer_sonine(i)[0] * _integer_sonine(j)[0] * _GAS_SCALE
+    if gas_k is None:
+        gas, gas_scale = _gas_factor(), _GAS_SCALE
+    else:
+        gas_scale, gas = _gas_sonine_factor(gas_k)
+    integrand = _transverse_average(_gain_loss(i) * _basis(j)) * gas
+    scale = _integer_sonine(i)[0] * _integer_sonine(j)[0] * gas_scale
     groups = {}
     for mono, c in integrand.terms():
         _, m, n, pt, pa, pc = mono
@@ -276,7 +298,7 @@ def _fraction(c):
 
 
 @lru_cache(maxsize=None)
-def tau_form(i, j):
+def tau_form(i, j, gas_k=None):
     """C_ij = (8/3)√π τ^{-1/2} (1−τ)^{q} Σ c[p, k, r] τ^p a^k c2^r,  τ = θ/(1+θ) ∈ (0, 1).
 
     Returns (q, {(p, k, r): Fraction}).  Why τ: θ spans many decades (θ ~ μ/γ), and the
@@ -285,7 +307,7 @@ def tau_form(i, j):
     of 1+θ become powers of τ and 1−τ, which are divided out exactly, leaving a polynomial
     on the unit square whose monomials are all ≤ 1 in size (measured in tests/test_galerkin.py).
     """
-    parts = collision_entry(i, j)
+    parts = collision_entry(i, j, gas_k)
     if set(parts) != {0}:
         raise RuntimeError(f"C_{i}{j}: unexpected θ^(-1/2) class in the collision integral")
     num, e1, e2 = parts[0]
@@ -307,7 +329,11 @@ def tau_form(i, j):
     # √θ (prefactor) θ^{e2} (1+θ)^{e1+1/2} (1−τ)^{-D} with θ = τ/(1−τ), 1+θ = 1/(1−τ):
     p_tau = Fraction(1, 2) + e2 + kmin
     q_om = -D - e1 - e2 - 1
-    if p_tau != Fraction(-1, 2):
+    shift = p_tau + Fraction(1, 2)
+    if gas_k is not None and shift.denominator == 1 and shift > 0:
+        # The gas's S_k terms start at a higher power of τ: keep the common τ^{-1/2} form.
+        form = {key: [Fraction(0)] * int(shift) + t for key, t in form.items()}
+    elif p_tau != Fraction(-1, 2):
         raise RuntimeError(f"C_{i}{j}: unexpected power τ^{p_tau}")
     while all(sum(t) == 0 for t in form.values()):      # a factor (1−τ): divide it out
         new = {}

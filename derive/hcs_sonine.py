@@ -219,3 +219,32 @@ def impurity_row(p, i, order=HCS_MAX):
                 poly[key] = poly.get(key, Fraction(0)) + c * math.comb(Bj - B, r) * (-1) ** r
         out[j] = {m: c for m, c in poly.items() if c}
     return A, B, out
+
+
+# --- the Chapman–Enskog system of (3.11) on the improved reference (issue 11, item 3) --------
+# The N×N system of derive/galerkin.py sees the HCS through f2 in its collision entries and
+# through f1^(0) in its right-hand side.  a2 and b2 enter as c2 = 2 a2, c1 = 2 b2 (the existing
+# tables); the higher coefficients add
+#   C_ij += Σ_{k≥3} a_k C_ij^(k)   (gas f_M S_k(w²) in place of (2.14); galerkin.tau_form(i, j, k)),
+#   r_i  += Σ_{k≥3} b_k R_ik,      R_ik = −⟨S_i^(3/2) S_k^(1/2)⟩ (weight x^{3/2} e^{-x}/Γ(5/2)).
+GAS_K_D = (3,)       # gas Sonine indices beyond a2 in the collision entries (cost: see N_GAS_D)
+N_GAS_D = 6          # ... for the entries i, j < N_GAS_D (the higher ones see a2 only)
+
+
+def rhs_entry(i, k):
+    """R_ik = −⟨S_i^{(3/2)} S_k^{(1/2)}⟩: the right-hand side −∂f1^(0)/∂x1 · v projected on
+    v S_i, per unit b_k (f1^(0) = f_{1,M}[1 + Σ b_k S_k(x)]; (2.18) is b2 = c1/2)."""
+    from .galerkin import _average, _mul, sonine_coefficients as sc
+    return -_average(_mul(sc(i), speed_sonine(k)))
+
+
+def derive_d_entries():
+    """The extra collision entries (CPU seconds)."""
+    import time
+    from .galerkin import tau_form
+    t = time.process_time()
+    for k in GAS_K_D:
+        for i in range(N_GAS_D):
+            for j in range(N_GAS_D):
+                tau_form(i, j, k)
+    return time.process_time() - t

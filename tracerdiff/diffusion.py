@@ -92,7 +92,10 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     if auto:
         # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
         float_rtol = max(float_rtol, rtol / 10)
-    inc = sonine.Incremental(th, a, c1, c2, zeta, scale)
+    hcs = None
+    if "hcs" in pack:        # the Sonine-order HCS: its a_3, b_{k≥3} terms too (NaN rows are not OK)
+        hcs = {k: np.nan_to_num(pack["hcs"][k]) for k in ("a", "b")}
+    inc = sonine.Incremental(th, a, c1, c2, zeta, scale, hcs)
     if not auto and good.size:
         inc.fill(order, good)                # a fixed order needs every entry: one evaluation
     prev = np.full(n, np.nan)
@@ -155,7 +158,8 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
 
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
-    (3.11) (tracerdiff/sonine.py).  order="auto": the smallest N whose next order changes
+    (3.11) (tracerdiff/sonine.py); with hcs_order > 1 every order uses it (the closed forms
+    know only c1, c2; the N×N system also takes a3 and b3 … bM).  order="auto": the smallest N whose next order changes
     D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
     For N ≥ 3 and "auto", SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]|
     > 2 × the smallest earlier correction): at strong dissipation the series is asymptotic.
@@ -182,7 +186,7 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
                                                           sonine_corrections, equipartition,
                                                           hcs_order, hcs_rtol)
     used = rounding = None
-    if order in (1, 2):
+    if order in (1, 2) and hcs_order == 1:
         d, status = _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine_corrections)
     else:
         d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,

@@ -362,3 +362,40 @@ def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
     a_out[bad, 2:] = np.nan
     b_out[bad, 2:] = np.nan
     return theta, zeta, a_out, b_out, status, used
+
+
+# --- the D system of (3.11) on the improved reference -----------------------------------------
+_PREF_D = 8.0 / 3.0 * np.sqrt(np.pi)
+_R_D = np.array(_H.R_D)                                      # [i, k]
+N_GAS_D = _H.N_GAS_D
+
+
+def d_rhs_extra(N, b):
+    """Σ_{k≥3} b_k R_ik for i < N (b2 is the c1 term of the existing tables): (n, N)."""
+    return b[:, 3:] @ _R_D[:N, 3:].T
+
+
+def d_collision_extra(pairs, tau, om, a, gas_coef):
+    """Σ_{k in GAS_K_D} a_k C^(k)_ij for the (i, j) in pairs (zero where i or j ≥ N_GAS_D):
+    values and a rounding bound, (n, len(pairs)); units and scale as galerkin's C_ij."""
+    n = tau.size
+    val = np.zeros((n, len(pairs)))
+    bound = np.zeros((n, len(pairs)))
+    rt = _PREF_D / np.sqrt(tau)
+    for m, (i, j) in enumerate(pairs):
+        if i >= N_GAS_D or j >= N_GAS_D:
+            continue
+        for k in _H.GAS_K_D:
+            q, rows = _H.GAS_COLLISION_D[(k, i, j)]
+            s = np.zeros(n)
+            sb = np.zeros(n)
+            for l, cs in rows:
+                p = np.polyval(np.asarray(cs[::-1]), tau)
+                pb = np.polyval(np.abs(np.asarray(cs[::-1])), tau)
+                al = a**l
+                s += p * al
+                sb += pb * al
+            f = gas_coef[:, k] * rt * om**q
+            val[:, m] += f * s
+            bound[:, m] += np.abs(f) * sb * 2 * _EPS
+    return val, bound

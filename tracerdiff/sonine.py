@@ -121,7 +121,10 @@ class Incremental:
     """The order-by-order solve: M grows by one row and column per order, only on the points
     still active (`auto`), or is filled once up to a known order (`fill`, for order=N)."""
 
-    def __init__(self, theta, a, c1, c2, zeta, pack):
+    def __init__(self, theta, a, c1, c2, zeta, pack, hcs=None):
+        # hcs: {"a": gas a_k, "b": impurity b_k} (n, HCS_MAX+1) of the Sonine-order HCS
+        # (tracerdiff/hcs_sonine.py): their a_3 collision and b_{k≥3} right-hand-side terms.
+        self.hcs = hcs
         self.theta = np.asarray(theta, dtype=float)
         self.tau = self.theta / (1.0 + self.theta)
         self.om = 1.0 / (1.0 + self.theta)
@@ -133,6 +136,10 @@ class Incremental:
 
     def _store(self, pairs, idx):
         v, b = collision_entries(pairs, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx])
+        if self.hcs is not None:
+            from .hcs_sonine import d_collision_extra
+            ve, be = d_collision_extra(pairs, self.tau[idx], self.om[idx], self.a[idx], self.hcs["a"][idx])
+            v, b = v + ve, b + be
         z, pk = self.zeta[idx], self.pack[idx]
         for k, (i, j) in enumerate(pairs):
             self.M[idx, i, j] = -z * _P[i, j] - pk * v[:, k]
@@ -148,4 +155,7 @@ class Incremental:
         if N > self.filled:
             self._store([(i, N - 1) for i in range(N)] + [(N - 1, j) for j in range(N - 1)], idx)
         r = _R0[:N] + self.c1[idx][:, None] * _R1[:N]
+        if self.hcs is not None:
+            from .hcs_sonine import d_rhs_extra
+            r = r + d_rhs_extra(N, self.hcs["b"][idx])
         return _finish(self.M[idx, :N, :N], self.E[idx, :N, :N], r, self.theta[idx])
