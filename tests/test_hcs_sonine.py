@@ -225,3 +225,81 @@ def test_auto_converges_or_says_why():
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
     assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
     assert "gamma" in str(r.reasons)
+
+
+# --- D on the improved reference: the extra entries and right-hand side ------------------------
+
+def tau_form_value(i, j, k, theta, a):
+    from derive import galerkin as G
+    q, table = G.tau_form(i, j, k)
+    tau = theta / (1 + theta)
+    s = sum(float(c) * tau**p * a**l for (p, l, r), c in table.items())
+    return 8 / 3 * math.sqrt(math.pi) / math.sqrt(tau) * (1 - tau) ** q * s
+
+
+@pytest.mark.parametrize("i, j, theta, a", [(0, 0, 0.7, 1.3), (2, 1, 2.5, 0.6), (1, 3, 0.2, 1.8)])
+def test_d_gas_sonine_entries_against_product_quadrature(i, j, theta, a):
+    """C^(3)_ij: the galerkin entry with the gas f_M S_3(w²), against tests/reference_quadrature.py."""
+    from scipy.special import eval_genlaguerre
+    S_k = lambda k, v: eval_genlaguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
+    psi = lambda v: v * S_k(i, v)[..., None]
+    P1 = lambda v: v * S_k(j, v)[..., None]
+    P2 = lambda w: eval_genlaguerre(3, 0.5, np.sum(w * w, axis=-1))
+    I = collision_moment_quadrature(psi, P1, P2, theta=theta, a=a, n=2 * i + 2 * j + 8, n_psi=2 * i + 1)
+    ref = 2 * theta / 3 * theta**1.5 * I / math.pi**3
+    assert tau_form_value(i, j, 3, theta, a) == pytest.approx(ref, rel=1e-9)
+
+
+def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
+    """gas_k = 2 is twice the c2 coefficient of the existing entries (c2 = 2 a2), and R_D's
+    b2 column twice R1 (c1 = 2 b2), b0 column R0: exact rationals."""
+    from derive import galerkin as G
+    for i, j in [(0, 0), (1, 2), (3, 1)]:
+        q, t = G.tau_form(i, j)
+        q2, t2 = G.tau_form(i, j, 2)
+        assert q2 == q and t2 == {(p, l, 0): 2 * c for (p, l, r), c in t.items() if r == 1}
+    for i in range(6):
+        r0, r1 = G.rhs_entry(i)
+        assert H.rhs_entry(i, 0) == r0 and H.rhs_entry(i, 2) == 2 * r1
+
+
+def test_d_extra_runtime_equals_exact_table():
+    tau, a = np.array([0.3, 0.8]), np.array([1.1, 0.4])
+    gas = np.zeros((2, H.HCS_MAX + 1))
+    gas[:, 3] = [0.01, -0.02]
+    v, _ = HS.d_collision_extra([(0, 0), (2, 3), (5, 5)], tau, 1 - tau, a, gas)
+    for n in range(2):
+        th = tau[n] / (1 - tau[n])
+        for m, (i, j) in enumerate([(0, 0), (2, 3), (5, 5)]):
+            assert v[n, m] == pytest.approx(gas[n, 3] * tau_form_value(i, j, 3, th, a[n]), rel=1e-12)
+
+
+def test_d_elastic_independent_of_hcs_order():
+    """α = 1: the HCS is exactly Maxwellian at every order, so D is today's D (to rounding:
+    orders 1, 2 come from the N×N system instead of the closed forms when hcs_order > 1)."""
+    mu = np.array([0.1, 1.0, 5.0])
+    for N in (1, 2, 4):
+        ref = td.diffusion(1.0, mu, 1.0, order=N)
+        for M in (2, 5):
+            np.testing.assert_allclose(td.diffusion(1.0, mu, 1.0, order=N, hcs_order=M), ref, rtol=1e-12)
+
+
+def test_light_impurity_gamma_against_committed_dsmc():
+    """The first-Sonine γ of light impurities is 0.4–0.9 % low against DSMC (docs/data); at
+    hcs_order = 5 it is within max(2σ, 0.25 %) and at least halves the error, at every committed
+    dilute point with μ ≤ 1/4, 0.5 ≤ α ≤ 0.9."""
+    import glob
+    import json
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    n = 0
+    for f in sorted(glob.glob(str(root / "docs/data/dsmc_*.json"))):
+        d = json.load(open(f))
+        if d.get("phi", 0.0) or d["mu"] > 0.25 or not 0.5 <= d["alpha"] <= 0.9:
+            continue
+        g1 = td.temperature_ratio(d["alpha"], d["mu"], d["omega"])
+        g5 = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], hcs_order=5)
+        e1, e5 = abs(g1 / d["gamma"] - 1), abs(g5 / d["gamma"] - 1)
+        assert e5 <= max(2 * d["gamma_err"] / d["gamma"], 2.5e-3) and e5 < e1 / 2, f
+        n += 1
+    assert n >= 10
