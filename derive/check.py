@@ -236,6 +236,8 @@ def paper_check():
                       f"{P.D_over_D01_factor()} × D* | derived/printed = "
                       f"{sp.simplify(lim['D_over_D01_factor'] / canonical(P.D_over_D01_factor()))}: "
                       f"consistent with the printed (3.22), so the same m1 ↔ sqrt(m1 m2) slip"))
+    from .slips import text_slips       # three slips in the text (issue 11)
+    rows.extend(text_slips())
     return rows
 
 

@@ -36,6 +36,10 @@ DIFFERS = {
     ("b5", "A_d, c2-free part"),
     ("3.22", "D0[1] (elastic limit of D[1])"),
     ("3.28c", "D/D0[1] in terms of D*"),
+    # Three slips in the text (derive/slips.py; settled in tests/test_hcs_sonine.py).
+    ("3.9", "sign of J12[f1^(1), f2] in the first-order kinetic equation"),
+    ("3.28b", "mean free path of gas-gas collisions (text below (3.28b))"),
+    ("a7", "equation multiplied by S1(v) to obtain (a7) (text before (a7))"),
 }
 
 

@@ -303,3 +303,49 @@ def test_light_impurity_gamma_against_committed_dsmc():
         assert e5 <= max(2 * d["gamma_err"] / d["gamma"], 2.5e-3) and e5 < e1 / 2, f
         n += 1
     assert n >= 10
+
+
+# --- three printed slips in the text (derive/slips.py), settled independently ----------------
+
+def test_slip_j12_sign_settled_by_dsmc_sign_of_d():
+    """(3.9)'s +J12 would flip ν_a in (a5)/(a6): D[1] = 1/(2θ(−ν_a − ζ/2)) < 0 at every committed
+    DSMC point, whose D* > 0; (3.11)'s −J12 gives D[1] > 0 within 10 % of DSMC."""
+    import glob
+    import json
+    from pathlib import Path
+    from generated import _kernels as kernels
+    root = Path(__file__).resolve().parent.parent
+    for f in sorted(glob.glob(str(root / "docs/data/dsmc_*.json")))[:12]:
+        d = json.load(open(f))
+        if d.get("phi", 0.0):
+            continue
+        r = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], full_output=True)
+        th = d["mu"] / r.gamma
+        na = float(td.nu_star(d["alpha"], d["mu"], d["omega"])["nu_a"])
+        right = kernels.dstar_first(na, r.zeta_star, th)
+        flipped = kernels.dstar_first(-na, r.zeta_star, th)
+        assert d["D_star"] > 0 and right == pytest.approx(d["D_star"], rel=0.1) and flipped < 0
+
+
+def test_slip_mean_free_path_settled_numerically():
+    """λ n σ² = 1/(√2 π) from a Monte Carlo mean relative speed (⟨|g|⟩ = √2 ⟨|v|⟩ for a Maxwellian,
+    ν = n σ² π ⟨|g|⟩); the printed (√2 π n σ)^{-1} is not a length (it does not scale as σ^{-2})."""
+    from derive.slips import mean_free_path
+    rng = np.random.default_rng(3)
+    v1, v2 = rng.normal(size=(2, 400000, 3)) / np.sqrt(2)     # reduced Maxwellians e^{-v²}
+    mean_v = np.mean(np.linalg.norm(v1, axis=1))
+    mean_g = np.mean(np.linalg.norm(v1 - v2, axis=1))
+    lam_mc = mean_v / (np.pi * mean_g)
+    assert lam_mc == pytest.approx(1 / (np.sqrt(2) * np.pi), rel=5e-3)
+    assert float(mean_free_path()) == pytest.approx(1 / (np.sqrt(2) * np.pi), rel=1e-15)
+
+
+def test_slip_a7_multiplied_equation():
+    """(a2) has no velocity dependence; its S1-moment vanishes by parity (quadrature), so (a7)
+    cannot come from it: the derived second row of (a11) is the S1-moment of (a1) (checked
+    against (a11) in the paper check)."""
+    x, w = np.polynomial.hermite.hermgauss(20)
+    assert abs(np.sum(w * x * (x**2 - 2.5))) < 1e-14          # ∫ v_x (v² − 5/2) e^{-v²}: S1 is odd
+    rows = {r.equation: r for r in __import__("derive.slips", fromlist=["x"]).text_slips()}
+    assert rows["a7"].status == "differs" and "(a1)" in rows["a7"].detail
+    assert rows["3.9"].status == "differs" and rows["3.28b"].status == "differs"
