@@ -30,12 +30,13 @@ def main():
             ok = res.status == td.OK
             top = mus[ok].max() if ok.any() else np.nan
             codes = "".join({td.OK: ".", td.HCS_SERIES_DIVERGING: "D", td.HCS_SERIES_NOT_CONVERGED: "N",
+                         td.HCS_NOT_A_DISTRIBUTION: "n",
                              td.HCS_NOT_CONVERGED: "x", td.HCS_NO_SOLUTION: "s"}.get(int(s), "?")
                             for s in res.status)
             print(f"  alpha={al:4.2f} mu_c={mu_c:7.2f}  {codes}  largest OK mu={top:g}"
                   f"  orders used: {sorted(set(res.hcs_order[ok].tolist()))}")
     print("\nlegend: . ok, D HCS_SERIES_DIVERGING, N HCS_SERIES_NOT_CONVERGED, x HCS_NOT_CONVERGED, "
-          "s HCS_NO_SOLUTION")
+          "s HCS_NO_SOLUTION, n HCS_NOT_A_DISTRIBUTION")
 
 
 if __name__ == "__main__":

@@ -377,6 +377,9 @@ def render_hcs_tables(order=None) -> str:
            "impurity: p ζ*/(χ12 (σ12/σ2)²) <x^p> + π^-3 I12[x^p] = 0 (p = 2..M), ζ1 = −(2/3) π^-3 I12[x].\n"
            '"""\n',
            f"HCS_MAX = {order}\n"]
+    out.append("# SPEED_SONINE[k] = coefficients of S_k(x) = L_k^(1/2)(x), lowest power first\n")
+    out.append("SPEED_SONINE = [\n" + "".join(
+        "    (" + ", ".join(f(c) for c in H.speed_sonine(k)) + ",),\n" for k in range(order + 1)) + "]\n")
     out.append("MOMENT = [\n" + "".join(
         "    [" + ", ".join(f(H.weight_moment(p, k)) for k in range(order + 1)) + "],\n"
         for p in range(order + 1)) + "]\n")

@@ -349,3 +349,14 @@ def test_slip_a7_multiplied_equation():
     rows = {r.equation: r for r in __import__("derive.slips", fromlist=["x"]).text_slips()}
     assert rows["a7"].status == "differs" and "(a1)" in rows["a7"].detail
     assert rows["3.9"].status == "differs" and rows["3.28b"].status == "differs"
+
+
+def test_heavy_impurity_beyond_santos_dufty_is_flagged():
+    """Far beyond the Santos–Dufty estimate μ_c + 1 = (1+α)(1+ω)²/(√2(1−α²)) (8.4 at α = 0.7,
+    27 at α = 0.9, ω = 1) the impurity HCS is not near a Maxwellian at rest (issue 12; DSMC:
+    strongly negative kurtosis): the truncated Sonine form turns negative in the thermal range
+    and every order says so; near the estimate (α = 0.7, μ = 10) it is still a distribution."""
+    for M in (2, 3, 4, 5):
+        r = td.temperature_ratio([0.7, 0.9], [15.0, 40.0], 1.0, hcs_order=M, full_output=True)
+        assert np.all(r.status == td.HCS_NOT_A_DISTRIBUTION) and np.all(np.isnan(r.value))
+    assert td.temperature_ratio(0.7, 10.0, 1.0, hcs_order=4, full_output=True).status == td.OK

@@ -20,7 +20,7 @@ import numpy as np
 
 from generated import _hcs_tables as _H
 
-from .status import HCS_NO_SOLUTION, HCS_NOT_CONVERGED, OK
+from .status import HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, OK
 
 HCS_MAX = _H.HCS_MAX
 _EPS = np.finfo(float).eps
@@ -292,6 +292,19 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
     return idx[~done]
 
 
+X_THERMAL = 8.0      # speed weight x^{1/2} e^{-x}: 99.9 % of it lies below x = 8
+_XGRID = np.linspace(0.0, X_THERMAL, 81)
+_SGRID = np.array([np.polyval(np.asarray(_H.SPEED_SONINE[k][::-1]), _XGRID) for k in range(HCS_MAX + 1)])
+
+
+def _thermal_minimum(coef):
+    """min over x ∈ [0, X_THERMAL] (grid) of Σ_k c_k S_k(x), c_0 = 1: (n,)."""
+    out = np.empty(coef.shape[0])
+    for s in range(0, coef.shape[0], _BLOCK):
+        out[s:s + _BLOCK] = np.min(coef[s:s + _BLOCK] @ _SGRID, axis=1)
+    return out
+
+
 def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
     """The HCS at Sonine order `order` (2 … HCS_MAX) or "auto"; vectorized, flat arrays.
 
@@ -354,6 +367,12 @@ def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
         th_prev[k[go]] = th[go]
         gamma_prev[k[go]] = gamma[go]
         active = k[go]
+    # A truncated Sonine form negative where the Maxwellian has its weight is no distribution:
+    # the impurity far beyond the Santos–Dufty point (its HCS is not near a Maxwellian at rest).
+    ok = np.nonzero(status == OK)[0]
+    if ok.size:
+        neg = (_thermal_minimum(b_out[ok]) < 0) | (_thermal_minimum(a_out[ok]) < 0)
+        status[ok[neg]] = HCS_NOT_A_DISTRIBUTION
     # Elastic collisions (α12 = α22 = 1): Maxwellians at equal temperatures are exact, θ = μ.
     el = (alpha == 1.0) & (alpha22 == 1.0)
     theta[el], status[el], a_out[el, 1:], b_out[el, 1:] = mu[el], OK, 0.0, 0.0

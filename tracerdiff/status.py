@@ -22,6 +22,7 @@ HCS_NOT_CONVERGED = 10    # hcs_order > 1: the Newton solve of the HCS moment eq
 HCS_NO_SOLUTION = 11      # hcs_order > 1: the HCS moment equations have no physical solution at this order
 HCS_SERIES_DIVERGING = 12     # hcs_order="auto": the changes of γ grow with the Sonine order (asymptotic)
 HCS_SERIES_NOT_CONVERGED = 13  # hcs_order="auto": γ still changes by more than rtol at HCS_MAX
+HCS_NOT_A_DISTRIBUTION = 14   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
@@ -44,6 +45,9 @@ REASONS = {
                           "HCS expansion: strong dissipation, or a heavy impurity beyond the Santos-Dufty "
                           "point mu_c + 1 = (1+alpha12)(1+omega)^2/(sqrt(2)(1-alpha22^2)))",
     HCS_SERIES_NOT_CONVERGED: "hcs_order='auto': gamma still changes by more than rtol at HCS_MAX",
+    HCS_NOT_A_DISTRIBUTION: "the truncated Sonine HCS distribution (impurity or gas) is negative in the thermal "
+                            "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
+                            "Santos-Dufty point; see issue 12)",
 }
 
 
