@@ -24,7 +24,7 @@ def load(paths):
     pts = []
     for p in sorted(paths):
         d = json.load(open(p))
-        if d.get("phi", 0.0) not in (0, 0.0, None) or d.get("kind", "normal") != "normal":
+        if d.get("phi", 0.0) not in (0, 0.0, None) or d.get("kind", "normal") not in ("normal", "transition"):
             continue
         b2 = d.get("b2_imp", d.get("a2_imp"))
         b2e = d.get("b2_imp_err", d.get("a2_imp_err"))
