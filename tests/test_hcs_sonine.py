@@ -225,3 +225,138 @@ def test_auto_converges_or_says_why():
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
     assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
     assert "gamma" in str(r.reasons)
+
+
+# --- D on the improved reference: the extra entries and right-hand side ------------------------
+
+def tau_form_value(i, j, k, theta, a):
+    from derive import galerkin as G
+    q, table = G.tau_form(i, j, k)
+    tau = theta / (1 + theta)
+    s = sum(float(c) * tau**p * a**l for (p, l, r), c in table.items())
+    return 8 / 3 * math.sqrt(math.pi) / math.sqrt(tau) * (1 - tau) ** q * s
+
+
+@pytest.mark.parametrize("i, j, theta, a", [(0, 0, 0.7, 1.3), (2, 1, 2.5, 0.6), (1, 3, 0.2, 1.8)])
+def test_d_gas_sonine_entries_against_product_quadrature(i, j, theta, a):
+    """C^(3)_ij: the galerkin entry with the gas f_M S_3(w²), against tests/reference_quadrature.py."""
+    from scipy.special import eval_genlaguerre
+    S_k = lambda k, v: eval_genlaguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
+    psi = lambda v: v * S_k(i, v)[..., None]
+    P1 = lambda v: v * S_k(j, v)[..., None]
+    P2 = lambda w: eval_genlaguerre(3, 0.5, np.sum(w * w, axis=-1))
+    I = collision_moment_quadrature(psi, P1, P2, theta=theta, a=a, n=2 * i + 2 * j + 8, n_psi=2 * i + 1)
+    ref = 2 * theta / 3 * theta**1.5 * I / math.pi**3
+    assert tau_form_value(i, j, 3, theta, a) == pytest.approx(ref, rel=1e-9)
+
+
+def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
+    """gas_k = 2 is twice the c2 coefficient of the existing entries (c2 = 2 a2), and R_D's
+    b2 column twice R1 (c1 = 2 b2), b0 column R0: exact rationals."""
+    from derive import galerkin as G
+    for i, j in [(0, 0), (1, 2), (3, 1)]:
+        q, t = G.tau_form(i, j)
+        q2, t2 = G.tau_form(i, j, 2)
+        assert q2 == q and t2 == {(p, l, 0): 2 * c for (p, l, r), c in t.items() if r == 1}
+    for i in range(6):
+        r0, r1 = G.rhs_entry(i)
+        assert H.rhs_entry(i, 0) == r0 and H.rhs_entry(i, 2) == 2 * r1
+
+
+def test_d_extra_runtime_equals_exact_table():
+    tau, a = np.array([0.3, 0.8]), np.array([1.1, 0.4])
+    gas = np.zeros((2, H.HCS_MAX + 1))
+    gas[:, 3] = [0.01, -0.02]
+    v, _ = HS.d_collision_extra([(0, 0), (2, 3), (5, 5)], tau, 1 - tau, a, gas)
+    for n in range(2):
+        th = tau[n] / (1 - tau[n])
+        for m, (i, j) in enumerate([(0, 0), (2, 3), (5, 5)]):
+            assert v[n, m] == pytest.approx(gas[n, 3] * tau_form_value(i, j, 3, th, a[n]), rel=1e-12)
+
+
+def test_d_elastic_independent_of_hcs_order():
+    """α = 1: the HCS is exactly Maxwellian at every order, so D is today's D (to rounding:
+    orders 1, 2 come from the N×N system instead of the closed forms when hcs_order > 1)."""
+    mu = np.array([0.1, 1.0, 5.0])
+    for N in (1, 2, 4):
+        ref = td.diffusion(1.0, mu, 1.0, order=N)
+        for M in (2, 5):
+            np.testing.assert_allclose(td.diffusion(1.0, mu, 1.0, order=N, hcs_order=M), ref, rtol=1e-12)
+
+
+def test_light_impurity_gamma_against_committed_dsmc():
+    """The first-Sonine γ of light impurities is 0.4–0.9 % low against DSMC (docs/data); at
+    hcs_order = 5 it is within max(2σ, 0.25 %) and at least halves the error, at every committed
+    dilute point with μ ≤ 1/4, 0.5 ≤ α ≤ 0.9."""
+    import glob
+    import json
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    n = 0
+    for f in sorted(glob.glob(str(root / "docs/data/dsmc_*.json"))):
+        d = json.load(open(f))
+        if d.get("phi", 0.0) or d["mu"] > 0.25 or not 0.5 <= d["alpha"] <= 0.9:
+            continue
+        g1 = td.temperature_ratio(d["alpha"], d["mu"], d["omega"])
+        g5 = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], hcs_order=5)
+        e1, e5 = abs(g1 / d["gamma"] - 1), abs(g5 / d["gamma"] - 1)
+        assert e5 <= max(2 * d["gamma_err"] / d["gamma"], 2.5e-3) and e5 < e1 / 2, f
+        n += 1
+    assert n >= 10
+
+
+# --- three printed slips in the text (derive/slips.py), settled independently ----------------
+
+def test_slip_j12_sign_settled_by_dsmc_sign_of_d():
+    """(3.9)'s +J12 would flip ν_a in (a5)/(a6): D[1] = 1/(2θ(−ν_a − ζ/2)) < 0 at every committed
+    DSMC point, whose D* > 0; (3.11)'s −J12 gives D[1] > 0 within 10 % of DSMC."""
+    import glob
+    import json
+    from pathlib import Path
+    from generated import _kernels as kernels
+    root = Path(__file__).resolve().parent.parent
+    for f in sorted(glob.glob(str(root / "docs/data/dsmc_*.json")))[:12]:
+        d = json.load(open(f))
+        if d.get("phi", 0.0):
+            continue
+        r = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], full_output=True)
+        th = d["mu"] / r.gamma
+        na = float(td.nu_star(d["alpha"], d["mu"], d["omega"])["nu_a"])
+        right = kernels.dstar_first(na, r.zeta_star, th)
+        flipped = kernels.dstar_first(-na, r.zeta_star, th)
+        assert d["D_star"] > 0 and right == pytest.approx(d["D_star"], rel=0.1) and flipped < 0
+
+
+def test_slip_mean_free_path_settled_numerically():
+    """λ n σ² = 1/(√2 π) from a Monte Carlo mean relative speed (⟨|g|⟩ = √2 ⟨|v|⟩ for a Maxwellian,
+    ν = n σ² π ⟨|g|⟩); the printed (√2 π n σ)^{-1} is not a length (it does not scale as σ^{-2})."""
+    from derive.slips import mean_free_path
+    rng = np.random.default_rng(3)
+    v1, v2 = rng.normal(size=(2, 400000, 3)) / np.sqrt(2)     # reduced Maxwellians e^{-v²}
+    mean_v = np.mean(np.linalg.norm(v1, axis=1))
+    mean_g = np.mean(np.linalg.norm(v1 - v2, axis=1))
+    lam_mc = mean_v / (np.pi * mean_g)
+    assert lam_mc == pytest.approx(1 / (np.sqrt(2) * np.pi), rel=5e-3)
+    assert float(mean_free_path()) == pytest.approx(1 / (np.sqrt(2) * np.pi), rel=1e-15)
+
+
+def test_slip_a7_multiplied_equation():
+    """(a2) has no velocity dependence; its S1-moment vanishes by parity (quadrature), so (a7)
+    cannot come from it: the derived second row of (a11) is the S1-moment of (a1) (checked
+    against (a11) in the paper check)."""
+    x, w = np.polynomial.hermite.hermgauss(20)
+    assert abs(np.sum(w * x * (x**2 - 2.5))) < 1e-14          # ∫ v_x (v² − 5/2) e^{-v²}: S1 is odd
+    rows = {r.equation: r for r in __import__("derive.slips", fromlist=["x"]).text_slips()}
+    assert rows["a7"].status == "differs" and "(a1)" in rows["a7"].detail
+    assert rows["3.9"].status == "differs" and rows["3.28b"].status == "differs"
+
+
+def test_heavy_impurity_beyond_santos_dufty_is_flagged():
+    """Far beyond the Santos–Dufty estimate μ_c + 1 = (1+α)(1+ω)²/(√2(1−α²)) (8.4 at α = 0.7,
+    27 at α = 0.9, ω = 1) the impurity HCS is not near a Maxwellian at rest (issue 12; DSMC:
+    strongly negative kurtosis): the truncated Sonine form turns negative in the thermal range
+    and every order says so; near the estimate (α = 0.7, μ = 10) it is still a distribution."""
+    for M in (2, 3, 4, 5):
+        r = td.temperature_ratio([0.7, 0.9], [15.0, 40.0], 1.0, hcs_order=M, full_output=True)
+        assert np.all(r.status == td.HCS_NOT_A_DISTRIBUTION) and np.all(np.isnan(r.value))
+    assert td.temperature_ratio(0.7, 10.0, 1.0, hcs_order=4, full_output=True).status == td.OK

@@ -25,6 +25,7 @@ HCS_SERIES_NOT_CONVERGED = 13  # hcs_order="auto": γ still changes by more than
 EXACT_UNRESOLVED = 14  # exact solver (tracerdiff/exact.py): the speed grid does not resolve Φ1 (tail or sign)
 ORDERED_PHASE = 15     # Sonine order beyond the Santos–Dufty point: Φ1's maximum has left c = 0
 SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
+HCS_NOT_A_DISTRIBUTION = 17   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 REASONS = {
     OK: "ok",
@@ -55,6 +56,9 @@ REASONS = {
     SLOW_RELAXATION: "exact solver: velocity relaxation time tau_v > 100 collision times; D is the "
                      "normal-solution value (kept, not NaN) but diffusion sets in only after ~tau_v, "
                      "so a hydrodynamic description is doubtful on shorter scales",
+    HCS_NOT_A_DISTRIBUTION: "the truncated Sonine HCS distribution (impurity or gas) is negative in the thermal "
+                            "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
+                            "Santos-Dufty point; see issue 12)",
 }
 
 
