@@ -1,0 +1,195 @@
+"""The tail-resolving solver (tracerdiff/exact.py, issue 12) against independent numbers:
+a Monte Carlo of the collision rule for the emitted kernel, exact limits (elastic γ = 1,
+the Lorentz gas 32/(9π), Chapman–Cowling self-diffusion), the converged Sonine series where
+it converges, and grid refinement."""
+import math
+
+import numpy as np
+import pytest
+
+import tracerdiff as td
+from generated import _freegas as fg
+from tracerdiff import exact as E
+
+
+# --- the kernel against a Monte Carlo of the collision rule -------------------------------
+
+def _sample_gas(rng, n, a2, a3):
+    """Gas velocities from the Maxwellian with importance weights 1 + a2 S2 + a3 S3
+    (S_k = L_k^{(1/2)}(v²); signed: a truncated Sonine form is not positive everywhere)."""
+    v = rng.normal(scale=math.sqrt(0.5), size=(n, 3))
+    x = (v * v).sum(1)
+    s2 = x * x / 2 - 5 * x / 2 + 15 / 8
+    s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + 35 / 16
+    return v, 1 + a2 * s2 + a3 * s3
+
+
+_GL = np.polynomial.legendre.leggauss(200)
+
+
+def _kernel_l(c, cp, a, a2, a3, l):
+    """K_l(c, c') by plain Gauss–Legendre of the emitted integrand over u ∈ [|c − c'|, c + c']
+    (c: an array of speeds)."""
+    t, w = _GL
+    lo, hi = np.abs(c - cp), c + cp
+    u = lo[:, None] + (hi - lo)[:, None] * (t + 1) / 2
+    g = fg.gain_integrands(u, c[:, None], cp, a, a2, a3)[l]
+    return (hi - lo) / 2 * (g @ w)
+
+
+@pytest.mark.parametrize("mu, alpha, a2, a3", [(2.0, 0.6, 0.04, 0.01), (0.25, 0.8, -0.03, 0.0)])
+def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
+    """Sample collisions with the inelastic rule (b8) at (μ, α12); compare the rate ν(c'), the
+    speed density of the outgoing impurity and its mean cosine with the emitted kernel evaluated
+    at the elastic effective mass μ_eff = 2(1+μ)/(1+α) − 1 (a = 2/(1+μ_eff)): the
+    effective-mass identity and the kernel derivation in one check."""
+    rng = np.random.default_rng(12)
+    n = 300_000
+    cp = 1.3
+    v1 = np.array([0.0, 0.0, cp])
+    v2, gas_weight = _sample_gas(rng, n, a2, a3)
+    sig = rng.normal(size=(n, 3))
+    sig /= np.linalg.norm(sig, axis=1)[:, None]
+    sg = ((v1 - v2) * sig).sum(1)
+    weight = 4 * np.pi * np.where(sg > 0, sg, 0.0) * gas_weight   # ∫dσ̂ Θ(σ̂·g)(σ̂·g) as 4π ⟨…⟩
+    v_after = v1 - (1.0 / (1.0 + mu)) * (1 + alpha) * sg[:, None] * sig
+    c_after = np.linalg.norm(v_after, axis=1)
+    cos = v_after[:, 2] / c_after
+    # the effective elastic mass: the kernel sees only a
+    mu_eff = 2 * (1 + mu) / (1 + alpha) - 1
+    a_eff = 2.0 / (1.0 + mu_eff)
+    assert a_eff == pytest.approx((1 + alpha) / (1 + mu), rel=1e-14)
+    # total rate
+    rate = weight.mean()
+    err = weight.std() / math.sqrt(n)
+    assert abs(rate - fg.loss_rate(cp, math.erf(cp), a2, a3)) < 4 * err
+    # outgoing speed density R(c|c') = (c²/c'²) K_0(c, c') and its first Legendre moment
+    edges = np.linspace(0.05, 3.0, 9)
+    gl_t, gl_w = np.polynomial.legendre.leggauss(40)
+    for lo, hi in zip(edges[:-1], edges[1:]):
+        inside = (c_after >= lo) & (c_after < hi)
+        for l, f in ((0, np.ones(n)), (1, cos)):
+            sample = weight * inside * f
+            mc, mc_err = sample.mean(), sample.std() / math.sqrt(n)
+            cs = lo + (hi - lo) * (gl_t + 1) / 2
+            kern = float(gl_w @ (cs * cs / cp**2 * _kernel_l(cs, cp, a_eff, a2, a3, l))) * (hi - lo) / 2
+            assert abs(kern - mc) < 4.5 * mc_err + 1e-5, (lo, hi, l, kern, mc, mc_err)
+
+
+def test_loss_rate_against_quadrature():
+    """ν(c) = π ∫ f2 |c − v| d³v by a 2-D product quadrature (speed × angle), a2, a3 ≠ 0."""
+    a2, a3 = 0.07, -0.02
+    t, w = np.polynomial.legendre.leggauss(200)
+    v = 4.0 * (t + 1)                                         # speeds 0 … 8
+    wv = 4.0 * w
+    x = v * v
+    s2 = x * x / 2 - 5 * x / 2 + 15 / 8
+    s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + 35 / 16
+    f = np.exp(-x) / np.pi**1.5 * (1 + a2 * s2 + a3 * s3)
+    for c in (0.01, 0.4, 1.0, 2.5, 6.0):
+        # ∫_{-1}^{1} |c − v| dμ/2 exactly: ((c+v)³ − |c−v|³)/(6cv)
+        shell = ((c + v) ** 3 - np.abs(c - v) ** 3) / (6 * c * v)
+        ref = np.pi * float(wv @ (4 * np.pi * v * v * f * shell))
+        assert fg.loss_rate(c, math.erf(c), a2, a3) == pytest.approx(ref, rel=1e-10)
+
+
+# --- exact limits ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("mu, omega", [(0.1, 0.5), (1.0, 1.0), (10.0, 2.0)])
+def test_elastic_gamma_is_one(mu, omega):
+    """α12 = α22 = 1: the impurity Maxwellian at the gas temperature is the HCS (γ = 1)."""
+    h = E.solve_hcs(1.0, mu, omega)
+    assert h.status == td.OK
+    assert h.gamma == pytest.approx(1.0, abs=1e-7)
+    theta = mu
+    maxwell = (theta / np.pi) ** 1.5 * np.exp(-theta * h.c**2)
+    assert np.abs(h.phi1 - maxwell).max() < 1e-7 * maxwell.max()
+
+
+def test_elastic_self_diffusion_chapman_cowling():
+    """μ = ω = 1, α = 1: D/D0[1] = 1.018954 (converged Chapman–Enskog value for rigid spheres,
+    Chapman & Cowling ch. 10; D0[1] the first approximation)."""
+    assert E.diffusion_exact(1.0, 1.0, 1.0) / td.D0_1(1.0, 1.0) == pytest.approx(1.018954, abs=2e-6)
+
+
+def test_lorentz_gas_limit():
+    """μ → 0 elastic: D/D[1] → 32/(9π) (the exact hard-sphere Lorentz gas over its first
+    Sonine approximation); the correction is O(μ)."""
+    for mu, tol in ((1e-2, 5e-3), (1e-3, 5e-5)):
+        ratio = E.diffusion_exact(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1)
+        assert ratio == pytest.approx(32 / (9 * np.pi), rel=tol)
+
+
+@pytest.mark.parametrize("mu, omega", [(1.0, 1.0), (4.0, 1.5), (30.0, 1.0)])
+def test_elastic_equals_converged_sonine(mu, omega):
+    """Elastic: the Sonine series converges (Mason, Chapman–Cowling); D[10] to its own
+    last correction."""
+    res = td.diffusion(1.0, mu, omega, order=10, full_output=True)
+    tol = max(5 * float(res.correction), 2e-7)
+    assert E.diffusion_exact(1.0, mu, omega) == pytest.approx(float(res.value), rel=tol)
+
+
+def test_heavy_elastic_relaxation_time_is_first_sonine_rate():
+    """Heavy elastic impurity (Rayleigh gas): the velocity relaxes as a single exponential at
+    the first-Sonine rate ν_a* − ζ*/2 (here ζ* = 0), up to O(1/μ)."""
+    r = E.diffusion_exact(1.0, 30.0, 1.0, full_output=True)
+    nu_a = float(td.nu_star(1.0, 30.0, 1.0)["nu_a"])
+    assert r["tau_v"] == pytest.approx(1.0 / nu_a, rel=2e-4)
+
+
+# --- inelastic: against the Sonine results where they hold -----------------------------------
+
+def test_near_elastic_close_to_sonine():
+    """α = 0.95 (ω = μ = 1): D within 1e-3 of D[10] and γ within 1e-3 of the first-Sonine γ —
+    close, not equal: the exact HCS is not the first-Sonine one."""
+    r = E.diffusion_exact(0.95, 1.0, 1.0, full_output=True)
+    assert r["dstar"] == pytest.approx(td.diffusion(0.95, 1.0, 1.0, order=10), rel=1e-3)
+    assert r["gamma"] == pytest.approx(1.0, rel=1e-3)
+
+
+def test_light_impurity_gamma_above_first_sonine():
+    """Light impurities: DSMC finds the first-Sonine γ 0.6-0.9 % low (issue 11); the exact
+    HCS on the same gas is higher by that much."""
+    g_exact = E.temperature_ratio_exact(0.5, 0.125, 0.5)
+    g_sonine = td.temperature_ratio(0.5, 0.125, 0.5)
+    assert 0.004 < g_exact / g_sonine - 1 < 0.012
+
+
+def test_heavy_ordered_phase():
+    """α = 0.7, ω = 1 (Maxwellian μ_c ≈ 8.4): at μ = 15 the maximum of Φ1 has left c = 0,
+    γ is 10-15 % above the first-Sonine value (issue 12's DSMC) and τ_v is tens of collision
+    times; at μ = 4 the maximum is still at 0."""
+    hot = E.solve_hcs(0.7, 15.0, 1.0)
+    cold = E.solve_hcs(0.7, 4.0, 1.0)
+    assert hot.curvature0() > 0 and hot.peak_speed() > 0.3
+    assert cold.curvature0() < 0 and cold.peak_speed() == 0
+    assert 1.10 < hot.gamma / td.temperature_ratio(0.7, 15.0, 1.0) < 1.16
+
+
+# --- the numerics ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("args", [(0.5, 1.0, 1.0), (0.7, 0.125, 0.5), (0.9, 8.0, 1.0)])
+def test_grid_refinement(args):
+    """γ and D at the default grid agree with a 1.5× finer grid to 1e-6."""
+    coarse = E.diffusion_exact(*args, full_output=True)
+    fine = E.diffusion_exact(*args, full_output=True, n=60, m=36, q=24)
+    assert coarse["gamma"] == pytest.approx(fine["gamma"], rel=1e-6)
+    assert coarse["dstar"] == pytest.approx(fine["dstar"], rel=1e-6)
+
+
+def test_number_conservation_of_the_discrete_operator():
+    """1 is a left null vector of J* (number conservation): the quadrature of the discrete
+    collision term of a smooth distribution vanishes to the grid accuracy."""
+    h = E.solve_hcs(0.6, 2.0, 1.0)
+    g = h.grid
+    w = 4 * np.pi * g.weight * g.c**2
+    f = np.exp(-0.8 * g.c**2) * (1 + 0.3 * g.c**2)
+    coll = (h.ops["L0"] + 0.5 * h.ops["zeta"] * (3 * np.eye(g.c.size) + g.c[:, None] * g.ddc)) @ f
+    assert abs(w @ coll) < 1e-6 * (w @ (h.ops["s"] * h.ops["nu"] * f))
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="alpha"):
+        E.diffusion_exact(1.5, 1.0, 1.0)
+    with pytest.raises(TypeError, match="mu"):
+        E.solve_hcs(0.9, "1", 1.0)
