@@ -77,20 +77,23 @@ def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
 
 
 def test_loss_rate_against_quadrature():
-    """ν(c) = π ∫ f2 |c − v| d³v by a 2-D product quadrature (speed × angle), a2, a3 ≠ 0."""
-    a2, a3 = 0.07, -0.02
-    t, w = np.polynomial.legendre.leggauss(200)
-    v = 4.0 * (t + 1)                                         # speeds 0 … 8
-    wv = 4.0 * w
-    x = v * v
-    s2 = x * x / 2 - 5 * x / 2 + 15 / 8
-    s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + 35 / 16
-    f = np.exp(-x) / np.pi**1.5 * (1 + a2 * s2 + a3 * s3)
-    for c in (0.01, 0.4, 1.0, 2.5, 6.0):
-        # ∫_{-1}^{1} |c − v| dμ/2 exactly: ((c+v)³ − |c−v|³)/(6cv)
-        shell = ((c + v) ** 3 - np.abs(c - v) ** 3) / (6 * c * v)
-        ref = np.pi * float(wv @ (4 * np.pi * v * v * f * shell))
-        assert fg.loss_rate(c, math.erf(c), a2, a3) == pytest.approx(ref, rel=1e-10)
+    """ν(c) = π ∫ f2 |c − v| d³v by mpmath quadrature (the speed integral split at v = c, the
+    angular mean of |c − v| over a shell done exactly), a2, a3 ≠ 0."""
+    import mpmath as mp
+    a2, a3 = mp.mpf("0.07"), mp.mpf("-0.02")
+
+    def integrand(v, c):
+        x = v * v
+        s2 = x * x / 2 - 5 * x / 2 + mp.mpf(15) / 8
+        s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + mp.mpf(35) / 16
+        shell = ((c + v) ** 3 - abs(c - v) ** 3) / (6 * c * v)
+        return mp.e ** (-x) / mp.pi**1.5 * (1 + a2 * s2 + a3 * s3) * 4 * mp.pi * v * v * shell
+
+    with mp.workdps(30):
+        for c in (0.01, 0.4, 1.0, 2.5, 6.0):
+            c = mp.mpf(c)
+            ref = float(mp.pi * mp.quad(lambda v: integrand(v, c), [0, c, mp.inf]))
+            assert fg.loss_rate(float(c), math.erf(float(c)), 0.07, -0.02) == pytest.approx(ref, rel=1e-14)
 
 
 # --- exact limits ---------------------------------------------------------------------------
