@@ -301,21 +301,12 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, *
                       g["n"], g["m"], g["q"], g["scale"], g["cut"])
 
 
-def _slowest(L1, inv, start):
-    """Eigenvalue of L1 closest to 0 by inverse iteration (power iteration on L1^{-1}) from
-    `start` (the diffusion solution Ψ, already dominated by the slowest mode); the dense
-    eigenvalue solve where it does not settle to 1e-9 in 60 steps."""
-    y = start / math.sqrt(float(start @ start))
-    prev = 0.0
-    for it in range(60):
-        z = inv @ y
-        new = float(z @ y)
-        y = z / math.sqrt(float(z @ z))
-        if abs(new - prev) <= 1e-9 * abs(new):
-            return 1.0 / new
-        prev = new
+def _slowest(L1):
+    """The l = 1 eigenvalue with the largest real part (the slowest mode), from the dense
+    eigenvalue solve (≈1 ms at n = 40: inverse iteration is slow where λ1/λ2 is near 1 and
+    Rayleigh-quotient iteration can lock onto λ2)."""
     ev = np.linalg.eigvals(L1)
-    return float(ev[np.argmin(np.abs(ev))].real)
+    return float(ev[np.argmax(ev.real)].real)
 
 
 @dataclass
@@ -337,10 +328,9 @@ def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid):
     if h.status != OK:
         return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h)
     L1 = h.ops["L1"]
-    inv = np.linalg.inv(L1)
-    psi = inv @ (h.c * h.phi1)
+    psi = np.linalg.solve(L1, h.c * h.phi1)
     dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
-    lam = _slowest(L1, inv, psi)
+    lam = _slowest(L1)
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:
