@@ -11,7 +11,7 @@ from ._inputs import _inputs, _out, _packing, _positive
 from .hcs import _hcs, _result
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
-                     SERIES_DIVERGING, SERIES_NOT_CONVERGED)
+                     ORDERED_PHASE, SERIES_DIVERGING, SERIES_NOT_CONVERGED)
 
 _EPS = np.finfo(float).eps
 
@@ -45,12 +45,12 @@ def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
 
 def _order(order):
     if isinstance(order, str):
-        if order != "auto":
-            raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+        if order not in ("auto", "exact"):
+            raise ValueError(f"order must be 1 … {N_MAX}, 'auto' or 'exact', got {order!r}")
         return order
     if isinstance(order, (bool, np.bool_)) or not isinstance(order, (int, np.integer)) \
             or not 1 <= order <= N_MAX:
-        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+        raise ValueError(f"order must be 1 … {N_MAX}, 'auto' or 'exact', got {order!r}")
     return int(order)
 
 
@@ -172,6 +172,12 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     order = _order(order)
     rtol = _positive("rtol", rtol)[()]
     float_rtol = _positive("float_rtol", float_rtol)[()]
+    if order == "exact":                       # the tail-resolving solver, tracerdiff/exact.py
+        if equipartition:
+            raise ValueError("equipartition=True imposes gamma = 1; order='exact' solves for the HCS")
+        from .exact import _result as _exact_result
+        res = _exact_result(alpha, mu, omega, alpha22, phi, sonine_corrections, {})
+        return res if full_output else res.value
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
                                                           sonine_corrections, equipartition)
@@ -181,6 +187,12 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     else:
         d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,
                                                                 pack, rtol, float_rtol)
+    if not equipartition:
+        # beyond the Santos–Dufty point no Sonine order around a Maxwellian at rest applies
+        from .exact import ordered_phase
+        op = ordered_phase(al, mu_, om, al22, ph).ravel()
+        status = np.where(op, ORDERED_PHASE, status).astype(np.int8)
+        d = np.where(op, np.nan, d)
     if not full_output:
         return _out(d.reshape(shape), scalar)
     res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)

@@ -49,6 +49,7 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 # impurities, a < 1/4, whose net collision term is an O(a²) difference of the gain and the
 # loss), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
+ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
 
 
@@ -245,6 +246,10 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
     if q is None:
         q = 12 if a >= 0.25 else 24
     res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
+    if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
+        # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
+        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, ORDERED_GRID["q"])
+        res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
@@ -373,3 +378,54 @@ def temperature_ratio_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, full_out
         gam[i], st[i] = h.gamma, h.status
     gam, st = _out(gam.reshape(al.shape), scalar), _out(st.reshape(al.shape), scalar)
     return (gam, st) if full_output else gam
+
+
+def _impurity_c1(h, mu):
+    """c1 of the exact Φ1 by the paper's definition (c5): c1 = (8/15)(θ²⟨c⁴⟩ − 15/4), θ = μ/γ."""
+    w = 4 * np.pi * h.grid.weight * h.c**2
+    theta = mu / h.gamma
+    return 8.0 / 15.0 * (theta**2 * float(w @ (h.c**4 * h.phi1)) - 3.75)
+
+
+def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid):
+    """diffusion(..., order="exact", full_output=True): a `Result` (value D*, status, γ, the
+    exact impurity c1 of (c5), the gas c2 = 2 a2 used, ζ*, τ_v; method "exact")."""
+    from .status import Result
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape = al.shape
+    keys = ("dstar", "gamma", "c1", "c2", "zeta", "tau_v")
+    out = {k: np.full(al.size, np.nan) for k in keys}
+    status = np.zeros(al.size, dtype=np.int8)
+    for i, args in enumerate(zip(al.ravel(), mu_.ravel(), om.ravel(), al22.ravel(), ph.ravel())):
+        args = tuple(float(v) for v in args)
+        gas = None if sonine_corrections else (0.0, 0.0)
+        zeta = None if sonine_corrections else float(kernels.chi22(args[4]) * kernels.zeta_star_dilute(args[3], 0.0))
+        r = _diffusion_point(*args, gas, zeta, grid)
+        status[i] = r.status
+        out["dstar"][i], out["gamma"][i], out["tau_v"][i] = r.dstar, r.gamma, r.tau_v
+        out["c2"][i], out["zeta"][i] = 2 * r.hcs.ops["a2"], r.hcs.ops["zeta"]
+        if r.hcs.status == OK:
+            out["c1"][i] = _impurity_c1(r.hcs, args[1])
+    o = {k: _out(v.reshape(shape), scalar) for k, v in out.items()}
+    res = Result(o["dstar"], _out(status.reshape(shape), scalar), o["gamma"], o["c1"], o["c2"], o["zeta"])
+    res.tau_v, res.method = o["tau_v"], "exact"
+    return res
+
+
+def ordered_phase(alpha, mu, omega, alpha22, phi, margin=0.8):
+    """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
+    Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
+    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12; the exact μ_c lies above it at
+    every (α, ω) charted in benchmarks/bench_exact.py) are solved; arrays of equal shape."""
+    al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
+                             np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
+    with np.errstate(divide="ignore"):
+        est = kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
+            math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
+    out = np.zeros(al.size, dtype=bool)
+    for i in np.nonzero(mu_ > margin * est)[0]:
+        g = dict(DEFAULT_GRID)
+        h = _hcs_point(al[i], mu_[i], om[i], al22[i], ph[i], None, None,
+                       g["n"], g["m"], g["q"], g["scale"], g["cut"])
+        out[i] = h.status == OK and h.curvature0() > 0
+    return out.reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)

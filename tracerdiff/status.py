@@ -53,7 +53,8 @@ class Result:
     For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
     `rounding` the estimated relative float64 rounding error of D, `correction` the size of
     the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
-    a fixed order N does not promise convergence — "auto" does (None otherwise)."""
+    a fixed order N does not promise convergence — "auto" does (None otherwise).
+    Status SLOW_RELAXATION (order="exact") is the one code that keeps its value."""
     value: np.ndarray
     status: np.ndarray
     gamma: np.ndarray
@@ -63,6 +64,9 @@ class Result:
     order: object = None
     rounding: object = None
     correction: object = None
+    tau_v: object = None      # order="exact": slowest l = 1 relaxation time (units 1/ν0)
+    method: object = None     # order="exact"/"auto": the model that produced the value
+    error: object = None      # order="auto": its estimated relative error
 
     @property
     def reasons(self):
