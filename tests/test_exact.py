@@ -196,3 +196,30 @@ def test_bad_input():
         E.diffusion_exact(1.5, 1.0, 1.0)
     with pytest.raises(TypeError, match="mu"):
         E.solve_hcs(0.9, "1", 1.0)
+
+
+# --- runtime integration ---------------------------------------------------------------------
+
+def test_order_exact_in_diffusion():
+    """diffusion(order="exact") is the solver; its c1 is the (c5) cumulant of the exact Φ1."""
+    res = td.diffusion([0.9, 0.7], 1.0, 1.0, order="exact", full_output=True)
+    ref = E.diffusion_exact([0.9, 0.7], 1.0, 1.0)
+    assert np.array_equal(res.value, ref)
+    assert res.method == "exact" and np.all(res.status == td.OK)
+    # mechanically equivalent particles: the first-Sonine c1 equals c2 (= 2 a2 of the gas) and
+    # the exact impurity cumulant is close to it (the gas is the Sonine one, not the exact HCS)
+    assert res.c1[0] == pytest.approx(td.c2(0.9), abs=3e-3)
+    with pytest.raises(ValueError, match="order"):
+        td.diffusion(0.9, 1.0, 1.0, order="exactly")
+
+
+def test_sonine_orders_beyond_santos_dufty_point_are_nan():
+    """α = 0.7, ω = 1, μ = 15 (beyond μ_c ≈ 10.9): every Sonine order gives NaN with
+    ORDERED_PHASE (before: finite numbers 25.6 … 918 with status OK); exact answers."""
+    for order in (1, 2, 6, 10):
+        res = td.diffusion(0.7, 15.0, 1.0, order=order, full_output=True)
+        assert np.isnan(res.value) and res.status == td.ORDERED_PHASE
+        assert "mu_c" in str(res.reasons) and "exact" in str(res.reasons)
+    assert np.isfinite(td.diffusion(0.7, 15.0, 1.0, order="exact"))
+    # below the point the Sonine orders keep their values
+    assert td.diffusion(0.7, 8.0, 1.0, order=2, full_output=True).status == td.OK

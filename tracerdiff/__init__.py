@@ -6,7 +6,8 @@ broadcast like ufuncs; scalars in give scalars out.
     temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0)       γ = T1/T, (c10)-(c11)
     diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
               sonine_corrections=True, equipartition=False)            D* of (3.26)
-              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), or "auto"
+              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), "auto", or
+              "exact" (the tail-resolving solver, tracerdiff/exact.py)
     diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", **same)      D/D0[1] or D(α)/D(1)
 
 alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (default alpha),
@@ -25,11 +26,15 @@ from .diffusion import D0_1, D0_2, Lambda, diffusion, diffusion_ratio, nu_star
 from .hcs import c1, c2, temperature_ratio, zeta_star
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, NO_ROOT,
-                     NOT_CONVERGED, OK, POLE, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
+                     NOT_CONVERGED, OK, POLE, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result,
+                     EXACT_UNRESOLVED, ORDERED_PHASE, SLOW_RELAXATION)
+from .exact import diffusion_exact, solve_hcs, temperature_ratio_exact
 
 __all__ = [
     "temperature_ratio", "diffusion", "diffusion_ratio", "c1", "c2", "zeta_star", "nu_star", "Lambda",
     "D0_1", "D0_2", "Result", "REASONS", "N_MAX", "kernels",
     "OK", "NO_ROOT", "NOT_CONVERGED", "POLE", "NO_CE_SOLUTION", "DET_NONPOSITIVE", "D_NONPOSITIVE",
     "FLOAT_LOSS", "SERIES_NOT_CONVERGED", "SERIES_DIVERGING", "DIVERGENCE_FACTOR",
+    "EXACT_UNRESOLVED", "ORDERED_PHASE", "SLOW_RELAXATION", "diffusion_exact", "solve_hcs",
+    "temperature_ratio_exact",
 ]

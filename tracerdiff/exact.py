@@ -329,7 +329,8 @@ class ExactDiffusion:
 
 def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid):
     g = dict(DEFAULT_GRID, **grid)
-    h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
+    h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+                   g.get("refine", REFINE))
     if h.status != OK:
         return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h)
     L1 = h.ops["L1"]

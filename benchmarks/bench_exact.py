@@ -1,0 +1,169 @@
+"""The tail-resolving solver (tracerdiff/exact.py): grid refinement, cost against grid size,
+comparison with D[N] and DSMC, and the Santos–Dufty point μ_c(α, ω) against its Maxwellian
+estimate.  Prints figures; `python benchmarks/bench_exact.py [--quick]` from the repo root.
+"""
+import argparse
+import glob
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import tracerdiff as td                                    # noqa: E402
+from tracerdiff import exact as E                          # noqa: E402
+
+POINTS = [  # (alpha, mu, omega): light, equal, heavy, strong dissipation, both sides of mu_c
+    (1.0, 1.0, 1.0), (0.9, 1.0, 1.0), (0.5, 1.0, 1.0), (0.3, 1.0, 1.0),
+    (0.9, 0.125, 0.5), (0.5, 0.125, 0.5), (0.5, 0.01, 1.0),
+    (0.9, 4.0, 1.0), (0.7, 8.0, 1.0), (0.7, 15.0, 1.0), (0.9, 25.0, 1.0), (0.9, 40.0, 1.0),
+]
+GRIDS = [dict(n=24, m=16, q=8), dict(n=32, m=20, q=10), dict(n=40, m=24, q=None),
+         dict(n=56, m=32, q=24), dict(n=80, m=48, q=32)]
+
+
+def per_point(args, grid, repeat=3):
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        r = E._diffusion_point(*args, args[0], 0.0, None, None, dict(grid, refine=0))
+        best = min(best, time.perf_counter() - t)
+    return r, best
+
+
+def refinement_table(points):
+    print("Grid refinement (relative change against the finest grid, n=80 m=48 q=32):")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | " + " | ".join(
+        f"n={g['n']:>2} dgamma   dD    " for g in GRIDS[:-1]) + "| gamma (finest)   D* (finest)    tau_v")
+    for p in points:
+        ref, _ = per_point(p, GRIDS[-1], repeat=1)
+        row = []
+        for g in GRIDS[:-1]:
+            r, _ = per_point(p, g, repeat=1)
+            if r.status in (td.OK, td.SLOW_RELAXATION):
+                row.append(f"{abs(r.gamma / ref.gamma - 1):8.1e} {abs(r.dstar / ref.dstar - 1):8.1e}")
+            else:
+                row.append(f"{'status ' + str(r.status):>17s}")
+        print(f"{p[0]:5.2f} {p[1]:6.3f} {p[2]:5.2f} | " + " | ".join(row)
+              + f" | {ref.gamma:.9g}  {ref.dstar:.9g}  {ref.tau_v:.4g}")
+
+
+def default_grid_table(points):
+    print("\nDefault grid (order='exact': n=40, m=24, q=12|24, the ordered phase n=56, refinement on "
+          "EXACT_UNRESOLVED) against the finest grid, and cost (best of 3, one core, shared machine):")
+    worst_g = worst_d = 0.0
+    for p in points:
+        ref, _ = per_point(p, GRIDS[-1], repeat=1)
+        best = np.inf
+        for _ in range(3):
+            t = time.perf_counter()
+            r = E._diffusion_point(*p, p[0], 0.0, None, None, {})
+            best = min(best, time.perf_counter() - t)
+        eg, ed = abs(r.gamma / ref.gamma - 1), abs(r.dstar / ref.dstar - 1)
+        worst_g, worst_d = max(worst_g, eg), max(worst_d, ed)
+        print(f"  alpha={p[0]:.2f} mu={p[1]:6.3f} omega={p[2]:.2f}: dgamma {eg:.1e}  dD {ed:.1e}  "
+              f"n={r.hcs.ops['n']}  {best * 1e3:6.1f} ms  status {r.status}")
+    print(f"  worst: dgamma {worst_g:.1e}, dD {worst_d:.1e}")
+
+
+def cost_table():
+    print("\nCost per point (gamma, D and tau_v together) against grid size, alpha=0.9 mu=1 omega=1 "
+          "and alpha=0.7 mu=8 omega=1:")
+    for g in GRIDS:
+        cells = []
+        for p in ((0.9, 1.0, 1.0), (0.7, 8.0, 1.0)):
+            _, t = per_point(p, g)
+            cells.append(f"{t * 1e3:7.1f} ms")
+        q = g["q"] if g["q"] is not None else "12|24"
+        print(f"  n={g['n']:>2} m={g['m']:>2} q={q!s:>5}: " + "  ".join(cells))
+
+
+def sonine_table():
+    print("\nExact against the Sonine series D[N] (default gas of (2.15), zeta* of (3.21)):")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} {'D exact':>12} {'D[1]':>10} {'D[2]':>10} {'D[10]':>10} "
+          f"{'D[10]/exact-1':>14} {'gamma exact':>12} {'gamma 1st':>10}")
+    for p in [(1.0, 1.0, 1.0), (1.0, 0.125, 0.5), (1.0, 8.0, 2.0), (0.95, 1.0, 1.0), (0.9, 1.0, 1.0),
+              (0.9, 0.125, 0.5), (0.7, 1.0, 1.0), (0.5, 1.0, 1.0), (0.5, 0.125, 0.5), (0.7, 8.0, 1.0),
+              (0.7, 10.0, 1.0), (0.7, 15.0, 1.0), (0.9, 25.0, 1.0), (0.9, 35.0, 1.0)]:
+        r = td.diffusion(*p, order="exact", full_output=True)
+        d = [td.diffusion(*p, order=k) for k in (1, 2, 10)]
+        g1 = td.temperature_ratio(*p)
+        print(f"{p[0]:5.2f} {p[1]:6.3f} {p[2]:5.2f} {r.value:12.8f} {d[0]:10.6f} {d[1]:10.6f} {d[2]:10.6f} "
+              f"{d[2] / r.value - 1:14.2e} {r.gamma:12.7f} {g1:10.6f}")
+    print(f"  elastic self-diffusion D/D0[1] = {td.diffusion(1, 1, 1, order='exact') / td.D0_1(1, 1):.7f} "
+          f"(Chapman-Cowling 1.018954)")
+    for mu in (1e-2, 1e-3):
+        print(f"  Lorentz limit mu={mu:g}: D/D[1] = {td.diffusion(1, mu, 1, order='exact') / td.diffusion(1, mu, 1, order=1):.6f}"
+              f" (32/(9 pi) = {32 / (9 * math.pi):.6f})")
+
+
+def dsmc_table():
+    files = sorted(glob.glob(str(Path(__file__).resolve().parents[2] / "wt-dsmc/docs/data/validation/*.json")))
+    files += sorted(glob.glob(str(Path(__file__).resolve().parent.parent / "docs/data/validation/*.json")))
+    if not files:
+        print("\n(no DSMC validation data found)")
+        return
+    print("\nExact against DSMC (docs/data/validation of the DSMC branch; gas a2, a3 and zeta* as "
+          "measured by DSMC, so the comparison tests the Lorentz solve):")
+    seen = set()
+    for f in files:
+        d = json.load(open(f))
+        if d["name"] in seen:
+            continue
+        seen.add(d["name"])
+        p = (d["alpha"], d["mu"], d["omega"])
+        r = E.diffusion_exact(*p, full_output=True, gas=(d["a2_gas"], d["a3_gas"]), zeta=d["zeta_star"])
+        g, ge = d["gamma"], d["gamma_err"]
+        D, De = d["D_star_slope"], d["D_star_slope_err"]
+        tol_g = max(2 * ge, 0.0015 * g)
+        tol_d = max(2 * De, 0.0015 * D)
+        print(f"  {d['name']:28s} ({d['replicas_done']} reps) gamma {r['gamma']:.5f} vs {g:.5f}±{ge:.5f} "
+              f"[{'ok' if abs(r['gamma'] - g) <= tol_g else 'OFF'}]   D* {r['dstar']:.5f} vs {D:.5f}±{De:.5f} "
+              f"(slope) [{'ok' if abs(r['dstar'] - D) <= tol_d else 'OFF'}]  ({(r['dstar'] / D - 1) * 100:+.2f} %)")
+
+
+def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24)):
+    """μ where Φ1''(0) changes sign (bisection in log μ on a bracket around the estimate)."""
+    est = (1 + alpha) * (1 + omega) ** 2 / (math.sqrt(2) * (1 - alpha**2)) - 1
+    curv = lambda m: E.solve_hcs(alpha, m, omega, **grid).curvature0()
+    lo, hi = 0.5 * est, 1.5 * est
+    while curv(lo) > 0:
+        lo /= 1.5
+    while curv(hi) < 0:
+        hi *= 1.5
+        if hi > 50 * est:
+            return est, np.nan
+    while hi / lo - 1 > 1e-5:
+        mid = math.sqrt(lo * hi)
+        lo, hi = (mid, hi) if curv(mid) < 0 else (lo, mid)
+    return est, math.sqrt(lo * hi)
+
+
+def mu_c_table():
+    print("\nSantos–Dufty point mu_c (maximum of Phi1 leaves c = 0) against the Maxwellian estimate "
+          "mu_c + 1 = (1+alpha)(1+omega)^2/(sqrt2 (1-alpha^2)), alpha12 = alpha22:")
+    for om in (0.5, 1.0, 2.0):
+        for al in (0.5, 0.7, 0.9):
+            est, mc = mu_c(al, om)
+            print(f"  omega={om:<4} alpha={al}: estimate {est:8.3f}   exact {mc:9.4f}   ratio {mc / est:.3f}")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    args = ap.parse_args()
+    pts = POINTS[::3] if args.quick else POINTS
+    refinement_table(pts)
+    default_grid_table(pts)
+    cost_table()
+    sonine_table()
+    dsmc_table()
+    mu_c_table()
+
+
+if __name__ == "__main__":
+    main()
