@@ -8,7 +8,8 @@ broadcast like ufuncs; scalars in give scalars out.
               tracerdiff/hcs_sonine.py; the same keyword on diffusion, diffusion_ratio, c1, c2, zeta_star)
     diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
               sonine_corrections=True, equipartition=False)            D* of (3.26)
-              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), or "auto"
+              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), "auto", or
+              "exact" (the tail-resolving solver, tracerdiff/exact.py)
     diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", **same)      D/D0[1] or D(α)/D(1)
 
 alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (default alpha),
@@ -27,10 +28,11 @@ from .diffusion import D0_1, D0_2, Lambda, diffusion, diffusion_ratio, nu_star
 from .hcs import c1, c2, temperature_ratio, zeta_star
 from .sonine import N_MAX
 from .hcs_sonine import HCS_MAX
-from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, HCS_NO_SOLUTION,
-                     HCS_NOT_A_DISTRIBUTION,
-                     HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING, HCS_SERIES_NOT_CONVERGED, NO_CE_SOLUTION, NO_ROOT,
-                     NOT_CONVERGED, OK, POLE, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
+from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, EXACT_UNRESOLVED, FLOAT_LOSS,
+                     HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
+                     HCS_SERIES_NOT_CONVERGED, NO_CE_SOLUTION, NO_ROOT, NOT_CONVERGED, OK, ORDERED_PHASE, POLE,
+                     REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, SLOW_RELAXATION, Result)
+from .exact import diffusion_exact, solve_hcs, temperature_ratio_exact
 
 __all__ = [
     "temperature_ratio", "diffusion", "diffusion_ratio", "c1", "c2", "zeta_star", "nu_star", "Lambda",
@@ -38,4 +40,6 @@ __all__ = [
     "OK", "NO_ROOT", "NOT_CONVERGED", "POLE", "NO_CE_SOLUTION", "DET_NONPOSITIVE", "D_NONPOSITIVE",
     "FLOAT_LOSS", "SERIES_NOT_CONVERGED", "SERIES_DIVERGING", "DIVERGENCE_FACTOR",
     "HCS_MAX", "HCS_NOT_A_DISTRIBUTION", "HCS_NOT_CONVERGED", "HCS_NO_SOLUTION", "HCS_SERIES_DIVERGING", "HCS_SERIES_NOT_CONVERGED",
+    "EXACT_UNRESOLVED", "ORDERED_PHASE", "SLOW_RELAXATION", "diffusion_exact", "solve_hcs",
+    "temperature_ratio_exact",
 ]

@@ -70,7 +70,8 @@ class Result:
     `rounding` the estimated relative float64 rounding error of D, `correction` the size of
     the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
     a fixed order N does not promise convergence — "auto" does (None otherwise).
-    Every HCS coefficient: `gas_sonine`, `impurity_sonine` (S_k = L_k^{(1/2)}), `hcs_order`."""
+    Every HCS coefficient: `gas_sonine`, `impurity_sonine` (S_k = L_k^{(1/2)}), `hcs_order`.
+    Status SLOW_RELAXATION (order="exact") is the one code that keeps its value."""
     value: np.ndarray
     status: np.ndarray
     gamma: np.ndarray
@@ -83,6 +84,9 @@ class Result:
     gas_sonine: object = None        # a_k, k = 0 … HCS_MAX (last axis): Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)]
     impurity_sonine: object = None   # b_k likewise (Φ1 in θc²); c2 = 2 a2, c1 = 2 b2
     hcs_order: object = None         # the HCS Sonine order used per element (1: first Sonine)
+    tau_v: object = None      # order="exact": slowest l = 1 relaxation time (units 1/ν0)
+    method: object = None     # order="exact"/"auto": the model that produced the value
+    error: object = None      # order="auto": its estimated relative error
 
     @property
     def reasons(self):
