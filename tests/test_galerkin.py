@@ -78,14 +78,9 @@ def test_entries_match_general_engine(i, j):
                                             (1, 4, 0.2, 1.8, 0.0)])
 def test_entries_match_product_quadrature(i, j, theta, a, c2):
     """Higher entries against derive/reference/quadrature.py (shares no code or trick)."""
-    from derive.reference import collision_moment_quadrature
+    from derive.reference import collision_moment_quadrature, laguerre
     def S_k(k, v):
-        # L_k^{(3/2)} by its three-term recurrence (independent of the engine's coefficients)
-        x = theta * np.sum(v * v, axis=-1)
-        prev, cur = np.zeros_like(x), np.ones_like(x)
-        for n in range(k):
-            prev, cur = cur, ((2 * n + 2.5 - x) * cur - (n + 1.5) * prev) / (n + 1)
-        return cur
+        return laguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
 
     psi = lambda v: v * S_k(i, v)[..., None]
     P1 = lambda v: v * S_k(j, v)[..., None]

@@ -240,7 +240,7 @@ def tau_form_value(i, j, k, theta, a):
 @pytest.mark.parametrize("i, j, theta, a", [(0, 0, 0.7, 1.3), (2, 1, 2.5, 0.6), (1, 3, 0.2, 1.8)])
 def test_d_gas_sonine_entries_against_product_quadrature(i, j, theta, a):
     """C^(3)_ij: the galerkin entry with the gas f_M S_3(w²), against tests/reference_quadrature.py."""
-    from scipy.special import eval_genlaguerre
+    from derive.reference import laguerre as eval_genlaguerre
     S_k = lambda k, v: eval_genlaguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
     psi = lambda v: v * S_k(i, v)[..., None]
     P1 = lambda v: v * S_k(j, v)[..., None]

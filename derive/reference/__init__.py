@@ -7,8 +7,8 @@ mpsonine     the order-N Sonine system at high precision from the exact entries
 """
 from .mpsonine import MpSonine, lorentz_sequence, mp_sonine
 from .quadrature import (DEFAULT_DEGREE, collision_moment_montecarlo, collision_moment_quadrature,
-                         halfrange_gauss_rule, quadrature_node_counts)
+                         halfrange_gauss_rule, laguerre, quadrature_node_counts)
 
 __all__ = ["MpSonine", "mp_sonine", "lorentz_sequence", "collision_moment_quadrature",
-           "collision_moment_montecarlo", "halfrange_gauss_rule", "quadrature_node_counts",
+           "collision_moment_montecarlo", "halfrange_gauss_rule", "laguerre", "quadrature_node_counts",
            "DEFAULT_DEGREE"]

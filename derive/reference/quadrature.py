@@ -57,6 +57,7 @@ from numpy.polynomial.legendre import leggauss as roots_legendre
 
 __all__ = [
     "collision_moment_quadrature",
+    "laguerre",
     "collision_moment_montecarlo",
     "halfrange_gauss_rule",
     "quadrature_node_counts",
@@ -73,6 +74,16 @@ _PI_STR = (
 
 # Max number of points at which psi(v1'') is evaluated in one NumPy call.
 _CHUNK = 1 << 20
+
+
+def laguerre(k: int, alpha: float, x):
+    """L_k^{(alpha)}(x) by the three-term recurrence (the Sonine polynomials of the test
+    functions, evaluated here without the engine's coefficient tables)."""
+    x = np.asarray(x, dtype=float)
+    prev, cur = np.zeros_like(x), np.ones_like(x)
+    for n in range(k):
+        prev, cur = cur, ((2 * n + 1 + alpha - x) * cur - (n + alpha) * prev) / (n + 1)
+    return cur
 
 
 # ----------------------------------------------------------------------------
