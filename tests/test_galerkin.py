@@ -196,14 +196,19 @@ def test_closed_form_loses_more_where_ill_conditioned():
     a strongly cooling gas, the (a11) system ill conditioned), the N×N path is the accurate
     one against mpmath."""
     al, mu, om, al22 = 0.6665952401780251, 12.74181438656319, 1.223547823674994, 0.11870445050619413
-    res = td.diffusion(al, mu, om, alpha22=al22, order=2, full_output=True)
+    res = td.temperature_ratio(al, mu, om, alpha22=al22, full_output=True)
     th = mu / res.gamma
+    nu = td.nu_star(al, mu, om, alpha22=al22)
+    # the closed form (3.19) itself, from its kernel: the API reports ORDERED_PHASE here
+    # (beyond the Santos–Dufty point), but the float accuracy of the two forms is the question
+    closed = td.kernels.dstar_second(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], res.zeta_star, th,
+                                     res.gamma, res.c1)
     a = (1 + al) / (1 + mu)
     pack = ((1 + om) / 2) ** 2
     ref = float(_mp_dstar(2, th, a, res.c1, res.c2, res.zeta_star, pack))
     d, _, _, est = GA.solve(2, *(np.array([x]) for x in (th, a, res.c1, res.c2, res.zeta_star, pack)))
     assert abs(d[0] / ref - 1) <= est[0]
-    assert abs(d[0] / ref - 1) <= abs(res.value / ref - 1) + 1e-15
+    assert abs(d[0] / ref - 1) <= abs(closed / ref - 1) + 1e-15
 
 
 def test_lorentz_gas_sequence(report):
@@ -395,8 +400,8 @@ def test_growing_oscillation_is_diverging():
 def test_correction_reports_the_last_step():
     """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
     hide), and for auto the step that met rtol."""
-    r = td.diffusion(0.2, 6.8, 1.0, order=10, full_output=True)
-    d9 = td.diffusion(0.2, 6.8, 1.0, order=9)
+    r = td.diffusion(0.5, 3.0, 1.0, order=10, full_output=True)
+    d9 = td.diffusion(0.5, 3.0, 1.0, order=9)
     assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
     a = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)

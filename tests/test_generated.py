@@ -520,14 +520,16 @@ def _assert_failure(res, code, fragment):
 
 def test_no_ce_solution_only_with_imposed_equipartition():
     """With the HCS γ, ν_a* − ζ*/2 stays positive up to μ = 1e3 (heavy-impurity asymptote
-    (ν_a* − ζ*/2)/ζ* → 0.047, c1 → −0.457): NO_CE_SOLUTION never occurs on the HCS path.  It does
-    with γ = 1 imposed: at α = 0.3, ω = 1, from μ ≈ 3.39 on (order 1 and 2)."""
+    (ν_a* − ζ*/2)/ζ* → 0.047, c1 → −0.457): NO_CE_SOLUTION never occurs on the HCS path (heavy
+    impurities beyond the Santos–Dufty point are ORDERED_PHASE instead).  It does with γ = 1
+    imposed: at α = 0.3, ω = 1, from μ ≈ 3.39 on (order 1 and 2)."""
     mu = np.logspace(-3, 3, 121)
     for al in (0.05, 0.3, 0.7):
         with np.errstate(all="raise"):
             d1 = td.diffusion(al, mu, 1.0, order=1, full_output=True)
             nu = td.nu_star(al, mu, 1.0)
-        assert np.all(d1.status == td.OK)
+        assert set(np.unique(d1.status).tolist()) <= {td.OK, td.ORDERED_PHASE}
+        assert np.all(d1.status[mu < 1] == td.OK)
         margin = (nu["nu_a"] - d1.zeta_star / 2) / d1.zeta_star
         assert np.min(margin) > 0.04, np.min(margin)
     with np.errstate(all="raise"):
@@ -543,13 +545,19 @@ def test_no_ce_solution_only_with_imposed_equipartition():
 
 def test_det_nonpositive_heavy_impurity_second_sonine():
     """Second Sonine: det (a11) ≤ 0 for heavy impurities at strong dissipation (α = 0.3, ω = 1:
-    μ ≳ 9.1; α = 0.05: μ ≳ 6.3; α = 0.9: μ ≳ 32), where D[1] is still fine."""
+    μ ≳ 9.1), which lie beyond the Santos–Dufty point (μ_c ≈ 5 there): the API reports
+    ORDERED_PHASE, which takes precedence, for every Sonine order; the determinant of the
+    kernels is ≤ 0 all the same, and the exact solver has a finite D."""
     with np.errstate(all="raise"):
-        _assert_failure(td.diffusion(0.3, 10.0, 1.0, full_output=True), td.DET_NONPOSITIVE, "determinant")
-        assert int(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == td.OK
-        assert int(td.diffusion(0.3, 8.5, 1.0, full_output=True).status) == td.OK
+        r = td.diffusion(0.3, 10.0, 1.0, full_output=True)
+        _assert_failure(r, td.ORDERED_PHASE, "Santos-Dufty")
+        assert int(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == td.ORDERED_PHASE
+        nu = td.nu_star(0.3, 10.0, 1.0)
+        det = td.kernels.sonine_determinant(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], r.zeta_star, r.gamma)
+        assert det <= 0
         assert np.isnan(td.Lambda(0.3, 10.0, 1.0))
         assert np.isnan(td.diffusion_ratio(0.3, 10.0, 1.0))
+    assert td.diffusion(0.3, 10.0, 1.0, order="exact") > 0
 
 
 def test_d_nonpositive():
@@ -654,24 +662,31 @@ def test_solver_root_is_a_sign_change_of_the_residual():
 
 def test_physical_domain_has_no_solver_failures():
     """No NO_ROOT, POLE, NOT_CONVERGED or NO_CE_SOLUTION over the physical domain; every status
-    is one of OK / DET_NONPOSITIVE / D_NONPOSITIVE, and NaN exactly where status != OK."""
+    is one of OK / DET_NONPOSITIVE / D_NONPOSITIVE / ORDERED_PHASE, and NaN exactly where
+    status != OK.  Each point above the Maxwellian Santos–Dufty estimate costs one exact HCS
+    check, so all but 0.5 % of the points are drawn below it (μ resampled under the estimate)."""
     rng = np.random.default_rng(SEED + 4)
     n = 40000
     al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
     mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
     phi = rng.choice([0.0, 0.2, 0.4], n)
+    est = (td.kernels.chi12(phi, om) * (1 + al) * (1 + om) ** 2
+           / (math.sqrt(2) * td.kernels.chi22(phi) * (1 - a22**2)) - 1)
+    keep = (mu < est) | (rng.random(n) < 0.005)
+    mu = np.where(keep, mu, np.maximum(est, 1e-3) * rng.uniform(0.05, 1, n))
     counts = {}
     with np.errstate(all="raise"):
         for order in (1, 2):
             for son in (True, False):
                 r = td.diffusion(al, mu, om, alpha22=a22, phi=phi, order=order, sonine_corrections=son,
                                 full_output=True)
-                assert set(np.unique(r.status).tolist()) <= {td.OK, td.DET_NONPOSITIVE, td.D_NONPOSITIVE}
+                assert set(np.unique(r.status).tolist()) <= {td.OK, td.DET_NONPOSITIVE, td.D_NONPOSITIVE,
+                                                             td.ORDERED_PHASE}
                 assert np.array_equal(np.isnan(r.value), r.status != td.OK)
                 assert np.all(r.value[r.status == td.OK] > 0)
                 counts[(order, son)] = {int(s): int(c) for s, c in zip(*np.unique(r.status, return_counts=True))}
                 if order == 1:
-                    assert np.all(r.status == td.OK)
+                    assert set(np.unique(r.status).tolist()) <= {td.OK, td.ORDERED_PHASE}
     SUMMARY["status counts over 40000 domain points {(order, sonine): {status: n}}"] = counts
 
 

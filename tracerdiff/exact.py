@@ -413,20 +413,48 @@ def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid):
     return res
 
 
-def ordered_phase(alpha, mu, omega, alpha22, phi, margin=0.8):
+# The check of `ordered_phase` needs the sign of Φ1''(0), not γ to 1e-6: the default grid
+# without its ordered-phase and resolution refinements (those only on an unresolved check).
+CHECK_GRID = dict(DEFAULT_GRID)
+
+
+def _is_ordered(alpha, mu, omega, alpha22, phi):
+    g = CHECK_GRID
+    with np.errstate(under="ignore"):        # the exponential tail underflows harmlessly
+        h = _hcs_point(alpha, mu, omega, alpha22, phi, None, None, g["n"], g["m"], g["q"], g["scale"],
+                       g["cut"], refine=0)
+        if h.status != OK:
+            h = _hcs_point(alpha, mu, omega, alpha22, phi, None, None, g["n"], g["m"], g["q"], g["scale"],
+                           g["cut"])
+    return h.status == OK and h.curvature0() > 0
+
+
+def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
     """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
     Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
-    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12; the exact μ_c lies above it at
-    every (α, ω) charted in benchmarks/bench_exact.py) are solved; arrays of equal shape."""
+    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12) are solved: the exact μ_c lies
+    above the estimate at every (α, ω) charted in benchmarks/bench_exact.py (ratio 1.05–1.9).
+    Points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c, so
+    their boundary is found by bisection over the sorted μ's (log2 of their number of solves)
+    rather than one solve per point; arrays of equal shape."""
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
     with np.errstate(divide="ignore"):
         est = kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
             math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
     out = np.zeros(al.size, dtype=bool)
-    for i in np.nonzero(mu_ > margin * est)[0]:
-        g = dict(DEFAULT_GRID)
-        h = _hcs_point(al[i], mu_[i], om[i], al22[i], ph[i], None, None,
-                       g["n"], g["m"], g["q"], g["scale"], g["cut"])
-        out[i] = h.status == OK and h.curvature0() > 0
+    cand = np.nonzero(mu_ > margin * est)[0]
+    groups = {}
+    for i in cand:
+        groups.setdefault((al[i], al22[i], om[i], ph[i]), []).append(i)
+    for (a12, a22, w, p), idx in groups.items():
+        idx = sorted(idx, key=lambda i: mu_[i])
+        lo, hi = 0, len(idx)                 # first ordered position lies in [lo, hi]
+        while lo < hi:
+            mid = (lo + hi) // 2
+            if _is_ordered(a12, float(mu_[idx[mid]]), w, a22, p):
+                hi = mid
+            else:
+                lo = mid + 1
+        out[idx[lo:]] = True
     return out.reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)
