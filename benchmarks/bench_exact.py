@@ -152,6 +152,33 @@ def mu_c_table():
             print(f"  omega={om:<4} alpha={al}: estimate {est:8.3f}   exact {mc:9.4f}   ratio {mc / est:.3f}")
 
 
+def auto_table(n_mu=11, n_al=10):
+    """diffusion_auto on a (μ, α) map (ω = 1): which model it picks, how often it answers, and
+    how often its error estimate is honest (actual error against the exact solver ≤ .error)."""
+    from tracerdiff.auto import diffusion_auto
+    mus = np.logspace(-3, 2, n_mu)
+    als = np.linspace(0.05, 1.0, n_al)
+    M, A = np.meshgrid(mus, als)
+    ref = td.diffusion(A, M, 1.0, order="exact", full_output=True, rtol=1e-7)
+    have = np.isfinite(ref.value)
+    print(f"\nauto on the map mu = logspace(-3, 2, {n_mu}) x alpha = linspace(0.05, 1, {n_al}), omega = 1 "
+          f"({M.size} points; exact reference, grid error <= 1e-7, at {have.sum()}; elsewhere exact "
+          f"status {sorted(set(int(v) for v in np.ravel(ref.status[~have])))})")
+    for rtol in (1e-1, 1e-2, 1e-3, 1e-4, 1e-6):
+        t = time.perf_counter()
+        r = diffusion_auto(A, M, 1.0, rtol=rtol, full_output=True)
+        dt = (time.perf_counter() - t) / M.size
+        fin = np.isfinite(r.value)
+        act = np.abs(r.value / ref.value - 1)
+        both = fin & have
+        honest = (act[both] <= np.maximum(r.error[both], 2e-7)).mean() if both.any() else np.nan
+        counts = {m: int((r.method == m).sum()) for m in ("D[1]", "D[2]", "D[N]", "exact")}
+        worst = np.max(act[both] / np.maximum(r.error[both], 1e-300)) if both.any() else np.nan
+        print(f"  rtol={rtol:g}: answers {fin.mean() * 100:5.1f} %, honest {honest * 100:5.1f} % "
+              f"(worst actual/estimate {worst:.2f}), max actual error {np.nanmax(act[both]):.1e}; "
+              f"models {counts}; {dt * 1e3:.1f} ms/point")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
@@ -163,6 +190,7 @@ def main():
     sonine_table()
     dsmc_table()
     mu_c_table()
+    auto_table(*((6, 5) if args.quick else (11, 10)))
 
 
 if __name__ == "__main__":

@@ -176,7 +176,7 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
         if equipartition:
             raise ValueError("equipartition=True imposes gamma = 1; order='exact' solves for the HCS")
         from .exact import _result as _exact_result
-        res = _exact_result(alpha, mu, omega, alpha22, phi, sonine_corrections, {})
+        res = _exact_result(alpha, mu, omega, alpha22, phi, sonine_corrections, {}, rtol=rtol)
         return res if full_output else res.value
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph,

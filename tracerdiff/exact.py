@@ -125,14 +125,17 @@ def _gain_matrices(grid, a, a2, a3, m, q):
     x, lam = grid.x, grid.lam
     tm, wm, _ = _gl01(m)
     tq, wq, _ = _gl01(q)
-    # support of K(c_i, ·): |c' − c| ≤ a (c' + W)
-    c_lo = np.maximum(0.0, (c - W_CUT * a) / (1 + a))
+    # support of K(c_i, ·), two necessary conditions (gas velocities with |w|, |v2| ≤ W):
+    # (i) |c − c'| ≤ u = a σ̂·g' ≤ a (c' + W);  (ii) in the gas particle's frame the relative
+    # speed goes from |g'| to between |1 − a||g'| and |g'|, so |c − c'| ≤ β (c' + W) + 2W,
+    # β = 1 − |1 − a| (β → 0 for light impurities: nearly elastic reflections keep the speed).
+    beta = 1.0 - abs(1.0 - a)
+    c_lo = np.maximum(0.0, np.maximum((c - W_CUT * a) / (1 + a), (c - (beta + 2) * W_CUT) / (1 + beta)))
     x_lo = c_lo / (L + c_lo)
-    if a < 1:
-        c_hi = (c + W_CUT * a) / (1 - a)
-        x_hi = c_hi / (L + c_hi)
-    else:
-        x_hi = np.ones(n)
+    with np.errstate(divide="ignore"):
+        c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
+                          (c + (beta + 2) * W_CUT) / (1 - beta) if beta < 1 else np.inf)
+    x_hi = np.where(np.isfinite(c_hi), c_hi / (L + np.where(np.isfinite(c_hi), c_hi, 0.0)), 1.0)
     x_cut = grid.x_max
     x_hi = np.minimum(x_hi, x_cut)
     x_mid = np.minimum(x, x_cut)
@@ -321,14 +324,39 @@ class ExactDiffusion:
     tau_v: float
     status: int
     hcs: ExactHCS = field(repr=False)
+    error: float = np.nan          # estimated relative grid error (when asked for)
 
     @property
     def reason(self):
         return REASONS[self.status]
 
 
-def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid):
+def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid, rtol=None):
+    """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
+    and the difference of the two is its error estimate `.error` (conservative: the method
+    converges spectrally, so the finer grid's error is well below the difference); above rtol
+    one more refinement, then EXACT_UNRESOLVED (NaN)."""
     g = dict(DEFAULT_GRID, **grid)
+    r = _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g)
+    if rtol is None or r.status not in (OK, SLOW_RELAXATION):
+        return r
+    for attempt in range(2):
+        used = r.hcs.ops
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
+        fine = _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g)
+        if fine.status not in (OK, SLOW_RELAXATION):
+            r.error = np.inf
+            break
+        fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
+        r = fine
+        if r.error <= rtol:
+            break
+    if not r.error <= rtol:
+        r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+    return r
+
+
+def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
     h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                    g.get("refine", REFINE))
     if h.status != OK:
@@ -388,28 +416,29 @@ def _impurity_c1(h, mu):
     return 8.0 / 15.0 * (theta**2 * float(w @ (h.c**4 * h.phi1)) - 3.75)
 
 
-def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid):
+def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid, rtol=1e-6):
     """diffusion(..., order="exact", full_output=True): a `Result` (value D*, status, γ, the
-    exact impurity c1 of (c5), the gas c2 = 2 a2 used, ζ*, τ_v; method "exact")."""
+    exact impurity c1 of (c5), the gas c2 = 2 a2 used, ζ*, τ_v, the estimated grid error;
+    method "exact").  EXACT_UNRESOLVED (NaN) where the grid error estimate stays above rtol."""
     from .status import Result
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape = al.shape
-    keys = ("dstar", "gamma", "c1", "c2", "zeta", "tau_v")
+    keys = ("dstar", "gamma", "c1", "c2", "zeta", "tau_v", "error")
     out = {k: np.full(al.size, np.nan) for k in keys}
     status = np.zeros(al.size, dtype=np.int8)
     for i, args in enumerate(zip(al.ravel(), mu_.ravel(), om.ravel(), al22.ravel(), ph.ravel())):
         args = tuple(float(v) for v in args)
         gas = None if sonine_corrections else (0.0, 0.0)
         zeta = None if sonine_corrections else float(kernels.chi22(args[4]) * kernels.zeta_star_dilute(args[3], 0.0))
-        r = _diffusion_point(*args, gas, zeta, grid)
+        r = _diffusion_point(*args, gas, zeta, grid, rtol=rtol)
         status[i] = r.status
-        out["dstar"][i], out["gamma"][i], out["tau_v"][i] = r.dstar, r.gamma, r.tau_v
+        out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["c2"][i], out["zeta"][i] = 2 * r.hcs.ops["a2"], r.hcs.ops["zeta"]
         if r.hcs.status == OK:
             out["c1"][i] = _impurity_c1(r.hcs, args[1])
     o = {k: _out(v.reshape(shape), scalar) for k, v in out.items()}
     res = Result(o["dstar"], _out(status.reshape(shape), scalar), o["gamma"], o["c1"], o["c2"], o["zeta"])
-    res.tau_v, res.method = o["tau_v"], "exact"
+    res.tau_v, res.method, res.error = o["tau_v"], "exact", o["error"]
     return res
 
 
