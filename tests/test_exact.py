@@ -117,10 +117,12 @@ def test_elastic_self_diffusion_chapman_cowling():
 
 def test_lorentz_gas_limit():
     """μ → 0 elastic: D/D[1] → 32/(9π) (the exact hard-sphere Lorentz gas over its first
-    Sonine approximation); the correction is O(μ)."""
-    for mu, tol in ((1e-2, 5e-3), (1e-3, 5e-5)):
-        ratio = E.diffusion_exact(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1)
-        assert ratio == pytest.approx(32 / (9 * np.pi), rel=tol)
+    Sonine approximation), with a correction linear in μ."""
+    lorentz = 32 / (9 * np.pi)
+    dev = [E.diffusion_exact(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1) - lorentz
+           for mu in (1e-2, 1e-3)]
+    assert abs(dev[1]) < 5e-4 * lorentz
+    assert dev[0] / dev[1] == pytest.approx(10.0, rel=0.15)
 
 
 @pytest.mark.parametrize("mu, omega", [(1.0, 1.0), (4.0, 1.5), (30.0, 1.0)])
@@ -204,7 +206,7 @@ def test_order_exact_in_diffusion():
     """diffusion(order="exact") is the solver; its c1 is the (c5) cumulant of the exact Φ1."""
     res = td.diffusion([0.9, 0.7], 1.0, 1.0, order="exact", full_output=True)
     ref = E.diffusion_exact([0.9, 0.7], 1.0, 1.0)
-    assert np.array_equal(res.value, ref)
+    assert res.value == pytest.approx(ref, rel=1e-6)         # the 1.3× finer grid of the error estimate
     assert res.method == "exact" and np.all(res.status == td.OK)
     # mechanically equivalent particles: the first-Sonine c1 equals c2 (= 2 a2 of the gas) and
     # the exact impurity cumulant is close to it (the gas is the Sonine one, not the exact HCS)

@@ -45,11 +45,12 @@ from .status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION, REASO
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavy
-# impurities, a < 1/4, whose net collision term is an O(a²) difference of the gain and the
-# loss), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
+# impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
+# loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
+ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
 REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
 
 
@@ -247,7 +248,7 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
     """One point; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up to `refine` times."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if a >= 0.25 else 24
+        q = 12 if 0.5 <= a <= 1.5 else 24
     res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
@@ -444,18 +445,20 @@ def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid, rtol=1e-6)
 
 def ordered_phase(alpha, mu, omega, alpha22, phi, margin=0.8):
     """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
-    Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
-    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12; the exact μ_c lies above it at
-    every (α, ω) charted in benchmarks/bench_exact.py) are solved; arrays of equal shape."""
+    Φ1''(0) > 0 on the exact HCS).  Only points between `margin` and ORDERED_SURE × the
+    Maxwellian estimate μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12) are solved
+    (one HCS solve each, default grid): the exact μ_c lies between 1.05 and 1.92 × the estimate
+    at every (α, ω) charted in benchmarks/bench_exact.py; above ORDERED_SURE × it the point
+    is taken as ordered without a solve."""
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
     with np.errstate(divide="ignore"):
         est = kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
             math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
-    out = np.zeros(al.size, dtype=bool)
-    for i in np.nonzero(mu_ > margin * est)[0]:
+    out = mu_ > ORDERED_SURE * est
+    for i in np.nonzero((mu_ > margin * est) & ~out)[0]:
         g = dict(DEFAULT_GRID)
         h = _hcs_point(al[i], mu_[i], om[i], al22[i], ph[i], None, None,
-                       g["n"], g["m"], g["q"], g["scale"], g["cut"])
+                       g["n"], g["m"], g["q"], g["scale"], g["cut"], refine=0)
         out[i] = h.status == OK and h.curvature0() > 0
     return out.reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)
