@@ -4,12 +4,13 @@ converged Sonine order D[N], or the exact solver (tracerdiff/exact.py).
 Estimated relative error of a Sonine model = its truncation in the Chapman–Enskog series +
 the error of its reference state (the first-Sonine HCS γ, c1 and the linear c2):
 
-  truncation   D[1]: 2|D[2] − D[1]|/D[2];  D[2]: 2|D[3] − D[2]|/D[3];
+  truncation   D[1]: 2|D[2] − D[1]|/D[2];  D[2]: 3|D[3] − D[2]|/D[3] (2× is not enough for light impurities);
                D[N] (the Sonine 'auto' order at rtol/10): 10 × its last correction (where the
                corrections shrink slowly, light impurities, the true truncation error is
                several times the last correction: 5× measured at μ = 10⁻³, α = 1);
-  reference    HCS_C1 |c1| + HCS_C2 |c2|: the first-Sonine reference state is exact in the
-               elastic limit and its error grows with the Sonine coefficients; the constants
+  reference    HCS_C1 |c1| + HCS_C2 |c2| + HCS_MU_C (μ/μ_c)⁴ (μ_c the Maxwellian estimate of
+               the Santos–Dufty point): the first-Sonine reference state is exact in the
+               elastic limit, its error grows with the Sonine coefficients and near μ_c; the constants
                are an envelope of |D[N]/D_exact − 1| at converged N over the (μ, α) map of
                benchmarks/bench_exact.py (not a derivation; the benchmark measures how often
                the estimate is honest).
@@ -23,6 +24,7 @@ from .status import OK, SLOW_RELAXATION, Result
 
 HCS_C1 = 0.25
 HCS_C2 = 0.06
+HCS_MU_C = 0.05
 METHODS = ("D[1]", "D[2]", "D[N]", "exact")
 
 
@@ -44,11 +46,16 @@ def diffusion_auto(alpha, mu, omega, *, rtol=1e-3, alpha22=None, phi=0.0, full_o
     d3, s3, *_ = _dstar_galerkin(3, theta, c1, c2, zeta, status, pack, rtol, 1e-6)
     dn, sn, used, _, corr = _dstar_galerkin("auto", theta, c1, c2, zeta, status, pack, rtol / 10, 1e-6)
     ordered = ordered_phase(al, mu_, om, al22, ph).ravel()
-    hcs_err = HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2)
+    # near the Santos–Dufty point the Sonine expansion around a Maxwellian at rest degrades
+    # (1.6 % at α = 0.68, μ = 10 with c1 small): a term steep in μ/μ_c(Maxwellian estimate)
+    al_, mu_r, om_, al22_, ph_ = (np.ravel(x) for x in (al, mu_, om, al22, ph))
+    with np.errstate(divide="ignore"):
+        mu_c = (1 + al_) * (1 + om_) ** 2 / (np.sqrt(2) * (1 - al22_**2)) - 1
+    hcs_err = HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (mu_r / mu_c) ** 4
     with np.errstate(invalid="ignore", divide="ignore"):
         cand = [
             (d1, s1, 2 * np.abs(d2 - d1) / np.abs(d2) + hcs_err),
-            (d2, np.where(s3 == OK, s2, s3), 2 * np.abs(d3 - d2) / np.abs(d3) + hcs_err),
+            (d2, np.where(s3 == OK, s2, s3), 3 * np.abs(d3 - d2) / np.abs(d3) + hcs_err),
             (dn, sn, 10 * np.where(np.isfinite(corr), corr, np.inf) + hcs_err),
         ]
     value = np.full(n, np.nan)
