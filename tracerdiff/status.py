@@ -36,7 +36,9 @@ REASONS = {
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
                       "dissipation): D[N] is not an approximation of D at this order",
     EXACT_UNRESOLVED: "exact solver: the speed grid does not resolve the impurity distribution "
-                      "(tail not decayed at the last node, or negative values): raise n or change scale",
+                      "(tail not decayed at the last node, negative values, or the two-grid error "
+                      "estimate above rtol; typical for mu >~ 100, where the net collision term is an "
+                      "O(a^2) difference of gain and loss, and deep in the ordered phase)",
     ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
                    "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
                    "use order='exact'",
