@@ -123,7 +123,15 @@ def dsmc_table():
         tol_d = max(2 * De, 0.0015 * D)
         print(f"  {d['name']:28s} ({d['replicas_done']} reps) gamma {r['gamma']:.5f} vs {g:.5f}±{ge:.5f} "
               f"[{'ok' if abs(r['gamma'] - g) <= tol_g else 'OFF'}]   D* {r['dstar']:.5f} vs {D:.5f}±{De:.5f} "
-              f"(slope) [{'ok' if abs(r['dstar'] - D) <= tol_d else 'OFF'}]  ({(r['dstar'] / D - 1) * 100:+.2f} %)")
+              f"(slope) [{'ok' if abs(r['dstar'] - D) <= tol_d else 'OFF'}]  ({(r['dstar'] / D - 1) * 100:+.2f} %)"
+              f"  tau_v {r['tau_v']:.4g}")
+        lag = d.get("D_star_slope_lag_tau")
+        if lag and lag < 10 * r["tau_v"]:
+            # the DSMC slope is (1/3)<c(0)·Δℓ(0, L)>, the Green–Kubo integral cut at the lag L:
+            # for a velocity correlation decaying at the slowest l = 1 rate, D (1 − e^{−L/τ_v})
+            cut = r["dstar"] * (1 - math.exp(-lag / r["tau_v"]))
+            print(f"  {'':28s} lag L = {lag:g} < 10 tau_v: exact D (1 - exp(-L/tau_v)) = {cut:.5f} "
+                  f"({(cut / D - 1) * 100:+.2f} % against the DSMC slope)")
 
 
 def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24)):
