@@ -188,9 +188,10 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
         d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,
                                                                 pack, rtol, float_rtol)
     if not equipartition:
-        # beyond the Santos–Dufty point no Sonine order around a Maxwellian at rest applies
+        # beyond the Santos–Dufty point no Sonine order around a Maxwellian at rest applies:
+        # the finite values there (status OK) become ORDERED_PHASE; other failures keep theirs
         from .exact import ordered_phase
-        op = ordered_phase(al, mu_, om, al22, ph).ravel()
+        op = ordered_phase(al, mu_, om, al22, ph).ravel() & (status == OK)
         status = np.where(op, ORDERED_PHASE, status).astype(np.int8)
         d = np.where(op, np.nan, d)
     if not full_output:
