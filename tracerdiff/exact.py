@@ -207,6 +207,7 @@ class ExactHCS:
         v = self.evaluate(c)
         return c[int(np.argmax(v))]
 
+    @np.errstate(under="ignore")
     def curvature0(self):
         """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
         n = self.c.size
@@ -262,6 +263,7 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
     return res
 
 
+@np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
 def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
     a = (1.0 + alpha) / (1.0 + mu)
     a2, a3, zeta = _gas_defaults(alpha22, phi, gas, zeta)
@@ -357,6 +359,7 @@ def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid, rtol=None)
     return r
 
 
+@np.errstate(under="ignore")
 def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
     h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                    g.get("refine", REFINE))
