@@ -400,8 +400,8 @@ def test_growing_oscillation_is_diverging():
 def test_correction_reports_the_last_step():
     """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
     hide), and for auto the step that met rtol."""
-    r = td.diffusion(0.5, 3.0, 1.0, order=10, full_output=True)
-    d9 = td.diffusion(0.5, 3.0, 1.0, order=9)
+    r = td.diffusion(0.7, 2.0, 1.0, order=10, full_output=True)
+    d9 = td.diffusion(0.7, 2.0, 1.0, order=9)
     assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
     a = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)

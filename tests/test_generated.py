@@ -545,13 +545,13 @@ def test_no_ce_solution_only_with_imposed_equipartition():
 
 def test_det_nonpositive_heavy_impurity_second_sonine():
     """Second Sonine: det (a11) ≤ 0 for heavy impurities at strong dissipation (α = 0.3, ω = 1:
-    μ ≳ 9.1), which lie beyond the Santos–Dufty point (μ_c ≈ 5 there): the API reports
-    ORDERED_PHASE, which takes precedence, for every Sonine order; the determinant of the
-    kernels is ≤ 0 all the same, and the exact solver has a finite D."""
+    μ ≳ 9.1), beyond the Santos–Dufty point (μ_c ≈ 5 there): order 2 keeps DET_NONPOSITIVE (a
+    structural failure keeps its code), order 1, whose number would be finite, is ORDERED_PHASE;
+    the determinant of the kernels is ≤ 0 all the same, and the exact solver has a finite D."""
     with np.errstate(all="raise"):
         r = td.diffusion(0.3, 10.0, 1.0, full_output=True)
-        _assert_failure(r, td.ORDERED_PHASE, "Santos-Dufty")
-        assert int(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True).status) == td.ORDERED_PHASE
+        _assert_failure(r, td.DET_NONPOSITIVE, "determinant")
+        _assert_failure(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True), td.ORDERED_PHASE, "Santos-Dufty")
         nu = td.nu_star(0.3, 10.0, 1.0)
         det = td.kernels.sonine_determinant(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], r.zeta_star, r.gamma)
         assert det <= 0

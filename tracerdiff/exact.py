@@ -45,11 +45,12 @@ from .status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION, REASO
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavy
-# impurities, a < 1/4, whose net collision term is an O(a²) difference of the gain and the
-# loss), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
+# impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
+# loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
+ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
 REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
 
 
@@ -125,14 +126,17 @@ def _gain_matrices(grid, a, a2, a3, m, q):
     x, lam = grid.x, grid.lam
     tm, wm, _ = _gl01(m)
     tq, wq, _ = _gl01(q)
-    # support of K(c_i, ·): |c' − c| ≤ a (c' + W)
-    c_lo = np.maximum(0.0, (c - W_CUT * a) / (1 + a))
+    # support of K(c_i, ·), two necessary conditions (gas velocities with |w|, |v2| ≤ W):
+    # (i) |c − c'| ≤ u = a σ̂·g' ≤ a (c' + W);  (ii) in the gas particle's frame the relative
+    # speed goes from |g'| to between |1 − a||g'| and |g'|, so |c − c'| ≤ β (c' + W) + 2W,
+    # β = 1 − |1 − a| (β → 0 for light impurities: nearly elastic reflections keep the speed).
+    beta = 1.0 - abs(1.0 - a)
+    c_lo = np.maximum(0.0, np.maximum((c - W_CUT * a) / (1 + a), (c - (beta + 2) * W_CUT) / (1 + beta)))
     x_lo = c_lo / (L + c_lo)
-    if a < 1:
-        c_hi = (c + W_CUT * a) / (1 - a)
-        x_hi = c_hi / (L + c_hi)
-    else:
-        x_hi = np.ones(n)
+    with np.errstate(divide="ignore"):
+        c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
+                          (c + (beta + 2) * W_CUT) / (1 - beta) if beta < 1 else np.inf)
+    x_hi = np.where(np.isfinite(c_hi), c_hi / (L + np.where(np.isfinite(c_hi), c_hi, 0.0)), 1.0)
     x_cut = grid.x_max
     x_hi = np.minimum(x_hi, x_cut)
     x_mid = np.minimum(x, x_cut)
@@ -203,6 +207,7 @@ class ExactHCS:
         v = self.evaluate(c)
         return c[int(np.argmax(v))]
 
+    @np.errstate(under="ignore")
     def curvature0(self):
         """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
         n = self.c.size
@@ -244,7 +249,7 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
     """One point; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up to `refine` times."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if a >= 0.25 else 24
+        q = 12 if 0.5 <= a <= 1.5 else 24
     res = _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
@@ -258,6 +263,7 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
     return res
 
 
+@np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
 def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
     a = (1.0 + alpha) / (1.0 + mu)
     a2, a3, zeta = _gas_defaults(alpha22, phi, gas, zeta)
@@ -321,14 +327,40 @@ class ExactDiffusion:
     tau_v: float
     status: int
     hcs: ExactHCS = field(repr=False)
+    error: float = np.nan          # estimated relative grid error (when asked for)
 
     @property
     def reason(self):
         return REASONS[self.status]
 
 
-def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid):
+def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid, rtol=None):
+    """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
+    and the difference of the two is its error estimate `.error` (conservative: the method
+    converges spectrally, so the finer grid's error is well below the difference); above rtol
+    one more refinement, then EXACT_UNRESOLVED (NaN)."""
     g = dict(DEFAULT_GRID, **grid)
+    r = _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g)
+    if rtol is None or r.status not in (OK, SLOW_RELAXATION):
+        return r
+    for attempt in range(2):
+        used = r.hcs.ops
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
+        fine = _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g)
+        if fine.status not in (OK, SLOW_RELAXATION):
+            r.error = np.inf
+            break
+        fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
+        r = fine
+        if r.error <= rtol:
+            break
+    if not r.error <= rtol:
+        r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+    return r
+
+
+@np.errstate(under="ignore")
+def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
     h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                    g.get("refine", REFINE))
     if h.status != OK:
@@ -388,28 +420,29 @@ def _impurity_c1(h, mu):
     return 8.0 / 15.0 * (theta**2 * float(w @ (h.c**4 * h.phi1)) - 3.75)
 
 
-def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid):
+def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid, rtol=1e-6):
     """diffusion(..., order="exact", full_output=True): a `Result` (value D*, status, γ, the
-    exact impurity c1 of (c5), the gas c2 = 2 a2 used, ζ*, τ_v; method "exact")."""
+    exact impurity c1 of (c5), the gas c2 = 2 a2 used, ζ*, τ_v, the estimated grid error;
+    method "exact").  EXACT_UNRESOLVED (NaN) where the grid error estimate stays above rtol."""
     from .status import Result
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape = al.shape
-    keys = ("dstar", "gamma", "c1", "c2", "zeta", "tau_v")
+    keys = ("dstar", "gamma", "c1", "c2", "zeta", "tau_v", "error")
     out = {k: np.full(al.size, np.nan) for k in keys}
     status = np.zeros(al.size, dtype=np.int8)
     for i, args in enumerate(zip(al.ravel(), mu_.ravel(), om.ravel(), al22.ravel(), ph.ravel())):
         args = tuple(float(v) for v in args)
         gas = None if sonine_corrections else (0.0, 0.0)
         zeta = None if sonine_corrections else float(kernels.chi22(args[4]) * kernels.zeta_star_dilute(args[3], 0.0))
-        r = _diffusion_point(*args, gas, zeta, grid)
+        r = _diffusion_point(*args, gas, zeta, grid, rtol=rtol)
         status[i] = r.status
-        out["dstar"][i], out["gamma"][i], out["tau_v"][i] = r.dstar, r.gamma, r.tau_v
+        out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["c2"][i], out["zeta"][i] = 2 * r.hcs.ops["a2"], r.hcs.ops["zeta"]
         if r.hcs.status == OK:
             out["c1"][i] = _impurity_c1(r.hcs, args[1])
     o = {k: _out(v.reshape(shape), scalar) for k, v in out.items()}
     res = Result(o["dstar"], _out(status.reshape(shape), scalar), o["gamma"], o["c1"], o["c2"], o["zeta"])
-    res.tau_v, res.method = o["tau_v"], "exact"
+    res.tau_v, res.method, res.error = o["tau_v"], "exact", o["error"]
     return res
 
 
@@ -432,18 +465,21 @@ def _is_ordered(alpha, mu, omega, alpha22, phi):
 def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
     """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
     Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
-    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12) are solved: the exact μ_c lies
-    above the estimate at every (α, ω) charted in benchmarks/bench_exact.py (ratio 1.05–1.9).
-    Points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c, so
-    their boundary is found by bisection over the sorted μ's (log2 of their number of solves)
-    rather than one solve per point; arrays of equal shape."""
+    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12) can be ordered: the exact μ_c lies
+    between 1.05 and 1.92 × the estimate at every (α, ω) charted in benchmarks/bench_exact.py.
+    Above ORDERED_SURE × the estimate (where the estimate is ≥ 1, the heavy-impurity regime it
+    is made for) a point is taken as ordered without a solve; in between, one HCS solve decides,
+    and points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c,
+    so their boundary is found by bisection over the sorted μ's (log2 of their number of
+    solves); arrays of equal shape."""
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
     with np.errstate(divide="ignore"):
         est = kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
             math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
-    out = np.zeros(al.size, dtype=bool)
-    cand = np.nonzero(mu_ > margin * est)[0]
+    sure = (est >= 1) & (mu_ > ORDERED_SURE * est)
+    out = sure.copy()
+    cand = np.nonzero((mu_ > margin * est) & ~sure)[0]
     groups = {}
     for i in cand:
         groups.setdefault((al[i], al22[i], om[i], ph[i]), []).append(i)
