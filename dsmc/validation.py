@@ -144,8 +144,8 @@ _BY_NAME = {p.name: p for p in NORMAL + TRANSITION + TRANSITION_LONG}
 POINTS = ([_BY_NAME[n] for n in _FIRST]
           + [p for p in NORMAL if p.name not in _FIRST + _COSTLY]
           + [p for p in TRANSITION if p.name not in _FIRST]
-          + TRANSITION_LONG
-          + [_BY_NAME[n] for n in _COSTLY])
+          + [_BY_NAME["heavy_mu4_om0.5_a0.7"]] + TRANSITION_LONG
+          + [_BY_NAME[n] for n in _COSTLY if n != "heavy_mu4_om0.5_a0.7"])
 assert len(POINTS) == len(_BY_NAME)
 
 
