@@ -63,6 +63,7 @@ class Point:
     tau_total: float | None = None    # measured τ summed over replicas; None → 400 max(τ_v, τ_E)
     relax_tau: float | None = None    # relaxation per replica in τ; None → the run's default
     window: float | None = None       # MSD window in τ; None → the run's default
+    extra_replicas: int = 0           # more replicas of the same length (replica k is unchanged)
 
     def sizing(self) -> dict:
         rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.alpha)
@@ -76,15 +77,19 @@ class Point:
         s2 = (0.5 * (1 + self.omega)) ** 2
         g_mean = 2.0 * math.sqrt(0.5 + rt["gamma"] / (2 * self.mu)) * math.sqrt(2 / math.pi)
         per_tau = 0.5 * rate * self.gas + math.pi * s2 * g_mean * self.impurities
-        coll = per_tau * (per + relax_tau) * self.replicas
+        coll = per_tau * (per + relax_tau) * self.n_replicas
         return {"tau_v_est": rt["tau_v"], "tau_E_est": rt["tau_E"], "gamma_est": rt["gamma"],
                 "measure_tau_per_replica": per, "relax_tau_per_replica": relax_tau,
                 "measure": per * rate, "relax": relax_tau * rate, "collisions_est": coll}
 
+    @property
+    def n_replicas(self) -> int:
+        return self.replicas + self.extra_replicas
+
     def run_kwargs(self) -> dict:
         sz = self.sizing()
         return dict(alpha=self.alpha, mu=self.mu, omega=self.omega, gas=self.gas,
-                    impurities=self.impurities, replicas=self.replicas, dt=self.dt, seed=self.seed,
+                    impurities=self.impurities, replicas=self.n_replicas, dt=self.dt, seed=self.seed,
                     measure=round(sz["measure"], 1), relax=round(sz["relax"], 1), window=self.window)
 
 
@@ -97,17 +102,18 @@ def _normal(name, alpha, mu, omega, seed, **kw):
 NORMAL = [
     _normal("light_mu0.125_om0.5_a0.9", 0.9, 0.125, 0.5, 1001),
     _normal("light_mu0.125_om0.5_a0.7", 0.7, 0.125, 0.5, 1002),
-    _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003),
+    # extra replicas where 8 left a target missed (a2 ± 3.0e-4 here, D* ± 0.13 % at μ = 4)
+    _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003, extra_replicas=10),
     _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
-    _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006),
+    _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006, extra_replicas=4),
     # 12 replicas: with 8, s.e. of D* (slope) 0.11 % and of a2 2.1e-4, just above the targets;
     # replica k is the same whatever the count, so the first 8 are kept (same τ per replica)
     _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007, replicas=12,
             tau_total=12 / 8 * 400.0 * estimates.relaxation_times(0.9, 1.0, 1.0, 0.9)["tau_v"]),
     _normal("equal_mu1_om1_a0.7", 0.7, 1.0, 1.0, 1008),
     _normal("equal_mu1_om1_a0.5", 0.5, 1.0, 1.0, 1009),
-    _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2),
+    _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2, extra_replicas=6),
     _normal("heavy_mu8_om2_a0.8", 0.8, 8.0, 2.0, 1011, dt=0.2),
     _normal("heavy_mu8_om2_a0.5", 0.5, 8.0, 2.0, 1012, dt=0.2),
     _normal("heavy_mu4_om0.5_a0.7", 0.7, 4.0, 0.5, 1013, dt=0.2),
@@ -166,7 +172,7 @@ def summarize(point: Point, res) -> dict:
     from .runner import _load_replica
     run_dir = Path(res.run_dir)
     reps = []
-    for k in range(point.replicas):
+    for k in range(point.n_replicas):
         r = _load_replica(run_dir / f"replica_{k:03d}.npz")
         if r is not None:
             reps.append((k, r))
@@ -182,8 +188,8 @@ def summarize(point: Point, res) -> dict:
                     "majorant_violations": int(r["majorant_violations"])})
     f = res.flat()
     out = {
-        "name": point.name, "kind": point.kind, "complete": len(reps) == point.replicas,
-        "replicas_done": len(reps), "replicas": point.replicas,
+        "name": point.name, "kind": point.kind, "complete": len(reps) == point.n_replicas,
+        "replicas_done": len(reps), "replicas": point.n_replicas,
         "alpha": point.alpha, "mu": point.mu, "omega": point.omega,
         "gamma": res.gamma, "gamma_err": res.gamma_err,
         "zeta_star": res.zeta_star, "zeta_star_err": res.zeta_star_err,
@@ -380,7 +386,7 @@ def plan(points) -> str:
     for p in points:
         sz = p.sizing()
         tot += sz["collisions_est"]
-        rows.append(f"{p.name:<32} {p.replicas:>4} {sz['tau_v_est']:7.2f} {sz['tau_E_est']:6.2f} "
+        rows.append(f"{p.name:<32} {p.n_replicas:>4} {sz['tau_v_est']:7.2f} {sz['tau_E_est']:6.2f} "
                     f"{sz['measure_tau_per_replica']:10.1f} {sz['relax_tau_per_replica']:8.1f} "
                     f"{sz['collisions_est']:11.3g} {sz['collisions_est'] / 1e6 / 3600:8.2f}")
     rows.append(f"total {tot:.3g} collisions = {tot / 1e6 / 3600:.2f} core-hours at 1e6 collisions/s")
