@@ -239,3 +239,20 @@ def test_auto_picks_cheapest_honest_model():
     exact = td.diffusion([1.0, 0.5, 0.7], [10.0, 0.125, 15.0], [1.0, 0.5, 1.0], order="exact")
     assert np.all(np.abs(r.value / exact - 1) <= r.error)
     assert abs(loose.value / exact[0] - 1) <= loose.error <= 1e-2
+
+
+def test_temperature_ratio_hcs_order_exact_against_dsmc():
+    """temperature_ratio(..., hcs_order="exact"): γ of the light impurity (μ = 1/8, ω = 1/2,
+    α = 0.9) against the committed DSMC validation point (within max(2σ, 0.1 %)), three times
+    closer than the first-Sonine γ; elastic γ = 1; a misspelt order is a ValueError."""
+    import json
+    from pathlib import Path
+    d = json.loads((Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
+                    / "light_mu0.125_om0.5_a0.9.json").read_text())
+    g = td.temperature_ratio(0.9, 0.125, 0.5, hcs_order="exact")
+    assert abs(g / d["gamma"] - 1) <= max(2 * d["gamma_err"] / d["gamma"], 1e-3)
+    first = td.temperature_ratio(0.9, 0.125, 0.5)
+    assert abs(g / d["gamma"] - 1) < abs(first / d["gamma"] - 1) / 3
+    assert np.allclose(td.temperature_ratio(1.0, [0.5, 2.0], 1.0, hcs_order="exact"), 1.0, rtol=1e-6, atol=0)
+    with pytest.raises(ValueError, match="hcs_order"):
+        td.temperature_ratio(0.9, 1.0, 1.0, hcs_order="exakt")

@@ -187,7 +187,8 @@ def _hcs_higher(al, mu_, al22, ph, chi12, s12, target1, theta1, order, rtol):
 def _hcs_order(hcs_order, sonine):
     """Validate hcs_order: 1, 2 … HCS_MAX or "auto" (ValueError naming the maximum)."""
     from .hcs_sonine import HCS_MAX
-    msg = f"hcs_order must be 1 … {HCS_MAX} (the highest Sonine order emitted) or 'auto', got {hcs_order!r}"
+    msg = (f"hcs_order must be 1 … {HCS_MAX} (the highest Sonine order emitted), 'auto' or 'exact' "
+           f"(temperature_ratio), got {hcs_order!r}")
     if isinstance(hcs_order, str):
         if hcs_order != "auto":
             raise ValueError(msg)
@@ -209,7 +210,12 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_correct
     NaN with status NO_ROOT / POLE / NOT_CONVERGED (and HCS_* for hcs_order > 1) where no
     physical root exists.  full_output: a Result with .gas_sonine (a_k) and
     .impurity_sonine (b_k), index k = 0 … HCS_MAX (a_0 = 1, a_1 = 0), and .hcs_order.
+    hcs_order="exact": γ from the tail-resolving solver (tracerdiff/exact.py, no Sonine
+    truncation of the impurity; gas a2 = c2/2 of (2.15)); NaN with EXACT_UNRESOLVED where its
+    speed grid does not resolve Φ1.
     """
+    if isinstance(hcs_order, str) and hcs_order == "exact":
+        return _temperature_ratio_exact(alpha, mu, omega, alpha22, phi, sonine_corrections, full_output)
     hcs_order = _hcs_order(hcs_order, sonine_corrections)
     hcs_rtol = _positive("hcs_rtol", hcs_rtol)[()]
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
@@ -241,6 +247,20 @@ def _attach_sonine(res, shape, scalar, pack, c1, c2):
     res.gas_sonine = a.reshape(tuple(shape) + (HCS_MAX + 1,))
     res.impurity_sonine = b.reshape(tuple(shape) + (HCS_MAX + 1,))
     res.hcs_order = _out(used.reshape(shape), scalar)
+
+
+def _temperature_ratio_exact(alpha, mu, omega, alpha22, phi, sonine, full_output):
+    if not sonine:
+        raise ValueError("hcs_order: sonine_corrections=False sets c1 = c2 = 0 (Gaussian HCS); "
+                         "the exact solver has no such mode")
+    from .exact import temperature_ratio_exact
+    gam, st = temperature_ratio_exact(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True)
+    if not full_output:
+        return gam
+    nan = np.full(np.shape(gam), np.nan)[()]
+    res = Result(gam, st, gam, nan, nan, nan)
+    res.method = "exact"
+    return res
 
 
 def _gas_order(alpha22, hcs_order):
