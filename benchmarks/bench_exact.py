@@ -102,7 +102,7 @@ def sonine_table():
 
 
 def dsmc_table():
-    files = sorted(glob.glob(str(Path(__file__).resolve().parents[2] / "wt-dsmc/docs/data/validation/*.json")))
+    files = sorted(glob.glob(str(Path(__file__).resolve().parents[1] / "docs/data/validation/*.json")))
     files += sorted(glob.glob(str(Path(__file__).resolve().parent.parent / "docs/data/validation/*.json")))
     if not files:
         print("\n(no DSMC validation data found)")

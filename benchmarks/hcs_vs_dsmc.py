@@ -1,6 +1,6 @@
 """γ, a2, b2 and D* per hcs_order against DSMC (issue 11 validation table).
 
-Reads the DSMC validation set (default /work/wt-dsmc/docs/data/validation/*.json, or --dir)
+Reads the DSMC validation set (default docs/data/validation/*.json, or --dir)
 and the committed docs/data/dsmc_*.json (dilute points), and prints, per point, the DSMC
 values with their standard errors and, per hcs_order, γ's relative error (in %), a2 − a2_DSMC,
 b2 − b2_DSMC (both in the normalization f = f_M[1 + Σ a_k L_k^(1/2)], c2 = 2 a2, c1 = 2 b2) and
@@ -37,7 +37,7 @@ def load(paths):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dir", default="/work/wt-dsmc/docs/data/validation")
+    ap.add_argument("--dir", default=str(ROOT / "docs" / "data" / "validation"))
     ap.add_argument("--order", type=int, default=6)
     ap.add_argument("--csv", default=None)
     args = ap.parse_args()

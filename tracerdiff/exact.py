@@ -228,11 +228,33 @@ class ExactHCS:
         return _interp_matrix(c / (self.grid.L + c), x, lam) @ self.phi1
 
 
-def _gas_defaults(alpha22, phi, gas, zeta):
+# The default gas: the HCS of issue 11 at its highest emitted Sonine order (nonlinear in the
+# coefficients); the kernel takes its a2, a3 — a4, a5 enter through ζ* only.
+GAS_ORDER = None
+
+
+@lru_cache(maxsize=256)
+def _sonine_gas(alpha22):
+    """(a2, a3, dilute ζ*) of the gas HCS to order GAS_ORDER (tracerdiff/hcs_sonine.py); the
+    first-Sonine (2.15) gas where that solve has no solution."""
+    from . import hcs_sonine
+    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), GAS_ORDER or hcs_sonine.HCS_MAX)
+    if status[0] == OK:
+        return float(coef[0, 1]), float(coef[0, 2]), float(zeta[0])
     c2 = float(kernels.c2_hcs(alpha22))
-    a2, a3 = (c2 / 2, 0.0) if gas is None else (float(gas[0]), float(gas[1]) if len(gas) > 1 else 0.0)
+    return c2 / 2, 0.0, float(kernels.zeta_star_dilute(alpha22, c2))
+
+
+def _gas_defaults(alpha22, phi, gas, zeta):
+    """gas=None: the Sonine gas HCS (`_sonine_gas`); gas=(a2[, a3]): as given, with ζ* of
+    (3.21) in the first-Sonine c2 of (2.15) unless zeta is given."""
+    if gas is None:
+        a2, a3, z = _sonine_gas(float(alpha22))
+    else:
+        a2, a3 = float(gas[0]), float(gas[1]) if len(gas) > 1 else 0.0
+        z = float(kernels.zeta_star_dilute(alpha22, kernels.c2_hcs(alpha22)))
     if zeta is None:
-        zeta = float(kernels.chi22(phi) * kernels.zeta_star_dilute(alpha22, c2))
+        zeta = float(kernels.chi22(phi)) * z
     return a2, a3, float(zeta)
 
 
