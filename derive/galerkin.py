@@ -38,7 +38,7 @@ from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
 from . import symbols as S
-from .sonine import sonine_coefficients
+from .sonine import horner as _poly_in, integer_sonine as _integer_sonine, sonine_coefficients  # noqa: F401
 
 # Ring of the reduced problem: transverse t, axial z1, relative x = g_z, and the parameters.
 # Over ZZ: the Sonine polynomials are scaled to integer coefficients (`_integer_sonine`) and
@@ -47,23 +47,6 @@ from .sonine import sonine_coefficients
 _R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", ZZ)
 _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
 _Rz, _zth, _za, _zc2 = ring("theta a c2", ZZ)
-
-
-@lru_cache(maxsize=None)
-def _integer_sonine(k):
-    """(d_k, d_k × coefficients of L_k^{(3/2)}): d_k = 2^k k! clears every denominator."""
-    d = 2**k * math.factorial(k)
-    cs = [c * d for c in sonine_coefficients(k)]
-    assert all(c.denominator == 1 for c in cs)
-    return d, [int(c.numerator) for c in cs]
-
-
-def _poly_in(coeffs, arg):
-    """Σ c_l arg^l in the ring (Horner)."""
-    out = _R.zero
-    for c in reversed(coeffs):
-        out = out * arg + c
-    return out
 
 
 def _transverse_average(p):

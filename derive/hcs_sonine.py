@@ -44,6 +44,7 @@ from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
 from .galerkin import _axial_moment, sonine_coefficients
+from .sonine import horner as _poly_in, integer_sonine
 
 # Highest Sonine order emitted (gas a_2 … a_K and impurity b_2 … b_M, K, M ≤ HCS_MAX).
 HCS_MAX = 5
@@ -59,20 +60,8 @@ def speed_sonine(k):
     return sonine_coefficients(k, order=QQ(1, 2))
 
 
-@lru_cache(maxsize=None)
 def _integer_speed_sonine(k):
-    """(d_k, d_k × coefficients of L_k^{(1/2)}): d_k = 2^k k! clears every denominator."""
-    d = 2**k * math.factorial(k)
-    cs = [c * d for c in speed_sonine(k)]
-    assert all(c.denominator == 1 for c in cs)
-    return d, [int(c.numerator) for c in cs]
-
-
-def _poly_in(coeffs, arg):
-    out = _R.zero
-    for c in reversed(coeffs):
-        out = out * arg + c
-    return out
+    return integer_sonine(k, QQ(1, 2))
 
 
 def _average_out(p, var):

@@ -35,6 +35,24 @@ def sonine_coefficients(k, order=QQ(3, 2)):
     return out
 
 
+@lru_cache(maxsize=None)
+def integer_sonine(k, order=QQ(3, 2)):
+    """(d_k, d_k × coefficients of L_k^{(order)}): d_k = 2^k k! clears every denominator of the
+    half-integer orders used here, so the fast engines expand over ZZ."""
+    d = 2**k * math.factorial(k)
+    cs = [c * d for c in sonine_coefficients(k, order)]
+    assert all(c.denominator == 1 for c in cs)
+    return d, [int(c.numerator) for c in cs]
+
+
+def horner(coeffs, arg):
+    """Σ_l c_l arg^l by Horner's rule, in whatever ring arg lives in."""
+    out = 0
+    for c in reversed(coeffs):
+        out = out * arg + c
+    return out
+
+
 def sonine_poly(k, x, order=sp.Rational(3, 2)):
     """L_k^{(order)}(x) as a SymPy polynomial expression in x."""
     q = QQ(int(sp.Rational(order).p), int(sp.Rational(order).q))
