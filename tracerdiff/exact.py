@@ -228,8 +228,8 @@ class ExactHCS:
         return _interp_matrix(c / (self.grid.L + c), x, lam) @ self.phi1
 
 
-# The default gas: the HCS of issue 11 at its highest emitted Sonine order (nonlinear in the
-# coefficients); the kernel takes its a2, a3 — a4, a5 enter through ζ* only.
+# The start of the tail-resolved gas (exact_gas.py) and its fallback: the HCS of issue 11 at its
+# highest emitted Sonine order (nonlinear in the coefficients).
 GAS_ORDER = None
 
 
@@ -246,10 +246,14 @@ def _sonine_gas(alpha22):
 
 
 def _gas_defaults(alpha22, phi, gas, zeta):
-    """gas=None: the Sonine gas HCS (`_sonine_gas`); gas=(a2[, a3]): as given, with ζ* of
-    (3.21) in the first-Sonine c2 of (2.15) unless zeta is given."""
+    """gas=None: the tail-resolved gas HCS (exact_gas.gas_exact; the Sonine gas `_sonine_gas`
+    where that has no solution); gas=(a2[, a3]): as given, with ζ* of (3.21) in the
+    first-Sonine c2 of (2.15) unless zeta is given."""
     if gas is None:
-        a2, a3, z = _sonine_gas(float(alpha22))
+        from .exact_gas import gas_exact
+        a2, a3, z, code = gas_exact(float(alpha22))
+        if code != OK:
+            a2, a3, z = _sonine_gas(float(alpha22))
     else:
         a2, a3 = float(gas[0]), float(gas[1]) if len(gas) > 1 else 0.0
         z = float(kernels.zeta_star_dilute(alpha22, kernels.c2_hcs(alpha22)))
@@ -322,8 +326,9 @@ def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
     """The impurity HCS of (2.16) solved without Sonine truncation: `ExactHCS` (γ, Φ1, status).
 
-    gas = (a2, a3): the gas Sonine coefficients of f2 = f_M[1 + a2 S2 + a3 S3] (default
-    a2 = c2/2 of (2.15), a3 = 0); zeta: ζ* (default (3.21) with that c2, times χ22 (5.1)).
+    gas = (a2, a3): the gas Sonine coefficients of f2 = f_M[1 + a2 S2 + a3 S3] as seen by the
+    kernel (default: those of the tail-resolved gas HCS, exact_gas.py); zeta: ζ* (default: that
+    gas's, or (3.21) in the c2 of (2.15) when gas is given; times χ22 (5.1)).
     grid: n (speed nodes), m (c' nodes per side), q (u nodes), scale (map length over √(γ/μ)).
     Scalar arguments only (one point)."""
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
