@@ -42,17 +42,24 @@ from . import symbols as S
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas
+# the gas Sonine coefficients the kernel takes: to the order of the Sonine HCS (HCS_MAX = 5), so
+# that the tail-resolved gas (tracerdiff/exact_gas.py) can feed back every coefficient it has
+GAS = (S.a2_gas, S.a3_gas, S.a4_gas, S.a5_gas)
 c, cp, u, w, r, v, E = S.c_speed, S.cp_speed, S.u_transfer, S.w_parallel, S.r_perp, S.v_gas, S.erf_c
 A = S.a
 P32 = sp.pi ** sp.Rational(3, 2)
 
 
 def gas_density(x):
-    """f2/(n2 v0^{-3}) at reduced speed² x: π^{-3/2} e^{-x} [1 + a2 S2(x) + a3 S3(x)],
+    """f2/(n2 v0^{-3}) at reduced speed² x: π^{-3/2} e^{-x} [1 + Σ_{k=2}^{5} a_k S_k(x)],
     S_k = L_k^{(1/2)} the scalar Sonine polynomials (normalized to 1; ⟨c²⟩ = 3/2 needs no
     S1 term)."""
-    half = sp.Rational(1, 2)
-    return (1 + a2 * sonine_poly(2, x, half) + a3 * sonine_poly(3, x, half)) * sp.exp(-x) / P32
+    return _sonine_sum(x, sp.Rational(1, 2)) * sp.exp(-x) / P32
+
+
+def _sonine_sum(x, index):
+    """1 + Σ_k a_k L_k^{(index)}(x) over the kernel's gas coefficients GAS."""
+    return 1 + sum(ak * sonine_poly(k, x, index) for k, ak in enumerate(GAS, start=2))
 
 
 def _poly_gauss_radial(poly_in_r2, power):
@@ -101,11 +108,15 @@ def _gain_emitted():
     base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
     t = sp.Symbol("t")                               # t = w², F∥ = e^{-t} · (Horner polynomial in t)
     poly = sp.Poly(sp.expand(marginal() * sp.exp(w**2)).subs(w**2, t), t)
-    F = sp.horner(poly.as_expr(), wrt=t) * sp.exp(-t)
+    horner = sp.horner(poly.as_expr(), wrt=t)
+    F = horner * sp.exp(-t)
     g0 = base * F
     exprs = (g0, g0 * mu_u)
-    for e, ref in zip(exprs, gain_integrands()):
-        assert sp.simplify(e.subs(t, w_u**2) - ref) == 0
+    # the same expressions as gain_integrands() (the same base and P_l(μ(u))): F∥(w) =
+    # e^{-w²} poly(w²) and its Horner form are one polynomial, checked on the polynomials
+    # (simplify on the assembled integrands costs seconds per Sonine order of the gas)
+    assert sp.expand(horner - poly.as_expr()) == 0
+    assert sp.expand(poly.as_expr().subs(t, w**2) * sp.exp(-w**2) - marginal()) == 0
     w_split = (cp**2 - c**2) / (2 * u) + u * (A - 2) / (2 * A)      # the same w, two terms
     assert sp.simplify(w_split - w_u) == 0
     return exprs, ((w, w_split), (t, w**2))
@@ -183,17 +194,16 @@ def checks():
     out = {
         "density": sp.simplify(rad(gas_density(v**2)) - 1),
         "temperature <c^2> = 3/2": sp.simplify(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
-        "a2 = c2/2 (2.14)": sp.simplify(gas_density(x).subs({a2: S.c2 / 2, a3: 0})
+        "a2 = c2/2 (2.14)": sp.simplify(gas_density(x).subs({a2: S.c2 / 2, **{ak: 0 for ak in GAS[1:]}})
                                         - paper_phi2(sp.Matrix([sp.sqrt(x), 0, 0])) / P32),
         "marginal norm": sp.simplify(line(F) - 1),
         "marginal <w^2> = 1/2": sp.simplify(line(w**2 * F) - half),
-        "marginal Laguerre(-1/2)": sp.simplify(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * (
-            1 + a2 * sonine_poly(2, w**2, -half) + a3 * sonine_poly(3, w**2, -half))),
+        "marginal Laguerre(-1/2)": sp.simplify(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * _sonine_sum(w**2, -half)),
         "dmu/du": sp.simplify(geometry()[2] + u / (c * cp)),
     }
     nu = loss_rate().subs(E, sp.erf(c))
     # Maxwellian gas: π ⟨|c − v|⟩ = π [(c + 1/(2c)) erf c + e^{-c²}/√π] (textbook hard-sphere result)
-    out["nu Maxwellian"] = sp.simplify(nu.subs({a2: 0, a3: 0})
+    out["nu Maxwellian"] = sp.simplify(nu.subs({ak: 0 for ak in GAS})
                                        - sp.pi * ((c + 1 / (2 * c)) * sp.erf(c) + sp.exp(-c**2) / sp.sqrt(sp.pi)))
     # ν(0) = π ⟨v⟩ of the gas form
     erf_series = 2 / sp.sqrt(sp.pi) * (c - c**3 / 3 + c**5 / 10)
@@ -224,17 +234,17 @@ def render():
     (g0, g1), lets = _gain_emitted()
     out = [BANNER.format(source="derive/freegas.py (render)"),
            '"""The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n'
-           "f_M[1 + a2 S2 + a3 S3] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
+           "f_M[1 + a2 S2 + … + a5 S5] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
            'rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n"""\n',
            "import numpy as np\n\n\n",
-           _emit("gas_marginal", (w, a2, a3), (marginal(),),
+           _emit("gas_marginal", (w, *GAS), (marginal(),),
                  "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
            "\n\n",
-           _emit("gain_integrands", (u, c, cp, A, a2, a3), (g0, g1),
+           _emit("gain_integrands", (u, c, cp, A, *GAS), (g0, g1),
                  "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
                  "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).", lets),
            "\n\n",
-           _emit("loss_rate", (c, E, a2, a3), (loss_rate(),),
+           _emit("loss_rate", (c, E, *GAS), (loss_rate(),),
                  "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
                  "(erf_c = erf(c), passed in: NumPy has no erf)."),
            ]

@@ -75,11 +75,11 @@ U = sp.Matrix(sp.symbols("c_x c_y c_z", real=True))   # a second reduced impurit
 B = sp.Symbol("B")
 
 # Free-gas (tail-resolving) tracer kernel, derive/freegas.py: the gas HCS as a Sonine form
-# f2 = f_M [1 + a2 S2(c²) + a3 S3(c²)] (S_k = L_k^{(1/2)}; a2 = c2/2 of (2.14)), the impurity
+# f2 = f_M [1 + Σ_{k=2}^{5} a_k S_k(c²)] (S_k = L_k^{(1/2)}; a2 = c2/2 of (2.14)), the impurity
 # speeds c (after) and c' (before a collision), u = |v' − v|, w the gas velocity component
 # along q̂ = (v' − v)/u, r the gas speed perpendicular to q̂, and E = erf(c) (NumPy has no
 # erf: the runtime passes it in).
-a2_gas, a3_gas = sp.symbols("a2 a3", real=True)
+a2_gas, a3_gas, a4_gas, a5_gas = sp.symbols("a2 a3 a4 a5", real=True)
 c_speed = sp.Symbol("c", positive=True)
 cp_speed = sp.Symbol("cp", positive=True)
 u_transfer = sp.Symbol("u", positive=True)

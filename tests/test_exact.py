@@ -14,31 +14,36 @@ from tracerdiff import exact as E
 
 # --- the kernel against a Monte Carlo of the collision rule -------------------------------
 
-def _sample_gas(rng, n, a2, a3):
-    """Gas velocities from the Maxwellian with importance weights 1 + a2 S2 + a3 S3
-    (S_k = L_k^{(1/2)}(v²); signed: a truncated Sonine form is not positive everywhere)."""
+def _laguerre_half(k, x):
+    """L_k^{(1/2)}(x) = Σ_j (−1)^j Γ(k + 3/2)/(Γ(j + 3/2) (k − j)! j!) x^j (the textbook sum)."""
+    return sum((-1) ** j * math.gamma(k + 1.5) / (math.gamma(j + 1.5) * math.factorial(k - j)
+               * math.factorial(j)) * x**j for j in range(k + 1))
+
+
+def _sample_gas(rng, n, gas):
+    """Gas velocities from the Maxwellian with importance weights 1 + Σ a_k S_k, gas = (a2, …,
+    a5) (S_k = L_k^{(1/2)}(v²); signed: a truncated Sonine form is not positive everywhere)."""
     v = rng.normal(scale=math.sqrt(0.5), size=(n, 3))
     x = (v * v).sum(1)
-    s2 = x * x / 2 - 5 * x / 2 + 15 / 8
-    s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + 35 / 16
-    return v, 1 + a2 * s2 + a3 * s3
+    return v, 1 + sum(ak * _laguerre_half(k, x) for k, ak in enumerate(gas, start=2))
 
 
 _GL = np.polynomial.legendre.leggauss(200)
 
 
-def _kernel_l(c, cp, a, a2, a3, l):
+def _kernel_l(c, cp, a, gas, l):
     """K_l(c, c') by plain Gauss–Legendre of the emitted integrand over u ∈ [|c − c'|, c + c']
     (c: an array of speeds)."""
     t, w = _GL
     lo, hi = np.abs(c - cp), c + cp
     u = lo[:, None] + (hi - lo)[:, None] * (t + 1) / 2
-    g = fg.gain_integrands(u, c[:, None], cp, a, a2, a3)[l]
+    g = fg.gain_integrands(u, c[:, None], cp, a, *gas)[l]
     return (hi - lo) / 2 * (g @ w)
 
 
-@pytest.mark.parametrize("mu, alpha, a2, a3", [(2.0, 0.6, 0.04, 0.01), (0.25, 0.8, -0.03, 0.0)])
-def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
+@pytest.mark.parametrize("mu, alpha, gas", [(2.0, 0.6, (0.04, 0.01, 0.02, -0.015)),
+                                            (0.25, 0.8, (-0.03, 0.0, 0.0, 0.0))])
+def test_kernel_against_collision_rule_monte_carlo(mu, alpha, gas):
     """Sample collisions with the inelastic rule (b8) at (μ, α12); compare the rate ν(c'), the
     speed density of the outgoing impurity and its mean cosine with the emitted kernel evaluated
     at the elastic effective mass μ_eff = 2(1+μ)/(1+α) − 1 (a = 2/(1+μ_eff)): the
@@ -47,7 +52,7 @@ def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
     n = 300_000
     cp = 1.3
     v1 = np.array([0.0, 0.0, cp])
-    v2, gas_weight = _sample_gas(rng, n, a2, a3)
+    v2, gas_weight = _sample_gas(rng, n, gas)
     sig = rng.normal(size=(n, 3))
     sig /= np.linalg.norm(sig, axis=1)[:, None]
     sg = ((v1 - v2) * sig).sum(1)
@@ -62,7 +67,7 @@ def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
     # total rate
     rate = weight.mean()
     err = weight.std() / math.sqrt(n)
-    assert abs(rate - fg.loss_rate(cp, math.erf(cp), a2, a3)) < 4 * err
+    assert abs(rate - fg.loss_rate(cp, math.erf(cp), *gas)) < 4 * err
     # outgoing speed density R(c|c') = (c²/c'²) K_0(c, c') and its first Legendre moment
     edges = np.linspace(0.05, 3.0, 9)
     gl_t, gl_w = np.polynomial.legendre.leggauss(40)
@@ -72,28 +77,29 @@ def test_kernel_against_collision_rule_monte_carlo(mu, alpha, a2, a3):
             sample = weight * inside * f
             mc, mc_err = sample.mean(), sample.std() / math.sqrt(n)
             cs = lo + (hi - lo) * (gl_t + 1) / 2
-            kern = float(gl_w @ (cs * cs / cp**2 * _kernel_l(cs, cp, a_eff, a2, a3, l))) * (hi - lo) / 2
-            assert abs(kern - mc) < 4.5 * mc_err + 1e-5, (lo, hi, l, kern, mc, mc_err)
+            kern = float(gl_w @ (cs * cs / cp**2 * _kernel_l(cs, cp, a_eff, gas, l))) * (hi - lo) / 2
+            # floor: three sampled collisions' worth (a bin the sample barely reaches has mc_err ≈ 0)
+            assert abs(kern - mc) < 4.5 * mc_err + 3 * rate / n, (lo, hi, l, kern, mc, mc_err)
 
 
 def test_loss_rate_against_quadrature():
     """ν(c) = π ∫ f2 |c − v| d³v by mpmath quadrature (the speed integral split at v = c, the
-    angular mean of |c − v| over a shell done exactly), a2, a3 ≠ 0."""
+    angular mean of |c − v| over a shell done exactly), a2 … a5 ≠ 0 (mpmath's Laguerre)."""
     import mpmath as mp
-    a2, a3 = mp.mpf("0.07"), mp.mpf("-0.02")
+    gas = ("0.07", "-0.02", "0.03", "-0.01")
 
     def integrand(v, c):
         x = v * v
-        s2 = x * x / 2 - 5 * x / 2 + mp.mpf(15) / 8
-        s3 = -x**3 / 6 + 7 * x * x / 4 - 35 * x / 8 + mp.mpf(35) / 16
+        form = 1 + sum(mp.mpf(ak) * mp.laguerre(k, 0.5, x) for k, ak in enumerate(gas, start=2))
         shell = ((c + v) ** 3 - abs(c - v) ** 3) / (6 * c * v)
-        return mp.e ** (-x) / mp.pi**1.5 * (1 + a2 * s2 + a3 * s3) * 4 * mp.pi * v * v * shell
+        return mp.e ** (-x) / mp.pi**1.5 * form * 4 * mp.pi * v * v * shell
 
     with mp.workdps(30):
         for c in (0.01, 0.4, 1.0, 2.5, 6.0):
             c = mp.mpf(c)
             ref = float(mp.pi * mp.quad(lambda v: integrand(v, c), [0, c, mp.inf]))
-            assert fg.loss_rate(float(c), math.erf(float(c)), 0.07, -0.02) == pytest.approx(ref, rel=1e-14)
+            got = fg.loss_rate(float(c), math.erf(float(c)), *(float(g) for g in gas))
+            assert got == pytest.approx(ref, rel=1e-14)
 
 
 # --- exact limits ---------------------------------------------------------------------------

@@ -18,30 +18,29 @@ DATA = Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
 
 
 def test_elastic_gas_is_maxwellian():
-    assert gas_exact(1.0) == (0.0, 0.0, 0.0, OK)
+    assert gas_exact(1.0) == (0.0, 0.0, 0.0, 0.0, 0.0, OK)
 
 
 def test_weak_dissipation_matches_the_converged_sonine_hierarchy():
     # at α22 = 0.98 the Sonine moment equations converge (K = 4 → 5 changes a2 by 0.1 %, a3 by
-    # 1 %): an independent method (moments of the Boltzmann equation, exact bilinear tables).
-    # The tolerances are the kernel's truncation of the background after S3 (a4/a3 ≈ 0.27 here).
+    # 1 %): an independent method (moments of the Boltzmann equation, exact bilinear tables)
     coef4, _, _ = hcs_sonine.gas(np.array([0.98]), 4)
     coef5, z5, st = hcs_sonine.gas(np.array([0.98]), 5)
     assert st[0] == OK and abs(coef5[0, 1] / coef4[0, 1] - 1) < 2e-3
-    a2, a3, z, code = gas_exact(0.98)
+    a2, a3, a4, a5, z, code = gas_exact(0.98)
     assert code == OK
-    assert a2 == pytest.approx(coef5[0, 1], rel=5e-3)
-    assert a3 == pytest.approx(coef5[0, 2], rel=3e-2)
-    assert z == pytest.approx(z5[0], rel=2e-4)
+    assert a2 == pytest.approx(coef5[0, 1], rel=1e-3)
+    assert a3 == pytest.approx(coef5[0, 2], rel=1e-2)
+    assert z == pytest.approx(z5[0], rel=1e-5)
 
 
 @pytest.mark.parametrize("alpha", [0.1, 0.3])
 def test_exponential_tail(alpha):
     # f(c) ~ exp(−A c), A = 2π/ζ*: the loss rate of a fast particle π c (cross-section
     # π σ² times its speed, units n σ² v0) against the drift (ζ*/2) c dΦ/dc
-    a2, a3, z, code = gas_exact(alpha)
+    *a, z, code = gas_exact(alpha)
     assert code == OK
-    r = E.solve_hcs(alpha, 1.0, 1.0, alpha22=alpha, gas=(a2, a3), zeta=z, n=80, m=48, q=32)
+    r = E.solve_hcs(alpha, 1.0, 1.0, alpha22=alpha, gas=a, zeta=z, n=80, m=48, q=32)
     c = np.array([6.0, 6.5, 7.0, 7.5])
     slope = np.diff(np.log(r.evaluate(c))) / np.diff(c)
     assert np.all(np.abs(-slope / (2 * math.pi / z) - 1) < 0.03)
@@ -49,17 +48,17 @@ def test_exponential_tail(alpha):
 
 def test_grid_refinement():
     ref = gas_exact.__wrapped__  # uncached, on a finer grid below
-    a2, a3, z, _ = gas_exact(0.6)
+    *a, z, _ = gas_exact(0.6)
     import tracerdiff.exact_gas as G
     saved = dict(G.GRID)
     try:
         G.GRID.update(n=80, m=48, q=32)
-        f2, f3, fz, code = ref(0.6)
+        *f, fz, code = ref(0.6)
     finally:
         G.GRID.clear()
         G.GRID.update(saved)
     assert code == OK
-    assert abs(a2 - f2) < 1e-6 and abs(a3 - f3) < 1e-6 and abs(z / fz - 1) < 1e-7
+    assert np.max(np.abs(np.subtract(a, f))) < 1e-6 and abs(z / fz - 1) < 1e-7
 
 
 def test_self_impurity_has_the_gas_temperature():
@@ -71,30 +70,31 @@ def test_self_impurity_has_the_gas_temperature():
 
 
 def _dsmc_pooled(alpha):
-    """Inverse-variance mean of the gas a2, a3, ζ* over the validation points at this α
-    with the finer observation step dt = 0.1 (the gas does not see the tracers)."""
+    """Inverse-variance mean of the gas a2, a3, ζ* over the validation points at this α (the
+    gas does not see the tracers), its error inflated by the Birge ratio √(χ²/dof) where the
+    points scatter more than their errors say (a2 at α = 0.5: 2.5)."""
     rows = []
     for f in glob.glob(str(DATA / "*.json")):
         d = json.loads(Path(f).read_text())
-        if d.get("kind", "normal") != "normal" or "a2_gas" not in d:
-            continue
-        if d["alpha"] == alpha and d["settings"].get("dt") == 0.1:
+        if d.get("kind", "normal") == "normal" and "a2_gas" in d and d["alpha"] == alpha:
             rows.append(d)
     out = {}
     for k in ("a2_gas", "a3_gas", "zeta_star"):
         w = np.array([1 / r[k + "_err"] ** 2 for r in rows])
         v = np.array([r[k] for r in rows])
-        out[k] = (float(w @ v / w.sum()), float(w.sum() ** -0.5))
+        mean = float(w @ v / w.sum())
+        chi2 = float(w @ (v - mean) ** 2)
+        birge = max(1.0, math.sqrt(chi2 / (len(v) - 1))) if len(v) > 1 else 1.0
+        out[k] = (mean, birge * float(w.sum() ** -0.5))
     return out, len(rows)
 
 
 @pytest.mark.parametrize("alpha", [0.5, 0.7, 0.9])
 def test_against_dsmc(alpha):
     ref, n = _dsmc_pooled(alpha)
-    assert n >= 3
-    a2, a3, z, code = gas_exact(alpha)
+    assert n >= 4
+    *a, z, code = gas_exact(alpha)
     assert code == OK
-    # a3 gets 5 % of model error on top: the kernel sees the background only to S3 (module doc)
-    for value, key, model in ((a2, "a2_gas", 0.0), (a3, "a3_gas", 0.05), (z, "zeta_star", 0.0)):
+    for value, key in ((a[0], "a2_gas"), (a[1], "a3_gas"), (z, "zeta_star")):
         mean, err = ref[key]
-        assert abs(value - mean) < 3 * err + model * abs(mean), (key, value, mean, err)
+        assert abs(value - mean) < 3 * err, (key, value, mean, err)

@@ -119,8 +119,9 @@ def _grid(n, L, c_max):
     return Grid(c, w * dcdx, L, _diff_matrix(n, x_max) / dcdx[:, None], x, lam, x_max)
 
 
-def _gain_matrices(grid, a, a2, a3, m, q):
-    """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1."""
+def _gain_matrices(grid, a, gas, m, q):
+    """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1; gas the
+    background's Sonine coefficients (a2, …, a5)."""
     n = grid.c.size
     L, c = grid.L, grid.c
     x, lam = grid.x, grid.lam
@@ -173,7 +174,7 @@ def _gain_matrices(grid, a, a2, a3, m, q):
     for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
         span = np.where(live & (hi > lo), np.log(hi / lo), 0.0)
         uu = lo[..., None] * np.exp(span[..., None] * tq)                           # (n, 2m, q)
-        g0, g1 = fg.gain_integrands(uu, ci[..., None], cp[..., None], a, a2, a3)
+        g0, g1 = fg.gain_integrands(uu, ci[..., None], cp[..., None], a, *gas)
         k0 += (g0 * uu * wq).sum(-1) * span
         k1 += (g1 * uu * wq).sum(-1) * span
     P = _interp_matrix(xp, x, lam)                                                   # (n, 2m, n)
@@ -183,8 +184,8 @@ def _gain_matrices(grid, a, a2, a3, m, q):
     return G0, G1
 
 
-def _loss(c, a2, a3):
-    return fg.loss_rate(c, _erf(c).astype(float), a2, a3)
+def _loss(c, gas):
+    return fg.loss_rate(c, _erf(c).astype(float), *gas)
 
 
 @dataclass
@@ -233,33 +234,42 @@ class ExactHCS:
 GAS_ORDER = None
 
 
+GAS_K = 5                  # the kernel's background f_M[1 + a2 S2 + … + a5 S5] (derive/freegas.py)
+
+
 @lru_cache(maxsize=256)
 def _sonine_gas(alpha22):
-    """(a2, a3, dilute ζ*) of the gas HCS to order GAS_ORDER (tracerdiff/hcs_sonine.py); the
+    """(a2, …, a5, dilute ζ*) of the gas HCS to order GAS_ORDER (tracerdiff/hcs_sonine.py); the
     first-Sonine (2.15) gas where that solve has no solution."""
     from . import hcs_sonine
-    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), GAS_ORDER or hcs_sonine.HCS_MAX)
+    K = GAS_ORDER or hcs_sonine.HCS_MAX
+    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), K)
     if status[0] == OK:
-        return float(coef[0, 1]), float(coef[0, 2]), float(zeta[0])
+        a = [float(coef[0, k]) for k in range(1, K)] + [0.0] * (GAS_K - K)
+        return (*a[:GAS_K - 1], float(zeta[0]))
     c2 = float(kernels.c2_hcs(alpha22))
-    return c2 / 2, 0.0, float(kernels.zeta_star_dilute(alpha22, c2))
+    return (c2 / 2,) + (0.0,) * (GAS_K - 2) + (float(kernels.zeta_star_dilute(alpha22, c2)),)
 
 
 def _gas_defaults(alpha22, phi, gas, zeta):
-    """gas=None: the tail-resolved gas HCS (exact_gas.gas_exact; the Sonine gas `_sonine_gas`
-    where that has no solution); gas=(a2[, a3]): as given, with ζ* of (3.21) in the
-    first-Sonine c2 of (2.15) unless zeta is given."""
+    """((a2, a3, a4, a5), ζ*) of the background.  gas=None: the tail-resolved gas HCS
+    (exact_gas.gas_exact; the Sonine gas `_sonine_gas` where that has no solution);
+    gas=(a2[, a3[, a4[, a5]]]): as given (the rest 0), with ζ* of (3.21) in the first-Sonine
+    c2 of (2.15) unless zeta is given."""
     if gas is None:
         from .exact_gas import gas_exact
-        a2, a3, z, code = gas_exact(float(alpha22))
+        *coef, z, code = gas_exact(float(alpha22))
         if code != OK:
-            a2, a3, z = _sonine_gas(float(alpha22))
+            *coef, z = _sonine_gas(float(alpha22))
     else:
-        a2, a3 = float(gas[0]), float(gas[1]) if len(gas) > 1 else 0.0
+        if not 1 <= len(gas) <= GAS_K - 1:
+            raise ValueError(f"gas: 1 … {GAS_K - 1} Sonine coefficients (a2, …, a{GAS_K}), got {len(gas)}")
+        coef = [float(g) for g in gas]
         z = float(kernels.zeta_star_dilute(alpha22, kernels.c2_hcs(alpha22)))
+    coef = tuple(coef) + (0.0,) * (GAS_K - 1 - len(coef))
     if zeta is None:
         zeta = float(kernels.chi22(phi)) * z
-    return a2, a3, float(zeta)
+    return coef, float(zeta)
 
 
 def _scale_guess(alpha, mu, s, zeta):
@@ -292,13 +302,13 @@ def _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut=CU
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
 def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
     a = (1.0 + alpha) / (1.0 + mu)
-    a2, a3, zeta = _gas_defaults(alpha22, phi, gas, zeta)
+    coef, zeta = _gas_defaults(alpha22, phi, gas, zeta)
     s = float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
     thermal = _scale_guess(alpha, mu, s, zeta)
     L = scale * thermal
     grid = _grid(n, L, cut * thermal)
-    G0, G1 = _gain_matrices(grid, a, a2, a3, m, q)
-    nu = _loss(grid.c, a2, a3)
+    G0, G1 = _gain_matrices(grid, a, coef, m, q)
+    nu = _loss(grid.c, coef)
     drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
     L0 = s * (G0 - np.diag(nu)) - drift
     L1 = s * (G1 - np.diag(nu)) - drift
@@ -319,7 +329,7 @@ def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
             and phi1.min() > -1e-8 * peak):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
-                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=a2, a3=a3, nu=nu, n=n, m=m, q=q))
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q))
     return res
 
 
