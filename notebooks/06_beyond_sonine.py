@@ -112,14 +112,14 @@ for al in (0.9, 0.5, 0.1):
     *a, z, code = gas_exact(al)
     h = E.solve_hcs(al, 1.0, 1.0, alpha22=al, gas=a, zeta=z, n=80, m=48, q=32)
     phi = h.evaluate(c)
-    ax.semilogy(c, phi, label=f"α = {al}: tail-resolved")
+    (line,) = ax.semilogy(c, phi, label=f"α = {al}: tail-resolved")
     if al < 0.9:      # at α = 0.9, A = 2π/ζ* ≈ 20: e^{−Ac} wins over e^{−c²} only beyond c ≈ 10
         cc = np.array([5.0, 7.0])
         ax.semilogy(cc, h.evaluate(cc[:1]) * np.exp(-2 * np.pi / z * (cc - cc[0])), "k:", lw=1)
     s5 = hcs_sonine.gas(np.array([al]), 5)[0][0]
     x = c**2
     form = 1 + sum(s5[k - 1] * np.polyval(np.array(hcs_sonine._H.SPEED_SONINE[k])[::-1], x) for k in range(2, 6))
-    ax.semilogy(c, np.exp(-x) / np.pi**1.5 * form, "--", lw=1, color=ax.lines[-2].get_color())
+    ax.semilogy(c, np.exp(-x) / np.pi**1.5 * form, "--", lw=1, color=line.get_color())
 ax.set_ylim(1e-15, 1)  # below, the grid solution is at its rounding floor
 ax.set_xlabel("c = v/v0")
 ax.set_ylabel("Φ2(c)")
