@@ -192,6 +192,49 @@ def float_theta(alpha, mu, omega):
     return mu / float(r.value), int(r.status)
 
 
+# The exact solver's reference on the maps (for the honesty of order="auto"): a fixed fine grid,
+# its own error the change from the next coarser grid (benchmarks/bench_exact.py GRIDS[-2:]).
+REF_GRID = dict(n=80, m=48, q=32, refine=0)
+REF_CHECK_GRID = dict(n=56, m=32, q=24, refine=0)
+
+
+def exact_reference(name, alpha, mu, omega, out, recompute=False):
+    """D*, γ, τ_v and status of the exact solver at every map point on REF_GRID, with the
+    reference's own error |D(REF_GRID)/D(REF_CHECK_GRID) − 1| (max with γ's); cached in
+    out/exact_reference_<name>.csv (recomputed when the grid differs or recompute=True:
+    about 0.3 s per point on one core)."""
+    path = out / f"exact_reference_{name}.csv"
+    keys = ("alpha", "mu", "omega")
+    pts = np.column_stack([np.ravel(x) for x in (alpha, mu, omega)])
+    if path.exists() and not recompute:
+        with open(path) as fh:
+            rows = list(csv.DictReader(line for line in fh if not line.startswith("#")))
+        got = np.array([[float(r[k]) for k in keys] for r in rows])
+        if got.shape == pts.shape and np.allclose(got, pts, rtol=1e-9, atol=0):
+            cols = {k: np.array([float(r[k]) for r in rows]).reshape(alpha.shape)
+                    for k in ("D_exact", "gamma_exact", "tau_v", "ref_error")}
+            cols["status"] = np.array([int(r["status_code"]) for r in rows]).reshape(alpha.shape)
+            print(f"#   exact reference from {path}")
+            return cols
+    from tracerdiff import exact as E
+    t0 = time.perf_counter()
+    fine = E.diffusion_exact(alpha, mu, omega, full_output=True, **REF_GRID)
+    coarse = E.diffusion_exact(alpha, mu, omega, full_output=True, **REF_CHECK_GRID)
+    wall = time.perf_counter() - t0
+    with np.errstate(invalid="ignore"):
+        ref_err = np.fmax(np.abs(fine["dstar"] / coarse["dstar"] - 1), np.abs(fine["gamma"] / coarse["gamma"] - 1))
+    cols = dict(D_exact=fine["dstar"], gamma_exact=fine["gamma"], tau_v=fine["tau_v"], ref_error=ref_err,
+                status=np.asarray(fine["status"]))
+    rows = [dict(alpha=alpha[i], mu=mu[i], omega=omega[i], D_exact=cols["D_exact"][i],
+                 gamma_exact=cols["gamma_exact"][i], tau_v=cols["tau_v"][i], ref_error=ref_err[i],
+                 status_code=int(cols["status"][i]), status=STATUS_NAMES[int(cols["status"][i])])
+            for i in np.ndindex(alpha.shape)]
+    write_csv(path, rows, [f"code {code_version()}; tracerdiff.exact.diffusion_exact on the fixed grid {REF_GRID} "
+                           f"(no refinement); ref_error = max |x/x_check - 1| over D*, gamma against {REF_CHECK_GRID}; "
+                           f"{wall:.0f} s wall for {alpha.size} points"])
+    return cols
+
+
 # ------------------------------------------------------------------------------ 1. convergence
 def pattern(d):
     """Monotone or oscillating approach of D[N] (N = 3 … 10)."""

@@ -228,15 +228,15 @@ def test_sonine_orders_beyond_santos_dufty_point_are_nan():
 
 
 def test_auto_picks_cheapest_honest_model():
-    """diffusion_auto: elastic heavy impurity → D[1] at rtol 1e-2, D[2] at 1e-4 (error estimates checked
+    """order="auto": elastic heavy impurity → D[1] at rtol 1e-2, D[2] at 1e-4 (error estimates checked
     against the exact solver, covers the actual error); strongly inelastic light impurity at
     rtol 1e-4 → the exact solver; beyond μ_c → exact (no Sonine order applies)."""
-    from tracerdiff.auto import diffusion_auto
-    r = diffusion_auto([1.0, 0.5, 0.7], [10.0, 0.125, 15.0], [1.0, 0.5, 1.0], rtol=1e-4, full_output=True)
+    pts = ([1.0, 0.5, 0.7], [10.0, 0.125, 15.0], [1.0, 0.5, 1.0])
+    r = td.diffusion(*pts, order="auto", rtol=1e-4, full_output=True)
     assert list(r.method) == ["D[2]", "exact", "exact"]
-    loose = diffusion_auto(1.0, 10.0, 1.0, rtol=1e-2, full_output=True)
+    loose = td.diffusion(1.0, 10.0, 1.0, order="auto", rtol=1e-2, full_output=True)
     assert loose.method == "D[1]"
-    exact = td.diffusion([1.0, 0.5, 0.7], [10.0, 0.125, 15.0], [1.0, 0.5, 1.0], order="exact")
+    exact = E.diffusion_exact(*pts, n=80, m=48, q=32, refine=0)
     assert np.all(np.abs(r.value / exact - 1) <= r.error)
     assert abs(loose.value / exact[0] - 1) <= loose.error <= 1e-2
 

@@ -245,7 +245,7 @@ def test_heavy_tracer_elastic_orders_collapse():
         assert abs(d10 / d1 - 1) <= 2 / (30 * mu**2)
 
 
-# --- the API: order validation, auto, and the failure regimes -----------------------------
+# --- the API: order validation, the converged order ('sonine'), and the failure regimes -----------------------------
 
 @pytest.mark.parametrize("bad", [0, 11, 2.5, True, "3", "best", None])
 def test_order_validation(bad):
@@ -253,23 +253,23 @@ def test_order_validation(bad):
         td.diffusion(0.9, 1.0, 1.0, order=bad)
 
 
-def test_auto_order_self_diffusion():
+def test_sonine_order_self_diffusion():
     """Self-diffusion at α = 0.9: converges at a low order; the value is within rtol of the
     next order by construction, and within a few rtol of D[10]."""
-    res = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    res = td.diffusion(0.9, 1.0, 1.0, order="sonine", rtol=1e-6, full_output=True)
     assert res.status == td.OK and 2 <= res.order <= 6
     n = int(res.order)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=n + 1)
     assert abs(nxt / res.value - 1) <= 1e-6
     assert abs(td.diffusion(0.9, 1.0, 1.0, order=10) / res.value - 1) <= 1e-5
-    loose = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-2, full_output=True)
+    loose = td.diffusion(0.9, 1.0, 1.0, order="sonine", rtol=1e-2, full_output=True)
     assert loose.order < res.order
 
 
 def test_pinned_series_not_converged():
     """μ = 8, ω = 2, α = 0.5: the series oscillates at the 1e-4 level up to N = 10 —
-    'auto' at rtol 1e-6 says so instead of returning a number."""
-    res = td.diffusion(0.5, 8.0, 2.0, order="auto", rtol=1e-6, full_output=True)
+    'sonine' at rtol 1e-6 says so instead of returning a number."""
+    res = td.diffusion(0.5, 8.0, 2.0, order="sonine", rtol=1e-6, full_output=True)
     assert res.status == td.SERIES_NOT_CONVERGED and np.isnan(res.value)
     d = [td.diffusion(0.5, 8.0, 2.0, order=N) for N in (8, 9, 10)]
     assert abs(d[1] / d[2] - 1) > 1e-6 and abs(d[0] / d[1] - 1) > 1e-6
@@ -354,19 +354,19 @@ def test_pinned_series_diverging_confirmed_by_mpmath():
         assert r.status == want, N
     r6 = td.diffusion(al, mu, om, order=6)
     assert r6 == pytest.approx(seq[5], rel=1e-12)
-    auto = td.diffusion(al, mu, om, order="auto", rtol=1e-6, full_output=True)
-    assert auto.status == td.SERIES_DIVERGING and np.isnan(auto.value)
+    conv = td.diffusion(al, mu, om, order="sonine", rtol=1e-6, full_output=True)
+    assert conv.status == td.SERIES_DIVERGING and np.isnan(conv.value)
 
 
 def test_pinned_d2_off_by_more_than_one_percent():
     """Light impurities near elastic (μ = 1/8, ω = 1/2, α = 1): D[2] is 2.5 % below D[10]
-    (a Lorentz-like slow series); order='auto' at rtol = 1e-2 does not stop at order 2, and
+    (a Lorentz-like slow series); order='sonine' at rtol = 1e-2 does not stop at order 2, and
     the committed DSMC value sides with the higher orders."""
     d2 = td.diffusion_ratio(1.0, 0.125, 0.5, order=2)
     d10 = td.diffusion_ratio(1.0, 0.125, 0.5, order=10, float_rtol=1e-6)
     assert d10 / d2 - 1 > 0.01
-    auto = td.diffusion(1.0, 0.125, 0.5, order="auto", rtol=1e-2, full_output=True)
-    assert auto.status == td.OK and auto.order > 2
+    conv = td.diffusion(1.0, 0.125, 0.5, order="sonine", rtol=1e-2, full_output=True)
+    assert conv.status == td.OK and conv.order > 2
     data = json.loads((ROOT / "docs/data/dsmc_fig8_mu0.125_om0.5_a1.json").read_text())
     assert abs(d10 - data["D_over_D01"]) <= 2 * data["D_over_D01_err"] < abs(d2 - data["D_over_D01"])
 
@@ -383,7 +383,8 @@ def test_lower_order_failure_flags_order_n():
     orders 7-10 'recover' with values 10-50 % apart; D[10] is flagged, not returned."""
     r = td.diffusion(0.7, 1000.0, 1.0, order=10, full_output=True)
     assert r.status == td.DET_NONPOSITIVE and np.isnan(r.value)
-    x = td.temperature_ratio(0.7, 1000.0, 1.0, full_output=True)
+    # the first-Sonine γ beyond μ_c (an input of the raw systems here, not a value of γ)
+    x = td.temperature_ratio(0.7, 1000.0, 1.0, full_output=True, check_ordered=False)
     th, a = 1000.0 / x.gamma, 1.7 / 1001.0
     seq = [GA.solve(N, *(np.array([v]) for v in (th, a, x.c1, x.c2, x.zeta_star, 1.0))) for N in range(1, 11)]
     assert any(s[2][0] <= 0 for s in seq[1:6])           # det sign of orders 2..6
@@ -399,10 +400,10 @@ def test_growing_oscillation_is_diverging():
 
 def test_correction_reports_the_last_step():
     """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
-    hide), and for auto the step that met rtol."""
+    hide), and for 'sonine' the step that met rtol."""
     r = td.diffusion(0.7, 2.0, 1.0, order=10, full_output=True)
     d9 = td.diffusion(0.7, 2.0, 1.0, order=9)
     assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
-    a = td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    a = td.diffusion(0.9, 1.0, 1.0, order="sonine", rtol=1e-6, full_output=True)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
     assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.correction <= 1e-6

@@ -1,6 +1,7 @@
 """Diffusion: D* of (3.26) in the first and second Sonine approximations (3.20), (3.19)
 (closed-form kernels) and at any order N ≤ N_MAX (the N×N system of (3.11), `sonine.py`),
-with the converged `auto` order, the ratios of Figs. 4-9 and the collision frequencies.
+the converged Sonine order (`order="sonine"`), the cheapest model meeting a tolerance
+(`order="auto"`, issue 12), the ratios of Figs. 4-9 and the collision frequencies.
 """
 import numpy as np
 
@@ -8,10 +9,10 @@ from generated import _kernels as kernels
 
 from . import sonine
 from ._inputs import _inputs, _out, _packing, _positive
-from .hcs import _attach_sonine, _hcs, _hcs_order, _result
+from .hcs import _attach_sonine, _hcs, _hcs_order, _mark_ordered, _result
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
-                     ORDERED_PHASE, SERIES_DIVERGING, SERIES_NOT_CONVERGED)
+                     SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
 
 _EPS = np.finfo(float).eps
 
@@ -37,20 +38,21 @@ def _dstar(order, gamma, theta, c1, c2, zeta, status, pack, sonine):
         status[(status == OK) & ~(det > 0)] = DET_NONPOSITIVE
         d = kernels.dstar_second(na, nb, nc, nd, zeta, th, gamma, c1)
     else:
-        raise ValueError(f"order must be 1 … {N_MAX} or 'auto', got {order!r}")
+        raise ValueError(f"order must be 1 … {N_MAX}, 'sonine', 'auto' or 'exact', got {order!r}")
     status[(status == OK) & ~(d > 0)] = D_NONPOSITIVE
     d = np.where(status == OK, d, np.nan)
     return d, status
 
 
 def _order(order):
+    msg = f"order must be 1 … {N_MAX}, 'sonine', 'auto' or 'exact', got {order!r}"
     if isinstance(order, str):
-        if order not in ("auto", "exact"):
-            raise ValueError(f"order must be 1 … {N_MAX}, 'auto' or 'exact', got {order!r}")
+        if order not in ("sonine", "auto", "exact"):
+            raise ValueError(msg)
         return order
     if isinstance(order, (bool, np.bool_)) or not isinstance(order, (int, np.integer)) \
             or not 1 <= order <= N_MAX:
-        raise ValueError(f"order must be 1 … {N_MAX}, 'auto' or 'exact', got {order!r}")
+        raise ValueError(msg)
     return int(order)
 
 
@@ -66,7 +68,7 @@ def _galerkin_codes(d, m00, sign, err, float_rtol):
 
 
 def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
-    """D*[N] from the N×N system (tracerdiff/sonine.py), or the auto order.
+    """D*[N] from the N×N system (tracerdiff/sonine.py), or the converged order ("sonine").
 
     Both walk N = 1, 2, … (one new row and column per order), so every lower order is
     checked too: D[N] counts only if every D[k], k ≤ N, is a physical solution (heavy
@@ -88,15 +90,15 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     rounding = np.full(n, np.nan)
     correction = np.full(n, np.nan)
     d = np.full(n, np.nan)
-    auto = order == "auto"
-    if auto:
+    converge = order == "sonine"
+    if converge:
         # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
         float_rtol = max(float_rtol, rtol / 10)
     hcs = None
     if "hcs" in pack:        # the Sonine-order HCS: its a_3, b_{k≥3} terms too (NaN rows are not OK)
         hcs = {k: np.nan_to_num(pack["hcs"][k]) for k in ("a", "b")}
     inc = sonine.Incremental(th, a, c1, c2, zeta, scale, hcs)
-    if not auto and good.size:
+    if not converge and good.size:
         inc.fill(order, good)                # a fixed order needs every entry: one evaluation
     prev = np.full(n, np.nan)
     prev_err = np.full(n, np.nan)
@@ -104,7 +106,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
     hist = np.full((n, 3), np.nan)         # the last three corrections Δ_{N−1}, Δ_{N−2}, Δ_{N−3}
     lower = np.full(n, OK, dtype=np.int8)  # first structural failure at an order below N
     active = good
-    last = N_MAX if auto else order
+    last = N_MAX if converge else order
     for N in range(1, last + 1):
         if not active.size:
             break
@@ -119,7 +121,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
         with np.errstate(invalid="ignore"):
             oscillating = (step > h[:, 1]) & (h[:, 0] > h[:, 2])
         diverging = significant & ((step > DIVERGENCE_FACTOR * smallest[active]) | oscillating)
-        if auto or N == last:
+        if converge or N == last:
             code = _galerkin_codes(dN, m00, sign, err, float_rtol)
             code[(code == OK) & (lower[active] != OK)] = lower[active][(code == OK) & (lower[active] != OK)]
             code[(code == OK) & diverging] = SERIES_DIVERGING
@@ -131,14 +133,14 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
             code = np.full(active.size, OK, dtype=np.int8)
         alive = code == OK
         conv = np.zeros(active.size, dtype=bool)
-        if auto and N > 1:
+        if converge and N > 1:
             conv = alive & (step <= rtol)
             done = active[conv]
             d[done], rounding[done], used[done] = prev[done], prev_err[done], N - 1
             correction[done] = step[conv]
-        if auto or N == last:
+        if converge or N == last:
             used[active[~alive]] = N
-        if N == last and not auto:
+        if N == last and not converge:
             d[active], rounding[active], used[active] = dN, err, N
             correction[active] = step if N > 1 else np.nan
         if N > 1:
@@ -146,7 +148,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
             hist[active] = np.column_stack([np.where(significant, step, np.nan), h[:, 0], h[:, 1]])
         prev[active], prev_err[active] = dN, err
         active = active[alive & ~conv]
-    if auto:
+    if converge:
         status[active] = SERIES_NOT_CONVERGED
         used[active] = N_MAX
     d = np.where(status == OK, d, np.nan)
@@ -154,33 +156,53 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
 
 
 def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_corrections=True,
-              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6, hcs_order=1, hcs_rtol=1e-4):
+              equipartition=False, full_output=False, rtol=1e-6, float_rtol=1e-6, hcs_order=None,
+              hcs_rtol=1e-4):
     """Reduced diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) from the HCS γ of (c11).
 
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
     (3.11) (tracerdiff/sonine.py); with hcs_order > 1 every order uses it (the closed forms
-    know only c1, c2; the N×N system also takes a3 and b3 … bM).  order="auto": the smallest N whose next order changes
-    D by less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first.
-    For N ≥ 3 and "auto", SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]|
-    > 2 × the smallest earlier correction): at strong dissipation the series is asymptotic.
-    The "auto" test uses the last correction as the error; where corrections shrink slowly
-    (light impurities) the true truncation error is several times rtol.
+    know only c1, c2; the N×N system also takes a3 and b3 … bM).
+    order="sonine": the converged Sonine order, the smallest N whose next order changes D by
+    less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first, and
+    SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]| > 2 × the smallest
+    earlier correction, or both parities grow): at strong dissipation the series is asymptotic.
+    Its test uses the last correction as the error; where corrections shrink slowly (light
+    impurities) the true truncation error is several times rtol.
+    order="auto": the cheapest model whose estimated relative error is ≤ rtol (issue 12, item
+    4; `_auto`): D[1], D[2], the converged D[N] or the exact solver; `full_output=True` gives
+    `.method` and `.error`.  It chooses its reference state itself (the first-Sonine HCS for the
+    Sonine models, the exact HCS for the solver), so hcs_order, sonine_corrections=False and
+    equipartition=True are ValueErrors with it.
+    order="exact": the tail-resolving solver (tracerdiff/exact.py), grid error ≤ rtol.
     On the N×N path every order k ≤ N must have a physical solution (else DET_NONPOSITIVE,
     NO_CE_SOLUTION or D_NONPOSITIVE), and FLOAT_LOSS marks elements whose estimated float64
-    rounding (a bound, typically 50-100× the actual error) exceeds float_rtol (for "auto":
+    rounding (a bound, typically 50-100× the actual error) exceeds float_rtol (for "sonine":
     max(float_rtol, rtol/10)); `full_output=True` gives the order used,
     the estimate and the last correction (a fixed order N does not promise convergence).
+    Every Sonine order (1 … N_MAX, "sonine") is NaN with ORDERED_PHASE beyond the Santos–Dufty
+    point μ_c (`tracerdiff.exact.ordered_phase`); "auto" and "exact" answer there.
     sonine_corrections=False sets c1 = c2 = 0 throughout (the dotted line of Fig. 4);
     equipartition=True imposes γ = 1 (the dotted line of Fig. 7) and skips the γ solve.
-    hcs_order: the HCS reference state (γ, ζ*, c1 = 2 b2, c2 = 2 a2), 1 (the paper's first
-    Sonine approximation), 2 … HCS_MAX or "auto" (`temperature_ratio`); every coefficient on
-    the full output.
+    hcs_order: the HCS reference state of the Sonine orders (γ, ζ*, c1 = 2 b2, c2 = 2 a2),
+    None or 1 (the paper's first Sonine approximation), 2 … HCS_MAX or "auto"
+    (`temperature_ratio`); every coefficient on the full output.
     """
     order = _order(order)
-    hcs_order = _hcs_order(hcs_order, sonine_corrections)
     hcs_rtol = _positive("hcs_rtol", hcs_rtol)[()]
     rtol = _positive("rtol", rtol)[()]
     float_rtol = _positive("float_rtol", float_rtol)[()]
+    if order == "auto":
+        for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
+                         (not sonine_corrections, "sonine_corrections=False"),
+                         (equipartition, "equipartition=True")):
+            if bad:
+                raise ValueError(f"order='auto' chooses its model and reference state itself (first-Sonine "
+                                 f"HCS for D[1], D[2], D[N], the exact HCS for the solver): {why} does not "
+                                 f"apply; use a fixed order or order='sonine' with it")
+        res = _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol)
+        return res if full_output else res.value
+    hcs_order = _hcs_order(1 if hcs_order is None else hcs_order, sonine_corrections)
     if order == "exact":                       # the tail-resolving solver, tracerdiff/exact.py
         if equipartition:
             raise ValueError("equipartition=True imposes gamma = 1; order='exact' solves for the HCS")
@@ -197,21 +219,86 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
     else:
         d, status, used, rounding, correction = _dstar_galerkin(order, theta, c1, c2, zeta, status,
                                                                 pack, rtol, float_rtol)
+    ordered = None
     if not equipartition:
-        # beyond the Santos–Dufty point no Sonine order around a Maxwellian at rest applies:
-        # the finite values there (status OK) become ORDERED_PHASE; other failures keep theirs
-        from .exact import ordered_phase
-        op = ordered_phase(al, mu_, om, al22, ph).ravel() & (status == OK)
-        status = np.where(op, ORDERED_PHASE, status).astype(np.int8)
-        d = np.where(op, np.nan, d)
+        status, d, gamma, c1, ordered = _mark_ordered(status, al, mu_, om, al22, ph, d, gamma, c1)
     if not full_output:
         return _out(d.reshape(shape), scalar)
     res = _result(shape, scalar, d, status, gamma, c1, c2, zeta)
-    _attach_sonine(res, shape, scalar, pack, c1, c2)
+    _attach_sonine(res, shape, scalar, pack, c1, c2, ordered)
     if used is not None:
         res.order = _out(used.reshape(shape), scalar)
         res.rounding = _out(rounding.reshape(shape), scalar)
         res.correction = _out(correction.reshape(shape), scalar)
+    return res
+
+
+# --- order="auto": the cheapest model whose estimated error meets rtol (issue 12, item 4) -----
+# Estimated relative error of a Sonine model = its truncation in the Chapman–Enskog series + the
+# error of its reference state (the first-Sonine HCS γ, c1 and the linear c2):
+#   truncation  D[1]: 2|D[2] − D[1]|/D[2];  D[2]: 3|D[3] − D[2]|/D[3] (2× is not enough for light
+#               impurities);  D[N] (the converged order at rtol/10): 10 × its last correction
+#               (where the corrections shrink slowly, light impurities, the true truncation error is
+#               several times the last correction: 5× measured at μ = 10⁻³, α = 1);
+#   reference   HCS_C1 |c1| + HCS_C2 |c2| + HCS_MU_C (μ/μ_c)⁴, μ_c the Maxwellian estimate of the
+#               Santos–Dufty point: the first-Sonine reference state is exact in the elastic limit
+#               and its error grows with the Sonine coefficients and near μ_c.  The constants are an
+#               envelope of |D[N]/D_exact − 1| at converged N over the stability maps of
+#               benchmarks/bench_sonine.py (not a derivation; that benchmark measures how often the
+#               estimate is honest).
+# The exact solver's error is its two-grid estimate; where no model meets rtol the value is NaN
+# with the exact solver's status (EXACT_UNRESOLVED, NO_CE_SOLUTION).
+HCS_C1 = 0.25
+HCS_C2 = 0.06
+HCS_MU_C = 0.05
+AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
+
+
+def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
+    """order="auto" (full output): a `Result` with `.method` (per element "D[1]", "D[2]", "D[N]"
+    or "exact"), `.error` (estimated relative error), `.order` (Sonine order; 0 for exact),
+    `.tau_v` (exact solver only) and the HCS quantities of the model used."""
+    from .exact import _result as _exact_result
+    from .exact import mu_c_estimate, ordered_phase
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph, True, False)
+    n = theta.size
+    d1, s1 = _dstar(1, gamma, theta, c1, c2, zeta, status, pack, True)
+    d2, s2 = _dstar(2, gamma, theta, c1, c2, zeta, status, pack, True)
+    d3, s3, *_ = _dstar_galerkin(3, theta, c1, c2, zeta, status, pack, rtol, float_rtol)
+    dn, sn, used, _, corr = _dstar_galerkin("sonine", theta, c1, c2, zeta, status, pack, rtol / 10, float_rtol)
+    ordered = ordered_phase(al, mu_, om, al22, ph).ravel()
+    al_, mu_r, om_, al22_, ph_ = (np.ravel(x) for x in (al, mu_, om, al22, ph))
+    mu_c = mu_c_estimate(al_, al22_, om_, ph_)
+    hcs_err = HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (mu_r / mu_c) ** 4
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cand = [
+            (d1, s1, 2 * np.abs(d2 - d1) / np.abs(d2) + hcs_err),
+            (d2, np.where(s3 == OK, s2, s3), 3 * np.abs(d3 - d2) / np.abs(d3) + hcs_err),
+            (dn, sn, 10 * np.where(np.isfinite(corr), corr, np.inf) + hcs_err),
+        ]
+    value = np.full(n, np.nan)
+    error = np.full(n, np.nan)
+    tau_v = np.full(n, np.nan)
+    method = np.full(n, "exact", dtype=object)
+    order = np.zeros(n, dtype=np.int16)
+    out_status = np.zeros(n, dtype=np.int8)
+    gamma, c1, c2, zeta = gamma.copy(), c1.copy(), c2.copy(), zeta.copy()
+    todo = np.ones(n, dtype=bool)
+    for k, (d, s, e) in enumerate(cand):
+        pick = todo & ~ordered & (s == OK) & (e <= rtol)
+        value[pick], error[pick], method[pick] = d[pick], e[pick], AUTO_METHODS[k]
+        order[pick] = used[pick] if k == 2 else k + 1
+        todo &= ~pick
+    i = np.nonzero(todo)[0]
+    if i.size:                  # the exact solver, to the requested rtol (its two-grid estimate)
+        ex = _exact_result(al_[i], mu_r[i], om_[i], al22_[i], ph_[i], True, {}, rtol=rtol)
+        out_status[i] = ex.status
+        value[i], error[i], tau_v[i] = ex.value, np.where(np.isfinite(ex.value), np.fmax(ex.error, 1e-15), np.nan), ex.tau_v
+        gamma[i], c1[i], c2[i], zeta[i] = ex.gamma, ex.c1, ex.c2, ex.zeta_star
+    rs = lambda x: _out(np.reshape(x, shape), scalar)
+    res = Result(rs(value), rs(out_status), rs(gamma), rs(c1), rs(c2), rs(zeta))
+    res.method, res.error, res.order, res.tau_v = rs(method), rs(error), rs(order), rs(tau_v)
     return res
 
 
@@ -250,18 +337,27 @@ def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=Non
     from (3.20), i.e. (3.28c) with the derived prefactor (16√π/3)(σ12/σ2)² √μ12) or
     D(α)/D(1) (Figs. 7-9; reference="elastic": the elastic value at the same φ in the same
     approximation, D0[1]/χ12 or D0[2]/χ12; for order ≥ 3 the N×N system at α12 = α22 = 1,
-    and for "auto" the elastic D at the order the inelastic element used)."""
+    for "sonine" the elastic D at the order the inelastic element used, for "exact" the exact
+    solver at α12 = α22 = 1, and for "auto" the auto value at α12 = α22 = 1 with the same rtol:
+    `.error` is then the sum of the two estimated errors)."""
     res = diffusion(alpha, mu, omega, order=order, alpha22=alpha22, phi=phi,
                     sonine_corrections=sonine_corrections, equipartition=equipartition,
                     full_output=True, **options)
     if reference == "D0[1]":
         ref = D0_1(mu, omega)
     elif reference == "elastic":
-        ref = D0_1(mu, omega) / kernels.chi12(_packing(phi), _positive("omega", omega))
-        if order == 2:
-            ref = ref * kernels.lambda_elastic(_positive("mu", mu))
-        elif order not in (1, 2):
-            ref = _elastic_galerkin(mu, omega, phi, res, order, options)
+        if order in ("auto", "exact"):
+            el = diffusion(1.0, mu, omega, order=order, alpha22=1.0, phi=phi,
+                           sonine_corrections=sonine_corrections, full_output=True, **options)
+            ref = el.value
+            if order == "auto":
+                res.error = res.error + el.error
+        else:
+            ref = D0_1(mu, omega) / kernels.chi12(_packing(phi), _positive("omega", omega))
+            if order == 2:
+                ref = ref * kernels.lambda_elastic(_positive("mu", mu))
+            elif order != 1:
+                ref = _elastic_galerkin(mu, omega, phi, res, order, options)
     else:
         raise ValueError(f"reference must be 'D0[1]' or 'elastic', got {reference!r}")
     value = res.value / ref

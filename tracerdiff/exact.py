@@ -516,3 +516,12 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
                 lo = mid + 1
         out[idx[lo:]] = True
     return out.reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)
+
+
+def mu_c_estimate(alpha, alpha22, omega, phi=0.0):
+    """The Maxwellian estimate of the Santos–Dufty point (issue 12): ν_a*(θ → ∞) = ζ*/2 with
+    c1 = c2 = 0, i.e. μ_c + 1 = χ12 (1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (inf in the elastic gas)."""
+    al, al22, om, ph = (np.asarray(x, dtype=float) for x in (alpha, alpha22, omega, phi))
+    with np.errstate(divide="ignore"):
+        return kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
+            math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1

@@ -10,7 +10,7 @@ import numpy as np
 from generated import _kernels as kernels
 
 from ._inputs import _inputs, _out, _packing, _positive, _restitution
-from .status import NO_ROOT, NOT_CONVERGED, OK, POLE, Result
+from .status import NO_ROOT, NOT_CONVERGED, OK, ORDERED_PHASE, POLE, Result
 
 _EPS = np.finfo(float).eps
 _SQRT_PI = np.sqrt(np.pi)
@@ -202,13 +202,19 @@ def _hcs_order(hcs_order, sonine):
 
 
 def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True,
-                      full_output=False, hcs_order=1, hcs_rtol=1e-4):
+                      full_output=False, hcs_order=1, hcs_rtol=1e-4, check_ordered=True):
     """γ = T1/T from ζ1 = ζ2 (c11) with c1 of (c10) and c2 of (2.15) (hcs_order=1), or from the
     Sonine order-M HCS (hcs_order=M ≤ HCS_MAX, tracerdiff/hcs_sonine.py), or the smallest M whose
     γ changes by ≤ hcs_rtol from M − 1 (hcs_order="auto").
 
     NaN with status NO_ROOT / POLE / NOT_CONVERGED (and HCS_* for hcs_order > 1) where no
-    physical root exists.  full_output: a Result with .gas_sonine (a_k) and
+    physical root exists, and ORDERED_PHASE (γ and c1 NaN) for a heavy impurity beyond the
+    Santos–Dufty point μ_c, where Φ1's maximum has left c = 0 and no Sonine order around a
+    Maxwellian at rest applies (issue 12; the check is `tracerdiff.exact.ordered_phase`, one
+    exact HCS solve per point above the Maxwellian estimate of μ_c): use hcs_order="exact" there.
+    check_ordered=False skips that check and returns the Sonine-order numbers beyond μ_c with
+    status OK: they are not an approximation of γ there (the opt-out is for inspecting the
+    truncated expansion itself, e.g. the raw Sonine systems of the tests and benchmarks).  full_output: a Result with .gas_sonine (a_k) and
     .impurity_sonine (b_k), index k = 0 … HCS_MAX (a_0 = 1, a_1 = 0), and .hcs_order.
     hcs_order="exact": γ from the tail-resolving solver (tracerdiff/exact.py, no Sonine
     truncation of the impurity; gas a2 = c2/2 of (2.15)); NaN with EXACT_UNRESOLVED where its
@@ -221,11 +227,27 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_correct
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph, sonine_corrections, False,
                                                           hcs_order, hcs_rtol)
+    if not isinstance(check_ordered, (bool, np.bool_)):
+        raise TypeError(f"check_ordered must be True or False, got {check_ordered!r}")
+    ordered = None
+    if check_ordered:
+        status, gamma, c1, ordered = _mark_ordered(status, al, mu_, om, al22, ph, gamma, c1)
     if not full_output:
         return _out(gamma.reshape(shape), scalar)
     res = _result(shape, scalar, gamma, status, gamma, c1, c2, zeta)
-    _attach_sonine(res, shape, scalar, pack, c1, c2)
+    _attach_sonine(res, shape, scalar, pack, c1, c2, ordered)
     return res
+
+
+def _mark_ordered(status, al, mu_, om, al22, ph, *values):
+    """Beyond the Santos–Dufty point μ_c (tracerdiff.exact.ordered_phase: the maximum of the exact
+    Φ1 has left c = 0) no Sonine order around a Maxwellian at rest applies (issue 12, item 3):
+    status OK becomes ORDERED_PHASE and `values` NaN there; other failure codes keep precedence.
+    Returns (status, *values, mask)."""
+    from .exact import ordered_phase
+    op = ordered_phase(al, mu_, om, al22, ph).ravel() & (status == OK)
+    status = np.where(op, ORDERED_PHASE, status).astype(np.int8)
+    return (status,) + tuple(np.where(op, np.nan, v) for v in values) + (op,)
 
 
 def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
@@ -233,8 +255,9 @@ def _result(shape, scalar, value, status, gamma, c1, c2, zeta):
     return Result(r(value), r(status), r(gamma), r(c1), r(c2), r(zeta))
 
 
-def _attach_sonine(res, shape, scalar, pack, c1, c2):
-    """Every HCS Sonine coefficient on the Result: a_k, b_k (k = 0 … HCS_MAX) and the order."""
+def _attach_sonine(res, shape, scalar, pack, c1, c2, ordered=None):
+    """Every HCS Sonine coefficient on the Result: a_k, b_k (k = 0 … HCS_MAX) and the order;
+    the impurity's b_k are NaN where `ordered` (ORDERED_PHASE: no Sonine Φ1 applies)."""
     from .hcs_sonine import HCS_MAX
     if "hcs" in pack:
         a, b, used = pack["hcs"]["a"], pack["hcs"]["b"], pack["hcs"]["order"]
@@ -244,6 +267,9 @@ def _attach_sonine(res, shape, scalar, pack, c1, c2):
         a[:, 0] = b[:, 0] = 1.0
         a[:, 2], b[:, 2] = np.ravel(c2) / 2.0, np.ravel(c1) / 2.0
         used = np.ones(n, dtype=np.int16)
+    if ordered is not None and ordered.any():
+        b = b.copy()
+        b[ordered, 2:] = np.nan             # b_0 = 1, b_1 = 0 by definition
     res.gas_sonine = a.reshape(tuple(shape) + (HCS_MAX + 1,))
     res.impurity_sonine = b.reshape(tuple(shape) + (HCS_MAX + 1,))
     res.hcs_order = _out(used.reshape(shape), scalar)
@@ -295,7 +321,8 @@ def zeta_star(alpha22, *, phi=0.0, sonine_corrections=True, hcs_order=1):
     return (kernels.chi22(ph) * _gas_order(a, hcs_order)[1])[()]
 
 
-def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=1, hcs_rtol=1e-4):
-    """c1 of (c10) at the HCS temperature ratio (hcs_order=1), or 2 b2 at Sonine order M."""
+def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=1, hcs_rtol=1e-4, check_ordered=True):
+    """c1 of (c10) at the HCS temperature ratio (hcs_order=1), or 2 b2 at Sonine order M; NaN
+    beyond the Santos–Dufty point unless check_ordered=False (`temperature_ratio`)."""
     return temperature_ratio(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True,
-                             hcs_order=hcs_order, hcs_rtol=hcs_rtol).c1
+                             hcs_order=hcs_order, hcs_rtol=hcs_rtol, check_ordered=check_ordered).c1

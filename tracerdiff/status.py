@@ -16,14 +16,14 @@ NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (he
 DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0 (order N: of the k×k system at some k ≤ N): no physical solution
 D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
-SERIES_NOT_CONVERGED = 8   # order="auto": D[N] still changes by more than rtol at N_MAX
+SERIES_NOT_CONVERGED = 8   # order="sonine": D[N] still changes by more than rtol at N_MAX
 SERIES_DIVERGING = 9   # the Sonine corrections grow again with N: D[N] no longer approximates D
 HCS_NOT_CONVERGED = 10    # hcs_order > 1: the Newton solve of the HCS moment equations did not converge
 HCS_NO_SOLUTION = 11      # hcs_order > 1: the HCS moment equations have no physical solution at this order
 HCS_SERIES_DIVERGING = 12     # hcs_order="auto": the changes of γ grow with the Sonine order (asymptotic)
 HCS_SERIES_NOT_CONVERGED = 13  # hcs_order="auto": γ still changes by more than rtol at HCS_MAX
 EXACT_UNRESOLVED = 14  # exact solver (tracerdiff/exact.py): the speed grid does not resolve Φ1 (tail or sign)
-ORDERED_PHASE = 15     # Sonine order beyond the Santos–Dufty point: Φ1's maximum has left c = 0
+ORDERED_PHASE = 15     # Sonine order (D or the HCS γ, c1) beyond the Santos–Dufty point: Φ1's maximum has left c = 0
 SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 HCS_NOT_A_DISTRIBUTION = 17   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
@@ -37,7 +37,7 @@ REASONS = {
                      "<= 0: no physical solution",
     D_NONPOSITIVE: "Sonine approximation gives D <= 0 (order N: at some order <= N)",
     FLOAT_LOSS: "estimated float64 rounding error of D[N] exceeds float_rtol (cancellation at high order)",
-    SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='auto')",
+    SERIES_NOT_CONVERGED: "Sonine series not converged to rtol by N_MAX (order='sonine')",
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
                       "dissipation): D[N] is not an approximation of D at this order",
     HCS_NOT_CONVERGED: "the Newton solve of the HCS Sonine moment equations (gas or impurity, hcs_order > 1) "
@@ -54,7 +54,7 @@ REASONS = {
                       "O(a^2) difference of gain and loss, and deep in the ordered phase)",
     ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
                    "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
-                   "use order='exact'",
+                   "use order='exact' or 'auto' (diffusion) or hcs_order='exact' (temperature_ratio, c1)",
     SLOW_RELAXATION: "exact solver: velocity relaxation time tau_v > 100 collision times; D is the "
                      "normal-solution value (kept, not NaN) but diffusion sets in only after ~tau_v, "
                      "so a hydrodynamic description is doubtful on shorter scales",
@@ -68,10 +68,12 @@ REASONS = {
 class Result:
     """value: the requested quantity (NaN where status != OK); status: codes above.
 
-    For the N×N path (order ≥ 3 or "auto"): `order` is the order used per element and
+    For the N×N path (order ≥ 3 or "sonine"): `order` is the order used per element and
     `rounding` the estimated relative float64 rounding error of D, `correction` the size of
-    the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "auto" |D[N+1] − D[N]|/|D[N+1]|):
-    a fixed order N does not promise convergence — "auto" does (None otherwise).
+    the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "sonine" |D[N+1] − D[N]|/|D[N+1]|):
+    a fixed order N does not promise convergence — "sonine" does (None otherwise).
+    order="auto": `method` and `error` per element, `order` the Sonine order of D[1], D[2],
+    D[N] (0 for the exact solver).
     Every HCS coefficient: `gas_sonine`, `impurity_sonine` (S_k = L_k^{(1/2)}), `hcs_order`.
     Status SLOW_RELAXATION (order="exact") is the one code that keeps its value."""
     value: np.ndarray
@@ -88,7 +90,7 @@ class Result:
     hcs_order: object = None         # the HCS Sonine order used per element (1: first Sonine)
     tau_v: object = None      # order="exact": slowest l = 1 relaxation time (units 1/ν0)
     method: object = None     # order="exact"/"auto": the model that produced the value
-    error: object = None      # order="auto": its estimated relative error
+    error: object = None      # order="auto": its estimated relative error; "exact": the grid error
 
     @property
     def reasons(self):

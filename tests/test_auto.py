@@ -1,0 +1,112 @@
+"""order="auto" (issue 12, item 4: the cheapest of D[1], D[2], D[N], exact whose estimated error
+meets rtol) against the exact solver, and ORDERED_PHASE of the HCS quantities beyond the
+Santos–Dufty point (issue 12, item 3).
+
+The reference is the tail-resolving solver (tracerdiff/exact.py, an independent method from the
+Sonine series) on a fixed fine grid (n = 80 nodes, no refinement: 1e-9 … 1e-13 from n = 56 in the
+refinement table of benchmarks/bench_exact.py), computed here; at the elastic point the
+Chapman–Cowling value of self-diffusion.
+"""
+import math
+
+import numpy as np
+import pytest
+
+import tracerdiff as td
+from tracerdiff import exact as E
+
+FINE = dict(n=80, m=48, q=32, refine=0)
+
+
+def _exact(alpha, mu, omega):
+    return E.diffusion_exact(alpha, mu, omega, **FINE)
+
+
+def test_auto_finite_where_the_sonine_order_is_nan():
+    """The issue's example μ = ω = 1, α = 0.5, rtol = 1e-3: the converged-Sonine order says
+    SERIES_DIVERGING (NaN; the even and odd orders tend to two limits 0.2 % apart); auto returns
+    a finite D whose actual error against the exact solver is within its estimate ≤ rtol."""
+    old = td.diffusion(0.5, 1.0, 1.0, order="sonine", rtol=1e-3, full_output=True)
+    assert np.isnan(old.value) and old.status == td.SERIES_DIVERGING
+    r = td.diffusion(0.5, 1.0, 1.0, order="auto", rtol=1e-3, full_output=True)
+    assert r.status == td.OK and np.isfinite(r.value)
+    assert r.method in ("D[1]", "D[2]", "D[N]", "exact")
+    assert abs(r.value / _exact(0.5, 1.0, 1.0) - 1) <= r.error <= 1e-3
+
+
+@pytest.mark.parametrize("rtol", [1e-2, 1e-4])
+def test_auto_error_covers_the_actual_error(rtol):
+    """Light, equal, heavy, strongly inelastic, near and beyond μ_c (α = 0.7: μ_c ≈ 11):
+    |auto/exact − 1| ≤ .error ≤ rtol at every point, and the Sonine models where they apply."""
+    al = np.array([1.0, 0.9, 0.5, 0.9, 0.7, 0.7, 0.3, 0.95])
+    mu = np.array([0.125, 1.0, 0.125, 4.0, 8.0, 15.0, 1.0, 0.01])
+    om = np.array([0.5, 1.0, 0.5, 1.0, 1.0, 1.0, 1.0, 1.0])
+    r = td.diffusion(al, mu, om, order="auto", rtol=rtol, full_output=True)
+    ref = _exact(al, mu, om)
+    assert np.all(np.isfinite(r.value)) and np.all(np.isin(r.status, (td.OK, td.SLOW_RELAXATION)))
+    assert np.all(np.abs(r.value / ref - 1) <= r.error), (r.method, np.abs(r.value / ref - 1), r.error)
+    assert np.all(r.error <= rtol)
+    assert r.method[5] == "exact" and r.order[5] == 0          # beyond μ_c: no Sonine model
+    if rtol >= 1e-2:                                           # the cheap models do get picked
+        assert set(r.method) & {"D[1]", "D[2]", "D[N]"}
+
+
+def test_auto_elastic_self_diffusion_is_chapman_cowling():
+    """Elastic self-diffusion D/D0[1] = 1.018954 (Chapman & Cowling's converged value, quoted in
+    issue 12 to 6 decimals): within auto's estimate (+ the quote's rounding) at rtol 1e-6, and
+    the cheap first model at rtol 5e-2 (D[1] = D0[1]: its error 1.9 % is estimated as ≥ that)."""
+    cc = 1.018954
+    r = td.diffusion_ratio(1.0, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
+    assert abs(r.value / cc - 1) <= r.error + 5e-7 / cc and r.error <= 1e-6
+    loose = td.diffusion_ratio(1.0, 1.0, 1.0, order="auto", rtol=5e-2, full_output=True)
+    assert loose.method == "D[1]" and loose.value == pytest.approx(1.0, rel=1e-12)
+    assert abs(loose.value / cc - 1) <= loose.error <= 5e-2
+
+
+def test_auto_ratio_elastic_reference():
+    """diffusion_ratio(..., reference="elastic", order="auto"): D(α)/D(1) against the ratio of two
+    exact solves, within the sum of the two estimated errors (the full output's .error)."""
+    r = td.diffusion_ratio(0.6, 0.125, 0.5, order="auto", reference="elastic", rtol=1e-3, full_output=True)
+    want = _exact(0.6, 0.125, 0.5) / _exact(1.0, 0.125, 0.5)
+    assert abs(r.value / want - 1) <= r.error <= 2e-3
+
+
+def test_auto_rejects_what_it_chooses_itself():
+    for kw in (dict(hcs_order=2), dict(hcs_order=1), dict(sonine_corrections=False), dict(equipartition=True)):
+        with pytest.raises(ValueError, match="order='auto'"):
+            td.diffusion(0.9, 1.0, 1.0, order="auto", **kw)
+    with pytest.raises(ValueError, match="rtol"):
+        td.diffusion(0.9, 1.0, 1.0, order="auto", rtol=-1.0)
+
+
+def test_hcs_quantities_beyond_santos_dufty_point():
+    """α = 0.9, ω = 1, μ = 35 (beyond μ_c ≈ 30): γ and c1 of every Sonine hcs_order are NaN with a
+    failure status (ORDERED_PHASE where the Sonine HCS itself had one), the reason pointing to
+    hcs_order="exact"; the exact γ is finite and above μ (γ/μ > 1 in the ordered phase)."""
+    for M in (1, 2, 3, 4, 5, "auto"):
+        r = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order=M, full_output=True)
+        assert np.isnan(r.value) and np.isnan(r.gamma) and np.isnan(r.c1) and r.status != td.OK, M
+        assert np.all(np.isnan(r.impurity_sonine[2:])), M
+        assert np.isnan(td.c1(0.9, 35.0, 1.0, hcs_order=M)), M
+    r = td.temperature_ratio(0.9, 35.0, 1.0, full_output=True)
+    assert r.status == td.ORDERED_PHASE and "hcs_order='exact'" in str(r.reasons) and "mu_c" in str(r.reasons)
+    g = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order="exact")
+    assert np.isfinite(g) and g / 35.0 > 1
+    # the opt-out gives the truncated expansion's number back (the paper's first-Sonine curve)
+    keep = td.temperature_ratio(0.9, 35.0, 1.0, full_output=True, check_ordered=False)
+    assert keep.status == td.OK and np.isfinite(keep.value)
+    with pytest.raises(TypeError, match="check_ordered"):
+        td.temperature_ratio(0.9, 35.0, 1.0, check_ordered="no")
+
+
+def test_hcs_quantities_below_the_point_unchanged():
+    """Below μ_c (μ = 4, 20 at α = 0.9; μ_c ≈ 30), including points above the Maxwellian estimate
+    (27) where one exact solve decides: bit for bit the values without the check, status OK."""
+    mu = np.array([4.0, 20.0, 28.0])
+    r = td.temperature_ratio(0.9, mu, 1.0, full_output=True)
+    keep = td.temperature_ratio(0.9, mu, 1.0, full_output=True, check_ordered=False)
+    assert np.all(r.status == td.OK)
+    assert np.array_equal(r.value, keep.value) and np.array_equal(r.c1, keep.c1)
+    # the first-Sonine γ obeys its cooling condition there: ζ1 = ζ2 of (c11) (closed form of c1 aside)
+    assert np.all(np.isfinite(r.value)) and np.all(r.value > 1)
+    assert math.isfinite(td.c1(0.9, 4.0, 1.0))
