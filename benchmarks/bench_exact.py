@@ -134,10 +134,16 @@ def dsmc_table():
                   f"({(cut / D - 1) * 100:+.2f} % against the DSMC slope)")
 
 
-def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24)):
-    """μ where Φ1''(0) changes sign (bisection in log μ on a bracket around the estimate)."""
-    est = (1 + alpha) * (1 + omega) ** 2 / (math.sqrt(2) * (1 - alpha**2)) - 1
-    curv = lambda m: E.solve_hcs(alpha, m, omega, **grid).curvature0()
+MU_C_ALPHAS = (0.5, 0.6, 0.7, 0.8, 0.9, 0.95)
+MU_C_OMEGAS = (0.5, 1.0, 2.0)
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24), gas=None):
+    """μ where Φ1''(0) changes sign (bisection in log μ on a bracket around the estimate), on the
+    default gas HCS (gas=None: Sonine order HCS_MAX) or the given gas = (a2[, a3])."""
+    est = float(E.mu_c_estimate(alpha, alpha, omega))
+    curv = lambda m: E.solve_hcs(alpha, m, omega, gas=gas, **grid).curvature0()
     lo, hi = 0.5 * est, 1.5 * est
     while curv(lo) > 0:
         lo /= 1.5
@@ -151,19 +157,63 @@ def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24)):
     return est, math.sqrt(lo * hi)
 
 
-def mu_c_table():
+def mu_c_table(alphas=MU_C_ALPHAS, omegas=MU_C_OMEGAS, out=RESULTS):
+    """μ_c(α, ω) on the default gas (Sonine HCS to HCS_MAX) and on the first-Sonine gas (a2 = c2/2
+    of (2.15), ζ* of (3.21)), against the Maxwellian estimate; writes results/mu_c.csv and
+    results/mu_c.png."""
     print("\nSantos–Dufty point mu_c (maximum of Phi1 leaves c = 0) against the Maxwellian estimate "
-          "mu_c + 1 = (1+alpha)(1+omega)^2/(sqrt2 (1-alpha^2)), alpha12 = alpha22:")
-    for om in (0.5, 1.0, 2.0):
-        for al in (0.5, 0.7, 0.9):
+          "mu_c + 1 = (1+alpha)(1+omega)^2/(sqrt2 (1-alpha^2)), alpha12 = alpha22; gas HCS to Sonine "
+          f"order {td.HCS_MAX} (the default) and first-Sonine (2.15):")
+    rows = []
+    t0 = time.perf_counter()
+    for om in omegas:
+        for al in alphas:
             est, mc = mu_c(al, om)
-            print(f"  omega={om:<4} alpha={al}: estimate {est:8.3f}   exact {mc:9.4f}   ratio {mc / est:.3f}")
+            _, mc1 = mu_c(al, om, gas=(float(td.c2(al)) / 2,))
+            rows.append(dict(omega=om, alpha=al, estimate=est, mu_c=mc, ratio=mc / est, mu_c_first_sonine_gas=mc1))
+            print(f"  omega={om:<4} alpha={al:<4}: estimate {est:8.3f}   exact {mc:9.4f}   ratio {mc / est:.3f}   "
+                  f"(first-Sonine gas: {mc1:9.4f})", flush=True)
+    wall = time.perf_counter() - t0
+    print(f"  ({wall:.0f} s)")
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / "mu_c.csv", "w") as fh:
+        fh.write(f"# bench_exact.mu_c_table: bisection of Phi1''(0) = 0 in log mu to 1e-5 on the grid n=56 m=32 q=24; "
+                 f"gas = Sonine HCS to order {td.HCS_MAX} (mu_c) or first Sonine (mu_c_first_sonine_gas); {wall:.0f} s\n")
+        fh.write("omega,alpha,estimate,mu_c,ratio,mu_c_first_sonine_gas\n")
+        for r in rows:
+            fh.write(",".join(f"{r[k]:.6g}" for k in ("omega", "alpha", "estimate", "mu_c", "ratio",
+                                                      "mu_c_first_sonine_gas")) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
+    fine = np.linspace(min(alphas), max(alphas), 200)
+    for om, c in zip(omegas, ("C0", "C1", "C2")):
+        rr = [r for r in rows if r["omega"] == om]
+        axes[0].plot(fine, E.mu_c_estimate(fine, fine, om), "--", color=c, lw=1,
+                     label=f"Maxwellian estimate, ω = {om:g}")
+        axes[0].plot([r["alpha"] for r in rr], [r["mu_c"] for r in rr], "o-", color=c,
+                     label=f"exact solver, ω = {om:g}")
+        axes[0].plot([r["alpha"] for r in rr], [r["mu_c_first_sonine_gas"] for r in rr], "x", color=c, ms=6)
+        axes[1].plot([r["alpha"] for r in rr], [r["ratio"] for r in rr], "o-", color=c, label=f"ω = {om:g}")
+    axes[0].set(yscale="log", xlabel="α = α12 = α22", ylabel="μ_c",
+                title="Santos–Dufty point: max of Φ1 leaves c = 0 (× first-Sonine gas)")
+    axes[1].axhline(1, color="0.5", lw=0.8)
+    axes[1].set(xlabel="α = α12 = α22", ylabel="μ_c / estimate", title="exact over the Maxwellian estimate")
+    for ax in axes:
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "mu_c.png", dpi=120)
+    plt.close(fig)
+    print(f"  wrote {out / 'mu_c.csv'}, {out / 'mu_c.png'}")
+    return rows
 
 
 def auto_table(n_mu=11, n_al=10):
-    """diffusion_auto on a (μ, α) map (ω = 1): which model it picks, how often it answers, and
-    how often its error estimate is honest (actual error against the exact solver ≤ .error)."""
-    from tracerdiff.auto import diffusion_auto
+    """order="auto" on a small (μ, α) map (ω = 1): which model it picks, how often it answers, and
+    how often its error estimate is honest (actual error against the exact solver ≤ .error).
+    The full measurement on the stability maps: benchmarks/bench_sonine.py --stability."""
     mus = np.logspace(-3, 2, n_mu)
     als = np.linspace(0.05, 1.0, n_al)
     M, A = np.meshgrid(mus, als)
@@ -174,7 +224,7 @@ def auto_table(n_mu=11, n_al=10):
           f"status {sorted(set(int(v) for v in np.ravel(ref.status[~have])))})")
     for rtol in (1e-1, 1e-2, 1e-3, 1e-4, 1e-6):
         t = time.perf_counter()
-        r = diffusion_auto(A, M, 1.0, rtol=rtol, full_output=True)
+        r = td.diffusion(A, M, 1.0, order="auto", rtol=rtol, full_output=True)
         dt = (time.perf_counter() - t) / M.size
         fin = np.isfinite(r.value)
         act = np.abs(r.value / ref.value - 1)
@@ -189,16 +239,25 @@ def auto_table(n_mu=11, n_al=10):
 
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("parts", nargs="*", help="refinement, default-grid, cost, sonine, dsmc, mu-c, auto (default all)")
     ap.add_argument("--quick", action="store_true")
     args = ap.parse_args()
+    parts = set(args.parts) or {"refinement", "default-grid", "cost", "sonine", "dsmc", "mu-c", "auto"}
     pts = POINTS[::3] if args.quick else POINTS
-    refinement_table(pts)
-    default_grid_table(pts)
-    cost_table()
-    sonine_table()
-    dsmc_table()
-    mu_c_table()
-    auto_table(*((6, 5) if args.quick else (11, 10)))
+    if "refinement" in parts:
+        refinement_table(pts)
+    if "default-grid" in parts:
+        default_grid_table(pts)
+    if "cost" in parts:
+        cost_table()
+    if "sonine" in parts:
+        sonine_table()
+    if "dsmc" in parts:
+        dsmc_table()
+    if "mu-c" in parts:
+        mu_c_table(*(((0.5, 0.9), (1.0,)) if args.quick else ()))
+    if "auto" in parts:
+        auto_table(*((6, 5) if args.quick else (11, 10)))
 
 
 if __name__ == "__main__":

@@ -16,17 +16,25 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
 2. --speed-accuracy   per parameter point: x = cost of one evaluation, y = relative error
    against (a) the committed DSMC D* (its own 1σ error drawn as a band) and (b) the 50-digit
    mpmath D[N_MAX] (the converged high-order value; the band is its truncation |D[9]/D[10] − 1|).
-   Points: D[1] … D[10] and order="auto" from tracerdiff.diffusion — cost = median over
+   Points: D[1] … D[10] and order="sonine" from tracerdiff.diffusion — cost = median over
    --repeats of one vectorized call on --copies copies of the point, divided by the number
-   of copies (the orders interleaved within each repeat); the mpmath evaluation (γ by
+   of copies (the orders interleaved within each repeat); the exact solver (order="exact")
+   on the refinement grids n = 24 … 80 of bench_exact.py (median of 3 single-point calls; its
+   grid error = the change from n = 80) and order="auto" at rtol 1e-2, 1e-4, 1e-6 (likewise);
+   the mpmath evaluation (γ by
    Newton on (c11), the 10×10 system from the exact entries of derive/galerkin.py,
    mpmath.lu_solve; one point, median of 3 timings, setup excluded); DSMC (dsmc.run, one
    worker, N1 = N2/2, automatic windows, fresh run directory) at several N2 — cost = wall
-   seconds of the run, error = its own standard error and its deviation from the reference.
-3. --stability        status codes of tracerdiff.diffusion at order 2, order 10 and "auto"
+   seconds of the run, error = its own standard error and its deviation from the reference
+   (--reuse-dsmc: the DSMC rows of the committed CSV instead of new runs).
+3. --stability        status codes of tracerdiff.diffusion at order 2, order 10 and "sonine"
    (rtol 1e-6, float_rtol 1e-8: the defaults) over (μ, α) at ω = 1 and (μ, ω) at α = 0.7,
-   |D[2]/D[10] − 1|, the auto order, and on a sub-grid the actual float64 error of D[10]
-   against mpmath next to the API's own estimate Result.rounding.
+   |D[2]/D[10] − 1|, the converged order, and on a sub-grid the actual float64 error of D[10]
+   against mpmath next to the API's own estimate Result.rounding; order="auto" at rtol 1e-2,
+   1e-3, 1e-4, 1e-6: the model it picks, its coverage (finite wherever the exact solver has a
+   D) and honesty (actual error against the exact reference ≤ .error), the exact reference on
+   a fixed fine grid cached in results/exact_reference_*.csv (--recompute-exact; ≈ 0.35 s per
+   point), the per-point table in results/auto_map_*.csv.
 
 The mpmath reference (derive.reference.MpSonine): θ = m1/(m2 γ) by Newton's iteration in mpmath (started
 at the float64 root, iterated to 55 digits) on ζ1(θ) = ζ*/s12² with the derived kernels lambdified to mpmath
@@ -79,6 +87,10 @@ SETS = [("self-diffusion", 1.0, 1.0, "(1, 1)"),
         ("mu1/4_om1/2", 0.25, 0.5, "(1/4, 1/2)")]
 ALPHAS = (0.5, 0.7, 0.9, 1.0)
 SPEED_POINTS = [(1.0, 1.0, 0.9), (0.125, 0.5, 0.7), (8.0, 2.0, 0.5)]
+# the exact solver's refinement grids (benchmarks/bench_exact.py GRIDS) and auto's chart rtols
+EXACT_GRIDS = [dict(n=24, m=16, q=8), dict(n=32, m=20, q=10), dict(n=40, m=24, q=None),
+               dict(n=56, m=32, q=24), dict(n=80, m=48, q=32)]
+SPEED_AUTO_RTOLS = (1e-2, 1e-4, 1e-6)
 
 # Status codes as tracerdiff.status defines them (read from the module: the set may grow).
 STATUS_NAMES = {val: name for name, val in vars(td).items()
@@ -235,6 +247,66 @@ def exact_reference(name, alpha, mu, omega, out, recompute=False):
     return cols
 
 
+AUTO_RTOLS = (1e-2, 1e-3, 1e-4, 1e-6)
+AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
+
+
+def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
+    """order="auto" at every map point for each rtol: value, method, error, status, and the two
+    promises of issue 12 measured against the exact reference `ref` (exact_reference):
+    coverage = share of the points where the reference exists (status OK or SLOW_RELAXATION)
+    at which auto is finite; honesty = share of the points where both exist (and the reference's
+    own error is ≤ 1e-9) at which |auto/D_exact − 1| ≤ .error."""
+    have = np.isin(ref["status"], (td.OK, td.SLOW_RELAXATION)) & np.isfinite(ref["D_exact"])
+    judged = have & (ref["ref_error"] <= 1e-9)
+    out = {}
+    for rtol in rtols:
+        t0 = time.perf_counter()
+        r = td.diffusion(alpha, mu, omega, order="auto", rtol=rtol, full_output=True)
+        wall = time.perf_counter() - t0
+        value, err = np.asarray(r.value, dtype=float), np.asarray(r.error, dtype=float)
+        fin = np.isfinite(value)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            act = np.abs(value / ref["D_exact"] - 1)
+        both = fin & judged
+        honest = both & (act <= err)
+        out[rtol] = dict(value=value, method=np.asarray(r.method), error=err, status=np.asarray(r.status),
+                         actual=act, wall=wall, fin=fin, have=have, both=both, honest=honest,
+                         coverage=(fin & have).sum() / max(have.sum(), 1),
+                         honesty=honest.sum() / max(both.sum(), 1),
+                         worst=np.nanmax(np.where(both, act / np.maximum(err, 1e-300), np.nan)) if both.any() else np.nan,
+                         counts={m: int(((np.asarray(r.method) == m) & fin).sum()) for m in AUTO_METHODS})
+    return out
+
+
+def auto_rows(alpha, mu, omega, ref, auto):
+    rows = []
+    for idx in np.ndindex(alpha.shape):
+        row = dict(alpha=alpha[idx], mu=mu[idx], omega=omega[idx], D_exact=ref["D_exact"][idx],
+                   exact_status=STATUS_NAMES[int(ref["status"][idx])], exact_ref_error=ref["ref_error"][idx],
+                   tau_v=ref["tau_v"][idx])
+        for rtol, a in auto.items():
+            tag = f"{rtol:g}"
+            row.update({f"auto_{tag}_method": a["method"][idx] if a["fin"][idx] else "",
+                        f"auto_{tag}_status": STATUS_NAMES[int(a["status"][idx])],
+                        f"auto_{tag}_D": a["value"][idx], f"auto_{tag}_error": a["error"][idx],
+                        f"auto_{tag}_actual": a["actual"][idx]})
+        rows.append(row)
+    return rows
+
+
+def print_auto(name, auto, judged_note=""):
+    print(f"\n### order='auto' on the {name} map against the exact reference{judged_note}")
+    print(f"{'rtol':>6} {'coverage':>9} {'honesty':>8} {'worst act/est':>13} {'max actual':>10} "
+          f"{'ms/point':>8}  models (finite)")
+    for rtol, a in auto.items():
+        n = a["fin"].size
+        mx = np.nanmax(np.where(a["both"], a["actual"], np.nan)) if a["both"].any() else np.nan
+        print(f"{rtol:>6g} {100 * a['coverage']:>8.1f}% {100 * a['honesty']:>7.1f}% {a['worst']:>13.2f} "
+              f"{mx:>10.1e} {1e3 * a['wall'] / n:>8.1f}  {a['counts']}  "
+              f"(reference at {int(a['have'].sum())} of {n}; judged at {int(a['both'].sum())})")
+
+
 # ------------------------------------------------------------------------------ 1. convergence
 def pattern(d):
     """Monotone or oscillating approach of D[N] (N = 3 … 10)."""
@@ -366,7 +438,7 @@ def time_api(mu, om, alpha, copies, repeats):
     al = np.full(copies, alpha)
     m = np.full(copies, mu)
     w = np.full(copies, om)
-    orders = list(range(1, N_MAX + 1)) + ["auto"]
+    orders = list(range(1, N_MAX + 1)) + ["sonine"]
     times = {o: [] for o in orders}
     for o in orders:                                  # warm-up (first-call overheads)
         td.diffusion(al[:10], m[:10], w[:10], order=o)
@@ -376,6 +448,40 @@ def time_api(mu, om, alpha, copies, repeats):
             td.diffusion(al, m, w, order=o)
             times[o].append(time.perf_counter() - t0)
     return {o: (statistics.median(t) / copies, (max(t) - min(t)) / statistics.median(t)) for o, t in times.items()}
+
+
+def time_point(f, repeats=3):
+    """Median seconds of one call of f() (the exact solver and auto: one point per call, no
+    vectorization to amortize), and the last result."""
+    ts, r = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        r = f()
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts), r
+
+
+def committed_dsmc_rows(path, tag):
+    """The DSMC rows of a committed sonine_speed_accuracy.csv for one point (--reuse-dsmc)."""
+    if not path.exists():
+        return []
+    with open(path) as fh:
+        rows = [r for r in csv.DictReader(line for line in fh if not line.startswith("#"))
+                if r["kind"] == "dsmc" and r["point"] == tag]
+    out = []
+    for r in rows:
+        d = {}
+        for k, v in r.items():
+            try:
+                d[k] = float(v) if k not in ("point", "kind", "label", "status", "timing", "dsmc_ref_file") else v
+            except ValueError:
+                d[k] = v
+        for k in ("dsmc_gas", "dsmc_impurities", "dsmc_replicas", "dsmc_seed"):
+            if isinstance(d.get(k), float) and math.isfinite(d[k]):
+                d[k] = int(d[k])
+        d["timing"] = "committed run (--reuse-dsmc): " + str(d.get("timing", ""))
+        out.append(d)
+    return out
 
 
 def cmd_speed(a):
@@ -411,22 +517,47 @@ def cmd_speed(a):
                 row.update(extra)
                 rows.append(row)
 
-            for o in list(range(1, N_MAX + 1)) + ["auto"]:
+            for o in list(range(1, N_MAX + 1)) + ["sonine"]:
                 r = td.diffusion(alpha, mu, om, order=o, full_output=True)
                 val = float(r.value)
                 if not math.isfinite(val):           # flagged: show the number behind the flag
-                    used = int(r.order) if (o == "auto" and r.order is not None) else (N_MAX if o == "auto" else o)
+                    used = int(r.order) if (o == "sonine" and r.order is not None) else (N_MAX if o == "sonine" else o)
                     val = float(raw_dstar(used, alpha, mu, om)[0])
                 cost, spread = t_api[o]
-                err_rows("api", f"D[{o}]" if o != "auto" else "auto", val, cost,
+                err_rows("api", f"D[{o}]" if o != "sonine" else "sonine", val, cost,
                          status=STATUS_NAMES[int(r.status)], order_used=int(r.order) if r.order is not None else o,
                          timing=f"median of {repeats} vectorized calls on {copies} copies / {copies}",
                          timing_spread=spread,
                          rounding_estimate=float(r.rounding) if r.rounding is not None else math.nan)
+            # the exact solver on the refinement grids of bench_exact (one point per call), its own
+            # error the change from the finest grid; then auto at the chart's rtol values
+            from tracerdiff import exact as E
+            ex = []
+            for g in EXACT_GRIDS:
+                cost, res = time_point(lambda: E.diffusion_exact(alpha, mu, om, full_output=True, **g, refine=0),
+                                       repeats=1 if a.quick else 3)
+                ex.append((g, cost, float(res["dstar"])))
+            finest = ex[-1][2]
+            for g, cost, val in ex:
+                err_rows("exact", f"exact n={g['n']}", val, cost, status="OK" if math.isfinite(val) else "unresolved",
+                         grid_error=abs(val / finest - 1) if g is not ex[-1][0] else math.nan, exact_n=g["n"],
+                         timing="median of 3 single-point calls (gamma, D, tau_v)")
+            for rt in SPEED_AUTO_RTOLS:
+                cost, res = time_point(lambda: td.diffusion(alpha, mu, om, order="auto", rtol=rt, full_output=True),
+                                       repeats=1 if a.quick else 3)
+                err_rows("auto", f"auto rtol={rt:g}", float(res.value), cost, status=STATUS_NAMES[int(res.status)],
+                         auto_method=str(res.method), auto_error=float(res.error),
+                         timing="median of 3 single-point calls")
             err_rows("mpmath", "mpmath 50 digits", d_ref, statistics.median(mp_times), status="OK",
                      order_used=N_MAX, timing="one point, median of 3 (γ Newton + 100 entries + lu_solve)",
                      guard_digits=ref["guard"])
-            for n2 in sizes:
+            if a.reuse_dsmc:
+                for d in committed_dsmc_rows(a.out / "sonine_speed_accuracy.csv", tag) or \
+                        committed_dsmc_rows(OUT / "sonine_speed_accuracy.csv", tag):
+                    err_rows("dsmc", d["label"], d["value"], d["cost_s"],
+                             **{k: v for k, v in d.items() if k.startswith("dsmc_") and not k.startswith("dsmc_ref")
+                                or k in ("status", "timing")})
+            for n2 in ([] if a.reuse_dsmc else sizes):
                 n1 = max(8, n2 // 2)
                 seed = seed_for(f"bench_sonine_{tag}_N2_{n2}")
                 t0 = time.perf_counter()
@@ -461,8 +592,12 @@ def cmd_speed(a):
             note = f"own σ/D = {r['dsmc_rel_stat_err']:.2e}, seed {r['dsmc_seed']}"
         elif r["kind"] == "api" and math.isfinite(r.get("rounding_estimate", math.nan)):
             note = f"rounding est. {r['rounding_estimate']:.1e}"
-        if r["label"] == "auto":
+        if r["label"] == "sonine":
             note += f" order {r['order_used']}"
+        if r["kind"] == "auto":
+            note += f" method {r['auto_method']}, estimated error {r['auto_error']:.1e}"
+        if r["kind"] == "exact" and math.isfinite(r.get("grid_error", math.nan)):
+            note += f" change from n=80: {r['grid_error']:.1e}"
         print(f"{r['point']:<22} {r['label']:<18} {r['cost_s']:>13.3e} {str(r.get('status', '')):<22} "
               f"{r['rel_err_vs_dsmc']:>11.2e} {r['rel_err_vs_D10']:>10.2e}  {note}")
     for mu, om, alpha in points:
@@ -479,8 +614,10 @@ def plot_speed(a, tag, mu, om, alpha, rows, ds, d_ref, trunc):
     for ax, key, title in ((axes[0], "rel_err_vs_dsmc", "against the committed DSMC D*"),
                            (axes[1], "rel_err_vs_D10", "against the 50-digit D[10] (converged high order)")):
         pos = [r[key] for r in rows if math.isfinite(r[key]) and r[key] > 0]
+        pos += [r["grid_error"] for r in rows if r["kind"] == "exact" and math.isfinite(r.get("grid_error", math.nan))
+                and r["grid_error"] > 0]
         floor = max(1e-17, min(pos) / 3) if pos else 1e-17
-        api = [r for r in rows if r["kind"] == "api" and r["label"] != "auto"]
+        api = [r for r in rows if r["kind"] == "api" and r["label"] != "sonine"]
         xs = [r["cost_s"] for r in api]
         ys = [max(r[key], floor) for r in api]
         ax.plot(xs, ys, "o-", color="#4575b4", ms=5, label="tracerdiff.diffusion D[N]")
@@ -489,10 +626,23 @@ def plot_speed(a, tag, mu, om, alpha, rows, ds, d_ref, trunc):
                         xytext=(4, 3), fontsize=7)
             if r["status"] != "OK":
                 ax.plot(x, y, "x", color="#d73027", ms=9, mew=1.5)
-        au = [r for r in rows if r["label"] == "auto"]
-        for r in au:
+        for r in [r for r in rows if r["label"] == "sonine"]:
             ax.plot(r["cost_s"], max(r[key], floor), "D", color="#91bfdb", mec="k", ms=7,
-                    label=f"order='auto' (N={r['order_used']}, {r['status']})")
+                    label=f"order='sonine' (N={r['order_used']}, {r['status']})")
+        ex = [r for r in rows if r["kind"] == "exact" and math.isfinite(r["value"])]
+        if ex:
+            ax.plot([r["cost_s"] for r in ex], [max(r[key], floor) for r in ex], "^-", color="#e08214", ms=6,
+                    label="order='exact' grids n = 24 … 80")
+            ge = [r for r in ex if math.isfinite(r.get("grid_error", math.nan))]
+            ax.plot([r["cost_s"] for r in ge], [max(r["grid_error"], floor) for r in ge], "^:", color="#e08214",
+                    mfc="none", ms=6, label="exact: its change from n = 80 (grid error)")
+            for r in ex:
+                ax.annotate(f"n={r['exact_n']}", (r["cost_s"], max(r[key], floor)), textcoords="offset points",
+                            xytext=(4, -10), fontsize=7, color="#e08214")
+        for r, mk in zip([r for r in rows if r["kind"] == "auto"], ("P", "X", "p")):
+            if math.isfinite(r["value"]):
+                ax.plot(r["cost_s"], max(r[key], floor), mk, color="#c51b7d", mec="k", ms=8,
+                        label=f"{r['label']} → {r['auto_method']} (est. {r['auto_error']:.0e})")
         mpr = [r for r in rows if r["kind"] == "mpmath"]
         for r in mpr:
             ax.plot(r["cost_s"], max(r[key], floor), "*", color="#762a83", ms=13, label="mpmath 50 digits")
@@ -518,7 +668,7 @@ def plot_speed(a, tag, mu, om, alpha, rows, ds, d_ref, trunc):
         ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3, which="both")
         ax.set_ylim(bottom=floor / 2)
-        ax.legend(fontsize=7, loc="best")
+        ax.legend(fontsize=6, loc="best")
     fig.suptitle(f"μ = {mu:g}, ω = {om:g}, α = {alpha:g}: cost against accuracy "
                  f"(an error of 0 is drawn at the panel floor; × = flagged status)")
     fig.tight_layout()
@@ -553,7 +703,7 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
     r2 = td.diffusion(alpha, mu, omega, order=2, full_output=True)
     r10 = td.diffusion(alpha, mu, omega, order=N_MAX, full_output=True)
     r10v = td.diffusion(alpha, mu, omega, order=N_MAX, full_output=True, float_rtol=NO_FLAG)
-    ra = td.diffusion(alpha, mu, omega, order="auto", full_output=True)
+    ra = td.diffusion(alpha, mu, omega, order="sonine", full_output=True)
     d9 = np.asarray(raw_dstar(N_MAX - 1, alpha, mu, omega)[0])
     d10, err10 = (np.asarray(x) for x in raw_dstar(N_MAX, alpha, mu, omega))
     d2 = np.asarray(r2.value)
@@ -588,7 +738,7 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
                          status_order2=STATUS_NAMES[int(r2.status[idx])],
                          status_order10=STATUS_NAMES[int(r10.status[idx])],
                          status_order10_unflagged=STATUS_NAMES[int(r10v.status[idx])],
-                         status_auto=STATUS_NAMES[int(ra.status[idx])], auto_order=int(ra.order[idx]),
+                         status_sonine=STATUS_NAMES[int(ra.status[idx])], sonine_order=int(ra.order[idx]),
                          D2=d2[idx], D9=d9[idx], D10=d10[idx], D2_over_D10_m1_abs=diff[idx],
                          D9_over_D10_m1_abs=step[idx],
                          D2_D10_differ_gt_1pct=bool(diff[idx] > 0.01) if np.isfinite(diff[idx]) else "",
@@ -627,12 +777,38 @@ def status_panel(ax, X, Y, st, title, xlabel, ylabel, ylog):
               fontsize=7, loc="lower left", framealpha=0.85)
 
 
+METHOD_COLORS = {"D[1]": "#c6dbef", "D[2]": "#6baed6", "D[N]": "#2171b5", "exact": "#fd8d3c"}
+CHART_RTOLS = (1e-2, 1e-4)
+
+
+def method_panel(ax, X, Y, auto, title, xlabel, ylabel, ylog):
+    """Which model order="auto" returned at each point; where it has no value, its status."""
+    labels = list(METHOD_COLORS)
+    fails = sorted(set(int(c) for c in np.unique(auto["status"][~auto["fin"]])))
+    colors = [METHOD_COLORS[m] for m in labels] + [STATUS_COLORS.get(c, "#e7298a") if c != td.EXACT_UNRESOLVED
+                                                   else "#636363" for c in fails]
+    code = np.full(X.shape, np.nan)
+    for k, m in enumerate(labels):
+        code[auto["fin"] & (auto["method"] == m)] = k
+    for k, c in enumerate(fails):
+        code[~auto["fin"] & (auto["status"] == c)] = len(labels) + k
+    cmap = ListedColormap(colors)
+    norm = BoundaryNorm(np.arange(-0.5, len(colors) + 0.5), len(colors))
+    ax.pcolormesh(X, Y, code, cmap=cmap, norm=norm, shading="nearest")
+    map_axes(ax, title, xlabel, ylabel, ylog)
+    present = set(np.unique(code[np.isfinite(code)]).astype(int).tolist())
+    names = labels + [f"NaN: {STATUS_NAMES[c]}" for c in fails]
+    ax.legend(handles=[Patch(color=colors[k], label=names[k]) for k in sorted(present)],
+              fontsize=7, loc="lower left", framealpha=0.85)
+
+
 def plot_stability(a, res, ylabel, ylog, fixed):
     X, Y = res["X"], res["Y"]
-    fig, axes = plt.subplots(2, 3, figsize=(17, 10))
+    fig, axes = plt.subplots(3, 3, figsize=(17, 15))
     status_panel(axes[0, 0], X, Y, res["st2"], "status, order 2 (closed form)", "μ = m1/m2", ylabel, ylog)
     status_panel(axes[0, 1], X, Y, res["st10"], "status, order 10 (float_rtol 1e-8)", "μ = m1/m2", ylabel, ylog)
-    status_panel(axes[0, 2], X, Y, res["sta"], "status, order 'auto' (rtol 1e-6)", "μ = m1/m2", ylabel, ylog)
+    status_panel(axes[0, 2], X, Y, res["sta"], "status, order 'sonine' (converged order, rtol 1e-6)",
+                 "μ = m1/m2", ylabel, ylog)
     ax = axes[1, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
         L = np.log10(res["diff"])
@@ -645,8 +821,8 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     ax = axes[1, 1]
     om = np.where(res["sta"] == td.OK, res["order"], np.nan)
     pm = ax.pcolormesh(X, Y, om, cmap="plasma", vmin=1, vmax=10, shading="nearest")
-    fig.colorbar(pm, ax=ax, label="auto order used (OK points)")
-    map_axes(ax, "order chosen by 'auto' (white: not OK)", "μ = m1/m2", ylabel, ylog)
+    fig.colorbar(pm, ax=ax, label="converged order used (OK points)")
+    map_axes(ax, "order chosen by 'sonine' (white: not OK)", "μ = m1/m2", ylabel, ylog)
     ax = axes[1, 2]
     ok = np.isfinite(res["err"])
     E = np.log10(np.maximum(res["err"], 1e-18))
@@ -658,10 +834,37 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     map_axes(ax, "float64 error of D[10] against 50-digit mpmath (sub-grid)", "μ = m1/m2", ylabel, ylog)
     if worse.any():
         ax.legend(fontsize=7, loc="lower left")
-    fig.suptitle(f"Where methods fail: {fixed}")
+    auto = res.get("auto", {})
+    for k, rtol in enumerate(CHART_RTOLS):
+        if rtol in auto:
+            A = auto[rtol]
+            method_panel(axes[2, k], X, Y, A, f"order='auto', rtol {rtol:g}: the model returned "
+                         f"(finite at {100 * A['coverage']:.1f} % of the points with an exact D; "
+                         f"honest at {100 * A['honesty']:.1f} %)", "μ = m1/m2", ylabel, ylog)
+    rtol = CHART_RTOLS[-1]
+    ax = axes[2, 2]
+    if rtol in auto:
+        A = auto[rtol]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = np.log10(np.where(A["both"], np.maximum(A["actual"], 1e-17) / A["error"], np.nan))
+        pm = ax.pcolormesh(X, Y, q, cmap="RdBu_r", vmin=-4, vmax=4, shading="nearest")
+        fig.colorbar(pm, ax=ax, label="log10 (actual error / estimated error)")
+        bad = A["both"] & ~A["honest"]
+        if bad.any():
+            ax.scatter(X[bad], Y[bad], facecolors="none", edgecolors="k", s=60, lw=1.2,
+                       label=f"actual > estimate ({bad.sum()})")
+            ax.legend(fontsize=7, loc="lower left")
+        map_axes(ax, f"order='auto', rtol {rtol:g}: actual error against the exact reference over "
+                 f".error (red > 0: dishonest); blank: no reference", "μ = m1/m2", ylabel, ylog)
+    for ax in axes[2]:
+        if "mu_c_est" in res:
+            ax.plot(res["mu_c_est"][0], res["mu_c_est"][1], "k--", lw=1, label="Maxwellian μ_c estimate")
+        ax.set_xlim(X.min(), X.max())
+        ax.set_ylim(Y.min(), Y.max())
+    fig.suptitle(f"Where methods fail, and what order='auto' picks: {fixed}")
     fig.tight_layout()
     path = a.out / f"sonine_stability_{res['name']}.png"
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     print(f"# wrote {path}")
 
@@ -692,11 +895,11 @@ def plot_float_error(a, results):
 
 def summarize(res, xname, xs, ylab, ys):
     print(f"\n### {res['name']}: {res['st2'].size} grid points ({len(xs)} μ × {len(ys)} {ylab})")
-    for key, lab in (("st2", "order 2"), ("st10", "order 10"), ("sta", "auto")):
+    for key, lab in (("st2", "order 2"), ("st10", "order 10"), ("sta", "sonine")):
         fr = status_fractions(res[key])
         print(f"  {lab:<9}: " + ", ".join(f"{k} {100 * v:.1f} %" for k, v in sorted(fr.items(), key=lambda t: -t[1])))
     # where: per status, the region
-    for key, lab in (("st2", "order 2"), ("st10", "order 10"), ("sta", "auto")):
+    for key, lab in (("st2", "order 2"), ("st10", "order 10"), ("sta", "sonine")):
         st = res[key]
         for code in sorted(set(np.unique(st).tolist()) - {td.OK}):
             m = st == code
@@ -712,13 +915,13 @@ def summarize(res, xname, xs, ylab, ys):
     for j in np.unique(np.linspace(0, len(xs) - 1, 7).round().astype(int)):
         print(f"      μ = {xs[j]:<8.3g}: {intervals(ys, big[:, j])}")
     nc = res["sta"] == td.SERIES_NOT_CONVERGED
-    print(f"  auto SERIES_NOT_CONVERGED (|D[10] − D[9]| > 1e-6 D): {100 * nc.mean():.1f} %; {ylab} values per μ:")
+    print(f"  sonine SERIES_NOT_CONVERGED (|D[10] − D[9]| > 1e-6 D): {100 * nc.mean():.1f} %; {ylab} values per μ:")
     for j in np.unique(np.linspace(0, len(xs) - 1, 7).round().astype(int)):
         print(f"      μ = {xs[j]:<8.3g}: {intervals(ys, nc[:, j])}")
     okm = res["sta"] == td.OK
     if okm.any():
         o = res["order"][okm]
-        print(f"  auto order on OK points: median {np.median(o):.0f}, max {o.max()}, "
+        print(f"  sonine order on OK points: median {np.median(o):.0f}, max {o.max()}, "
               f"histogram {dict(zip(*np.unique(o, return_counts=True)))}")
     err, est = res["err"], res["est"]
     ok = np.isfinite(err)
@@ -764,6 +967,21 @@ def cmd_stability(a):
     MU2, OM = np.meshgrid(mus, oms)
     resB = stability_grid("mu_omega", MU2, OM, np.full_like(MU2, 0.7), MU2, OM, submask(n_om, n_mu), mp)
     print(f"#   (μ, ω) grid done in {time.perf_counter() - t0:.0f} s", flush=True)
+    t0 = time.perf_counter()
+    for res, al_, mu_, om_ in ((resA, AL, MU, np.ones_like(MU)), (resB, np.full_like(MU2, 0.7), MU2, OM)):
+        ref = exact_reference(res["name"], al_, mu_, om_, a.out, recompute=a.recompute_exact)
+        res["auto"] = auto_map(al_, mu_, om_, ref, AUTO_RTOLS if not q else CHART_RTOLS)
+        res["auto_rows"] = auto_rows(al_, mu_, om_, ref, res["auto"])
+    fine = np.linspace(0.05, 0.999, 400)
+    resA["mu_c_est"] = (td.exact.mu_c_estimate(fine, fine, 1.0), fine)
+    fo = np.logspace(-1, 1, 200)
+    resB["mu_c_est"] = (td.exact.mu_c_estimate(0.7, 0.7, fo), fo)
+    print(f"#   order='auto' on both maps in {time.perf_counter() - t0:.0f} s", flush=True)
+    for res, ylab, ys in ((resA, "α", als), (resB, "ω", oms)):
+        write_csv(a.out / f"auto_map_{res['name']}.csv", res["auto_rows"],
+                  [f"code {code_version()}; order='auto' at rtol {', '.join(f'{r:g}' for r in res['auto'])} on the "
+                   f"stability-map grid of sonine_stability_{res['name']}.csv; D_exact, exact_status: the exact "
+                   f"reference (exact_reference_{res['name']}.csv); auto_<rtol>_actual = |D/D_exact - 1|"])
     for res, ylab, ys in ((resA, "α", als), (resB, "ω", oms)):
         hdr = [f"grid: mu logspace(1e-3, 1e3, {n_mu}) x " +
                (f"alpha linspace(0.05, 1, {n_al}), omega = 1" if res is resA else
@@ -779,6 +997,9 @@ def cmd_stability(a):
     plot_float_error(a, (resA, resB))
     summarize(resA, "μ", mus, "α", als)
     summarize(resB, "μ", mus, "ω", oms)
+    for res in (resA, resB):
+        print_auto(res["name"], res["auto"], " (coverage: finite where the exact D exists; honesty: "
+                   "|auto/exact − 1| ≤ .error where both exist and the reference's own error ≤ 1e-9)")
     # plausible-looking but wrong: OK with a big order-2 error, or OK order 10 where the series moves
     for res, ylab in ((resA, "α"), (resB, "ω")):
         ok2 = (res["st2"] == td.OK) & (res["st10"] == td.OK)
@@ -786,7 +1007,7 @@ def cmd_stability(a):
         print(f"  [{res['name']}] order 2 OK and order 10 OK but |D[2]/D[10] − 1| > 5 %: {bad.sum()} points"
               + (f" (max {np.nanmax(res['diff'][bad]):.2f})" if bad.any() else ""))
         okd = (res["st10"] == td.OK) & (res["sta"] != td.OK)
-        print(f"  [{res['name']}] order 10 returns OK where auto is not OK: {okd.sum()} points "
+        print(f"  [{res['name']}] order 10 returns OK where sonine is not OK: {okd.sum()} points "
               f"({100 * okd.mean():.1f} %): " + ", ".join(
                   f"{STATUS_NAMES[c]} {int(np.sum(okd & (res['sta'] == c)))}" for c in sorted(set(res['sta'][okd].tolist()))))
         for thr in (1e-3, 1e-2, 0.1):
@@ -817,6 +1038,10 @@ def main(argv=None):
     p.add_argument("--dsmc-sizes", type=lambda s: [int(x) for x in s.split(",")], default=None,
                    help="comma-separated N2 (default 1000,3000,10000; quick: 400,800)")
     p.add_argument("--dsmc-replicas", type=int, default=None, help="default 3 (quick: 1)")
+    p.add_argument("--reuse-dsmc", action="store_true", help="speed-accuracy: take the DSMC rows from the "
+                   "committed sonine_speed_accuracy.csv instead of running DSMC (the chart then takes minutes)")
+    p.add_argument("--recompute-exact", action="store_true", help="stability: recompute the exact reference "
+                   "(else read from results/exact_reference_*.csv when its grid matches)")
     p.add_argument("--grid-mu", type=int, default=37)
     p.add_argument("--grid-alpha", type=int, default=39)
     p.add_argument("--grid-omega", type=int, default=33)

@@ -96,6 +96,20 @@ for mu, om in ((1, 1), (1 / 8, 1 / 2), (125 / 64, 5 / 4), (8, 2), (1 / 4, 1 / 2)
 ax.set(xlabel="Sonine order N", ylabel="|D[N] − D[N−1]| / D[N]", title="α = 0.7: size of the Sonine corrections")
 ax.legend(fontsize=7)
 plt.show()
-auto = td.diffusion(0.7, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)
-print("self-diffusion, order='auto' (rtol 1e-6): order", auto.order, "D* =", auto.value)
-assert auto.status == td.OK
+conv = td.diffusion(0.7, 1.0, 1.0, order="sonine", rtol=1e-6, full_output=True)
+print("self-diffusion, order='sonine' (rtol 1e-6): order", conv.order, "D* =", conv.value)
+assert conv.status == td.OK
+
+# %% [markdown]
+# At strong dissipation the series is asymptotic: at α = 0.5 the even and odd orders approach two
+# limits 0.2 % apart, and `order="sonine"` says SERIES_DIVERGING instead of returning a number.
+# `order="auto"` picks the cheapest model whose estimated error meets rtol — D[1], D[2], the
+# converged D[N] or the tail-resolving exact solver (tracerdiff/exact.py) — and reports it:
+
+# %%
+for rt in (1e-2, 1e-3):
+    conv = td.diffusion(0.5, 1.0, 1.0, order="sonine", rtol=rt, full_output=True)
+    auto = td.diffusion(0.5, 1.0, 1.0, order="auto", rtol=rt, full_output=True)
+    print(f"alpha=0.5, rtol={rt:g}: sonine D* = {conv.value:.6f} ({conv.reasons}); "
+          f"auto D* = {auto.value:.6f} by {auto.method}, estimated error {auto.error:.1e}")
+    assert np.isfinite(auto.value) and auto.error <= rt

@@ -168,7 +168,10 @@ def test_heavy_ordered_phase():
     cold = E.solve_hcs(0.7, 4.0, 1.0)
     assert hot.curvature0() > 0 and hot.peak_speed() > 0.3
     assert cold.curvature0() < 0 and cold.peak_speed() == 0
-    assert 1.10 < hot.gamma / td.temperature_ratio(0.7, 15.0, 1.0) < 1.16
+    # against the first-Sonine number there (the opt-out: by default that γ is NaN, ORDERED_PHASE)
+    first = td.temperature_ratio(0.7, 15.0, 1.0, check_ordered=False)
+    assert 1.10 < hot.gamma / first < 1.16
+    assert td.temperature_ratio(0.7, 15.0, 1.0, full_output=True).status == td.ORDERED_PHASE
 
 
 # --- the numerics ---------------------------------------------------------------------------
