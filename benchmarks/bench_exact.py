@@ -91,7 +91,7 @@ def sonine_table():
               (0.7, 10.0, 1.0), (0.7, 15.0, 1.0), (0.9, 25.0, 1.0), (0.9, 35.0, 1.0)]:
         r = td.diffusion(*p, order="exact", full_output=True)
         d = [td.diffusion(*p, order=k) for k in (1, 2, 10)]
-        g1 = td.temperature_ratio(*p)
+        g1 = td.temperature_ratio(*p, check_ordered=False)      # the truncated number, beyond mu_c too
         print(f"{p[0]:5.2f} {p[1]:6.3f} {p[2]:5.2f} {r.value:12.8f} {d[0]:10.6f} {d[1]:10.6f} {d[2]:10.6f} "
               f"{d[2] / r.value - 1:14.2e} {r.gamma:12.7f} {g1:10.6f}")
     print(f"  elastic self-diffusion D/D0[1] = {td.diffusion(1, 1, 1, order='exact') / td.D0_1(1, 1):.7f} "

@@ -106,7 +106,7 @@ def raw_dstar(N, alpha, mu, omega):
     the number behind a flag.  γ, c1, c2, ζ* from tracerdiff.temperature_ratio; φ = 0."""
     al, m, w = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (alpha, mu, omega)))
     shape = al.shape
-    r = td.temperature_ratio(al, m, w, full_output=True)
+    r = td.temperature_ratio(al, m, w, full_output=True, check_ordered=False)   # beyond μ_c too
     gam = np.broadcast_to(r.gamma, shape).ravel()
     c1 = np.broadcast_to(r.c1, shape).ravel()
     c2 = np.broadcast_to(r.c2, shape).ravel()
@@ -200,7 +200,7 @@ def mp_reference():
 
 
 def float_theta(alpha, mu, omega):
-    r = td.temperature_ratio(alpha, mu, omega, full_output=True)
+    r = td.temperature_ratio(alpha, mu, omega, full_output=True, check_ordered=False)
     return mu / float(r.value), int(r.status)
 
 
@@ -248,6 +248,7 @@ def exact_reference(name, alpha, mu, omega, out, recompute=False):
 
 
 AUTO_RTOLS = (1e-2, 1e-3, 1e-4, 1e-6)
+REF_TRUST = 1e-6           # a reference point is judged if n = 80 and n = 56 agree to this
 AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
 
 
@@ -255,10 +256,11 @@ def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
     """order="auto" at every map point for each rtol: value, method, error, status, and the two
     promises of issue 12 measured against the exact reference `ref` (exact_reference):
     coverage = share of the points where the reference exists (status OK or SLOW_RELAXATION)
-    at which auto is finite; honesty = share of the points where both exist (and the reference's
-    own error is ≤ 1e-9) at which |auto/D_exact − 1| ≤ .error."""
+    at which auto is finite; honesty = share of the points where both exist and the reference
+    is verified (its own error, the change from the check grid, ≤ REF_TRUST) at which
+    |auto/D_exact − 1| ≤ .error + that reference error (the reference's own resolution)."""
     have = np.isin(ref["status"], (td.OK, td.SLOW_RELAXATION)) & np.isfinite(ref["D_exact"])
-    judged = have & (ref["ref_error"] <= 1e-9)
+    judged = have & (ref["ref_error"] <= REF_TRUST)
     out = {}
     for rtol in rtols:
         t0 = time.perf_counter()
@@ -269,7 +271,7 @@ def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
         with np.errstate(invalid="ignore", divide="ignore"):
             act = np.abs(value / ref["D_exact"] - 1)
         both = fin & judged
-        honest = both & (act <= err)
+        honest = both & (act <= err + ref["ref_error"])
         out[rtol] = dict(value=value, method=np.asarray(r.method), error=err, status=np.asarray(r.status),
                          actual=act, wall=wall, fin=fin, have=have, both=both, honest=honest,
                          coverage=(fin & have).sum() / max(have.sum(), 1),
@@ -710,7 +712,7 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
     with np.errstate(invalid="ignore"):
         diff = np.abs(d2 / d10 - 1)
         step = np.abs(d9 / d10 - 1)
-    gam = td.temperature_ratio(alpha, mu, omega, full_output=True)
+    gam = td.temperature_ratio(alpha, mu, omega, full_output=True, check_ordered=False)
     err = np.full(shape, np.nan)
     dmp = np.full(shape, np.nan)
     guard = np.full(shape, np.nan)
@@ -846,7 +848,7 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     if rtol in auto:
         A = auto[rtol]
         with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.log10(np.where(A["both"], np.maximum(A["actual"], 1e-17) / A["error"], np.nan))
+            q = np.log10(np.where(A["both"], np.maximum(A["actual"], 1e-17) / A["error"], np.nan))  # reference error aside
         pm = ax.pcolormesh(X, Y, q, cmap="RdBu_r", vmin=-4, vmax=4, shading="nearest")
         fig.colorbar(pm, ax=ax, label="log10 (actual error / estimated error)")
         bad = A["both"] & ~A["honest"]
@@ -999,7 +1001,8 @@ def cmd_stability(a):
     summarize(resB, "μ", mus, "ω", oms)
     for res in (resA, resB):
         print_auto(res["name"], res["auto"], " (coverage: finite where the exact D exists; honesty: "
-                   "|auto/exact − 1| ≤ .error where both exist and the reference's own error ≤ 1e-9)")
+                   f"|auto/exact − 1| ≤ .error + reference error where both exist and the reference is "
+                   f"verified to {REF_TRUST:g})")
     # plausible-looking but wrong: OK with a big order-2 error, or OK order 10 where the series moves
     for res, ylab in ((resA, "α"), (resB, "ω")):
         ok2 = (res["st2"] == td.OK) & (res["st10"] == td.OK)

@@ -8,8 +8,10 @@ broadcast like ufuncs; scalars in give scalars out.
               tracerdiff/hcs_sonine.py; the same keyword on diffusion, diffusion_ratio, c1, c2, zeta_star)
     diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0,
               sonine_corrections=True, equipartition=False)            D* of (3.26)
-              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), "auto", or
-              "exact" (the tail-resolving solver, tracerdiff/exact.py)
+              order = 1, 2 (closed forms), 3 … N_MAX (the N×N Sonine system), "sonine" (the
+              converged Sonine order), "auto" (the cheapest of D[1], D[2], D[N], exact whose
+              estimated error ≤ rtol; .method, .error), or "exact" (the tail-resolving solver,
+              tracerdiff/exact.py)
     diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", **same)      D/D0[1] or D(α)/D(1)
 
 alpha is α12, mu = m1/m2, omega = σ1/σ2, alpha22 the gas–gas restitution (default alpha),

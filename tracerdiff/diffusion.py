@@ -7,12 +7,12 @@ import numpy as np
 
 from generated import _kernels as kernels
 
-from . import sonine
+from . import hcs_sonine, sonine
 from ._inputs import _inputs, _out, _packing, _positive
 from .hcs import _attach_sonine, _hcs, _hcs_order, _mark_ordered, _result
 from .sonine import N_MAX
-from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
-                     SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
+from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, EXACT_UNRESOLVED, FLOAT_LOSS,
+                     NO_CE_SOLUTION, OK, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
 
 _EPS = np.finfo(float).eps
 
@@ -242,15 +242,26 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
 #               several times the last correction: 5× measured at μ = 10⁻³, α = 1);
 #   reference   HCS_C1 |c1| + HCS_C2 |c2| + HCS_MU_C (μ/μ_c)⁴, μ_c the Maxwellian estimate of the
 #               Santos–Dufty point: the first-Sonine reference state is exact in the elastic limit
-#               and its error grows with the Sonine coefficients and near μ_c.  The constants are an
-#               envelope of |D[N]/D_exact − 1| at converged N over the stability maps of
-#               benchmarks/bench_sonine.py (not a derivation; that benchmark measures how often the
-#               estimate is honest).
-# The exact solver's error is its two-grid estimate; where no model meets rtol the value is NaN
-# with the exact solver's status (EXACT_UNRESOLVED, NO_CE_SOLUTION).
+#               and its error grows with the Sonine coefficients and near μ_c;
+#   gas         |c2 − c2_M| (HCS_GAS_LIGHT + HCS_GAS_HEAVY μ/(1+μ)), c2_M = 2 a2 of the gas HCS at
+#               Sonine order HCS_MAX (the exact solver's gas): the linear c2 of (2.15) misses the
+#               nonlinear a2 and a3 (at α = 0.7, c2 = 0.0026 but 2 a2 = −0.0012), which moves D by
+#               up to 1.2 |Δc2| for heavy impurities and ~0.1 |Δc2| for light ones (the exact solver
+#               on both gases, α = 0.05 … 0.9, ω = 0.1 … 10, μ = 10⁻³ … μ_c/2).
+#               The constants are envelopes of |D[N]/D_exact − 1| at converged N over the stability
+#               maps of benchmarks/bench_sonine.py (not a derivation; that benchmark measures how
+#               often the estimate is honest).
+# The exact solver's error is its two-grid estimate, but at least EXACT_FLOOR: where both grids sit
+# at the float64 floor of the collocation solve their difference is no error estimate (on the
+# stability maps the default grids scatter by 1e-11 … 2e-9 about the n = 80 reference while
+# differing from each other by less).  Where no model meets rtol the value is NaN with the exact
+# solver's status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
 HCS_C1 = 0.25
 HCS_C2 = 0.06
 HCS_MU_C = 0.05
+HCS_GAS_LIGHT = 0.1
+HCS_GAS_HEAVY = 1.3
+EXACT_FLOOR = 1e-8
 AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
 
 
@@ -270,7 +281,10 @@ def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
     ordered = ordered_phase(al, mu_, om, al22, ph).ravel()
     al_, mu_r, om_, al22_, ph_ = (np.ravel(x) for x in (al, mu_, om, al22, ph))
     mu_c = mu_c_estimate(al_, al22_, om_, ph_)
-    hcs_err = HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (mu_r / mu_c) ** 4
+    coef, _, gas_status = hcs_sonine.gas(al22_, hcs_sonine.HCS_MAX)
+    c2_m = np.where(gas_status == OK, 2.0 * coef[:, 1], c2)     # the exact solver's fallback likewise
+    hcs_err = (HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (mu_r / mu_c) ** 4
+               + np.abs(c2 - c2_m) * (HCS_GAS_LIGHT + HCS_GAS_HEAVY * mu_r / (1.0 + mu_r)))
     with np.errstate(invalid="ignore", divide="ignore"):
         cand = [
             (d1, s1, 2 * np.abs(d2 - d1) / np.abs(d2) + hcs_err),
@@ -293,8 +307,10 @@ def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
     i = np.nonzero(todo)[0]
     if i.size:                  # the exact solver, to the requested rtol (its two-grid estimate)
         ex = _exact_result(al_[i], mu_r[i], om_[i], al22_[i], ph_[i], True, {}, rtol=rtol)
-        out_status[i] = ex.status
-        value[i], error[i], tau_v[i] = ex.value, np.where(np.isfinite(ex.value), np.fmax(ex.error, 1e-15), np.nan), ex.tau_v
+        err = np.fmax(ex.error, EXACT_FLOOR)
+        ok = np.isfinite(ex.value) & (err <= rtol)
+        out_status[i] = np.where(ok | ~np.isfinite(ex.value), ex.status, EXACT_UNRESOLVED)
+        value[i], error[i], tau_v[i] = np.where(ok, ex.value, np.nan), np.where(ok, err, np.nan), ex.tau_v
         gamma[i], c1[i], c2[i], zeta[i] = ex.gamma, ex.c1, ex.c2, ex.zeta_star
     rs = lambda x: _out(np.reshape(x, shape), scalar)
     res = Result(rs(value), rs(out_status), rs(gamma), rs(c1), rs(c2), rs(zeta))
