@@ -319,6 +319,9 @@ def test_elastic_reference_at_high_order():
     """diffusion_ratio(reference='elastic') at order N divides by the elastic D[N]: = 1 at α = 1."""
     v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order=5)
     assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
+    # the converged order divides by the elastic D at the order it used: = 1 at α = 1 too
+    v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order="sonine", rtol=1e-6)
+    assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
 
 
 @pytest.mark.parametrize("opts", [dict(phi=0.2), dict(phi=0.4, alpha22=0.6), dict(sonine_corrections=False),
