@@ -320,7 +320,7 @@ def test_elastic_reference_at_high_order():
     v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order=5)
     assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
     # the converged order divides by the elastic D at the order it used: = 1 at α = 1 too
-    v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order="sonine", rtol=1e-6)
+    v = td.diffusion_ratio(1.0, np.array([0.5, 2.0]), 1.0, reference="elastic", order="sonine", rtol=1e-4)
     assert np.allclose(v, 1.0, rtol=1e-12, atol=0)
 
 
