@@ -329,8 +329,9 @@ def test_gamma_agrees_with_mpmath_findroot(cooling):
                      (1 - 1e-6, 1e3, 0.1, 1 - 1e-6, 0.4)])           # α → 1 probes
     al, mu, omega, a22, phi = (np.concatenate([x, near[:, j]]) for j, x in enumerate((al, mu, omega, a22, phi)))
     n = al.size
+    # the root of (c11) itself, also beyond the Santos–Dufty point (where the API says ORDERED_PHASE)
     with np.errstate(all="raise"):
-        r = td.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True)
+        r = td.temperature_ratio(al, mu, omega, alpha22=a22, phi=phi, full_output=True, check_ordered=False)
     assert np.all(r.status == td.OK)
     worst, bad = 0.0, []
     for i in range(n):
@@ -354,7 +355,8 @@ EXTREME = [  # (α12, μ, ω, α22, φ): far corners of the input domain, γ fro
 def test_gamma_agrees_with_mpmath_findroot_at_extreme_points(cooling, point):
     """Beyond the 1e-3..1e3 domain: μ down to 1e-8 and up to 1e5, α down to 1e-6, φ = 0.45."""
     with np.errstate(all="raise"):
-        r = td.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True)
+        r = td.temperature_ratio(point[0], point[1], point[2], alpha22=point[3], phi=point[4], full_output=True,
+                                 check_ordered=False)           # the root of (c11), beyond μ_c too
     roots = cooling(*point, decades=(-20, 14))
     assert len(roots) == 1 and int(r.status) == td.OK, (roots, int(r.status))
     dev = abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1))
@@ -384,7 +386,7 @@ def test_heavy_impurity_cooling_condition_has_a_root(heavy_root):
 def test_heavy_impurity_root_beyond_the_bracket_is_found(heavy_root):
     """Formerly xfail (HEAVY_NO_ROOT): the bracket now reaches μ·4^-60."""
     roots = heavy_root
-    r = td.temperature_ratio(0.3, 1e9, 1.0, full_output=True)
+    r = td.temperature_ratio(0.3, 1e9, 1.0, full_output=True, check_ordered=False)   # (c11)'s root
     assert r.status == td.OK, f"status {int(r.status)} ({r.reasons}) but mpmath root gamma = {float(roots[0]):.6e}"
     assert abs(float(mp.mpf(float(r.gamma)) / roots[0] - 1)) <= 1e-13
 

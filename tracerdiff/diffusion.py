@@ -265,15 +265,12 @@ EXACT_FLOOR = 1e-8
 AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
 
 
-def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
-    """order="auto" (full output): a `Result` with `.method` (per element "D[1]", "D[2]", "D[N]"
-    or "exact"), `.error` (estimated relative error), `.order` (Sonine order; 0 for exact),
-    `.tau_v` (exact solver only) and the HCS quantities of the model used."""
-    from .exact import _result as _exact_result
+def _sonine_models(al, mu_, om, al22, ph, rtol, float_rtol):
+    """The Sonine candidates of order="auto" on the first-Sonine HCS: [(D, status, estimated
+    error)] for D[1], D[2], D[N], the converged order of D[N], the ORDERED_PHASE mask and the
+    HCS (γ, c1, c2, ζ*) they used; flat arrays."""
     from .exact import mu_c_estimate, ordered_phase
-    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph, True, False)
-    n = theta.size
     d1, s1 = _dstar(1, gamma, theta, c1, c2, zeta, status, pack, True)
     d2, s2 = _dstar(2, gamma, theta, c1, c2, zeta, status, pack, True)
     d3, s3, *_ = _dstar_galerkin(3, theta, c1, c2, zeta, status, pack, rtol, float_rtol)
@@ -291,6 +288,19 @@ def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
             (d2, np.where(s3 == OK, s2, s3), 3 * np.abs(d3 - d2) / np.abs(d3) + hcs_err),
             (dn, sn, 10 * np.where(np.isfinite(corr), corr, np.inf) + hcs_err),
         ]
+    return cand, used, ordered, (gamma, c1, c2, zeta)
+
+
+def _auto(alpha, mu, omega, alpha22, phi, rtol, float_rtol):
+    """order="auto" (full output): a `Result` with `.method` (per element "D[1]", "D[2]", "D[N]"
+    or "exact"), `.error` (estimated relative error), `.order` (Sonine order; 0 for exact),
+    `.tau_v` (exact solver only) and the HCS quantities of the model used."""
+    from .exact import _result as _exact_result
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape = al.shape
+    cand, used, ordered, (gamma, c1, c2, zeta) = _sonine_models(al, mu_, om, al22, ph, rtol, float_rtol)
+    al_, mu_r, om_, al22_, ph_ = (np.ravel(x) for x in (al, mu_, om, al22, ph))
+    n = al_.size
     value = np.full(n, np.nan)
     error = np.full(n, np.nan)
     tau_v = np.full(n, np.nan)
