@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import tracerdiff as td
 from tracerdiff import exact as E
 from tracerdiff import hcs_sonine
 from tracerdiff.exact_gas import GRID, gas_exact
@@ -95,6 +96,30 @@ def test_against_dsmc(alpha):
     assert n >= 4
     *a, z, code = gas_exact(alpha)
     assert code == OK
+    # the public API gives the same gas
+    assert td.c2(alpha, hcs_order="exact") == 2 * a[0] and td.zeta_star(alpha, hcs_order="exact") == z
     for value, key in ((a[0], "a2_gas"), (a[1], "a3_gas"), (z, "zeta_star")):
         mean, err = ref[key]
         assert abs(value - mean) < 3 * err, (key, value, mean, err)
+
+
+def _normal_points():
+    out = []
+    for f in sorted(glob.glob(str(DATA / "*.json"))):
+        d = json.loads(Path(f).read_text())
+        if d.get("kind", "normal") == "normal" and "b2_imp" in d:
+            out.append(d)
+    return out
+
+
+def test_impurity_sonine_moments_against_dsmc():
+    # b2, b3 of the tail-resolved Φ1 (temperature_ratio(..., hcs_order="exact")) at every normal
+    # validation point: 28 comparisons, so 3.5σ (a 3σ excursion is expected once in ~14 sets)
+    pts = _normal_points()
+    assert len(pts) >= 12
+    for d in pts:
+        r = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], hcs_order="exact", full_output=True)
+        assert r.status == OK
+        assert r.c1 == pytest.approx(2 * r.impurity_sonine[2], rel=1e-12)
+        for k, key in ((2, "b2_imp"), (3, "b3_imp")):
+            assert abs(r.impurity_sonine[k] - d[key]) < 3.5 * d[key + "_err"], (d["name"], key)

@@ -41,7 +41,7 @@ from .status import HCS_NOT_CONVERGED, OK
 GRID = dict(n=56, m=32, q=24)     # the coefficients converged to 1e-7 under refinement (n = 80, 110)
 TOL = 1e-7                        # on every a_k and on γ − 1: above the float noise of ⟨x⁵⟩ (~1e-8)
 MAXITER = 30
-K = 5                             # a2 … a5: the kernel's background (exact.GAS_K)
+K = _H.HCS_MAX                    # a2 … a5: the Sonine HCS's order and the kernel's background (exact.GAS_K)
 # S_k(x) = Σ_p s_kp x^p and ⟨S_k²⟩_M = Σ_p s_kp ⟨x^p S_k⟩_M, from the emitted Sonine tables
 _S = [np.array(_H.SPEED_SONINE[k]) for k in range(K + 1)]
 _NORM = [float(sum(c * _H.MOMENT[p][k] for p, c in enumerate(_S[k]))) for k in range(K + 1)]
@@ -102,3 +102,27 @@ def gas_exact(alpha22):
         if F is None:
             return fail(code)
     return fail(HCS_NOT_CONVERGED)
+
+
+def reference_state(alpha, mu, omega, alpha22, phi, grid=None):
+    """The tail-resolved HCS reference state at flat arrays of points: dict of γ, status, ζ*,
+    gas a_k and impurity b_k (k = 0 … K, a_0 = b_0 = 1, a_1 = b_1 = 0; b_k the Sonine moments
+    of the exact Φ1 in its own temperature, `sonine_moments`; c1 = 2 b2 of (c5), c2 = 2 a2).
+    The hook of temperature_ratio / c1 (hcs_order="exact"); NaN rows where a solve fails."""
+    from .exact import DEFAULT_GRID, _hcs_point
+    from generated import _kernels as kernels
+    g = dict(DEFAULT_GRID, **(grid or {}))
+    n = np.size(alpha)
+    out = dict(gamma=np.full(n, np.nan), status=np.zeros(n, dtype=np.int8), zeta=np.full(n, np.nan),
+               a=np.full((n, K + 1), np.nan), b=np.full((n, K + 1), np.nan))
+    for i, args in enumerate(zip(*(np.ravel(x).astype(float) for x in (alpha, mu, omega, alpha22, phi)))):
+        *a, z, gcode = gas_exact(args[3])
+        h = _hcs_point(*args, None, None, g["n"], g["m"], g["q"], g["scale"], g["cut"])
+        out["status"][i] = h.status
+        if gcode == OK:
+            out["a"][i] = (1.0, 0.0, *a)
+            out["zeta"][i] = float(kernels.chi22(args[4])) * z
+        if h.status == OK:
+            out["gamma"][i] = h.gamma
+            out["b"][i] = (1.0, 0.0, *sonine_moments(h)[1])
+    return out

@@ -217,8 +217,9 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_correct
     truncated expansion itself, e.g. the raw Sonine systems of the tests and benchmarks).  full_output: a Result with .gas_sonine (a_k) and
     .impurity_sonine (b_k), index k = 0 … HCS_MAX (a_0 = 1, a_1 = 0), and .hcs_order.
     hcs_order="exact": γ from the tail-resolving solver (tracerdiff/exact.py, no Sonine
-    truncation of the impurity; gas a2 = c2/2 of (2.15)); NaN with EXACT_UNRESOLVED where its
-    speed grid does not resolve Φ1.
+    truncation) on the tail-resolved gas (tracerdiff/exact_gas.py), valid on both sides of μ_c;
+    the full output carries c1, c2, ζ* and the Sonine moments a_k, b_k of those distributions;
+    NaN with EXACT_UNRESOLVED where the speed grid does not resolve Φ1.
     """
     if isinstance(hcs_order, str) and hcs_order == "exact":
         return _temperature_ratio_exact(alpha, mu, omega, alpha22, phi, sonine_corrections, full_output)
@@ -276,15 +277,23 @@ def _attach_sonine(res, shape, scalar, pack, c1, c2, ordered=None):
 
 
 def _temperature_ratio_exact(alpha, mu, omega, alpha22, phi, sonine, full_output):
+    """hcs_order="exact": γ, c1 = 2 b2, c2 = 2 a2, ζ* and every a_k, b_k (k ≤ 5) of the
+    tail-resolved reference state (tracerdiff/exact_gas.py `reference_state`)."""
     if not sonine:
         raise ValueError("hcs_order: sonine_corrections=False sets c1 = c2 = 0 (Gaussian HCS); "
                          "the exact solver has no such mode")
-    from .exact import temperature_ratio_exact
-    gam, st = temperature_ratio_exact(alpha, mu, omega, alpha22=alpha22, phi=phi, full_output=True)
+    from .exact_gas import reference_state
+    from .hcs_sonine import HCS_MAX
+    al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
+    shape = al.shape
+    st = reference_state(al, mu_, om, al22, ph)
+    gam = st["gamma"]
     if not full_output:
-        return gam
-    nan = np.full(np.shape(gam), np.nan)[()]
-    res = Result(gam, st, gam, nan, nan, nan)
+        return _out(gam.reshape(shape), scalar)
+    a, b = st["a"], st["b"]                  # k = 0 … HCS_MAX (exact_gas.K is HCS_MAX)
+    res = _result(shape, scalar, gam, st["status"], gam, 2.0 * b[:, 2], 2.0 * a[:, 2], st["zeta"])
+    res.gas_sonine = a.reshape(tuple(shape) + (HCS_MAX + 1,))
+    res.impurity_sonine = b.reshape(tuple(shape) + (HCS_MAX + 1,))
     res.method = "exact"
     return res
 
@@ -300,20 +309,39 @@ def _gas_order(alpha22, hcs_order):
     return (2.0 * coef[:, 1]).reshape(a.shape), zd.reshape(a.shape)
 
 
+def _gas_exact(alpha22):
+    """(c2 = 2 a2, ζ* dilute) of the tail-resolved gas HCS (exact_gas.gas_exact), per element."""
+    from .exact_gas import gas_exact
+    a = np.asarray(alpha22, dtype=float)
+    sol = [gas_exact(float(x)) for x in a.ravel()]
+    return (np.array([2.0 * s[0] for s in sol]).reshape(a.shape),
+            np.array([s[-2] for s in sol]).reshape(a.shape))
+
+
 def c2(alpha22, *, hcs_order=1):
-    """c2(α22) of (2.15) (hcs_order=1), or 2 a2 of the Sonine order-M gas HCS (hcs_order=M)."""
-    hcs_order = _hcs_order(hcs_order, True)
+    """c2(α22) of (2.15) (hcs_order=1), 2 a2 of the Sonine order-M gas HCS (hcs_order=M), or
+    of the tail-resolved gas (hcs_order="exact", tracerdiff/exact_gas.py)."""
     a = _restitution("alpha22", alpha22)
+    if isinstance(hcs_order, str) and hcs_order == "exact":
+        return _gas_exact(a)[0][()]
+    hcs_order = _hcs_order(hcs_order, True)
     if hcs_order == 1:
         return kernels.c2_hcs(a)[()]
     return _gas_order(a, hcs_order)[0][()]
 
 
 def zeta_star(alpha22, *, phi=0.0, sonine_corrections=True, hcs_order=1):
-    """ζ* = ζ/ν0 of (3.21), times χ22 of (5.1) for phi > 0; hcs_order=M: with the order-M gas."""
-    hcs_order = _hcs_order(hcs_order, sonine_corrections)
+    """ζ* = ζ/ν0 of (3.21), times χ22 of (5.1) for phi > 0; hcs_order=M: with the order-M gas;
+    "exact": of the tail-resolved gas."""
     a = _restitution("alpha22", alpha22)
     ph = _packing(phi)
+    if isinstance(hcs_order, str) and hcs_order == "exact":
+        if not sonine_corrections:
+            raise ValueError("hcs_order: sonine_corrections=False sets c2 = 0 (Gaussian HCS); "
+                             "the exact solver has no such mode")
+        a, ph = np.broadcast_arrays(a, ph)
+        return (kernels.chi22(ph) * _gas_exact(a)[1])[()]
+    hcs_order = _hcs_order(hcs_order, sonine_corrections)
     if hcs_order == 1:
         c2_, z = _gas(np.asarray(a, dtype=float), ph, sonine_corrections)
         return z[()]
