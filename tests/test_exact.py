@@ -256,3 +256,24 @@ def test_temperature_ratio_hcs_order_exact_against_dsmc():
     assert np.allclose(td.temperature_ratio(1.0, [0.5, 2.0], 1.0, hcs_order="exact"), 1.0, rtol=1e-6, atol=0)
     with pytest.raises(ValueError, match="hcs_order"):
         td.temperature_ratio(0.9, 1.0, 1.0, hcs_order="exakt")
+
+
+def test_gain_contraction_is_barycentric_interpolation():
+    """`_contract` (G = v·P without forming P) against the explicit barycentric matrix of
+    `_interp_matrix` and against exact interpolation of a polynomial of degree < n, with
+    target points on nodes (that node's value) among them."""
+    n = 12
+    x, _, lam = E._gl(n, 0.9)
+    rng = np.random.default_rng(3)
+    xp = rng.uniform(0.0, 0.9, (n, 7))
+    xp[2, 3], xp[5, 0] = x[4], x[11]                     # on nodes
+    v = rng.normal(size=(n, 2, 7))
+    ok = np.ones(xp.shape, dtype=bool)
+    ok[7, 6] = False                                     # a dropped point contributes nothing
+    G0, G1 = E._contract(v, xp, x, lam, ok)
+    P = E._interp_matrix(xp, x, lam) * ok[..., None]
+    assert np.allclose(G0, np.einsum("im,imj->ij", v[:, 0], P), rtol=1e-13, atol=1e-13)
+    assert np.allclose(G1, np.einsum("im,imj->ij", v[:, 1], P), rtol=1e-13, atol=1e-13)
+    poly = lambda t: 1 - 3 * t + 2 * t**5 - t**(n - 1)
+    exact = np.einsum("im,im->i", v[:, 0] * ok, poly(xp))
+    assert np.allclose(G0 @ poly(x), exact, rtol=1e-11, atol=1e-11)

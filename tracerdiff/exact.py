@@ -52,6 +52,7 @@ DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
 REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
+_CHUNK = 8192              # integrand values per block in _gain_matrices (temporaries of 64 kB)
 
 
 @lru_cache(maxsize=None)
@@ -168,19 +169,51 @@ def _gain_matrices(grid, a, a2, a3, m, q):
     u_lo = np.where(live, np.maximum(u_lo, 1e-14 * u_hi), 1.0)
     u_hi = np.where(live, u_hi, 2.0)
     u_c = np.clip(np.sqrt(np.abs(A) / b), u_lo, u_hi)
-    k0 = np.zeros(u_lo.shape)
-    k1 = np.zeros(u_lo.shape)
+    # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
+    # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
+    # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
+    segs, los, spans = [], [], []
     for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
-        span = np.where(live & (hi > lo), np.log(hi / lo), 0.0)
-        uu = lo[..., None] * np.exp(span[..., None] * tq)                           # (n, 2m, q)
-        g0, g1 = fg.gain_integrands(uu, ci[..., None], cp[..., None], a, a2, a3)
-        k0 += (g0 * uu * wq).sum(-1) * span
-        k1 += (g1 * uu * wq).sum(-1) * span
-    P = _interp_matrix(xp, x, lam)                                                   # (n, 2m, n)
-    P = np.where(ok[..., None], P, 0.0)
-    G0 = np.einsum("im,imj->ij", k0 * wcp, P)
-    G1 = np.einsum("im,imj->ij", k1 * wcp, P)
-    return G0, G1
+        use = np.flatnonzero(live & (hi > lo))
+        segs.append(use)
+        los.append(lo.ravel()[use])
+        spans.append(np.log(hi.ravel()[use] / los[-1]))
+    seg, lo, span = np.concatenate(segs), np.concatenate(los), np.concatenate(spans)
+    c_seg = np.broadcast_to(ci, cp.shape).ravel()[seg]
+    cp_seg = cp.ravel()[seg]
+    s0 = np.empty(seg.size)
+    s1 = np.empty(seg.size)
+    step = max(1, _CHUNK // q)
+    for b0 in range(0, seg.size, step):
+        sl = slice(b0, b0 + step)
+        uu = lo[sl, None] * np.exp(span[sl, None] * tq)                               # (block, q)
+        g0, g1 = fg.gain_integrands(uu, c_seg[sl, None], cp_seg[sl, None], a, a2, a3)
+        s0[sl] = ((g0 * uu) @ wq) * span[sl]
+        s1[sl] = ((g1 * uu) @ wq) * span[sl]
+    size = cp.size
+    k0 = np.bincount(seg, s0, size).reshape(cp.shape)
+    k1 = np.bincount(seg, s1, size).reshape(cp.shape)
+    return _contract(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
+
+
+def _contract(v, xp, x, lam, ok):
+    """G[:, l, j] = Σ_m v[:, l, m] P[:, m, j], P the barycentric interpolation from the nodes x
+    to xp (`_interp_matrix`), without forming P: P[i, m, j] = (λ_j/(xp_im − x_j))/S_im, so
+    G[i, l, j] = λ_j Σ_m (v_ilm/S_im)/(xp_im − x_j); a point on a node takes that node's value."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        R = xp[..., None] - x                                                       # (n, 2m, n)
+        np.reciprocal(R, out=R)
+        S = R @ lam
+    v = np.where(ok[:, None, :], v, 0.0)
+    hit = ~np.isfinite(S)
+    w = v / S[:, None, :]
+    if hit.any():
+        R[hit] = 0.0
+        w[np.broadcast_to(hit[:, None, :], w.shape)] = 0.0
+    G = (w @ R) * lam
+    for i, m in zip(*np.nonzero(hit)):
+        G[i, :, int(np.argmax(xp[i, m] == x))] += v[i, :, m]
+    return G[:, 0], G[:, 1]
 
 
 def _loss(c, a2, a3):
