@@ -67,9 +67,9 @@ def _lu_solve(LU, r):
     """Solve with `_lu` factors; r[i, n] (overwritten)."""
     m = LU.shape[0]
     for i in range(1, m):
-        r[i] -= np.sum(LU[i, :i] * r[:i], axis=0)
+        r[i] -= np.einsum("jn,jn->n", LU[i, :i], r[:i])
     for i in range(m - 1, -1, -1):
-        r[i] = (r[i] - np.sum(LU[i, i + 1:] * r[i + 1:], axis=0)) / LU[i, i]
+        r[i] = (r[i] - np.einsum("jn,jn->n", LU[i, i + 1:], r[i + 1:])) / LU[i, i]
     return r
 
 
@@ -77,9 +77,9 @@ def _lu_solve_transposed(LU, r):
     """Solve Aᵀ y = r with the `_lu` factors of A (A = L U: Uᵀ z = r, then Lᵀ y = z)."""
     m = LU.shape[0]
     for i in range(m):
-        r[i] = (r[i] - np.sum(LU[:i, i] * r[:i], axis=0)) / LU[i, i]
+        r[i] = (r[i] - np.einsum("jn,jn->n", LU[:i, i], r[:i])) / LU[i, i]
     for i in range(m - 2, -1, -1):
-        r[i] -= np.sum(LU[i + 1:, i] * r[i + 1:], axis=0)
+        r[i] -= np.einsum("jn,jn->n", LU[i + 1:, i], r[i + 1:])
     return r
 
 
@@ -105,9 +105,10 @@ def gas(alpha22, order):
         c[0] = 1.0
 
         def residual(c):
-            Tc = np.sum(T * c[None, None], axis=2)           # Σ_j T_pij c_j
-            Q = np.sum(Tc * c[None], axis=1)
-            dQ = np.sum(S * c[None, None], axis=2)           # ∂Q_p/∂c_i
+            # einsum: no [p, i, j, n] temporary (ten times faster than sum over a product)
+            Tc = np.einsum("pijn,jn->pin", T, c)            # Σ_j T_pij c_j
+            Q = np.einsum("pin,in->pn", Tc, c)
+            dQ = np.einsum("pijn,jn->pin", S, c)            # ∂Q_p/∂c_i
             z = -2.0 / 3.0 * Q[0]
             dz = -2.0 / 3.0 * dQ[0]
             m = mom @ c                                      # ⟨x^p⟩, p = 1 … K
@@ -186,25 +187,37 @@ def _evaluate(P, order, tau, om):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
     impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
     _, dA, dB, A0, B0 = _contraction(order)
+    # In place: a fresh [p, i, n] temporary per operation would cost more than its arithmetic.
     val = P[-1].copy()
     der = np.zeros_like(val)
     for k in range(P.shape[0] - 2, -1, -1):
-        der = der * tau + val
-        val = val * tau + P[k]
+        der *= tau
+        der += val
+        val *= tau
+        val += P[k]
     # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × τ^{dA} (1−τ)^{dB}.
     tp = tau[None, :] ** np.arange(dA.max() + 1)[:, None]
     op = om[None, :] ** np.arange(dB.max() + 1)[:, None]
     base = _I_PREF * np.sqrt(tau) * tau**A0 * om**B0
-    pref = (tp[dA] * op[dB]).reshape(order, order, -1) * base
+    pref = (tp[dA] * op[dB]).reshape(order, order, -1)
+    pref *= base
     Ah = (A0 + dA + 0.5).reshape(order, order, 1)
     Bh = (B0 + dB).reshape(order, order, 1)
     # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ).
-    dval = pref * (om * om) * (der + val * (Ah / tau - Bh / om))
-    return pref * val, dval
+    dval = Ah / tau
+    dval -= Bh / om
+    dval *= val
+    dval += der
+    val *= pref
+    pref *= om * om
+    pref *= dval
+    return val, pref
 
 
 def _cooling(W, dW, target, mom, pw):
-    """b(θ) from the p = 2 … M rows, ζ1 − target and its θ-derivative (adjoint); [.., n]."""
+    """b(θ) from the p = 2 … M rows, ζ1 − target and its θ-derivative (adjoint); [.., n].
+    Also the LU factors and r' − A' b, from which `_db` gives db/dθ (needed only where the
+    iteration stops)."""
     Amat = pw[:, None, None] * target * mom[2:, 1:, None] + W[1:, 1:]
     rhs = -(pw[:, None] * target * mom[2:, 0, None] + W[1:, 0])
     LU = _lu(Amat)
@@ -212,19 +225,24 @@ def _cooling(W, dW, target, mom, pw):
     w1 = W[0, 1:]
     y = _lu_solve_transposed(LU, w1.copy())
     # dζ1/dθ = −(2/3)[W'_10 + W'_1·b + w1·b'],  A b' = r' − A' b,  w1·b' = y·(r' − A' b).
-    dr = -dW[1:, 0] - np.sum(dW[1:, 1:] * b[None], axis=1)
-    zeta1 = -2.0 / 3.0 * (W[0, 0] + np.sum(w1 * b, axis=0))
-    dzeta1 = -2.0 / 3.0 * (dW[0, 0] + np.sum(dW[0, 1:] * b, axis=0) + np.sum(y * dr, axis=0))
-    db = _lu_solve(LU, dr.copy())            # db/dθ: moves b with the last Newton step
-    return b, zeta1 - target, dzeta1, db
+    dr = -dW[1:, 0] - np.einsum("pin,in->pn", dW[1:, 1:], b)
+    zeta1 = -2.0 / 3.0 * (W[0, 0] + np.einsum("in,in->n", w1, b))
+    dzeta1 = -2.0 / 3.0 * (dW[0, 0] + np.einsum("in,in->n", dW[0, 1:], b) + np.einsum("in,in->n", y, dr))
+    return b, zeta1 - target, dzeta1, LU, dr
+
+
+def _db(LU, dr, sel):
+    """db/dθ = A⁻¹(r' − A' b) on the columns sel: moves b with the last Newton step."""
+    return _lu_solve(LU[..., sel], dr[:, sel])
 
 
 def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
     """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the first-Sonine
     root, or the Gaussian one where that has none).  Returns (theta, coefficients (n, M) with
-    b_0 = 1 in column 0, status).  A first pass of 8 steps per block converges nearly every
-    point (quadratic convergence from the first-Sonine root); the rest run to maxiter together,
-    so that a few slow points do not keep every block iterating."""
+    b_0 = 1 in column 0, status).  A first pass of 4 steps per block converges nearly every
+    point (quadratic convergence from the first-Sonine root), a second of 4 most of the rest;
+    what is left runs to maxiter together, so that a few slow points do not keep every block
+    iterating (each step of a block costs about a hundred NumPy calls whatever its size)."""
     n, M = theta0.size, order
     theta = np.full(n, np.nan)
     coef = np.full((n, M), np.nan)
@@ -232,7 +250,7 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
     th = theta0.astype(float).copy()
     last = np.full(n, np.nan)                # previous relative step (NaN: none yet)
     todo = np.arange(n)
-    for steps in (8, maxiter - 8):
+    for steps in (4, 4, maxiter - 8):
         left = []
         for s in range(0, todo.size, _BLOCK):
             idx = todo[s:s + _BLOCK]
@@ -256,18 +274,17 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
     live = np.arange(idx.size)               # the columns of P (compacted as points converge)
     with np.errstate(all="ignore"):
         for _ in range(steps):
-            act = np.nonzero(~done)[0]
-            if not act.size:
+            run = ~done[live]                    # converged columns ride along until compaction:
+            if not run.any():                    # gathering P for the active ones costs more
                 break
-            if act.size < live.size // 2:        # compact P: copying it costs about one evaluation
-                keep = np.searchsorted(live, act)
-                P, live = P[..., keep], act
-            cols = np.searchsorted(live, act)
-            Pa = P if cols.size == live.size else P[..., cols]
-            k = idx[act]
+            if run.sum() < live.size // 2:       # compact P: copying it costs about one evaluation
+                P, live = P[..., run], live[run]
+                run = np.ones(live.size, dtype=bool)
+            k = idx[live]
             t = th[k]
-            W, dW = _evaluate(Pa, M, t / (1.0 + t), 1.0 / (1.0 + t))
-            b, f, df, db = _cooling(W, dW, tg[act], mom, pw)
+            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t))
+            b, f, df, LU, dr = _cooling(W, dW, tg[live], mom, pw)
+            act, k, t, b, f, df = live[run], k[run], t[run], b[:, run], f[run], df[run]
             new = t - f / df
             # Safeguard: at most a factor 2 per step (θ > 0).
             new = np.clip(new, 0.5 * t, 2.0 * t)
@@ -281,12 +298,14 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
             bad = ~np.isfinite(new)
             th[k] = np.where(f == 0, t, new)
             # The b's at the final θ: b + (db/dθ) Δθ (Δθ ≤ 1e-6 θ here, so the error is O(Δθ²)).
-            b = b + db * (th[k] - t)
-            fin = conv & ~bad & np.all(np.isfinite(b), axis=0)
-            theta[k[fin]] = th[k[fin]]
-            status[k[fin]] = OK
-            coef[k[fin], 0] = 1.0
-            coef[k[fin], 1:] = b[:, fin].T
+            stop = np.nonzero(conv & ~bad)[0]
+            k_stop = k[stop]
+            b = b[:, stop] + _db(LU, dr, np.nonzero(run)[0][stop]) * (th[k_stop] - t[stop])
+            fin = np.all(np.isfinite(b), axis=0)
+            theta[k_stop[fin]] = th[k_stop[fin]]
+            status[k_stop[fin]] = OK
+            coef[k_stop[fin], 0] = 1.0
+            coef[k_stop[fin], 1:] = b[:, fin].T
             status[k[bad]] = HCS_NO_SOLUTION
             done[act[conv | bad]] = True
     return idx[~done]
