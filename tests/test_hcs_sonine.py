@@ -360,3 +360,16 @@ def test_heavy_impurity_beyond_santos_dufty_is_flagged():
         r = td.temperature_ratio([0.7, 0.9], [15.0, 40.0], 1.0, hcs_order=M, full_output=True)
         assert np.all(r.status == td.HCS_NOT_A_DISTRIBUTION) and np.all(np.isnan(r.value))
     assert td.temperature_ratio(0.7, 10.0, 1.0, hcs_order=4, full_output=True).status == td.OK
+
+
+@pytest.mark.parametrize("K", range(2, HS.HCS_MAX + 1))
+def test_gas_table_start_finds_the_elastic_start_root(K):
+    """Newton from the interpolated table (`_gas_table`) lands on the root of the iteration
+    from the elastic point (the physical branch), on a dense α22 grid over [0, 1]."""
+    al = np.linspace(0.0, 1.0, 2001)
+    coef, zeta, status = HS.gas(al, K)
+    ref, zref, sref = HS._gas_newton(al, K, None)
+    inner = al < 1.0                     # α22 = 1 is set exactly (no cooling) by gas()
+    assert np.array_equal(status[inner], sref[inner]) and np.all(status == td.OK)
+    assert np.abs(coef[inner] - ref.T[inner]).max() < 1e-13
+    assert np.abs(zeta[inner] / zref[inner] - 1).max() < 1e-13

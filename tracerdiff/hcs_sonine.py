@@ -26,7 +26,7 @@ HCS_MAX = _H.HCS_MAX
 _EPS = np.finfo(float).eps
 _G_PREF = 4.0 * np.sqrt(2.0 * np.pi)
 _I_PREF = 4.0 * np.sqrt(np.pi)
-_BLOCK = 2048         # points per block: the [p, i, n] work arrays stay in cache
+_BLOCK = 8192         # points per block: fewer NumPy calls per point; the [p, i, n] work arrays of 1 MB
 
 
 def _index(order):
@@ -86,10 +86,66 @@ def _lu_solve_transposed(LU, r):
 def gas(alpha22, order):
     """Gas HCS to order K = `order`: (coefficients (n, K) with a_0 = 1 in column 0 and a_2 …
     a_K after it, ζ* of the dilute gas (χ22 not applied), status).  Solved once per distinct
-    α22 (the gas does not know the impurity)."""
+    α22 (the gas does not know the impurity).  Newton from the interpolated solution of
+    `_gas_table` (two steps instead of five from the elastic point: the same root, the table
+    holds the roots of the elastic-start iteration); a point that does not converge from there
+    is solved again from the elastic point."""
     al_all = np.ravel(np.asarray(alpha22, dtype=float))
     al, inverse = np.unique(al_all, return_inverse=True)
-    n, K = al.size, order
+    coef, zeta, status = _gas_newton(al, order, _gas_start(al, order))
+    retry = np.nonzero(status != OK)[0]
+    if retry.size:
+        coef[:, retry], zeta[retry], status[retry] = _gas_newton(al[retry], order, None)
+    # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
+    # coefficients of 1e-17 instead of the exact zeros.
+    el = al == 1.0
+    coef[:, el], zeta[el], status[el] = 0.0, 0.0, OK
+    coef[0, el] = 1.0
+    return coef.T[inverse], zeta[inverse], status[inverse]
+
+
+_GAS_NODES = 64       # Chebyshev nodes of `_gas_table` on α22 ∈ [0, 1]
+_GAS_TABLES = {}
+
+
+def _gas_table(order):
+    """(nodes, barycentric weights, a_2 … a_K at the nodes) of the gas HCS on α22 ∈ [0, 1],
+    Chebyshev points of the second kind, solved from the elastic point; None where a node
+    has no solution (then every point starts from the elastic point)."""
+    if order not in _GAS_TABLES:
+        j = np.arange(_GAS_NODES + 1)
+        x = 0.5 - 0.5 * np.cos(np.pi * j / _GAS_NODES)
+        w = (-1.0) ** j
+        w[0] *= 0.5
+        w[-1] *= 0.5
+        coef, _, status = _gas_newton(x, order, None)
+        coef[1:, -1], status[-1] = 0.0, OK          # α22 = 1: the Maxwellian (no cooling, z = 0)
+        _GAS_TABLES[order] = (x, w, coef[1:]) if np.all(status == OK) else None
+    return _GAS_TABLES[order]
+
+
+def _gas_start(al, order):
+    """Starting a_2 … a_K (K−1, n) by barycentric interpolation in `_gas_table`, or None."""
+    table = _gas_table(order)
+    if table is None or al.size == 0 or al[0] < 0.0 or al[-1] > 1.0:
+        return None
+    x, w, c = table
+    start = np.empty((order - 1, al.size))
+    for s in range(0, al.size, _BLOCK):
+        sl = slice(s, s + _BLOCK)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            r = w / (al[sl, None] - x)
+            r /= r.sum(1, keepdims=True)
+        on = ~np.isfinite(r).all(1)                   # on a node: that node's value
+        r[on] = al[sl][on, None] == x
+        start[:, sl] = c @ r.T
+    return start
+
+
+def _gas_newton(al, K, start):
+    """Newton on the moment equations p = 2 … K, from `start` (a_2 … a_K) or from the elastic
+    point; (coefficients (K, n), ζ*, status)."""
+    n = al.size
     coef = np.full((K, n), np.nan)
     zeta = np.full(n, np.nan)
     status = np.full(n, HCS_NOT_CONVERGED, dtype=np.int8)
@@ -103,6 +159,8 @@ def gas(alpha22, order):
         S = T + np.swapaxes(T, 1, 2)
         c = np.zeros((K, a.size))
         c[0] = 1.0
+        if start is not None:
+            c[1:] = start[:, sl]
 
         def residual(c):
             # einsum: no [p, i, j, n] temporary (ten times faster than sum over a product)
@@ -118,7 +176,8 @@ def gas(alpha22, order):
 
         ok = np.zeros(a.size, dtype=bool)
         with np.errstate(all="ignore"):
-            # First step from the elastic point: the linearized solution (van Noije–Ernst for K = 2).
+            # From the elastic point, the first step is the linearized solution (van
+            # Noije–Ernst for K = 2).
             for it in range(30):
                 R, J, z = residual(c)
                 step = _lu_solve(_lu(J), R)
@@ -133,12 +192,7 @@ def gas(alpha22, order):
         coef[:, sl] = np.where(fine, c, np.nan)
         zeta[sl] = np.where(fine, z, np.nan)
         status[sl] = np.where(fine, OK, HCS_NOT_CONVERGED)
-    # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
-    # coefficients of 1e-17 instead of the exact zeros.
-    el = al == 1.0
-    coef[:, el], zeta[el], status[el] = 0.0, 0.0, OK
-    coef[0, el] = 1.0
-    return coef.T[inverse], zeta[inverse], status[inverse]
+    return coef, zeta, status
 
 
 # --- the impurity tables: T_p[i, j] = 4√π τ^{A+1/2} (1−τ)^B Σ_{l,k} c τ^k a^l ------------------
