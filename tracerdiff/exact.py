@@ -55,18 +55,23 @@ REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1
 _CHUNK = 8192              # integrand values per block in _gain_matrices (temporaries of 64 kB)
 
 
-@lru_cache(maxsize=None)
 def _gl(n, top=1.0):
-    """Gauss–Legendre nodes and weights on (0, 1), and the barycentric weights of the nodes
-    ((−1)^j √((1 − t_j²) w_j) for Gauss–Legendre points t_j of (−1, 1))."""
+    """Gauss–Legendre nodes and weights on (0, top), and the barycentric weights of the nodes
+    ((−1)^j √((1 − t_j²) w_j) for Gauss–Legendre points t_j of (−1, 1)).  Cached on (0, 1)
+    only: top (the end of the mapped speed range) differs between points in its last bits."""
+    x, w, lam = _gl_unit(n)
+    return x * top, w * top, lam
+
+
+@lru_cache(maxsize=64)
+def _gl_unit(n):
     t, w = np.polynomial.legendre.leggauss(n)
     lam = (-1.0) ** np.arange(n) * np.sqrt((1 - t * t) * w)
-    x = 0.5 * (t + 1) * top
-    return x, 0.5 * w * top, lam
+    return 0.5 * (t + 1), 0.5 * w, lam
 
 
 def _gl01(n):
-    return _gl(n)
+    return _gl_unit(n)
 
 
 def _interp_matrix(xs, x, lam):
@@ -84,7 +89,7 @@ def _diff_matrix(n, top=1.0):
     return _diff_unit(n) / top
 
 
-@lru_cache(maxsize=None)
+@lru_cache(maxsize=64)
 def _diff_unit(n):
     x, _, lam = _gl01(n)
     d = x[:, None] - x
