@@ -26,12 +26,12 @@ GRIDS = [dict(n=24, m=16, q=8), dict(n=32, m=20, q=10), dict(n=40, m=24, q=None)
          dict(n=56, m=32, q=24), dict(n=80, m=48, q=32)]
 
 
-def per_point(args, grid, repeat=3):
+def per_point(args, grid, repeat=3, clock=time.perf_counter):
     best = np.inf
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         r = E._diffusion_point(*args, args[0], 0.0, None, None, dict(grid, refine=0))
-        best = min(best, time.perf_counter() - t)
+        best = min(best, clock() - t)
     return r, best
 
 
@@ -72,12 +72,14 @@ def default_grid_table(points):
 
 def cost_table():
     print("\nCost per point (gamma, D and tau_v together) against grid size, alpha=0.9 mu=1 omega=1 "
-          "and alpha=0.7 mu=8 omega=1:")
+          "and alpha=0.7 mu=8 omega=1, best of 3, wall | CPU time (the CPU time is the cost on one core "
+          "with OMP_NUM_THREADS=1, and the steadier figure on a shared machine):")
     for g in GRIDS:
         cells = []
         for p in ((0.9, 1.0, 1.0), (0.7, 8.0, 1.0)):
             _, t = per_point(p, g)
-            cells.append(f"{t * 1e3:7.1f} ms")
+            _, c = per_point(p, g, clock=time.process_time)
+            cells.append(f"{t * 1e3:7.1f} | {c * 1e3:5.1f} ms")
         q = g["q"] if g["q"] is not None else "12|24"
         print(f"  n={g['n']:>2} m={g['m']:>2} q={q!s:>5}: " + "  ".join(cells))
 
