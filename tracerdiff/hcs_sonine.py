@@ -225,7 +225,12 @@ def _contraction(order):
         C = C[..., :deg]
         mat = np.ascontiguousarray(C.transpose(3, 0, 1, 2).reshape(deg * len(rows), -1))
         A, B = _IMP_A[rows], _IMP_B[rows]
-        _CONTRACT[order] = (mat, A - A.min(), B - B.min(), A.min(), B.min())
+        # τ degree of each row p (2p + 3 here), and per power k the first row p of degree ≥ k:
+        # the rows above it are still zero at that Horner step (a quarter of the work).
+        dp = [max(np.nonzero(np.any(C.reshape(order, order, -1, deg)[p] != 0, axis=(0, 1)))[0],
+                  default=0) for p in range(order)]
+        first = [min([p for p in range(order) if dp[p] >= k], default=order) for k in range(deg)]
+        _CONTRACT[order] = (mat, A - A.min(), B - B.min(), A.min(), B.min(), first)
     return _CONTRACT[order]
 
 
@@ -240,15 +245,17 @@ def _impurity_polys(a, gas_coef, order):
 def _evaluate(P, order, tau, om):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
     impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
-    _, dA, dB, A0, B0 = _contraction(order)
+    _, dA, dB, A0, B0, first = _contraction(order)
     # In place: a fresh [p, i, n] temporary per operation would cost more than its arithmetic.
+    # Rows p < first[k] have val = der = 0 until step k (their degree is lower): skipped.
     val = P[-1].copy()
     der = np.zeros_like(val)
     for k in range(P.shape[0] - 2, -1, -1):
-        der *= tau
-        der += val
-        val *= tau
-        val += P[k]
+        f = first[k]
+        der[f:] *= tau
+        der[f:] += val[f:]
+        val[f:] *= tau
+        val[f:] += P[k, f:]
     # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × τ^{dA} (1−τ)^{dB}.
     tp = tau[None, :] ** np.arange(dA.max() + 1)[:, None]
     op = om[None, :] ** np.arange(dB.max() + 1)[:, None]
