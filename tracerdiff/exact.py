@@ -374,7 +374,7 @@ def _hcs_grid(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, scale, cut):
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
     """The impurity HCS of (2.16) solved without Sonine truncation: `ExactHCS` (γ, Φ1, status).
 
-    gas = (a2, a3): the gas Sonine coefficients of f2 = f_M[1 + a2 S2 + a3 S3] as seen by the
+    gas = (a2[, …, a5]): the gas Sonine coefficients of f2 = f_M[1 + Σ a_k S_k] as seen by the
     kernel (default: those of the tail-resolved gas HCS, exact_gas.py); zeta: ζ* (default: that
     gas's, or (3.21) in the c2 of (2.15) when gas is given; times χ22 (5.1)).
     grid: n (speed nodes), m (c' nodes per side), q (u nodes), scale (map length over √(γ/μ)).
