@@ -292,13 +292,19 @@ def _sonine_gas(alpha22):
 def _gas_defaults(alpha22, phi, gas, zeta):
     """((a2, a3, a4, a5), ζ*) of the background.  gas=None: the tail-resolved gas HCS
     (exact_gas.gas_exact; the Sonine gas `_sonine_gas` where that has no solution);
+    gas="sonine": the order-5 Sonine gas (no gas solve: 0.2–1 s per new α22 saved);
     gas=(a2[, a3[, a4[, a5]]]): as given (the rest 0), with ζ* of (3.21) in the first-Sonine
     c2 of (2.15) unless zeta is given."""
-    if gas is None:
-        from .exact_gas import gas_exact
-        *coef, z, code = gas_exact(float(alpha22))
+    if gas is None or (isinstance(gas, str) and gas == "sonine"):
+        code = None
+        if gas is None:
+            from .exact_gas import gas_exact
+            *coef, z, code = gas_exact(float(alpha22))
         if code != OK:
             *coef, z = _sonine_gas(float(alpha22))
+    elif isinstance(gas, str):
+        raise ValueError(f"gas must be None (the tail-resolved gas), 'sonine' (the order-5 Sonine gas) "
+                         f"or a tuple (a2[, …, a5]), got {gas!r}")
     else:
         if not 1 <= len(gas) <= GAS_K - 1:
             raise ValueError(f"gas: 1 … {GAS_K - 1} Sonine coefficients (a2, …, a{GAS_K}), got {len(gas)}")
@@ -529,10 +535,12 @@ CHECK_GRID = dict(DEFAULT_GRID)
 def _is_ordered(alpha, mu, omega, alpha22, phi):
     g = CHECK_GRID
     with np.errstate(under="ignore"):        # the exponential tail underflows harmlessly
-        h = _hcs_point(alpha, mu, omega, alpha22, phi, None, None, g["n"], g["m"], g["q"], g["scale"],
+        # the order-5 Sonine gas: this decides the sign of Φ1''(0), which the gas's tail hardly
+        # moves, and a tail-resolved gas solve per new α22 would cost more than the check
+        h = _hcs_point(alpha, mu, omega, alpha22, phi, "sonine", None, g["n"], g["m"], g["q"], g["scale"],
                        g["cut"], refine=0)
         if h.status != OK:
-            h = _hcs_point(alpha, mu, omega, alpha22, phi, None, None, g["n"], g["m"], g["q"], g["scale"],
+            h = _hcs_point(alpha, mu, omega, alpha22, phi, "sonine", None, g["n"], g["m"], g["q"], g["scale"],
                            g["cut"])
     return h.status == OK and h.curvature0() > 0
 
