@@ -8,7 +8,7 @@ c the velocity over v0 = √(2T/m2); the paper's cumulants are c2 = 2 a2 (2.14) 
 * gas (p = 2 … K):  p ζ*(a) ⟨x^p⟩(a) + Σ_ij a_i a_j G_p[i, j] = 0,  ζ* = −(2/3) Σ_ij a_i a_j G_1[i, j]:
   cubic in the a's, nothing linearized; Newton from the linearized solution (the branch
   that continues from the elastic point a = 0, checked against a continuation in α in the
-  tests);
+  tests), in practice from an interpolated table of those roots in α22 (`_gas_table`);
 * impurity (p = 2 … M): p T ⟨x^p⟩(b) + Σ_ij b_i a_j T_p[i, j](θ) = 0, T = ζ*/(χ12 (σ12/σ2)²):
   linear in the b's at fixed θ; the cooling condition ζ1(θ) = −(2/3) Σ b_i a_j T_1[i, j] = T
   (c11) fixes θ = μ/γ, by Newton from the first-Sonine root (derivative from the adjoint).
@@ -87,8 +87,8 @@ def gas(alpha22, order):
     """Gas HCS to order K = `order`: (coefficients (n, K) with a_0 = 1 in column 0 and a_2 …
     a_K after it, ζ* of the dilute gas (χ22 not applied), status).  Solved once per distinct
     α22 (the gas does not know the impurity).  Newton from the interpolated solution of
-    `_gas_table` (two steps instead of five from the elastic point: the same root, the table
-    holds the roots of the elastic-start iteration); a point that does not converge from there
+    `_gas_table` (one step and a check instead of about five from the elastic point: the same
+    root, the table holds the roots of the elastic-start iteration to ~1e-14); a point that does not converge from there
     is solved again from the elastic point."""
     al_all = np.ravel(np.asarray(alpha22, dtype=float))
     al, inverse = np.unique(al_all, return_inverse=True)
