@@ -286,3 +286,28 @@ def test_gain_contraction_is_barycentric_interpolation():
     poly = lambda t: 1 - 3 * t + 2 * t**5 - t**(n - 1)
     exact = np.einsum("im,im->i", v[:, 0] * ok, poly(xp))
     assert np.allclose(G0 @ poly(x), exact, rtol=1e-11, atol=1e-11)
+
+
+def test_across_the_transition_against_long_dsmc_runs():
+    """Both sides of the Santos–Dufty point (α = 0.7, μ = 10, 15; α = 0.9, μ = 20, 30, 40): γ/μ
+    and the impurity's kurtosis excess (3 b2 = 3 c1/2) of the exact Φ1 against the long DSMC runs
+    of docs/data/validation (2 replicas each: their errors are rough, hence 4σ plus 0.1 % /
+    0.005).  D* only where the MSD slope has stopped rising (the others still grow at 1500 τ)
+    and the DSMC estimators agree: at α = 0.7, μ = 10 the long run's slope, 6.13 ± 0.03, is 5 %
+    below its own short run's (6.47 ± 0.03, lag 362 τ), so that DSMC D* is not a reference
+    (the exact value, 6.61, is above both; reported, not tested)."""
+    import glob
+    import json
+    from pathlib import Path
+    files = sorted(glob.glob(str(Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
+                                 / "transition_long_*.json")))
+    assert len(files) >= 5
+    for f in files:
+        d = json.loads(Path(f).read_text())
+        r = td.diffusion(d["alpha"], d["mu"], d["omega"], order="exact", full_output=True)
+        assert r.status in (td.OK, td.SLOW_RELAXATION), d["name"]
+        g = r.gamma / d["mu"]
+        assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
+        assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]
+        if not d["msd_slope_still_rising"] and d["alpha"] == 0.9:
+            assert abs(r.value / d["msd_slope_longest_lag"] - 1) < 4 * d["msd_slope_longest_lag_err"] / r.value + 5e-3

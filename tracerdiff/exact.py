@@ -51,7 +51,7 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
-REFINE = 2                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid
+REFINE = 3                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 _CHUNK = 8192              # integrand values per block in _gain_matrices (temporaries of 64 kB)
 
 
