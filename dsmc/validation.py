@@ -103,11 +103,12 @@ NORMAL = [
     _normal("light_mu0.125_om0.5_a0.9", 0.9, 0.125, 0.5, 1001),
     _normal("light_mu0.125_om0.5_a0.7", 0.7, 0.125, 0.5, 1002),
     # extra replicas where 8 left a target missed (a2 ± 3.0e-4 here, D* ± 0.13-0.16 % for the
-    # heavy points): n ≈ 8 (s.e./target)²
+    # heavy points): n ≈ n0 (s.e./target)², then ≈ 20 % more because an s.e. from ~10-20
+    # replicas is itself uncertain by 1/√(2(n−1)) ≈ 20 % (issue 13 top-up of 16 Dec)
     _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003, extra_replicas=10),
     _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
-    _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006, extra_replicas=6),
+    _normal("light_mu0.25_om2_a0.7", 0.7, 0.25, 2.0, 1006, extra_replicas=10),
     # 12 replicas: with 8, s.e. of D* (slope) 0.11 % and of a2 2.1e-4, just above the targets;
     # replica k is the same whatever the count, so the first 8 are kept (same τ per replica)
     _normal("equal_mu1_om1_a0.9", 0.9, 1.0, 1.0, 1007, replicas=12,
@@ -115,10 +116,10 @@ NORMAL = [
     _normal("equal_mu1_om1_a0.7", 0.7, 1.0, 1.0, 1008),
     _normal("equal_mu1_om1_a0.5", 0.5, 1.0, 1.0, 1009),
     _normal("heavy_mu4_om1_a0.9", 0.9, 4.0, 1.0, 1010, dt=0.2, extra_replicas=8),
-    _normal("heavy_mu8_om2_a0.8", 0.8, 8.0, 2.0, 1011, dt=0.2, extra_replicas=12),
-    _normal("heavy_mu8_om2_a0.5", 0.5, 8.0, 2.0, 1012, dt=0.2, extra_replicas=7),
-    _normal("heavy_mu4_om0.5_a0.7", 0.7, 4.0, 0.5, 1013, dt=0.2, extra_replicas=11),
-    _normal("heavy_mu15_om1_a0.9", 0.9, 15.0, 1.0, 1014, dt=0.2),
+    _normal("heavy_mu8_om2_a0.8", 0.8, 8.0, 2.0, 1011, dt=0.2, extra_replicas=16),
+    _normal("heavy_mu8_om2_a0.5", 0.5, 8.0, 2.0, 1012, dt=0.2, extra_replicas=10),
+    _normal("heavy_mu4_om0.5_a0.7", 0.7, 4.0, 0.5, 1013, dt=0.2, extra_replicas=15),
+    _normal("heavy_mu15_om1_a0.9", 0.9, 15.0, 1.0, 1014, dt=0.2, extra_replicas=4),
 ]
 
 #: Across the Santos–Dufty transition: small systems (the quantities are single-particle
