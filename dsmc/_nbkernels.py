@@ -52,42 +52,51 @@ def uniform(state):
     z = z ^ (z >> S31)
     return float(z >> S11) * TO_UNIT
 
-LOOK = 8                    # candidates decoded ahead (a power of 2)
+#: candidates decoded per block by the vectorised `_fill` (their uniforms, partners and
+#: thresholds), then executed one at a time; a power of 2, small enough to stay in L1
+BLOCK = 512
+#: how many candidates ahead the rows of c (and the impurity's el row) are prefetched
+LOOK = 16
+
 
 @numba.njit(inline="always")
-def decode(base, p_imp, inv_p, inv_q, N1, N2):
-    """Partners (a, b) of the candidate at `base`, exactly as engine.HCSSimulation._batch."""
-    x = uniform(base + GAM * np.uint64(2))
-    r1 = uniform(base + GAM * np.uint64(3))
-    if x < p_imp:
-        a = int((x * inv_p) * N1)
-        if a > N1 - 1:
-            a = N1 - 1
-        a += N2
-        b = int(r1 * N2)
-        if b > N2 - 1:
-            b = N2 - 1
-    else:
-        a = int(((x - p_imp) * inv_q) * N2)
-        if a > N2 - 1:
-            a = N2 - 1
-        b = int(r1 * (N2 - 1))
-        if b > N2 - 1:
-            b = N2 - 1
-        if b >= a:
-            b += 1
-    return a, b
+def _fill(base0, n, p_imp, inv_p, inv_q, N1, N2, G12, G22, W, A, B, TH):
+    """Candidates 0 … n−1 counted from the key state `base0`: W = 1 − u0 (the clock's factor),
+    partners (A, B) and acceptance thresholds TH = u3·G, decoded exactly as
+    engine.HCSSimulation._batch does.  No branches and no state: LLVM vectorises it (the
+    splitmix64 multiplies in SIMD lanes), which is most of the per-candidate work."""
+    step = GAM * np.uint64(6)
+    n1f = float(N1)
+    n2f = float(N2)
+    n2m = float(N2 - 1)
+    for j in range(n):
+        base = base0 + np.uint64(j) * step
+        W[j] = 1.0 - uniform(base + GAM)
+        x = uniform(base + GAM * np.uint64(2))
+        r1 = uniform(base + GAM * np.uint64(3))
+        r2 = uniform(base + GAM * np.uint64(4))
+        imp = x < p_imp
+        # one uniform: event type, then rescaled, the first partner (impurity row N2 + i or a
+        # gas row); b a gas partner ≠ a — the same float operations as the NumPy rounds
+        ua = (x * inv_p) if imp else ((x - p_imp) * inv_q)
+        a = min(int(ua * (n1f if imp else n2f)), (N1 - 1) if imp else (N2 - 1))
+        b = min(int(r1 * (n2f if imp else n2m)), N2 - 1)
+        A[j] = a + N2 if imp else a
+        B[j] = b if (imp or b < a) else b + 1
+        TH[j] = r2 * (G12 if imp else G22)
 
 
 @numba.njit(cache=True, boundscheck=False)
-def sweep(key, T, R, c, ell, tlast, cnt, N2, N1, p_imp,
+def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
           G12, G22, f22, q22, f12, v0fac, E):
+    """One sweep of length T: c (N, 4) = velocity, |c| per particle; el (N1, 4) = impurity
+    position ℓ and the time of its last velocity change; cnt += (gas–gas, impurity–gas,
+    majorant violations, candidates).  Returns (Δτ, E at the end)."""
     inv_R = 1.0 / R
     inv_p = 1.0 / p_imp
     inv_q = 1.0 / (1.0 - p_imp)
     two_pi = 2.0 * math.pi
     step = GAM * np.uint64(6)
-    base = np.uint64(key)       # + (k+1)·GAM: slot k of the current candidate
     dtau = 0.0
     tprev = 0.0                 # time of the last gas–gas collision (v0 changes there)
     # The clock: S_j = Σ_{i≤j} −ln(1 − u_i,0) = S_fold − ln P_j with P_j the running product
@@ -99,102 +108,109 @@ def sweep(key, T, R, c, ell, tlast, cnt, N2, N1, p_imp,
     RT = R * T
     P_end = math.exp(-RT)
     ncand = 0
-    # Software pipeline: the partners of candidate j + LOOK are decoded (and their rows
-    # prefetched) while candidate j is processed, so the random reads of several
-    # candidates are in flight together instead of one cache miss after another.
-    ring_a = np.empty(LOOK, dtype=np.int64)
-    ring_b = np.empty(LOOK, dtype=np.int64)
-    ahead = np.uint64(key)
-    for k in range(LOOK):
-        ring_a[k], ring_b[k] = decode(ahead, p_imp, inv_p, inv_q, N1, N2)
-        ahead += step
-    slot = 0
-    while True:
-        P *= 1.0 - uniform(base + GAM)
-        if P < P_end:
-            break
-        if P < 1e-280:
-            S_fold -= math.log(P)
-            P = 1.0
-            P_end = math.exp(S_fold - RT)
-        ncand += 1
-        a = ring_a[slot]
-        b = ring_b[slot]
-        na, nb = decode(ahead, p_imp, inv_p, inv_q, N1, N2)
-        ring_a[slot] = na
-        ring_b[slot] = nb
-        prefetch(c, na)
-        prefetch(c, nb)
-        ahead += step
-        slot = (slot + 1) & (LOOK - 1)
-        r2 = uniform(base + GAM * np.uint64(4))
-        cb = base
-        base += step
-        imp = a >= N2
-        G = G12 if imp else G22
-        thr = r2 * G
-        if not thr < c[a, 3] + c[b, 3]:
-            continue
-        g0 = c[a, 0] - c[b, 0]
-        g1 = c[a, 1] - c[b, 1]
-        g2 = c[a, 2] - c[b, 2]
-        gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
-        if gn > G:
-            cnt[2] += 1
-        if not thr < gn:
-            continue
-        z = 2.0 * uniform(cb + GAM * np.uint64(5)) - 1.0
-        ph = two_pi * uniform(cb + GAM * np.uint64(6))
-        tj = (S_fold - math.log(P)) * inv_R
-        rr = math.sqrt(max(0.0, 1.0 - z * z))
-        p0 = 0.5 * (g0 - gn * (rr * math.cos(ph)))
-        p1 = 0.5 * (g1 - gn * (rr * math.sin(ph)))
-        p2 = 0.5 * (g2 - gn * z)
-        if imp:
-            i = a - N2
-            dt = tj - tlast[i]
-            ell[i, 0] += c[a, 0] * dt
-            ell[i, 1] += c[a, 1] * dt
-            ell[i, 2] += c[a, 2] * dt
-            tlast[i] = tj
-            c[a, 0] -= f12 * p0
-            c[a, 1] -= f12 * p1
-            c[a, 2] -= f12 * p2
-            c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
-            cnt[1] += 1
-        else:
-            d0 = f22 * p0
-            d1 = f22 * p1
-            d2 = f22 * p2
-            c[a, 0] -= d0
-            c[a, 1] -= d1
-            c[a, 2] -= d2
-            c[b, 0] += d0
-            c[b, 1] += d1
-            c[b, 2] += d2
-            c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
-            c[b, 3] = math.sqrt(c[b, 0] * c[b, 0] + c[b, 1] * c[b, 1] + c[b, 2] * c[b, 2])
-            # τ = ∫ v0 dt, v0 constant between energy-losing collisions
-            dtau += math.sqrt(v0fac * E) * (tj - tprev)
-            tprev = tj
-            E -= q22 * (p0 * p0 + p1 * p1 + p2 * p2)
-            cnt[0] += 1
+    W = np.empty(BLOCK)
+    A = np.empty(BLOCK, dtype=np.int64)
+    B = np.empty(BLOCK, dtype=np.int64)
+    TH = np.empty(BLOCK)
+    base0 = np.uint64(key)      # + (j+1)·6·GAM … : candidate j of the block, slot 0 …
+    running = True
+    while running:
+        _fill(base0, BLOCK, p_imp, inv_p, inv_q, N1, N2, G12, G22, W, A, B, TH)
+        for j in range(LOOK):
+            prefetch(c, A[j])
+            prefetch(c, B[j])
+        for j in range(BLOCK):
+            P *= W[j]
+            if P < P_end:
+                running = False
+                break
+            if P < 1e-280:
+                S_fold -= math.log(P)
+                P = 1.0
+                P_end = math.exp(S_fold - RT)
+            ncand += 1
+            # the random rows several candidates ahead are fetched while this one is
+            # processed, so their cache misses overlap; an impurity's el row too, which only
+            # an accepted event reads (row 0, always cached, stands in for a gas candidate:
+            # no branch)
+            if j + LOOK < BLOCK:
+                an = A[j + LOOK]
+                prefetch(c, an)
+                prefetch(c, B[j + LOOK])
+                prefetch(el, an - N2 if an >= N2 else 0)
+            a = A[j]
+            b = B[j]
+            thr = TH[j]
+            # cheap exact pre-rejection: g ≤ |c_a| + |c_b|
+            if not thr < c[a, 3] + c[b, 3]:
+                continue
+            imp = a >= N2
+            G = G12 if imp else G22
+            g0 = c[a, 0] - c[b, 0]
+            g1 = c[a, 1] - c[b, 1]
+            g2 = c[a, 2] - c[b, 2]
+            gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
+            if gn > G:
+                cnt[2] += 1
+            if not thr < gn:
+                continue
+            cb = base0 + np.uint64(j) * step
+            z = 2.0 * uniform(cb + GAM * np.uint64(5)) - 1.0
+            ph = two_pi * uniform(cb + GAM * np.uint64(6))
+            tj = (S_fold - math.log(P)) * inv_R
+            rr = math.sqrt(max(0.0, 1.0 - z * z))
+            p0 = 0.5 * (g0 - gn * (rr * math.cos(ph)))
+            p1 = 0.5 * (g1 - gn * (rr * math.sin(ph)))
+            p2 = 0.5 * (g2 - gn * z)
+            if imp:
+                i = a - N2
+                dt = tj - el[i, 3]
+                el[i, 0] += c[a, 0] * dt
+                el[i, 1] += c[a, 1] * dt
+                el[i, 2] += c[a, 2] * dt
+                el[i, 3] = tj
+                c[a, 0] -= f12 * p0
+                c[a, 1] -= f12 * p1
+                c[a, 2] -= f12 * p2
+                c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
+                cnt[1] += 1
+            else:
+                d0 = f22 * p0
+                d1 = f22 * p1
+                d2 = f22 * p2
+                c[a, 0] -= d0
+                c[a, 1] -= d1
+                c[a, 2] -= d2
+                c[b, 0] += d0
+                c[b, 1] += d1
+                c[b, 2] += d2
+                c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
+                c[b, 3] = math.sqrt(c[b, 0] * c[b, 0] + c[b, 1] * c[b, 1] + c[b, 2] * c[b, 2])
+                # τ = ∫ v0 dt, v0 constant between energy-losing collisions
+                dtau += math.sqrt(v0fac * E) * (tj - tprev)
+                tprev = tj
+                E -= q22 * (p0 * p0 + p1 * p1 + p2 * p2)
+                cnt[0] += 1
+        base0 += np.uint64(BLOCK) * step
     dtau += math.sqrt(v0fac * E) * (T - tprev)
     cnt[3] += ncand
     return dtau, E
 
 
-
 @numba.njit(cache=True, boundscheck=False)
-def end_sweep(c, ell, tlast, T, N2, s2, mom):
+def end_sweep(c, el, T, N2, s2, mom):
+    """Flush the impurity positions to T, remove the gas drift, rescale to v0 = 1; s2 = |c|²,
+    mom = the gas and impurity moments of engine._moments.  Returns the gas Σ|c|² before the
+    rescaling.  Sums run over the particles in index order (gas, then impurities) in scalar
+    accumulators, so they equal those of the earlier single-loop form bit for bit."""
     N = c.shape[0]
     for i in range(N2, N):
         k = i - N2
-        dt = T - tlast[k]
-        ell[k, 0] += c[i, 0] * dt
-        ell[k, 1] += c[i, 1] * dt
-        ell[k, 2] += c[i, 2] * dt
-        tlast[k] = 0.0
+        dt = T - el[k, 3]
+        el[k, 0] += c[i, 0] * dt
+        el[k, 1] += c[i, 1] * dt
+        el[k, 2] += c[i, 2] * dt
+        el[k, 3] = 0.0
     u0 = 0.0
     u1 = 0.0
     u2 = 0.0
@@ -210,14 +226,11 @@ def end_sweep(c, ell, tlast, T, N2, s2, mom):
         c[i, 0] -= u0
         c[i, 1] -= u1
         c[i, 2] -= u2
-        q = c[i, 0] * c[i, 0] + c[i, 1] * c[i, 1] + c[i, 2] * c[i, 2]
-        s2[i] = q
-        if i < N2:
-            E1 += q
+        s2[i] = c[i, 0] * c[i, 0] + c[i, 1] * c[i, 1] + c[i, 2] * c[i, 2]
+    for i in range(N2):
+        E1 += s2[i]
     lam2 = 1.5 * N2 / E1
     lam = math.sqrt(lam2)
-    for k in range(8):
-        mom[k] = 0.0
     for i in range(N):
         c[i, 0] *= lam
         c[i, 1] *= lam
@@ -225,16 +238,22 @@ def end_sweep(c, ell, tlast, T, N2, s2, mom):
         q = s2[i] * lam2
         s2[i] = q
         c[i, 3] = math.sqrt(q)
-        o = 0 if i < N2 else 4
-        q2 = q * q
-        mom[o] += q
-        mom[o + 1] += q2
-        mom[o + 2] += q2 * q
-        if q > mom[o + 3]:
-            mom[o + 3] = q
-    for o, n in ((0, N2), (4, N - N2)):
-        mom[o] /= n
-        mom[o + 1] /= n
-        mom[o + 2] /= n
+    for o, lo, hi in ((0, 0, N2), (4, N2, N)):
+        m1 = 0.0
+        m2 = 0.0
+        m3 = 0.0
+        mx = 0.0
+        for i in range(lo, hi):
+            q = s2[i]
+            q2 = q * q
+            m1 += q
+            m2 += q2
+            m3 += q2 * q
+            if q > mx:
+                mx = q
+        n = hi - lo
+        mom[o] = m1 / n
+        mom[o + 1] = m2 / n
+        mom[o + 2] = m3 / n
+        mom[o + 3] = mx
     return E1
-

@@ -168,8 +168,12 @@ class HCSSimulation:
         lam2 = 1.5 * N2 / s2[:N2].sum()
         c *= math.sqrt(lam2)
         self._s2 = s2 * lam2                            # |c|² cache, valid at sweep starts
-        self.ell = np.zeros((N1, 3))
-        self.tlast = np.zeros(N1)
+        # impurity position ℓ and the time of its last velocity change side by side, one
+        # 32-byte row (a single cache line) per impurity: an accepted impurity collision reads
+        # and writes both, at a random row
+        self._el4 = np.zeros((N1, 4))
+        self.ell = self._el4[:, :3]
+        self.tlast = self._el4[:, 3]
         self.spd = self._c4[:, 3]                        # |c|, kept current at every collision
         self.spd[:] = np.sqrt(self._s2)
         self._mom = _moments(self._s2, N2)               # for observe(), refreshed every sweep
@@ -224,7 +228,7 @@ class HCSSimulation:
         if self.engine == "numba":
             cnt = self._counts
             cnt[:] = 0
-            dtau, E = self._nb_sweep(np.uint64(key), T, R, self._c4, self.ell, self.tlast, cnt,
+            dtau, E = self._nb_sweep(np.uint64(key), T, R, self._c4, self._el4, cnt,
                                      N2, N1, p_imp, self.G12, self.G22, self.f22, self.q22,
                                      self.f12, self.v0fac, E)
             self.n_gg += int(cnt[0])
@@ -256,7 +260,7 @@ class HCSSimulation:
         # bulk flow that swallows the fixed energy after ~35/ζ* units of τ (seen at α = 0.9,
         # τ ≈ 230: γ → μ, a2_imp → −0.4).  A Galilean shift of every velocity removes it.
         if self.engine == "numba":
-            E1 = self._nb_end(self._c4, self.ell, self.tlast, T, N2, self._s2, self._mom)
+            E1 = self._nb_end(self._c4, self._el4, T, N2, self._s2, self._mom)
         else:
             self.ell += self.c[N2:] * (T - self.tlast)[:, None]
             self.tlast[:] = 0.0
