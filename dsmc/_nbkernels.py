@@ -108,6 +108,10 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
     RT = R * T
     P_end = math.exp(-RT)
     ncand = 0
+    ngg = 0
+    nig = 0
+    nviol = 0
+    v0 = math.sqrt(v0fac * E)   # gas thermal speed at the current energy
     W = np.empty(BLOCK)
     A = np.empty(BLOCK, dtype=np.int64)
     B = np.empty(BLOCK, dtype=np.int64)
@@ -151,7 +155,7 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
             g2 = c[a, 2] - c[b, 2]
             gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
             if gn > G:
-                cnt[2] += 1
+                nviol += 1
             if not thr < gn:
                 continue
             cb = base0 + np.uint64(j) * step
@@ -173,7 +177,7 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
                 c[a, 1] -= f12 * p1
                 c[a, 2] -= f12 * p2
                 c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
-                cnt[1] += 1
+                nig += 1
             else:
                 d0 = f22 * p0
                 d1 = f22 * p1
@@ -187,12 +191,16 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
                 c[a, 3] = math.sqrt(c[a, 0] * c[a, 0] + c[a, 1] * c[a, 1] + c[a, 2] * c[a, 2])
                 c[b, 3] = math.sqrt(c[b, 0] * c[b, 0] + c[b, 1] * c[b, 1] + c[b, 2] * c[b, 2])
                 # τ = ∫ v0 dt, v0 constant between energy-losing collisions
-                dtau += math.sqrt(v0fac * E) * (tj - tprev)
+                dtau += v0 * (tj - tprev)
                 tprev = tj
                 E -= q22 * (p0 * p0 + p1 * p1 + p2 * p2)
-                cnt[0] += 1
+                v0 = math.sqrt(v0fac * E)
+                ngg += 1
         base0 += np.uint64(BLOCK) * step
-    dtau += math.sqrt(v0fac * E) * (T - tprev)
+    dtau += v0 * (T - tprev)
+    cnt[0] += ngg
+    cnt[1] += nig
+    cnt[2] += nviol
     cnt[3] += ncand
     return dtau, E
 
@@ -201,8 +209,8 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
 def end_sweep(c, el, T, N2, s2, mom):
     """Flush the impurity positions to T, remove the gas drift, rescale to v0 = 1; s2 = |c|²,
     mom = the gas and impurity moments of engine._moments.  Returns the gas Σ|c|² before the
-    rescaling.  Sums run over the particles in index order (gas, then impurities) in scalar
-    accumulators, so they equal those of the earlier single-loop form bit for bit."""
+    rescaling.  Three passes over c (drift; shift and |c|²; rescale and moments); every sum
+    runs over the particles in index order in a scalar accumulator, as the NumPy path's."""
     N = c.shape[0]
     for i in range(N2, N):
         k = i - N2
@@ -223,34 +231,35 @@ def end_sweep(c, el, T, N2, s2, mom):
     u2 /= N2
     E1 = 0.0
     for i in range(N):
-        c[i, 0] -= u0
-        c[i, 1] -= u1
-        c[i, 2] -= u2
-        s2[i] = c[i, 0] * c[i, 0] + c[i, 1] * c[i, 1] + c[i, 2] * c[i, 2]
-    for i in range(N2):
-        E1 += s2[i]
+        x0 = c[i, 0] - u0
+        x1 = c[i, 1] - u1
+        x2 = c[i, 2] - u2
+        c[i, 0] = x0
+        c[i, 1] = x1
+        c[i, 2] = x2
+        q = x0 * x0 + x1 * x1 + x2 * x2
+        s2[i] = q
+        if i < N2:
+            E1 += q
     lam2 = 1.5 * N2 / E1
     lam = math.sqrt(lam2)
-    for i in range(N):
-        c[i, 0] *= lam
-        c[i, 1] *= lam
-        c[i, 2] *= lam
-        q = s2[i] * lam2
-        s2[i] = q
-        c[i, 3] = math.sqrt(q)
     for o, lo, hi in ((0, 0, N2), (4, N2, N)):
         m1 = 0.0
         m2 = 0.0
         m3 = 0.0
         mx = 0.0
         for i in range(lo, hi):
-            q = s2[i]
+            c[i, 0] *= lam
+            c[i, 1] *= lam
+            c[i, 2] *= lam
+            q = s2[i] * lam2
+            s2[i] = q
+            c[i, 3] = math.sqrt(q)
             q2 = q * q
             m1 += q
             m2 += q2
             m3 += q2 * q
-            if q > mx:
-                mx = q
+            mx = max(mx, q)
         n = hi - lo
         mom[o] = m1 / n
         mom[o + 1] = m2 / n
