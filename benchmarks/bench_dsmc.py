@@ -3,6 +3,8 @@
     python benchmarks/bench_dsmc.py speed      compiled (numba) vs NumPy collisions/s/core side by
                                                side, compile time, profile, time to 0.5 % on D/D0[1]
     python benchmarks/bench_dsmc.py speed --quick   only the rates and the compile time
+    python benchmarks/bench_dsmc.py speed --quick --against DIR   and the compiled engine of an
+                                               older checkout (DIR/dsmc) before/after, side by side
     python benchmarks/bench_dsmc.py a2         gas a2(α) against c2/2 of (2.15)
     python benchmarks/bench_dsmc.py dt         Δτ halving: results at dt = 0.2, 0.1, 0.05
     python benchmarks/bench_dsmc.py relax      impurity relaxation times, heavy and light
@@ -82,6 +84,45 @@ def compile_time():
     return out
 
 
+# a fresh process that imports dsmc from argv[1] and runs `engine_rate` (its source, below)
+_RATE_MAIN = """
+import sys, time
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+from dsmc import estimates
+from dsmc.engine import HCSSimulation
+{src}
+print(engine_rate(int(sys.argv[2]), int(sys.argv[3]), "numba", min_coll=float(sys.argv[4]))[1])
+"""
+
+
+def against(old_root, sizes, repeats=5, min_coll=3e6):
+    """Compiled-engine rate of an older checkout (old_root: a directory holding its dsmc/) and
+    of this one, side by side: fresh processes alternating old/new, CPU-time rates, medians.
+    `engine_rate` itself, run in a subprocess so that two versions of dsmc can be compared in
+    one call; the ratio is the figure (both see the same load)."""
+    import inspect
+    import subprocess
+    code = _RATE_MAIN.format(src=inspect.getsource(engine_rate))
+    rows = []
+    print(f"numba before/after: {old_root} (old) vs {ROOT} (new), {repeats} alternating runs each")
+    for n2, n1 in sizes:
+        res = {"old": [], "new": []}
+        for _ in range(repeats):
+            for k, root in (("old", old_root), ("new", ROOT)):
+                p = subprocess.run([sys.executable, "-c", code, str(root), str(n2), str(n1), str(min_coll)],
+                                   capture_output=True, text=True, cwd=root, check=True)
+                res[k].append(float(p.stdout.split()[-1]))
+        mo, mn = float(np.median(res["old"])), float(np.median(res["new"]))
+        pr = np.array(res["new"]) / np.array(res["old"])
+        print(f"{n2:7d} {n1:7d}  old {mo:10.3g}  new {mn:10.3g} /s/core (cpu)  ratio {mn / mo:.2f} "
+              f"(paired: {' '.join(f'{x:.2f}' for x in pr)})")
+        rows += [["numba_before_collisions_per_s_core", f"{mo:.4g}", f"N2={n2} N1={n1} median of {repeats} ({old_root})"],
+                 ["numba_after_collisions_per_s_core", f"{mn:.4g}", f"N2={n2} N1={n1} median of {repeats}"],
+                 ["numba_after_over_before", f"{mn / mo:.3g}", f"N2={n2} N1={n1} ratio of medians"]]
+    return rows
+
+
 def cmd_speed(a):
     rows = []
     from dsmc import _numba
@@ -107,6 +148,8 @@ def cmd_speed(a):
             rows.append([f"{eng}_collisions_per_s_wall", f"{w:.4g}", f"N2={n2} N1={n1}"])
         if have_numba:
             rows.append(["numba_over_numpy", f"{res['numba'] / res['numpy']:.3g}", f"N2={n2} N1={n1}"])
+    if have_numba and a.against:
+        rows += against(Path(a.against).resolve(), ((100_000, 50_000), (20_000, 20_000), (5_000, 2_000)))
     if a.quick:
         _write("dsmc_speed.csv", ["metric", "value", "note"], rows)
         return
@@ -235,6 +278,9 @@ def main(argv=None):
                    choices=["speed", "a2", "dt", "relax", "fig3", "elastic"])
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--quick", action="store_true", help="speed: only the engine rates and compile time")
+    p.add_argument("--against", default=None,
+                   help="speed: also time the compiled engine of an older checkout (a directory "
+                        "holding its dsmc/, e.g. from `git archive`) side by side with this one")
     p.add_argument("--dir", default=str(ROOT / "runs"))
     a = p.parse_args(argv)
     for w in a.what:
