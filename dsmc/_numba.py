@@ -1,7 +1,9 @@
 """The compiled path of the engine (optional extra ``[fast]``: numba).
 
 The kernels (dsmc/_nbkernels.py) execute the candidates of one sweep of the thinning scheme
-(engine.py module doc) one at a time in time order.  They use exactly the random numbers the
+(engine.py module doc) one at a time in time order, after decoding them in vectorised blocks of
+512 (their uniforms, partners and thresholds depend on the key alone, not on the state, so
+decoding ahead changes nothing).  They use exactly the random numbers the
 NumPy rounds use — the same six uniforms per candidate from the counter-based stream of
 `engine.candidate_uniforms`, decoded the same way — so for one seed the two paths follow the
 same trajectory, identical up to floating-point rounding (a few sums are taken in another

@@ -182,7 +182,7 @@ class HCSSimulation:
 
         # velocities and speeds side by side, one 32-byte row per particle: a candidate's
         # pre-rejection reads |c_a|, |c_b| and an accepted one then finds c_a, c_b in the same
-        # cache lines (the compiled loop is bound by these random reads at 1e5 particles)
+        # cache lines; huge pages keep these random reads from missing the TLB (particle_array)
         self._c4 = particle_array(N2 + N1)
         c = self._c4[:, :3]
         gas = rng.standard_normal((N2, 3)) * math.sqrt(0.5)

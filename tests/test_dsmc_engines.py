@@ -50,6 +50,20 @@ def test_candidate_stream_is_the_one_the_compiled_loop_uses():
     assert sims[0].tau == pytest.approx(sims[1].tau, rel=1e-13)
 
 
+@pytest.mark.parametrize("rows", [10, 20_000, 150_000])
+def test_particle_rows_are_zeroed_writable_and_huge_page_aligned(rows):
+    """The (rows, 4) particle arrays: zero, writable, C-contiguous; from 512 KiB up in memory
+    that starts on a 2 MiB boundary where Linux offers transparent huge pages."""
+    import mmap
+    a = engine.particle_array(rows)
+    assert a.shape == (rows, 4) and a.dtype == np.float64 and a.flags.c_contiguous
+    assert not a.any()
+    a[-1] = 1.0
+    assert a.sum() == 4.0
+    if rows * 32 >= (2 << 20) // 4 and hasattr(mmap, "MADV_HUGEPAGE"):
+        assert a.__array_interface__["data"][0] % (2 << 20) == 0
+
+
 def test_candidate_uniforms_are_uniform_and_independent():
     u = engine.candidate_uniforms(12345, 7, 200_000)
     m = u.size
