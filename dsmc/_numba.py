@@ -1,7 +1,9 @@
 """The compiled path of the engine (optional extra ``[fast]``: numba).
 
 The kernels (dsmc/_nbkernels.py) execute the candidates of one sweep of the thinning scheme
-(engine.py module doc) one at a time in time order.  They use exactly the random numbers the
+(engine.py module doc) one at a time in time order, after decoding them in vectorised blocks of
+512 (their uniforms, partners and thresholds depend on the key alone, not on the state, so
+decoding ahead changes nothing).  They use exactly the random numbers the
 NumPy rounds use — the same six uniforms per candidate from the counter-based stream of
 `engine.candidate_uniforms`, decoded the same way — so for one seed the two paths follow the
 same trajectory, identical up to floating-point rounding (a few sums are taken in another
@@ -54,9 +56,8 @@ def _load():
     t0 = time.perf_counter()
     from . import _nbkernels as k
     # compile (or load from the on-disk cache) on tiny problems
-    k.sweep(np.uint64(1), 0.0, 1.0, np.zeros((3, 4)), np.zeros((1, 3)), np.zeros(1),
+    k.sweep(np.uint64(1), 0.0, 1.0, np.zeros((3, 4)), np.zeros((1, 4)),
             np.zeros(5, dtype=np.int64), 2, 1, 0.5, 1.0, 1.0, 0.9, 0.1, 0.6, 1.0, 3.0)
-    k.end_sweep(np.arange(12.0).reshape(3, 4), np.zeros((1, 3)), np.zeros(1), 1.0, 2, np.zeros(3),
-                np.zeros(8))
+    k.end_sweep(np.arange(12.0).reshape(3, 4), np.zeros((1, 4)), 1.0, 2, np.zeros(3), np.zeros(8))
     _COMPILE_S = time.perf_counter() - t0
     _KERNEL, _END = k.sweep, k.end_sweep
