@@ -19,6 +19,7 @@ import sympy as sp
 from . import symbols as S
 from . import paper as P
 from .diffusion import sonine_system, s12
+from .exact import identically_zero, vanishes_at
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical
@@ -89,18 +90,14 @@ def compare(derived, printed, *, seed=0):
     diff = d - p
     symbols = sorted(diff.free_symbols, key=sp.default_sort_key)
     rng = random.Random(seed)
-    nonzero = 0
-    for point in _random_points(symbols, rng):
-        value = sp.expand(diff.xreplace(point))
-        if value != 0:
-            nonzero += 1
+    nonzero = sum(not vanishes_at(diff, point) for point in _random_points(symbols, rng))
     if nonzero:
         return False, f"nonzero at {nonzero}/{N_POINTS} random rational points"
     # All points vanish.  A symbolic confirmation where it is quick; otherwise the exact
     # random-point test stands (a nonzero rational function vanishing at 24 random points
     # of this size is not a realistic event).
     if sp.count_ops(diff) < SYMBOLIC_LIMIT:
-        if sp.cancel(sp.together(diff)) != 0:
+        if not identically_zero(diff):
             raise RuntimeError("symbolic and pointwise comparisons disagree")
         return True, f"symbolically identical; exact at {N_POINTS} random rational points"
     return True, f"exact at {N_POINTS} random rational points"

@@ -39,6 +39,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
+from .exact import simplify_zero
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas
@@ -85,12 +86,19 @@ def geometry():
 
 
 @lru_cache(maxsize=None)
+def _gain_prefactor():
+    """2π c'² |dμ/du| / (a² u) of the gain integrands."""
+    dmu = geometry()[2]
+    return sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+
+
+@lru_cache(maxsize=None)
 def gain_integrands():
     """(g0, g1): K_l(c, c') = ∫ g_l du over u ∈ [|c − c'|, c + c'], l = 0, 1 (see the module
     docstring): g_l = 2π c'² |dμ/du| F∥(w(u)) P_l(μ(u)) / (a² u)."""
     w_u, mu_u, dmu = geometry()
     F = marginal().subs(w, w_u)
-    base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    base = _gain_prefactor()
     return base * F, base * F * mu_u
 
 
@@ -98,16 +106,16 @@ def _gain_emitted():
     """The gain integrands with w(u) as an intermediate value (emitted first): the same
     expressions (checked), F∥ evaluated once per node."""
     w_u, mu_u, dmu = geometry()
-    base = sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    base = _gain_prefactor()
     t = sp.Symbol("t")                               # t = w², F∥ = e^{-t} · (Horner polynomial in t)
     poly = sp.Poly(sp.expand(marginal() * sp.exp(w**2)).subs(w**2, t), t)
     F = sp.horner(poly.as_expr(), wrt=t) * sp.exp(-t)
     g0 = base * F
     exprs = (g0, g0 * mu_u)
     for e, ref in zip(exprs, gain_integrands()):
-        assert sp.simplify(e.subs(t, w_u**2) - ref) == 0
+        assert simplify_zero(e.subs(t, w_u**2) - ref) == 0
     w_split = (cp**2 - c**2) / (2 * u) + u * (A - 2) / (2 * A)      # the same w, two terms
-    assert sp.simplify(w_split - w_u) == 0
+    assert simplify_zero(w_split - w_u) == 0
     return exprs, ((w, w_split), (t, w**2))
 
 
@@ -153,7 +161,7 @@ def _shell_mean():
         atm1 = prim((c + v)**3)           # t = −1
         out[name] = sp.expand(sp.cancel((at1 - atm1) / 2))
     # the primitive is what it says: d/dt of −(c²+v²−2cvt)^{3/2}/(3cv) is the integrand
-    assert sp.simplify(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
+    assert simplify_zero(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
                        - sp.sqrt(c**2 + v**2 - 2 * c * v * t)) == 0
     return out
 
@@ -181,24 +189,24 @@ def checks():
     F = marginal()
     line = lambda e: 2 * _radial_inf(sp.expand(e * sp.exp(w**2)).subs(w, v))  # e even in w
     out = {
-        "density": sp.simplify(rad(gas_density(v**2)) - 1),
-        "temperature <c^2> = 3/2": sp.simplify(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
-        "a2 = c2/2 (2.14)": sp.simplify(gas_density(x).subs({a2: S.c2 / 2, a3: 0})
+        "density": simplify_zero(rad(gas_density(v**2)) - 1),
+        "temperature <c^2> = 3/2": simplify_zero(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
+        "a2 = c2/2 (2.14)": simplify_zero(gas_density(x).subs({a2: S.c2 / 2, a3: 0})
                                         - paper_phi2(sp.Matrix([sp.sqrt(x), 0, 0])) / P32),
-        "marginal norm": sp.simplify(line(F) - 1),
-        "marginal <w^2> = 1/2": sp.simplify(line(w**2 * F) - half),
-        "marginal Laguerre(-1/2)": sp.simplify(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * (
+        "marginal norm": simplify_zero(line(F) - 1),
+        "marginal <w^2> = 1/2": simplify_zero(line(w**2 * F) - half),
+        "marginal Laguerre(-1/2)": simplify_zero(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * (
             1 + a2 * sonine_poly(2, w**2, -half) + a3 * sonine_poly(3, w**2, -half))),
-        "dmu/du": sp.simplify(geometry()[2] + u / (c * cp)),
+        "dmu/du": simplify_zero(geometry()[2] + u / (c * cp)),
     }
     nu = loss_rate().subs(E, sp.erf(c))
     # Maxwellian gas: π ⟨|c − v|⟩ = π [(c + 1/(2c)) erf c + e^{-c²}/√π] (textbook hard-sphere result)
-    out["nu Maxwellian"] = sp.simplify(nu.subs({a2: 0, a3: 0})
+    out["nu Maxwellian"] = simplify_zero(nu.subs({a2: 0, a3: 0})
                                        - sp.pi * ((c + 1 / (2 * c)) * sp.erf(c) + sp.exp(-c**2) / sp.sqrt(sp.pi)))
     # ν(0) = π ⟨v⟩ of the gas form
     erf_series = 2 / sp.sqrt(sp.pi) * (c - c**3 / 3 + c**5 / 10)
     nu0 = sp.expand(sp.series(loss_rate().subs(E, erf_series), c, 0, 1).removeO())
-    out["nu(0) = pi <v>"] = sp.simplify(nu0 - sp.pi * rad(v * gas_density(v**2)))
+    out["nu(0) = pi <v>"] = simplify_zero(nu0 - sp.pi * rad(v * gas_density(v**2)))
     return out
 
 

@@ -46,7 +46,6 @@ from .sonine import horner as _poly_in, integer_sonine as _integer_sonine, sonin
 # runs on Python integers instead of rationals.
 _R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", ZZ)
 _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
-_Rz, _zth, _za, _zc2 = ring("theta a c2", ZZ)
 
 
 def _transverse_average(p):
@@ -124,15 +123,29 @@ def _gas_sonine_factor(k):
     return d, out
 
 
-@lru_cache(maxsize=None)
-def collision_entry(i, j, gas_k=None):
-    """C_ij of the module docstring (units ν0, with the factor χ12 (σ12/σ2)² left out), exact.
+def _integer_axial(m, n, E, d1, d2):
+    """2^E × the θ-polynomial of `_axial_moment(m, n)` × (1+θ)^{d1} θ^{d2}, as a list of
+    Python integers (index = power of θ): one axial moment brought to the common powers of
+    1+θ and θ of its class in `collision_entry`."""
+    poly = _axial_moment(m, n)[3]
+    out = [0] * (poly.degree() + 1 if poly else 1)
+    for (p, _, _), w in poly.terms():
+        v = w * 2**E
+        assert v.denominator == 1
+        out[p] = int(v.numerator)
+    for _ in range(d1):                                   # × (1 + θ)
+        out = [a + b for a, b in zip(out + [0], [0] + out)]
+    return [0] * d2 + out
 
-    gas_k=k ≥ 2: the same entry with the gas distribution f_M S_k(w²) alone (its coefficient
-    a_k; Φ2 = f_M[1 + Σ a_k S_k], derive/hcs_sonine.py) instead of (2.14).
-    Returns {class: (numerator in QQ[θ, a, c2], E1, E2)}: value = Σ_class num · (1+θ)^{E1} θ^{E2}
-    × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
-    """
+
+_integer_axial = lru_cache(maxsize=None)(_integer_axial)
+
+
+@lru_cache(maxsize=None)
+def _entry_numerators(i, j, gas_k=None):
+    """`collision_entry` over the integers: (den, {class: (rows, E1, E2)}) with rows =
+    {(power of a, power of c2): [integer coefficients of θ^0, θ^1, ...]} (rows that cancel
+    to zero left out) and every coefficient over the common denominator den."""
     if gas_k is None:
         gas, gas_scale = _gas_factor(), _GAS_SCALE
     else:
@@ -142,33 +155,49 @@ def collision_entry(i, j, gas_k=None):
     groups = {}
     for mono, c in integrand.terms():
         _, m, n, pt, pa, pc = mono
-        d = groups.setdefault((m, n), {})
-        d[(pt, pa, pc)] = d.get((pt, pa, pc), 0) + c
+        groups.setdefault((m, n), []).append((pt, pa, pc, c))
     # The moments' denominators are powers of 2 (Γ of half-integers): scale them by a common
-    # 2^E so that this sum, too, runs over ZZ; divide by 2^E × scale once at the end.
+    # 2^E so that the sums, too, run over ZZ; divide by 2^E × scale once at the end.
     E = max((m + n) // 2 + 3 for m, n in groups)
-    parts = {}
-    for (m, n), d in groups.items():
-        cls, E1, E2, poly = _axial_moment(m, n)
-        pz = {mono: c * 2**E for mono, c in poly.terms()}
-        assert all(c.denominator == 1 for c in pz.values())
-        pz = _Rz({mono: int(c.numerator) for mono, c in pz.items()})
-        parts.setdefault(cls, []).append((_Rz(d) * pz, E1, E2))
+    classes = {}
+    for (m, n) in groups:
+        cls, E1, E2, _ = _axial_moment(m, n)
+        classes.setdefault(cls, []).append((m, n, E1, E2))
     out = {}
-    powers = {}
-    for cls, terms in parts.items():
-        e1 = min(t[1] for t in terms)
-        e2 = min(t[2] for t in terms)
-        num = _Rz.zero
-        for p, E1, E2 in terms:
-            key = (E1 - e1, E2 - e2)
-            if key not in powers:
-                powers[key] = (1 + _zth) ** key[0] * _zth ** key[1]
-            num += p * powers[key]
-        if num:
-            den = scale * 2**E
-            out[cls] = (_Rp({mono: QQ(c, den) for mono, c in num.terms()}), e1, e2)
-    return out
+    for cls, mns in classes.items():
+        e1 = min(t[2] for t in mns)
+        e2 = min(t[3] for t in mns)
+        rows = {}
+        # Each monomial z1^m x^n θ^pt a^pa c2^pc contributes c θ^pt × (its moment on the
+        # common powers (1+θ)^{e1} θ^{e2}): univariate integer convolutions, no ring products.
+        for m, n, E1, E2 in mns:
+            w = _integer_axial(m, n, E, E1 - e1, E2 - e2)
+            for pt, pa, pc, c in groups[(m, n)]:
+                row = rows.get((pa, pc))
+                if row is None:
+                    row = rows[(pa, pc)] = []
+                end = pt + len(w)
+                if len(row) < end:
+                    row.extend([0] * (end - len(row)))
+                row[pt:end] = [r + c * v for r, v in zip(row[pt:end], w)]
+        rows = {key: row for key, row in rows.items() if any(row)}
+        if rows:
+            out[cls] = (rows, e1, e2)
+    return scale * 2**E, out
+
+
+def collision_entry(i, j, gas_k=None):
+    """C_ij of the module docstring (units ν0, with the factor χ12 (σ12/σ2)² left out), exact.
+
+    gas_k=k ≥ 2: the same entry with the gas distribution f_M S_k(w²) alone (its coefficient
+    a_k; Φ2 = f_M[1 + Σ a_k S_k], derive/hcs_sonine.py) instead of (2.14).
+    Returns {class: (numerator in QQ[θ, a, c2], E1, E2)}: value = Σ_class num · (1+θ)^{E1} θ^{E2}
+    × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
+    """
+    den, parts = _entry_numerators(i, j, gas_k)
+    return {cls: (_Rp({(p, pa, pc): QQ(c, den) for (pa, pc), row in rows.items()
+                       for p, c in enumerate(row) if c}), e1, e2)
+            for cls, (rows, e1, e2) in parts.items()}
 
 
 def _prefactor(cls):
@@ -279,22 +308,22 @@ def tau_form(i, j, gas_k=None):
     of 1+θ become powers of τ and 1−τ, which are divided out exactly, leaving a polynomial
     on the unit square whose monomials are all ≤ 1 in size (measured in tests/test_galerkin.py).
     """
-    parts = collision_entry(i, j, gas_k)
+    den, parts = _entry_numerators(i, j, gas_k)
     if set(parts) != {0}:
         raise RuntimeError(f"C_{i}{j}: unexpected θ^(-1/2) class in the collision integral")
-    num, e1, e2 = parts[0]
-    D = num.degree(0)
-    groups = {}
-    for (p, k, r), c in num.terms():
-        groups.setdefault((k, r), [Fraction(0)] * (D + 1))[p] = _fraction(c)
-    # θ = τ/(1−τ): num(θ) = (1−τ)^{-D} Σ_p c_p τ^p (1−τ)^{D−p}.
+    rows, e1, e2 = parts[0]
+    # Integer numerators over the common denominator den throughout; Fractions at the end.
+    D = max(max(p for p, c in enumerate(row) if c) for row in rows.values())
+    # θ = τ/(1−τ): num(θ) = (1−τ)^{-D} Σ_p c_p τ^p (1−τ)^{D−p}, accumulated as
+    # ((c_0 (1−τ) + c_1 τ)(1−τ) + c_2 τ²)(1−τ) + ... (one multiplication by 1−τ a step).
     form = {}
-    for key, cs in groups.items():
-        t = [Fraction(0)] * (D + 1)
-        for p, c in enumerate(cs):
-            if c:
-                for m in range(p, D + 1):
-                    t[m] += c * math.comb(D - p, m - p) * (-1) ** (m - p)
+    for key, cs in rows.items():
+        t = [0] * (D + 1)
+        for p in range(D + 1):
+            for m in range(p, 0, -1):                    # t ← t (1 − τ)
+                t[m] -= t[m - 1]
+            if p < len(cs):
+                t[p] += cs[p]
         form[key] = t
     kmin = min(next(m for m, v in enumerate(t) if v) for t in form.values())
     form = {key: t[kmin:] for key, t in form.items()}
@@ -304,13 +333,13 @@ def tau_form(i, j, gas_k=None):
     shift = p_tau + Fraction(1, 2)
     if gas_k is not None and shift.denominator == 1 and shift > 0:
         # The gas's S_k terms start at a higher power of τ: keep the common τ^{-1/2} form.
-        form = {key: [Fraction(0)] * int(shift) + t for key, t in form.items()}
+        form = {key: [0] * int(shift) + t for key, t in form.items()}
     elif p_tau != Fraction(-1, 2):
         raise RuntimeError(f"C_{i}{j}: unexpected power τ^{p_tau}")
     while all(sum(t) == 0 for t in form.values()):      # a factor (1−τ): divide it out
         new = {}
         for key, t in form.items():
-            s, acc = [], Fraction(0)
+            s, acc = [], 0
             for v in t[:-1]:
                 acc += v
                 s.append(acc)
@@ -321,7 +350,7 @@ def tau_form(i, j, gas_k=None):
     for (k, r), t in form.items():
         for p, c in enumerate(t):
             if c:
-                table[(p, k, r)] = c
+                table[(p, k, r)] = Fraction(c, den)
     return q_om, table
 
 

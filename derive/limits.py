@@ -6,6 +6,7 @@ import sympy as sp
 
 from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS, x1, nu0, v0
+from .exact import simplify_zero
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical
@@ -34,12 +35,12 @@ def limits():
     # The elastic HCS: c2(1) = 0 and ζ*(α22 = 1) = 0 follow from step 2; γ = 1, c1 = 0 solve
     # the impurity HCS at α12 = 1 (checked here, not assumed).
     el = elastic_point()
-    out["elastic_c2"] = sp.simplify(gas.c2.subs(S.alpha22, 1))
-    out["elastic_zeta"] = sp.simplify(gas.zeta_star.subs(S.alpha22, 1))
+    out["elastic_c2"] = simplify_zero(gas.c2.subs(S.alpha22, 1))
+    out["elastic_zeta"] = simplify_zero(gas.zeta_star.subs(S.alpha22, 1))
     c1_el = canonical(imp.c1).subs({S.alpha: 1, S.c2: 0, S.theta: S.mu})
-    out["elastic_c1"] = sp.simplify(c1_el.subs(S.mu21, 1 / (1 + S.mu)))
+    out["elastic_c1"] = simplify_zero(c1_el.subs(S.mu21, 1 / (1 + S.mu)))
     cond = canonical(imp.cooling_condition).subs({S.alpha: 1, S.alpha22: 1, S.c2: 0, S.c1: 0})
-    out["elastic_cooling_at_gamma1"] = sp.simplify(cond.subs({S.theta: S.mu}).subs(S.mu21, 1 / (1 + S.mu)))
+    out["elastic_cooling_at_gamma1"] = simplify_zero(cond.subs({S.theta: S.mu}).subs(S.mu21, 1 / (1 + S.mu)))
     # Mason's ratio (3.23).
     lam = _in_nu(son.Lambda, nu).xreplace(el)
     out["Lambda_elastic"] = sp.factor(sp.simplify(lam))
@@ -62,7 +63,7 @@ def limits():
     self_pt = {S.theta: 1, S.mu21: sp.Rational(1, 2), S.s12: 1, S.alpha22: S.alpha}
     c2a = gas.c2.subs(S.alpha22, S.alpha)
     c1_self = canonical(imp.c1).xreplace(self_pt).subs(S.c2, c2a)
-    out["self_c1_minus_c2"] = sp.simplify(c1_self - c2a)
-    out["self_cooling_at_gamma1"] = sp.simplify(
+    out["self_c1_minus_c2"] = simplify_zero(c1_self - c2a)
+    out["self_cooling_at_gamma1"] = simplify_zero(
         canonical(imp.cooling_condition).xreplace(self_pt).subs({S.c1: c2a, S.c2: c2a}))
     return out
