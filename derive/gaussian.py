@@ -66,6 +66,13 @@ def _merge_exponentials(comp, vec):
     return sp.powsimp(sp.expand(comp), combine="exp")
 
 
+def _velocity_exponentials(comps, vec):
+    out = set()
+    for comp in comps:
+        out |= {e for e in comp.atoms(sp.exp) if e.has(*vec)}
+    return out
+
+
 def gaussian_form(expr, vec) -> GaussianPolynomial:
     """Split a distribution Φ(v) = P(v)·exp(−β v²) into P and β, or raise UnsupportedIntegrand.
 
@@ -73,10 +80,21 @@ def gaussian_form(expr, vec) -> GaussianPolynomial:
     """
     if isinstance(expr, GaussianPolynomial):
         return expr
-    comps = [_merge_exponentials(c, vec) for c in _components(expr)]
-    gaussians = set()
-    for comp in comps:
-        gaussians |= {e for e in comp.atoms(sp.exp) if e.has(*vec)}
+    comps = _components(expr)
+    if len(_velocity_exponentials(comps, vec)) == 1:
+        # Usually the Gaussian is already one factor of every term (sums of P·exp and their
+        # derivatives): split it off as it stands, without `expand` breaking it into
+        # exp(−βv_x²)exp(−βv_y²)... for `powsimp` to merge again — the polynomial that comes
+        # out is the same expanded expression either way.
+        try:
+            return _split(comps, vec, expr)
+        except UnsupportedIntegrand:
+            pass
+    return _split([_merge_exponentials(c, vec) for c in comps], vec, expr)
+
+
+def _split(comps, vec, expr):
+    gaussians = _velocity_exponentials(comps, vec)
     if len(gaussians) != 1:
         raise UnsupportedIntegrand(
             "a distribution must be one Gaussian exp(-β v²) times a polynomial in v; "
