@@ -19,7 +19,7 @@ import sympy as sp
 from . import symbols as S
 from . import paper as P
 from .diffusion import sonine_system, s12
-from .exact import identically_zero, vanishes_at
+from .zero_test import identically_zero, vanishes_at
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical

@@ -39,7 +39,7 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
-from .exact import simplify_zero
+from .zero_test import simplify_zero
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas

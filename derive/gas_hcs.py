@@ -11,7 +11,7 @@ import sympy as sp
 
 from . import symbols as S
 from .collision import collision_moment
-from .exact import simplify_zero
+from .zero_test import simplify_zero
 from .sonine import V, W, vsq, phi2, truncate, divergence_term, solve_linear
 
 A22 = (1 + S.alpha22) / 2

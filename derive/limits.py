@@ -6,7 +6,7 @@ import sympy as sp
 
 from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS, x1, nu0, v0
-from .exact import simplify_zero
+from .zero_test import simplify_zero
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .results import canonical

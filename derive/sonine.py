@@ -12,7 +12,7 @@ import sympy as sp
 from sympy.polys.domains import QQ
 
 from . import symbols as S
-from .exact import simplify_zero
+from .zero_test import simplify_zero
 from .gaussian import GaussianPolynomial, gaussian_form
 from .moments import velocity_average
 
