@@ -549,7 +549,8 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
     """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
     Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
     μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (issue 12) can be ordered: the exact μ_c lies
-    between 1.05 and 1.92 × the estimate at every (α, ω) charted in benchmarks/bench_exact.py.
+    between 1.026 and 1.92 × the estimate at every (α, ω) charted in benchmarks/bench_exact.py
+    (results/mu_c.csv).
     Above ORDERED_SURE × the estimate (where the estimate is ≥ 1, the heavy-impurity regime it
     is made for) a point is taken as ordered without a solve; in between, one HCS solve decides,
     and points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c,
@@ -557,9 +558,7 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
     solves); arrays of equal shape."""
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
-    with np.errstate(divide="ignore"):
-        est = kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
-            math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
+    est = mu_c_estimate(al, al22, om, ph)
     sure = (est >= 1) & (mu_ > ORDERED_SURE * est)
     out = sure.copy()
     cand = np.nonzero((mu_ > margin * est) & ~sure)[0]
