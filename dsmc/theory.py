@@ -10,7 +10,7 @@ import math
 
 import tracerdiff as td
 
-__all__ = ["d_ratio_from_dstar", "theory_values"]
+__all__ = ["d_ratio_from_dstar", "exact_values", "theory_values"]
 
 
 def d_ratio_from_dstar(d_star: float, mu: float, omega: float) -> float:
@@ -46,6 +46,30 @@ def theory_values(alpha: float, mu: float, omega: float, *, alpha22: float | Non
             "zeta_star": num(td.zeta_star(a22, phi=phi)),
         }
     return out
+
+
+def exact_values(alpha: float, mu: float, omega: float, *, alpha22: float | None = None,
+                 phi: float = 0.0) -> dict:
+    """The tail-resolving solver's numbers beside a run (issue 12: no Sonine truncation, valid on
+    both sides of the Santos–Dufty point, on the tail-resolved gas of tracerdiff/exact_gas.py):
+    gamma, gamma_over_mu, D_star (order="exact"), tau_v, a2_gas, a3_gas, a2_imp, a3_imp (the
+    Sonine moments of the exact distributions, our normalisation), kurtosis_excess_imp (3 b2),
+    zeta_star; None where the solver has no value."""
+    a22 = alpha if alpha22 is None else alpha22
+    kw = {"alpha22": a22, "phi": phi}
+
+    def num(x):
+        x = float(x)
+        return x if math.isfinite(x) else None
+
+    with _quiet():
+        h = td.temperature_ratio(alpha, mu, omega, hcs_order="exact", full_output=True, **kw)
+        r = td.diffusion(alpha, mu, omega, order="exact", full_output=True, **kw)
+        a, b = h.gas_sonine, h.impurity_sonine
+        return {"source": "tracerdiff exact", "gamma": num(h.value), "gamma_over_mu": num(h.value / mu),
+                "D_star": num(r.value), "tau_v": num(r.tau_v), "a2_gas": num(a[2]), "a3_gas": num(a[3]),
+                "a2_imp": num(b[2]), "a3_imp": num(b[3]), "kurtosis_excess_imp": num(3 * b[2]),
+                "zeta_star": num(h.zeta_star)}
 
 
 class _quiet:
