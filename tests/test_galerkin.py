@@ -196,11 +196,12 @@ def test_closed_form_loses_more_where_ill_conditioned():
     a strongly cooling gas, the (a11) system ill conditioned), the N×N path is the accurate
     one against mpmath."""
     al, mu, om, al22 = 0.6665952401780251, 12.74181438656319, 1.223547823674994, 0.11870445050619413
-    res = td.temperature_ratio(al, mu, om, alpha22=al22, full_output=True)
+    # the first-Sonine (c11) root and the closed form (3.19) itself, from its kernel: the API
+    # reports ORDERED_PHASE here (beyond the Santos–Dufty point), but the float accuracy of the
+    # two forms of the truncated system is the question (check_ordered=False)
+    res = td.temperature_ratio(al, mu, om, alpha22=al22, full_output=True, check_ordered=False)
     th = mu / res.gamma
     nu = td.nu_star(al, mu, om, alpha22=al22)
-    # the closed form (3.19) itself, from its kernel: the API reports ORDERED_PHASE here
-    # (beyond the Santos–Dufty point), but the float accuracy of the two forms is the question
     closed = td.kernels.dstar_second(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], res.zeta_star, th,
                                      res.gamma, res.c1)
     a = (1 + al) / (1 + mu)
@@ -306,7 +307,8 @@ def test_pinned_det_nonpositive_at_high_order():
     assert np.all(np.isnan(res.value[flagged]))
     # The flag is right: the exact (mpmath) determinant is ≤ 0 there.
     k = int(np.argmax(flagged))
-    r = td.temperature_ratio(0.2, mus[k], 1.0, full_output=True)
+    # the truncated system's own reference state (beyond μ_c the API's γ is ORDERED_PHASE)
+    r = td.temperature_ratio(0.2, mus[k], 1.0, full_output=True, check_ordered=False)
     th = mus[k] / r.gamma
     ref = mp_sonine(60)
     C, _, _ = ref.entries(th, 1.2 / (1 + mus[k]), r.c2)

@@ -650,7 +650,9 @@ def test_solver_root_is_a_sign_change_of_the_residual():
     a22[:25] = 1.0
     for son in (True, False):
         with np.errstate(all="raise"):
-            r = td.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True)
+            # the root of the emitted residual is the question, on both sides of μ_c
+            r = td.temperature_ratio(al, mu, om, alpha22=a22, phi=phi, sonine_corrections=son, full_output=True,
+                                     check_ordered=False)
         assert np.all(r.status == td.OK)
         th = mu / r.gamma
         target = r.zeta_star / (K.chi12(phi, om) * ((1 + om) / 2) ** 2)
