@@ -494,11 +494,11 @@ def temperature_ratio_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, full_out
     return (gam, st) if full_output else gam
 
 
-def _impurity_c1(h, mu):
-    """c1 of the exact Φ1 by the paper's definition (c5): c1 = (8/15)(θ²⟨c⁴⟩ − 15/4), θ = μ/γ."""
-    w = 4 * np.pi * h.grid.weight * h.c**2
-    theta = mu / h.gamma
-    return 8.0 / 15.0 * (theta**2 * float(w @ (h.c**4 * h.phi1)) - 3.75)
+def _impurity_c1(h):
+    """c1 of the exact Φ1 by the paper's definition (c5), c1 = (8/15)(θ²⟨c⁴⟩ − 15/4) = 2 b2:
+    twice its Sonine moment b2 (exact_gas.sonine_moments)."""
+    from .exact_gas import sonine_moments
+    return 2.0 * sonine_moments(h)[1][0]
 
 
 def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid, rtol=1e-6):
@@ -520,7 +520,7 @@ def _result(alpha, mu, omega, alpha22, phi, sonine_corrections, grid, rtol=1e-6)
         out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["c2"][i], out["zeta"][i] = 2 * r.hcs.ops["a2"], r.hcs.ops["zeta"]
         if r.hcs.status == OK:
-            out["c1"][i] = _impurity_c1(r.hcs, args[1])
+            out["c1"][i] = _impurity_c1(r.hcs)
     o = {k: _out(v.reshape(shape), scalar) for k, v in out.items()}
     res = Result(o["dstar"], _out(status.reshape(shape), scalar), o["gamma"], o["c1"], o["c2"], o["zeta"])
     res.tau_v, res.method, res.error = o["tau_v"], "exact", o["error"]
