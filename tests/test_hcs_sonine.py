@@ -363,13 +363,26 @@ def test_heavy_impurity_beyond_santos_dufty_is_flagged():
 
 
 @pytest.mark.parametrize("K", range(2, HS.HCS_MAX + 1))
-def test_gas_table_start_finds_the_elastic_start_root(K):
-    """Newton from the interpolated table (`_gas_table`) lands on the root of the iteration
-    from the elastic point (the physical branch), on a dense α22 grid over [0, 1]."""
+def test_gas_table_is_the_elastic_start_root(K):
+    """The interpolated gas (`_gas_table`) is the root of the Newton iteration from the elastic
+    point (the physical branch) on a dense α22 grid over [0, 1], to that iteration's own
+    convergence level (steps of 64 eps on the a_k; ζ* absolutely, see the next test)."""
+    assert HS._gas_table(K) is not None
     al = np.linspace(0.0, 1.0, 2001)
     coef, zeta, status = HS.gas(al, K)
     ref, zref, sref = HS._gas_newton(al, K, None)
-    inner = al < 1.0                     # α22 = 1 is set exactly (no cooling) by gas()
-    assert np.array_equal(status[inner], sref[inner]) and np.all(status == td.OK)
-    assert np.abs(coef[inner] - ref.T[inner]).max() < 1e-13
-    assert np.abs(zeta[inner] / zref[inner] - 1).max() < 1e-13
+    inner = (al < 1.0) & (sref == td.OK)     # α22 = 1 is set exactly (no cooling) by gas()
+    assert np.all(status == td.OK) and inner.sum() > 1990
+    assert np.abs(coef[inner] - ref.T[inner]).max() < 3e-13
+    assert np.abs(zeta[inner] - zref[inner]).max() < 1e-13
+
+
+@pytest.mark.parametrize("K", [2, 4])
+def test_gas_zeta_near_elastic_keeps_relative_accuracy(K):
+    """ζ* → 0 at α22 → 1 like 1 − α22²: the table holds ζ*/(1 − α22²), so the interpolated ζ*
+    keeps its relative accuracy there (mpmath continuation at 30 digits)."""
+    for al in (0.999, 0.99999):
+        coef, zeta, status = HS.gas(np.array([al]), K)
+        x, z = gas_mp(al, K, steps=2)
+        assert zeta[0] == pytest.approx(z, rel=1e-13)
+        np.testing.assert_allclose(coef[0, 1:], x, rtol=1e-9, atol=3e-14)     # corrections to 1

@@ -26,6 +26,7 @@ HCS_MAX = _H.HCS_MAX
 _EPS = np.finfo(float).eps
 _G_PREF = 4.0 * np.sqrt(2.0 * np.pi)
 _I_PREF = 4.0 * np.sqrt(np.pi)
+THETA_TOL = 1e-13     # predicted relative error of θ at which the order-M Newton stops
 _BLOCK = 8192         # points per block: fewer NumPy calls per point; the [p, i, n] work arrays of 1 MB
 
 
@@ -85,17 +86,20 @@ def _lu_solve_transposed(LU, r):
 
 def gas(alpha22, order):
     """Gas HCS to order K = `order`: (coefficients (n, K) with a_0 = 1 in column 0 and a_2 …
-    a_K after it, ζ* of the dilute gas (χ22 not applied), status).  Solved once per distinct
-    α22 (the gas does not know the impurity).  Newton from the interpolated solution of
-    `_gas_table` (one step and a check instead of about five from the elastic point: the same
-    root, the table holds the roots of the elastic-start iteration to ~1e-14); a point that does not converge from there
-    is solved again from the elastic point."""
-    al_all = np.ravel(np.asarray(alpha22, dtype=float))
-    al, inverse = np.unique(al_all, return_inverse=True)
-    coef, zeta, status = _gas_newton(al, order, _gas_start(al, order))
-    retry = np.nonzero(status != OK)[0]
-    if retry.size:
-        coef[:, retry], zeta[retry], status[retry] = _gas_newton(al[retry], order, None)
+    a_K after it, ζ* of the dilute gas (χ22 not applied), status).  The gas depends on α22
+    alone: the roots of the moment equations (Newton from the elastic point, `_gas_newton`)
+    are tabulated once per order on α22 ∈ [0, 1] and interpolated (`_gas_table`: checked
+    against Newton at points between its nodes to GAS_TABLE_TOL when it is built, else not
+    used); without a table every distinct α22 is solved by Newton."""
+    al = np.ravel(np.asarray(alpha22, dtype=float))
+    table = _gas_table(order)
+    if table is not None and al.size and al.min() >= 0.0 and al.max() <= 1.0:
+        coef, zeta = _gas_interpolate(table, al, order)
+        status = np.zeros(al.size, dtype=np.int8)
+        inverse = slice(None)
+    else:
+        al, inverse = np.unique(al, return_inverse=True)
+        coef, zeta, status = _gas_newton(al, order, None)
     # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
     # coefficients of 1e-17 instead of the exact zeros.
     el = al == 1.0
@@ -104,42 +108,77 @@ def gas(alpha22, order):
     return coef.T[inverse], zeta[inverse], status[inverse]
 
 
-_GAS_NODES = 64       # Chebyshev nodes of `_gas_table` on α22 ∈ [0, 1]
+_GAS_PIECES, _GAS_DEG = 16, 9      # equal pieces of [0, 1] in α22, Chebyshev degree per piece
+_GAS_CHECK = (-0.95, -0.6, -0.2, 0.1, 0.45, 0.77, 0.99)     # off-node check points (local t)
+GAS_TABLE_TOL = 1e-12              # |interpolant − Newton root| at the check points (a_k and ζ*)
 _GAS_TABLES = {}
 
 
 def _gas_table(order):
-    """(nodes, barycentric weights, a_2 … a_K at the nodes) of the gas HCS on α22 ∈ [0, 1],
-    Chebyshev points of the second kind, solved from the elastic point; None where a node
-    has no solution (then every point starts from the elastic point)."""
+    """Chebyshev coefficients [c, q, piece] of the gas HCS on each piece of α22 ∈ [0, 1] in its
+    local variable t ∈ [−1, 1], q = a_2 … a_K, ζ*/(1 − α22²) (ζ* vanishes at the elastic
+    point: the ratio keeps its relative accuracy there); None where a node has no solution or the
+    check fails (then `gas` solves every point by Newton).
+
+    a_k(α22) and ζ*(α22) are algebraic and smooth on [0, 1] (the root continues from the
+    elastic point without a branch point: test_gas_against_mpmath_continuation), so on 16
+    pieces of degree 9 the interpolant reproduces the Newton roots at the check points to their
+    own convergence level (64 eps absolute steps; measured differences ≤ 7e-14 for K ≤ 5).
+    Cost: 320 + 112 Newton solves once per order (≈ 10 ms); per point, a gather and ten
+    Clenshaw steps instead of two Newton residuals (about 3 µs per point before)."""
     if order not in _GAS_TABLES:
-        j = np.arange(_GAS_NODES + 1)
-        x = 0.5 - 0.5 * np.cos(np.pi * j / _GAS_NODES)
-        w = (-1.0) ** j
-        w[0] *= 0.5
-        w[-1] *= 0.5
-        coef, _, status = _gas_newton(x, order, None)
-        coef[1:, -1], status[-1] = 0.0, OK          # α22 = 1: the Maxwellian (no cooling, z = 0)
-        _GAS_TABLES[order] = (x, w, coef[1:]) if np.all(status == OK) else None
+        d, P = _GAS_DEG, _GAS_PIECES
+        nodes = np.cos(np.pi * (np.arange(d + 1) + 0.5) / (d + 1))     # first kind, on (−1, 1)
+        left = np.arange(P) / P
+
+        def solve(t):
+            x = (left[:, None] + (np.asarray(t)[None, :] + 1.0) / (2 * P)).ravel()
+            coef, zeta, status = _gas_newton(x, order, None)
+            return np.vstack([coef[1:], zeta[None] / (1.0 - x * x)]), status     # [q, piece·node]
+
+        vals, status = solve(nodes)
+        table = None
+        if np.all(status == OK):
+            V = np.polynomial.chebyshev.chebvander(nodes, d)
+            q = order
+            rhs = vals.reshape(q, P, d + 1).transpose(2, 0, 1).reshape(d + 1, -1)
+            table = np.linalg.solve(V, rhs).reshape(d + 1, q, P)
+            ref, cstatus = solve(_GAS_CHECK)
+            t = np.tile(np.asarray(_GAS_CHECK), P)
+            est = _clenshaw(table[:, :, np.repeat(np.arange(P), len(_GAS_CHECK))], t)
+            # ζ* absolute, like the a_k: near α22 = 1 the Newton ζ* (a sum that cancels to
+            # O(1 − α22²)) carries relative rounding of ~eps/(1 − α22²), the ratio does not.
+            err = np.abs(est - ref)
+            err[-1] *= 1.0 - (left[:, None] + (np.asarray(_GAS_CHECK)[None, :] + 1.0) / (2 * P)).ravel() ** 2
+            if not (np.all(cstatus == OK) and err.max() <= GAS_TABLE_TOL):
+                table = None
+        _GAS_TABLES[order] = table
     return _GAS_TABLES[order]
 
 
-def _gas_start(al, order):
-    """Starting a_2 … a_K (K−1, n) by barycentric interpolation in `_gas_table`, or None."""
-    table = _gas_table(order)
-    if table is None or al.size == 0 or al[0] < 0.0 or al[-1] > 1.0:
-        return None
-    x, w, c = table
-    start = np.empty((order - 1, al.size))
+def _clenshaw(c, t):
+    """Σ_k c[k, q, n] T_k(t[n]): (q, n)."""
+    b1 = np.zeros(c.shape[1:])
+    b2 = np.zeros(c.shape[1:])
+    t2 = 2.0 * t
+    for k in range(c.shape[0] - 1, 0, -1):
+        b1, b2 = c[k] + t2 * b1 - b2, b1
+    return c[0] + t * b1 - b2
+
+
+def _gas_interpolate(table, al, order):
+    """(coefficients (K, n) with a_0 = 1, ζ* (n,)) from `_gas_table`, in blocks."""
+    P = table.shape[2]
+    coef = np.empty((order, al.size))
+    zeta = np.empty(al.size)
+    coef[0] = 1.0
     for s in range(0, al.size, _BLOCK):
-        sl = slice(s, s + _BLOCK)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = w / (al[sl, None] - x)
-            r /= r.sum(1, keepdims=True)
-        on = ~np.isfinite(r).all(1)                   # on a node: that node's value
-        r[on] = al[sl][on, None] == x
-        start[:, sl] = c @ r.T
-    return start
+        x = al[s:s + _BLOCK] * P
+        piece = np.minimum(x.astype(np.intp), P - 1)
+        v = _clenshaw(table[:, :, piece], 2.0 * (x - piece) - 1.0)
+        coef[1:, s:s + _BLOCK] = v[:-1]
+        zeta[s:s + _BLOCK] = v[-1] * ((1.0 - al[s:s + _BLOCK]) * (1.0 + al[s:s + _BLOCK]))
+    return coef, zeta
 
 
 def _gas_newton(al, K, start):
@@ -217,62 +256,88 @@ _CONTRACT = {}
 
 
 def _contraction(order):
-    """(k, (row, j', l)) matrix of the order's tables and the rows' τ, 1−τ powers (cached)."""
+    """The order's tables as one matrix (cached): (mat, blocks, l's, dA, dB, A0, B0).
+
+    mat[(k, p ≥ first_k, i), (j', l)]: the τ^k coefficient of row (p, i) per gas coefficient
+    a_j and power a^l, only where it can be nonzero (row p has τ degree 2p + 3, and only the
+    powers l in `ls` occur: 40 % of the dense [k, row] × [j', l] matrix at order 4); blocks[k]
+    = (first row index, offset in mat) of power k; the rows' τ, 1−τ prefactor powers."""
     if order not in _CONTRACT:
         rows = _rows(order)
         C = _IMP[rows][:, :order]                            # [row, j', l, k]
         deg = 1 + max(np.nonzero(np.any(C != 0, axis=(0, 1, 2)))[0])   # this order's τ degree
-        C = C[..., :deg]
-        mat = np.ascontiguousarray(C.transpose(3, 0, 1, 2).reshape(deg * len(rows), -1))
+        ls = np.nonzero(np.any(C != 0, axis=(0, 1, 3)))[0]
+        C = C[:, :, ls, :deg]
         A, B = _IMP_A[rows], _IMP_B[rows]
-        # τ degree of each row p (2p + 3 here), and per power k the first row p of degree ≥ k:
-        # the rows above it are still zero at that Horner step (a quarter of the work).
-        dp = [max(np.nonzero(np.any(C.reshape(order, order, -1, deg)[p] != 0, axis=(0, 1)))[0],
-                  default=0) for p in range(order)]
+        Cp = C.reshape(order, order, order, ls.size, deg)   # [p, i, j', l, k]
+        dp = [max(np.nonzero(np.any(Cp[p] != 0, axis=(0, 1, 2)))[0], default=0) for p in range(order)]
         first = [min([p for p in range(order) if dp[p] >= k], default=order) for k in range(deg)]
-        _CONTRACT[order] = (mat, A - A.min(), B - B.min(), A.min(), B.min(), first)
+        parts, blocks, off = [], [], 0
+        for k in range(deg):
+            part = C[first[k] * order:, :, :, k].reshape(-1, order * ls.size)
+            blocks.append((first[k] * order, off))
+            parts.append(part)
+            off += part.shape[0]
+        mat = np.ascontiguousarray(np.vstack(parts))
+        _CONTRACT[order] = (mat, blocks, ls, A - A.min(), B - B.min(), A.min(), B.min())
     return _CONTRACT[order]
+
+
+def _powers(x, m):
+    """x^0 … x^m, (m + 1, n), by products (np.power with array exponents is ten times slower)."""
+    out = np.empty((m + 1, x.size))
+    out[0] = 1.0
+    for k in range(1, m + 1):
+        np.multiply(out[k - 1], x, out=out[k])
+    return out
+
+
+def _ipow(x, inv_x, m):
+    """x^m for an integer m (products of x, or of 1/x for m < 0)."""
+    return _powers(x if m >= 0 else inv_x, abs(m))[-1]
 
 
 def _impurity_polys(a, gas_coef, order):
     """Per point, the τ-polynomial coefficients of W_p[i] = Σ_j a_j T_p[i, j] (τ prefactors
-    apart) for p = 1 … M, i ∈ _index(M): [k, p, i, n]."""
-    mat, *_ = _contraction(order)
-    u = (gas_coef.T[:, None, :] * (a[None, :] ** np.arange(_LDEG)[:, None])[None]).reshape(-1, a.size)
-    return (mat @ u).reshape(-1, order, order, a.size)
+    apart) for p = 1 … M, i ∈ _index(M), in the layout of `_contraction` (rows, n)."""
+    mat, _, ls, *_ = _contraction(order)
+    ap = _powers(a, ls[-1])[ls]
+    u = (np.ascontiguousarray(gas_coef.T)[:, None, :] * ap[None]).reshape(-1, a.size)
+    return mat @ u
 
 
 def _evaluate(P, order, tau, om):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
     impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
-    _, dA, dB, A0, B0, first = _contraction(order)
-    # In place: a fresh [p, i, n] temporary per operation would cost more than its arithmetic.
-    # Rows p < first[k] have val = der = 0 until step k (their degree is lower): skipped.
-    val = P[-1].copy()
-    der = np.zeros_like(val)
-    for k in range(P.shape[0] - 2, -1, -1):
-        f = first[k]
-        der[f:] *= tau
-        der[f:] += val[f:]
-        val[f:] *= tau
-        val[f:] += P[k, f:]
+    _, blocks, _, dA, dB, A0, B0 = _contraction(order)
+    n = tau.size
+    R = order * order
+    # In place: a fresh [row, n] temporary per operation would cost more than its arithmetic.
+    # Rows before blocks[k][0] are zero until step k (their degree is lower): skipped.
+    val = np.zeros((R, n))
+    der = np.zeros((R, n))
+    s, off = blocks[-1]
+    val[s:] = P[off:off + R - s]
+    for s, off in blocks[-2::-1]:
+        der[s:] *= tau
+        der[s:] += val[s:]
+        val[s:] *= tau
+        val[s:] += P[off:off + R - s]
     # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × τ^{dA} (1−τ)^{dB}.
-    tp = tau[None, :] ** np.arange(dA.max() + 1)[:, None]
-    op = om[None, :] ** np.arange(dB.max() + 1)[:, None]
-    base = _I_PREF * np.sqrt(tau) * tau**A0 * om**B0
-    pref = (tp[dA] * op[dB]).reshape(order, order, -1)
-    pref *= base
-    Ah = (A0 + dA + 0.5).reshape(order, order, 1)
-    Bh = (B0 + dB).reshape(order, order, 1)
-    # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ).
-    dval = Ah / tau
-    dval -= Bh / om
+    inv_t, inv_o = 1.0 / tau, 1.0 / om
+    pref = _powers(om, dB.max())[dB]
+    if dA.any():
+        pref *= _powers(tau, dA.max())[dA]
+    pref *= _I_PREF * np.sqrt(tau) * _ipow(tau, inv_t, A0) * _ipow(om, inv_o, B0)
+    # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ):  val (A + ½)/τ − val B/(1−τ) + der.
+    dval = (A0 + dA + 0.5)[:, None] * inv_t
+    dval -= (B0 + dB)[:, None] * inv_o
     dval *= val
     dval += der
     val *= pref
     pref *= om * om
     pref *= dval
-    return val, pref
+    return val.reshape(order, order, n), pref.reshape(order, order, n)
 
 
 def _cooling(W, dW, target, mom, pw):
@@ -301,7 +366,9 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
     """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the first-Sonine
     root, or the Gaussian one where that has none).  Returns (theta, coefficients (n, M) with
     b_0 = 1 in column 0, status).  A first pass of 4 steps per block converges nearly every
-    point (quadratic convergence from the first-Sonine root), a second of 4 most of the rest;
+    point (quadratic convergence from the first-Sonine root, about 1e-3 off: THETA_TOL is
+    reached at the third evaluation, so the first two run without the convergence
+    bookkeeping), a second of 4 most of the rest;
     what is left runs to maxiter together, so that a few slow points do not keep every block
     iterating (each step of a block costs about a hundred NumPy calls whatever its size)."""
     n, M = theta0.size, order
@@ -311,21 +378,22 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
     th = theta0.astype(float).copy()
     last = np.full(n, np.nan)                # previous relative step (NaN: none yet)
     todo = np.arange(n)
-    for steps in (4, 4, maxiter - 8):
+    for steps, blind in ((4, 2), (4, 0), (maxiter - 8, 0)):
         left = []
         for s in range(0, todo.size, _BLOCK):
             idx = todo[s:s + _BLOCK]
             left.append(_newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef,
-                                      target, M, steps))
+                                      target, M, steps, blind))
         todo = np.concatenate(left) if left else todo[:0]
         if not todo.size:
             break
     return theta, coef, status
 
 
-def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, target, M, steps):
-    """`steps` Newton steps on the points idx (state arrays updated in place); returns the
-    indices still unconverged."""
+def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, target, M, steps, blind=0):
+    """`steps` Newton steps on the points idx (state arrays updated in place), the first
+    `blind` of them without convergence tests (a point at its root stays there: f = 0 keeps
+    θ, and rounding-level steps are harmless); returns the indices still unconverged."""
     mom = _moments(M)
     pw = np.arange(2, M + 1, dtype=float)
     a = (1.0 + alpha[idx]) / (1.0 + mu[idx])
@@ -334,12 +402,19 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
     done = np.zeros(idx.size, dtype=bool)
     live = np.arange(idx.size)               # the columns of P (compacted as points converge)
     with np.errstate(all="ignore"):
-        for _ in range(steps):
+        for _ in range(blind):
+            t = th[idx]
+            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t))
+            _, f, df, _, _ = _cooling(W, dW, tg, mom, pw)
+            new = np.clip(t - f / df, 0.5 * t, 2.0 * t)
+            last[idx] = np.abs(new - t) / t
+            th[idx] = np.where(f == 0, t, new)
+        for _ in range(steps - blind):
             run = ~done[live]                    # converged columns ride along until compaction:
             if not run.any():                    # gathering P for the active ones costs more
                 break
             if run.sum() < live.size // 2:       # compact P: copying it costs about one evaluation
-                P, live = P[..., run], live[run]
+                P, live = P[:, run], live[run]
                 run = np.ones(live.size, dtype=bool)
             k = idx[live]
             t = th[k]
@@ -351,9 +426,10 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
             new = np.clip(new, 0.5 * t, 2.0 * t)
             step = np.abs(new - t) / t
             # Converged: a step at rounding level, or (quadratic convergence) the next one
-            # would be, or the steps stopped shrinking at a level the tables' rounding
+            # would be ≤ THETA_TOL (1e-13: far below any order's truncation error, and a
+            # Newton step fewer than rounding level for most points), or the steps stopped shrinking at a level the tables' rounding
             # explains (ζ1 is a sum of terms that cancel: its noise is ~1e-14 relative).
-            conv = (step <= 8 * _EPS) | ((step <= 1e-6) & (step**3 <= 8 * _EPS * last[k]**2)) \
+            conv = (step <= 8 * _EPS) | ((step <= 1e-6) & (step**3 <= THETA_TOL * last[k]**2)) \
                 | ((step <= 1e-11) & (step >= 0.5 * last[k])) | (f == 0)
             last[k] = step
             bad = ~np.isfinite(new)
