@@ -370,7 +370,7 @@ def test_gas_table_is_the_elastic_start_root(K):
     assert HS._gas_table(K) is not None
     al = np.linspace(0.0, 1.0, 2001)
     coef, zeta, status = HS.gas(al, K)
-    ref, zref, sref = HS._gas_newton(al, K, None)
+    ref, zref, sref = HS._gas_newton(al, K)
     inner = (al < 1.0) & (sref == td.OK)     # α22 = 1 is set exactly (no cooling) by gas()
     assert np.all(status == td.OK) and inner.sum() > 1990
     assert np.abs(coef[inner] - ref.T[inner]).max() < 3e-13

@@ -30,7 +30,6 @@ def _zeta1(theta, mu, alpha, c2, sonine):
 
 _WINDOW = 4.0**60         # θ is sought in [μ/_WINDOW, μ·_WINDOW]: γ of heavy impurities grows like μ³
 _TOL = 4 * _EPS           # relative step (or bracket width) at which θ is converged
-_START_TOL = 1e-6         # ... where θ is only the start of the Sonine order-M Newton (hcs_order > 1)
 
 
 def _theta_guess(mu, alpha, target, steps=3):
@@ -59,7 +58,7 @@ def _theta_guess(mu, alpha, target, steps=3):
     return np.clip(theta, mu / _WINDOW, mu * _WINDOW)
 
 
-def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200, tol=_TOL):
+def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     """Root θ of ζ1(θ)/(n2σ12²v0) = target, the cooling condition (c11); vectorized.
 
     Safeguarded Newton from the root of the Gaussian condition (`_theta_guess`; the exact root
@@ -70,9 +69,8 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200, tol=_TOL):
     otherwise (rare after the first step, handled on that subset only) θ moves by a factor 4
     towards the root while one side of the bracket is unknown (this is the bracket search),
     and to the geometric mean of the bracket once both sides are known (bisection).
-    Converged: the Newton step is ≤ tol θ (4 eps; or its predicted successor is, from the
-    quadratic rate of the last two steps), or the bracket is that narrow, or the residual is
-    exactly 0.
+    Converged: the Newton step is ≤ 4 eps θ (or its predicted successor is, from the quadratic
+    rate of the last two steps), or the bracket is that narrow, or the residual is exactly 0.
     Status per point: NO_ROOT when the search leaves [μ 4^-60, μ 4^60] without a sign change,
     POLE when the bracket closed on a sign change of c1's denominator (a pole, not a root),
     NOT_CONVERGED after maxiter steps.
@@ -101,7 +99,7 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200, tol=_TOL):
             inside = (df < 0) & (new > np.maximum(lo, np.maximum(0.25 * th, m * (1 / _WINDOW)))) \
                 & (new < np.minimum(hi, np.minimum(4.0 * th, m * _WINDOW)))
             # Quadratic convergence: the next step would be about step^3/last^2.
-            done = inside & ((step <= tol) | ((step <= 1e-6) & (step * step * step <= tol * last * last)))
+            done = inside & ((step <= _TOL) | ((step <= 1e-6) & (step * step * step <= _TOL * last * last)))
         zero = f == 0
         done |= zero
         result = np.where(zero, th, new)
@@ -115,7 +113,7 @@ def _solve_theta(mu, alpha, c2, target, sonine, maxiter=200, tol=_TOL):
                 nr = np.where(known, np.sqrt(l * h), np.where(pos[rare], 4.0 * t, 0.25 * t))
             # Out of the window without a sign change: NO_ROOT once θ already sits on its edge.
             no_root = ~known & ((nr < tmin) | (nr > tmax)) & ((t <= tmin) | (t >= tmax))
-            closed = known & (h - l <= tol * t)
+            closed = known & (h - l <= _TOL * t)
             new[rare] = np.clip(nr, tmin, tmax)
             result[rare] = np.where(pos[rare], h, l)
             code[rare] = np.where(no_root, NO_ROOT, OK)
@@ -148,39 +146,37 @@ def _hcs(al, mu_, om, al22, ph, sonine, equipartition, hcs_order=1, hcs_rtol=1e-
     """γ, θ, c1, c2, ζ* (with χ22) and the flags of the impurity HCS.
 
     hcs_order=1: the paper's first Sonine approximation (this path, unchanged).  hcs_order=M
-    or "auto": the Sonine order-M HCS of tracerdiff/hcs_sonine.py, started from this path's θ;
+    or "auto": the Sonine order-M HCS of tracerdiff/hcs_sonine.py, started from the Gaussian root;
     c1 = 2 b2 and c2 = 2 a2 then, and pack["hcs"] holds every coefficient."""
     shape = al.shape
     al, mu_, om, al22, ph = (np.ravel(x) for x in (al, mu_, om, al22, ph))
     s12 = (1.0 + om) / 2.0
     c2, zeta = _gas(al22, ph, sonine)
     chi12 = kernels.chi12(ph, om)
-    if equipartition:
+    pack = dict(mu=mu_, s12=s12, alpha=al, chi12=chi12)
+    if hcs_order != 1:
+        if equipartition:
+            raise ValueError("hcs_order: equipartition=True imposes gamma = 1; use hcs_order=1 with it")
+        # The order-M Newton starts from the Gaussian root: from the first-Sonine root it
+        # needs 3 % fewer evaluations, and that root costs more than they do.
+        start = _theta_guess(mu_, al, zeta / (chi12 * s12**2))
+        theta, c1, c2, zeta, status, pack["hcs"] = _hcs_higher(al, mu_, al22, ph, chi12, s12, start,
+                                                               hcs_order, hcs_rtol)
+    elif equipartition:
         theta = mu_.copy()
         status = np.zeros(mu_.size, dtype=np.int8)
+        c1 = kernels.c1_hcs(theta, mu_, al, c2) if sonine else np.zeros_like(theta)
     else:
-        target = zeta / (chi12 * s12**2)
-        # For hcs_order > 1 the first-Sonine root only starts the order-M Newton.
-        theta, status = _solve_theta(mu_, al, c2, target, sonine, tol=_TOL if hcs_order == 1 else _START_TOL)
-    c1 = kernels.c1_hcs(theta, mu_, al, c2) if sonine and hcs_order == 1 else np.zeros_like(theta)
-    pack = dict(mu=mu_, s12=s12, alpha=al, chi12=chi12)
-    if hcs_order != 1 and not equipartition:
-        theta, c1, c2, zeta, status, pack["hcs"] = _hcs_higher(al, mu_, al22, ph, chi12, s12, target,
-                                                               theta, hcs_order, hcs_rtol)
-    elif hcs_order != 1:
-        raise ValueError("hcs_order: equipartition=True imposes gamma = 1; use hcs_order=1 with it")
+        theta, status = _solve_theta(mu_, al, c2, zeta / (chi12 * s12**2), sonine)
+        c1 = kernels.c1_hcs(theta, mu_, al, c2) if sonine else np.zeros_like(theta)
     gamma = mu_ / theta
     return shape, gamma, theta, c1, c2, zeta, status, pack
 
 
-def _hcs_higher(al, mu_, al22, ph, chi12, s12, target1, theta1, order, rtol):
-    """The Sonine order-M HCS (tracerdiff/hcs_sonine.py) from the first-Sonine root theta1
-    (the Gaussian root where the first Sonine approximation has none)."""
+def _hcs_higher(al, mu_, al22, ph, chi12, s12, start, order, rtol):
+    """The Sonine order-M HCS (tracerdiff/hcs_sonine.py), Newton from `start` (θ)."""
     from . import hcs_sonine
     chi22 = kernels.chi22(ph)
-    start = theta1.copy()
-    miss = ~np.isfinite(theta1)
-    start[miss] = _theta_guess(mu_[miss], al[miss], target1[miss])
 
     def target_of(zeta_dilute, k):
         z = chi22[k] * zeta_dilute

@@ -6,15 +6,16 @@ c the velocity over v0 = √(2T/m2); the paper's cumulants are c2 = 2 a2 (2.14) 
 (emitted into generated/_hcs_tables.py):
 
 * gas (p = 2 … K):  p ζ*(a) ⟨x^p⟩(a) + Σ_ij a_i a_j G_p[i, j] = 0,  ζ* = −(2/3) Σ_ij a_i a_j G_1[i, j]:
-  cubic in the a's, nothing linearized; Newton from the linearized solution (the branch
-  that continues from the elastic point a = 0, checked against a continuation in α in the
-  tests), in practice from an interpolated table of those roots in α22 (`_gas_table`);
+  cubic in the a's, nothing linearized; Newton from the elastic point a = 0 (its first step
+  is the linearized solution; the branch is checked against a continuation in α in the
+  tests), tabulated once in α22 and interpolated per point (`_gas_table`);
 * impurity (p = 2 … M): p T ⟨x^p⟩(b) + Σ_ij b_i a_j T_p[i, j](θ) = 0, T = ζ*/(χ12 (σ12/σ2)²):
   linear in the b's at fixed θ; the cooling condition ζ1(θ) = −(2/3) Σ b_i a_j T_1[i, j] = T
-  (c11) fixes θ = μ/γ, by Newton from the first-Sonine root (derivative from the adjoint).
+  (c11) fixes θ = μ/γ, by Newton from the Gaussian root (derivative from the adjoint).
 
 Order M here means K = M (gas and impurity to the same order; self-diffusion then gives
-b_k = a_k exactly).  Everything is vectorized over points in cache-sized blocks.
+b_k = a_k exactly).  Everything is vectorized over points in cache-sized blocks; θ stops at a
+predicted relative error of THETA_TOL = 1e-13.
 """
 import numpy as np
 
@@ -99,7 +100,7 @@ def gas(alpha22, order):
         inverse = slice(None)
     else:
         al, inverse = np.unique(al, return_inverse=True)
-        coef, zeta, status = _gas_newton(al, order, None)
+        coef, zeta, status = _gas_newton(al, order)
     # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
     # coefficients of 1e-17 instead of the exact zeros.
     el = al == 1.0
@@ -133,7 +134,7 @@ def _gas_table(order):
 
         def solve(t):
             x = (left[:, None] + (np.asarray(t)[None, :] + 1.0) / (2 * P)).ravel()
-            coef, zeta, status = _gas_newton(x, order, None)
+            coef, zeta, status = _gas_newton(x, order)
             return np.vstack([coef[1:], zeta[None] / (1.0 - x * x)]), status     # [q, piece·node]
 
         vals, status = solve(nodes)
@@ -181,9 +182,9 @@ def _gas_interpolate(table, al, order):
     return coef, zeta
 
 
-def _gas_newton(al, K, start):
-    """Newton on the moment equations p = 2 … K, from `start` (a_2 … a_K) or from the elastic
-    point; (coefficients (K, n), ζ*, status)."""
+def _gas_newton(al, K):
+    """Newton on the moment equations p = 2 … K from the elastic point a = 0 (the physical
+    branch); (coefficients (K, n), ζ*, status)."""
     n = al.size
     coef = np.full((K, n), np.nan)
     zeta = np.full(n, np.nan)
@@ -198,8 +199,6 @@ def _gas_newton(al, K, start):
         S = T + np.swapaxes(T, 1, 2)
         c = np.zeros((K, a.size))
         c[0] = 1.0
-        if start is not None:
-            c[1:] = start[:, sl]
 
         def residual(c):
             # einsum: no [p, i, j, n] temporary (ten times faster than sum over a product)
@@ -256,12 +255,13 @@ _CONTRACT = {}
 
 
 def _contraction(order):
-    """The order's tables as one matrix (cached): (mat, blocks, l's, dA, dB, A0, B0).
+    """The order's tables as one matrix (cached): (mat, blocks, l's, r, c, A0, B0).
 
     mat[(k, p ≥ first_k, i), (j', l)]: the τ^k coefficient of row (p, i) per gas coefficient
     a_j and power a^l, only where it can be nonzero (row p has τ degree 2p + 3, and only the
     powers l in `ls` occur: 40 % of the dense [k, row] × [j', l] matrix at order 4); blocks[k]
-    = (first row index, offset in mat) of power k; the rows' τ, 1−τ prefactor powers."""
+    = (first row index, offset in mat) of power k; row (p, i) carries τ^{A0 + 1/2}
+    (1−τ)^{B0 + r_p + c_i}."""
     if order not in _CONTRACT:
         rows = _rows(order)
         C = _IMP[rows][:, :order]                            # [row, j', l, k]
@@ -279,7 +279,14 @@ def _contraction(order):
             parts.append(part)
             off += part.shape[0]
         mat = np.ascontiguousarray(np.vstack(parts))
-        _CONTRACT[order] = (mat, blocks, ls, A - A.min(), B - B.min(), A.min(), B.min())
+        # The prefactor powers of the emitted tables: τ^{A0} for every row, and (1−τ)^{B0 + r_p +
+        # c_i}, separable in p and i, so that `_evaluate` forms them as one outer product.
+        dB = (B - B.min()).reshape(order, order)
+        r, c = dB[:, 0] - dB[:, 0].min(), dB[0] - dB[0].min()
+        if np.any(A != A[0]) or np.any(dB != r[:, None] + c[None, :]):
+            raise RuntimeError("generated/_hcs_tables.py: the impurity rows' τ^A (1−τ)^B prefactors "
+                               "are no longer of the form τ^A0 (1−τ)^(B0 + r_p + c_i); see _evaluate")
+        _CONTRACT[order] = (mat, blocks, ls, r, c, int(A[0]), int(B.min()))
     return _CONTRACT[order]
 
 
@@ -309,7 +316,7 @@ def _impurity_polys(a, gas_coef, order):
 def _evaluate(P, order, tau, om):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
     impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
-    _, blocks, _, dA, dB, A0, B0 = _contraction(order)
+    _, blocks, _, r, c, A0, B0 = _contraction(order)
     n = tau.size
     R = order * order
     # In place: a fresh [row, n] temporary per operation would cost more than its arithmetic.
@@ -323,15 +330,17 @@ def _evaluate(P, order, tau, om):
         der[s:] += val[s:]
         val[s:] *= tau
         val[s:] += P[off:off + R - s]
-    # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × τ^{dA} (1−τ)^{dB}.
+    # τ^{A+1/2} (1−τ)^B = √τ τ^{A0} (1−τ)^{B0} × (1−τ)^{r_p} (1−τ)^{c_i}.
     inv_t, inv_o = 1.0 / tau, 1.0 / om
-    pref = _powers(om, dB.max())[dB]
-    if dA.any():
-        pref *= _powers(tau, dA.max())[dA]
-    pref *= _I_PREF * np.sqrt(tau) * _ipow(tau, inv_t, A0) * _ipow(om, inv_o, B0)
-    # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ):  val (A + ½)/τ − val B/(1−τ) + der.
-    dval = (A0 + dA + 0.5)[:, None] * inv_t
-    dval -= (B0 + dB)[:, None] * inv_o
+    op = _powers(om, max(r.max(), c.max()))
+    rows = op[r]
+    rows *= _I_PREF * np.sqrt(tau) * _ipow(tau, inv_t, A0) * _ipow(om, inv_o, B0)
+    pref = (rows[:, None, :] * op[c][None, :, :]).reshape(R, n)
+    # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ):  val [(A + ½)/τ − B/(1−τ)] + der, with
+    # the bracket g_p + h_i: g_p = (A0 + ½)/τ − (B0 + r_p)/(1−τ), h_i = −c_i/(1−τ).
+    g = (A0 + 0.5) * inv_t - (B0 + r)[:, None] * inv_o
+    h = -c[:, None] * inv_o
+    dval = (g[:, None, :] + h[None, :, :]).reshape(R, n)
     dval *= val
     dval += der
     val *= pref
@@ -363,10 +372,10 @@ def _db(LU, dr, sel):
 
 
 def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
-    """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the first-Sonine
-    root, or the Gaussian one where that has none).  Returns (theta, coefficients (n, M) with
+    """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the root of
+    the Gaussian cooling condition, or the previous order's θ in "auto").  Returns (theta, coefficients (n, M) with
     b_0 = 1 in column 0, status).  A first pass of 4 steps per block converges nearly every
-    point (quadratic convergence from the first-Sonine root, about 1e-3 off: THETA_TOL is
+    point (quadratic convergence from the Gaussian root, about 1e-3 off: THETA_TOL is
     reached at the third evaluation, so the first two run without the convergence
     bookkeeping), a second of 4 most of the rest;
     what is left runs to maxiter together, so that a few slow points do not keep every block
@@ -453,11 +462,16 @@ _XGRID = np.linspace(0.0, X_THERMAL, 81)
 _SGRID = np.array([np.polyval(np.asarray(_H.SPEED_SONINE[k][::-1]), _XGRID) for k in range(HCS_MAX + 1)])
 
 
+_SGRID_T = np.ascontiguousarray(_SGRID.T)
+
+
 def _thermal_minimum(coef):
-    """min over x ∈ [0, X_THERMAL] (grid) of Σ_k c_k S_k(x), c_0 = 1: (n,)."""
+    """min over x ∈ [0, X_THERMAL] (grid) of Σ_k c_k S_k(x), c_0 = 1: (n,).  Points last and in
+    blocks of 1024, so that the (81, block) values stay in cache (2.5× faster than 8192 rows)."""
     out = np.empty(coef.shape[0])
-    for s in range(0, coef.shape[0], _BLOCK):
-        out[s:s + _BLOCK] = np.min(coef[s:s + _BLOCK] @ _SGRID, axis=1)
+    cT = np.ascontiguousarray(coef.T)
+    for s in range(0, coef.shape[0], 1024):
+        out[s:s + 1024] = np.min(_SGRID_T @ cT[:, s:s + 1024], axis=0)
     return out
 
 
@@ -465,7 +479,7 @@ def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
     """The HCS at Sonine order `order` (2 … HCS_MAX) or "auto"; vectorized, flat arrays.
 
     target_of(zeta_dilute) -> ζ*/(χ12 (σ12/σ2)²) (the impurity's target cooling rate) and ζ*;
-    theta0: starting θ (the first-Sonine root, Gaussian where that has none); "auto" walks
+    theta0: starting θ (the root of the Gaussian cooling condition, `hcs._theta_guess`); "auto" walks
     M = 2, 3, … and stops where |γ[M] − γ[M−1]| ≤ rtol γ[M], M ≥ 3 (returns γ[M]; γ[2] is not
     compared with the first-Sonine γ[1]: both carry one correction and agree by coincidence); HCS_SERIES_DIVERGING where that change exceeds
     DIVERGENCE_FACTOR × the smallest earlier one (above rounding); HCS_SERIES_NOT_CONVERGED
