@@ -371,13 +371,16 @@ def _db(LU, dr, sel):
     return _lu_solve(LU[..., sel], dr[:, sel])
 
 
-def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=40):
+def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=16):
     """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the root of
     the Gaussian cooling condition, or the previous order's θ in "auto").  Returns (theta, coefficients (n, M) with
     b_0 = 1 in column 0, status).  A first pass of 4 steps per block converges nearly every
-    point (quadratic convergence from the Gaussian root, about 1e-3 off: THETA_TOL is
+    point (quadratic convergence from the Gaussian root, about 1 % off: THETA_TOL is
     reached at the third evaluation, so the first two run without the convergence
-    bookkeeping), a second of 4 most of the rest;
+    bookkeeping), a second of 4 most of the rest (of 2e5 random points of bench_hcs, every
+    point that converges at all does so within 12 steps; the 1 % that do not at order 4,
+    strong dissipation and ω ≈ 1/2, have no root of the truncated cooling condition for γ in
+    [0.02, 50], only a pole (scanned): maxiter = 16 rather than 40 saves a tenth of the work);
     what is left runs to maxiter together, so that a few slow points do not keep every block
     iterating (each step of a block costs about a hundred NumPy calls whatever its size)."""
     n, M = theta0.size, order

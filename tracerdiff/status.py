@@ -41,9 +41,10 @@ REASONS = {
     SERIES_DIVERGING: "Sonine corrections grow again with the order (asymptotic series, strong "
                       "dissipation): D[N] is not an approximation of D at this order",
     HCS_NOT_CONVERGED: "the Newton solve of the HCS Sonine moment equations (gas or impurity, hcs_order > 1) "
-                       "did not converge",
+                       "did not converge (impurity: in 16 steps from the Gaussian-HCS root; where seen, "
+                       "the truncated cooling condition had no root for gamma in [0.02, 50], only a pole)",
     HCS_NO_SOLUTION: "the HCS Sonine moment equations at this hcs_order have no physical solution "
-                     "(singular system, or no root of the cooling condition near the first-Sonine one)",
+                     "(singular system, or a Newton step to a non-finite theta)",
     HCS_SERIES_DIVERGING: "hcs_order='auto': the change of gamma grows with the Sonine order (asymptotic "
                           "HCS expansion: strong dissipation, or a heavy impurity beyond the Santos-Dufty "
                           "point mu_c + 1 = (1+alpha12)(1+omega)^2/(sqrt(2)(1-alpha22^2)))",
