@@ -109,7 +109,7 @@ def gas(alpha22, order):
     return coef.T[inverse], zeta[inverse], status[inverse]
 
 
-_GAS_PIECES, _GAS_DEG = 16, 9      # equal pieces of [0, 1] in α22, Chebyshev degree per piece
+_GAS_PIECES, _GAS_DEG = 32, 7      # equal pieces of [0, 1] in α22, Chebyshev degree per piece
 _GAS_CHECK = (-0.95, -0.6, -0.2, 0.1, 0.45, 0.77, 0.99)     # off-node check points (local t)
 GAS_TABLE_TOL = 1e-12              # |interpolant − Newton root| at the check points (a_k and ζ*)
 _GAS_TABLES = {}
@@ -122,11 +122,12 @@ def _gas_table(order):
     check fails (then `gas` solves every point by Newton).
 
     a_k(α22) and ζ*(α22) are algebraic and smooth on [0, 1] (the root continues from the
-    elastic point without a branch point: test_gas_against_mpmath_continuation), so on 16
-    pieces of degree 9 the interpolant reproduces the Newton roots at the check points to their
-    own convergence level (64 eps absolute steps; measured differences ≤ 7e-14 for K ≤ 5).
-    Cost: 320 + 112 Newton solves once per order (≈ 10 ms); per point, a gather and ten
-    Clenshaw steps instead of two Newton residuals (about 3 µs per point before)."""
+    elastic point without a branch point: test_gas_against_mpmath_continuation), so on 32
+    pieces of degree 7 the interpolant reproduces the Newton roots at the check points to their
+    own convergence level (64 eps absolute steps; measured differences ≤ 8e-14 for K ≤ 5, as
+    on 16 pieces of degree 9; 32 of degree 6 is 10× worse).  Cost: 256 + 224 Newton solves
+    once per order (≈ 10 ms); per point, a gather and eight Clenshaw steps instead of two
+    Newton residuals (about 3 µs per point before)."""
     if order not in _GAS_TABLES:
         d, P = _GAS_DEG, _GAS_PIECES
         nodes = np.cos(np.pi * (np.arange(d + 1) + 0.5) / (d + 1))     # first kind, on (−1, 1)
