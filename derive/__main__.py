@@ -44,7 +44,7 @@ def build(timer):
     timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
     timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
     timer.run(f"step 3b: HCS Sonine tables to order {hcs_sonine.HCS_MAX}", hcs_sonine.derive_all)
-    timer.run("step 3c: D entries on the improved HCS (gas a3)", hcs_sonine.derive_d_entries)
+    timer.run(f"step 3c: D entries on the improved HCS (gas a3..a{hcs_sonine.HCS_MAX})", hcs_sonine.derive_d_entries)
     timer.run("step 4: Sonine system (nu_a..nu_d, a11, D[1], D[2])", sonine_system)
     per_order = timer.run(f"step 4b: N x N Sonine entries, N = 1..{N_MAX}", derive_all)
     print("    CPU s per new order: " + ", ".join(f"{n + 1}: {s:.2f}" for n, s in enumerate(per_order)),

@@ -123,6 +123,14 @@ def _gas_sonine_factor(k):
     return d, out
 
 
+def _times_one_plus_theta(out, d):
+    """The integer θ-polynomial `out` (index = power of θ) times (1 + θ)^d."""
+    for _ in range(d):
+        out = [a + b for a, b in zip(out + [0], [0] + out)]
+    return out
+
+
+@lru_cache(maxsize=None)
 def _integer_axial(m, n, E, d1, d2):
     """2^E × the θ-polynomial of `_axial_moment(m, n)` × (1+θ)^{d1} θ^{d2}, as a list of
     Python integers (index = power of θ): one axial moment brought to the common powers of
@@ -133,12 +141,47 @@ def _integer_axial(m, n, E, d1, d2):
         v = w * 2**E
         assert v.denominator == 1
         out[p] = int(v.numerator)
-    for _ in range(d1):                                   # × (1 + θ)
-        out = [a + b for a, b in zip(out + [0], [0] + out)]
-    return [0] * d2 + out
+    return [0] * d2 + _times_one_plus_theta(out, d1)
 
 
-_integer_axial = lru_cache(maxsize=None)(_integer_axial)
+@lru_cache(maxsize=None)
+def _collision_core(i, j):
+    """d_i d_j × the integrand of C_ij before the gas factor, transverse impurity average done:
+    shared by the (2.14) entries and every gas Sonine term a_k C_ij^(k)."""
+    return _transverse_average(_gain_loss(i) * _basis(j))
+
+
+@lru_cache(maxsize=None)
+def _gas_axial(m, n, k):
+    """The axial moment of z1^m x^n times the gas factor d_k S_k(w²) of `_gas_sonine_factor(k)`,
+    summed once here so that an entry C_ij^(k) takes one moment per monomial of its core
+    instead of multiplying the core by the gas polynomial (~36 times more monomials at k = 5).
+    The gas factor is even in (z1, x), so the moment keeps the class of (m, n).
+    Returns (class, E, E1, E2, ints): value = 2^{-E} Σ_p ints[p] θ^p × (1+θ)^{E1} θ^{E2} × the
+    class's root and π, as in `_axial_moment`."""
+    terms = [(mono[1], mono[2], c) for mono, c in _gas_sonine_factor(k)[1].terms()]
+    info = [(m + dz, n + dx, c, _axial_moment(m + dz, n + dx)) for dz, dx, c in terms]
+    classes = {mom[0] for *_, mom in info}
+    assert len(classes) == 1, "the gas factor is even in (z1, x)"
+    E1 = min(mom[1] for *_, mom in info)
+    E2 = min(mom[2] for *_, mom in info)
+    E = max((mm + nn) // 2 + 3 for mm, nn, _, _ in info)
+    out = []
+    for mm, nn, c, mom in info:
+        w = _integer_axial(mm, nn, E, mom[1] - E1, mom[2] - E2)
+        if len(out) < len(w):
+            out.extend([0] * (len(w) - len(out)))
+        for p, v in enumerate(w):
+            out[p] += c * v
+    return classes.pop(), E, E1, E2, out
+
+
+@lru_cache(maxsize=None)
+def _integer_gas_axial(m, n, k, E, d1, d2):
+    """`_gas_axial(m, n, k)` scaled to 2^E and brought to (1+θ)^{d1} θ^{d2} more, like
+    `_integer_axial`."""
+    _, Ek, _, _, out = _gas_axial(m, n, k)
+    return [0] * d2 + _times_one_plus_theta([v << (E - Ek) for v in out], d1)
 
 
 @lru_cache(maxsize=None)
@@ -146,11 +189,11 @@ def _entry_numerators(i, j, gas_k=None):
     """`collision_entry` over the integers: (den, {class: (rows, E1, E2)}) with rows =
     {(power of a, power of c2): [integer coefficients of θ^0, θ^1, ...]} (rows that cancel
     to zero left out) and every coefficient over the common denominator den."""
+    core = _collision_core(i, j)
     if gas_k is None:
-        gas, gas_scale = _gas_factor(), _GAS_SCALE
+        integrand, gas_scale = core * _gas_factor(), _GAS_SCALE
     else:
-        gas_scale, gas = _gas_sonine_factor(gas_k)
-    integrand = _transverse_average(_gain_loss(i) * _basis(j)) * gas
+        integrand, gas_scale = core, _gas_sonine_factor(gas_k)[0]
     scale = _integer_sonine(i)[0] * _integer_sonine(j)[0] * gas_scale
     groups = {}
     for mono, c in integrand.terms():
@@ -158,10 +201,15 @@ def _entry_numerators(i, j, gas_k=None):
         groups.setdefault((m, n), []).append((pt, pa, pc, c))
     # The moments' denominators are powers of 2 (Γ of half-integers): scale them by a common
     # 2^E so that the sums, too, run over ZZ; divide by 2^E × scale once at the end.
-    E = max((m + n) // 2 + 3 for m, n in groups)
+    if gas_k is None:
+        moments = {mn: _axial_moment(*mn)[:3] + ((mn[0] + mn[1]) // 2 + 3,) for mn in groups}
+        weight = lambda m, n, E, d1, d2: _integer_axial(m, n, E, d1, d2)
+    else:
+        moments = {mn: (g[0], g[2], g[3], g[1]) for mn in groups for g in [_gas_axial(*mn, gas_k)]}
+        weight = lambda m, n, E, d1, d2: _integer_gas_axial(m, n, gas_k, E, d1, d2)
+    E = max(mom[3] for mom in moments.values())
     classes = {}
-    for (m, n) in groups:
-        cls, E1, E2, _ = _axial_moment(m, n)
+    for (m, n), (cls, E1, E2, _) in moments.items():
         classes.setdefault(cls, []).append((m, n, E1, E2))
     out = {}
     for cls, mns in classes.items():
@@ -171,7 +219,7 @@ def _entry_numerators(i, j, gas_k=None):
         # Each monomial z1^m x^n θ^pt a^pa c2^pc contributes c θ^pt × (its moment on the
         # common powers (1+θ)^{e1} θ^{e2}): univariate integer convolutions, no ring products.
         for m, n, E1, E2 in mns:
-            w = _integer_axial(m, n, E, E1 - e1, E2 - e2)
+            w = weight(m, n, E, E1 - e1, E2 - e2)
             for pt, pa, pc, c in groups[(m, n)]:
                 row = rows.get((pa, pc))
                 if row is None:

@@ -43,7 +43,7 @@ import math
 from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
-from .galerkin import _axial_moment, sonine_coefficients
+from .galerkin import N_MAX, _axial_moment, sonine_coefficients
 from .sonine import horner as _poly_in, integer_sonine
 
 # Highest Sonine order emitted (gas a_2 … a_K and impurity b_2 … b_M, K, M ≤ HCS_MAX).
@@ -216,8 +216,12 @@ def impurity_row(p, i, order=HCS_MAX):
 # tables); the higher coefficients add
 #   C_ij += Σ_{k≥3} a_k C_ij^(k)   (gas f_M S_k(w²) in place of (2.14); galerkin.tau_form(i, j, k)),
 #   r_i  += Σ_{k≥3} b_k R_ik,      R_ik = −⟨S_i^(3/2) S_k^(1/2)⟩ (weight x^{3/2} e^{-x}/Γ(5/2)).
-GAS_K_D = (3,)       # gas Sonine indices beyond a2 in the collision entries (cost: see N_GAS_D)
-N_GAS_D = 6          # ... for the entries i, j < N_GAS_D (the higher ones see a2 only)
+# Every gas coefficient the HCS emits, in every entry of every order N ≤ N_MAX: the order-M
+# reference (gas to K = M) enters D completely.  300 entries, ~3 CPU s: the gas factor is
+# integrated into the axial moments once per (z1, x) monomial (`galerkin._gas_axial`) instead of
+# multiplying every entry's integrand by it.
+GAS_K_D = tuple(range(3, HCS_MAX + 1))   # gas Sonine indices beyond a2 in the collision entries
+N_GAS_D = N_MAX                          # ... for the entries i, j < N_GAS_D
 
 
 def rhs_entry(i, k):
@@ -228,7 +232,7 @@ def rhs_entry(i, k):
 
 
 def derive_d_entries():
-    """The extra collision entries (CPU seconds)."""
+    """The extra collision entries C_ij^(k), k in GAS_K_D, i, j < N_GAS_D (CPU seconds)."""
     import time
     from .galerkin import tau_form
     t = time.process_time()

@@ -95,7 +95,7 @@ def _dstar_galerkin(order, theta, c1, c2, zeta, status, pack, rtol, float_rtol):
         # A convergence test at rtol needs rounding well below rtol, not below float_rtol.
         float_rtol = max(float_rtol, rtol / 10)
     hcs = None
-    if "hcs" in pack:        # the Sonine-order HCS: its a_3, b_{k≥3} terms too (NaN rows are not OK)
+    if "hcs" in pack:        # the Sonine-order HCS: its a_{k≥3}, b_{k≥3} terms too (NaN rows are not OK)
         hcs = {k: np.nan_to_num(pack["hcs"][k]) for k in ("a", "b")}
     inc = sonine.Incremental(th, a, c1, c2, zeta, scale, hcs)
     if not converge and good.size:
@@ -162,7 +162,7 @@ def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, sonine_correc
 
     order=1, 2: the closed forms (3.20), (3.19).  order=3 … N_MAX: the N×N Sonine system of
     (3.11) (tracerdiff/sonine.py); with hcs_order > 1 every order uses it (the closed forms
-    know only c1, c2; the N×N system also takes a3 and b3 … bM).
+    know only c1, c2; the N×N system also takes a3 … aM and b3 … bM).
     order="sonine": the converged Sonine order, the smallest N whose next order changes D by
     less than rtol (relative); SERIES_NOT_CONVERGED where N_MAX is reached first, and
     SERIES_DIVERGING where the corrections grow again (|D[N] − D[N−1]| > 2 × the smallest

@@ -474,27 +474,77 @@ def d_rhs_extra(N, b):
     return b[:, 3:] @ _R_D[:N, 3:].T
 
 
-def d_collision_extra(pairs, tau, om, a, gas_coef):
-    """Σ_{k in GAS_K_D} a_k C^(k)_ij for the (i, j) in pairs (zero where i or j ≥ N_GAS_D):
-    values and a rounding bound, (n, len(pairs)); units and scale as galerkin's C_ij."""
+# GAS_COLLISION_D as one matrix: rows the monomials τ^p a^l that occur (a few hundred), columns
+# (gas index k, entry (i, j)), k-major; an entry is then Σ_k a_k (1−τ)^q (monomials @ column).
+# One BLAS product for every entry a call needs, and the elementwise work on the k × entries
+# columns, not on the thousands of (entry, k, l) rows (np.polyval per row cost ~3× more at a
+# tenth of the entries); the sum over k is one add of contiguous blocks.
+_D_NK = len(_H.GAS_K_D)
+_D_NE = N_GAS_D * N_GAS_D
+
+
+def _d_layout():
+    mono = sorted({(p, l) for q, tab in _H.GAS_COLLISION_D.values() for l, cs in tab
+                   for p, c in enumerate(cs) if c})
+    where = {m: r for r, m in enumerate(mono)}
+    C = np.zeros((len(mono), _D_NK * _D_NE))
+    q_of = np.zeros(C.shape[1], dtype=int)
+    for (k, i, j), (q, tab) in _H.GAS_COLLISION_D.items():
+        col = _H.GAS_K_D.index(k) * _D_NE + i * N_GAS_D + j
+        q_of[col] = q
+        for l, cs in tab:
+            for p, c in enumerate(cs):
+                if c:
+                    C[where[(p, l)], col] = c
+    return np.array([m[0] for m in mono]), np.array([m[1] for m in mono]), C, q_of
+
+
+_D_P, _D_L, _D_C, _D_Q = _d_layout()
+# The bound needs a digit, not sixteen: its product in float32 (|C| ≤ 3e10, monomials ≤ 2^19).
+_D_C_ABS32 = np.abs(_D_C).astype(np.float32)
+_D_QS = np.unique(_D_Q)                                      # the powers of 1 − τ that occur
+# Rounding of an entry: 16ε Σ|terms|, not the 2ε of tracerdiff/sonine.py's short sums: a column
+# is a dot product of up to ~190 monomials, each from two powers, and its actual error reaches
+# 2.2 × 2ε Σ|terms| (1e4 entry-points against exact rationals, θ ∈ [1e-3, 1e3]; tested).
+_D_ROUND = 16 * _EPS
+
+
+def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
+    """Σ_{k in GAS_K_D} a_k C^(k)_ij for the (i, j) in pairs (zero where i or j ≥ N_GAS_D; a gas
+    coefficient that is zero at every point, hcs_order < HCS_MAX, skipped): values and a
+    rounding bound (`_D_ROUND` Σ|terms|), (n, len(pairs)); units and scale as galerkin's C_ij."""
+    pairs = list(pairs)
     n = tau.size
     val = np.zeros((n, len(pairs)))
     bound = np.zeros((n, len(pairs)))
-    rt = _PREF_D / np.sqrt(tau)
-    for m, (i, j) in enumerate(pairs):
-        if i >= N_GAS_D or j >= N_GAS_D:
-            continue
-        for k in _H.GAS_K_D:
-            q, rows = _H.GAS_COLLISION_D[(k, i, j)]
-            s = np.zeros(n)
-            sb = np.zeros(n)
-            for l, cs in rows:
-                p = np.polyval(np.asarray(cs[::-1]), tau)
-                pb = np.polyval(np.abs(np.asarray(cs[::-1])), tau)
-                al = a**l
-                s += p * al
-                sb += pb * al
-            f = gas_coef[:, k] * rt * om**q
-            val[:, m] += f * s
-            bound[:, m] += np.abs(f) * sb * 2 * _EPS
+    ks = [m for m, k in enumerate(_H.GAS_K_D) if np.any(gas_coef[:, k])]
+    out = [m for m, (i, j) in enumerate(pairs) if i < N_GAS_D and j < N_GAS_D]
+    if not ks or not out or not n:
+        return val, bound
+    ne = len(out)
+    ents = np.array([pairs[m][0] * N_GAS_D + pairs[m][1] for m in out])
+    cols = np.concatenate([k * _D_NE + ents for k in ks])
+    C, CA = _D_C[:, cols], _D_C_ABS32[:, cols]
+    # column -> its a_k (1−τ)^q in the small per-point table [k, q]
+    kq = np.repeat(ks, ne) * _D_QS.size + np.searchsorted(_D_QS, _D_Q[cols])
+    g = gas_coef[:, [_H.GAS_K_D[0] + m for m in range(_D_NK)]]
+    pmax, lmax = _D_P.max() + 1, _D_L.max() + 1
+    if chunk is None:        # points per block: keep the (points × monomials) work arrays in cache
+        chunk = int(np.clip(2**18 // max(_D_C.shape[0], cols.size), 64, 4096))
+    for s in range(0, n, chunk):
+        sl = slice(s, min(n, s + chunk))
+        t, w, x = tau[sl], om[sl], a[sl]
+        mono = (t[:, None] ** np.arange(pmax))[:, _D_P] * (x[:, None] ** np.arange(lmax))[:, _D_L]
+        gq = (g[sl][:, :, None] * w[:, None, None] ** _D_QS).reshape(t.size, -1)[:, kq]
+        y = mono @ C
+        y *= gq
+        yb = (mono.astype(np.float32) @ CA).astype(float)
+        yb *= np.abs(gq)
+        v, b = y[:, :ne], yb[:, :ne]
+        for k in range(1, len(ks)):
+            v = v + y[:, k * ne:(k + 1) * ne]
+            b = b + yb[:, k * ne:(k + 1) * ne]
+        rt = (_PREF_D / np.sqrt(t))[:, None]
+        val[sl, out] = v * rt
+        bound[sl, out] = b * (_D_ROUND * rt)
     return val, bound

@@ -123,7 +123,7 @@ class Incremental:
 
     def __init__(self, theta, a, c1, c2, zeta, pack, hcs=None):
         # hcs: {"a": gas a_k, "b": impurity b_k} (n, HCS_MAX+1) of the Sonine-order HCS
-        # (tracerdiff/hcs_sonine.py): their a_3 collision and b_{k≥3} right-hand-side terms.
+        # (tracerdiff/hcs_sonine.py): their a_{k≥3} collision and b_{k≥3} right-hand-side terms.
         self.hcs = hcs
         self.theta = np.asarray(theta, dtype=float)
         self.tau = self.theta / (1.0 + self.theta)
