@@ -237,24 +237,32 @@ def tau_form_value(i, j, k, theta, a):
     return 8 / 3 * math.sqrt(math.pi) / math.sqrt(tau) * (1 - tau) ** q * s
 
 
-@pytest.mark.parametrize("i, j, theta, a", [(0, 0, 0.7, 1.3), (2, 1, 2.5, 0.6), (1, 3, 0.2, 1.8)])
-def test_d_gas_sonine_entries_against_product_quadrature(i, j, theta, a):
-    """C^(3)_ij: the galerkin entry with the gas f_M S_3(w²), against tests/reference_quadrature.py."""
+@pytest.mark.parametrize("i, j, k, theta, a", [(0, 0, 3, 0.7, 1.3), (2, 1, 3, 2.5, 0.6), (1, 3, 3, 0.2, 1.8),
+                                                (0, 6, 5, 0.8, 1.2), (1, 6, 4, 1.7, 0.7)])
+def test_d_gas_sonine_entries_against_product_quadrature(i, j, k, theta, a, report):
+    """C^(k)_ij: the galerkin entry with the gas f_M S_k(w²), against the product quadrature of
+    (b7) (derive/reference/quadrature.py: no σ̂ = ẑ, no moment tables), exact for the degree
+    2i + 2j + 2k + 2 of the integrand.  Entries beyond the old a3, i, j < 6 set: k = 4, 5 with
+    j ≥ 6 (measured 4e-13, 9e-14; quadrature rounding)."""
     from derive.reference import laguerre as eval_genlaguerre
-    S_k = lambda k, v: eval_genlaguerre(k, 1.5, theta * np.sum(v * v, axis=-1))
+    S_k = lambda n, v: eval_genlaguerre(n, 1.5, theta * np.sum(v * v, axis=-1))
     psi = lambda v: v * S_k(i, v)[..., None]
     P1 = lambda v: v * S_k(j, v)[..., None]
-    P2 = lambda w: eval_genlaguerre(3, 0.5, np.sum(w * w, axis=-1))
-    I = collision_moment_quadrature(psi, P1, P2, theta=theta, a=a, n=2 * i + 2 * j + 8, n_psi=2 * i + 1)
+    P2 = lambda w: eval_genlaguerre(k, 0.5, np.sum(w * w, axis=-1))
+    I = collision_moment_quadrature(psi, P1, P2, theta=theta, a=a, n=2 * i + 2 * j + 2 * k + 2, n_psi=2 * i + 1)
     ref = 2 * theta / 3 * theta**1.5 * I / math.pi**3
-    assert tau_form_value(i, j, 3, theta, a) == pytest.approx(ref, rel=1e-9)
+    got = tau_form_value(i, j, k, theta, a)
+    report[f"C^({k})_{i}{j} against the product quadrature"] = f"{abs(got / ref - 1):.1e}"
+    assert got == pytest.approx(ref, rel=1e-9)
 
 
 def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
     """gas_k = 2 is twice the c2 coefficient of the existing entries (c2 = 2 a2), and R_D's
-    b2 column twice R1 (c1 = 2 b2), b0 column R0: exact rationals."""
+    b2 column twice R1 (c1 = 2 b2), b0 column R0: exact rationals.  The two sides take different
+    paths: the (2.14) entry multiplies the integrand by the gas polynomial, the gas_k entry sums
+    the gas factor into the axial moments (`galerkin._gas_axial`), up to the highest entries."""
     from derive import galerkin as G
-    for i, j in [(0, 0), (1, 2), (3, 1)]:
+    for i, j in [(0, 0), (1, 2), (3, 1), (9, 9), (6, 2), (0, 8)]:
         q, t = G.tau_form(i, j)
         q2, t2 = G.tau_form(i, j, 2)
         assert q2 == q and t2 == {(p, l, 0): 2 * c for (p, l, r), c in t.items() if r == 1}
@@ -263,15 +271,62 @@ def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
         assert H.rhs_entry(i, 0) == r0 and H.rhs_entry(i, 2) == 2 * r1
 
 
-def test_d_extra_runtime_equals_exact_table():
-    tau, a = np.array([0.3, 0.8]), np.array([1.1, 0.4])
-    gas = np.zeros((2, H.HCS_MAX + 1))
-    gas[:, 3] = [0.01, -0.02]
-    v, _ = HS.d_collision_extra([(0, 0), (2, 3), (5, 5)], tau, 1 - tau, a, gas)
-    for n in range(2):
-        th = tau[n] / (1 - tau[n])
-        for m, (i, j) in enumerate([(0, 0), (2, 3), (5, 5)]):
-            assert v[n, m] == pytest.approx(gas[n, 3] * tau_form_value(i, j, 3, th, a[n]), rel=1e-12)
+def test_d_entries_cover_every_gas_coefficient_and_order():
+    """The emitted extra entries: every gas a_3 … a_HCS_MAX in every entry i, j < N_MAX."""
+    from derive import galerkin as G
+    from generated import _hcs_tables as T
+    assert T.GAS_K_D == tuple(range(3, H.HCS_MAX + 1)) and T.N_GAS_D == G.N_MAX
+    assert set(T.GAS_COLLISION_D) == {(k, i, j) for k in T.GAS_K_D for i in range(G.N_MAX) for j in range(G.N_MAX)}
+
+
+def _exact_extra(i, j, gas, tau, om, a):
+    """Σ_k a_k C^(k)_ij from the exact tables in rationals at the float inputs (mpmath for the
+    one square root)."""
+    from derive import galerkin as G
+    F = Fraction
+    s = F(0)
+    for k in H.GAS_K_D:
+        if gas[k]:
+            q, table = G.tau_form(i, j, k)
+            s += F(gas[k]) * F(om) ** q * sum(c * F(tau) ** p * F(a) ** l for (p, l, r), c in table.items())
+    with mp.workdps(30):
+        return float(8 * mp.sqrt(mp.pi) / (3 * mp.sqrt(mp.mpf(tau))) * mp.mpf(s.numerator) / s.denominator)
+
+
+def test_d_extra_runtime_equals_exact_table(report):
+    """The runtime's extra entries (one BLAS product over every monomial) against the exact
+    rational tables: within their rounding bound at every point and entry, θ = 1e-3 … 1e3,
+    every (i, j) < N_MAX, all of a3 … a5 and a3 alone (hcs_order = 3: the a4, a5 rows skipped)."""
+    rng = np.random.default_rng(11)
+    th = np.array([1e-3, 0.05, 0.3, 1.0, 4.0, 60.0, 1e3])
+    tau, om = th / (1 + th), 1 / (1 + th)
+    a = np.array([0.02, 1.9, 0.7, 1.1, 0.4, 1.5, 0.95])
+    gas = np.zeros((th.size, H.HCS_MAX + 1))
+    gas[:, 0] = 1.0
+    gas[:, 2:] = rng.normal(0, 0.02, (th.size, H.HCS_MAX - 1))
+    gas3 = gas.copy()
+    gas3[:, 4:] = 0.0
+    pairs = [(i, j) for i in range(10) for j in range(10)] + [(10, 0)]
+    worst, sizes = 0.0, []
+    for g, every in ((gas, 1), (gas3, 7)):
+        v, b = HS.d_collision_extra(pairs, tau, om, a, g)
+        assert np.all(v[:, -1] == 0) and np.all(b[:, -1] == 0)       # beyond N_GAS_D: nothing
+        for n in range(th.size):
+            for m, (i, j) in list(enumerate(pairs[:-1]))[::every]:
+                ref = _exact_extra(i, j, g[n], tau[n], om[n], a[n])
+                err = abs(v[n, m] - ref)
+                assert err <= b[n, m], (i, j, n, err, b[n, m])
+                worst = max(worst, err / b[n, m])
+                sizes.append(b[n, m] / abs(ref))
+    # ... and the bound is a rounding bound, not a vacuous one
+    assert np.median(sizes) < 1e-10
+    report["extra D entries: max actual error / rounding bound"] = f"{worst:.2f} (median bound {np.median(sizes):.1e} relative)"
+    # a subset of pairs gives the same entries (to rounding: a different BLAS block)
+    sub = [(9, 9), (0, 6), (3, 2)]
+    vs, _ = HS.d_collision_extra(sub, tau, om, a, gas)
+    v, b = HS.d_collision_extra(pairs, tau, om, a, gas)
+    for m, pr in enumerate(sub):
+        np.testing.assert_allclose(vs[:, m], v[:, pairs.index(pr)], rtol=0, atol=0 + 4 * b[:, pairs.index(pr)].max())
 
 
 def test_d_elastic_independent_of_hcs_order():
