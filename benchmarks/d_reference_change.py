@@ -9,9 +9,13 @@ of D* for scale.  The earlier set is reproduced in this checkout by zeroing, in 
 extra entries, a4, a5 and every entry with i or j ≥ 6 (the only difference from the earlier
 code is the order of the float operations); `--against OLD_CHECKOUT` also evaluates the earlier
 code itself (a checkout from before the change) and prints how far that reproduction is from it.
+`--speed P`: the cost of D[10] on the order-5 reference (and on the first-Sonine one), µs per
+point over P random points (α ∈ [0.6, 0.95], μ ∈ [0.1, 4] log-uniform, ω ∈ [0.5, 2], below the
+Santos–Dufty band: no exact solves), CPU time on one BLAS thread, median of 5, here and in
+OLD_CHECKOUT, alternating.
 Writes benchmarks/results/d_reference_change.txt and .csv.
 
-    python benchmarks/d_reference_change.py [--orders 2 4 6 10] [--against OLD_CHECKOUT]
+    python benchmarks/d_reference_change.py [--orders 2 4 6 10] [--against OLD_CHECKOUT] [--speed 20000]
 """
 from __future__ import annotations
 
@@ -50,6 +54,26 @@ def d_values(pts, orders):
     return out
 
 
+def speed(n, repeat=5):
+    """µs of CPU per point of D[10] at hcs_order = 5 and = 1 (median of `repeat`)."""
+    import time
+    import numpy as np
+    import tracerdiff as td
+    rng = np.random.default_rng(1)
+    al = rng.uniform(0.6, 0.95, n)
+    mu = np.exp(rng.uniform(np.log(0.1), np.log(4), n))
+    om = np.exp(rng.uniform(np.log(0.5), np.log(2), n))
+    out = {}
+    for M in (5, 1):
+        ts = []
+        for _ in range(repeat):
+            t = time.process_time()
+            td.diffusion(al, mu, om, order=10, hcs_order=M)
+            ts.append(time.process_time() - t)
+        out[M] = 1e6 * float(np.median(ts)) / n
+    return out
+
+
 @contextmanager
 def restricted_entries(ks, n_entries):
     """The runtime's extra entries Σ_k a_k C^(k)_ij restricted to k in ks and i, j < n_entries
@@ -78,11 +102,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--orders", type=int, nargs="+", default=[2, 4, 6, 10])
     ap.add_argument("--against", type=Path, help="a checkout from before the change (its tracerdiff)")
+    ap.add_argument("--against-label", help="how to name OLD_CHECKOUT in the output (default: its path)")
+    ap.add_argument("--speed", type=int, default=0, metavar="P", help="also time D[10] over P points")
     ap.add_argument("--emit-json", action="store_true", help=argparse.SUPPRESS)   # the --against child
+    ap.add_argument("--emit-speed", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     pts = points()
     if a.emit_json:                     # run inside the other checkout: its tracerdiff, these points
         print(json.dumps(d_values(pts, a.orders)))
+        return 0
+    if a.emit_speed:
+        print(json.dumps(speed(a.speed)))
         return 0
     sys.path.insert(0, str(ROOT))
     import numpy as np
@@ -92,11 +122,25 @@ def main(argv=None) -> int:
     with restricted_entries((3,), 10**9):
         a3_only = d_values(pts, a.orders)
     old = None
+
+    def child(flag, where):
+        env = dict(os.environ, PYTHONPATH=str(where.resolve()))
+        if flag == "--emit-speed":       # one core: CPU time then is the cost, not BLAS threads waiting
+            env.update(OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
+        cmd = [sys.executable, str(Path(__file__).resolve()), flag, "--orders", *map(str, a.orders),
+               "--speed", str(a.speed)]
+        return json.loads(subprocess.run(cmd, env=env, cwd=where, check=True, capture_output=True,
+                                         text=True).stdout)
+
+    label = a.against_label or str(a.against)
     if a.against is not None:
-        env = dict(os.environ, PYTHONPATH=str(a.against.resolve()))
-        cmd = [sys.executable, str(Path(__file__).resolve()), "--emit-json", "--orders", *map(str, a.orders)]
-        old = json.loads(subprocess.run(cmd, env=env, cwd=a.against, check=True, capture_output=True,
-                                        text=True).stdout)
+        old = child("--emit-json", a.against)
+    costs = []
+    if a.speed:                          # alternate the checkouts: the machine's load drifts
+        for _ in range(2):
+            costs.append(("this checkout", child("--emit-speed", ROOT)))
+            if a.against is not None:
+                costs.append((label, child("--emit-speed", a.against)))
     lines = [f"D*[N] on the Sonine order-{HCS_ORDER} reference at the DSMC validation points: complete "
              f"extra entries (a3 … a5, every i, j < N) against the earlier set (a3, i, j < {EARLIER_N})",
              "change = D_complete/D_earlier − 1;  a4,a5 = D_complete/D_a3 − 1 (its part from a4, a5);  "
@@ -125,8 +169,11 @@ def main(argv=None) -> int:
     lines += ["", f"max |change| over points and orders: {np.nanmax(np.abs(ch)):.2e} "
               f"(NaN: no physical D at that order on this reference)"]
     if old is not None:
-        lines.append(f"the earlier set reproduced here against the earlier code ({a.against}): "
+        lines.append(f"the earlier set reproduced here against the earlier code ({label}): "
                      f"max relative difference {worst_old:.1e}")
+    if costs:
+        lines += ["", f"cost of D[10], CPU µs per point over {a.speed} points (median of 5; alternating runs):"]
+        lines += [f"  {who:<28} hcs_order=5: {c['5']:7.1f}   hcs_order=1: {c['1']:7.1f}" for who, c in costs]
     text = "\n".join(lines) + "\n"
     print(text, end="")
     OUT.parent.mkdir(parents=True, exist_ok=True)

@@ -153,7 +153,8 @@ def _collision_core(i, j):
 
 @lru_cache(maxsize=None)
 def _gas_axial(m, n, k):
-    """The axial moment of z1^m x^n times the gas factor d_k S_k(w²) of `_gas_sonine_factor(k)`,
+    """The axial moment (b11 in one dimension, `_axial_moment`) of z1^m x^n times the gas factor
+    d_k S_k(w²) of `_gas_sonine_factor(k)`,
     summed once here so that an entry C_ij^(k) takes one moment per monomial of its core
     instead of multiplying the core by the gas polynomial (~36 times more monomials at k = 5).
     The gas factor is even in (z1, x), so the moment keeps the class of (m, n).

@@ -510,7 +510,8 @@ _D_ROUND = 16 * _EPS
 
 
 def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
-    """Σ_{k in GAS_K_D} a_k C^(k)_ij for the (i, j) in pairs (zero where i or j ≥ N_GAS_D; a gas
+    """Σ_{k in GAS_K_D} a_k C^(k)_ij, the gas Sonine terms of the collision entries of (3.11)
+    (derive/hcs_sonine.py), for the (i, j) in pairs (zero where i or j ≥ N_GAS_D; a gas
     coefficient that is zero at every point, hcs_order < HCS_MAX, skipped): values and a
     rounding bound (`_D_ROUND` Σ|terms|), (n, len(pairs)); units and scale as galerkin's C_ij."""
     pairs = list(pairs)
