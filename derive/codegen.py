@@ -299,6 +299,11 @@ def render_kernels(ks=None) -> str:
     return "".join(out)
 
 
+def _float_literal(c) -> str:
+    """An exact rational (or float) as the nearest double's shortest repr."""
+    return repr(float(c))
+
+
 def render_index(ks) -> str:
     """generated/__init__.py: the emitted index, `import generated` gives the raw kernels."""
     names = [k.name for k in ks]
@@ -316,7 +321,8 @@ def render_all(check_rows) -> dict:
     """File name -> content of everything under generated/."""
     ks = kernels()
     files = {"_kernels.py": render_kernels(ks), "_sonine_tables.py": render_sonine_tables(),
-             "_hcs_tables.py": render_hcs_tables(), "__init__.py": render_index(ks)}
+             "_hcs_tables.py": render_hcs_tables(), "_hcs_d_tables.py": render_hcs_d_tables(),
+             "__init__.py": render_index(ks)}
     from .freegas import render as render_freegas
     files["_freegas.py"] = render_freegas()      # the free-gas speed kernel of tracerdiff/exact.py
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
@@ -328,7 +334,7 @@ def render_sonine_tables(n_max=None) -> str:
     as coefficient tables (rounded once, from exact rationals, to the nearest double)."""
     from . import galerkin as G
     n_max = G.N_MAX if n_max is None else n_max
-    f = lambda c: repr(float(c))
+    f = _float_literal
     out = [BANNER.format(source="derive/codegen.py (render_sonine_tables) and derive/galerkin.py"),
            '"""Order-N Sonine system of (3.11), exact coefficients (see derive/galerkin.py).\n\n'
            "C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n"
@@ -365,7 +371,7 @@ def render_hcs_tables(order=None) -> str:
     order HCS_MAX (rounded once, from exact rationals, to the nearest double)."""
     from . import hcs_sonine as H
     order = H.HCS_MAX if order is None else order
-    f = lambda c: repr(float(c))
+    f = _float_literal
     idx = [0] + list(range(2, order + 1))
     out = [BANNER.format(source="derive/codegen.py (render_hcs_tables) and derive/hcs_sonine.py"),
            '"""HCS Sonine moment tables to order HCS_MAX, exact coefficients (see derive/hcs_sonine.py).\n\n'
@@ -408,9 +414,27 @@ def render_hcs_tables(order=None) -> str:
                     out.append(f"        ({j}, {l}, ({coeffs},)),\n")
             out.append("    )),\n")
     out.append("}\n")
-    # The Chapman–Enskog (D) system on the improved reference: extra entries and RHS.
-    from .galerkin import N_MAX, tau_form
-    out.append(f"GAS_K_D = {tuple(H.GAS_K_D)!r}\nN_GAS_D = {H.N_GAS_D}\n")
+    # The Chapman–Enskog (D) system on the improved reference: the RHS (its collision entries
+    # are in _hcs_d_tables.py, `render_hcs_d_tables`).
+    from .galerkin import N_MAX
+    out.append("# R_D[i][k] = −<S_i^(3/2) S_k^(1/2)>: the D right-hand side per unit b_k\n")
+    out.append("R_D = [\n" + "".join(
+        "    [" + ", ".join(f(H.rhs_entry(i, k)) for k in range(order + 1)) + "],\n"
+        for i in range(N_MAX)) + "]\n")
+    return "".join(out)
+
+
+def render_hcs_d_tables() -> str:
+    """generated/_hcs_d_tables.py: the gas Sonine terms C^(k)[i, j] (k = 3 … HCS_MAX, i, j <
+    N_GAS_D) of the collision entries of (3.11) on the improved reference (derive/hcs_sonine.py,
+    galerkin.tau_form).  A module of its own, imported only by D on hcs_order > 1: its 0.6 MB of
+    literals cost 0.4 s to parse without a bytecode cache, which γ alone should not pay."""
+    from . import hcs_sonine as H
+    from .galerkin import tau_form
+    f = _float_literal
+    out = [BANNER.format(source="derive/codegen.py (render_hcs_d_tables) and derive/hcs_sonine.py"),
+           '"""Exact collision entries of the D system on the Sonine-order HCS (NumPy-free data)."""\n',
+           f"GAS_K_D = {tuple(H.GAS_K_D)!r}\nN_GAS_D = {H.N_GAS_D}\n"]
     out.append("# C^(k)[i, j] = (8/3)√π τ^(-1/2) (1−τ)^q Σ_l Σ_p c τ^p a^l: (q, ((l, (c_0, ...)), ...))\n")
     out.append("GAS_COLLISION_D = {\n")
     for k in H.GAS_K_D:
@@ -424,8 +448,4 @@ def render_hcs_tables(order=None) -> str:
                                for l in sorted(by_l))
                 out.append(f"    ({k}, {i}, {j}): ({q}, ({rows})),\n")
     out.append("}\n")
-    out.append("# R_D[i][k] = −<S_i^(3/2) S_k^(1/2)>: the D right-hand side per unit b_k\n")
-    out.append("R_D = [\n" + "".join(
-        "    [" + ", ".join(f(H.rhs_entry(i, k)) for k in range(order + 1)) + "],\n"
-        for i in range(N_MAX)) + "]\n")
     return "".join(out)

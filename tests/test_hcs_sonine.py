@@ -274,7 +274,7 @@ def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
 def test_d_entries_cover_every_gas_coefficient_and_order():
     """The emitted extra entries: every gas a_3 … a_HCS_MAX in every entry i, j < N_MAX."""
     from derive import galerkin as G
-    from generated import _hcs_tables as T
+    from generated import _hcs_d_tables as T
     assert T.GAS_K_D == tuple(range(3, H.HCS_MAX + 1)) and T.N_GAS_D == G.N_MAX
     assert set(T.GAS_COLLISION_D) == {(k, i, j) for k in T.GAS_K_D for i in range(G.N_MAX) for j in range(G.N_MAX)}
 

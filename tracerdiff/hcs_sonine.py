@@ -17,6 +17,9 @@ Order M here means K = M (gas and impurity to the same order; self-diffusion the
 b_k = a_k exactly).  Everything is vectorized over points in cache-sized blocks; θ stops at a
 predicted relative error of THETA_TOL = 1e-13.
 """
+import functools
+from types import SimpleNamespace
+
 import numpy as np
 
 from generated import _hcs_tables as _H
@@ -560,7 +563,6 @@ def solve(alpha, mu, alpha22, target_of, theta0, order, rtol):
 # --- the D system of (3.11) on the improved reference -----------------------------------------
 _PREF_D = 8.0 / 3.0 * np.sqrt(np.pi)
 _R_D = np.array(_H.R_D)                                      # [i, k]
-N_GAS_D = _H.N_GAS_D
 
 
 def d_rhs_extra(N, b):
@@ -573,34 +575,34 @@ def d_rhs_extra(N, b):
 # One BLAS product for every entry a call needs, and the elementwise work on the k × entries
 # columns, not on the thousands of (entry, k, l) rows (np.polyval per row cost ~3× more at a
 # tenth of the entries); the sum over k is one add of contiguous blocks.
-_D_NK = len(_H.GAS_K_D)
-_D_NE = N_GAS_D * N_GAS_D
+# Rounding of an entry: 16ε Σ|terms|, not the 2ε of tracerdiff/sonine.py's short sums: a column
+# is a dot product of up to ~190 monomials, each from two powers, and its actual error reaches
+# 2.2 × 2ε Σ|terms| (1e4 entry-points against exact rationals, θ ∈ [1e-3, 1e3]; tested).
+_D_ROUND = 16 * _EPS
 
 
+@functools.lru_cache(maxsize=None)
 def _d_layout():
-    mono = sorted({(p, l) for q, tab in _H.GAS_COLLISION_D.values() for l, cs in tab
+    """The matrix form of generated/_hcs_d_tables.py, built on the first D on hcs_order > 1
+    (the module is imported only then: γ alone does not parse its 0.6 MB)."""
+    from generated import _hcs_d_tables as T
+    nk, ne = len(T.GAS_K_D), T.N_GAS_D * T.N_GAS_D
+    mono = sorted({(p, l) for q, tab in T.GAS_COLLISION_D.values() for l, cs in tab
                    for p, c in enumerate(cs) if c})
     where = {m: r for r, m in enumerate(mono)}
-    C = np.zeros((len(mono), _D_NK * _D_NE))
+    C = np.zeros((len(mono), nk * ne))
     q_of = np.zeros(C.shape[1], dtype=int)
-    for (k, i, j), (q, tab) in _H.GAS_COLLISION_D.items():
-        col = _H.GAS_K_D.index(k) * _D_NE + i * N_GAS_D + j
+    for (k, i, j), (q, tab) in T.GAS_COLLISION_D.items():
+        col = T.GAS_K_D.index(k) * ne + i * T.N_GAS_D + j
         q_of[col] = q
         for l, cs in tab:
             for p, c in enumerate(cs):
                 if c:
                     C[where[(p, l)], col] = c
-    return np.array([m[0] for m in mono]), np.array([m[1] for m in mono]), C, q_of
-
-
-_D_P, _D_L, _D_C, _D_Q = _d_layout()
-# The bound needs a digit, not sixteen: its product in float32 (|C| ≤ 3e10, monomials ≤ 2^19).
-_D_C_ABS32 = np.abs(_D_C).astype(np.float32)
-_D_QS = np.unique(_D_Q)                                      # the powers of 1 − τ that occur
-# Rounding of an entry: 16ε Σ|terms|, not the 2ε of tracerdiff/sonine.py's short sums: a column
-# is a dot product of up to ~190 monomials, each from two powers, and its actual error reaches
-# 2.2 × 2ε Σ|terms| (1e4 entry-points against exact rationals, θ ∈ [1e-3, 1e3]; tested).
-_D_ROUND = 16 * _EPS
+    # The bound needs a digit, not sixteen: its product in float32 (|C| ≤ 3e10, monomials ≤ 2^19).
+    return SimpleNamespace(K=T.GAS_K_D, N=T.N_GAS_D, NK=nk, NE=ne, P=np.array([m[0] for m in mono]),
+                           L=np.array([m[1] for m in mono]), C=C, C_ABS32=np.abs(C).astype(np.float32),
+                           Q=q_of, QS=np.unique(q_of))     # QS: the powers of 1 − τ that occur
 
 
 def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
@@ -608,29 +610,30 @@ def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
     (derive/hcs_sonine.py), for the (i, j) in pairs (zero where i or j ≥ N_GAS_D; a gas
     coefficient that is zero at every point, hcs_order < HCS_MAX, skipped): values and a
     rounding bound (`_D_ROUND` Σ|terms|), (n, len(pairs)); units and scale as galerkin's C_ij."""
+    D = _d_layout()
     pairs = list(pairs)
     n = tau.size
     val = np.zeros((n, len(pairs)))
     bound = np.zeros((n, len(pairs)))
-    ks = [m for m, k in enumerate(_H.GAS_K_D) if np.any(gas_coef[:, k])]
-    out = [m for m, (i, j) in enumerate(pairs) if i < N_GAS_D and j < N_GAS_D]
+    ks = [m for m, k in enumerate(D.K) if np.any(gas_coef[:, k])]
+    out = [m for m, (i, j) in enumerate(pairs) if i < D.N and j < D.N]
     if not ks or not out or not n:
         return val, bound
     ne = len(out)
-    ents = np.array([pairs[m][0] * N_GAS_D + pairs[m][1] for m in out])
-    cols = np.concatenate([k * _D_NE + ents for k in ks])
-    C, CA = _D_C[:, cols], _D_C_ABS32[:, cols]
+    ents = np.array([pairs[m][0] * D.N + pairs[m][1] for m in out])
+    cols = np.concatenate([k * D.NE + ents for k in ks])
+    C, CA = D.C[:, cols], D.C_ABS32[:, cols]
     # column -> its a_k (1−τ)^q in the small per-point table [k, q]
-    kq = np.repeat(ks, ne) * _D_QS.size + np.searchsorted(_D_QS, _D_Q[cols])
-    g = gas_coef[:, [_H.GAS_K_D[0] + m for m in range(_D_NK)]]
-    pmax, lmax = _D_P.max() + 1, _D_L.max() + 1
+    kq = np.repeat(ks, ne) * D.QS.size + np.searchsorted(D.QS, D.Q[cols])
+    g = gas_coef[:, [D.K[0] + m for m in range(D.NK)]]
+    pmax, lmax = D.P.max() + 1, D.L.max() + 1
     if chunk is None:        # points per block: keep the (points × monomials) work arrays in cache
-        chunk = int(np.clip(2**18 // max(_D_C.shape[0], cols.size), 64, 4096))
+        chunk = int(np.clip(2**18 // max(D.C.shape[0], cols.size), 64, 4096))
     for s in range(0, n, chunk):
         sl = slice(s, min(n, s + chunk))
         t, w, x = tau[sl], om[sl], a[sl]
-        mono = (t[:, None] ** np.arange(pmax))[:, _D_P] * (x[:, None] ** np.arange(lmax))[:, _D_L]
-        gq = (g[sl][:, :, None] * w[:, None, None] ** _D_QS).reshape(t.size, -1)[:, kq]
+        mono = (t[:, None] ** np.arange(pmax))[:, D.P] * (x[:, None] ** np.arange(lmax))[:, D.L]
+        gq = (g[sl][:, :, None] * w[:, None, None] ** D.QS).reshape(t.size, -1)[:, kq]
         y = mono @ C
         y *= gq
         yb = (mono.astype(np.float32) @ CA).astype(float)
