@@ -57,6 +57,7 @@ import shutil
 import statistics
 import sys
 import tempfile
+import textwrap
 import time
 import zlib
 from pathlib import Path
@@ -758,12 +759,16 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
     return res
 
 
+TITLE_WIDTH = 55
+
+
 def map_axes(ax, title, xlabel, ylabel, ylog):
     """The common dress of a stability-map panel: log μ, optional log y, labels."""
     ax.set_xscale("log")
     if ylog:
         ax.set_yscale("log")
-    ax.set_title(title, fontsize=10)
+    # a third of a 17-inch figure holds ~55 characters at 10 pt: longer titles ran into their neighbours
+    ax.set_title(textwrap.fill(title, TITLE_WIDTH), fontsize=10)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
 
@@ -864,7 +869,7 @@ def plot_stability(a, res, ylabel, ylog, fixed):
         ax.set_xlim(X.min(), X.max())
         ax.set_ylim(Y.min(), Y.max())
     fig.suptitle(f"Where methods fail, and what order='auto' picks: {fixed}")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.975))        # the suptitle above the top row's titles
     path = a.out / f"sonine_stability_{res['name']}.png"
     fig.savefig(path, dpi=100)
     plt.close(fig)

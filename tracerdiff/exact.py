@@ -51,7 +51,7 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
-REFINE = 3                 # on EXACT_UNRESOLVED: up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
+REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 _CHUNK = 8192              # integrand values per block in _gain_matrices (temporaries of 64 kB)
 
 
@@ -442,10 +442,36 @@ def _diffusion_point(alpha, mu, omega, alpha22, phi, gas, zeta, grid, rtol=None)
 
 @np.errstate(under="ignore")
 def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
-    h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"],
-                   g.get("refine", REFINE))
+    """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
+    `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
+    spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
+    large ω: at α = 0.7, μ = 215, ω = 8.7 the n = 40 and 48 grids have them, n = 56 … 100 agree
+    on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
+    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
+    refine = g.get("refine", REFINE)
+    n, m, q = g["n"], g["m"], g["q"]
+    h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, g["scale"], g["cut"], refine)
+    r, lam = _l1_solve(h)
+    prev = None
+    for _ in range(refine):
+        if r.status != NO_CE_SOLUTION:
+            return r
+        prev = lam
+        used = r.hcs.ops
+        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
+        h = _hcs_point(alpha, mu, omega, alpha22, phi, gas, zeta, n, m, q, g["scale"], g["cut"], 0)
+        r, lam = _l1_solve(h)
+    # without a second grid (refine=0) nothing confirms the growing mode
+    if r.status == NO_CE_SOLUTION and (prev is None or
+                                       not abs(lam - prev) <= 1e-2 * (abs(lam) + 1e-2 * r.hcs.ops["zeta"])):
+        r.status = EXACT_UNRESOLVED
+    return r
+
+
+def _l1_solve(h):
+    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ."""
     if h.status != OK:
-        return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h)
+        return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h), np.nan
     L1 = h.ops["L1"]
     psi = np.linalg.solve(L1, h.c * h.phi1)
     dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
@@ -456,7 +482,7 @@ def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
         status, dstar = NO_CE_SOLUTION, np.nan
     elif tau > SLOW_TAU:
         status = SLOW_RELAXATION
-    return ExactDiffusion(dstar, h.gamma, tau, status, h)
+    return ExactDiffusion(dstar, h.gamma, tau, status, h), lam
 
 
 def diffusion_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None,
