@@ -110,3 +110,33 @@ def test_hcs_quantities_below_the_point_unchanged():
     # the first-Sonine γ obeys its cooling condition there: ζ1 = ζ2 of (c11) (closed form of c1 aside)
     assert np.all(np.isfinite(r.value)) and np.all(r.value > 1)
     assert math.isfinite(td.c1(0.9, 4.0, 1.0))
+
+
+def test_nu_star_beyond_santos_dufty_point():
+    """ν_a* … ν_d* are moments of the first-Sonine HCS around a Maxwellian at rest: beyond μ_c
+    (α = 0.9, ω = 1, μ = 60; μ_c ≈ 30.2, where the exact Φ1 has Φ1''(0) > 0) NaN with ORDERED_PHASE
+    and its reason, as γ and c1 are; the opt-out returns the truncated expansion's numbers."""
+    assert E.solve_hcs(0.9, 60.0, 1.0).curvature0() > 0          # the exact solver: ordered
+    r = td.nu_star(0.9, 60.0, 1.0, full_output=True)
+    for k in ("nu_a", "nu_b", "nu_c", "nu_d"):
+        assert np.isnan(r[k]), k
+    assert r["status"] == td.ORDERED_PHASE and r["reasons"] == td.REASONS[td.ORDERED_PHASE]
+    assert np.isnan(td.nu_star(0.9, 60.0, 1.0)["nu_a"])
+    keep = td.nu_star(0.9, 60.0, 1.0, check_ordered=False)
+    assert all(np.isfinite(keep[k]) for k in ("nu_a", "nu_b", "nu_c", "nu_d"))
+    with pytest.raises(TypeError, match="check_ordered"):
+        td.nu_star(0.9, 60.0, 1.0, check_ordered=1)
+
+
+def test_nu_star_below_the_point_unchanged():
+    """Well below μ_c (μ = 2) and between the Maxwellian estimate (27) and μ_c ≈ 30.2 (μ = 28,
+    decided by one exact solve: Φ1''(0) < 0): status OK, bit for bit the unchecked values, in one
+    vectorized call with a point beyond (μ = 60) that alone is NaN."""
+    assert E.solve_hcs(0.9, 28.0, 1.0).curvature0() < 0
+    mu = np.array([2.0, 28.0, 60.0])
+    r = td.nu_star(0.9, mu, 1.0, full_output=True)
+    keep = td.nu_star(0.9, mu, 1.0, check_ordered=False)
+    assert r["status"].tolist() == [td.OK, td.OK, td.ORDERED_PHASE]
+    for k in ("nu_a", "nu_b", "nu_c", "nu_d"):
+        assert np.array_equal(r[k][:2], keep[k][:2]) and np.all(np.isfinite(r[k][:2])), k
+        assert np.isnan(r[k][2]), k

@@ -191,6 +191,45 @@ def test_grid_refinement(args):
     assert coarse["dstar"] == pytest.approx(fine["dstar"], rel=1e-6)
 
 
+# Heavy impurities at large ω (α = 0.7; the second point from a scan of μ ∈ [50, 500] × ω ∈ [4, 10]):
+# the default n = 40 grid's L1 has growing complex collocation modes (λ ≈ 0.60 ± 4.64i at the first),
+# which read as "no normal solution"; grids n = 56 … 140 agree on one with τ_v ≈ 39 and 54.
+HEAVY_WIDE = [(0.7, 215.0, 8.7), (0.7, 281.1706625951745, 10.0)]
+CHECK = dict(n=100, m=60, q=32, refine=0)        # the convergence check: a much finer grid
+CHECK_COARSER = dict(n=80, m=48, q=32, refine=0)  # its own error: the change from this one
+
+
+@pytest.mark.parametrize("args", HEAVY_WIDE)
+def test_heavy_large_omega_is_no_ce_solution_only_if_confirmed(args):
+    """order="exact" and "auto" (rtol 1e-2 … 1e-6): a finite D* within the reported error (at least
+    the solver's float64 floor EXACT_FLOOR) plus the check grid's own error of the n = 100 solve,
+    or EXACT_UNRESOLVED; never NO_CE_SOLUTION where the finer grid has a normal solution."""
+    from tracerdiff.diffusion import EXACT_FLOOR
+    fine = E.diffusion_exact(*args, full_output=True, **CHECK)
+    assert fine["status"] == td.OK and 0 < fine["tau_v"] < E.SLOW_TAU
+    fine_err = abs(fine["dstar"] / E.diffusion_exact(*args, **CHECK_COARSER) - 1)
+    assert fine_err < 1e-7
+    for kw in (dict(order="exact"), dict(order="auto", rtol=1e-2), dict(order="auto", rtol=1e-6)):
+        r = td.diffusion(*args, full_output=True, **kw)
+        assert r.status != td.NO_CE_SOLUTION, kw
+        if np.isfinite(r.value):
+            assert r.status == td.OK, kw
+            assert abs(r.value / fine["dstar"] - 1) <= max(r.error, EXACT_FLOOR) + fine_err, kw
+            assert r.tau_v == pytest.approx(fine["tau_v"], rel=1e-4), kw
+        else:
+            assert r.status == td.EXACT_UNRESOLVED, kw
+
+
+def test_unconfirmed_growing_mode_is_unresolved():
+    """One grid alone (refine=0) cannot tell a growing l = 1 mode of the physics from a spurious one:
+    the n = 40 grid at both heavy points (where L1 has Re λ > 0) says EXACT_UNRESOLVED, not
+    NO_CE_SOLUTION; the default refinement resolves them."""
+    for args in HEAVY_WIDE:
+        r = E.diffusion_exact(*args, n=40, m=24, q=24, refine=0, full_output=True)
+        assert r["status"] == td.EXACT_UNRESOLVED and np.isnan(r["dstar"]), args
+        assert E.diffusion_exact(*args, full_output=True)["status"] == td.OK, args
+
+
 def test_number_conservation_of_the_discrete_operator():
     """1 is a left null vector of J* (number conservation): the quadrature of the discrete
     collision term of a smooth distribution vanishes to the grid accuracy."""

@@ -201,7 +201,7 @@ def test_closed_form_loses_more_where_ill_conditioned():
     # two forms of the truncated system is the question (check_ordered=False)
     res = td.temperature_ratio(al, mu, om, alpha22=al22, full_output=True, check_ordered=False)
     th = mu / res.gamma
-    nu = td.nu_star(al, mu, om, alpha22=al22)
+    nu = td.nu_star(al, mu, om, alpha22=al22, check_ordered=False)
     closed = td.kernels.dstar_second(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], res.zeta_star, th,
                                      res.gamma, res.c1)
     a = (1 + al) / (1 + mu)

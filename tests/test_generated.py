@@ -529,7 +529,7 @@ def test_no_ce_solution_only_with_imposed_equipartition():
     for al in (0.05, 0.3, 0.7):
         with np.errstate(all="raise"):
             d1 = td.diffusion(al, mu, 1.0, order=1, full_output=True)
-            nu = td.nu_star(al, mu, 1.0)
+            nu = td.nu_star(al, mu, 1.0, check_ordered=False)    # the first-Sonine ν_a* itself, beyond μ_c too
         assert set(np.unique(d1.status).tolist()) <= {td.OK, td.ORDERED_PHASE}
         assert np.all(d1.status[mu < 1] == td.OK)
         margin = (nu["nu_a"] - d1.zeta_star / 2) / d1.zeta_star
@@ -554,7 +554,7 @@ def test_det_nonpositive_heavy_impurity_second_sonine():
         r = td.diffusion(0.3, 10.0, 1.0, full_output=True)
         _assert_failure(r, td.DET_NONPOSITIVE, "determinant")
         _assert_failure(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True), td.ORDERED_PHASE, "Santos-Dufty")
-        nu = td.nu_star(0.3, 10.0, 1.0)
+        nu = td.nu_star(0.3, 10.0, 1.0, check_ordered=False)     # beyond μ_c: the truncated system's ν's
         det = td.kernels.sonine_determinant(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], r.zeta_star, r.gamma)
         assert det <= 0
         assert np.isnan(td.Lambda(0.3, 10.0, 1.0))

@@ -12,7 +12,7 @@ from ._inputs import _inputs, _out, _packing, _positive
 from .hcs import _attach_sonine, _hcs, _hcs_order, _mark_ordered, _result
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, EXACT_UNRESOLVED, FLOAT_LOSS,
-                     NO_CE_SOLUTION, OK, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
+                     NO_CE_SOLUTION, OK, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
 
 _EPS = np.finfo(float).eps
 
@@ -393,8 +393,19 @@ def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=Non
     return res
 
 
-def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True):
-    """dict of ν_a*, ν_b*, ν_c*, ν_d* (b1)-(b5), (b12) at the HCS (with χ12 for phi > 0)."""
+def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True, check_ordered=True,
+            full_output=False):
+    """dict of ν_a*, ν_b*, ν_c*, ν_d* (b1)-(b5), (b12) at the HCS (with χ12 for phi > 0).
+
+    They are moments of the first-Sonine HCS (γ of (c11), c2 of (2.15)) around a Maxwellian at
+    rest, so, like γ and c1 of `temperature_ratio`, they are NaN beyond the Santos–Dufty point
+    μ_c (status ORDERED_PHASE; the check is `tracerdiff.exact.ordered_phase`, one exact HCS solve
+    per point above the Maxwellian estimate of μ_c), and NaN where the HCS has no γ (NO_ROOT,
+    POLE, NOT_CONVERGED).  check_ordered=False skips the ORDERED_PHASE check and returns the
+    truncated expansion's numbers beyond μ_c (not collision frequencies of the impurity there).
+    full_output=True adds "status" (codes of tracerdiff.status per element) and "reasons"."""
+    from .hcs import _check_ordered_flag
+    _check_ordered_flag(check_ordered)
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1_, c2_, zeta, status, pack = _hcs(al, mu_, om, al22, ph,
                                                             sonine_corrections, False)
@@ -402,8 +413,14 @@ def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True)
         nus = kernels.nu_star(theta, pack["mu"], pack["alpha"], c2_, pack["s12"])
     else:
         nus = kernels.nu_star_gaussian(theta, pack["mu"], pack["alpha"], pack["s12"])
-    return {k: _out(np.reshape(pack["chi12"] * v, shape), scalar)
-            for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
+    nus = [np.where(status == OK, pack["chi12"] * v, np.nan) for v in nus]
+    if check_ordered:
+        status, *nus, _ = _mark_ordered(status, al, mu_, om, al22, ph, *nus)
+    out = {k: _out(np.reshape(v, shape), scalar) for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
+    if full_output:
+        out["status"] = _out(np.reshape(status, shape), scalar)
+        out["reasons"] = _out(np.vectorize(REASONS.get, otypes=[object])(np.reshape(status, shape)), scalar)
+    return out
 
 
 def Lambda(alpha, mu, omega, *, order=2, **options):

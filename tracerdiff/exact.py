@@ -18,7 +18,9 @@ Diffusion.  With f1^(1) = 𝒜·∇x1 of (3.10) and 𝒜 = n2 ν0^{-1} v0^{-2} �
 
 ((3.13), (3.26)).  τ_v = −1/λ, λ the eigenvalue of L1 closest to 0 (the slowest l = 1 mode,
 in units 1/ν0: the scaled velocity correlation decays like e^{λτ}, τ of (3.24)); where
-λ ≥ 0 there is no normal solution (Santos & Dufty, PRL 87, 254301 (2001): D diverges).
+λ ≥ 0 there is no normal solution (Santos & Dufty, PRL 87, 254301 (2001): D diverges).  A grid
+that under-resolves L1 can have spurious growing modes too, so NO_CE_SOLUTION needs two successive
+grids that agree on λ (`_diffusion_grid`); otherwise EXACT_UNRESOLVED.
 
 Discretization (spectral collocation).  Φ1 and Ψ are represented by their values at N
 Gauss–Legendre nodes x_j of (0, 1), c = L x/(1 − x) (the map reaches the exponential tail;
@@ -445,8 +447,8 @@ def _diffusion_grid(alpha, mu, omega, alpha22, phi, gas, zeta, g):
     """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
     `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
     spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
-    large ω: at α = 0.7, μ = 215, ω = 8.7 the n = 40 and 48 grids have them, n = 56 … 100 agree
-    on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
+    large ω: at α = 0.7, μ = 215.4, ω = 8.66, a point of the (μ, ω) stability map, the n = 40 and 48
+    grids have them, n = 56 … 100 agree on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
     and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
@@ -492,7 +494,7 @@ def diffusion_exact(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=N
 
     full_output=True: dict of arrays dstar, gamma, tau_v (slowest l = 1 relaxation time, units
     1/ν0), status.  Status SLOW_RELAXATION keeps its value (τ_v > SLOW_TAU: hydrodynamics only
-    after that many collision times); NO_CE_SOLUTION (no normal solution) and EXACT_UNRESOLVED
+    after that many collision times); NO_CE_SOLUTION (no normal solution, on two grids) and EXACT_UNRESOLVED
     give NaN.  gas, zeta, grid: as for `solve_hcs` (gas and zeta for one gas only)."""
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape = al.shape

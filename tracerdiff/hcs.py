@@ -228,8 +228,7 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_correct
     al, mu_, om, al22, ph, scalar = _inputs(alpha, mu, omega, alpha22, phi)
     shape, gamma, theta, c1, c2, zeta, status, pack = _hcs(al, mu_, om, al22, ph, sonine_corrections, False,
                                                           hcs_order, hcs_rtol)
-    if not isinstance(check_ordered, (bool, np.bool_)):
-        raise TypeError(f"check_ordered must be True or False, got {check_ordered!r}")
+    _check_ordered_flag(check_ordered)
     ordered = None
     if check_ordered:
         status, gamma, c1, ordered = _mark_ordered(status, al, mu_, om, al22, ph, gamma, c1)
@@ -238,6 +237,11 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_correct
     res = _result(shape, scalar, gamma, status, gamma, c1, c2, zeta)
     _attach_sonine(res, shape, scalar, pack, c1, c2, ordered)
     return res
+
+
+def _check_ordered_flag(check_ordered):
+    if not isinstance(check_ordered, (bool, np.bool_)):
+        raise TypeError(f"check_ordered must be True or False, got {check_ordered!r}")
 
 
 def _mark_ordered(status, al, mu_, om, al22, ph, *values):
