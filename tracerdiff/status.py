@@ -12,7 +12,7 @@ OK = 0
 NO_ROOT = 1            # no root of ζ1 − ζ2 over θ ∈ [μ·4^-60, μ·4^60]: no physical γ
 NOT_CONVERGED = 2      # the safeguarded Newton iteration did not reach full precision
 POLE = 3               # the sign change of ζ1 − ζ2 is a pole of c1 (denominator of (c10)), not a root
-NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0: no Chapman–Enskog solution (heavy-impurity divergence)
+NO_CE_SOLUTION = 4     # ν_a* − ζ*/2 ≤ 0 (exact: slowest l = 1 mode ≥ 0): no Chapman–Enskog solution
 DET_NONPOSITIVE = 5    # determinant of (a11) ≤ 0 (order N: of the k×k system at some k ≤ N): no physical solution
 D_NONPOSITIVE = 6      # the Sonine approximation gives D ≤ 0
 FLOAT_LOSS = 7         # estimated float64 rounding of D[N] above float_rtol (high orders cancel)
@@ -32,7 +32,8 @@ REASONS = {
     NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
     NOT_CONVERGED: "gamma iteration did not converge",
     POLE: "the sign change of zeta1 - zeta2 is a pole of c1 (c10), not a root: no physical gamma",
-    NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0: no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
+    NO_CE_SOLUTION: "nu_a* - zeta*/2 <= 0 (Sonine orders), or the slowest l = 1 mode not decaying on two "
+                    "grids that agree (exact solver): no Chapman-Enskog solution (D diverges; heavy-impurity regime)",
     DET_NONPOSITIVE: "determinant of the Sonine system ((a11) for order 2; for order N at some order <= N) "
                      "<= 0: no physical solution",
     D_NONPOSITIVE: "Sonine approximation gives D <= 0 (order N: at some order <= N)",
