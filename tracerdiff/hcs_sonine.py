@@ -442,9 +442,10 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
             new = np.clip(new, 0.5 * t, 2.0 * t)
             step = np.abs(new - t) / t
             # Converged: a step at rounding level, or (quadratic convergence) the next one
-            # would be ≤ THETA_TOL (1e-13: far below any order's truncation error, and a
-            # Newton step fewer than rounding level for most points), or the steps stopped shrinking at a level the tables' rounding
-            # explains (ζ1 is a sum of terms that cancel: its noise is ~1e-14 relative).
+            # would be ≤ THETA_TOL (far below any order's truncation error, and for most
+            # points one evaluation fewer than rounding level), or the steps stopped shrinking
+            # at a level the tables' rounding explains (ζ1 is a sum of terms that cancel: its
+            # noise is ~1e-14 relative).
             conv = (step <= 8 * _EPS) | ((step <= 1e-6) & (step**3 <= THETA_TOL * last[k]**2)) \
                 | ((step <= 1e-11) & (step >= 0.5 * last[k])) | (f == 0)
             last[k] = step
