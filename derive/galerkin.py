@@ -204,7 +204,7 @@ def _entry_numerators(i, j, gas_k=None):
     # 2^E so that the sums, too, run over ZZ; divide by 2^E × scale once at the end.
     if gas_k is None:
         moments = {mn: _axial_moment(*mn)[:3] + ((mn[0] + mn[1]) // 2 + 3,) for mn in groups}
-        weight = lambda m, n, E, d1, d2: _integer_axial(m, n, E, d1, d2)
+        weight = _integer_axial
     else:
         moments = {mn: (g[0], g[2], g[3], g[1]) for mn in groups for g in [_gas_axial(*mn, gas_k)]}
         weight = lambda m, n, E, d1, d2: _integer_gas_axial(m, n, gas_k, E, d1, d2)

@@ -12,7 +12,7 @@ from ._inputs import _inputs, _out, _packing, _positive
 from .hcs import _attach_sonine, _hcs, _hcs_order, _mark_ordered, _result
 from .sonine import N_MAX
 from .status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, EXACT_UNRESOLVED, FLOAT_LOSS,
-                     NO_CE_SOLUTION, OK, REASONS, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result)
+                     NO_CE_SOLUTION, OK, SERIES_DIVERGING, SERIES_NOT_CONVERGED, Result, reasons_of)
 
 _EPS = np.finfo(float).eps
 
@@ -419,7 +419,7 @@ def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, sonine_corrections=True,
     out = {k: _out(np.reshape(v, shape), scalar) for k, v in zip(("nu_a", "nu_b", "nu_c", "nu_d"), nus)}
     if full_output:
         out["status"] = _out(np.reshape(status, shape), scalar)
-        out["reasons"] = _out(np.vectorize(REASONS.get, otypes=[object])(np.reshape(status, shape)), scalar)
+        out["reasons"] = _out(reasons_of(np.reshape(status, shape)), scalar)
     return out
 
 

@@ -139,22 +139,21 @@ def _gas_table(order):
         def solve(t):
             x = (left[:, None] + (np.asarray(t)[None, :] + 1.0) / (2 * P)).ravel()
             coef, zeta, status = _gas_newton(x, order)
-            return np.vstack([coef[1:], zeta[None] / (1.0 - x * x)]), status     # [q, piece·node]
+            return np.vstack([coef[1:], zeta[None] / (1.0 - x * x)]), status, x   # [q, piece·node]
 
-        vals, status = solve(nodes)
+        vals, status, _ = solve(nodes)
         table = None
         if np.all(status == OK):
             V = np.polynomial.chebyshev.chebvander(nodes, d)
-            q = order
-            rhs = vals.reshape(q, P, d + 1).transpose(2, 0, 1).reshape(d + 1, -1)
-            table = np.linalg.solve(V, rhs).reshape(d + 1, q, P)
-            ref, cstatus = solve(_GAS_CHECK)
+            rhs = vals.reshape(order, P, d + 1).transpose(2, 0, 1).reshape(d + 1, -1)
+            table = np.linalg.solve(V, rhs).reshape(d + 1, order, P)
+            ref, cstatus, xc = solve(_GAS_CHECK)
             t = np.tile(np.asarray(_GAS_CHECK), P)
             est = _clenshaw(table[:, :, np.repeat(np.arange(P), len(_GAS_CHECK))], t)
             # ζ* absolute, like the a_k: near α22 = 1 the Newton ζ* (a sum that cancels to
             # O(1 − α22²)) carries relative rounding of ~eps/(1 − α22²), the ratio does not.
             err = np.abs(est - ref)
-            err[-1] *= 1.0 - (left[:, None] + (np.asarray(_GAS_CHECK)[None, :] + 1.0) / (2 * P)).ravel() ** 2
+            err[-1] *= 1.0 - xc * xc
             if not (np.all(cstatus == OK) and err.max() <= GAS_TABLE_TOL):
                 table = None
         _GAS_TABLES[order] = table
@@ -319,7 +318,8 @@ def _impurity_polys(a, gas_coef, order):
 
 def _evaluate(P, order, tau, om):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
-    impurities).  Horner in τ; the powers τ^A (1−τ)^B by gathers from small power tables."""
+    impurities).  Horner in τ; the prefactors τ^{A0+1/2} (1−τ)^{B0 + r_p + c_i} as one outer
+    product of two small power tables."""
     _, blocks, _, r, c, A0, B0 = _contraction(order)
     n = tau.size
     R = order * order

@@ -96,5 +96,10 @@ class Result:
 
     @property
     def reasons(self):
-        return np.vectorize(REASONS.get, otypes=[object])(self.status)
+        return reasons_of(self.status)
+
+
+def reasons_of(status):
+    """The REASONS text of every element of a status array (object array of the same shape)."""
+    return np.vectorize(REASONS.get, otypes=[object])(status)
 
