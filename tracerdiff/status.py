@@ -4,7 +4,8 @@ Every element of a vectorized call carries one code: OK, or the reason the metho
 answer there (the value is then NaN).  The codes are ints so that status arrays are compact
 and comparable; `Result.reasons` turns them into text.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any, Mapping
 
 import numpy as np
 
@@ -62,44 +63,91 @@ REASONS = {
                      "so a hydrodynamic description is doubtful on shorter scales",
     HCS_NOT_A_DISTRIBUTION: "the truncated Sonine HCS distribution (impurity or gas) is negative in the thermal "
                             "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
-                            "Santos-Dufty point; see issue 12)",
+                            "Santos-Dufty point)",
 }
 
 
-@dataclass
-class Result:
-    """value: the requested quantity (NaN where status != OK); status: codes above.
+KEEPS_VALUE = (OK, SLOW_RELAXATION)     # the codes whose element carries a value (the rest are NaN)
 
-    For the N×N path (order ≥ 3 or "sonine"): `order` is the order used per element and
-    `rounding` the estimated relative float64 rounding error of D, `correction` the size of
-    the last Sonine correction |D[N] − D[N−1]|/|D[N]| (for "sonine" |D[N+1] − D[N]|/|D[N+1]|):
-    a fixed order N does not promise convergence — "sonine" does (None otherwise).
-    order="auto": `method` and `error` per element, `order` the Sonine order of D[1], D[2],
-    D[N] (0 for the exact solver).
-    Every HCS coefficient: `gas_sonine`, `impurity_sonine` (S_k = L_k^{(1/2)}), `hcs_order`.
-    Status SLOW_RELAXATION (order="exact") is the one code that keeps its value."""
-    value: np.ndarray
-    status: np.ndarray
-    gamma: np.ndarray
-    c1: np.ndarray
-    c2: np.ndarray
-    zeta_star: np.ndarray
-    order: object = None
-    rounding: object = None
-    correction: object = None
-    gas_sonine: object = None        # a_k, k = 0 … HCS_MAX (last axis): Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)]
-    impurity_sonine: object = None   # b_k likewise (Φ1 in θc²); c2 = 2 a2, c1 = 2 b2
-    hcs_order: object = None         # the HCS Sonine order used per element (1: first Sonine)
-    tau_v: object = None      # order="exact": slowest l = 1 relaxation time (units 1/ν0)
-    method: object = None     # order="exact"/"auto": the model that produced the value
-    error: object = None      # order="auto": its estimated relative error; "exact": the grid error
 
-    @property
-    def reasons(self):
-        return reasons_of(self.status)
+def worst(*codes):
+    """The status of a quantity composed of parts with the status arrays `codes` (broadcast):
+    the first failing code in the order given, else SLOW_RELAXATION where any part has it (its
+    value is kept), else OK.  A ratio, a reference and auto's ladder carry it: never NaN with OK."""
+    arrays = np.broadcast_arrays(*(np.asarray(c, dtype=np.int8) for c in codes))
+    out = np.full(arrays[0].shape, OK, dtype=np.int8)
+    slow = np.zeros(arrays[0].shape, dtype=bool)
+    for c in reversed(arrays):
+        fail = (c != OK) & (c != SLOW_RELAXATION)
+        out = np.where(fail, c, out)
+        slow |= c == SLOW_RELAXATION
+    return np.where((out == OK) & slow, SLOW_RELAXATION, out).astype(np.int8)
 
 
 def reasons_of(status):
     """The REASONS text of every element of a status array (object array of the same shape)."""
     return np.vectorize(REASONS.get, otypes=[object])(status)
 
+
+@dataclass(frozen=True, eq=False)
+class Result:
+    """What every public function returns with full_output=True: the same fields everywhere.
+
+    Attributes
+    ----------
+    value : ndarray or float
+        The quantity asked for (NaN where `status` is neither OK nor SLOW_RELAXATION).
+    status : ndarray of int8, or int
+        One code of `tracerdiff.status` per element; `reasons` gives the text.
+    method : ndarray of str, or str
+        The model that produced each element (e.g. "D[2]", "D[N]", "exact", "first_sonine").
+    error : ndarray or float
+        Its estimated relative error where the method estimates one (order="auto" and "sonine",
+        the exact solver's two-grid difference, hcs_order="auto"); NaN where it does not.
+    order : ndarray of int, or int
+        The truncation order of that model (Sonine order of D, or of the HCS for the reference
+        quantities); 0 for the methods without truncation (the exact solver).
+    reference : ReferenceState
+        The HCS reference state used (γ, ζ*, gas a_k, impurity b_k, c1 = 2 b2, c2 = 2 a2, how
+        they were obtained, their status).
+    diagnostics : dict
+        Method-specific arrays, documented by each function (e.g. "tau_v", the slowest velocity
+        relaxation time of the exact solver; "rounding" and "correction" of the Sonine systems).
+    """
+    value: Any
+    status: Any
+    method: Any
+    error: Any
+    order: Any
+    reference: Any
+    diagnostics: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def reasons(self):
+        """The text of every element's status."""
+        return reasons_of(self.status)
+
+    @property
+    def gamma(self):
+        """γ = T1/T of the reference state."""
+        return self.reference.gamma
+
+    @property
+    def c1(self):
+        """c1 = 2 b2 of the reference state ((c10) at first Sonine order)."""
+        return self.reference.c1
+
+    @property
+    def c2(self):
+        """c2 = 2 a2 of the reference state ((2.15) at first Sonine order)."""
+        return self.reference.c2
+
+    @property
+    def zeta_star(self):
+        """ζ* of the reference state (3.21), with χ22 for φ > 0."""
+        return self.reference.zeta_star
+
+    @property
+    def tau_v(self):
+        """The slowest l = 1 relaxation time (units 1/ν0) where the method computes it, else NaN."""
+        return self.diagnostics.get("tau_v", np.full(np.shape(self.value), np.nan)[()])

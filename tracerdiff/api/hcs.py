@@ -1,0 +1,218 @@
+"""The HCS quantities: γ = T1/T, c1, and the gas's c2 and ζ*; the reference state itself."""
+import numpy as np
+
+from generated import _kernels as kernels
+
+from .. import reference
+from ..solvers import exact, first_sonine, hcs_sonine
+from ..status import OK
+from ..validate import flag, packing, points, restitution
+from .options import hcs_order_of, reference_options, result
+
+__all__ = ["temperature_ratio", "c1", "c2", "zeta_star", "reference_state"]
+
+
+def _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
+           equipartition=False):
+    pts = points(alpha, mu, omega, alpha22, phi)
+    hcs, rtol, sonine, check, equi = reference_options(hcs_order, hcs_rtol, sonine_corrections, check_ordered,
+                                                       equipartition)
+    if hcs == "exact" and not sonine:
+        raise ValueError("sonine_corrections=False sets c1 = c2 = 0 (the Gaussian HCS); the exact "
+                         "solver has no such mode")
+    return pts, reference.build(pts, hcs, rtol, sonine, equi, check)
+
+
+def reference_state(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None,
+                    check_ordered=True, sonine_corrections=True, equipartition=False):
+    """The HCS reference state at the points: γ, θ, ζ*, the gas a_k and impurity b_k.
+
+    Parameters
+    ----------
+    alpha, mu, omega : array_like
+        α12 (impurity–gas restitution), μ = m1/m2, ω = σ1/σ2; broadcast together.
+    alpha22 : array_like, optional
+        Gas–gas restitution α22 (default: alpha).
+    phi : array_like, optional
+        Solid volume fraction (χ22 (5.1), χ12 (5.2)); default 0, the dilute gas.
+    hcs_order : {None, 1, 2, ..., HCS_MAX, "auto", "exact"}, optional
+        None or 1: the paper's first Sonine approximation ((2.15), (c10), (c11)); M: the Sonine
+        HCS to order M; "auto": the smallest M whose γ changes by ≤ hcs_rtol from M − 1;
+        "exact": the tail-resolving solution (no Sonine truncation).
+    hcs_rtol : float, optional
+        Tolerance of hcs_order="auto" (default 1e-4).
+    check_ordered : bool, optional
+        For the Sonine orders: mark points beyond the Santos–Dufty point ORDERED_PHASE (NaN γ and
+        b_k there: no Sonine order around a Maxwellian at rest applies). Default True.
+    sonine_corrections : bool, optional
+        False: the Gaussian HCS (c1 = c2 = 0; hcs_order 1 only).
+    equipartition : bool, optional
+        True: impose γ = 1 (hcs_order 1 only; no ordered-phase check).
+
+    Returns
+    -------
+    ReferenceState
+        Arrays of the broadcast shape (scalars for scalar input); see `tracerdiff.ReferenceState`.
+
+    Examples
+    --------
+    >>> import tracerdiff as td
+    >>> s = td.reference_state(0.9, 2.0, 1.0)
+    >>> print(f"{float(s.gamma):.6f} {s.method}")
+    1.056334 first_sonine
+    """
+    return _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
+                  equipartition)[1].reshaped()
+
+
+def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None,
+                      check_ordered=True, sonine_corrections=True, full_output=False):
+    """γ = T1/T, the impurity-to-gas temperature ratio of the homogeneous cooling state.
+
+    γ follows from the cooling condition ζ1 = ζ2, (c11): with c1 of (c10) and c2 of (2.15) in the
+    first Sonine approximation (hcs_order 1, the paper), the Sonine HCS to order M, or the
+    tail-resolving solution (hcs_order="exact", valid on both sides of the Santos–Dufty point).
+
+    Parameters
+    ----------
+    alpha, mu, omega : array_like
+        α12, μ = m1/m2, ω = σ1/σ2 (broadcast together).
+    alpha22, phi, hcs_order, hcs_rtol, check_ordered, sonine_corrections
+        As for `reference_state`.
+    full_output : bool, optional
+        Return a `Result` (value γ, status, method, error, order, reference) instead of γ.
+
+    Returns
+    -------
+    ndarray or float, or Result
+        γ; NaN where the method has no answer (status NO_ROOT, POLE, NOT_CONVERGED, HCS_*,
+        EXACT_UNRESOLVED, or ORDERED_PHASE beyond the Santos–Dufty point for a Sonine order).
+
+    Raises
+    ------
+    ValueError
+        Out-of-domain arguments (named), or keywords that do not apply together.
+    TypeError
+        Non-numeric arguments, non-boolean flags, unknown keywords.
+
+    Examples
+    --------
+    >>> import tracerdiff as td
+    >>> print(f"{td.temperature_ratio(0.9, 2, 1):.10f}")
+    1.0563340871
+    """
+    full = flag("full_output", full_output)
+    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered)
+    if not full:
+        return pts.out(st.gamma)
+    return result(pts, st.gamma, st.status, st.method, st.error, st.order, st)
+
+
+def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None, check_ordered=True,
+       full_output=False):
+    """c1 = 2 b2, the impurity's fourth cumulant (2.18): (c10) at the HCS γ (hcs_order 1), or of the
+    order-M or exact distribution.
+
+    Parameters and statuses as for `temperature_ratio` (NaN beyond the Santos–Dufty point for the
+    Sonine orders unless check_ordered=False).
+
+    Returns
+    -------
+    ndarray or float, or Result
+
+    Examples
+    --------
+    >>> import tracerdiff as td
+    >>> print(f"{td.c1(0.9, 2, 1):.6f}")
+    0.006005
+    """
+    full = flag("full_output", full_output)
+    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, True, check_ordered)
+    value = np.where(st.status == OK, st.c1, np.nan)
+    if not full:
+        return pts.out(value)
+    return result(pts, value, st.status, st.method, st.error, st.order, st)
+
+
+def _gas_sonine(alpha22, hcs_order):
+    """(c2 = 2 a2, dilute ζ*) of the order-M or tail-resolved gas HCS, per element."""
+    a = np.ravel(alpha22)
+    if hcs_order == "exact":
+        sol = [exact.gas_exact(float(x)) for x in a]
+        return np.array([2.0 * s[0] for s in sol]), np.array([s[-2] for s in sol])
+    coef, zd, _ = hcs_sonine.gas(a, hcs_order)
+    return 2.0 * coef[:, 1], zd
+
+
+def _gas_order(hcs_order):
+    hcs = hcs_order_of(hcs_order)
+    if hcs == "auto":
+        raise ValueError("hcs_order: the gas alone has no 'auto' order (it needs gamma's convergence); use "
+                         "temperature_ratio(..., hcs_order='auto', full_output=True).reference")
+    return 1 if hcs is None else hcs
+
+
+def c2(alpha22, *, hcs_order=None):
+    """c2 = 2 a2 of the gas HCS (2.14): (2.15) for hcs_order 1, the order-M or tail-resolved gas.
+
+    A property of the gas alone, so it takes the gas–gas restitution α22 only.
+
+    Parameters
+    ----------
+    alpha22 : array_like
+        Gas–gas restitution, in (0, 1].
+    hcs_order : {None, 1, ..., HCS_MAX, "exact"}, optional
+
+    Returns
+    -------
+    ndarray or float
+        NaN where the gas HCS at that order has no solution.
+
+    Examples
+    --------
+    >>> import tracerdiff as td
+    >>> print(f"{td.c2(0.9):.6f}")
+    0.014003
+    """
+    a = restitution("alpha22", alpha22)
+    hcs = _gas_order(hcs_order)
+    if hcs == 1:
+        return kernels.c2_hcs(a)[()]
+    return _gas_sonine(a, hcs)[0].reshape(a.shape)[()]
+
+
+def zeta_star(alpha22, *, phi=0.0, hcs_order=None, sonine_corrections=True):
+    """ζ* = ζ/ν0, the gas cooling rate (3.21), times χ22 (5.1) for phi > 0.
+
+    Parameters
+    ----------
+    alpha22 : array_like
+        Gas–gas restitution, in (0, 1].
+    phi : array_like, optional
+        Solid volume fraction.
+    hcs_order : {None, 1, ..., HCS_MAX, "exact"}, optional
+        The gas HCS used for c2 (and the higher a_k).
+    sonine_corrections : bool, optional
+        False: the Gaussian gas (c2 = 0; hcs_order 1 only).
+
+    Returns
+    -------
+    ndarray or float
+
+    Examples
+    --------
+    >>> import tracerdiff as td
+    >>> print(f"{td.zeta_star(0.9):.6f}")
+    0.223142
+    """
+    a = restitution("alpha22", alpha22)
+    ph = packing(phi)
+    sonine = flag("sonine_corrections", sonine_corrections)
+    hcs = _gas_order(hcs_order)
+    if hcs != 1 and not sonine:
+        raise ValueError(f"sonine_corrections=False sets c2 = 0 (the Gaussian HCS); it does not apply with "
+                         f"hcs_order={hcs!r}")
+    a, ph = np.broadcast_arrays(a, ph)
+    if hcs == 1:
+        return first_sonine.gas(a, ph, sonine)[1][()]
+    return (kernels.chi22(ph) * _gas_sonine(a, hcs)[1].reshape(a.shape))[()]

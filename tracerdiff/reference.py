@@ -1,0 +1,166 @@
+"""Layer 3: the HCS reference state every transport quantity stands on.
+
+A `ReferenceState` holds, per point, γ = T1/T (and θ = μ/γ), the gas cooling rate ζ*, the gas
+Sonine coefficients a_k and the impurity's b_k (S_k = L_k^{(1/2)}, k = 0 … HCS_MAX; c2 = 2 a2 of
+(2.14), c1 = 2 b2 of (2.18)), how they were obtained (method, Sonine order) and a status.  One
+function, `build`, makes it for every hcs_order:
+
+    1        the paper's first Sonine approximation: c2 of (2.15), γ from (c11) with c1 of (c10)
+             ("first_sonine"; "gaussian" with sonine_corrections=False: c1 = c2 = 0)
+    2 … M    the Sonine HCS to order M, gas and impurity (solvers/hcs_sonine.py; "sonine")
+    "auto"   the smallest M whose γ changes by ≤ hcs_rtol from M − 1 ("sonine")
+    "exact"  the tail-resolving solution on the tail-resolved gas (solvers/exact.py; "exact")
+
+Beyond the Santos–Dufty point μ_c no Sonine order around a Maxwellian at rest applies: with
+check_ordered (solvers/phase.py) such points of a Sonine method get status ORDERED_PHASE and NaN
+γ and b_k; the exact method is valid on both sides and records `ordered` from its Φ1.
+"""
+from dataclasses import dataclass, fields, replace
+
+import numpy as np
+
+from .solvers import exact, first_sonine, hcs_sonine, phase
+from .solvers.hcs_sonine import HCS_MAX
+from .solvers.maxwellian import theta_gaussian
+from .status import OK, ORDERED_PHASE, reasons_of
+from .validate import Points
+
+__all__ = ["ReferenceState", "build", "HCS_ORDERS"]
+
+HCS_ORDERS = tuple(range(1, HCS_MAX + 1)) + ("auto", "exact")
+
+
+@dataclass(frozen=True, eq=False)
+class ReferenceState:
+    """The HCS reference state at the points of a call (arrays of the call's shape; a trailing
+    axis k = 0 … HCS_MAX for the Sonine coefficients).
+
+    Attributes
+    ----------
+    gamma : ndarray
+        γ = T1/T (NaN where status is not OK).
+    theta : ndarray
+        θ = μ/γ = m1 T/(m2 T1), the variable of the emitted kernels.
+    zeta_star : ndarray
+        ζ* = ζ/ν0 of the gas (3.21), with χ22 (5.1) for φ > 0.
+    gas_sonine, impurity_sonine : ndarray
+        a_k and b_k, k = 0 … HCS_MAX (a_0 = b_0 = 1, a_1 = b_1 = 0): Φ2 ∝ e^{-c²}[1 + Σ a_k
+        S_k(c²)], Φ1 ∝ e^{-θc²}[1 + Σ b_k S_k(θc²)]; for the exact method the Sonine moments of
+        the tail-resolved distributions.
+    status : ndarray of int8
+        tracerdiff.status codes.
+    method : str
+        "first_sonine", "gaussian", "sonine" or "exact".
+    order : ndarray of int
+        The HCS Sonine order used per point (1 for the first Sonine approximation, 0 for exact).
+    error : ndarray
+        Estimated relative error of γ where the method gives one, else NaN.
+    ordered : ndarray of bool
+        Beyond the Santos–Dufty point (checked for Sonine methods with check_ordered; from Φ1 for
+        the exact method; False where not checked).
+    equipartition : bool
+        γ = 1 imposed (the paper's Fig. 7 dotted line).
+    points : tracerdiff.validate.Points
+        The points (flat) and the derived scales χ12, χ22, σ12/σ2.
+    distribution : ndarray of object or None
+        The exact method's solution per point (`solvers.grid.ExactHCS`: Φ1 on its grid).
+    """
+    gamma: np.ndarray
+    theta: np.ndarray
+    zeta_star: np.ndarray
+    gas_sonine: np.ndarray
+    impurity_sonine: np.ndarray
+    status: np.ndarray
+    method: str
+    order: np.ndarray
+    error: np.ndarray
+    ordered: np.ndarray
+    equipartition: bool
+    points: Points
+    distribution: object = None
+
+    @property
+    def c1(self):
+        """c1 = 2 b2: (c10) for the first Sonine approximation, (c5) of the distribution otherwise."""
+        return 2.0 * self.impurity_sonine[..., 2]
+
+    @property
+    def c2(self):
+        """c2 = 2 a2: (2.15) for the first Sonine approximation."""
+        return 2.0 * self.gas_sonine[..., 2]
+
+    @property
+    def reasons(self):
+        return reasons_of(self.status)
+
+    @property
+    def sonine_hcs(self):
+        """{"a": a_k, "b": b_k} (flat) where the state carries coefficients beyond c1, c2 (the terms
+        the N×N Sonine system adds for them), None for the first Sonine approximation."""
+        if self.method in ("first_sonine", "gaussian"):
+            return None
+        return {"a": self.gas_sonine, "b": self.impurity_sonine}
+
+    def reshaped(self):
+        """The same state with its arrays in the call's shape (scalars for scalar input)."""
+        p = self.points
+        kw = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, np.ndarray) and v.shape[:1] == (p.size,):
+                kw[f.name] = p.out(v)
+        return replace(self, **kw)
+
+    def take(self, idx):
+        """The flat state at the points idx."""
+        kw = {f.name: getattr(self, f.name)[idx] for f in fields(self)
+              if isinstance(getattr(self, f.name), np.ndarray)}
+        return replace(self, points=self.points.take(idx), **kw)
+
+
+def _coefficients(n, c2, c1):
+    a, b = np.zeros((n, HCS_MAX + 1)), np.zeros((n, HCS_MAX + 1))
+    a[:, 0] = b[:, 0] = 1.0
+    a[:, 2], b[:, 2] = c2 / 2.0, c1 / 2.0
+    return a, b
+
+
+def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartition=False, check_ordered=True):
+    """The reference state at the flat `Points` pts (arguments validated by the caller)."""
+    n = pts.size
+    nan = np.full(n, np.nan)
+    if hcs_order == "exact":
+        r = exact.hcs_points(pts)
+        ordered = np.array([r["status"][i] == OK and r["distribution"][i].curvature0() > 0 for i in range(n)],
+                           dtype=bool)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            theta = pts.mu / r["gamma"]
+        return ReferenceState(r["gamma"], theta, r["zeta"], r["a"], r["b"], r["status"], "exact",
+                              np.zeros(n, dtype=np.int16), nan, ordered, False, pts, r["distribution"])
+    c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections)
+    if hcs_order == 1:
+        if equipartition:
+            theta = pts.mu.copy()
+            status = np.zeros(n, dtype=np.int8)
+        else:
+            theta, status = first_sonine.solve_theta(pts.mu, pts.alpha, c2, zeta / pts.scale, sonine_corrections)
+        c1 = first_sonine.impurity_c1(theta, pts.mu, pts.alpha, c2, sonine_corrections)
+        a, b = _coefficients(n, c2, c1)
+        method = "first_sonine" if sonine_corrections else "gaussian"
+        order = np.ones(n, dtype=np.int16)
+    else:
+        # The order-M Newton starts from the Gaussian root: from the first-Sonine root it
+        # needs 3 % fewer evaluations, and that root costs more than they do.
+        start = theta_gaussian(pts.mu, pts.alpha, zeta / pts.scale)
+        theta, zeta, a, b, status, order = hcs_sonine.solve(pts, start, hcs_order, hcs_rtol)
+        method = "sonine"
+    gamma = pts.mu / theta
+    ordered = np.zeros(n, dtype=bool)
+    if check_ordered and not equipartition:
+        ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi) & (status == OK)
+        if ordered.any():
+            status = np.where(ordered, ORDERED_PHASE, status).astype(np.int8)
+            gamma, theta = np.where(ordered, np.nan, gamma), np.where(ordered, np.nan, theta)
+            b = b.copy()
+            b[ordered, 2:] = np.nan             # b_0 = 1, b_1 = 0 by definition
+    return ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)

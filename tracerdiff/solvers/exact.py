@@ -1,0 +1,146 @@
+"""The exact method: the tail-resolving grid solver (grid.py) on a chosen gas background.
+
+The background is the gas HCS the impurity sees, f2 = f_M[1 + a2 S2 + … + a5 S5] with its
+cooling rate ζ*: by default the tail-resolved gas (gas_fixed_point.py, the Sonine order-5 gas
+where that has no solution), or the order-5 Sonine gas (gas="sonine"), or given coefficients.
+This module resolves the background, validates the grid options and loops the per-point
+solves over arrays of points; the API layer builds results from what it returns.
+"""
+import numpy as np
+
+from generated import _kernels as kernels
+
+from ..status import OK
+from ..validate import count, flag, points, scalar_real, tolerance
+from .gas_fixed_point import gas_exact
+from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
+
+__all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS"]
+
+GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
+
+
+def background(alpha22, phi, gas=None, zeta=None):
+    """((a2, a3, a4, a5), ζ*) of the background, ζ* with χ22 (5.1).
+
+    gas=None: the tail-resolved gas HCS (`gas_fixed_point.gas_exact`; the Sonine order-5 gas
+    where that has no solution); gas="sonine": the order-5 Sonine gas (no gas solve: 0.2–1 s per
+    new α22 saved); gas=(a2[, a3[, a4[, a5]]]): as given (the rest 0), with ζ* of (3.21) in the
+    first-Sonine c2 of (2.15) unless zeta is given.  zeta, when given, is used as it is."""
+    alpha22, phi = float(alpha22), float(phi)
+    if gas is None or (isinstance(gas, str) and gas == "sonine"):
+        code = None
+        if gas is None:
+            *coef, z, code = gas_exact(alpha22)
+        if code != OK:
+            *coef, z = sonine_background(alpha22)
+    elif isinstance(gas, str):
+        raise ValueError(f"gas must be None (the tail-resolved gas), 'sonine' (the order-5 Sonine gas) "
+                         f"or a tuple (a2[, …, a5]), got {gas!r}")
+    else:
+        if not 1 <= len(gas) <= GAS_K - 1:
+            raise ValueError(f"gas: 1 … {GAS_K - 1} Sonine coefficients (a2, …, a{GAS_K}), got {len(gas)}")
+        coef = [scalar_real(f"gas[{k}]", g) for k, g in enumerate(gas)]
+        z = float(kernels.zeta_star_dilute(alpha22, kernels.c2_hcs(alpha22)))
+    coef = tuple(coef) + (0.0,) * (GAS_K - 1 - len(coef))
+    if zeta is None:
+        zeta = float(kernels.chi22(phi)) * z
+    else:
+        zeta = scalar_real("zeta", zeta, minimum=0.0)
+    return coef, float(zeta)
+
+
+def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], scale=DEFAULT_GRID["scale"],
+                 cut=DEFAULT_GRID["cut"], refine=REFINE):
+    """The grid options, validated: n speed nodes, m c' nodes per side, q u nodes per piece (None:
+    chosen from the mass ratio), scale (map length over the thermal speed), cut (speed range in
+    thermal speeds), refine (retries on finer grids)."""
+    return dict(n=count("n", n, 4), m=count("m", m, 2), q=None if q is None else count("q", q, 2),
+                scale=scalar_real("scale", scale, minimum=0.0), cut=scalar_real("cut", cut, minimum=1.0),
+                refine=count("refine", refine, 0))
+
+
+def _scale(phi, omega):
+    return float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+
+
+def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
+    """The impurity HCS of (2.16) at one point without Sonine truncation: `grid.ExactHCS` (γ, Φ1
+    at the grid speeds, status, `evaluate`, `peak_speed`, `curvature0`, `sonine_moments`).
+
+    gas, zeta: the background (`background`); grid: `grid_options` (n, m, q, scale, cut, refine).
+    Scalar arguments only."""
+    pts = points(alpha, mu, omega, alpha22, phi)
+    if not pts.scalar:
+        raise ValueError("solve_hcs takes one point (scalar alpha, mu, omega): use diffusion or hcs_points for arrays")
+    g = grid_options(**grid)
+    al, mu_, om, al22, ph = pts.point(0)
+    coef, z = background(al22, ph, gas, zeta)
+    return hcs_point(al, mu_, _scale(ph, om), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"], g["refine"])
+
+
+def hcs_points(pts, gas=None, grid=None):
+    """The exact impurity HCS at every point of a flat `Points`: dict of flat arrays gamma,
+    status, zeta (the background's ζ*), a (n, GAS_K + 1: 1, 0, a2 … a5 of the background, NaN where
+    the tail-resolved gas has no solution), b (the Sonine moments 1, 0, b2 … b5 of Φ1), and the
+    `ExactHCS` objects ("distribution", an object array)."""
+    g = grid_options(**(grid or {}))
+    n = pts.size
+    out = dict(gamma=np.full(n, np.nan), status=np.zeros(n, dtype=np.int8), zeta=np.full(n, np.nan),
+               a=np.full((n, GAS_K + 1), np.nan), b=np.full((n, GAS_K + 1), np.nan),
+               distribution=np.empty(n, dtype=object))
+    for i in range(n):
+        al, mu_, om, al22, ph = pts.point(i)
+        coef, z = background(al22, ph, gas)
+        h = hcs_point(al, mu_, _scale(ph, om), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"], g["refine"])
+        out["status"][i], out["distribution"][i] = h.status, h
+        if gas is not None or gas_exact(al22)[-1] == OK:
+            out["a"][i] = (1.0, 0.0, *coef)
+            out["zeta"][i] = z
+        if h.status == OK:
+            out["gamma"][i] = h.gamma
+            out["b"][i] = (1.0, 0.0, *h.sonine_moments())
+    return out
+
+
+def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
+    """D* of (D) at every point of a flat `Points`, with the HCS it stands on: dict of flat arrays
+    dstar, gamma, tau_v, status, error (the two-grid estimate where rtol is given), zeta, a
+    (1, 0, a2 … a5 of the background), b (1, 0, b2 … b5 of Φ1).  gas="gaussian": the Maxwellian
+    background (a_k = 0) with ζ* of (3.21) at c2 = 0."""
+    g = grid_options(**(grid or {}))
+    n = pts.size
+    keys = ("dstar", "gamma", "tau_v", "error", "zeta")
+    out = {k: np.full(n, np.nan) for k in keys}
+    out["status"] = np.zeros(n, dtype=np.int8)
+    out["a"] = np.full((n, GAS_K + 1), np.nan)
+    out["b"] = np.full((n, GAS_K + 1), np.nan)
+    for i in range(n):
+        al, mu_, om, al22, ph = pts.point(i)
+        if isinstance(gas, str) and gas == "gaussian":
+            coef, z = (0.0,) * (GAS_K - 1), float(kernels.chi22(ph) * kernels.zeta_star_dilute(al22, 0.0))
+        else:
+            coef, z = background(al22, ph, gas, zeta)
+        r = diffusion_point(al, mu_, _scale(ph, om), coef, z, g, rtol=rtol)
+        out["status"][i] = r.status
+        out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
+        out["zeta"][i] = z
+        out["a"][i] = (1.0, 0.0, *coef)
+        if r.hcs.status == OK:
+            out["b"][i] = (1.0, 0.0, *r.hcs.sonine_moments())
+    return out
+
+
+def diffusion(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, rtol=None, full_output=False,
+              **grid):
+    """D* of (3.26) from the l = 1 Chapman–Enskog equation (3.11) on the exact HCS, arrays
+    broadcast, one solve per point: the solver itself, with its grid options, for convergence
+    studies (the API's entry point is `tracerdiff.diffusion(..., order="exact")`).
+
+    full_output=True: dict of arrays dstar, gamma, tau_v (slowest l = 1 relaxation time, units
+    1/ν0), status, error (where rtol is given).  gas, zeta: `background`; grid: `grid_options`."""
+    pts = points(alpha, mu, omega, alpha22, phi)
+    full = flag("full_output", full_output)
+    r = diffusion_points(pts, rtol=None if rtol is None else tolerance("rtol", rtol), gas=gas, zeta=zeta, grid=grid)
+    out = {k: pts.out(r[k]) for k in ("dstar", "gamma", "tau_v", "status", "error")}
+    return out if full else out["dstar"]

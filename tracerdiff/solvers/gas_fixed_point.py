@@ -1,0 +1,87 @@
+"""The gas HCS without Sonine truncation: a2 … a5 and ζ* of the tail-resolved gas distribution.
+
+Why.  The Sonine moment hierarchy of the gas HCS (hcs_sonine.py) is asymptotic at
+strong dissipation: the scaled distribution has an exponential tail, Φ2 ~ e^{−A c} with
+A = 2π/ζ* (van Noije & Ernst, Granular Matter 1, 57 (1998); Esipov & Pöschel, J. Stat.
+Phys. 86, 1385 (1997)), and the truncated moment equations at K = 3, 4, 5 give a2 = 0.0450,
+0.0490, 0.0467 at α = 0.5 (DSMC: 0.0478 ± 0.0002), the spread of a series that does not
+converge (Brilliantov & Pöschel, PRE 61, 5573 (2000); Santos & Montanero, Granular Matter
+11, 157 (2009)).
+
+How.  A gas particle is an impurity with μ = 1, ω = 1, α12 = α22: its Boltzmann–Lorentz
+operator in the background f2 is the Boltzmann operator J[f2, f2], so the gas HCS is the
+fixed point Φ2 = Φ1[Φ2] of the impurity problem (H) of grid.py, whose solution on the
+speed grid keeps the tail.  The free-gas kernel of derive/freegas.py takes the background
+through its Sonine coefficients (f2 = f_M[1 + a2 S2 + … + a5 S5]); the fixed point is sought
+in (a2, …, a5, ζ*):
+
+    b_k[Φ1(a, ζ*)] = a_k (k = 2 … 5),     γ[Φ1(a, ζ*)] = 1,
+
+b_k = ⟨S_k(x)⟩/⟨S_k²⟩_M the Sonine moments of the tail-resolved Φ1 (`ExactHCS.sonine_moments`) (x = c² at γ = 1), γ the
+temperature ratio (2/3)⟨c²⟩ (the cooling rate of the self-impurity equals ζ*: with γ = 1 it is
+the gas's own cooling rate).  The distribution Φ2 is resolved; only its image in the kernel
+is truncated after S5, the order of the Sonine HCS (hcs_sonine.py) and of the moments that
+feed back.  At α = 0.98, where the Sonine hierarchy converges, a2, a3 and ζ* agree with its
+limit to 0.04 %, 0.4 % and 2e-6; at α = 0.5, where it does not, a2 = 0.04766 and
+a3 = −0.01360 against DSMC 0.0475 ± 0.0002 and −0.0138 ± 0.0001 (Sonine K = 5: 0.0467,
+−0.0152; docs/data/validation, pooled, tests/test_exact_gas.py).  Solved by a chord–Newton iteration from the Sonine-order-5 gas (Jacobian by
+differences once), on the finer GRID: at α ≥ 0.9 the default impurity grid resolves γ to 1e-6
+but the higher Sonine moments only to per cent (they are differences of nearly equal numbers
+there).  One solve per α22, cached.
+"""
+from functools import lru_cache
+import math
+
+import numpy as np
+
+from ..status import HCS_NOT_CONVERGED, OK
+from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_point, sonine_background
+
+GRID = dict(n=56, m=32, q=24)     # the coefficients converged to 1e-7 under refinement (n = 80, 110)
+TOL = 1e-7                        # on every a_k and on γ − 1: above the float noise of ⟨x⁵⟩ (~1e-8)
+MAXITER = 30
+K = GAS_K                         # the unknowns: a2 … a5 (the kernel's background) and ζ*
+
+
+def _residual(alpha22, x):
+    # a gas particle as an impurity: μ = ω = 1, α12 = α22, collision scale χ12 (σ12/σ2)² = 1
+    res = hcs_point(alpha22, 1.0, 1.0, tuple(x[:-1]), x[-1], GRID["n"], GRID["m"], GRID["q"],
+                    DEFAULT_GRID["scale"], CUT)
+    if res.status != OK:
+        return None, res.status
+    b = res.sonine_moments()
+    return np.array([*(bk - ak for bk, ak in zip(b, x[:-1])), res.gamma - 1.0]), OK
+
+
+@lru_cache(maxsize=256)
+def gas_exact(alpha22):
+    """(a2, a3, a4, a5, dilute ζ*, status) of the tail-resolved gas HCS at restitution α22
+    (module doc).  Elastic α22 = 1: the Maxwellian, zeros and OK exactly.  Where a solve on
+    the grid is not resolved or the iteration does not converge: NaN with the solver's status
+    (EXACT_UNRESOLVED) or HCS_NOT_CONVERGED."""
+    alpha22 = float(alpha22)
+    fail = lambda code: (math.nan,) * K + (code,)
+    if alpha22 == 1.0:
+        return (0.0,) * K + (OK,)
+    x = np.array(sonine_background(alpha22), dtype=float)
+    F, code = _residual(alpha22, x)
+    if F is None:
+        return fail(code)
+    # Jacobian by one-sided differences, once (chord method): the start is within a few per
+    # cent of the root in the a_k and 1e-3 in ζ*, where the map is nearly linear
+    J = np.empty((K, K))
+    for j in range(K):
+        xh = x.copy()
+        xh[j] += 1e-5 if j < K - 1 else 1e-6 * max(x[-1], 1e-3)
+        Fh, code = _residual(alpha22, xh)
+        if Fh is None:
+            return fail(code)
+        J[:, j] = (Fh - F) / (xh[j] - x[j])
+    for _ in range(MAXITER):
+        if np.max(np.abs(F)) < TOL:
+            return (*(float(v) for v in x), OK)
+        x = x - np.linalg.solve(J, F)
+        F, code = _residual(alpha22, x)
+        if F is None:
+            return fail(code)
+    return fail(HCS_NOT_CONVERGED)

@@ -1,0 +1,363 @@
+"""The tail-resolving grid solver: the impurity HCS Φ1 and the l = 1 Chapman–Enskog equation on a
+mapped speed grid, for a given gas background (no Sonine truncation of the impurity).
+
+The scaled impurity distribution f1 = n1 v0^{-3} Φ1(c), c = v/v0, v0 = √(2T/m2), obeys the
+stationary Boltzmann–Lorentz equation (2.16) in reduced units (rates over ν0 = n2 σ2² v0):
+
+    (ζ*/2) c^{-2} d(c³ Φ1)/dc = s J*[Φ1],   s = χ12 (σ12/σ2)²,                          (H)
+
+J* the collision operator per n2 σ12² v0 written as the free-gas speed kernel of
+derive/freegas.py (gain ∫dc' K_0(c, c') Φ1(c'), loss ν(c) Φ1(c)).  (H) is linear in Φ1 for a
+given gas: Φ1 is the null vector of L0 = s(K_0 − ν) − (ζ*/2)(3 + c d/dc), normalized to
+∫Φ1 d³c = 1; γ = T1/T = (2μ/3)⟨c²⟩.  Multiplying (H) by c² gives ζ1 = ζ*: the cooling
+condition (c11) holds by construction, no root search.
+
+Diffusion.  With f1^(1) = 𝒜·∇x1 of (3.10) and 𝒜 = n2 ν0^{-1} v0^{-2} Ψ(c) ĉ, the l = 1 part of
+(3.11) in the same units is, since −ζT∂T acts on v0^{-3}F(v/v0) as (ζ/2)(3 + c d/dc),
+
+    L1 Ψ = c Φ1,   L1 = s(K_1 − ν) − (ζ*/2)(3 + c d/dc),    D* = −(4π/3) ∫ c³ Ψ dc     (D)
+
+((3.13), (3.26)).  τ_v = −1/λ, λ the eigenvalue of L1 closest to 0 (the slowest l = 1 mode,
+in units 1/ν0: the scaled velocity correlation decays like e^{λτ}, τ of (3.24)); where
+λ ≥ 0 there is no normal solution (Santos & Dufty, PRL 87, 254301 (2001): D diverges).  A grid
+that under-resolves L1 can have spurious growing modes too, so NO_CE_SOLUTION needs two successive
+grids that agree on λ (`_diffusion_grid`); otherwise EXACT_UNRESOLVED.
+
+Discretization (spectral collocation).  Φ1 and Ψ are represented by their values at N
+Gauss–Legendre nodes x_j of (0, 1), c = L x/(1 − x) (the map reaches the exponential tail;
+L is the impurity thermal speed √(γ/μ) of the first-Sonine γ times `scale`), Lagrange
+interpolation in x (barycentric), d/dc by the collocation derivative.  The kernel K_l(c_i, c')
+has a kink at c' = c_i and a support |c' − c_i| ≤ a (c' + W) (|w| ≤ W = 7 of the gas
+marginal), so the c' integral at each node is split at c_i and done by Gauss–Legendre (M
+nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
+(Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
+benchmarks/bench_exact.py for the refinement table).
+"""
+from dataclasses import dataclass, field
+from functools import lru_cache
+import math
+
+import numpy as np
+
+from generated import _freegas as fg
+from generated import _hcs_tables as _H
+from generated import _kernels as kernels
+
+from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
+                                    interpolation_matrix, mapped_grid)
+from ..status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+from . import hcs_sonine
+from .hcs_sonine import HCS_MAX
+from .maxwellian import thermal_speed
+
+GAS_K = 5                  # the kernel's background f_M[1 + a2 S2 + … + a5 S5] (derive/freegas.py)
+W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
+SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
+CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
+# impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
+# loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
+ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
+REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
+_CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
+
+
+def gain_matrices(grid, a, gas, m, q):
+    """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1; gas the
+    background's Sonine coefficients (a2, …, a5)."""
+    n = grid.c.size
+    L, c = grid.L, grid.c
+    x, lam = grid.x, grid.lam
+    tm, wm, _ = gauss_legendre(m)
+    tq, wq, _ = gauss_legendre(q)
+    # support of K(c_i, ·), two necessary conditions (gas velocities with |w|, |v2| ≤ W):
+    # (i) |c − c'| ≤ u = a σ̂·g' ≤ a (c' + W);  (ii) in the gas particle's frame the relative
+    # speed goes from |g'| to between |1 − a||g'| and |g'|, so |c − c'| ≤ β (c' + W) + 2W,
+    # β = 1 − |1 − a| (β → 0 for light impurities: nearly elastic reflections keep the speed).
+    beta = 1.0 - abs(1.0 - a)
+    c_lo = np.maximum(0.0, np.maximum((c - W_CUT * a) / (1 + a), (c - (beta + 2) * W_CUT) / (1 + beta)))
+    x_lo = c_lo / (L + c_lo)
+    with np.errstate(divide="ignore"):
+        c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
+                          (c + (beta + 2) * W_CUT) / (1 - beta) if beta < 1 else np.inf)
+    x_hi = np.where(np.isfinite(c_hi), c_hi / (L + np.where(np.isfinite(c_hi), c_hi, 0.0)), 1.0)
+    x_cut = grid.x_max
+    x_hi = np.minimum(x_hi, x_cut)
+    x_mid = np.minimum(x, x_cut)
+    x_lo = np.minimum(x_lo, x_mid)
+    # c' nodes: M on [x_lo, x_i], M on [x_i, x_hi] (in x, where Φ is smooth)
+    x_hi = np.maximum(x_hi, x_mid)
+    xp = np.concatenate([x_lo[:, None] + (x_mid - x_lo)[:, None] * tm,
+                         x_mid[:, None] + (x_hi - x_mid)[:, None] * tm], axis=1)  # (n, 2m)
+    wx = np.concatenate([(x_mid - x_lo)[:, None] * wm, (x_hi - x_mid)[:, None] * wm], axis=1)
+    with np.errstate(divide="ignore"):
+        cp = L * xp / (1 - xp)
+        wcp = wx * L / (1 - xp) ** 2
+    ok = xp < 1
+    cp = np.where(ok, cp, 0.0)
+    wcp = np.where(ok, wcp, 0.0)
+    ci = c[:, None]
+    # u interval: [|c − c'|, c + c'] ∩ {|w(u)| ≤ W}, w = A/u − b u
+    A = 0.5 * (cp - ci) * (cp + ci)
+    b = (2 - a) / (2 * a)
+    disc = W_CUT**2 + 4 * b * A
+    root = np.sqrt(np.maximum(disc, 0.0))
+    u_lo = np.maximum(np.abs(ci - cp), 2 * np.abs(A) / (W_CUT + root))
+    u_hi = np.minimum(ci + cp, (W_CUT + root) / (2 * b))
+    # Gauss–Legendre in ln u on two pieces split at u_c = √(|A|/b), where w = 0 (A > 0: the
+    # peak of F∥) or |w| is smallest (A < 0): near c' = c the integrand has a layer of width
+    # ~|c − c'| at u_lo (w ≈ A/u there), which the logarithm spreads evenly; the split keeps
+    # the Gaussian peak, narrow for heavy impurities (b ≈ 1/a), at a piece's end.
+    live = (disc > 0) & (u_hi > u_lo) & ok
+    u_lo = np.where(live, np.maximum(u_lo, 1e-14 * u_hi), 1.0)
+    u_hi = np.where(live, u_hi, 2.0)
+    u_c = np.clip(np.sqrt(np.abs(A) / b), u_lo, u_hi)
+    # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
+    # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
+    # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
+    segs, los, spans = [], [], []
+    for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
+        use = np.flatnonzero(live & (hi > lo))
+        segs.append(use)
+        los.append(lo.ravel()[use])
+        spans.append(np.log(hi.ravel()[use] / los[-1]))
+    seg, lo, span = np.concatenate(segs), np.concatenate(los), np.concatenate(spans)
+    c_seg = np.broadcast_to(ci, cp.shape).ravel()[seg]
+    cp_seg = cp.ravel()[seg]
+    s0 = np.empty(seg.size)
+    s1 = np.empty(seg.size)
+    step = max(1, _CHUNK // q)
+    for b0 in range(0, seg.size, step):
+        sl = slice(b0, b0 + step)
+        uu = lo[sl, None] * np.exp(span[sl, None] * tq)                               # (block, q)
+        g0, g1 = fg.gain_integrands(uu, c_seg[sl, None], cp_seg[sl, None], a, *gas)
+        s0[sl] = ((g0 * uu) @ wq) * span[sl]
+        s1[sl] = ((g1 * uu) @ wq) * span[sl]
+    size = cp.size
+    k0 = np.bincount(seg, s0, size).reshape(cp.shape)
+    k1 = np.bincount(seg, s1, size).reshape(cp.shape)
+    return contract_interpolation(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
+
+
+_erf = np.frompyfunc(math.erf, 1, 1)
+
+
+def loss_rate(c, gas):
+    """ν(c), the impurity's collision rate at speed c in the gas background (a2, …, a5)."""
+    return fg.loss_rate(c, _erf(c).astype(float), *gas)
+
+
+@dataclass
+class ExactHCS:
+    """γ = T1/T and the scaled impurity distribution Φ1 (∫Φ1 d³c = 1) at the grid speeds."""
+    gamma: float
+    status: int
+    c: np.ndarray
+    phi1: np.ndarray
+    grid: Grid = field(repr=False)
+    ops: dict = field(repr=False, default=None)
+
+    @property
+    def reason(self):
+        return REASONS[self.status]
+
+    def peak_speed(self, points=2001):
+        """Speed of the maximum of Φ1 (0 below the Santos–Dufty transition), on a fine c grid."""
+        c = np.linspace(0, self.c[np.argmax(self.c ** 2 * self.phi1)] * 3, points)
+        v = self.evaluate(c)
+        return c[int(np.argmax(v))]
+
+    @np.errstate(under="ignore")
+    def curvature0(self):
+        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
+        n = self.c.size
+        x, lam = self.grid.x, self.grid.lam
+        Dx = differentiation_matrix(n, self.grid.x_max)
+        row = interpolation_matrix(np.array([0.0]), x, lam)[0]
+        f0 = row @ self.phi1
+        fx = row @ (Dx @ self.phi1)
+        fxx = row @ (Dx @ (Dx @ self.phi1))
+        L = self.grid.L
+        # c = Lx/(1−x): c_x = L, c_xx = 2L at x = 0, so Φ_cc = (Φ_xx − 2Φ_x)/L²
+        return (fxx - 2 * fx) / L**2 / f0
+
+    def evaluate(self, c):
+        """Φ1 at arbitrary speeds (interpolated in x = c/(L + c))."""
+        return self.grid.interpolate(self.phi1, c)
+
+    def sonine_moments(self):
+        """(b2, …, b5): the Sonine moments b_k = ⟨S_k(x)⟩/⟨S_k²⟩_M of Φ1 in its own temperature
+        (x = θc² with θ fixing ⟨x⟩ = 3/2), the coefficients the Sonine HCS uses; c1 = 2 b2 is
+        the paper's (c5)."""
+        c, w = self.grid.c, self.grid.weight
+        nrm = 4 * np.pi * w * c**2 * self.phi1
+        m = [float(nrm @ c ** (2 * p)) for p in range(GAS_K + 1)]
+        th = 1.5 * m[0] / m[1]
+        x = [th**p * m[p] / m[0] for p in range(GAS_K + 1)]          # ⟨x^p⟩, x = θc²
+        return tuple(float(_SONINE[k] @ np.array(x[:k + 1])) / _SONINE_NORM[k] for k in range(2, GAS_K + 1))
+
+
+# S_k(x) = Σ_p s_kp x^p and ⟨S_k²⟩_M = Σ_p s_kp ⟨x^p S_k⟩_M, from the emitted Sonine tables
+_SONINE = [np.array(_H.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
+_SONINE_NORM = [float(sum(c * _H.MOMENT[p][k] for p, c in enumerate(_SONINE[k]))) for k in range(GAS_K + 1)]
+
+
+def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE):
+    """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)², gas = (a2, …, a5) and
+    ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
+    to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
+    ORDERED_GRID."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    if q is None:
+        q = 12 if 0.5 <= a <= 1.5 else 24
+    res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
+        # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
+        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, ORDERED_GRID["q"])
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    for _ in range(refine):
+        if res.status != EXACT_UNRESOLVED:
+            break
+        n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    return res
+
+
+@np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
+def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
+    """The impurity HCS on one grid (no refinement): Φ1 as the null vector of L0, γ from it."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    coef, s = tuple(gas), scale
+    thermal = thermal_speed(alpha, mu, s, zeta)
+    L = map_scale * thermal
+    grid = mapped_grid(n, L, cut * thermal)
+    G0, G1 = gain_matrices(grid, a, coef, m, q)
+    nu = loss_rate(grid.c, coef)
+    drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
+    L0 = s * (G0 - np.diag(nu)) - drift
+    L1 = s * (G1 - np.diag(nu)) - drift
+    norm = 4 * np.pi * grid.weight * grid.c**2
+    # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
+    # it is implied by the others through number conservation (1 is a left null vector).
+    k = int(np.argmin(np.abs(grid.c - L / map_scale)))
+    M = L0.copy()
+    M[k] = norm
+    rhs = np.zeros(n)
+    rhs[k] = 1.0
+    phi1 = np.linalg.solve(M, rhs)
+    gamma = 2 * mu / 3 * float(norm @ (grid.c**2 * phi1))
+    status = OK
+    peak = np.max(np.abs(phi1))
+    # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
+    if not (np.all(np.isfinite(phi1)) and np.abs(phi1[-1]) < 1e-8 * peak
+            and phi1.min() > -1e-8 * peak):
+        status = EXACT_UNRESOLVED
+    res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q))
+    return res
+
+
+def slowest(L1):
+    """The l = 1 eigenvalue with the largest real part (the slowest mode), from the dense
+    eigenvalue solve (≈1 ms at n = 40: inverse iteration is slow where λ1/λ2 is near 1 and
+    Rayleigh-quotient iteration can lock onto λ2)."""
+    ev = np.linalg.eigvals(L1)
+    return float(ev[np.argmax(ev.real)].real)
+
+
+@dataclass
+class ExactDiffusion:
+    dstar: float
+    gamma: float
+    tau_v: float
+    status: int
+    hcs: ExactHCS = field(repr=False)
+    error: float = np.nan          # estimated relative grid error (when asked for)
+
+    @property
+    def reason(self):
+        return REASONS[self.status]
+
+
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
+    """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
+    and the difference of the two is its error estimate `.error` (conservative: the method
+    converges spectrally, so the finer grid's error is well below the difference); above rtol
+    one more refinement, then EXACT_UNRESOLVED (NaN)."""
+    g = dict(DEFAULT_GRID, **grid)
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
+    if rtol is None or r.status not in (OK, SLOW_RELAXATION):
+        return r
+    for attempt in range(2):
+        used = r.hcs.ops
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
+        fine = diffusion_grid(alpha, mu, scale, gas, zeta, g)
+        if fine.status not in (OK, SLOW_RELAXATION):
+            r.error = np.inf
+            break
+        fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
+        r = fine
+        if r.error <= rtol:
+            break
+    if not r.error <= rtol:
+        r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+    return r
+
+
+@np.errstate(under="ignore")
+def diffusion_grid(alpha, mu, scale, gas, zeta, g):
+    """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
+    `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
+    spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
+    large ω: at α = 0.7, μ = 215.4, ω = 8.66, a point of the (μ, ω) stability map, the n = 40 and 48
+    grids have them, n = 56 … 100 agree on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
+    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
+    refine = g.get("refine", REFINE)
+    n, m, q = g["n"], g["m"], g["q"]
+    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine)
+    r, lam = l1_solve(h)
+    prev = None
+    for _ in range(refine):
+        if r.status != NO_CE_SOLUTION:
+            return r
+        prev = lam
+        used = r.hcs.ops
+        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
+        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0)
+        r, lam = l1_solve(h)
+    # without a second grid (refine=0) nothing confirms the growing mode
+    if r.status == NO_CE_SOLUTION and (prev is None or
+                                       not abs(lam - prev) <= 1e-2 * (abs(lam) + 1e-2 * r.hcs.ops["zeta"])):
+        r.status = EXACT_UNRESOLVED
+    return r
+
+
+def l1_solve(h):
+    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ."""
+    if h.status != OK:
+        return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h), np.nan
+    L1 = h.ops["L1"]
+    psi = np.linalg.solve(L1, h.c * h.phi1)
+    dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
+    lam = slowest(L1)
+    tau = -1.0 / lam if lam < 0 else np.inf
+    status = OK
+    if not lam < 0 or not dstar > 0:
+        status, dstar = NO_CE_SOLUTION, np.nan
+    elif tau > SLOW_TAU:
+        status = SLOW_RELAXATION
+    return ExactDiffusion(dstar, h.gamma, tau, status, h), lam
+
+
+@lru_cache(maxsize=256)
+def sonine_background(alpha22):
+    """(a2, …, a5, dilute ζ*) of the gas HCS at Sonine order HCS_MAX, as the tail-resolving
+    solvers take a background (zeros above HCS_MAX); the first-Sonine gas of (2.15) where that
+    solve has no solution."""
+    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), HCS_MAX)
+    if status[0] == OK:
+        a = [float(coef[0, k]) for k in range(1, HCS_MAX)] + [0.0] * (GAS_K - HCS_MAX)
+        return (*a[:GAS_K - 1], float(zeta[0]))
+    c2 = float(kernels.c2_hcs(alpha22))
+    return (c2 / 2,) + (0.0,) * (GAS_K - 2) + (float(kernels.zeta_star_dilute(alpha22, c2)),)

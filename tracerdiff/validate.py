@@ -1,0 +1,179 @@
+"""Argument checking for every function of the package: a clear error naming the argument.
+
+Out-of-domain input raises ValueError, input that is not a real number (strings, even numeric
+ones, bools, complex, None, objects) TypeError; NaN is rejected everywhere, ±inf where a finite
+number is required.  `points` turns the physical arguments of a call into a `Points` object:
+flat float64 arrays of one length, the broadcast shape, and the derived scales every solver uses.
+"""
+from dataclasses import dataclass
+from functools import cached_property
+from numbers import Integral
+
+import numpy as np
+
+from generated import _kernels as kernels
+
+PHI_MAX = 0.5      # the Enskog factors (5.1), (5.2) of the package diverge at φ = 1 and lose meaning above random close packing
+
+
+def _type_error(name, x):
+    return TypeError(f"{name} must be a real number or an array of real numbers (not a string, "
+                     f"bool, complex or None), got {x!r}")
+
+
+def real_array(name, x, *, allow_inf=False):
+    """x as a float64 array; TypeError naming the argument for strings, bools, complex, None and
+    objects (a numeric string such as "0.5" is not silently converted), ValueError for NaN (and
+    for ±inf unless allow_inf)."""
+    if isinstance(x, (str, bytes, bool, np.bool_)) or x is None:
+        raise _type_error(name, x)
+    if isinstance(x, (list, tuple)):
+        try:
+            items = np.asarray(x, dtype=object).ravel()
+        except ValueError:                     # ragged nesting
+            raise _type_error(name, x) from None
+        if any(isinstance(v, (str, bytes, bool, np.bool_)) or v is None for v in items):
+            raise _type_error(name, x)
+    try:
+        a0 = np.asarray(x)
+    except (TypeError, ValueError):
+        raise _type_error(name, x) from None
+    if a0.dtype.kind not in "iuf":
+        raise _type_error(name, x)
+    a = a0.astype(float, copy=False)
+    bad = np.isnan(a) if allow_inf else ~np.isfinite(a)
+    if np.any(bad):
+        raise ValueError(f"{name} must be {'a number' if allow_inf else 'finite'} (got NaN{'' if allow_inf else ' or inf'})")
+    return a
+
+
+def restitution(name, x):
+    """A coefficient of restitution: real, in (0, 1]."""
+    a = real_array(name, x)
+    if np.any((a <= 0) | (a > 1)):
+        raise ValueError(f"{name} must lie in (0, 1], got {a[(a <= 0) | (a > 1)].ravel()[:3]}")
+    return a
+
+
+def positive(name, x):
+    """A positive finite real (array)."""
+    a = real_array(name, x)
+    if np.any(a <= 0):
+        raise ValueError(f"{name} must be > 0, got {a[a <= 0].ravel()[:3]}")
+    return a
+
+
+def packing(phi):
+    """The solid volume fraction φ ∈ [0, PHI_MAX)."""
+    a = real_array("phi", phi)
+    if np.any((a < 0) | (a >= PHI_MAX)):
+        raise ValueError(f"phi (solid volume fraction) must lie in [0, {PHI_MAX}), got {a.ravel()[:3]}")
+    return a
+
+
+def tolerance(name, x):
+    """A scalar relative tolerance: a positive finite real number (one for the whole call)."""
+    if not isinstance(x, (str, bytes)) and x is not None and np.ndim(x) != 0:
+        raise TypeError(f"{name} must be one number for the whole call, got an array of shape {np.shape(x)}")
+    return float(positive(name, x))
+
+
+def flag(name, x):
+    """A boolean flag: True or False only (also numpy.bool_): a truthy string or None is an error."""
+    if not isinstance(x, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {x!r}")
+    return bool(x)
+
+
+def count(name, x, minimum=1):
+    """A scalar integer ≥ minimum (grid sizes, orders): TypeError for arrays, floats, bools."""
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, Integral):
+        raise TypeError(f"{name} must be an integer, got {x!r}")
+    if x < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {x}")
+    return int(x)
+
+
+def scalar_real(name, x, minimum=None):
+    """A scalar finite real number, optionally > minimum (TypeError for arrays, strings, bools)."""
+    if not isinstance(x, (str, bytes)) and x is not None and np.ndim(x) != 0:
+        raise TypeError(f"{name} must be one number, got an array of shape {np.shape(x)}")
+    v = float(real_array(name, x))
+    if minimum is not None and not v > minimum:
+        raise ValueError(f"{name} must be > {minimum}, got {x!r}")
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class Points:
+    """The parameter points of a call, flat (n,) float64 arrays, and the call's shape.
+
+    alpha = α12, mu = m1/m2, omega = σ1/σ2, alpha22 = α22, phi = solid fraction.  The derived
+    scales are defined here once: s12 = σ12/σ2 = (1 + ω)/2, the Enskog factors χ22 (5.1),
+    χ12 (5.2), scale = χ12 (σ12/σ2)² (the impurity–gas collision rate over the gas's), and
+    a = (1 + α12)/(1 + μ) = μ21(1 + α12), the momentum transfer factor of (b8)."""
+    alpha: np.ndarray
+    mu: np.ndarray
+    omega: np.ndarray
+    alpha22: np.ndarray
+    phi: np.ndarray
+    shape: tuple = ()
+    scalar: bool = True
+
+    @property
+    def size(self):
+        return self.alpha.size
+
+    @cached_property
+    def s12(self):
+        return (1.0 + self.omega) / 2.0
+
+    @cached_property
+    def chi12(self):
+        return kernels.chi12(self.phi, self.omega)
+
+    @cached_property
+    def chi22(self):
+        return kernels.chi22(self.phi)
+
+    @cached_property
+    def scale(self):
+        return self.chi12 * self.s12**2
+
+    @cached_property
+    def a(self):
+        return (1.0 + self.alpha) / (1.0 + self.mu)
+
+    def take(self, idx):
+        """The points idx (flat indices) as a flat Points."""
+        return Points(self.alpha[idx], self.mu[idx], self.omega[idx], self.alpha22[idx], self.phi[idx],
+                      (np.size(idx),), False)
+
+    def out(self, x):
+        """A flat (n, ...) array in the call's shape: a scalar for scalar input."""
+        x = np.asarray(x)
+        y = x.reshape(tuple(self.shape) + x.shape[1:])
+        return y[()] if self.scalar and y.ndim == 0 else y
+
+    def point(self, i):
+        """(α12, μ, ω, α22, φ) of point i as floats."""
+        return (float(self.alpha[i]), float(self.mu[i]), float(self.omega[i]), float(self.alpha22[i]),
+                float(self.phi[i]))
+
+
+def points(alpha, mu, omega, alpha22=None, phi=0.0):
+    """Check and broadcast the physical arguments of a call (errors name the argument)."""
+    al = restitution("alpha", alpha)
+    mu_ = positive("mu", mu)
+    om = positive("omega", omega)
+    al22 = al if alpha22 is None else restitution("alpha22", alpha22)
+    ph = packing(phi)
+    arrays = {"alpha": al, "mu": mu_, "omega": om, "alpha22": al22, "phi": ph}
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {v.shape}" for k, v in arrays.items() if v.ndim)
+        raise ValueError(f"the arguments do not broadcast to one shape: {shapes}") from None
+    scalar = all(a.ndim == 0 for a in arrays.values())
+    flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).ravel() for a in arrays.values()]
+    return Points(*flat, shape=tuple(shape), scalar=scalar)
