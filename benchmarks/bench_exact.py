@@ -15,7 +15,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import tracerdiff as td                                    # noqa: E402
-from tracerdiff import exact as E                          # noqa: E402
+from tracerdiff.solvers import exact as E                  # noqa: E402
+from tracerdiff.solvers.grid import diffusion_point        # noqa: E402
+from tracerdiff.solvers.maxwellian import mu_c_estimate    # noqa: E402
 
 POINTS = [  # (alpha, mu, omega): light, equal, heavy, strong dissipation, both sides of mu_c
     (1.0, 1.0, 1.0), (0.9, 1.0, 1.0), (0.5, 1.0, 1.0), (0.3, 1.0, 1.0),
@@ -26,11 +28,18 @@ GRIDS = [dict(n=24, m=16, q=8), dict(n=32, m=20, q=10), dict(n=40, m=24, q=None)
          dict(n=56, m=32, q=24), dict(n=80, m=48, q=32)]
 
 
+def _point(args, grid):
+    """One exact D point (α22 = α, φ = 0) on the tail-resolved gas, on the given grid."""
+    al, mu, om = args
+    coef, zeta = E.background(al, 0.0)
+    return diffusion_point(al, mu, ((1 + om) / 2) ** 2, coef, zeta, grid)
+
+
 def per_point(args, grid, repeat=3, clock=time.perf_counter):
     best = np.inf
     for _ in range(repeat):
         t = clock()
-        r = E._diffusion_point(*args, args[0], 0.0, None, None, dict(grid, refine=0))
+        r = _point(args, dict(grid, refine=0))
         best = min(best, clock() - t)
     return r, best
 
@@ -61,7 +70,7 @@ def default_grid_table(points):
         best = np.inf
         for _ in range(3):
             t = time.perf_counter()
-            r = E._diffusion_point(*p, p[0], 0.0, None, None, {})
+            r = _point(p, {})
             best = min(best, time.perf_counter() - t)
         eg, ed = abs(r.gamma / ref.gamma - 1), abs(r.dstar / ref.dstar - 1)
         worst_g, worst_d = max(worst_g, eg), max(worst_d, ed)
@@ -118,7 +127,7 @@ def dsmc_table():
             continue
         seen.add(d["name"])
         p = (d["alpha"], d["mu"], d["omega"])
-        r = E.diffusion_exact(*p, full_output=True, gas=(d["a2_gas"], d["a3_gas"]), zeta=d["zeta_star"])
+        r = E.diffusion(*p, full_output=True, gas=(d["a2_gas"], d["a3_gas"]), zeta=d["zeta_star"])
         g, ge = d["gamma"], d["gamma_err"]
         D, De = d["D_star_slope"], d["D_star_slope_err"]
         tol_g = max(2 * ge, 0.0015 * g)
@@ -144,7 +153,7 @@ RESULTS = Path(__file__).resolve().parent / "results"
 def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24), gas=None):
     """μ where Φ1''(0) changes sign (bisection in log μ on a bracket around the estimate), on the
     default gas HCS (gas=None: Sonine order HCS_MAX) or the given gas = (a2[, a3])."""
-    est = float(E.mu_c_estimate(alpha, alpha, omega))
+    est = float(mu_c_estimate(alpha, alpha, omega))
     curv = lambda m: E.solve_hcs(alpha, m, omega, gas=gas, **grid).curvature0()
     lo, hi = 0.5 * est, 1.5 * est
     while curv(lo) > 0:
@@ -192,7 +201,7 @@ def mu_c_table(alphas=MU_C_ALPHAS, omegas=MU_C_OMEGAS, out=RESULTS):
     fine = np.linspace(min(alphas), max(alphas), 200)
     for om, c in zip(omegas, ("C0", "C1", "C2")):
         rr = [r for r in rows if r["omega"] == om]
-        axes[0].plot(fine, E.mu_c_estimate(fine, fine, om), "--", color=c, lw=1,
+        axes[0].plot(fine, mu_c_estimate(fine, fine, om), "--", color=c, lw=1,
                      label=f"Maxwellian estimate, ω = {om:g}")
         axes[0].plot([r["alpha"] for r in rr], [r["mu_c"] for r in rr], "o-", color=c,
                      label=f"exact solver, ω = {om:g}")

@@ -30,7 +30,8 @@ def main():
     mu = 10 ** rng.uniform(np.log10(0.05), np.log10(20), n)
     om = rng.uniform(0.5, 2.0, n)
     print(f"temperature_ratio over {n} points, median of {args.repeat}")
-    from tracerdiff.exact import ORDERED_SURE, mu_c_estimate
+    from tracerdiff.solvers.maxwellian import mu_c_estimate
+    from tracerdiff.solvers.phase import ORDERED_SURE
     est = mu_c_estimate(al, al, om)
     band = np.mean((mu > est) & ~((est >= 1) & (mu > ORDERED_SURE * est)))
     print(f"{'hcs_order':>9} {'solve us/pt':>11} {'cpu us/pt':>9} {'OK share':>9}")

@@ -75,6 +75,9 @@ from matplotlib.colors import BoundaryNorm, ListedColormap   # noqa: E402
 from matplotlib.patches import Patch             # noqa: E402
 
 import tracerdiff as td                            # noqa: E402
+from tracerdiff.solvers import galerkin                  # noqa: E402
+from tracerdiff.solvers import exact as E                # noqa: E402
+from tracerdiff.solvers.maxwellian import mu_c_estimate  # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 DATA = ROOT / "docs" / "data"
@@ -120,7 +123,7 @@ def raw_dstar(N, alpha, mu, omega):
     if ok.any():
         a = (1.0 / (1.0 + m) * (1.0 + al))[ok]
         pack = (td.kernels.chi12(np.zeros_like(w), w) * ((1.0 + w) / 2.0) ** 2)[ok]
-        d[ok], _, _, err[ok] = td.sonine.solve(N, theta[ok], a, c1[ok], c2[ok], z[ok], pack)
+        d[ok], _, _, err[ok] = galerkin.solve(N, theta[ok], a, c1[ok], c2[ok], z[ok], pack)
     return d.reshape(shape)[()], err.reshape(shape)[()]
 
 
@@ -229,10 +232,9 @@ def exact_reference(name, alpha, mu, omega, out, recompute=False):
             cols["status"] = np.array([int(r["status_code"]) for r in rows]).reshape(alpha.shape)
             print(f"#   exact reference from {path}")
             return cols
-    from tracerdiff import exact as E
     t0 = time.perf_counter()
-    fine = E.diffusion_exact(alpha, mu, omega, full_output=True, **REF_GRID)
-    coarse = E.diffusion_exact(alpha, mu, omega, full_output=True, **REF_CHECK_GRID)
+    fine = E.diffusion(alpha, mu, omega, full_output=True, **REF_GRID)
+    coarse = E.diffusion(alpha, mu, omega, full_output=True, **REF_CHECK_GRID)
     wall = time.perf_counter() - t0
     with np.errstate(invalid="ignore"):
         ref_err = np.fmax(np.abs(fine["dstar"] / coarse["dstar"] - 1), np.abs(fine["gamma"] / coarse["gamma"] - 1))
@@ -345,7 +347,7 @@ def cmd_convergence(a):
                 src.append("api" if math.isfinite(v) else "galerkin.solve (flagged)")
                 vals.append(v if math.isfinite(v) else float(raw))
                 st_def.append(int(r0.status))
-                rnd.append(float(r0.rounding) if r0.rounding is not None else float(raw_err))
+                rnd.append(float(r0.diagnostics.get("rounding")) if r0.diagnostics.get("rounding") is not None else float(raw_err))
             auto = td.diffusion(alpha, mu, om, order="auto", full_output=True)
             th0, st_g = float_theta(alpha, mu, om)
             ref = mp.point(alpha, mu, om, th0) if st_g == td.OK else None
@@ -531,13 +533,12 @@ def cmd_speed(a):
                          status=STATUS_NAMES[int(r.status)], order_used=int(r.order) if r.order is not None else o,
                          timing=f"median of {repeats} vectorized calls on {copies} copies / {copies}",
                          timing_spread=spread,
-                         rounding_estimate=float(r.rounding) if r.rounding is not None else math.nan)
+                         rounding_estimate=float(r.diagnostics.get("rounding")) if r.diagnostics.get("rounding") is not None else math.nan)
             # the exact solver on the refinement grids of bench_exact (one point per call), its own
             # error the change from the finest grid; then auto at the chart's rtol values
-            from tracerdiff import exact as E
-            ex = []
+                    ex = []
             for g in EXACT_GRIDS:
-                cost, res = time_point(lambda: E.diffusion_exact(alpha, mu, om, full_output=True, **g, refine=0),
+                cost, res = time_point(lambda: E.diffusion(alpha, mu, om, full_output=True, **g, refine=0),
                                        repeats=1 if a.quick else 3)
                 ex.append((g, cost, float(res["dstar"])))
             finest = ex[-1][2]
@@ -733,7 +734,7 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
         err[idx] = abs(d10[idx] / dmp[idx] - 1)
         t_mp += ref["seconds"]
         n_mp += 1
-    est = np.where(np.isfinite(np.asarray(r10.rounding, dtype=float)), np.asarray(r10.rounding, dtype=float), err10)
+    est = np.where(np.isfinite(np.asarray(r10.diagnostics.get("rounding"), dtype=float)), np.asarray(r10.diagnostics.get("rounding"), dtype=float), err10)
     rows = []
     for idx in np.ndindex(shape):
         rows.append(dict(alpha=alpha[idx], mu=mu[idx], omega=omega[idx], gamma=float(gam.value[idx]),
@@ -745,7 +746,7 @@ def stability_grid(name, X, Y, alpha, mu, omega, sub, mp):
                          D2=d2[idx], D9=d9[idx], D10=d10[idx], D2_over_D10_m1_abs=diff[idx],
                          D9_over_D10_m1_abs=step[idx],
                          D2_D10_differ_gt_1pct=bool(diff[idx] > 0.01) if np.isfinite(diff[idx]) else "",
-                         rounding_estimate_D10=float(r10.rounding[idx]),
+                         rounding_estimate_D10=float(r10.diagnostics.get("rounding")[idx]),
                          rounding_estimate_D10_raw=float(err10[idx]),
                          D10_mpmath=dmp[idx], float_rel_err_D10=err[idx],
                          float_digits_lost=(math.log10(max(err[idx], 1e-300) / np.finfo(float).eps)
@@ -980,9 +981,9 @@ def cmd_stability(a):
         res["auto"] = auto_map(al_, mu_, om_, ref, AUTO_RTOLS if not q else CHART_RTOLS)
         res["auto_rows"] = auto_rows(al_, mu_, om_, ref, res["auto"])
     fine = np.linspace(0.05, 0.999, 400)
-    resA["mu_c_est"] = (td.exact.mu_c_estimate(fine, fine, 1.0), fine)
+    resA["mu_c_est"] = (mu_c_estimate(fine, fine, 1.0), fine)
     fo = np.logspace(-1, 1, 200)
-    resB["mu_c_est"] = (td.exact.mu_c_estimate(0.7, 0.7, fo), fo)
+    resB["mu_c_est"] = (mu_c_estimate(0.7, 0.7, fo), fo)
     print(f"#   order='auto' on both maps in {time.perf_counter() - t0:.0f} s", flush=True)
     for res, ylab, ys in ((resA, "α", als), (resB, "ω", oms)):
         write_csv(a.out / f"auto_map_{res['name']}.csv", res["auto_rows"],

@@ -78,10 +78,10 @@ def speed(n, repeat=5):
 def restricted_entries(ks, n_entries):
     """The runtime's extra entries Σ_k a_k C^(k)_ij restricted to k in ks and i, j < n_entries
     (the rest zero): the earlier set, or a3 alone.  A benchmark-only patch of
-    tracerdiff.hcs_sonine.d_collision_extra (tracerdiff/sonine.py looks it up per call)."""
+    tracerdiff.solvers.galerkin.d_collision_extra (galerkin looks it up per call)."""
     import numpy as np
-    from tracerdiff import hcs_sonine as HS
-    full = HS.d_collision_extra
+    from tracerdiff.solvers import galerkin as G
+    full = G.d_collision_extra
 
     def patched(pairs, tau, om, a, gas_coef, chunk=None):
         g = gas_coef.copy()
@@ -91,11 +91,11 @@ def restricted_entries(ks, n_entries):
         val[:, far], bound[:, far] = 0.0, 0.0
         return val, bound
 
-    HS.d_collision_extra = patched
+    G.d_collision_extra = patched
     try:
         yield
     finally:
-        HS.d_collision_extra = full
+        G.d_collision_extra = full
 
 
 def main(argv=None) -> int:

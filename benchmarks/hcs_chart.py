@@ -1,6 +1,6 @@
 """Speed against accuracy of the HCS reference state (issue 11): γ, D*, the gas a2 and the
 impurity b2 against DSMC per hcs_order (1 … HCS_MAX, and the exact solver on the tail-resolved
-gas of tracerdiff/exact_gas.py), one line per point, with the cost per point.
+gas of tracerdiff/solvers/gas_fixed_point.py), one line per point, with the cost per point.
 
 Points: the normal points of the DSMC validation set (docs/data/validation/, `python -m
 dsmc.validation`).  D* is D[6] of the N×N system on the order-M reference state (M = 1 is the
@@ -26,7 +26,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 import tracerdiff as td   # noqa: E402
-from tracerdiff.exact_gas import gas_exact   # noqa: E402
+from tracerdiff.solvers.gas_fixed_point import gas_exact   # noqa: E402
 
 DATA = ROOT / "docs" / "data" / "validation"
 OUT = ROOT / "benchmarks" / "results" / "hcs_vs_dsmc"
@@ -49,7 +49,7 @@ def main(argv=None) -> int:
                 g, D, a2, b2 = float(r.gamma), float(r.value), gas_exact(al)[0], float(r.c1) / 2
             else:
                 h = td.temperature_ratio(al, mu, om, hcs_order=M, full_output=True)
-                g, a2, b2 = float(h.value), float(h.gas_sonine[2]), float(h.impurity_sonine[2])
+                g, a2, b2 = float(h.value), float(h.reference.gas_sonine[2]), float(h.reference.impurity_sonine[2])
                 D = float(td.diffusion(al, mu, om, order=6, hcs_order=M))
             rows.append(dict(point=d["name"], hcs_order=M, gamma=g, gamma_rel_err=g / d["gamma"] - 1,
                              gamma_dsmc_rel_se=d["gamma_err"] / d["gamma"], D=D,

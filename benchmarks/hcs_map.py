@@ -19,7 +19,7 @@ def main():
     alphas = np.array([0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95])
     print("gas, hcs_order=5: a2 … a5")
     r = td.temperature_ratio(alphas, 1.0, 1.0, hcs_order=5, full_output=True)
-    for al, a in zip(alphas, r.gas_sonine):
+    for al, a in zip(alphas, r.reference.gas_sonine):
         print(f"  alpha={al:4.2f}  " + "  ".join(f"{x:+.5f}" for x in a[2:]))
     mus = 2.0 ** np.arange(-6, 6.5, 0.5)
     for om in (0.5, 1.0, 2.0):
@@ -34,7 +34,7 @@ def main():
                              td.HCS_NOT_CONVERGED: "x", td.HCS_NO_SOLUTION: "s"}.get(int(s), "?")
                             for s in res.status)
             print(f"  alpha={al:4.2f} mu_c={mu_c:7.2f}  {codes}  largest OK mu={top:g}"
-                  f"  orders used: {sorted(set(res.hcs_order[ok].tolist()))}")
+                  f"  orders used: {sorted(set(res.reference.order[ok].tolist()))}")
     print("\nlegend: . ok, D HCS_SERIES_DIVERGING, N HCS_SERIES_NOT_CONVERGED, x HCS_NOT_CONVERGED, "
           "s HCS_NO_SOLUTION, n HCS_NOT_A_DISTRIBUTION")
 

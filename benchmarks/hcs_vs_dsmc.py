@@ -55,13 +55,13 @@ def main():
             r = td.diffusion(p["alpha"], p["mu"], p["omega"], alpha22=p["alpha22"], order=args.order,
                              hcs_order=m, full_output=True)
             eg = 100 * (r.gamma / p["gamma"] - 1)
-            ea = 1e4 * (r.gas_sonine[2] - p["a2"]) if p["a2"] is not None else np.nan
-            eb = 1e4 * (r.impurity_sonine[2] - p["b2"]) if p["b2"] is not None else np.nan
+            ea = 1e4 * (r.reference.gas_sonine[2] - p["a2"]) if p["a2"] is not None else np.nan
+            eb = 1e4 * (r.reference.impurity_sonine[2] - p["b2"]) if p["b2"] is not None else np.nan
             ed = 100 * (r.value / p["D"] - 1) if p["D"] else np.nan
             line += f" {eg:+6.2f} {ea:+6.1f} {eb:+6.1f} {ed:+6.2f}"
             rows.append(dict(point=p["name"], hcs_order=m, gamma=float(r.gamma), gamma_dsmc=p["gamma"],
-                             gamma_err=p["gamma_err"], a2=float(r.gas_sonine[2]), a2_dsmc=p["a2"],
-                             b2=float(r.impurity_sonine[2]), b2_dsmc=p["b2"], D=float(r.value), D_dsmc=p["D"],
+                             gamma_err=p["gamma_err"], a2=float(r.reference.gas_sonine[2]), a2_dsmc=p["a2"],
+                             b2=float(r.reference.impurity_sonine[2]), b2_dsmc=p["b2"], D=float(r.value), D_dsmc=p["D"],
                              D_err=p["D_err"], status=int(r.status)))
         print(line)
     print("columns per M: gamma %, a2 x1e4, b2 x1e4, D %")

@@ -22,7 +22,7 @@
 # 2. the distribution itself on a speed grid (tracerdiff/exact.py): the tracer collision
 #    operator is the free-gas scattering kernel of neutron thermalisation with an effective
 #    mass, derived in derive/freegas.py; the gas is the same problem solved self-consistently
-#    (tracerdiff/exact_gas.py).
+#    (tracerdiff/solvers/gas_fixed_point.py).
 
 # %%
 import glob
@@ -35,9 +35,10 @@ import numpy as np
 import sympy as sp
 
 import tracerdiff as td
-from tracerdiff import exact as E
-from tracerdiff import hcs_sonine
-from tracerdiff.exact_gas import gas_exact
+from generated import _hcs_tables
+from tracerdiff.solvers import exact as E
+from tracerdiff.solvers import hcs_sonine
+from tracerdiff.solvers.gas_fixed_point import gas_exact
 
 ROOT = Path(os.getcwd()).resolve()
 ROOT = ROOT if (ROOT / "docs").exists() else ROOT.parent
@@ -118,7 +119,7 @@ for al in (0.9, 0.5, 0.1):
         ax.semilogy(cc, h.evaluate(cc[:1]) * np.exp(-2 * np.pi / z * (cc - cc[0])), "k:", lw=1)
     s5 = hcs_sonine.gas(np.array([al]), 5)[0][0]
     x = c**2
-    form = 1 + sum(s5[k - 1] * np.polyval(np.array(hcs_sonine._H.SPEED_SONINE[k])[::-1], x) for k in range(2, 6))
+    form = 1 + sum(s5[k - 1] * np.polyval(np.array(_hcs_tables.SPEED_SONINE[k])[::-1], x) for k in range(2, 6))
     ax.semilogy(c, np.exp(-x) / np.pi**1.5 * form, "--", lw=1, color=line.get_color())
 ax.set_ylim(1e-15, 1)  # below, the grid solution is at its rounding floor
 ax.set_xlabel("c = v/v0")

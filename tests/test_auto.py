@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 import tracerdiff as td
-from tracerdiff import exact as E
+from tracerdiff.solvers import exact as E
 
 FINE = dict(n=80, m=48, q=32, refine=0)
 
 
 def _exact(alpha, mu, omega):
-    return E.diffusion_exact(alpha, mu, omega, **FINE)
+    return E.diffusion(alpha, mu, omega, **FINE)
 
 
 def test_auto_finite_where_the_sonine_order_is_nan():
@@ -86,7 +86,7 @@ def test_hcs_quantities_beyond_santos_dufty_point():
     for M in (1, 2, 3, 4, 5, "auto"):
         r = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order=M, full_output=True)
         assert np.isnan(r.value) and np.isnan(r.gamma) and np.isnan(r.c1) and r.status != td.OK, M
-        assert np.all(np.isnan(r.impurity_sonine[2:])), M
+        assert np.all(np.isnan(r.reference.impurity_sonine[2:])), M
         assert np.isnan(td.c1(0.9, 35.0, 1.0, hcs_order=M)), M
     r = td.temperature_ratio(0.9, 35.0, 1.0, full_output=True)
     assert r.status == td.ORDERED_PHASE and "hcs_order='exact'" in str(r.reasons) and "mu_c" in str(r.reasons)

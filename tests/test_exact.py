@@ -9,7 +9,10 @@ import pytest
 
 import tracerdiff as td
 from generated import _freegas as fg
-from tracerdiff import exact as E
+from tracerdiff.numerics import collocation
+from tracerdiff.solvers import exact as E
+from tracerdiff.solvers.grid import SLOW_TAU
+from tracerdiff.api.auto import EXACT_FLOOR
 
 
 # --- the kernel against a Monte Carlo of the collision rule -------------------------------
@@ -118,14 +121,14 @@ def test_elastic_gamma_is_one(mu, omega):
 def test_elastic_self_diffusion_chapman_cowling():
     """μ = ω = 1, α = 1: D/D0[1] = 1.018954 (converged Chapman–Enskog value for rigid spheres,
     Chapman & Cowling ch. 10; D0[1] the first approximation)."""
-    assert E.diffusion_exact(1.0, 1.0, 1.0) / td.D0_1(1.0, 1.0) == pytest.approx(1.018954, abs=2e-6)
+    assert E.diffusion(1.0, 1.0, 1.0) / td.D0_1(1.0, 1.0) == pytest.approx(1.018954, abs=2e-6)
 
 
 def test_lorentz_gas_limit():
     """μ → 0 elastic: D/D[1] → 32/(9π) (the exact hard-sphere Lorentz gas over its first
     Sonine approximation), with a correction linear in μ."""
     lorentz = 32 / (9 * np.pi)
-    dev = [E.diffusion_exact(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1) - lorentz
+    dev = [E.diffusion(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1) - lorentz
            for mu in (1e-2, 1e-3)]
     assert abs(dev[1]) < 5e-4 * lorentz
     assert dev[0] / dev[1] == pytest.approx(10.0, rel=0.15)
@@ -136,14 +139,14 @@ def test_elastic_equals_converged_sonine(mu, omega):
     """Elastic: the Sonine series converges (Mason, Chapman–Cowling); D[10] to its own
     last correction."""
     res = td.diffusion(1.0, mu, omega, order=10, full_output=True)
-    tol = max(5 * float(res.correction), 2e-7)
-    assert E.diffusion_exact(1.0, mu, omega) == pytest.approx(float(res.value), rel=tol)
+    tol = max(5 * float(res.diagnostics.get("correction")), 2e-7)
+    assert E.diffusion(1.0, mu, omega) == pytest.approx(float(res.value), rel=tol)
 
 
 def test_heavy_elastic_relaxation_time_is_first_sonine_rate():
     """Heavy elastic impurity (Rayleigh gas): the velocity relaxes as a single exponential at
     the first-Sonine rate ν_a* − ζ*/2 (here ζ* = 0), up to O(1/μ)."""
-    r = E.diffusion_exact(1.0, 30.0, 1.0, full_output=True)
+    r = E.diffusion(1.0, 30.0, 1.0, full_output=True)
     nu_a = float(td.nu_star(1.0, 30.0, 1.0)["nu_a"])
     assert r["tau_v"] == pytest.approx(1.0 / nu_a, rel=2e-4)
 
@@ -153,7 +156,7 @@ def test_heavy_elastic_relaxation_time_is_first_sonine_rate():
 def test_near_elastic_close_to_sonine():
     """α = 0.95 (ω = μ = 1): D within 1e-3 of D[10] and γ within 1e-3 of the first-Sonine γ —
     close, not equal: the exact HCS is not the first-Sonine one."""
-    r = E.diffusion_exact(0.95, 1.0, 1.0, full_output=True)
+    r = E.diffusion(0.95, 1.0, 1.0, full_output=True)
     assert r["dstar"] == pytest.approx(td.diffusion(0.95, 1.0, 1.0, order=10), rel=1e-3)
     assert r["gamma"] == pytest.approx(1.0, rel=1e-3)
 
@@ -161,7 +164,7 @@ def test_near_elastic_close_to_sonine():
 def test_light_impurity_gamma_above_first_sonine():
     """Light impurities: DSMC finds the first-Sonine γ 0.6-0.9 % low (issue 11); the exact
     HCS on the same gas is higher by that much."""
-    g_exact = E.temperature_ratio_exact(0.5, 0.125, 0.5)
+    g_exact = td.temperature_ratio(0.5, 0.125, 0.5, hcs_order="exact")
     g_sonine = td.temperature_ratio(0.5, 0.125, 0.5)
     assert 0.004 < g_exact / g_sonine - 1 < 0.012
 
@@ -185,8 +188,8 @@ def test_heavy_ordered_phase():
 @pytest.mark.parametrize("args", [(0.5, 1.0, 1.0), (0.7, 0.125, 0.5), (0.9, 8.0, 1.0)])
 def test_grid_refinement(args):
     """γ and D at the default grid agree with a 1.5× finer grid to 1e-6."""
-    coarse = E.diffusion_exact(*args, full_output=True)
-    fine = E.diffusion_exact(*args, full_output=True, n=60, m=36, q=24)
+    coarse = E.diffusion(*args, full_output=True)
+    fine = E.diffusion(*args, full_output=True, n=60, m=36, q=24)
     assert coarse["gamma"] == pytest.approx(fine["gamma"], rel=1e-6)
     assert coarse["dstar"] == pytest.approx(fine["dstar"], rel=1e-6)
 
@@ -204,10 +207,9 @@ def test_heavy_large_omega_is_no_ce_solution_only_if_confirmed(args):
     """order="exact" and "auto" (rtol 1e-2 … 1e-6): a finite D* within the reported error (at least
     the solver's float64 floor EXACT_FLOOR) plus the check grid's own error of the n = 100 solve,
     or EXACT_UNRESOLVED; never NO_CE_SOLUTION where the finer grid has a normal solution."""
-    from tracerdiff.diffusion import EXACT_FLOOR
-    fine = E.diffusion_exact(*args, full_output=True, **CHECK)
-    assert fine["status"] == td.OK and 0 < fine["tau_v"] < E.SLOW_TAU
-    fine_err = abs(fine["dstar"] / E.diffusion_exact(*args, **CHECK_COARSER) - 1)
+    fine = E.diffusion(*args, full_output=True, **CHECK)
+    assert fine["status"] == td.OK and 0 < fine["tau_v"] < SLOW_TAU
+    fine_err = abs(fine["dstar"] / E.diffusion(*args, **CHECK_COARSER) - 1)
     assert fine_err < 1e-7
     for kw in (dict(order="exact"), dict(order="auto", rtol=1e-2), dict(order="auto", rtol=1e-6)):
         r = td.diffusion(*args, full_output=True, **kw)
@@ -225,9 +227,9 @@ def test_unconfirmed_growing_mode_is_unresolved():
     the n = 40 grid at both heavy points (where L1 has Re λ > 0) says EXACT_UNRESOLVED, not
     NO_CE_SOLUTION; the default refinement resolves them."""
     for args in HEAVY_WIDE:
-        r = E.diffusion_exact(*args, n=40, m=24, q=24, refine=0, full_output=True)
+        r = E.diffusion(*args, n=40, m=24, q=24, refine=0, full_output=True)
         assert r["status"] == td.EXACT_UNRESOLVED and np.isnan(r["dstar"]), args
-        assert E.diffusion_exact(*args, full_output=True)["status"] == td.OK, args
+        assert E.diffusion(*args, full_output=True)["status"] == td.OK, args
 
 
 def test_number_conservation_of_the_discrete_operator():
@@ -243,7 +245,7 @@ def test_number_conservation_of_the_discrete_operator():
 
 def test_bad_input():
     with pytest.raises(ValueError, match="alpha"):
-        E.diffusion_exact(1.5, 1.0, 1.0)
+        E.diffusion(1.5, 1.0, 1.0)
     with pytest.raises(TypeError, match="mu"):
         E.solve_hcs(0.9, "1", 1.0)
 
@@ -253,7 +255,7 @@ def test_bad_input():
 def test_order_exact_in_diffusion():
     """diffusion(order="exact") is the solver; its c1 is the (c5) cumulant of the exact Φ1."""
     res = td.diffusion([0.9, 0.7], 1.0, 1.0, order="exact", full_output=True)
-    ref = E.diffusion_exact([0.9, 0.7], 1.0, 1.0)
+    ref = E.diffusion([0.9, 0.7], 1.0, 1.0)
     assert res.value == pytest.approx(ref, rel=1e-6)         # the 1.3× finer grid of the error estimate
     assert res.method == "exact" and np.all(res.status == td.OK)
     # mechanically equivalent particles: the first-Sonine c1 equals c2 (= 2 a2 of the gas) and
@@ -284,7 +286,7 @@ def test_auto_picks_cheapest_honest_model():
     assert list(r.method) == ["D[2]", "exact", "exact"]
     loose = td.diffusion(1.0, 10.0, 1.0, order="auto", rtol=1e-2, full_output=True)
     assert loose.method == "D[1]"
-    exact = E.diffusion_exact(*pts, n=80, m=48, q=32, refine=0)
+    exact = E.diffusion(*pts, n=80, m=48, q=32, refine=0)
     assert np.all(np.abs(r.value / exact - 1) <= r.error)
     assert abs(loose.value / exact[0] - 1) <= loose.error <= 1e-2
 
@@ -311,15 +313,15 @@ def test_gain_contraction_is_barycentric_interpolation():
     `_interp_matrix` and against exact interpolation of a polynomial of degree < n, with
     target points on nodes (that node's value) among them."""
     n = 12
-    x, _, lam = E._gl(n, 0.9)
+    x, _, lam = collocation.gauss_legendre(n, 0.9)
     rng = np.random.default_rng(3)
     xp = rng.uniform(0.0, 0.9, (n, 7))
     xp[2, 3], xp[5, 0] = x[4], x[11]                     # on nodes
     v = rng.normal(size=(n, 2, 7))
     ok = np.ones(xp.shape, dtype=bool)
     ok[7, 6] = False                                     # a dropped point contributes nothing
-    G0, G1 = E._contract(v, xp, x, lam, ok)
-    P = E._interp_matrix(xp, x, lam) * ok[..., None]
+    G0, G1 = collocation.contract_interpolation(v, xp, x, lam, ok)
+    P = collocation.interpolation_matrix(xp, x, lam) * ok[..., None]
     assert np.allclose(G0, np.einsum("im,imj->ij", v[:, 0], P), rtol=1e-13, atol=1e-13)
     assert np.allclose(G1, np.einsum("im,imj->ij", v[:, 1], P), rtol=1e-13, atol=1e-13)
     poly = lambda t: 1 - 3 * t + 2 * t**5 - t**(n - 1)

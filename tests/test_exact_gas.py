@@ -1,4 +1,4 @@
-"""The tail-resolved gas HCS (tracerdiff/exact_gas.py) against independent references:
+"""The tail-resolved gas HCS (tracerdiff/solvers/gas_fixed_point.py) against independent references:
 the elastic Maxwellian, the Sonine moment hierarchy where it converges (α → 1), the
 exponential tail of van Noije & Ernst (1998), and the committed DSMC validation set."""
 import glob
@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 import tracerdiff as td
-from tracerdiff import exact as E
-from tracerdiff import hcs_sonine
-from tracerdiff.exact_gas import GRID, gas_exact
+from tracerdiff.solvers import exact as E
+from tracerdiff.solvers import gas_fixed_point as G
+from tracerdiff.solvers import hcs_sonine
+from tracerdiff.solvers.gas_fixed_point import GRID, gas_exact
 from tracerdiff.status import OK
 
 DATA = Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
@@ -50,7 +51,6 @@ def test_exponential_tail(alpha):
 def test_grid_refinement():
     ref = gas_exact.__wrapped__  # uncached, on a finer grid below
     *a, z, _ = gas_exact(0.6)
-    import tracerdiff.exact_gas as G
     saved = dict(G.GRID)
     try:
         G.GRID.update(n=80, m=48, q=32)
@@ -120,6 +120,6 @@ def test_impurity_sonine_moments_against_dsmc():
     for d in pts:
         r = td.temperature_ratio(d["alpha"], d["mu"], d["omega"], hcs_order="exact", full_output=True)
         assert r.status == OK
-        assert r.c1 == pytest.approx(2 * r.impurity_sonine[2], rel=1e-12)
+        assert r.c1 == pytest.approx(2 * r.reference.impurity_sonine[2], rel=1e-12)
         for k, key in ((2, "b2_imp"), (3, "b3_imp")):
-            assert abs(r.impurity_sonine[k] - d[key]) < 3.5 * d[key + "_err"], (d["name"], key)
+            assert abs(r.reference.impurity_sonine[k] - d[key]) < 3.5 * d[key + "_err"], (d["name"], key)

@@ -22,7 +22,7 @@ import pytest
 import sympy as sp
 
 import tracerdiff as td
-from tracerdiff import sonine as GA
+from tracerdiff.solvers import galerkin as GA
 from derive import galerkin as G
 from derive import symbols as S
 from derive.reference import lorentz_sequence, mp_sonine
@@ -281,12 +281,12 @@ def test_pinned_float_loss():
     element is NaN with FLOAT_LOSS; the default float_rtol (1e-6) returns the value, which
     then agrees with mpmath within the estimate."""
     res = td.diffusion(1.0, 0.125, 0.5, order=10, float_rtol=1e-8, full_output=True)
-    assert res.status == td.FLOAT_LOSS and np.isnan(res.value) and res.rounding > 1e-8
+    assert res.status == td.FLOAT_LOSS and np.isnan(res.value) and res.diagnostics.get("rounding") > 1e-8
     loose = td.diffusion(1.0, 0.125, 0.5, order=10, full_output=True)
     assert loose.status == td.OK
     mu = 0.125
     ref = float(_mp_dstar(10, mu, 2 / (1 + mu), 0.0, 0.0, 0.0, 0.75**2))
-    assert abs(loose.value / ref - 1) <= loose.rounding
+    assert abs(loose.value / ref - 1) <= loose.diagnostics.get("rounding")
 
 
 def test_pinned_no_ce_solution_at_high_order():
@@ -411,4 +411,4 @@ def test_correction_reports_the_last_step():
     assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
     a = td.diffusion(0.9, 1.0, 1.0, order="sonine", rtol=1e-6, full_output=True)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
-    assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.correction <= 1e-6
+    assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.diagnostics.get("correction") <= 1e-6

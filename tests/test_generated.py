@@ -32,6 +32,7 @@ import pytest
 import sympy as sp
 
 import tracerdiff as td
+from tracerdiff.solvers import first_sonine
 from generated import _kernels as K
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -454,7 +455,7 @@ def test_elastic_impurity_in_inelastic_gas_is_not_in_equipartition():
 def test_equipartition_path_skips_the_solver(monkeypatch):
     def boom(*a, **k):
         raise AssertionError("_solve_theta called on the equipartition path")
-    monkeypatch.setattr(td.hcs, "_solve_theta", boom)
+    monkeypatch.setattr(first_sonine, "solve_theta", boom)
     r = td.diffusion(np.array([0.3, 0.7, 0.9]), 2.0, 1.0, equipartition=True, full_output=True)
     assert np.all(r.gamma == 1.0) and np.all(r.status == td.OK)
     with pytest.raises(AssertionError, match="equipartition"):
@@ -598,7 +599,7 @@ def _fake_kernels(monkeypatch, f, df, den=None):
 def _solve(mu, **kw):
     mu = np.asarray(mu, dtype=float)
     one = np.ones_like(mu)
-    return td.hcs._solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
+    return first_sonine.solve_theta(mu, 0.5 * one, 0.0 * one, 0.0 * one, True, **kw)
 
 
 def test_solver_statuses_on_synthetic_residuals(monkeypatch):

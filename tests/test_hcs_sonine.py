@@ -1,5 +1,5 @@
 """The HCS beyond the first Sonine approximation (issue 11): derive/hcs_sonine.py tables,
-the runtime tracerdiff/hcs_sonine.py, and the hcs_order keyword.
+the runtime tracerdiff/solvers/hcs_sonine.py, and the hcs_order keyword.
 
 Independent numbers: a product quadrature of the defining integral (b7)
 (derive/reference/quadrature.py, no σ̂ = ẑ reduction), the general exact engine
@@ -19,7 +19,8 @@ import sympy as sp
 import tracerdiff as td
 from derive import hcs_sonine as H
 from derive.reference import collision_moment_quadrature
-from tracerdiff import hcs_sonine as HS
+from tracerdiff.solvers import hcs_sonine as HS
+from tracerdiff.solvers.galerkin import d_collision_extra
 
 IDX = lambda order: [0] + list(range(2, order + 1))
 
@@ -162,7 +163,7 @@ def test_impurity_against_mpmath(pt):
         assert r.status == td.OK
         th, b = impurity_mp(alpha, mu, omega, M, mu / r.gamma)
         assert mu / r.gamma == pytest.approx(th, rel=1e-11)
-        np.testing.assert_allclose(r.impurity_sonine[2:M + 1], b, rtol=1e-8, atol=1e-12)
+        np.testing.assert_allclose(r.reference.impurity_sonine[2:M + 1], b, rtol=1e-8, atol=1e-12)
         assert r.c1 == pytest.approx(2 * b[0], rel=1e-8)
 
 
@@ -175,7 +176,7 @@ def test_elastic_limit_exact():
         r = td.temperature_ratio(1.0, mu, 0.7, hcs_order=M, full_output=True)
         assert np.all(r.status == td.OK)
         assert np.all(r.value == 1.0)
-        assert np.all(r.gas_sonine[:, 1:] == 0) and np.all(r.impurity_sonine[:, 1:] == 0)
+        assert np.all(r.reference.gas_sonine[:, 1:] == 0) and np.all(r.reference.impurity_sonine[:, 1:] == 0)
 
 
 @pytest.mark.parametrize("M", [2, 3, 4, 5])
@@ -187,7 +188,7 @@ def test_self_diffusion_b_equals_a(M):
     np.testing.assert_allclose(r.value, 1.0, rtol=1e-13)
     # Two float paths (the gas tables at θ = 1, the impurity tables in τ): rounding-level absolute
     # differences (the coefficients are corrections to 1).
-    np.testing.assert_allclose(r.impurity_sonine, r.gas_sonine, rtol=1e-9, atol=1e-11)
+    np.testing.assert_allclose(r.reference.impurity_sonine, r.reference.gas_sonine, rtol=1e-9, atol=1e-11)
 
 
 def test_order_one_is_todays_path_bit_for_bit():
@@ -220,7 +221,7 @@ def test_auto_converges_or_says_why():
     r = td.temperature_ratio(0.95, 2.0, 1.0, hcs_order="auto", hcs_rtol=1e-5, full_output=True)
     assert r.status == td.OK
     g = [td.temperature_ratio(0.95, 2.0, 1.0, hcs_order=M) for M in range(2, H.HCS_MAX + 1)]
-    M = int(r.hcs_order)
+    M = int(r.reference.order)
     assert r.value == pytest.approx(g[M - 2], rel=1e-13) and abs(g[M - 2] - g[M - 3]) <= 1e-5 * g[M - 2]
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
     assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
@@ -309,7 +310,7 @@ def test_d_extra_runtime_equals_exact_table(report):
     pairs = [(i, j) for i in range(10) for j in range(10)] + [(10, 0)]
     worst, sizes = 0.0, []
     for g, every in ((gas, 1), (gas3, 7)):
-        v, b = HS.d_collision_extra(pairs, tau, om, a, g)
+        v, b = d_collision_extra(pairs, tau, om, a, g)
         assert np.all(v[:, -1] == 0) and np.all(b[:, -1] == 0)       # beyond N_GAS_D: nothing
         for n in range(th.size):
             for m, (i, j) in list(enumerate(pairs[:-1]))[::every]:
@@ -323,8 +324,8 @@ def test_d_extra_runtime_equals_exact_table(report):
     report["extra D entries: max actual error / rounding bound"] = f"{worst:.2f} (median bound {np.median(sizes):.1e} relative)"
     # a subset of pairs gives the same entries (to rounding: a different BLAS block)
     sub = [(9, 9), (0, 6), (3, 2)]
-    vs, _ = HS.d_collision_extra(sub, tau, om, a, gas)
-    v, b = HS.d_collision_extra(pairs, tau, om, a, gas)
+    vs, _ = d_collision_extra(sub, tau, om, a, gas)
+    v, b = d_collision_extra(pairs, tau, om, a, gas)
     for m, pr in enumerate(sub):
         np.testing.assert_allclose(vs[:, m], v[:, pairs.index(pr)], rtol=0, atol=0 + 4 * b[:, pairs.index(pr)].max())
 
@@ -422,10 +423,10 @@ def test_gas_table_is_the_elastic_start_root(K):
     """The interpolated gas (`_gas_table`) is the root of the Newton iteration from the elastic
     point (the physical branch) on a dense α22 grid over [0, 1], to that iteration's own
     convergence level (steps of 64 eps on the a_k; ζ* absolutely, see the next test)."""
-    assert HS._gas_table(K) is not None
+    assert HS.gas_table(K) is not None
     al = np.linspace(0.0, 1.0, 2001)
     coef, zeta, status = HS.gas(al, K)
-    ref, zref, sref = HS._gas_newton(al, K)
+    ref, zref, sref = HS.gas_newton(al, K)
     inner = (al < 1.0) & (sref == td.OK)     # α22 = 1 is set exactly (no cooling) by gas()
     assert np.all(status == td.OK) and inner.sum() > 1990
     assert np.abs(coef[inner] - ref.T[inner]).max() < 3e-13

@@ -25,7 +25,7 @@ from .solvers.maxwellian import theta_gaussian
 from .status import OK, ORDERED_PHASE, reasons_of
 from .validate import Points
 
-__all__ = ["ReferenceState", "build", "HCS_ORDERS"]
+__all__ = ["ReferenceState", "build", "marked", "exact_state", "HCS_ORDERS"]
 
 HCS_ORDERS = tuple(range(1, HCS_MAX + 1)) + ("auto", "exact")
 
@@ -111,6 +111,10 @@ class ReferenceState:
                 kw[f.name] = p.out(v)
         return replace(self, **kw)
 
+    def marked(self):
+        """This state with its ordered points marked (`reference.marked`)."""
+        return marked(self)
+
     def take(self, idx):
         """The flat state at the points idx."""
         kw = {f.name: getattr(self, f.name)[idx] for f in fields(self)
@@ -125,18 +129,32 @@ def _coefficients(n, c2, c1):
     return a, b
 
 
-def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartition=False, check_ordered=True):
-    """The reference state at the flat `Points` pts (arguments validated by the caller)."""
+def exact_state(pts, r):
+    """The reference state of the exact method from the per-point solves `r` (a dict of flat
+    arrays gamma, status, zeta, a, b, distribution: `solvers.exact.hcs_points` or
+    `diffusion_points`); `ordered` where the exact Φ1 has Φ1''(0) > 0."""
+    n = pts.size
+    ordered = np.array([r["status"][i] == OK and r["distribution"][i].curvature0() > 0 for i in range(n)],
+                       dtype=bool)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta = pts.mu / r["gamma"]
+    hcs_status = np.array([OK if d is not None and d.status == OK else r["status"][i]
+                           for i, d in enumerate(r["distribution"])], dtype=np.int8)
+    return ReferenceState(r["gamma"], theta, r["zeta"], r["a"], r["b"], hcs_status, "exact",
+                          np.zeros(n, dtype=np.int16), np.full(n, np.nan), ordered, False, pts, r["distribution"])
+
+
+def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartition=False, check_ordered=True,
+          mark=True):
+    """The reference state at the flat `Points` pts (arguments validated by the caller).
+
+    check_ordered: find the Sonine method's points beyond the Santos–Dufty point (`ordered`);
+    mark: and mark them (`marked`).  A transport quantity builds unmarked, computes on the
+    truncated state, then marks, so that its own failure codes keep precedence there."""
     n = pts.size
     nan = np.full(n, np.nan)
     if hcs_order == "exact":
-        r = exact.hcs_points(pts)
-        ordered = np.array([r["status"][i] == OK and r["distribution"][i].curvature0() > 0 for i in range(n)],
-                           dtype=bool)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            theta = pts.mu / r["gamma"]
-        return ReferenceState(r["gamma"], theta, r["zeta"], r["a"], r["b"], r["status"], "exact",
-                              np.zeros(n, dtype=np.int16), nan, ordered, False, pts, r["distribution"])
+        return exact_state(pts, exact.hcs_points(pts))
     c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections)
     if hcs_order == 1:
         if equipartition:
@@ -158,9 +176,17 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
     ordered = np.zeros(n, dtype=bool)
     if check_ordered and not equipartition:
         ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi) & (status == OK)
-        if ordered.any():
-            status = np.where(ordered, ORDERED_PHASE, status).astype(np.int8)
-            gamma, theta = np.where(ordered, np.nan, gamma), np.where(ordered, np.nan, theta)
-            b = b.copy()
-            b[ordered, 2:] = np.nan             # b_0 = 1, b_1 = 0 by definition
-    return ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
+    state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
+    return state.marked() if mark else state
+
+
+def marked(state):
+    """`state` with its ordered points marked: status ORDERED_PHASE, NaN γ, θ and b_k (k ≥ 2)."""
+    o = state.ordered
+    if not o.any():
+        return state
+    b = state.impurity_sonine.copy()
+    b[o, 2:] = np.nan                   # b_0 = 1, b_1 = 0 by definition
+    return replace(state, status=np.where(o, ORDERED_PHASE, state.status).astype(np.int8),
+                   gamma=np.where(o, np.nan, state.gamma), theta=np.where(o, np.nan, state.theta),
+                   impurity_sonine=b)

@@ -4,7 +4,8 @@ import numpy as np
 from generated import _kernels as kernels
 
 from .. import reference
-from ..solvers import exact, first_sonine, hcs_sonine
+from ..solvers import first_sonine, hcs_sonine
+from ..solvers.gas_fixed_point import gas_exact
 from ..status import OK
 from ..validate import flag, packing, points, restitution
 from .options import hcs_order_of, reference_options, result
@@ -57,9 +58,12 @@ def reference_state(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, 
     Examples
     --------
     >>> import tracerdiff as td
-    >>> s = td.reference_state(0.9, 2.0, 1.0)
-    >>> print(f"{float(s.gamma):.6f} {s.method}")
-    1.056334 first_sonine
+
+    An impurity mechanically identical to the grains has γ = 1 and c1 = c2:
+
+    >>> s = td.reference_state(0.9, 1.0, 1.0)
+    >>> print(f"{float(s.gamma):.6f} {float(s.c1):.6f} {float(s.c2):.6f} {s.method}")
+    1.000000 -0.029121 -0.029121 first_sonine
     """
     return _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
                   equipartition)[1].reshaped()
@@ -98,8 +102,11 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None
     Examples
     --------
     >>> import tracerdiff as td
-    >>> print(f"{td.temperature_ratio(0.9, 2, 1):.10f}")
-    1.0563340871
+
+    An impurity mechanically identical to the grains, and the elastic limit (equipartition):
+
+    >>> print(f"{td.temperature_ratio(0.9, 1, 1):.10f} {td.temperature_ratio(1.0, 5, 2):.10f}")
+    1.0000000000 1.0000000000
     """
     full = flag("full_output", full_output)
     pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered)
@@ -123,8 +130,11 @@ def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None
     Examples
     --------
     >>> import tracerdiff as td
-    >>> print(f"{td.c1(0.9, 2, 1):.6f}")
-    0.006005
+
+    An impurity mechanically identical to the grains has c1 = c2 of (2.15):
+
+    >>> print(f"{td.c1(0.9, 1, 1):.6f}")
+    -0.029121
     """
     full = flag("full_output", full_output)
     pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, True, check_ordered)
@@ -138,7 +148,7 @@ def _gas_sonine(alpha22, hcs_order):
     """(c2 = 2 a2, dilute ζ*) of the order-M or tail-resolved gas HCS, per element."""
     a = np.ravel(alpha22)
     if hcs_order == "exact":
-        sol = [exact.gas_exact(float(x)) for x in a]
+        sol = [gas_exact(float(x)) for x in a]
         return np.array([2.0 * s[0] for s in sol]), np.array([s[-2] for s in sol])
     coef, zd, _ = hcs_sonine.gas(a, hcs_order)
     return 2.0 * coef[:, 1], zd
@@ -171,8 +181,11 @@ def c2(alpha22, *, hcs_order=None):
     Examples
     --------
     >>> import tracerdiff as td
+
+    (2.15): c2 = 32(1 − α)(1 − 2α²)/[81 − 17α + 30α²(1 − α)] = −1.984/68.13 at α = 0.9:
+
     >>> print(f"{td.c2(0.9):.6f}")
-    0.014003
+    -0.029121
     """
     a = restitution("alpha22", alpha22)
     hcs = _gas_order(hcs_order)
@@ -202,8 +215,11 @@ def zeta_star(alpha22, *, phi=0.0, hcs_order=None, sonine_corrections=True):
     Examples
     --------
     >>> import tracerdiff as td
+
+    (3.21): ζ* = (2/3)√(2π)(1 − α²)(1 + 3c2/32) at α = 0.9:
+
     >>> print(f"{td.zeta_star(0.9):.6f}")
-    0.223142
+    0.316639
     """
     a = restitution("alpha22", alpha22)
     ph = packing(phi)

@@ -106,7 +106,7 @@ def hcs_points(pts, gas=None, grid=None):
 def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     """D* of (D) at every point of a flat `Points`, with the HCS it stands on: dict of flat arrays
     dstar, gamma, tau_v, status, error (the two-grid estimate where rtol is given), zeta, a
-    (1, 0, a2 … a5 of the background), b (1, 0, b2 … b5 of Φ1).  gas="gaussian": the Maxwellian
+    (1, 0, a2 … a5 of the background), b (1, 0, b2 … b5 of Φ1), distribution (the `ExactHCS`).  gas="gaussian": the Maxwellian
     background (a_k = 0) with ζ* of (3.21) at c2 = 0."""
     g = grid_options(**(grid or {}))
     n = pts.size
@@ -115,6 +115,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     out["status"] = np.zeros(n, dtype=np.int8)
     out["a"] = np.full((n, GAS_K + 1), np.nan)
     out["b"] = np.full((n, GAS_K + 1), np.nan)
+    out["distribution"] = np.empty(n, dtype=object)
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
         if isinstance(gas, str) and gas == "gaussian":
@@ -126,6 +127,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
         out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["zeta"][i] = z
         out["a"][i] = (1.0, 0.0, *coef)
+        out["distribution"][i] = r.hcs
         if r.hcs.status == OK:
             out["b"][i] = (1.0, 0.0, *r.hcs.sonine_moments())
     return out
