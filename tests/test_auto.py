@@ -119,8 +119,8 @@ def test_nu_star_beyond_santos_dufty_point():
     assert E.solve_hcs(0.9, 60.0, 1.0).curvature0() > 0          # the exact solver: ordered
     r = td.nu_star(0.9, 60.0, 1.0, full_output=True)
     for k in ("nu_a", "nu_b", "nu_c", "nu_d"):
-        assert np.isnan(r[k]), k
-    assert r["status"] == td.ORDERED_PHASE and r["reasons"] == td.REASONS[td.ORDERED_PHASE]
+        assert np.isnan(r.value[k]), k
+    assert r.status == td.ORDERED_PHASE and r.reasons == td.REASONS[td.ORDERED_PHASE]
     assert np.isnan(td.nu_star(0.9, 60.0, 1.0)["nu_a"])
     keep = td.nu_star(0.9, 60.0, 1.0, check_ordered=False)
     assert all(np.isfinite(keep[k]) for k in ("nu_a", "nu_b", "nu_c", "nu_d"))
@@ -136,7 +136,7 @@ def test_nu_star_below_the_point_unchanged():
     mu = np.array([2.0, 28.0, 60.0])
     r = td.nu_star(0.9, mu, 1.0, full_output=True)
     keep = td.nu_star(0.9, mu, 1.0, check_ordered=False)
-    assert r["status"].tolist() == [td.OK, td.OK, td.ORDERED_PHASE]
+    assert r.status.tolist() == [td.OK, td.OK, td.ORDERED_PHASE]
     for k in ("nu_a", "nu_b", "nu_c", "nu_d"):
-        assert np.array_equal(r[k][:2], keep[k][:2]) and np.all(np.isfinite(r[k][:2])), k
-        assert np.isnan(r[k][2]), k
+        assert np.array_equal(r.value[k][:2], keep[k][:2]) and np.all(np.isfinite(r.value[k][:2])), k
+        assert np.isnan(r.value[k][2]), k

@@ -257,7 +257,7 @@ def test_order_exact_in_diffusion():
     res = td.diffusion([0.9, 0.7], 1.0, 1.0, order="exact", full_output=True)
     ref = E.diffusion([0.9, 0.7], 1.0, 1.0)
     assert res.value == pytest.approx(ref, rel=1e-6)         # the 1.3× finer grid of the error estimate
-    assert res.method == "exact" and np.all(res.status == td.OK)
+    assert np.all(res.method == "exact") and np.all(res.status == td.OK)
     # mechanically equivalent particles: the first-Sonine c1 equals c2 (= 2 a2 of the gas) and
     # the exact impurity cumulant is close to it (the gas is the Sonine one, not the exact HCS)
     assert res.c1[0] == pytest.approx(td.c2(0.9), abs=3e-3)

@@ -218,7 +218,9 @@ def test_lorentz_gas_sequence(report):
     assert seq[1] == sp.Rational(13, 12)
     assert float(seq[-1]) < 32 / (9 * math.pi) and float(seq[-1]) > float(seq[-2])
     mu = 1e-7
-    d = [td.diffusion(1.0, mu, 1.0, order=N, float_rtol=1e-6) for N in range(1, G.N_MAX + 1)]
+    # float_rtol applies to the N×N systems only: D[1], D[2] are closed forms
+    d = [td.diffusion(1.0, mu, 1.0, order=N, **({"float_rtol": 1e-6} if N >= 3 else {}))
+         for N in range(1, G.N_MAX + 1)]
     dev = [abs(d[N] / d[0] / float(seq[N]) - 1) for N in range(G.N_MAX)]
     report["Lorentz mu=1e-7: max |D[N]/D[1] / exact - 1|"] = f"{max(dev):.1e}"
     assert max(dev) <= 1e-6           # the O(μ) corrections of a finite mass
@@ -404,11 +406,12 @@ def test_growing_oscillation_is_diverging():
 
 
 def test_correction_reports_the_last_step():
-    """Result.correction = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
+    """diagnostics["correction"] = |D[N] − D[N−1]|/|D[N]| for order N (the size a fixed order does not
     hide), and for 'sonine' the step that met rtol."""
     r = td.diffusion(0.7, 2.0, 1.0, order=10, full_output=True)
     d9 = td.diffusion(0.7, 2.0, 1.0, order=9)
-    assert r.correction == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
+    assert r.diagnostics["correction"] == pytest.approx(abs(r.value - d9) / r.value, rel=1e-12)
     a = td.diffusion(0.9, 1.0, 1.0, order="sonine", rtol=1e-6, full_output=True)
     nxt = td.diffusion(0.9, 1.0, 1.0, order=int(a.order) + 1)
-    assert a.correction == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9) and a.diagnostics.get("correction") <= 1e-6
+    assert a.diagnostics["correction"] == pytest.approx(abs(nxt - a.value) / nxt, rel=1e-9)
+    assert a.diagnostics["correction"] <= 1e-6

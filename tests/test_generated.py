@@ -556,7 +556,9 @@ def test_det_nonpositive_heavy_impurity_second_sonine():
         _assert_failure(r, td.DET_NONPOSITIVE, "determinant")
         _assert_failure(td.diffusion(0.3, 10.0, 1.0, order=1, full_output=True), td.ORDERED_PHASE, "Santos-Dufty")
         nu = td.nu_star(0.3, 10.0, 1.0, check_ordered=False)     # beyond μ_c: the truncated system's ν's
-        det = td.kernels.sonine_determinant(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], r.zeta_star, r.gamma)
+        # the truncated system's reference state (the checked one is NaN beyond μ_c)
+        ref = td.reference_state(0.3, 10.0, 1.0, check_ordered=False)
+        det = td.kernels.sonine_determinant(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], ref.zeta_star, ref.gamma)
         assert det <= 0
         assert np.isnan(td.Lambda(0.3, 10.0, 1.0))
         assert np.isnan(td.diffusion_ratio(0.3, 10.0, 1.0))
@@ -754,8 +756,6 @@ def test_numbers_of_every_real_kind_are_accepted():
     (lambda: td.diffusion(0.7, 2.0, 1.0, order=True), "order"),
     (lambda: td.diffusion(0.7, 2.0, 1.0, order=2.0), "order"),
     (lambda: td.diffusion(0.7, 2.0, 1.0, order="2"), "order"),
-    (lambda: td.Lambda(0.7, 2.0, 1.0, order=1), "order"),
-    (lambda: td.Lambda(0.7, 2.0, 1.0, order=3), "order"),
     (lambda: td.diffusion_ratio(0.7, 2.0, 1.0, reference="foo"), "reference"),
     (lambda: td.c2(0.0), "alpha22"),
     (lambda: td.zeta_star(0.0), "alpha22"),
@@ -780,10 +780,15 @@ def test_non_numbers_other_entry_points(call, arg):
         call()
 
 
-def test_lambda_with_order_two_is_the_default():
-    assert td.Lambda(0.7, 2.0, 1.0, order=2) == td.Lambda(0.7, 2.0, 1.0)
-    with pytest.raises(TypeError, match="full_output"):
-        td.Lambda(0.7, 2.0, 1.0, full_output=True)
+def test_lambda_is_d2_over_d1():
+    """Λ is D[2]/D[1] by definition (3.19): no `order` keyword (TypeError naming it), and
+    full_output gives the same Result as every function, its value the ratio of the two orders."""
+    with pytest.raises(TypeError, match="order"):
+        td.Lambda(0.7, 2.0, 1.0, order=2)
+    r = td.Lambda(0.7, 2.0, 1.0, full_output=True)
+    assert isinstance(r, td.Result) and r.status == td.OK
+    want = td.diffusion(0.7, 2.0, 1.0, order=2) / td.diffusion(0.7, 2.0, 1.0, order=1)
+    assert r.value == pytest.approx(want, rel=1e-14)
 
 
 # --- 5. import isolation ----------------------------------------------------------------------
