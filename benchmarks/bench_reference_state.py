@@ -2,7 +2,7 @@
 
 The diagnostic of issue 11.  For every point of the DSMC validation set
 (docs/data/validation/*.json, `python -m dsmc.validation`), D*[N] of the N×N Sonine system
-of (3.11) (tracerdiff.sonine.solve) is evaluated on three reference states and compared
+of (3.11) (tracerdiff.solvers.galerkin.solve) is evaluated on three reference states and compared
 with the DSMC D* (MSD slope, ± its standard error):
 
   first-Sonine    γ, c1, c2, ζ* of the paper (hcs_order=1; what tracerdiff.diffusion uses)

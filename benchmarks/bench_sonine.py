@@ -30,7 +30,7 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
 3. --stability        status codes of tracerdiff.diffusion at order 2, order 10 and "sonine"
    (rtol 1e-6, float_rtol 1e-8: the defaults) over (μ, α) at ω = 1 and (μ, ω) at α = 0.7,
    |D[2]/D[10] − 1|, the converged order, and on a sub-grid the actual float64 error of D[10]
-   against mpmath next to the API's own estimate Result.rounding; order="auto" at rtol 1e-2,
+   against mpmath next to the API's own estimate Result.diagnostics['rounding']; order="auto" at rtol 1e-2,
    1e-3, 1e-4, 1e-6: the model it picks, its coverage (finite wherever the exact solver has a
    D) and honesty (actual error against the exact reference ≤ .error), the exact reference on
    a fixed fine grid cached in results/exact_reference_*.csv (--recompute-exact; ≈ 0.35 s per
@@ -106,7 +106,7 @@ STATUS_COLORS = {c: _COLORS.get(n, "#e7298a") for c, n in STATUS_NAMES.items()}
 
 
 def raw_dstar(N, alpha, mu, omega):
-    """D*[N] and its rounding estimate straight from tracerdiff.sonine.solve (no status checks):
+    """D*[N] and its rounding estimate straight from tracerdiff.solvers.galerkin.solve (no status checks):
     the number behind a flag.  γ, c1, c2, ζ* from tracerdiff.temperature_ratio; φ = 0."""
     al, m, w = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (alpha, mu, omega)))
     shape = al.shape
@@ -244,7 +244,7 @@ def exact_reference(name, alpha, mu, omega, out, recompute=False):
                  gamma_exact=cols["gamma_exact"][i], tau_v=cols["tau_v"][i], ref_error=ref_err[i],
                  status_code=int(cols["status"][i]), status=STATUS_NAMES[int(cols["status"][i])])
             for i in np.ndindex(alpha.shape)]
-    write_csv(path, rows, [f"code {code_version()}; tracerdiff.exact.diffusion_exact on the fixed grid {REF_GRID} "
+    write_csv(path, rows, [f"code {code_version()}; tracerdiff.solvers.exact.diffusion on the fixed grid {REF_GRID} "
                            f"(no refinement); ref_error = max |x/x_check - 1| over D*, gamma against {REF_CHECK_GRID}; "
                            f"{wall:.0f} s wall for {alpha.size} points"])
     return cols
@@ -404,7 +404,7 @@ def cmd_convergence(a):
         axl.set_ylim(1e-9, 0.3)
         axl.grid(alpha=0.3, which="both")
     fig.suptitle("Sonine convergence D[N]/D[N_max], N_max = 10, from tracerdiff.diffusion(order=N)\n(where the API "
-                 "flags an order, the number behind the flag from tracerdiff.sonine.solve); squares: committed DSMC D* ± 1σ (docs/data) "
+                 "flags an order, the number behind the flag from tracerdiff.solvers.galerkin.solve); squares: committed DSMC D* ± 1σ (docs/data) "
                  "/ D[10]", fontsize=10)
     fig.tight_layout()
     fig.savefig(a.out / "sonine_convergence.png", dpi=120)
@@ -412,7 +412,7 @@ def cmd_convergence(a):
     print(f"# wrote {a.out / 'sonine_convergence.png'}")
     write_csv(a.out / "sonine_convergence.csv", rows,
               [f"code {code_version()}; D_N: tracerdiff.diffusion(order=N) (defaults), or where that is flagged "
-               "(NaN) the number behind the flag from tracerdiff.sonine.solve (value_source); status_default: the "
+               "(NaN) the number behind the flag from tracerdiff.solvers.galerkin.solve (value_source); status_default: the "
                "API status", "D_N_mpmath: 50-digit evaluation of the same N x N system; dsmc_*: "
                "committed campaign value (docs/data), phi = 0"])
     print(f"\n{'(mu, omega)':<15} {'α':>4} {'D[1]/D10-1':>11} {'D[2]/D10-1':>11} {'|D9/D10-1|':>11} "
@@ -536,7 +536,7 @@ def cmd_speed(a):
                          rounding_estimate=float(r.diagnostics.get("rounding")) if r.diagnostics.get("rounding") is not None else math.nan)
             # the exact solver on the refinement grids of bench_exact (one point per call), its own
             # error the change from the finest grid; then auto at the chart's rtol values
-                    ex = []
+            ex = []
             for g in EXACT_GRIDS:
                 cost, res = time_point(lambda: E.diffusion(alpha, mu, om, full_output=True, **g, refine=0),
                                        repeats=1 if a.quick else 3)
@@ -889,7 +889,7 @@ def plot_float_error(a, results):
     ax.axhline(np.finfo(float).eps, color="0.5", ls=":", lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("Result.rounding (API estimate) of D[10]")
+    ax.set_xlabel("Result.diagnostics['rounding'] (API estimate) of D[10]")
     ax.set_ylabel("actual |D[10]_float64 / D[10]_mpmath − 1| (0 at 1e-18)")
     ax.set_title("Does the rounding estimate bound the actual error?", fontsize=10)
     ax.grid(alpha=0.3, which="both")
@@ -995,8 +995,8 @@ def cmd_stability(a):
                (f"alpha linspace(0.05, 1, {n_al}), omega = 1" if res is resA else
                 f"omega logspace(0.1, 10, {n_om}), alpha = 0.7"),
                f"code {code_version()}; statuses of tracerdiff.diffusion with the defaults (rtol 1e-6, float_rtol "
-               "1e-8); D9, D10 from tracerdiff.sonine.solve (the number behind any flag); rounding_estimate_D10 = "
-               "Result.rounding of order 10 (the API's estimate), _raw the same from galerkin.solve",
+               "1e-8); D9, D10 from tracerdiff.solvers.galerkin.solve (the number behind any flag); rounding_estimate_D10 = "
+               "Result.diagnostics['rounding'] of order 10 (the API's estimate), _raw the same from galerkin.solve",
                f"D10_mpmath / float_rel_err_D10 on the sub-grid (every {step_mu}th mu, every {step_y}th "
                f"{'alpha' if res is resA else 'omega'}, plus the last); float_digits_lost = log10(err / eps)"]
         write_csv(a.out / f"sonine_stability_{res['name']}.csv", res["rows"], hdr)

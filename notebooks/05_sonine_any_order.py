@@ -74,9 +74,16 @@ import tracerdiff as td
 from derive.reference import lorentz_sequence as lorentz   # the exact sequence (derive/reference)
 
 d1 = td.diffusion(1.0, 1e-7, 1.0, order=1)
+
+
+def tight(N):
+    """A tighter float64 rounding bound for the N×N systems (D[1], D[2] are closed forms)."""
+    return {"float_rtol": 1e-6} if N >= 3 else {}
+
+
 for N in range(1, nmax + 1):
     exact = lorentz(N)
-    dN = td.diffusion(1.0, 1e-7, 1.0, order=N, float_rtol=1e-6)
+    dN = td.diffusion(1.0, 1e-7, 1.0, order=N, **tight(N))
     print(f"N={N}: exact {str(exact):>22s} = {float(exact):.8f}   package {dN / d1:.8f}")
     assert abs(dN / d1 / float(exact) - 1) < 1e-6
 print("N -> infinity: 32/(9 pi) =", 32 / (9 * np.pi))
@@ -90,7 +97,7 @@ print("N -> infinity: 32/(9 pi) =", 32 / (9 * np.pi))
 import matplotlib.pyplot as plt
 fig, ax = plt.subplots(figsize=(5, 3.4))
 for mu, om in ((1, 1), (1 / 8, 1 / 2), (125 / 64, 5 / 4), (8, 2), (1 / 4, 1 / 2)):
-    d = np.array([td.diffusion(0.7, mu, om, order=N, float_rtol=1e-6) for N in range(1, nmax + 1)])
+    d = np.array([td.diffusion(0.7, mu, om, order=N, **tight(N)) for N in range(1, nmax + 1)])
     print(f"mu={mu:<7.4g} omega={om:<5}", " ".join(f"{v:.6f}" for v in d / d[-1]))
     ax.semilogy(range(2, nmax + 1), np.abs(np.diff(d)) / d[1:], "o-", ms=3, label=f"μ = {mu:.4g}, ω = {om}")
 ax.set(xlabel="Sonine order N", ylabel="|D[N] − D[N−1]| / D[N]", title="α = 0.7: size of the Sonine corrections")

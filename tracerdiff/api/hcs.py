@@ -1,14 +1,17 @@
 """The HCS quantities: γ = T1/T, c1, and the gas's c2 and ζ*; the reference state itself."""
+from __future__ import annotations
+
 import numpy as np
 
 from generated import _kernels as kernels
 
 from .. import reference
+from ..reference import ReferenceState
 from ..solvers import first_sonine, hcs_sonine
 from ..solvers.gas_fixed_point import gas_exact
-from ..status import OK
+from ..status import OK, Result
 from ..validate import flag, packing, points, restitution
-from .options import hcs_order_of, reference_options, result
+from .options import ArrayLike, Value, hcs_order_of, reference_options, result
 
 __all__ = ["temperature_ratio", "c1", "c2", "zeta_star", "reference_state"]
 
@@ -24,8 +27,9 @@ def _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_correctio
     return pts, reference.build(pts, hcs, rtol, sonine, equi, check)
 
 
-def reference_state(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None,
-                    check_ordered=True, sonine_corrections=True, equipartition=False):
+def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
+                    phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
+                    check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False) -> ReferenceState:
     """The HCS reference state at the points: γ, θ, ζ*, the gas a_k and impurity b_k.
 
     Parameters
@@ -69,8 +73,10 @@ def reference_state(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, 
                   equipartition)[1].reshaped()
 
 
-def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None,
-                      check_ordered=True, sonine_corrections=True, full_output=False):
+def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
+                      phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
+                      hcs_rtol: float | None = None, check_ordered: bool = True,
+                      sonine_corrections: bool = True, full_output: bool = False) -> Value | Result:
     """γ = T1/T, the impurity-to-gas temperature ratio of the homogeneous cooling state.
 
     γ follows from the cooling condition ζ1 = ζ2, (c11): with c1 of (c10) and c2 of (2.15) in the
@@ -115,8 +121,9 @@ def temperature_ratio(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None
     return result(pts, st.gamma, st.status, st.method, st.error, st.order, st)
 
 
-def c1(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None, check_ordered=True,
-       full_output=False):
+def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
+       phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
+       check_ordered: bool = True, full_output: bool = False) -> Value | Result:
     """c1 = 2 b2, the impurity's fourth cumulant (2.18): (c10) at the HCS γ (hcs_order 1), or of the
     order-M or exact distribution.
 
@@ -162,7 +169,7 @@ def _gas_order(hcs_order):
     return 1 if hcs is None else hcs
 
 
-def c2(alpha22, *, hcs_order=None):
+def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
     """c2 = 2 a2 of the gas HCS (2.14): (2.15) for hcs_order 1, the order-M or tail-resolved gas.
 
     A property of the gas alone, so it takes the gas–gas restitution α22 only.
@@ -194,7 +201,8 @@ def c2(alpha22, *, hcs_order=None):
     return _gas_sonine(a, hcs)[0].reshape(a.shape)[()]
 
 
-def zeta_star(alpha22, *, phi=0.0, hcs_order=None, sonine_corrections=True):
+def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
+              sonine_corrections: bool = True) -> Value:
     """ζ* = ζ/ν0, the gas cooling rate (3.21), times χ22 (5.1) for phi > 0.
 
     Parameters

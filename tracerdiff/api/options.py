@@ -4,14 +4,19 @@ Flags take real booleans only; orders and tolerances are validated before any wo
 a keyword that the chosen method would ignore is a ValueError naming it.
 """
 from numbers import Integral
+from typing import Union
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..reference import HCS_ORDERS
 from ..solvers.galerkin import N_MAX
 from ..solvers.hcs_sonine import HCS_MAX
 from ..status import Result
 from ..validate import flag, tolerance
+
+# what the public functions return: a float for scalar input, an array of the broadcast shape else
+Value = Union[float, np.ndarray]
 
 DEFAULT_RTOL = 1e-6          # order="sonine", "auto", "exact": relative tolerance of D*
 DEFAULT_FLOAT_RTOL = 1e-6    # the N×N Sonine system: estimated float64 rounding of D* allowed

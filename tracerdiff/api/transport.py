@@ -14,7 +14,7 @@ from ..status import OK, Result, worst
 from ..validate import flag, points, positive, tolerance
 from .auto import auto_d
 from .models import exact_d, mark_ordered, sonine_d
-from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, order_of, reference_options, result
+from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
 
 __all__ = ["diffusion", "diffusion_ratio", "nu_star", "Lambda", "D0_1", "D0_2"]
 
@@ -77,9 +77,11 @@ def _result(pts, f):
     return result(pts, f.value, f.status, f.method, f.error, f.order, f.state, **f.diagnostics)
 
 
-def diffusion(alpha, mu, omega, *, order=2, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None, rtol=None,
-              float_rtol=None, check_ordered=True, sonine_corrections=True, equipartition=False,
-              full_output=False):
+def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int | str = 2,
+              alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
+              hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
+              check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
+              full_output: bool = False) -> Value | Result:
     """Reduced tracer diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) in the HCS.
 
     Parameters
@@ -166,9 +168,12 @@ def _elastic_d(pts, opts, f):
     return replace(f, value=value, status=ok)
 
 
-def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=None, phi=0.0, hcs_order=None,
-                    hcs_rtol=None, rtol=None, float_rtol=None, check_ordered=True, sonine_corrections=True,
-                    equipartition=False, full_output=False):
+def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, reference: str = "D0[1]",
+                    order: int | str = 2, alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0,
+                    hcs_order: int | str | None = None, hcs_rtol: float | None = None,
+                    rtol: float | None = None, float_rtol: float | None = None, check_ordered: bool = True,
+                    sonine_corrections: bool = True, equipartition: bool = False,
+                    full_output: bool = False) -> Value | Result:
     """D/D0[1] (Figs. 4–6) or D(α)/D(1) (Figs. 7–9).
 
     Parameters
@@ -216,8 +221,9 @@ def diffusion_ratio(alpha, mu, omega, *, reference="D0[1]", order=2, alpha22=Non
     return result(pts, value, status, f.method, error, f.order, f.state, **f.diagnostics)
 
 
-def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, check_ordered=True, sonine_corrections=True,
-            full_output=False):
+def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
+            phi: ArrayLike = 0.0, check_ordered: bool = True, sonine_corrections: bool = True,
+            full_output: bool = False) -> dict[str, Value] | Result:
     """The collision frequencies ν_a*, ν_b*, ν_c*, ν_d* of (b1)–(b5), (b12) at the HCS (with χ12).
 
     They are moments of the first-Sonine HCS (γ of (c11), c2 of (2.15)) around a Maxwellian at
@@ -259,8 +265,10 @@ def nu_star(alpha, mu, omega, *, alpha22=None, phi=0.0, check_ordered=True, soni
                   out(np.ones(pts.size, dtype=np.int16)), state.reshaped(), {})
 
 
-def Lambda(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=None, check_ordered=True,
-           sonine_corrections=True, equipartition=False, full_output=False):
+def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
+           phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
+           check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
+           full_output: bool = False) -> Value | Result:
     """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first.
 
     Parameters
@@ -296,7 +304,7 @@ def Lambda(alpha, mu, omega, *, alpha22=None, phi=0.0, hcs_order=None, hcs_rtol=
     return result(pts, value, status, "D[2]/D[1]", np.nan, 2, f[0].state)
 
 
-def D0_1(mu, omega):
+def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
     """Elastic first Sonine D*0[1] (dilute): the derived elastic limit of (3.20), (3.28c).
 
     Parameters
@@ -319,7 +327,7 @@ def D0_1(mu, omega):
     return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
 
 
-def D0_2(mu, omega):
+def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:
     """Elastic second Sonine D*0[2] = D*0[1] (30μ²+16μ+13)/(30μ²+16μ+12), (3.23).
 
     Parameters
