@@ -14,7 +14,18 @@ import tempfile
 import time
 from pathlib import Path
 
+import sympy
+
 from . import SYMPY_PIN
+from . import hcs_sonine
+from .check import paper_check
+from .codegen import render_all
+from .diffusion import sonine_system
+from .freegas import checks as freegas_checks
+from .galerkin import derive_all, N_MAX
+from .gas_hcs import gas_hcs
+from .impurity_hcs import impurity_hcs
+from .limits import limits
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -33,14 +44,6 @@ class Timer:
 
 
 def build(timer):
-    from .gas_hcs import gas_hcs
-    from .impurity_hcs import impurity_hcs
-    from .diffusion import sonine_system
-    from .limits import limits
-    from .check import paper_check
-    from .codegen import render_all
-    from .galerkin import derive_all, N_MAX
-    from . import hcs_sonine
     timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
     timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
     timer.run(f"step 3b: HCS Sonine tables to order {hcs_sonine.HCS_MAX}", hcs_sonine.derive_all)
@@ -51,7 +54,6 @@ def build(timer):
           file=sys.stderr)
     timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
     rows = timer.run("step 6: paper check", paper_check)
-    from .freegas import checks as freegas_checks
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)
     return rows, files
@@ -105,7 +107,6 @@ def main(argv=None):
     ap.add_argument("--force", action="store_true",
                     help=f"write generated/ even when the installed SymPy is not {SYMPY_PIN}")
     args = ap.parse_args(argv)
-    import sympy
     pinned = sympy.__version__ == SYMPY_PIN
     if args.check and not pinned:
         print(f"cannot check generated/: it is emitted with SymPy {SYMPY_PIN} and SymPy "

@@ -6,12 +6,12 @@ Two tests per entry, both exact:
    rational function whose `cancel` is zero or not;
 2. at 24 random rational parameter points of that same form, evaluated exactly.
 A difference is never "fixed": the table says DIFFERS and shows the derived and printed
-terms.  `tests/test_paper_check.py` settles each difference with an independent numerical
-evaluation of the defining integral.
+terms.  tests/test_derivation.py settles each difference of the closed forms with an
+independent numerical evaluation of the defining integral (product quadrature of (b7), the
+Chapman–Cowling D0[1]), and tests/test_hcs_sonine.py the three slips in the text (slips.py).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 import random
 
 import sympy as sp
@@ -22,25 +22,15 @@ from .diffusion import sonine_system, s12
 from .zero_test import identically_zero, vanishes_at
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
-from .results import canonical
+from .limits import limits
+from .results import Entry, canonical
+from .slips import text_slips
 from .sonine import normalization_checks
 
 t_sym = sp.Symbol("t_", positive=True)
 k_sym = sp.Symbol("k_", positive=True)
 N_POINTS = 24
 SYMBOLIC_LIMIT = 400   # count_ops above which `cancel` is not attempted
-
-
-@dataclass
-class Entry:
-    quantity: str
-    equation: str
-    status: str          # "agrees" | "differs"
-    detail: str
-
-    def as_dict(self):
-        return {"quantity": self.quantity, "equation": self.equation,
-                "status": self.status, "detail": self.detail}
 
 
 def _rationalize(expr):
@@ -215,7 +205,6 @@ def paper_check():
     rows.append(_symbolic_entry("Lambda = D[2]/D[1]", "3.19", son.Lambda, P.Lambda()))
     rows.append(_symbolic_entry("a1 = -m1 D/(n1 T1)", "3.17", son.D_from_a1,
                                 -S.n1 * S.gamma * S.T / (S.theta * S.gamma * S.m2)))
-    from .limits import limits
     lim = limits()
     rows.append(_symbolic_entry("D[1]", "3.20", lim["D1_physical"], P.D1().xreplace({S.m1: S.theta * S.gamma * S.m2})))
     rows.append(Entry("D0[1] (elastic limit of D[1])", "3.22",
@@ -232,8 +221,7 @@ def paper_check():
                       f"{P.D_over_D01_factor()} × D* | derived/printed = "
                       f"{sp.simplify(lim['D_over_D01_factor'] / canonical(P.D_over_D01_factor()))}: "
                       f"consistent with the printed (3.22), so the same m1 ↔ sqrt(m1 m2) slip"))
-    from .slips import text_slips       # three slips in the text (issue 11)
-    rows.extend(text_slips())
+    rows.extend(text_slips())           # three slips in the text around the checked equations
     return rows
 
 

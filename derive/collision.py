@@ -13,12 +13,15 @@ Method (no 6-D `integrate`):
 1. Rotational invariance.  The integrand, once vector indices are contracted, is invariant
    under a common rotation of v1, v2 and σ̂, so the velocity integral does not depend on σ̂:
    ∫dσ̂ → 4π with σ̂ = ẑ.  The step Θ(σ̂·g) becomes the half-space g_z > 0.
-2. The change of variables (b11), x = v1 − v2, y = β1 v1 + β2 v2 (Jacobian (β1+β2)^{-3};
-   the paper's y = θv1* + v2* for β1 = θ, β2 = 1), factorizes the Gaussian:
-   β1 v1² + β2 v2² = b x² + c y²,  b = β1β2/(β1+β2),  c = 1/(β1+β2).
-3. The integrand is then a polynomial in the six Cartesian components of x and y times
-   e^{-b x² - c y²}, integrated over ℝ⁵ × (0,∞) (x_z = σ̂·g > 0): a sum of products of
-   one-dimensional Gaussian moments from a table (`_line_moment`, `_half_line_moment`).
+2. Then the collision rule and the flux factor touch only the z components: the transverse
+   components of v1 and v2 are independent Gaussians (line moments of the moment table,
+   moments.py), and the axial pair (v1_z, g_z) is integrated by the change of variables (b11)
+   in one dimension (derive/axial.py, the reduction the Sonine systems and the HCS hierarchy
+   use too): x = v1 − v2, y = β1 v1 + β2 v2 (the paper's y = θv1* + v2* for β1 = θ, β2 = 1)
+   factorizes the Gaussian, β1 v1² + β2 v2² = b x² + c y², b = β1β2/(β1+β2), c = 1/(β1+β2).
+3. The integrand is a polynomial in v1_x, v1_y, v2_x, v2_y, v1_z and g_z times the Gaussian:
+   every monomial integrates to a rational function of the widths times √π's and the half-
+   integer powers b^{-1/2}, c^{-1/2}, collected by class.
 
 The polynomial bookkeeping runs in a sparse polynomial ring over QQ (SymPy's `ring`), with
 every non-polynomial coefficient (√θ, 1/T1, ...) replaced by a numbered placeholder, so the
@@ -35,8 +38,9 @@ from sympy.polys.rings import ring
 from sympy.polys.domains import QQ
 
 from . import symbols as S
-from .gaussian import (GaussianPolynomial, UnsupportedIntegrand, _check_polynomial, _components,  # noqa: F401
-                       _exact, gaussian_form)
+from .axial import axial_terms
+from .gaussian import (GaussianPolynomial, UnsupportedIntegrand, check_polynomial, components,  # noqa: F401
+                       exact_form, gaussian_form)
 from .moments import gamma_half
 
 
@@ -89,38 +93,17 @@ def _check_invariant(fn_of_vectors, vectors, what, trials=3):
                     "(e.g. use v·ψ(v) summed over components) before asking for the moment")
 
 
-# --- Gaussian moment tables (unit width; the widths come back through b and c) -----------
+# --- the transverse moments (unit width; the widths come back as powers) ------------------
 
 @lru_cache(maxsize=None)
-def _line_moment(n):
-    """∫_{-∞}^{∞} t^n e^{-t²} dt as (rational, √π count), or None when it vanishes."""
-    if n % 2:
-        return None
-    return gamma_half(n)[0], 1
-
-
-@lru_cache(maxsize=None)
-def _half_line_moment(n):
-    """∫_0^∞ t^n e^{-t²} dt = Γ((n+1)/2)/2 as (rational, √π count)."""
-    r, has = gamma_half(n)
-    return r / 2, int(has)
-
-
-@lru_cache(maxsize=None)
-def _monomial_moment(nx, ny):
-    """∫ x1^.. x2^.. x3^.. y1^.. y2^.. y3^.. e^{-x²-y²} over x3 > 0: (QQ rational, √π count)."""
-    factor = sp.Integer(1)
-    root_pi = 0
-    for k in (nx[0], nx[1], ny[0], ny[1], ny[2]):
-        m = _line_moment(k)
-        if m is None:
+def _transverse_moment(k1, k2, k3, k4):
+    """∫ v1x^k1 v1y^k2 v2x^k3 v2y^k4 e^{-v1⊥² - v2⊥²} over ℝ⁴ / π² (QQ), or None when it vanishes."""
+    out = QQ(1)
+    for k in (k1, k2, k3, k4):
+        if k % 2:
             return None
-        factor *= m[0]
-        root_pi += m[1]
-    hm = _half_line_moment(nx[2])
-    factor *= hm[0]
-    root_pi += hm[1]
-    return QQ(factor.p, factor.q), root_pi
+        out *= gamma_half(k)[0]
+    return out
 
 
 # --- the engine --------------------------------------------------------------------------
@@ -141,16 +124,16 @@ def collision_moment(psi, f1, f2, *, a, v=S.V, w=S.W, truncate=None):
     expression: a few terms, each a rational function times powers of π and of the
     Gaussian widths.
     """
-    psi = _exact(psi, "the test function ψ")
+    psi = exact_form(psi, "the test function ψ")
     if not isinstance(f1, GaussianPolynomial):
-        f1 = _exact(f1, "the first distribution")
+        f1 = exact_form(f1, "the first distribution")
     if not isinstance(f2, GaussianPolynomial):
-        f2 = _exact(f2, "the second distribution")
+        f2 = exact_form(f2, "the second distribution")
     g1 = gaussian_form(f1, v)
     g2 = gaussian_form(f2, w)
     if g2.is_vector:
         raise UnsupportedIntegrand("the second distribution must be scalar")
-    _check_polynomial(psi, v, "the test function ψ")
+    check_polynomial(psi, v, "the test function ψ")
     p1, p2 = g1.poly, g2.poly
 
     def psi_at(u):
@@ -198,8 +181,8 @@ def _hide_nonpolynomial(expr, table):
 
 
 def _moment_core(psi, p1, p2, beta1, beta2, a, v, w, truncate):
-    psi_comps = _components(psi)
-    p1_comps = _components(p1)
+    psi_comps = components(psi)
+    p1_comps = components(p1)
     table = {}
 
     def coeffs_of(expr, vec):
@@ -211,7 +194,7 @@ def _moment_core(psi, p1, p2, beta1, beta2, a, v, w, truncate):
     p2_terms = coeffs_of(p2, w)
     hidden = [_hide_nonpolynomial(e, table) for e in (beta1, beta2, a)]
 
-    # Ring generators: x, y, then s = 1/(β1+β2), then every symbol of the coefficients, in
+    # Ring generators: v1⊥, v2⊥, z1 = v1_z, x = g_z, then every symbol of the coefficients, in
     # canonical order, so that the result does not depend on hashing.
     params = set()
     for terms in psi_terms + p1_terms + [p2_terms]:
@@ -220,17 +203,15 @@ def _moment_core(psi, p1, p2, beta1, beta2, a, v, w, truncate):
     for h in hidden:
         params |= h.free_symbols
     params = sorted(params, key=sp.default_sort_key)
-    xs = sp.symbols("_x1:4")
-    ys = sp.symbols("_y1:4")
-    s_sym = sp.Symbol("_s")
-    R, *gens = ring(list(xs) + list(ys) + [s_sym] + params, QQ)
-    x, y, rs = gens[0:3], gens[3:6], gens[6]
+    names = sp.symbols("_v1x _v1y _v2x _v2y _z1 _gz")
+    R, *gens = ring(list(names) + params, QQ)
+    v1x, v1y, v2x, v2y, z1, gz = gens[0:6]
     rB1, rB2, ra = (R.from_expr(h) if h != 0 else R.zero for h in hidden)
 
     trunc_idx, trunc_deg = (), None
     if truncate is not None:
         syms, trunc_deg = truncate
-        trunc_idx = tuple(7 + params.index(p) for p in syms if p in params)
+        trunc_idx = tuple(6 + params.index(p) for p in syms if p in params)
 
     def cut(elem):
         if not trunc_idx:
@@ -247,60 +228,53 @@ def _moment_core(psi, p1, p2, beta1, beta2, a, v, w, truncate):
             out += term
         return cut(out)
 
-    # (b11): v1 = (β2 x + y)/(β1+β2), v2 = (y − β1 x)/(β1+β2); σ̂ = ẑ so σ̂·g = x_z.
-    v1 = [rs * (rB2 * x[i] + y[i]) for i in range(3)]
-    v2 = [rs * (y[i] - rB1 * x[i]) for i in range(3)]
-    v1pp = [v1[0], v1[1], v1[2] - ra * x[2]]
+    # σ̂ = ẑ: v2_z = v1_z − g_z, and (b8) changes only the z component, v1''_z = v1_z − a g_z.
+    v1 = [v1x, v1y, z1]
+    v2 = [v2x, v2y, z1 - gz]
+    v1pp = [v1x, v1y, z1 - ra * gz]
 
     P1 = [to_ring(t, v1) for t in p1_terms]
     gain_minus_loss = [to_ring(t, v1pp) - to_ring(t, v1) for t in psi_terms]
     integrand = cut(reduce(operator.add, (cut(P1[i] * gain_minus_loss[i]) for i in range(len(P1)))))
-    integrand = cut(integrand * to_ring(p2_terms, v2)) * x[2]
+    integrand = cut(integrand * to_ring(p2_terms, v2))
 
-    # Integrate monomial by monomial.  A monomial's x- and y-degrees fix the powers of
-    # b = β1β2/(β1+β2) and c = 1/(β1+β2) and of √π; everything else stays in the ring.
-    groups = {}
-    for monom, coeff in integrand.terms():
-        nx, ny = monom[0:3], monom[3:6]
-        factor = _monomial_moment(nx, ny)
-        if factor is None:
-            continue
-        key = (sum(nx) + 3, sum(ny) + 3, factor[1])
-        bucket = groups.setdefault(key, {})
-        rest = (0,) * 6 + monom[6:]
-        bucket[rest] = bucket.get(rest, QQ(0)) + coeff * factor[0]
-
-    # b^{-eb/2} c^{-ec/2} = (β1β2)^{-⌊eb/2⌋} (β1+β2)^{⌊eb/2⌋+⌊ec/2⌋} × (half-integer rest).
-    # Bring each parity class over the common denominator (β1β2)^Q (β1+β2)^K, with the
-    # generator s = 1/(β1+β2) cleared the same way, and add in the ring.
-    prod_b, sum_b = rB1 * rB2, rB1 + rB2
-    Q = max((eb // 2 for eb, _, _ in groups), default=0)
+    # Integrate monomial by monomial.  The transverse components give π² β1^{-1-(k1+k2)/2}
+    # β2^{-1-(k3+k4)/2} × a rational; the axial pair the terms of `axial_terms`, each
+    # √π^(1 + [q even]) β2^{m−k} s^{−(m−k)} s^{−(k+1)/2} b^{−(q+1)/2} (s = β1+β2 = 1/c).
+    # A term is filed by its class (b^{-1/2} present, √π count) under the integer powers of
+    # β1, β2 and s that are left once b^{−rb/2} c^{−1/2} is taken out; the final 1/s³ below
+    # (the Jacobian of (b11) in three dimensions) is put back into those powers.
     classes = {}
-    for (eb, ec, root_pi), bucket in groups.items():
-        qb, qc = eb // 2, ec // 2
-        for monom, coeff in bucket.items():
-            k_s = monom[6]
-            cls = classes.setdefault((eb % 2, ec % 2, root_pi), {})
-            # s^{k_s} (β1+β2)^{qb+qc} = (β1+β2)^{qb+qc-k_s}: keep the exponent as a key.
-            e_sum = qb + qc - k_s
-            m = monom[:6] + (0,) + monom[7:]
-            cls.setdefault((Q - qb, e_sum), {})
-            d = cls[(Q - qb, e_sum)]
-            d[m] = d.get(m, QQ(0)) + coeff
+    for monom, coeff in integrand.terms():
+        ks, m, n = monom[0:4], monom[4], monom[5]
+        transverse = _transverse_moment(*ks)
+        if transverse is None:
+            continue
+        rest = (0,) * 6 + monom[6:]
+        for k, value, q in axial_terms(m, n):
+            rb = 1 - q % 2
+            half_b = (q + 1) // 2                       # b^{−(q+1)/2} = b^{−rb/2} b^{−half_b}
+            powers = (-1 - (ks[0] + ks[1]) // 2 - half_b,            # β1
+                      -1 - (ks[2] + ks[3]) // 2 + (m - k) - half_b,  # β2
+                      -(m - k) - (k + 2) // 2 + half_b + 3)         # s
+            bucket = classes.setdefault((rb, 1, 5 + rb), {}).setdefault(powers, {})
+            bucket[rest] = bucket.get(rest, QQ(0)) + coeff * transverse * value
     total = sp.Integer(0)
     b = beta1 * beta2 / (beta1 + beta2)
     c = 1 / (beta1 + beta2)
     back = {sp.Symbol(f"_K[{sp.srepr(e)}]"): e for e in table}
+    sum_b = rB1 + rB2
     for (rb, rc, root_pi) in sorted(classes):
         parts = classes[(rb, rc, root_pi)]
-        e_min = min(e for _, e in parts)
+        low = [min(p[i] for p in parts) for i in range(3)]
         num = R.zero
-        for (pow_b, e_sum), d in sorted(parts.items()):
-            num += R(d) * prod_b**pow_b * sum_b**(e_sum - e_min)
-        # value = num · (β1β2)^{-Q} (β1+β2)^{e_min} × b^{-rb/2} c^{-rc/2} π^{root_pi/2}
-        rational = sp.cancel(num.as_expr() * (hidden[0] + hidden[1]) ** e_min
-                             / (hidden[0] * hidden[1]) ** Q)
+        for powers, d in sorted(parts.items()):
+            e1, e2, es = (p - lo for p, lo in zip(powers, low))
+            num += R(d) * rB1**e1 * rB2**e2 * sum_b**es
+        # value = num · β1^{low0} β2^{low1} s^{low2} × b^{-rb/2} c^{-rc/2} π^{root_pi/2} / s³
+        rational = sp.cancel(num.as_expr() * hidden[0] ** low[0] * hidden[1] ** low[1]
+                             * (hidden[0] + hidden[1]) ** low[2])
         rational = sp.factor_terms(rational).xreplace(back)
         total += rational * sp.sqrt(sp.pi) ** root_pi * b ** sp.Rational(-rb, 2) * c ** sp.Rational(-rc, 2)
-    # ∫dσ̂ over the sphere (4π) and the Jacobian of (b11).
+    # ∫dσ̂ over the sphere (4π); 1/s³ as in the (b11) form of the result.
     return 4 * sp.pi * total / (beta1 + beta2) ** 3

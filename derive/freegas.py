@@ -1,7 +1,8 @@
 """The tracer collision operator as a speed kernel: the free-gas scattering kernel.
 
 Step 7 of `python -m derive`; emitted into generated/_freegas.py for the tail-resolving
-solver tracerdiff/exact.py (issue 12).
+solver tracerdiff/exact.py (the speed kernel of the Boltzmann–Lorentz operator without Sonine
+truncation of the impurity).
 
 Collision rule (b8), reduced velocities (units v0 = √(2T/m2)): an impurity of velocity v'
 meeting a gas particle v2 leaves with
@@ -39,6 +40,8 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
+from .emit import Kernel
+from .moments import half_line_moment
 from .zero_test import simplify_zero
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
@@ -68,8 +71,7 @@ def _poly_gauss_radial(poly_in_r2, power):
     p = sp.Poly(sp.expand(poly_in_r2), r)
     out = sp.Integer(0)
     for (k,), coeff in p.terms():
-        n = k + power                       # ∫ r^n e^{-r²} dr = Γ((n+1)/2)/2
-        out += coeff * sp.gamma(sp.Rational(n + 1, 2)) / 2
+        out += coeff * half_line_moment(k + power)       # ∫ r^n e^{-r²} dr = Γ((n+1)/2)/2
     return sp.expand(out)
 
 
@@ -140,25 +142,20 @@ def _gauss_moment_0c(n):
     return sp.Rational(n - 1, 2) * _gauss_moment_0c(n - 2) - c**(n - 1) * sp.exp(-c**2) / 2
 
 
-def _gauss_moment_0inf(n):
-    """∫_0^∞ v^n e^{-v²} dv = Γ((n+1)/2)/2."""
-    return sp.gamma(sp.Rational(n + 1, 2)) / 2
-
-
 def _radial(poly_v, lo_c):
     """∫ poly(v) e^{-v²} dv over [0, c] (lo_c=True) or [c, ∞), poly a polynomial in v (with c)."""
     p = sp.Poly(sp.expand(poly_v), v)
     out = sp.Integer(0)
     for (n,), coeff in p.terms():
         inner = _gauss_moment_0c(n)
-        out += coeff * (inner if lo_c else _gauss_moment_0inf(n) - inner)
+        out += coeff * (inner if lo_c else half_line_moment(n) - inner)
     return out
 
 
 def _radial_inf(poly_v):
     """∫_0^∞ poly(v) e^{-v²} dv."""
     p = sp.Poly(sp.expand(poly_v), v)
-    return sp.Add(*(coeff * _gauss_moment_0inf(n) for (n,), coeff in p.terms()))
+    return sp.Add(*(coeff * half_line_moment(n) for (n,), coeff in p.terms()))
 
 
 def _shell_mean():
@@ -220,40 +217,23 @@ def checks():
     return out
 
 
-def _emit(name, args, exprs, doc, lets=()):
-    from .codegen import _printer
-    temps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols("_t"), order="canonical")
-    pr = _printer()
-    lines = [f"def {name}({', '.join(str(a) for a in args)}):",
-             '    """' + doc.strip().replace("\n", "\n    ") + '"""']
-    lines += [f"    {s} = {pr.doprint(e)}" for s, e in lets]
-    lines += [f"    {s} = {pr.doprint(e)}" for s, e in temps]
-    outs = [pr.doprint(e) for e in reduced]
-    lines.append("    return " + (outs[0] if len(outs) == 1 else "(" + ", ".join(outs) + ")"))
-    return "\n".join(lines).replace("numpy.", "np.") + "\n"
-
-
-def render():
-    """generated/_freegas.py: the emitted marginal, gain integrands and loss rate."""
-    from .codegen import BANNER
+def kernels():
+    """The emitted kernels of generated/_freegas.py (rendered by codegen through emit.py's checked
+    path): the marginal, the gain integrands (their emitted form with w(u) and t = w² as lets,
+    checked against `gain_integrands` at 60 digits) and the loss rate, after the identities of
+    `checks` (refused if any fails)."""
     bad = {k: v for k, v in checks().items() if v != 0}
     if bad:
         raise AssertionError(f"free-gas kernel identities fail: {bad}")
     (g0, g1), lets = _gain_emitted()
-    out = [BANNER.format(source="derive/freegas.py (render)"),
-           '"""The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n'
-           "f_M[1 + a2 S2 + … + a5 S5] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
-           'rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n"""\n',
-           "import numpy as np\n\n\n",
-           _emit("gas_marginal", (w, *GAS), (marginal(),),
-                 "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
-           "\n\n",
-           _emit("gain_integrands", (u, c, cp, A, *GAS), (g0, g1),
-                 "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
-                 "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).", lets),
-           "\n\n",
-           _emit("loss_rate", (c, E, *GAS), (loss_rate(),),
-                 "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
-                 "(erf_c = erf(c), passed in: NumPy has no erf)."),
-           ]
-    return "".join(out)
+    return [
+        Kernel("gas_marginal", (w, *GAS), (marginal(),),
+               "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
+        Kernel("gain_integrands", (u, c, cp, A, *GAS), (g0, g1),
+               "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
+               "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).",
+               lets=lets, reference=gain_integrands()),
+        Kernel("loss_rate", (c, E, *GAS), (loss_rate(),),
+               "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
+               "(erf_c = erf(c), passed in: NumPy has no erf)."),
+    ]

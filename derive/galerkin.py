@@ -23,78 +23,49 @@ moment tables), but specialised to this family so that N = 10 is cheap: once σ�
 Gaussians are separable in the transverse components, which enter only through
 t = θ(v_x² + v_y²) and s = w_x² + w_y² and integrate to factorials; what is left is a
 polynomial in z1 = v_z and x = g_z = σ̂·g with the two-dimensional weight
-exp(−θ z1² − (z1 − x)²) on x > 0, the one-dimensional form of (b11).  The general engine
+exp(−θ z1² − (z1 − x)²) on x > 0, the one-dimensional form of (b11): the axial reduction of
+derive/axial.py, which the general engine and the HCS hierarchy use too.  The general engine
 remains the reference: the entries for i, j ≤ 2 are compared with it exactly in the tests.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-import math
 from fractions import Fraction
+import time
 
 import sympy as sp
 from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
 from . import symbols as S
-from .sonine import horner as _poly_in, integer_sonine as _integer_sonine, sonine_coefficients  # noqa: F401
+from .axial import (axial_exponent, axial_moment, folded_axial, gas_transverse_sonine, integer_axial,
+                    integer_folded_axial, transverse_average)
+from .moments import weight_average
+from .sonine import horner, integer_sonine, poly_mul, sonine_coefficients
 
 # Ring of the reduced problem: transverse t, axial z1, relative x = g_z, and the parameters.
-# Over ZZ: the Sonine polynomials are scaled to integer coefficients (`_integer_sonine`) and
+# Over ZZ: the Sonine polynomials are scaled to integer coefficients (`integer_sonine`) and
 # the scale divided out when the moments are taken — the expansion, most of the cost, then
 # runs on Python integers instead of rationals.
 _R, _t, _z, _x, _th, _a, _c2 = ring("t z x theta a c2", ZZ)
 _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
-
-
-def _transverse_average(p):
-    """t^k → k!, i.e. ∫_0^∞ e^{−t} t^k dt: the impurity's transverse Gaussian."""
-    out = {}
-    for m, c in p.terms():
-        key = (0,) + m[1:]
-        out[key] = out.get(key, 0) + c * math.factorial(m[0])
-    return _R(out)
-
-
-@lru_cache(maxsize=None)
-def _axial_moment(m, n):
-    """∫_0^∞ dx ∫ dz1 z1^m x^{n+1} e^{−θ z1² − (z1−x)²} as (class, E1, E2, poly in θ).
-
-    The value is  π^{1/2 or 1} (1+θ)^{(n−m+1)/2} θ^{−(n+m+2)/2} · poly(θ):
-    z1 = u + x/(1+θ) separates the weight into (1+θ)u² + θx²/(1+θ) (b11 in one dimension).
-    Class 0 (n+m even): √π, (1+θ)^{1/2 + E1}, θ^{E2};  class 1 (n+m odd): π, (1+θ)^{E1}, θ^{−1/2+E2}.
-    """
-    cls = (n + m) % 2
-    poly = _Rp.zero
-    for k in range(0, m + 1, 2):
-        p = n + 1 + m - k
-        g_k = QQ(math.prod(range(1, k, 2)), 2 ** (k // 2))          # Γ((k+1)/2)/√π
-        if p % 2:                                                   # Γ((p+1)/2) integer
-            g_p = QQ(math.factorial((p - 1) // 2))
-        else:
-            g_p = QQ(math.prod(range(1, p, 2)), 2 ** (p // 2))      # /√π
-        poly += QQ(math.comb(m, k)) * g_k * g_p / 2 * _pth ** (k // 2)
-    if cls == 0:
-        E1, E2 = (n - m) // 2, -(n + m + 2) // 2
-    else:
-        E1, E2 = (n - m + 1) // 2, -(n + m + 1) // 2
-    return cls, E1, E2, poly
+_VELOCITY = QQ(3, 2)        # S_k = L_k^{(3/2)}, weight x^{3/2} e^{-x}/Γ(5/2)
 
 
 @lru_cache(maxsize=None)
 def _gain_loss(i):
     """d_i θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring."""
-    cs = _integer_sonine(i)[1]
+    cs = integer_sonine(i)[1]
     arg = _t + _th * _z**2
     arg2 = _t + _th * (_z - _a * _x) ** 2
-    return (arg - _a * _th * _x * _z) * _poly_in(cs, arg2) - arg * _poly_in(cs, arg)
+    return (arg - _a * _th * _x * _z) * horner(cs, arg2) - arg * horner(cs, arg)
 
 
 @lru_cache(maxsize=None)
 def _basis(j):
     """d_j S_j(θ v1²)."""
-    return _poly_in(_integer_sonine(j)[1], _t + _th * _z**2)
+    return horner(integer_sonine(j)[1], _t + _th * _z**2)
 
 
 # Gas factor after its transverse average (s^k → k!): 1 + (c2/4)(w_z⁴ − 3w_z² + 3/4), (2.14),
@@ -108,81 +79,10 @@ def _gas_factor():
 
 
 @lru_cache(maxsize=None)
-def _gas_sonine_factor(k):
-    """(d_k, d_k × S_k(w²) averaged over the gas's transverse Gaussian), S_k = L_k^{(1/2)},
-    w_z = z1 − x: the a_k S_k term of the gas beyond (2.14) (issue 11; derive/hcs_sonine.py).
-    ⟨(s + w_z²)^l⟩ = Σ_m binom(l, m) m! w_z^{2(l−m)} (s^m → m!)."""
-    d = 2**k * math.factorial(k)
-    cs = [c * d for c in sonine_coefficients(k, order=QQ(1, 2))]
-    wz2 = (_z - _x) ** 2
-    out = _R.zero
-    for l, c in enumerate(cs):
-        assert c.denominator == 1
-        out += int(c.numerator) * sum((math.comb(l, m) * math.factorial(m) * wz2 ** (l - m)
-                                      for m in range(l + 1)), _R.zero)
-    return d, out
-
-
-def _times_one_plus_theta(out, d):
-    """The integer θ-polynomial `out` (index = power of θ) times (1 + θ)^d."""
-    for _ in range(d):
-        out = [a + b for a, b in zip(out + [0], [0] + out)]
-    return out
-
-
-@lru_cache(maxsize=None)
-def _integer_axial(m, n, E, d1, d2):
-    """2^E × the θ-polynomial of `_axial_moment(m, n)` × (1+θ)^{d1} θ^{d2}, as a list of
-    Python integers (index = power of θ): one axial moment brought to the common powers of
-    1+θ and θ of its class in `collision_entry`."""
-    poly = _axial_moment(m, n)[3]
-    out = [0] * (poly.degree() + 1 if poly else 1)
-    for (p, _, _), w in poly.terms():
-        v = w * 2**E
-        assert v.denominator == 1
-        out[p] = int(v.numerator)
-    return [0] * d2 + _times_one_plus_theta(out, d1)
-
-
-@lru_cache(maxsize=None)
 def _collision_core(i, j):
     """d_i d_j × the integrand of C_ij before the gas factor, transverse impurity average done:
     shared by the (2.14) entries and every gas Sonine term a_k C_ij^(k)."""
-    return _transverse_average(_gain_loss(i) * _basis(j))
-
-
-@lru_cache(maxsize=None)
-def _gas_axial(m, n, k):
-    """The axial moment (b11 in one dimension, `_axial_moment`) of z1^m x^n times the gas factor
-    d_k S_k(w²) of `_gas_sonine_factor(k)`,
-    summed once here so that an entry C_ij^(k) takes one moment per monomial of its core
-    instead of multiplying the core by the gas polynomial (~36 times more monomials at k = 5).
-    The gas factor is even in (z1, x), so the moment keeps the class of (m, n).
-    Returns (class, E, E1, E2, ints): value = 2^{-E} Σ_p ints[p] θ^p × (1+θ)^{E1} θ^{E2} × the
-    class's root and π, as in `_axial_moment`."""
-    terms = [(mono[1], mono[2], c) for mono, c in _gas_sonine_factor(k)[1].terms()]
-    info = [(m + dz, n + dx, c, _axial_moment(m + dz, n + dx)) for dz, dx, c in terms]
-    classes = {mom[0] for *_, mom in info}
-    assert len(classes) == 1, "the gas factor is even in (z1, x)"
-    E1 = min(mom[1] for *_, mom in info)
-    E2 = min(mom[2] for *_, mom in info)
-    E = max((mm + nn) // 2 + 3 for mm, nn, _, _ in info)
-    out = []
-    for mm, nn, c, mom in info:
-        w = _integer_axial(mm, nn, E, mom[1] - E1, mom[2] - E2)
-        if len(out) < len(w):
-            out.extend([0] * (len(w) - len(out)))
-        for p, v in enumerate(w):
-            out[p] += c * v
-    return classes.pop(), E, E1, E2, out
-
-
-@lru_cache(maxsize=None)
-def _integer_gas_axial(m, n, k, E, d1, d2):
-    """`_gas_axial(m, n, k)` scaled to 2^E and brought to (1+θ)^{d1} θ^{d2} more, like
-    `_integer_axial`."""
-    _, Ek, _, _, out = _gas_axial(m, n, k)
-    return [0] * d2 + _times_one_plus_theta([v << (E - Ek) for v in out], d1)
+    return transverse_average(_gain_loss(i) * _basis(j), 0)
 
 
 @lru_cache(maxsize=None)
@@ -194,8 +94,12 @@ def _entry_numerators(i, j, gas_k=None):
     if gas_k is None:
         integrand, gas_scale = core * _gas_factor(), _GAS_SCALE
     else:
-        integrand, gas_scale = core, _gas_sonine_factor(gas_k)[0]
-    scale = _integer_sonine(i)[0] * _integer_sonine(j)[0] * gas_scale
+        # The gas's S_k term, averaged over its transverse components, is folded into the axial
+        # moments once per (z1, x) monomial of the core (`folded_axial`) instead of multiplying
+        # every entry's integrand by it (~36 times more monomials at k = 5).
+        gas_scale, gas_weight = gas_transverse_sonine(gas_k)
+        integrand = core
+    scale = integer_sonine(i)[0] * integer_sonine(j)[0] * gas_scale
     groups = {}
     for mono, c in integrand.terms():
         _, m, n, pt, pa, pc = mono
@@ -203,11 +107,15 @@ def _entry_numerators(i, j, gas_k=None):
     # The moments' denominators are powers of 2 (Γ of half-integers): scale them by a common
     # 2^E so that the sums, too, run over ZZ; divide by 2^E × scale once at the end.
     if gas_k is None:
-        moments = {mn: _axial_moment(*mn)[:3] + ((mn[0] + mn[1]) // 2 + 3,) for mn in groups}
-        weight = _integer_axial
+        moments = {mn: axial_moment(*mn)[:3] + (axial_exponent(*mn),) for mn in groups}
     else:
-        moments = {mn: (g[0], g[2], g[3], g[1]) for mn in groups for g in [_gas_axial(*mn, gas_k)]}
-        weight = lambda m, n, E, d1, d2: _integer_gas_axial(m, n, gas_k, E, d1, d2)
+        moments = {mn: (g[0], g[2], g[3], g[1]) for mn in groups for g in [folded_axial(*mn, gas_weight)]}
+
+    def weight(m, n, E, d1, d2):
+        if gas_k is None:
+            return integer_axial(m, n, E, d1, d2)
+        return integer_folded_axial(m, n, gas_weight, E, d1, d2)
+
     E = max(mom[3] for mom in moments.values())
     classes = {}
     for (m, n), (cls, E1, E2, _) in moments.items():
@@ -269,21 +177,9 @@ def collision_entry_expr(i, j):
 
 # --- the single-velocity parts: −ζT∂_T projection and right-hand side ----------------------
 
-def _weight_moment(k):
-    """⟨x^k⟩ = Γ(k + 5/2)/Γ(5/2)."""
-    return math.prod((QQ(2 * l + 5, 2) for l in range(k)), start=QQ(1))
-
-
 def _average(coeffs):
-    return sum((c * _weight_moment(k) for k, c in enumerate(coeffs)), QQ(0))
-
-
-def _mul(p, q):
-    out = [QQ(0)] * (len(p) + len(q) - 1)
-    for i, a in enumerate(p):
-        for j, b in enumerate(q):
-            out[i + j] += a * b
-    return out
+    """⟨F⟩ of the module docstring (weight x^{3/2} e^{-x}/Γ(5/2))."""
+    return weight_average(coeffs, _VELOCITY)
 
 
 @lru_cache(maxsize=None)
@@ -294,7 +190,7 @@ def time_derivative_entry(i, j):
     d = [QQ(0)] + [k * c for k, c in enumerate(sj)][1:]          # x S_j'(x)
     shifted = [QQ(0)] + sj                                      # x S_j
     inner = [a - 2 * b - c for a, b, c in zip(shifted, sj + [QQ(0)], d + [QQ(0)])]
-    return _average(_mul(sonine_coefficients(i), inner))
+    return _average(poly_mul(sonine_coefficients(i), inner))
 
 
 # σ1(x) of (2.18): Φ1 ∝ 1 + c1 (x² − 5x + 15/4)/4.
@@ -305,7 +201,7 @@ _SIGMA1 = [QQ(15, 16), QQ(-5, 4), QQ(1, 4)]
 def rhs_entry(i):
     """r_i = −⟨S_i (1 + c1 σ1)⟩ as (constant, coefficient of c1)."""
     s = sonine_coefficients(i)
-    return -_average(s), -_average(_mul(s, _SIGMA1))
+    return -_average(s), -_average(poly_mul(s, _SIGMA1))
 
 
 zeta_star = S.zeta_star
@@ -340,7 +236,7 @@ def galerkin_system(N) -> GalerkinSystem:
 
 # --- the emitted form: well-scaled variables ------------------------------------------------
 
-N_MAX = 10          # highest order emitted into generated/ (issue 6 asks for N_max ≥ 10)
+N_MAX = 10          # highest order emitted into generated/ (the N×N systems to order ten)
 
 
 def _fraction(c):
@@ -414,7 +310,6 @@ def rhs_table(N):
 
 def derive_all(n_max=N_MAX):
     """Every entry up to n_max, order by order; returns CPU seconds spent on each new order."""
-    import time
     seconds = []
     for N in range(1, n_max + 1):
         t = time.process_time()

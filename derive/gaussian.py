@@ -29,7 +29,7 @@ class GaussianPolynomial:
         return isinstance(self.poly, sp.MatrixBase)
 
 
-def _components(expr):
+def components(expr):
     if isinstance(expr, sp.MatrixBase):
         if expr.shape not in ((3, 1), (1, 3)):
             raise UnsupportedIntegrand(f"vector quantities must be 3-vectors, got shape {expr.shape}")
@@ -37,7 +37,7 @@ def _components(expr):
     return [sp.sympify(expr)]
 
 
-def _exact(expr, what):
+def exact_form(expr, what):
     """Column-vector or scalar SymPy form of expr, refusing floating-point coefficients
     (the engine's results are exact; a Float would make them, and the invariance test, inexact)."""
     if isinstance(expr, sp.MatrixBase):
@@ -51,8 +51,8 @@ def _exact(expr, what):
     return expr
 
 
-def _check_polynomial(expr, vec, what):
-    for comp in _components(expr):
+def check_polynomial(expr, vec, what):
+    for comp in components(expr):
         if comp.has(sp.exp) or not comp.is_polynomial(*vec):
             raise UnsupportedIntegrand(
                 f"{what} must be a polynomial in the velocity components {tuple(vec)}; got {comp}")
@@ -80,7 +80,7 @@ def gaussian_form(expr, vec) -> GaussianPolynomial:
     """
     if isinstance(expr, GaussianPolynomial):
         return expr
-    comps = _components(expr)
+    comps = components(expr)
     if len(_velocity_exponentials(comps, vec)) == 1:
         # Usually the Gaussian is already one factor of every term (sums of P·exp and their
         # derivatives): split it off as it stands, without `expand` breaking it into

@@ -1,4 +1,4 @@
-"""Step 2b — the homogeneous cooling state beyond the first Sonine approximation (issue 11).
+"""Step 3b — the homogeneous cooling state beyond the first Sonine approximation (order HCS_MAX).
 
 Gas and impurity distributions to Sonine order K and M,
 
@@ -30,7 +30,7 @@ The engine is specialised the way derive/galerkin.py is: σ̂ = ẑ by rotationa
 and then the Gaussians are separable in the transverse components, which enter only through
 t1 = θ(v_x² + v_y²) and t2 = w_x² + w_y² (both averaged to factorials: neither the
 collision rule nor σ̂·g touches them), leaving polynomials in z1 = v_z and x = g_z with the
-weight exp(−θ z1² − (z1 − x)²) on x > 0 (`galerkin._axial_moment`).  The general engine
+weight exp(−θ z1² − (z1 − x)²) on x > 0: the axial reduction of derive/axial.py.  The general engine
 derive/collision.py is the reference (tests compare the low entries exactly), and the tables
 are compared with an independent product quadrature in tests/test_hcs_sonine.py.
 """
@@ -39,44 +39,34 @@ from __future__ import annotations
 from fractions import Fraction
 from functools import lru_cache
 import math
+import time
 
 from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
-from .galerkin import N_MAX, _axial_moment, sonine_coefficients
-from .sonine import horner as _poly_in, integer_sonine
+from .axial import axial_exponent, axial_moment, gas_transverse_sonine, integer_axial, transverse_average
+from .galerkin import N_MAX, tau_form
+from .moments import gamma_ratio, weight_average
+from .sonine import horner, integer_sonine, poly_mul, sonine_coefficients
 
 # Highest Sonine order emitted (gas a_2 … a_K and impurity b_2 … b_M, K, M ≤ HCS_MAX).
 HCS_MAX = 5
+_SPEED = QQ(1, 2)        # S_k = L_k^{(1/2)}, weight x^{1/2} e^{-x}/Γ(3/2)
 
-# Ring: impurity transverse t1, gas transverse t2, axial z1, relative x = g_z, θ and a.
-_R, _t1, _t2, _z, _x, _th, _a = ring("t1 t2 z x theta a", ZZ)
+# Ring: impurity transverse t1, axial z1, relative x = g_z, θ and a.
+_R, _t1, _z, _x, _th, _a = ring("t1 z x theta a", ZZ)
 _Rax = ring("z x theta a", ZZ)[0]
 _Rza, _ztau, _za = ring("tau a", ZZ)
 
 
 def speed_sonine(k):
     """Coefficients of S_k = L_k^{(1/2)}, exact (Σ_l c_l x^l)."""
-    return sonine_coefficients(k, order=QQ(1, 2))
-
-
-def _integer_speed_sonine(k):
-    return integer_sonine(k, QQ(1, 2))
-
-
-def _average_out(p, var):
-    """var^k → k! (∫_0^∞ e^{-t} t^k dt): the transverse Gaussian average of generator `var`."""
-    out = {}
-    for m, c in p.terms():
-        k = m[var]
-        key = m[:var] + (0,) + m[var + 1:]
-        out[key] = out.get(key, 0) + c * math.factorial(k)
-    return _R(out)
+    return sonine_coefficients(k, order=_SPEED)
 
 
 def _to_axial(p):
-    """The averaged polynomial (t1, t2 gone) in the smaller ring of z1, x, θ, a."""
-    return _Rax({m[2:]: c for m, c in p.terms()})
+    """The averaged polynomial (t1 gone) in the smaller ring of z1, x, θ, a."""
+    return _Rax({m[1:]: c for m, c in p.terms()})
 
 
 @lru_cache(maxsize=None)
@@ -84,28 +74,13 @@ def _impurity_part(p, i):
     """avg_t1 { d_i S_i(θ v1²) [(θ v1''²)^p − (θ v1²)^p] }, v1'' = v1 − a x ẑ (b8)."""
     x1 = _t1 + _th * _z**2
     x1pp = _t1 + _th * (_z - _a * _x) ** 2
-    return _to_axial(_average_out(_poly_in(_integer_speed_sonine(i)[1], x1) * (x1pp**p - x1**p), 0))
+    return _to_axial(transverse_average(horner(integer_sonine(i, _SPEED)[1], x1) * (x1pp**p - x1**p), 0))
 
 
 @lru_cache(maxsize=None)
 def _gas_part(j):
-    """avg_t2 { d_j S_j(v2²) },  v2_z = z1 − x."""
-    return _to_axial(_average_out(_poly_in(_integer_speed_sonine(j)[1], _t2 + (_z - _x) ** 2), 1))
-
-
-@lru_cache(maxsize=None)
-def _axial_integer(m, n, E):
-    """`galerkin._axial_moment(m, n)` with its θ-polynomial scaled by 2^E to integers:
-    (E1, E2, {θ power: int}); the denominators of Γ at half-integers are powers of 2."""
-    cls, E1, E2, poly = _axial_moment(m, n)
-    if cls != 0:
-        raise RuntimeError(f"axial moment ({m}, {n}): unexpected class-1 (π) term")
-    out = {}
-    for (qt, _, _), w in poly.terms():
-        v = w * 2**E
-        assert v.denominator == 1
-        out[qt] = int(v.numerator)
-    return E1, E2, out
+    """avg_t2 { d_j S_j(v2²) },  v2_z = z1 − x (`axial.gas_transverse_sonine`)."""
+    return _Rax({(mz, mx, 0, 0): c for mz, mx, c in gas_transverse_sonine(j)[1]})
 
 
 @lru_cache(maxsize=None)
@@ -124,15 +99,20 @@ def moment_table(p, i, j):
     for (m, n, pt, pa), c in integrand.terms():
         d = groups.setdefault((m, n), {})
         d[(pt, pa)] = d.get((pt, pa), 0) + c
-    E = max(((m + n) // 2 + 3 for m, n in groups), default=0)
-    scale = _integer_speed_sonine(i)[0] * _integer_speed_sonine(j)[0] * 2**E
+    E = max((axial_exponent(m, n) for m, n in groups), default=0)
+    scale = integer_sonine(i, _SPEED)[0] * integer_sonine(j, _SPEED)[0] * 2**E
     # Each (m, n) group is num(θ, a) θ^{E2} (1+θ)^{1/2+E1} × poly(θ); in τ, θ^k (1+θ)^l =
     # τ^k (1−τ)^{−k−l}.  Collect Σ c τ^A (1−τ)^B a^l, then bring to the smallest A, B.
     terms = {}
     for (m, n), d in groups.items():
-        E1, E2, poly = _axial_integer(m, n, E)
+        cls, E1, E2, _ = axial_moment(m, n)
+        if cls != 0:
+            raise RuntimeError(f"axial moment ({m}, {n}): unexpected class-1 (π) term")
+        poly = integer_axial(m, n, E)
         for (pt, pa), c in d.items():
-            for qt, w in poly.items():
+            for qt, w in enumerate(poly):
+                if not w:
+                    continue
                 k = pt + qt + E2
                 key = (k, -k - E1, pa)
                 terms[key] = terms.get(key, 0) + c * w
@@ -170,17 +150,11 @@ def gas_table(p, i, j):
 
 def weight_moment(p, k):
     """⟨x^p S_k(x)⟩ over the Maxwellian speed weight x^{1/2} e^{-x}/Γ(3/2), exact."""
-    return sum((c * _gamma_ratio(p + l) for l, c in enumerate(speed_sonine(k))), QQ(0))
-
-
-def _gamma_ratio(n):
-    """Γ(n + 3/2)/Γ(3/2)."""
-    return math.prod((QQ(2 * l + 3, 2) for l in range(n)), start=QQ(1))
+    return sum((c * gamma_ratio(p + l, _SPEED) for l, c in enumerate(speed_sonine(k))), QQ(0))
 
 
 def derive_all(order=HCS_MAX):
     """Every table up to `order` (p = 1 … order, i, j ∈ {0, 2, …, order}); CPU seconds."""
-    import time
     t = time.process_time()
     idx = [0] + list(range(2, order + 1))
     for p in range(1, order + 1):
@@ -210,7 +184,7 @@ def impurity_row(p, i, order=HCS_MAX):
     return A, B, out
 
 
-# --- the Chapman–Enskog system of (3.11) on the improved reference (issue 11, item 3) --------
+# --- the Chapman–Enskog system of (3.11) on the improved reference ----------------------------
 # The N×N system of derive/galerkin.py sees the HCS through f2 in its collision entries and
 # through f1^(0) in its right-hand side.  a2 and b2 enter as c2 = 2 a2, c1 = 2 b2 (the existing
 # tables); the higher coefficients add
@@ -218,7 +192,7 @@ def impurity_row(p, i, order=HCS_MAX):
 #   r_i  += Σ_{k≥3} b_k R_ik,      R_ik = −⟨S_i^(3/2) S_k^(1/2)⟩ (weight x^{3/2} e^{-x}/Γ(5/2)).
 # Every gas coefficient the HCS emits, in every entry of every order N ≤ N_MAX: the order-M
 # reference (gas to K = M) enters D completely.  300 entries, ~3 CPU s: the gas factor is
-# integrated into the axial moments once per (z1, x) monomial (`galerkin._gas_axial`) instead of
+# integrated into the axial moments once per (z1, x) monomial (`axial.folded_axial`) instead of
 # multiplying every entry's integrand by it.
 GAS_K_D = tuple(range(3, HCS_MAX + 1))   # gas Sonine indices beyond a2 in the collision entries
 N_GAS_D = N_MAX                          # ... for the entries i, j < N_GAS_D
@@ -227,14 +201,11 @@ N_GAS_D = N_MAX                          # ... for the entries i, j < N_GAS_D
 def rhs_entry(i, k):
     """R_ik = −⟨S_i^{(3/2)} S_k^{(1/2)}⟩: the right-hand side −∂f1^(0)/∂x1 · v projected on
     v S_i, per unit b_k (f1^(0) = f_{1,M}[1 + Σ b_k S_k(x)]; (2.18) is b2 = c1/2)."""
-    from .galerkin import _average, _mul, sonine_coefficients as sc
-    return -_average(_mul(sc(i), speed_sonine(k)))
+    return -weight_average(poly_mul(sonine_coefficients(i), speed_sonine(k)), QQ(3, 2))
 
 
 def derive_d_entries():
     """The extra collision entries C_ij^(k), k in GAS_K_D, i, j < N_GAS_D (CPU seconds)."""
-    import time
-    from .galerkin import tau_form
     t = time.process_time()
     for k in GAS_K_D:
         for i in range(N_GAS_D):

@@ -1,11 +1,26 @@
-"""Canonical variables for the paper check, the limits and codegen.
+"""Canonical variables for the paper check, the limits and codegen; a row of the paper check.
 
 Canonical variables are the paper's: θ, μ21 (with μ12 = 1 − μ21), α12, α22, c1, c2 and
 σ12/σ2; γ = μ/θ = μ12/(μ21 θ).  The dilute gas has χ12 = 1.
 """
+from dataclasses import dataclass
+
 import sympy as sp
 
 from . import symbols as S
+
+
+@dataclass
+class Entry:
+    """One row of the paper check (check.py, slips.py): a derived form against its print."""
+    quantity: str
+    equation: str
+    status: str          # "agrees" | "differs"
+    detail: str
+
+    def as_dict(self):
+        return {"quantity": self.quantity, "equation": self.equation,
+                "status": self.status, "detail": self.detail}
 
 GAMMA_OF_THETA = S.mu12 / (S.mu21 * S.theta)
 

@@ -1,4 +1,4 @@
-"""Three printed slips in the text around the checked equations (issue 11, item 6).
+"""Three printed slips in the text around the checked equations.
 
 Each row is derived here and compared with what the text prints, like the rows of check.py;
 tests/test_hcs_sonine.py settles each one independently (numbers, not this derivation).
@@ -16,7 +16,7 @@ tests/test_hcs_sonine.py settles each one independently (numbers, not this deriv
 """
 import sympy as sp
 
-from .check import Entry
+from .results import Entry
 
 
 def j12_sign():

@@ -54,6 +54,15 @@ def horner(coeffs, arg):
     return out
 
 
+def poly_mul(p, q):
+    """Product of two polynomials given as coefficient lists (lowest power first)."""
+    out = [0 * p[0]] * (len(p) + len(q) - 1)
+    for i, a in enumerate(p):
+        for j, b in enumerate(q):
+            out[i + j] += a * b
+    return out
+
+
 def sonine_poly(k, x, order=sp.Rational(3, 2)):
     """L_k^{(order)}(x) as a SymPy polynomial expression in x."""
     q = QQ(int(sp.Rational(order).p), int(sp.Rational(order).q))

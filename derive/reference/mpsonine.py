@@ -27,6 +27,9 @@ from functools import lru_cache
 import mpmath as mp
 import sympy as sp
 
+from .. import galerkin as G
+from ..codegen import kernels
+
 
 def lorentz_sequence(N):
     """Exact D[N]/D[1] of the elastic Lorentz gas (a SymPy Rational); x = m1 v²/(2T1)."""
@@ -41,7 +44,6 @@ class MpSonine:
     """D*[1 … N_MAX] at `dps` digits from the exact entries (see the module docstring)."""
 
     def __init__(self, dps=50, n_max=None):
-        from .. import galerkin as G
         self.dps = dps
         self.n_max = G.N_MAX if n_max is None else n_max
         t0 = time.perf_counter()
@@ -71,7 +73,6 @@ class MpSonine:
     def F(self):
         """The derived γ-chain kernels (Kernel.reference, not the emitted rearrangements), in mpmath."""
         if self._F is None:
-            from ..codegen import kernels
             t0 = time.perf_counter()
             ks = {k.name: k for k in kernels()}
             self._F = {n: sp.lambdify(ks[n].args, list(ks[n].reference or ks[n].exprs),
