@@ -142,11 +142,11 @@ def paper_check():
     # Normalizations (2.12), (2.17): ∫ f d³v = n needs π^{-3/2} v0^{-3} once Φ is
     # normalized as (2.14), (2.18) are (checked by `normalization_checks`).
     v0 = S.v0
-    assert all(sp.simplify(e) == 0 for e in normalization_checks().values())
+    assert all(identically_zero(e) for e in normalization_checks().values())
     for label, species, n_, fn in (("2.12", 2, S.n2, P.f2_normalization), ("2.17", 1, S.n1, P.f1_normalization)):
         derived_pref = n_ * sp.pi ** sp.Rational(-3, 2) * v0**-3
         printed_pref = fn()
-        same = sp.simplify(derived_pref - printed_pref) == 0
+        same = identically_zero(derived_pref - printed_pref)
         rows.append(Entry(f"normalization of f{species} (density prefactor)", label,
                           "agrees" if same else "differs",
                           f"derived: {derived_pref} (∫d³v f = n with ∫d³v* π^(-3/2) Φ = 1) | printed: "
@@ -208,18 +208,18 @@ def paper_check():
     lim = limits()
     rows.append(_symbolic_entry("D[1]", "3.20", lim["D1_physical"], P.D1().xreplace({S.m1: S.theta * S.gamma * S.m2})))
     rows.append(Entry("D0[1] (elastic limit of D[1])", "3.22",
-                      "agrees" if sp.simplify(lim["D01_physical"] - P.D0_first()) == 0 else "differs",
+                      "agrees" if identically_zero(lim["D01_physical"] - P.D0_first()) else "differs",
                       f"derived: {lim['D01_physical']} (= n2 × Chapman–Cowling [D12]_1 = "
                       f"{lim['chapman_cowling']}, identical) | printed: {P.D0_first()} | "
-                      f"derived/printed = {sp.simplify(lim['D01_physical'] / P.D0_first())}: the printed form "
+                      f"derived/printed = {sp.cancel(lim['D01_physical'] / P.D0_first())}: the printed form "
                       f"has m1 where sqrt(m1 m2) belongs; they agree only at m1 = m2"))
     rows.append(_symbolic_entry("Lambda(alpha=1) = D0[2]/D0[1]", "3.23", lim["Lambda_elastic"], P.Lambda_elastic()))
     rows.append(Entry("D/D0[1] in terms of D*", "3.28c",
-                      "agrees" if sp.simplify(lim["D_over_D01_factor"] - canonical(P.D_over_D01_factor())) == 0
+                      "agrees" if identically_zero(lim["D_over_D01_factor"] - canonical(P.D_over_D01_factor()))
                       else "differs",
                       f"derived (from (3.26) and the derived D0[1]): {lim['D_over_D01_factor']} × D* | printed: "
                       f"{P.D_over_D01_factor()} × D* | derived/printed = "
-                      f"{sp.simplify(lim['D_over_D01_factor'] / canonical(P.D_over_D01_factor()))}: "
+                      f"{sp.cancel(lim['D_over_D01_factor'] / canonical(P.D_over_D01_factor()))}: "
                       f"consistent with the printed (3.22), so the same m1 ↔ sqrt(m1 m2) slip"))
     rows.extend(text_slips())           # three slips in the text around the checked equations
     return rows

@@ -26,7 +26,7 @@ from . import galerkin as G
 from . import hcs_sonine as H
 from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
-from .emit import ARG_NAMES, BANNER, Kernel, float_literal, render_kernel_module  # noqa: F401
+from .emit import BANNER, Kernel, float_literal, render_kernel_module
 from .freegas import kernels as freegas_kernels
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs

@@ -146,7 +146,7 @@ def sonine_system() -> SonineSystem:
     Dstar_first = sp.cancel(Dstar_of_a.subs({A1: a1_first, A2: 0}))
     Dstar_second = sp.cancel(Dstar_of_a.subs({A1: a1_second}))
     return SonineSystem(matrix=Mx, rhs=b, zeta_parts=sp.Matrix(zeta_rows), nu=nu,
-                        D_from_a1=sp.simplify(D.subs(A2, 0) / a1),
+                        D_from_a1=sp.cancel(D.subs(A2, 0) / a1),
                         a1_first=a1_first, a1_second=a1_second,
                         Dstar_first=Dstar_first, Dstar_second=Dstar_second,
                         Lambda=sp.cancel(Dstar_second / Dstar_first))

@@ -12,7 +12,7 @@ freegas.py: the free-gas speed kernel), and every kernel is checked before it is
   (`_t0`, `_t1`, ...) chosen here, never a process-wide counter, so it is the same on every run
   and machine.
 
-Data tables (derive/tables.py) are rendered with `BANNER` and `float_literal` from here too.
+The data tables (codegen.py, `render_*_tables`) take `BANNER` and `float_literal` from here too.
 """
 from __future__ import annotations
 

@@ -42,7 +42,7 @@ import sympy as sp
 from . import symbols as S
 from .emit import Kernel
 from .moments import half_line_moment
-from .zero_test import simplify_zero
+from .zero_test import zero_residual
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas
@@ -98,7 +98,7 @@ def geometry():
 def _gain_prefactor():
     """2π c'² |dμ/du| / (a² u) of the gain integrands."""
     dmu = geometry()[2]
-    return sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    return sp.cancel(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
 
 
 @lru_cache(maxsize=None)
@@ -128,7 +128,7 @@ def _gain_emitted():
     assert sp.expand(horner - poly.as_expr()) == 0
     assert sp.expand(poly.as_expr().subs(t, w**2) * sp.exp(-w**2) - marginal()) == 0
     w_split = (cp**2 - c**2) / (2 * u) + u * (A - 2) / (2 * A)      # the same w, two terms
-    assert simplify_zero(w_split - w_u) == 0
+    assert zero_residual(w_split - w_u) == 0
     return exprs, ((w, w_split), (t, w**2))
 
 
@@ -169,7 +169,7 @@ def _shell_mean():
         atm1 = prim((c + v)**3)           # t = −1
         out[name] = sp.expand(sp.cancel((at1 - atm1) / 2))
     # the primitive is what it says: d/dt of −(c²+v²−2cvt)^{3/2}/(3cv) is the integrand
-    assert simplify_zero(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
+    assert zero_residual(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
                        - sp.sqrt(c**2 + v**2 - 2 * c * v * t)) == 0
     return out
 
@@ -197,23 +197,23 @@ def checks():
     F = marginal()
     line = lambda e: 2 * _radial_inf(sp.expand(e * sp.exp(w**2)).subs(w, v))  # e even in w
     out = {
-        "density": simplify_zero(rad(gas_density(v**2)) - 1),
-        "temperature <c^2> = 3/2": simplify_zero(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
-        "a2 = c2/2 (2.14)": simplify_zero(gas_density(x).subs({a2: S.c2 / 2, **{ak: 0 for ak in GAS[1:]}})
+        "density": zero_residual(rad(gas_density(v**2)) - 1),
+        "temperature <c^2> = 3/2": zero_residual(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
+        "a2 = c2/2 (2.14)": zero_residual(gas_density(x).subs({a2: S.c2 / 2, **{ak: 0 for ak in GAS[1:]}})
                                         - paper_phi2(sp.Matrix([sp.sqrt(x), 0, 0])) / P32),
-        "marginal norm": simplify_zero(line(F) - 1),
-        "marginal <w^2> = 1/2": simplify_zero(line(w**2 * F) - half),
-        "marginal Laguerre(-1/2)": simplify_zero(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * _sonine_sum(w**2, -half)),
-        "dmu/du": simplify_zero(geometry()[2] + u / (c * cp)),
+        "marginal norm": zero_residual(line(F) - 1),
+        "marginal <w^2> = 1/2": zero_residual(line(w**2 * F) - half),
+        "marginal Laguerre(-1/2)": zero_residual(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * _sonine_sum(w**2, -half)),
+        "dmu/du": zero_residual(geometry()[2] + u / (c * cp)),
     }
     nu = loss_rate().subs(E, sp.erf(c))
     # Maxwellian gas: π ⟨|c − v|⟩ = π [(c + 1/(2c)) erf c + e^{-c²}/√π] (textbook hard-sphere result)
-    out["nu Maxwellian"] = simplify_zero(nu.subs({ak: 0 for ak in GAS})
+    out["nu Maxwellian"] = zero_residual(nu.subs({ak: 0 for ak in GAS})
                                        - sp.pi * ((c + 1 / (2 * c)) * sp.erf(c) + sp.exp(-c**2) / sp.sqrt(sp.pi)))
     # ν(0) = π ⟨v⟩ of the gas form
     erf_series = 2 / sp.sqrt(sp.pi) * (c - c**3 / 3 + c**5 / 10)
     nu0 = sp.expand(sp.series(loss_rate().subs(E, erf_series), c, 0, 1).removeO())
-    out["nu(0) = pi <v>"] = simplify_zero(nu0 - sp.pi * rad(v * gas_density(v**2)))
+    out["nu(0) = pi <v>"] = zero_residual(nu0 - sp.pi * rad(v * gas_density(v**2)))
     return out
 
 

@@ -11,7 +11,7 @@ import sympy as sp
 
 from . import symbols as S
 from .collision import collision_moment
-from .zero_test import simplify_zero
+from .zero_test import zero_residual
 from .sonine import V, W, vsq, phi2, truncate, divergence_term, solve_linear
 
 A22 = (1 + S.alpha22) / 2
@@ -46,5 +46,5 @@ def gas_hcs() -> GasHCS:
     c2_expr = sp.factor(solve_linear(v4_eq, S.c2))
     # The v² moment with ζ2 from its definition must hold identically (a consistency check).
     lhs_v2 = zeta_star * divergence_term(vsq(W), phi2(W), W) / sp.pi**sp.Rational(3, 2)
-    v2_id = simplify_zero(truncate(lhs_v2, [S.c2]) - gas_gas_moment(x))
+    v2_id = zero_residual(truncate(lhs_v2, [S.c2]) - gas_gas_moment(x))
     return GasHCS(zeta_star=zeta_star, c2=c2_expr, v4_equation=v4_eq, v2_identity=v2_id)

@@ -17,6 +17,7 @@ tests/test_hcs_sonine.py settles each one independently (numbers, not this deriv
 import sympy as sp
 
 from .results import Entry
+from .zero_test import identically_zero
 
 
 def j12_sign():
@@ -36,7 +37,7 @@ def mean_free_path():
     # g = v1 − v2 of two unit-width Gaussians (reduced units): density e^{-g²/2}/(2π)^{3/2}.
     mean_g = sp.integrate(4 * sp.pi * g**3 * sp.exp(-g**2 / 2), (g, 0, sp.oo)) / (2 * sp.pi) ** sp.Rational(3, 2)
     sigma_integral = 2 * sp.pi * sp.integrate(c, (c, 0, 1))      # ∫dσ̂ Θ(σ̂·ĝ)(σ̂·ĝ) = π
-    return sp.simplify(mean_v / (sigma_integral * mean_g))
+    return sp.cancel(mean_v / (sigma_integral * mean_g))
 
 
 def text_slips():
@@ -51,9 +52,9 @@ def text_slips():
     lam = mean_free_path() / (n2 * s2**2)
     printed = 1 / (sp.sqrt(2) * sp.pi * n2 * s2)
     rows.append(Entry("mean free path of gas-gas collisions (text below (3.28b))", "3.28b",
-                      "agrees" if sp.simplify(lam - printed) == 0 else "differs",
+                      "agrees" if identically_zero(lam - printed) else "differs",
                       f"derived: lambda = <|v|>/nu = {lam} | printed: {printed} | derived/printed = "
-                      f"{sp.simplify(lam / printed)}: the printed form is not a length (sigma2 for sigma2^2)"))
+                      f"{sp.cancel(lam / printed)}: the printed form is not a length (sigma2 for sigma2^2)"))
     # (a2) has no velocity left: its S1-moment vanishes by parity (S1 odd), so it cannot give (a7).
     vx = sp.Symbol("v_x", real=True)
     parity = sp.integrate(vx * (vx**2 - sp.Rational(5, 2)) * sp.exp(-vx**2), (vx, -sp.oo, sp.oo))

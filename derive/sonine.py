@@ -12,7 +12,7 @@ import sympy as sp
 from sympy.polys.domains import QQ
 
 from . import symbols as S
-from .zero_test import simplify_zero
+from .zero_test import zero_residual
 from .gaussian import GaussianPolynomial, gaussian_form
 from .moments import velocity_average
 
@@ -90,7 +90,7 @@ def maxwellian1(vec=V, theta=S.theta):
 
 def density(phi_expr, vec):
     """∫ d³v* π^{-3/2} Φ(v*): must be 1 for a distribution normalized to n_i."""
-    return sp.simplify(velocity_average(phi_expr, vec) / sp.pi**sp.Rational(3, 2))
+    return sp.cancel(velocity_average(phi_expr, vec) / sp.pi**sp.Rational(3, 2))
 
 
 @lru_cache(maxsize=None)
@@ -106,14 +106,14 @@ def normalization_checks():
         "n2 (2.12)": density(phi2(), W) - 1,
         "n1 (2.17)": density(phi1(), V) - 1,
         # (2.6): (3/2) n2 T = ∫ (m2/2) v² f2  ->  ⟨v*²⟩ = 3/2 since m2 v0²/2 = T.
-        "T (2.6)": simplify_zero(velocity_average(x2 * phi2(), W) / p32 - sp.Rational(3, 2)),
+        "T (2.6)": zero_residual(velocity_average(x2 * phi2(), W) / p32 - sp.Rational(3, 2)),
         # (2.6) for the impurity: m1 v0²/(2T1) = θ, so ⟨v*²⟩ = 3/(2θ).
-        "T1 (2.6)": simplify_zero(velocity_average(x1 * phi1(), V) / p32 - sp.Rational(3, 2) / S.theta),
+        "T1 (2.6)": zero_residual(velocity_average(x1 * phi1(), V) / p32 - sp.Rational(3, 2) / S.theta),
         # (c5): c1 = (8/15)(m1²/(4 n1 T1²) ∫ v⁴ f1 − 15/4), m1² v0⁴/(4T1²) = θ².
-        "c1 (c5)": simplify_zero(sp.Rational(8, 15) * (S.theta**2 * velocity_average(x1**2 * phi1(), V) / p32
+        "c1 (c5)": zero_residual(sp.Rational(8, 15) * (S.theta**2 * velocity_average(x1**2 * phi1(), V) / p32
                                                      - sp.Rational(15, 4)) - S.c1),
         # The same definition for the gas (a2 = c2/2 in the usual normalization).
-        "c2 (2.14)": simplify_zero(sp.Rational(8, 15) * (velocity_average(x2**2 * phi2(), W) / p32
+        "c2 (2.14)": zero_residual(sp.Rational(8, 15) * (velocity_average(x2**2 * phi2(), W) / p32
                                                        - sp.Rational(15, 4)) - S.c2),
     }
 

@@ -243,13 +243,15 @@ def identically_zero(expr):
     return sp.cancel(sp.together(expr)) == 0
 
 
-def simplify_zero(expr):
-    """`sp.simplify(expr)` for an expression that should vanish (a consistency check): 0 at
-    once when it is 0 formally, otherwise whatever simplify makes of it."""
+def zero_residual(expr):
+    """What is left of an expression that should vanish (a consistency check), in lowest terms:
+    0 at once when it is 0 formally, otherwise `cancel(together(expr))` (0 exactly when the
+    expression is a rational function in its atoms that vanishes; anything left is reported
+    by the caller as a failed identity, never taken as zero)."""
     expr = sp.sympify(expr)
     try:
         if _formally_zero(expr):
             return sp.Integer(0)
     except (_Unsupported, ZeroDivisionError):
         pass
-    return sp.simplify(expr)
+    return sp.cancel(sp.together(expr))

@@ -1,4 +1,4 @@
-"""Issue 6: the N×N Sonine system of (3.11) — derivation, emitted tables, batched solve.
+"""The N×N Sonine system of (3.11) — derivation, emitted tables, batched solve.
 
 Independent references used here:
 * the closed forms of the second Sonine approximation (derive/diffusion.py, itself checked

@@ -32,6 +32,7 @@ import pytest
 import sympy as sp
 
 import tracerdiff as td
+from derive.emit import arg_name
 from generated import _kernels as K
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -156,7 +157,7 @@ def _kappa(f, xi):
 
 def compare_kernel(codegen, k, points):
     """(err, kappa): arrays (n_outputs, n_points); kappa NaN where it was not needed."""
-    names = [codegen.ARG_NAMES[a] for a in k.args]
+    names = [arg_name(a) for a in k.args]
     n = points["theta"].size
     X = [np.broadcast_to(np.asarray(points[nm], dtype=float), (n,)) for nm in names]
     with np.errstate(all="raise"):
@@ -216,7 +217,7 @@ def _loss(err, kappa):
 def test_kernel_accuracy_random_points(codegen, kernel_set, name):
     """≥ 1000 random points over the physical domain: ≤ 1e-12 where κ ≤ 100, ≤ 256 κ eps elsewhere."""
     k = kernel_set[name]
-    names = [codegen.ARG_NAMES[a] for a in k.args]
+    names = [arg_name(a) for a in k.args]
     pts, err, kappa = kernel_data(codegen, kernel_set, name, "random")
     assert err.shape[1] >= 1000
     excluded = np.nansum(kappa > K_WELL)
@@ -240,7 +241,7 @@ def test_kernel_no_digit_loss_near_elastic_and_extreme_theta(codegen, kernel_set
     """Probes α = α22 → 1 (1−1e-6, 1−1e-9, 1) and θ from 1e-3 to 1e3 (plus the random points):
     no loss beyond the conditioning (L ≤ 256), and ≤ 1e-12 where κ ≤ 100 at the probes."""
     k = kernel_set[name]
-    names = [codegen.ARG_NAMES[a] for a in k.args]
+    names = [arg_name(a) for a in k.args]
     pts, err, kappa = kernel_data(codegen, kernel_set, name, "probe")
     rpts, rerr, rkappa = kernel_data(codegen, kernel_set, name, "random")
     bad = _check_accuracy(pts, err, kappa, names)
@@ -260,7 +261,7 @@ def test_kernel_no_digit_loss_near_elastic_and_extreme_theta(codegen, kernel_set
 def test_reference_is_converged(codegen, kernel_set, name):
     """The 50-digit mpmath reference agrees with an 80-digit one to 1e-30 (cse'd form included)."""
     k = kernel_set[name]
-    names = [codegen.ARG_NAMES[a] for a in k.args]
+    names = [arg_name(a) for a in k.args]
     pts = random_points(12, seed=7)
     f = _mp_function(k)
     for i in range(12):

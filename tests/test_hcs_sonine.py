@@ -1,4 +1,4 @@
-"""The HCS beyond the first Sonine approximation (issue 11): derive/hcs_sonine.py tables,
+"""The HCS beyond the first Sonine approximation: derive/hcs_sonine.py tables,
 the runtime tracerdiff/hcs_sonine.py, and the hcs_order keyword.
 
 Independent numbers: a product quadrature of the defining integral (b7)
@@ -260,7 +260,7 @@ def test_d_gas_k2_is_the_c2_part_and_rhs_is_the_c1_part():
     """gas_k = 2 is twice the c2 coefficient of the existing entries (c2 = 2 a2), and R_D's
     b2 column twice R1 (c1 = 2 b2), b0 column R0: exact rationals.  The two sides take different
     paths: the (2.14) entry multiplies the integrand by the gas polynomial, the gas_k entry sums
-    the gas factor into the axial moments (`galerkin._gas_axial`), up to the highest entries."""
+    the gas factor into the axial moments (`axial.folded_axial`), up to the highest entries."""
     from derive import galerkin as G
     for i, j in [(0, 0), (1, 2), (3, 1), (9, 9), (6, 2), (0, 8)]:
         q, t = G.tau_form(i, j)
@@ -408,7 +408,7 @@ def test_slip_a7_multiplied_equation():
 
 def test_heavy_impurity_beyond_santos_dufty_is_flagged():
     """Far beyond the Santos–Dufty estimate μ_c + 1 = (1+α)(1+ω)²/(√2(1−α²)) (8.4 at α = 0.7,
-    27 at α = 0.9, ω = 1) the impurity HCS is not near a Maxwellian at rest (issue 12; DSMC:
+    27 at α = 0.9, ω = 1) the impurity HCS is not near a Maxwellian at rest (DSMC:
     strongly negative kurtosis): the truncated Sonine form turns negative in the thermal range
     and every order says so; near the estimate (α = 0.7, μ = 10) it is still a distribution."""
     for M in (2, 3, 4, 5):
