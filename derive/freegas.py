@@ -1,7 +1,8 @@
 """The tracer collision operator as a speed kernel: the free-gas scattering kernel.
 
 Step 7 of `python -m derive`; emitted into generated/_freegas.py for the tail-resolving
-solver tracerdiff/exact.py (issue 12).
+solver tracerdiff/exact.py (the speed kernel of the Boltzmann–Lorentz operator without Sonine
+truncation of the impurity).
 
 Collision rule (b8), reduced velocities (units v0 = √(2T/m2)): an impurity of velocity v'
 meeting a gas particle v2 leaves with
@@ -39,7 +40,9 @@ from functools import lru_cache
 import sympy as sp
 
 from . import symbols as S
-from .zero_test import simplify_zero
+from .emit import Kernel
+from .moments import half_line_moment
+from .zero_test import zero_residual
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas
@@ -68,8 +71,7 @@ def _poly_gauss_radial(poly_in_r2, power):
     p = sp.Poly(sp.expand(poly_in_r2), r)
     out = sp.Integer(0)
     for (k,), coeff in p.terms():
-        n = k + power                       # ∫ r^n e^{-r²} dr = Γ((n+1)/2)/2
-        out += coeff * sp.gamma(sp.Rational(n + 1, 2)) / 2
+        out += coeff * half_line_moment(k + power)       # ∫ r^n e^{-r²} dr = Γ((n+1)/2)/2
     return sp.expand(out)
 
 
@@ -96,7 +98,7 @@ def geometry():
 def _gain_prefactor():
     """2π c'² |dμ/du| / (a² u) of the gain integrands."""
     dmu = geometry()[2]
-    return sp.simplify(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
+    return sp.cancel(2 * sp.pi * cp**2 * (-dmu) / (A**2 * u))
 
 
 @lru_cache(maxsize=None)
@@ -126,7 +128,7 @@ def _gain_emitted():
     assert sp.expand(horner - poly.as_expr()) == 0
     assert sp.expand(poly.as_expr().subs(t, w**2) * sp.exp(-w**2) - marginal()) == 0
     w_split = (cp**2 - c**2) / (2 * u) + u * (A - 2) / (2 * A)      # the same w, two terms
-    assert simplify_zero(w_split - w_u) == 0
+    assert zero_residual(w_split - w_u) == 0
     return exprs, ((w, w_split), (t, w**2))
 
 
@@ -140,25 +142,20 @@ def _gauss_moment_0c(n):
     return sp.Rational(n - 1, 2) * _gauss_moment_0c(n - 2) - c**(n - 1) * sp.exp(-c**2) / 2
 
 
-def _gauss_moment_0inf(n):
-    """∫_0^∞ v^n e^{-v²} dv = Γ((n+1)/2)/2."""
-    return sp.gamma(sp.Rational(n + 1, 2)) / 2
-
-
 def _radial(poly_v, lo_c):
     """∫ poly(v) e^{-v²} dv over [0, c] (lo_c=True) or [c, ∞), poly a polynomial in v (with c)."""
     p = sp.Poly(sp.expand(poly_v), v)
     out = sp.Integer(0)
     for (n,), coeff in p.terms():
         inner = _gauss_moment_0c(n)
-        out += coeff * (inner if lo_c else _gauss_moment_0inf(n) - inner)
+        out += coeff * (inner if lo_c else half_line_moment(n) - inner)
     return out
 
 
 def _radial_inf(poly_v):
     """∫_0^∞ poly(v) e^{-v²} dv."""
     p = sp.Poly(sp.expand(poly_v), v)
-    return sp.Add(*(coeff * _gauss_moment_0inf(n) for (n,), coeff in p.terms()))
+    return sp.Add(*(coeff * half_line_moment(n) for (n,), coeff in p.terms()))
 
 
 def _shell_mean():
@@ -172,7 +169,7 @@ def _shell_mean():
         atm1 = prim((c + v)**3)           # t = −1
         out[name] = sp.expand(sp.cancel((at1 - atm1) / 2))
     # the primitive is what it says: d/dt of −(c²+v²−2cvt)^{3/2}/(3cv) is the integrand
-    assert simplify_zero(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
+    assert zero_residual(sp.diff(-(c**2 + v**2 - 2 * c * v * t)**sp.Rational(3, 2) / (3 * c * v), t)
                        - sp.sqrt(c**2 + v**2 - 2 * c * v * t)) == 0
     return out
 
@@ -200,60 +197,43 @@ def checks():
     F = marginal()
     line = lambda e: 2 * _radial_inf(sp.expand(e * sp.exp(w**2)).subs(w, v))  # e even in w
     out = {
-        "density": simplify_zero(rad(gas_density(v**2)) - 1),
-        "temperature <c^2> = 3/2": simplify_zero(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
-        "a2 = c2/2 (2.14)": simplify_zero(gas_density(x).subs({a2: S.c2 / 2, **{ak: 0 for ak in GAS[1:]}})
+        "density": zero_residual(rad(gas_density(v**2)) - 1),
+        "temperature <c^2> = 3/2": zero_residual(rad(v**2 * gas_density(v**2)) - sp.Rational(3, 2)),
+        "a2 = c2/2 (2.14)": zero_residual(gas_density(x).subs({a2: S.c2 / 2, **{ak: 0 for ak in GAS[1:]}})
                                         - paper_phi2(sp.Matrix([sp.sqrt(x), 0, 0])) / P32),
-        "marginal norm": simplify_zero(line(F) - 1),
-        "marginal <w^2> = 1/2": simplify_zero(line(w**2 * F) - half),
-        "marginal Laguerre(-1/2)": simplify_zero(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * _sonine_sum(w**2, -half)),
-        "dmu/du": simplify_zero(geometry()[2] + u / (c * cp)),
+        "marginal norm": zero_residual(line(F) - 1),
+        "marginal <w^2> = 1/2": zero_residual(line(w**2 * F) - half),
+        "marginal Laguerre(-1/2)": zero_residual(F - sp.exp(-w**2) / sp.sqrt(sp.pi) * _sonine_sum(w**2, -half)),
+        "dmu/du": zero_residual(geometry()[2] + u / (c * cp)),
     }
     nu = loss_rate().subs(E, sp.erf(c))
     # Maxwellian gas: π ⟨|c − v|⟩ = π [(c + 1/(2c)) erf c + e^{-c²}/√π] (textbook hard-sphere result)
-    out["nu Maxwellian"] = simplify_zero(nu.subs({ak: 0 for ak in GAS})
+    out["nu Maxwellian"] = zero_residual(nu.subs({ak: 0 for ak in GAS})
                                        - sp.pi * ((c + 1 / (2 * c)) * sp.erf(c) + sp.exp(-c**2) / sp.sqrt(sp.pi)))
     # ν(0) = π ⟨v⟩ of the gas form
     erf_series = 2 / sp.sqrt(sp.pi) * (c - c**3 / 3 + c**5 / 10)
     nu0 = sp.expand(sp.series(loss_rate().subs(E, erf_series), c, 0, 1).removeO())
-    out["nu(0) = pi <v>"] = simplify_zero(nu0 - sp.pi * rad(v * gas_density(v**2)))
+    out["nu(0) = pi <v>"] = zero_residual(nu0 - sp.pi * rad(v * gas_density(v**2)))
     return out
 
 
-def _emit(name, args, exprs, doc, lets=()):
-    from .codegen import _printer
-    temps, reduced = sp.cse(list(exprs), symbols=sp.numbered_symbols("_t"), order="canonical")
-    pr = _printer()
-    lines = [f"def {name}({', '.join(str(a) for a in args)}):",
-             '    """' + doc.strip().replace("\n", "\n    ") + '"""']
-    lines += [f"    {s} = {pr.doprint(e)}" for s, e in lets]
-    lines += [f"    {s} = {pr.doprint(e)}" for s, e in temps]
-    outs = [pr.doprint(e) for e in reduced]
-    lines.append("    return " + (outs[0] if len(outs) == 1 else "(" + ", ".join(outs) + ")"))
-    return "\n".join(lines).replace("numpy.", "np.") + "\n"
-
-
-def render():
-    """generated/_freegas.py: the emitted marginal, gain integrands and loss rate."""
-    from .codegen import BANNER
+def kernels():
+    """The emitted kernels of generated/_freegas.py (rendered by codegen through emit.py's checked
+    path): the marginal, the gain integrands (their emitted form with w(u) and t = w² as lets,
+    checked against `gain_integrands` at 60 digits) and the loss rate, after the identities of
+    `checks` (refused if any fails)."""
     bad = {k: v for k, v in checks().items() if v != 0}
     if bad:
         raise AssertionError(f"free-gas kernel identities fail: {bad}")
     (g0, g1), lets = _gain_emitted()
-    out = [BANNER.format(source="derive/freegas.py (render)"),
-           '"""The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n'
-           "f_M[1 + a2 S2 + … + a5 S5] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
-           'rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n"""\n',
-           "import numpy as np\n\n\n",
-           _emit("gas_marginal", (w, *GAS), (marginal(),),
-                 "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
-           "\n\n",
-           _emit("gain_integrands", (u, c, cp, A, *GAS), (g0, g1),
-                 "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
-                 "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).", lets),
-           "\n\n",
-           _emit("loss_rate", (c, E, *GAS), (loss_rate(),),
-                 "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
-                 "(erf_c = erf(c), passed in: NumPy has no erf)."),
-           ]
-    return "".join(out)
+    return [
+        Kernel("gas_marginal", (w, *GAS), (marginal(),),
+               "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
+        Kernel("gain_integrands", (u, c, cp, A, *GAS), (g0, g1),
+               "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
+               "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).",
+               lets=lets, reference=gain_integrands()),
+        Kernel("loss_rate", (c, E, *GAS), (loss_rate(),),
+               "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
+               "(erf_c = erf(c), passed in: NumPy has no erf)."),
+    ]
