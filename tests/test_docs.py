@@ -1,20 +1,38 @@
 """The API reference (docs/api, Sphinx) is built from the numpydoc docstrings of the names in
 `tracerdiff.__all__`: every public function documents its parameters and what it returns.
 
-The Sphinx build itself runs in CI (`.ci/run`: `python -m sphinx -W --keep-going -b html
-docs/api build/docs`); this checks the sections the reference needs."""
+The build runs here, with warnings as errors, as the README says to run it by hand
+(`python -m sphinx -W --keep-going -b html docs/api build/docs`, the `docs` extra, which the
+`test` extra includes); the checks below hold the docstrings to the sections it needs."""
 import inspect
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
 import tracerdiff
 
 docscrape = pytest.importorskip("numpydoc.docscrape")
-
+DOCS = Path(__file__).resolve().parent.parent / "docs" / "api"
 PUBLIC = [n for n in tracerdiff.__all__ if inspect.isfunction(getattr(tracerdiff, n))]
 CLASSES = [n for n in tracerdiff.__all__ if inspect.isclass(getattr(tracerdiff, n))]
 CONVERTING = pytest.mark.xfail(reason="docstrings being converted to numpydoc by the lead "
                                       "(remove this mark when they are)", strict=False)
+
+
+def test_api_reference_builds_with_warnings_as_errors(tmp_path):
+    """Sphinx (autodoc, autosummary, numpydoc) over tracerdiff.__all__: a docstring that does not
+    parse, a broken cross-reference or a name that cannot be imported fails the build."""
+    pytest.importorskip("sphinx")
+    out = tmp_path / "html"
+    run = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html",
+                          "-d", str(tmp_path / "doctrees"), str(DOCS), str(out)],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    pages = {p.stem for p in (out / "_autogen" / "generated").glob("tracerdiff.*.html")}
+    missing = {f"tracerdiff.{n}" for n in PUBLIC + CLASSES} - pages
+    assert not missing, f"no page for {sorted(missing)}"
 
 
 def test_the_check_sees_the_public_functions():
