@@ -4,6 +4,7 @@
 The build runs here, with warnings as errors, as the README says to run it by hand
 (`python -m sphinx -W --keep-going -b html docs/api build/docs`, the `docs` extra, which the
 `test` extra includes); the checks below hold the docstrings to the sections it needs."""
+import doctest
 import inspect
 import subprocess
 import sys
@@ -17,8 +18,6 @@ docscrape = pytest.importorskip("numpydoc.docscrape")
 DOCS = Path(__file__).resolve().parent.parent / "docs" / "api"
 PUBLIC = [n for n in tracerdiff.__all__ if inspect.isfunction(getattr(tracerdiff, n))]
 CLASSES = [n for n in tracerdiff.__all__ if inspect.isclass(getattr(tracerdiff, n))]
-CONVERTING = pytest.mark.xfail(reason="docstrings being converted to numpydoc by the lead "
-                                      "(remove this mark when they are)", strict=False)
 
 
 def test_api_reference_builds_with_warnings_as_errors(tmp_path):
@@ -39,7 +38,6 @@ def test_the_check_sees_the_public_functions():
     assert {"temperature_ratio", "diffusion"} <= set(PUBLIC)
 
 
-@CONVERTING
 @pytest.mark.parametrize("name", PUBLIC)
 def test_public_function_has_parameters_and_returns_sections(name):
     obj = getattr(tracerdiff, name)
@@ -54,10 +52,24 @@ def test_public_function_has_parameters_and_returns_sections(name):
     assert documented <= signature, f"{name}: documented but not parameters: {sorted(documented - signature)}"
 
 
-@CONVERTING
 @pytest.mark.parametrize("name", CLASSES)
 def test_public_class_documents_its_attributes(name):
     obj = getattr(tracerdiff, name)
     doc = docscrape.ClassDoc(obj, config={"show_class_members": False})
     assert doc["Summary"], f"{name}: no one-line summary"
     assert doc["Attributes"] or doc["Parameters"], f"{name}: no Attributes (or Parameters) section"
+
+
+@pytest.mark.parametrize("name", PUBLIC)
+def test_docstring_examples_run(name):
+    """The Examples of every public function are doctests: what the reference page shows is what
+    the function prints (its numbers are the closed forms named beside them)."""
+    obj = getattr(tracerdiff, name)
+    finder = doctest.DocTestFinder(recurse=False)
+    tests = finder.find(obj, name, globs={})
+    assert tests and tests[0].examples, f"{name}: no Examples"
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    out = []
+    for t in tests:
+        runner.run(t, out=out.append)
+    assert runner.failures == 0, "".join(out)

@@ -127,8 +127,15 @@ def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike 
     """c1 = 2 b2, the impurity's fourth cumulant (2.18): (c10) at the HCS γ (hcs_order 1), or of the
     order-M or exact distribution.
 
-    Parameters and statuses as for `temperature_ratio` (NaN beyond the Santos–Dufty point for the
-    Sonine orders unless check_ordered=False).
+    Statuses as for `temperature_ratio` (NaN beyond the Santos–Dufty point for the Sonine orders
+    unless check_ordered=False).
+
+    Parameters
+    ----------
+    alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, check_ordered
+        As for `temperature_ratio`.
+    full_output : bool, optional
+        Return a `Result` (value c1, the reference state, status and reasons).
 
     Returns
     -------
