@@ -43,6 +43,7 @@ class Settings:
     init_gamma: float | None = None   # initial T1/T; None → Maxwellian estimate of γ
     groups: int = 8                   # impurity groups for within-replica errors
     window: float | None = None       # MSD window length in τ (skip = window/5); None → from τ_v
+    lag: float | None = None          # Green–Kubo lag cutoff in τ; None → 8 τ_v (at most the window)
 
     def __post_init__(self):
         _validate(self)
@@ -81,7 +82,8 @@ class Settings:
                 win_tau = meas_tau / n_windows
         ws = max(3, math.ceil(win_tau / self.dt))
         skip = min(max(1, round(skip_tau / self.dt)), ws - 2)
-        L = max(1, min(ws, math.ceil(8.0 * tau_v / self.dt)))
+        lag_tau = 8.0 * tau_v if self.lag is None else self.lag
+        L = max(1, min(ws, math.ceil(lag_tau / self.dt)))
         init_gamma = self.init_gamma if self.init_gamma is not None else rt["gamma"]
         return {
             "mu": self.mu, "omega": self.omega, "alpha12": self.alpha, "alpha22": self.a22,
@@ -99,9 +101,16 @@ class Settings:
         """Hash of the settings that change the numbers (not replicas: replica k is replica k)."""
         d = dataclasses.asdict(self)
         d.pop("replicas")
+        for name in _HASH_NEUTRAL_IF_NONE:   # fields added later: unset, the old hash stays
+            if d[name] is None:
+                d.pop(name)
         d["engine_version"] = ENGINE_VERSION
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
+
+
+#: settings added after data were stored under the hash: left at None they are not hashed
+_HASH_NEUTRAL_IF_NONE = ("lag",)
 
 
 def _validate(s: Settings) -> None:
@@ -113,7 +122,7 @@ def _validate(s: Settings) -> None:
 
     for name in ("mu", "omega", "alpha", "phi", "dt", "batch_frac", "safety"):
         finite(name, getattr(s, name))
-    for name in ("alpha22", "relax", "measure", "init_gamma", "window"):
+    for name in ("alpha22", "relax", "measure", "init_gamma", "window", "lag"):
         if getattr(s, name) is not None:
             finite(name, getattr(s, name))
     if not 0.0 < s.alpha <= 1.0:
@@ -146,6 +155,8 @@ def _validate(s: Settings) -> None:
         raise ValueError(f"safety must be ≥ 1, got {s.safety!r}")
     if s.window is not None and s.window <= 0:
         raise ValueError(f"window must be positive, got {s.window!r}")
+    if s.lag is not None and s.lag <= 0:
+        raise ValueError(f"lag must be positive, got {s.lag!r}")
     if s.init_gamma is not None and s.init_gamma <= 0:
         raise ValueError(f"init_gamma must be positive, got {s.init_gamma!r}")
 
@@ -313,7 +324,7 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
         measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.15,
         safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
-        window: float | None = None, engine: str = "auto", workers: int = 1, executor=None, scheduler: str | None = None,
+        window: float | None = None, lag: float | None = None, engine: str = "auto", workers: int = 1, executor=None, scheduler: str | None = None,
         dir: str | os.PathLike = "runs", progress: bool = False, max_new: int | None = None,
         with_theory: bool = True) -> RunResult:
     """Simulate `replicas` independent replicas of the HCS at (α, μ, ω) and combine them.
@@ -341,7 +352,7 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
     s = Settings(alpha=alpha, mu=mu, omega=omega, alpha22=alpha22, phi=phi, gas=gas,
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
-                 window=window)
+                 window=window, lag=lag)
     if engine != "auto":
         resolve_engine(engine)            # a clear error here, not in a worker
     elif scheduler is None and executor is None:

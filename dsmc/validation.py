@@ -64,6 +64,7 @@ class Point:
     relax_tau: float | None = None    # relaxation per replica in τ; None → the run's default
     window: float | None = None       # MSD window in τ; None → the run's default
     extra_replicas: int = 0           # more replicas of the same length (replica k is unchanged)
+    lag: float | None = None          # Green–Kubo lag cutoff in τ; None → the run's default (8 τ_v)
 
     def sizing(self) -> dict:
         rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.alpha)
@@ -90,7 +91,8 @@ class Point:
         sz = self.sizing()
         return dict(alpha=self.alpha, mu=self.mu, omega=self.omega, gas=self.gas,
                     impurities=self.impurities, replicas=self.n_replicas, dt=self.dt, seed=self.seed,
-                    measure=round(sz["measure"], 1), relax=round(sz["relax"], 1), window=self.window)
+                    measure=round(sz["measure"], 1), relax=round(sz["relax"], 1), window=self.window,
+                    lag=self.lag)
 
 
 def _normal(name, alpha, mu, omega, seed, **kw):
@@ -155,6 +157,47 @@ POINTS = ([_BY_NAME[n] for n in _FIRST]
           + [_BY_NAME["heavy_mu4_om0.5_a0.7"]] + TRANSITION_LONG
           + [_BY_NAME[n] for n in _COSTLY if n != "heavy_mu4_om0.5_a0.7"])
 assert len(POINTS) == len(_BY_NAME)
+
+
+def _heavy(alpha, mu, omega, seed, *, impurities, replicas, dt, per_replica, lag, relax_tau=None):
+    return Point(f"heavy_mu{mu:g}_om{omega:g}_a{alpha:g}", alpha, float(mu), float(omega), seed,
+                 kind="heavy", gas=10_000, impurities=impurities, replicas=replicas, dt=dt,
+                 tau_total=replicas * per_replica, relax_tau=relax_tau, window=per_replica, lag=lag)
+
+
+#: Big intruders: the same-density line μ = ω³ (ω = 5, 7, 10) and μ = 100, ω = 1, α = 0.9.
+#: One window per replica (time origins every lag/2 across it); D* is the Green–Kubo integral
+#: to the lag cutoff plus the fitted exponential tail of the velocity autocorrelation
+#: (analysis.gk_tail).  Sizes from pilot runs of the decorrelation time τ_c (ordered phase:
+#: 814, 1790, 1830, 4400, 7700 τ at (α, μ, ω) = (0.85, 343, 7), (0.8, 343, 7), (0.9, 100, 1),
+#: (0.9, 1000, 10), (0.8, 1000, 10)) and the exact solver's τ_v below the transition: lag ≈
+#: 1.5 τ_c in the ordered phase (8 τ_v below it, where the MSD slope itself converges and
+#: checks the tail method), windows ≥ 4 lags, N1·T ≈ 1.7·10⁵ τ_c for 0.6 % on D* where one
+#: core-hour or two allows it.  Relaxation 400 τ in the ordered phase (the Maxwellian τ_v that
+#: would set it is meaningless there; the energy relaxes in ≈ 5–25 τ).  Run order: the points
+#: where the MSD converges (checks of the method) and the ordered points with a theory value
+#: first, then by cost.
+HEAVY = [
+    _heavy(0.9, 125, 5, 4001, impurities=5000, replicas=8, dt=0.25, per_replica=300.0, lag=48.0),
+    _heavy(0.8, 125, 5, 4002, impurities=2000, replicas=8, dt=1.0, per_replica=2000.0, lag=400.0),
+    _heavy(0.85, 343, 7, 4003, impurities=6500, replicas=4, dt=1.0, per_replica=5600.0, lag=1300.0,
+           relax_tau=400.0),
+    _heavy(0.9, 100, 1, 4004, impurities=7000, replicas=4, dt=1.0, per_replica=11000.0, lag=2750.0,
+           relax_tau=400.0),
+    _heavy(0.95, 1000, 10, 4005, impurities=2000, replicas=8, dt=1.0, per_replica=840.0, lag=140.0),
+    _heavy(0.9, 343, 7, 4006, impurities=2000, replicas=8, dt=1.0, per_replica=1000.0, lag=160.0),
+    _heavy(0.95, 125, 5, 4007, impurities=5000, replicas=8, dt=0.2, per_replica=200.0, lag=32.0),
+    _heavy(0.85, 125, 5, 4008, impurities=3000, replicas=8, dt=0.5, per_replica=600.0, lag=100.0),
+    _heavy(0.95, 343, 7, 4009, impurities=3000, replicas=8, dt=0.4, per_replica=360.0, lag=60.0),
+    _heavy(0.8, 343, 7, 4010, impurities=3200, replicas=4, dt=1.0, per_replica=10800.0, lag=2700.0,
+           relax_tau=400.0),
+    _heavy(0.9, 1000, 10, 4011, impurities=1560, replicas=4, dt=2.0, per_replica=26400.0, lag=6600.0,
+           relax_tau=400.0),
+    _heavy(0.8, 1000, 10, 4012, impurities=435, replicas=4, dt=2.0, per_replica=46000.0, lag=11500.0,
+           relax_tau=400.0),
+]
+HEAVY_OUT = OUT / "heavy"
+_BY_NAME.update({p.name: p for p in HEAVY})
 
 
 def _seeds(point: Point) -> dict:
@@ -282,7 +325,9 @@ def select(only: str | None) -> list[Point]:
         return list(POINTS)
     if only in ("normal", "transition"):
         return [p for p in POINTS if p.kind == only]
-    pts = [p for p in POINTS if p.name == only or p.name.startswith(only)]
+    if only == "heavy":
+        return list(HEAVY)
+    pts = [p for p in POINTS + HEAVY if p.name == only or p.name.startswith(only)]
     if not pts:
         raise ValueError(f"only: no point or kind named {only!r}")
     return pts
