@@ -171,3 +171,96 @@ def vacf_time(lag_tau: np.ndarray, vacf: np.ndarray) -> float:
     if lag_tau.size < 2:
         return math.nan
     return float(np.trapezoid(vacf, lag_tau))
+
+
+# ----------------------------------------------------------------------------- Green–Kubo + tail
+def gk_blocks(reps: list[dict]) -> dict:
+    """The velocity autocorrelation of every impurity group of every replica, on the lag grid.
+
+    C[b, m] = ⟨c1(0)·c1(t_m)⟩ and I[b, m] = (1/3)⟨c1(0)·[ℓ(t_m) − ℓ(0)]⟩ = (1/3)∫0^t_m C, averaged
+    over the time origins of block b (group g of replica r, b = r·G + g); w[b] its impurity count;
+    lag[m] the mean elapsed τ.  Groups are disjoint sets of impurities, so the blocks are
+    independent samples (they share only the gas bath, an O(1/N2) correlation)."""
+    C, I, w, lags = [], [], [], []
+    for r in reps:
+        n = np.maximum(r["gk_n"], 1)
+        C.append(r["gk_C"] / n)
+        I.append(r["gk_I"] / n)
+        w.append(np.asarray(r["group_size"], float))
+        lags.append(r["gk_tau"] / n)
+    return {"lag": np.mean(lags, axis=0), "C": np.concatenate(C), "I": np.concatenate(I),
+            "w": np.concatenate(w), "replica": np.repeat(np.arange(len(reps)), [x.size for x in w])}
+
+
+def _tail_estimate(lag, C, I, m_cut, fit_lo):
+    """D* = I(t_c) + (1/3)∫_{t_c}^∞ A e^{−t/τ} dt from the mean C, I of some blocks; A, τ by
+    weighted least squares of ln C on the lags in [fit_lo, t_c] (weights C², i.e. uniform
+    absolute errors of C).  Returns (D, τ, A, I(t_c), tail) or NaNs when C ≤ 0 leaves < 3 lags."""
+    k = np.flatnonzero((lag >= fit_lo) & (np.arange(lag.size) <= m_cut))
+    k = k[C[k] > 0]
+    if k.size < 3:
+        return (math.nan,) * 5
+    t, y, wt = lag[k], np.log(C[k]), C[k] ** 2
+    W = wt.sum()
+    tm, ym = (wt @ t) / W, (wt @ y) / W
+    slope = (wt @ ((t - tm) * (y - ym))) / (wt @ ((t - tm) ** 2))
+    if not slope < 0:
+        return (math.nan,) * 5
+    tau = -1.0 / slope
+    A = math.exp(ym - slope * tm)
+    tc = lag[m_cut]
+    tail = A * tau * math.exp(-tc / tau) / 3.0
+    return I[m_cut] + tail, tau, A, I[m_cut], tail
+
+
+def gk_tail(blocks: dict, t_cut: float | None = None, fit_from: float = 0.5) -> dict:
+    """D* as the t → ∞ limit of the Green–Kubo integral: the integral to the cutoff t_c plus the
+    exponential tail of the velocity autocorrelation fitted over [fit_from·t_c, t_c].
+
+    Why: beyond the Santos–Dufty point the intruder's speed sits on a narrow shell and only its
+    direction diffuses, so C(t) decays over 10³–10⁴ τ and the MSD slope at any reachable lag
+    ((3.27): 6 D* t asymptotically; its slope at lag t is I(t)) is still well below D*.  Past the
+    fast speed relaxation C(t) ∝ e^{−t/τ_c} (rotational diffusion of the direction), so the
+    missing part is (1/3)C(t_c)τ_c.
+
+    blocks: from `gk_blocks`; t_cut: cutoff in τ (default the last lag).  Errors: delete-one
+    jackknife over the blocks, fit included (`D_err`), and over whole replicas as a check
+    (`D_err_replicas`).  Also returned: the truncated integral I(t_c) (the MSD slope at the
+    cutoff) with its error, the tail's share, τ_c, A/C(0) (1 for a pure exponential), and D*
+    with the fit over each half of the window (`D_early`: fit and cutoff at the window's middle;
+    `D_late`: fit over the second half) — they agree when the tail is exponential.
+    """
+    lag, C, I, w = blocks["lag"], blocks["C"], blocks["I"], blocks["w"]
+    m_cut = lag.size - 1 if t_cut is None else int(np.searchsorted(lag, t_cut, side="right") - 1)
+    if m_cut < 3:
+        raise ValueError(f"t_cut: {t_cut!r} leaves fewer than 4 lags")
+    if not 0.0 <= fit_from < 1.0:
+        raise ValueError(f"fit_from must lie in [0, 1), got {fit_from!r}")
+    tc = float(lag[m_cut])
+    m_mid = int(np.searchsorted(lag, 0.5 * (1.0 + fit_from) * tc, side="right") - 1)
+
+    def est(sel):
+        ws = w[sel]
+        Cm, Im = (ws @ C[sel]) / ws.sum(), (ws @ I[sel]) / ws.sum()
+        D, tau, A, Itc, tail = _tail_estimate(lag, Cm, Im, m_cut, fit_from * tc)
+        early = _tail_estimate(lag, Cm, Im, m_mid, fit_from * tc)
+        late = _tail_estimate(lag, Cm, Im, m_cut, lag[m_mid])
+        return np.array([D, tau, A / Cm[0], Itc, tail, early[0], early[1], late[0], late[1]])
+
+    full = est(np.ones(w.size, bool))
+
+    def jack(labels):
+        u = np.unique(labels)
+        if u.size < 3:
+            return np.full(full.size, math.nan)
+        v = np.array([est(labels != g) for g in u])
+        return np.sqrt((u.size - 1) / u.size * np.sum((v - v.mean(axis=0)) ** 2, axis=0))
+
+    err = jack(np.arange(w.size))
+    err_rep = jack(blocks["replica"])
+    D, tau, a, Itc, tail, De, te, Dl, tl = full
+    return {"D": D, "D_err": err[0], "D_err_replicas": err_rep[0], "tau_c": tau, "tau_c_err": err[1],
+            "A_over_C0": a, "t_cut": tc, "fit_from_tau": fit_from * tc, "I_cut": Itc, "I_cut_err": err[3],
+            "tail": tail, "tail_share": tail / D if D else math.nan,
+            "D_early": De, "D_early_err": err[5], "tau_early": te, "D_late": Dl, "D_late_err": err[7],
+            "tau_late": tl, "blocks": int(w.size), "replicas": int(np.unique(blocks["replica"]).size)}
