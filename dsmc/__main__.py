@@ -7,7 +7,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .runner import run
+from . import _cli
+from .runner import RunInterrupted, run
+from .store import ReplicaFileError
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -38,23 +40,35 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--dir", default="runs", help="run directory root (default ./runs)")
     p.add_argument("--json", metavar="OUT.json", default=None, help="write the flat result object")
     p.add_argument("--series", metavar="OUT.csv", default=None, help="write D(tau) (3.28b) for Fig. 3")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--strict", action="store_true",
+                   help="refuse a stored replica file that is damaged, from other settings/seed/index, or "
+                        "without its recorded identity (default: report it and recompute)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no notice that numba is missing")
     return p
 
 
 def main(argv=None) -> int:
     p = _parser()
     a = p.parse_args(argv)
+    _cli.install_signal_handlers()
+    _cli.show_warnings_as_lines(p.prog, a.quiet)
     try:
         res = run(a.alpha, a.mu, a.omega, alpha22=a.alpha22, phi=a.phi, gas=a.gas,
                   impurities=a.impurities, replicas=a.replicas, relax=a.relax, measure=a.measure,
                   window=a.window, seed=a.seed, dt=a.dt, engine=a.engine, workers=a.workers,
-                  scheduler=a.scheduler, dir=a.dir, progress=not a.quiet)
+                  scheduler=a.scheduler, dir=a.dir, progress=not a.quiet, strict=a.strict)
     except ValueError as exc:
-        p.error(str(exc))          # exit code 2, message names the argument
+        sys.stderr.write(f"{p.prog}: error: {exc}\n")     # one line naming the argument
+        return 2
+    except ReplicaFileError as exc:
+        sys.stderr.write(f"{p.prog}: error: {exc}\n")
+        return 1
+    except RunInterrupted as exc:
+        sys.stderr.write(f"\n{p.prog}: {exc.message()}\n")
+        return _cli.interrupted_status()
     except KeyboardInterrupt:
-        sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
-        return 130
+        sys.stderr.write(f"\n{p.prog}: interrupted before any replica started\n")
+        return _cli.interrupted_status()
     print(res.summary())
     if a.json:
         res.write_json(a.json)

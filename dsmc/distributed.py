@@ -8,6 +8,7 @@ worker gives the same numbers, and the parent stores each replica once, as it ar
 from __future__ import annotations
 
 import contextlib
+import socket
 
 
 def _import():
@@ -17,6 +18,33 @@ def _import():
         raise ValueError("scheduler: dask distributed is not installed; "
                          "pip install 'tracerdiff[distributed]'") from exc
     return distributed
+
+
+def check_address(scheduler: str, timeout: float = 5.0) -> None:
+    """ValueError naming `scheduler` unless it is 'local' or a TCP address that accepts a
+    connection now — checked before any work starts, so a typo fails in seconds with one line
+    rather than after dask's 30 s connection timeout with a traceback."""
+    if not isinstance(scheduler, str) or not scheduler:
+        raise ValueError(f"scheduler must be 'local' or a scheduler address, got {scheduler!r}")
+    _import()
+    if scheduler == "local":
+        return
+    from distributed.comm.addressing import parse_address, parse_host_port
+    try:
+        proto, loc = parse_address(scheduler)
+        if proto not in ("tcp", "tls"):
+            return                      # inproc, ucx …: left to dask
+        host, port = parse_host_port(loc)
+    except (ValueError, TypeError) as exc:
+        raise ValueError(f"scheduler: {scheduler!r} is not a scheduler address ({exc})") from None
+    try:
+        with socket.create_connection((host, int(port)), timeout=timeout):
+            pass
+    except socket.gaierror as exc:
+        raise ValueError(f"scheduler: cannot resolve host {host!r} of {scheduler!r} ({exc.strerror})") from None
+    except OSError as exc:
+        why = exc.strerror or type(exc).__name__
+        raise ValueError(f"scheduler: nothing answers at {scheduler!r} ({why})") from None
 
 
 @contextlib.contextmanager
@@ -36,7 +64,11 @@ def client_for(scheduler: str, workers: int = 2):
             client.close()
             cluster.close()
     else:
-        client = distributed.Client(scheduler)
+        check_address(scheduler)
+        try:
+            client = distributed.Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"scheduler: cannot connect to {scheduler!r} ({exc})") from None
         try:
             yield client
         finally:

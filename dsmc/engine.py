@@ -85,6 +85,10 @@ def candidate_uniforms(key: int, j0: int, m: int) -> np.ndarray:
 _WARNED = []
 
 
+class NumbaMissingWarning(RuntimeWarning):
+    """engine='auto' without numba: the NumPy engine runs (a notice; --quiet drops it)."""
+
+
 def resolve_engine(engine: str) -> str:
     """'auto' → 'numba' when numba imports, else 'numpy' (with a warning, once per process);
     'numba' without numba is an error."""
@@ -97,7 +101,7 @@ def resolve_engine(engine: str) -> str:
             import warnings
             warnings.warn("numba is not installed: DSMC runs on the NumPy engine (the same scheme "
                           "and numbers, about 5x slower); pip install 'tracerdiff[fast]' for the "
-                          "compiled one", RuntimeWarning, stacklevel=3)
+                          "compiled one", NumbaMissingWarning, stacklevel=3)
         return "numpy"
     if engine not in ENGINES:
         raise ValueError(f"engine must be 'auto', 'numpy' or 'numba', got {engine!r}")

@@ -9,12 +9,14 @@ import json
 import math
 import os
 import time
+import uuid
 from pathlib import Path
 
 import numpy as np
 
 from . import analysis, estimates, progress as _progress, theory
 from .engine import resolve_engine, run_replica
+from .store import ReplicaFileError, ReplicaStore
 
 VERSION = "1.0"
 SCHEME = "exact-thinning"   # event-driven Poisson thinning, majorant 2·max|c| (see engine.py)
@@ -73,15 +75,35 @@ class Settings:
             if meas_tau < 1.5 * skip_tau:
                 raise ValueError(
                     f"measure: {self.measure:g} collisions per particle is shorter than the plateau "
-                    f"needs here (≥ {math.ceil(1.5 * skip_tau * rate)}: the impurity velocity "
-                    f"relaxation time is τ_v ≈ {tau_v:.3g}, skip = 5 τ_v)")
+                    f"needs here (≥ {math.ceil(1.5 * skip_tau * rate)}: 1.5 × the plateau's start, "
+                    f"{skip_tau:.3g} τ = " + ("window/5)" if self.window is not None else
+                                             f"5 τ_v with the impurity velocity relaxation time τ_v ≈ {tau_v:.3g})"))
             n_windows = max(1, int(meas_tau // win_tau))
             if meas_tau < win_tau:
                 win_tau = meas_tau
             else:
                 win_tau = meas_tau / n_windows
+        if self.relax is not None and self.relax < RELAX_MIN:
+            raise ValueError(
+                f"relax: {self.relax:g} collisions per particle is shorter than the gas's own transient "
+                f"from the Maxwellian start (≥ {RELAX_MIN:g}, about 1 τ; the automatic relaxation is "
+                f"≥ 8 impurity relaxation times)")
+        # dt is the recording interval: the plateau's start (skip) and the window are whole
+        # numbers of sweeps, so a sweep longer than the skip would silently move both (and a
+        # sweep of 1e9 τ is 1e9 collision times of work)
+        if self.dt > skip_tau:
+            raise ValueError(
+                f"dt: a sweep of {self.dt:g} τ is longer than the plateau's start ({skip_tau:.3g} τ here: "
+                f"window/5, by default 5 τ_v); dt is the recording interval, use dt ≤ {skip_tau:.3g}")
         ws = max(3, math.ceil(win_tau / self.dt))
         skip = min(max(1, round(skip_tau / self.dt)), ws - 2)
+        if self.lag is not None and not self.dt <= self.lag <= win_tau:
+            raise ValueError(f"lag: {self.lag:g} τ must lie between one sweep (dt = {self.dt:g}) and "
+                             f"the window ({win_tau:.4g} τ)")
+        nbytes = 8.0 * n_windows * (self.groups + 1) * (ws + 1)
+        if nbytes > MAX_RECORD_BYTES:
+            raise ValueError(f"window: {n_windows} window(s) of {ws} sweeps (dt = {self.dt:g}) would record "
+                             f"{nbytes / 1e9:.3g} GB per replica; lengthen dt or shorten the window/measure")
         lag_tau = 8.0 * tau_v if self.lag is None else self.lag
         L = max(1, min(ws, math.ceil(lag_tau / self.dt)))
         init_gamma = self.init_gamma if self.init_gamma is not None else rt["gamma"]
@@ -108,6 +130,12 @@ class Settings:
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
 
+
+#: shortest relaxation, collisions per gas particle: the gas's own transient from the
+#: Maxwellian start (about 1 τ, the paper's; cf. the skip in `Settings.resolved`)
+RELAX_MIN = 5.0
+#: largest per-replica record of MSD windows (bytes): beyond it a window/dt is a typo
+MAX_RECORD_BYTES = 2e9
 
 #: settings added after data were stored under the hash: left at None they are not hashed
 _HASH_NEUTRAL_IF_NONE = ("lag",)
@@ -287,33 +315,54 @@ def _plain(v):
     return v
 
 
-# ----------------------------------------------------------------------------- storage
-_ARRAY_KEYS = ("tau_w", "msd_wg", "gk_I", "gk_C", "gk_n", "gk_tau", "group_size", "m_tau", "m_gamma",
-               "m_a2_gas", "m_a2_imp", "sweep_dtau", "sweep_lnE", "r_tau", "r_coll", "r_gamma",
-               "r_a2_gas", "r_a2_imp", "m_a3_gas", "m_a3_imp", "speed_hist", "speed_hist_edges")
+# ----------------------------------------------------------------------------- running
+class RunInterrupted(KeyboardInterrupt):
+    """SIGINT/SIGTERM during `run`: every worker is stopped; `kept` are the replica indices on disk."""
 
+    def __init__(self, run_dir: str, kept: list[int], total: int):
+        super().__init__(run_dir)
+        self.run_dir, self.kept, self.total = run_dir, kept, total
 
-def _save_replica(path: Path, rep: dict) -> None:
-    tmp = path.with_suffix(".tmp.npz")
-    np.savez(tmp, **{k: np.asarray(v) for k, v in rep.items()})
-    os.replace(tmp, path)         # atomic: a replica file is either whole or absent
-
-
-def _load_replica(path: Path) -> dict | None:
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            rep = {k: z[k] for k in z.files}
-    except Exception:
-        return None
-    out = {}
-    for k, v in rep.items():
-        out[k] = v if k in _ARRAY_KEYS else v.item()
-    return out
+    def message(self) -> str:
+        ks = ", ".join(str(k) for k in self.kept) or "none"
+        return (f"interrupted: {len(self.kept)} of {self.total} replicas are stored in {self.run_dir} "
+                f"(replica {ks}); replicas in progress were discarded; rerun the same command to resume")
 
 
 def _replica_task(cfg: dict, seed_seq):
     """Top-level (picklable) worker: one replica."""
     return run_replica(cfg, seed_seq)
+
+
+def _pool_worker_init(parent_pid: int):
+    """In a pool worker: leave SIGINT to the parent (it stops the pool), restore SIGTERM's
+    default (fork copies the parent's handler), and on Linux die with the parent even if it is
+    killed outright (PR_SET_PDEATHSIG), so no worker outlives its run."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        import ctypes
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent_pid:      # the parent died before prctl took effect
+        os._exit(1)
+
+
+def _stop_pool(pool: cf.ProcessPoolExecutor) -> None:
+    """Terminate a process pool's workers now (shutdown(wait=True) would wait for replicas)."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for pr in procs:
+        try:
+            pr.terminate()
+        except Exception:
+            pass
+    pool.shutdown(wait=False, cancel_futures=True)
+    for pr in procs:
+        pr.join(timeout=5)
+        if pr.is_alive():
+            pr.kill()
 
 
 def _is_dask_client(executor) -> bool:
@@ -324,31 +373,47 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
         measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.15,
         safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
-        window: float | None = None, lag: float | None = None, engine: str = "auto", workers: int = 1, executor=None, scheduler: str | None = None,
-        dir: str | os.PathLike = "runs", progress: bool = False, max_new: int | None = None,
-        with_theory: bool = True) -> RunResult:
+        window: float | None = None, lag: float | None = None, engine: str = "auto", workers: int = 1,
+        executor=None, scheduler: str | None = None, dir: str | os.PathLike = "runs",
+        progress: bool = False, max_new: int | None = None, with_theory: bool = True,
+        strict: bool = False) -> RunResult:
     """Simulate `replicas` independent replicas of the HCS at (α, μ, ω) and combine them.
 
     Arguments follow the package's convention: α (= α12, and α22 unless given), μ = m1/m2,
     ω = σ1/σ2, then keywords.  Replica k uses SeedSequence(seed).spawn(replicas)[k], so its
     numbers do not depend on how many replicas are asked for, which ran first, or where.  Each
     finished replica is written to <dir>/<settings hash>/replica_KKK.npz the moment it
-    arrives; rerunning the same call loads those instead of recomputing.
+    arrives, with its seed, index, engine, the settings hash and a checksum (dsmc/store.py);
+    rerunning the same call loads those instead of recomputing, after checking they are the
+    replicas it would compute (a damaged or foreign file is reported and recomputed).
+    Several processes may share one `dir`: each claims a replica before computing it, and
+    waits for the replicas others have claimed.
 
-    engine: 'auto' (numba when installed, else NumPy), 'numpy' or 'numba' — the same scheme
-        and the same random numbers, so not part of the settings hash (engine.py).
+    engine: 'auto' (numba when installed, else NumPy), 'numpy' or 'numba' — the same scheme,
+        the same random numbers and the same collisions, values equal to rounding (engine.py),
+        so not part of the settings hash.
     executor: where replicas run — None (in-process when workers == 1, else a process pool of
         `workers`), any concurrent.futures executor, or a dask `distributed.Client`.
     scheduler: instead of executor, 'local' (a LocalCluster of `workers` processes) or the
         address of a running dask scheduler (extra ``[distributed]``).
-    max_new: cap on how many missing replicas this call computes (None: all); the result
-        comes from the replicas that exist.
+    max_new: cap on how many missing replicas this call computes (None: all, waiting for
+        replicas other processes are computing); the result comes from the replicas that exist.
     with_theory: put the runtime's numbers beside the measurement (`dsmc.theory`).
+    strict: refuse (ReplicaFileError) a stored replica file that is damaged, belongs to other
+        settings/seed/index, or predates the recorded identity, instead of recomputing it.
+
+    KeyboardInterrupt (and SIGTERM under ``python -m dsmc``) stops every worker and raises
+    RunInterrupted, which says which replicas are stored.
     """
     if not isinstance(workers, (int, np.integer)) or isinstance(workers, bool) or workers < 1:
         raise ValueError(f"workers must be an integer ≥ 1, got {workers!r}")
     if executor is not None and scheduler is not None:
         raise ValueError("scheduler: give either executor or scheduler, not both")
+    if max_new is not None and (isinstance(max_new, bool) or not isinstance(max_new, (int, np.integer))
+                                or max_new < 0):
+        raise ValueError(f"max_new must be None or an integer ≥ 0, got {max_new!r}")
+    if not isinstance(strict, bool):
+        raise TypeError(f"strict must be True or False, got {strict!r}")
     s = Settings(alpha=alpha, mu=mu, omega=omega, alpha22=alpha22, phi=phi, gas=gas,
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
@@ -359,81 +424,189 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         engine = resolve_engine(engine)   # tell the user once if numba is missing
     cfg = s.resolved()
     cfg["engine"] = engine
-    run_dir = Path(dir) / s.key()
+    if scheduler is not None:
+        from .distributed import check_address
+        check_address(scheduler)          # an unreachable scheduler fails here, before any work
+    key = s.key()
+    run_dir = Path(dir) / key
     run_dir.mkdir(parents=True, exist_ok=True)
     meta = dataclasses.asdict(s)
     meta.pop("replicas")
-    (run_dir / "settings.json").write_text(json.dumps({"settings": meta, "schedule": cfg,
-                                                       "version": VERSION}, indent=1, default=repr))
+    _write_atomic(run_dir / "settings.json", json.dumps({"settings": meta, "schedule": cfg,
+                                                          "version": VERSION}, indent=1, default=repr))
+    store = ReplicaStore(run_dir, key, seed, strict=strict)
     seeds = np.random.SeedSequence(seed).spawn(replicas)
-    paths = [run_dir / f"replica_{k:03d}.npz" for k in range(replicas)]
     reps: dict[int, dict] = {}
-    for k, p in enumerate(paths):
-        if p.exists():
-            r = _load_replica(p)
-            if r is not None:
-                reps[k] = r
+    for k in range(replicas):
+        r = store.load(k)
+        if r is not None:
+            reps[k] = r
     loaded = len(reps)
     pending = [k for k in range(replicas) if k not in reps]
-    if max_new is not None:
-        pending = pending[:max_new]
     t0 = time.monotonic()
-    if pending:
+    ran: list[int] = []
+    if pending and max_new != 0:
         bar = _progress.bar(replicas, initial=loaded, desc="replicas", enabled=progress)
+        job = _Job(cfg, seeds, store, reps, bar, key, pending, max_new, ran)
         try:
             if scheduler is not None:
                 from .distributed import client_for
                 with client_for(scheduler, workers) as client:
-                    _run_pool(client, cfg, seeds, pending, paths, reps, bar, s.key())
+                    job.run_on(client)
             elif executor is None and workers == 1:
-                for k in pending:
-                    done = [0.0]
-
-                    def cb(f, done=done):
-                        bar.update(f - done[0])
-                        done[0] = f
-
-                    reps[k] = run_replica(cfg, seeds[k], cb if progress else None)
-                    _save_replica(paths[k], reps[k])
-                    bar.update(1.0 - done[0])
-                    if hasattr(bar, "n"):
-                        bar.n = len(reps)       # no drift from summing fractions
+                job.run_here(progress)
             elif executor is None:
-                with cf.ProcessPoolExecutor(max_workers=min(workers, len(pending))) as own:
-                    _run_pool(own, cfg, seeds, pending, paths, reps, bar, s.key())
+                pool = cf.ProcessPoolExecutor(max_workers=min(workers, len(pending)),
+                                              initializer=_pool_worker_init,
+                                              initargs=(os.getpid(),))
+                try:
+                    job.run_on(pool, slots=min(workers, len(pending)))
+                except BaseException:
+                    _stop_pool(pool)
+                    raise
+                pool.shutdown(wait=True)
             else:
-                _run_pool(executor, cfg, seeds, pending, paths, reps, bar, s.key())
+                job.run_on(executor)
+        except KeyboardInterrupt as exc:
+            store.release_all()
+            raise RunInterrupted(str(run_dir), store.stored(), replicas) from exc
         finally:
+            store.release_all()
             bar.close()
     if not reps:
         raise RuntimeError("no replica finished")
     wall = time.monotonic() - t0
     order = sorted(reps)
-    return _result(s, cfg, [reps[k] for k in order], loaded, len(pending), wall, str(run_dir),
-                   with_theory=with_theory)
+    res = _result(s, cfg, [reps[k] for k in order], loaded, len(ran), wall, str(run_dir),
+                  with_theory=with_theory)
+    res.warnings.extend(store.notes)
+    if store.legacy_note():
+        res.warnings.append(store.legacy_note())
+    res.stats["replicas_legacy"] = len(store.legacy)
+    res.stats["replicas_rejected"] = len(store.notes)
+    res.stats["replicas_from_other_processes"] = len(reps) - loaded - len(ran)
+    return res
 
 
-def _run_pool(ex, cfg, seeds, pending, paths, reps, bar, run_key):
-    """Submit the pending replicas to `ex`; store each one as soon as its result arrives.
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
-    A replica is stored under its index k, once: a task the pool reruns (dask does, when a
-    worker dies) is the same seed and the same numbers, and arrives through one future.
-    """
-    if _is_dask_client(ex):
-        import distributed
-        futs = {ex.submit(_replica_task, cfg, seeds[k], key=f"dsmc-{run_key}-replica-{k:03d}",
-                          pure=False): k for k in pending}
-        it = distributed.as_completed(list(futs))
-    else:
-        futs = {ex.submit(_replica_task, cfg, seeds[k]): k for k in pending}
-        it = cf.as_completed(list(futs))
-    for f in it:
-        k = futs[f]
-        if k in reps:
-            continue
-        reps[k] = f.result()
-        _save_replica(paths[k], reps[k])
-        bar.update(1)
+
+class _Job:
+    """The pending replicas of one call: claim each before it starts, store each as it arrives,
+    then wait for those another process claimed (taking over a claim whose owner died)."""
+
+    POLL_S = 0.2
+
+    def __init__(self, cfg, seeds, store, reps, bar, key, pending, max_new, ran):
+        self.cfg, self.seeds, self.store, self.reps, self.bar = cfg, seeds, store, reps, bar
+        self.key, self.max_new, self.ran = key, max_new, ran
+        self.todo = list(pending)
+        self.others: set[int] = set()     # claimed by another live process
+
+    def _budget_left(self) -> bool:
+        return self.max_new is None or len(self.ran) < self.max_new
+
+    def _next(self):
+        """The next replica this process should compute (claimed), or None."""
+        while self.todo and self._budget_left():
+            k = self.todo.pop(0)
+            if k in self.reps:
+                continue
+            r = self.store.load(k)            # finished by another process meanwhile
+            if r is not None:
+                self._arrived(k, r, mine=False)
+                continue
+            if self.store.claim(k):
+                return k
+            self.others.add(k)
+        return None
+
+    def _arrived(self, k, rep, mine):
+        if k in self.reps:
+            return
+        self.reps[k] = rep
+        if mine:
+            self.store.save(k, rep, rep.get("engine", self.cfg["engine"]))
+            self.ran.append(k)
+        self.bar.update(1)
+
+    def _check_others(self) -> bool:
+        """Pick up replicas other processes finished; re-queue those whose owner died.
+        True while some are still being computed elsewhere."""
+        if self.max_new is not None:      # a capped call uses what exists, it does not wait
+            self.others.clear()
+            return False
+        for k in sorted(self.others):
+            r = self.store.load(k)
+            if r is not None:
+                self.others.discard(k)
+                self._arrived(k, r, mine=False)
+            elif self.store.claim_is_stale(k):
+                self.others.discard(k)
+                self.todo.append(k)
+        return bool(self.others)
+
+    def run_here(self, progress):
+        while True:
+            k = self._next()
+            if k is None:
+                if not self._check_others():
+                    if not self.todo or not self._budget_left():
+                        return
+                    continue
+                time.sleep(self.POLL_S)
+                continue
+            done = [0.0]
+
+            def cb(f, done=done):
+                self.bar.update(f - done[0])
+                done[0] = f
+
+            rep = run_replica(self.cfg, self.seeds[k], cb if progress else None)
+            self.bar.update(-done[0])
+            self._arrived(k, rep, mine=True)
+
+    def run_on(self, ex, slots: int | None = None):
+        """Keep `slots` replicas in flight on executor `ex` (a dask Client or concurrent.futures)."""
+        dask = _is_dask_client(ex)
+        if slots is None:
+            if dask:
+                slots = max(1, sum(ex.nthreads().values()))
+            else:
+                slots = getattr(ex, "_max_workers", None) or len(self.todo)
+        inflight = {}
+        try:
+            while True:
+                while len(inflight) < slots:
+                    k = self._next()
+                    if k is None:
+                        break
+                    if dask:
+                        f = ex.submit(_replica_task, self.cfg, self.seeds[k],
+                                      key=f"dsmc-{self.key}-replica-{k:03d}", pure=False)
+                    else:
+                        f = ex.submit(_replica_task, self.cfg, self.seeds[k])
+                    inflight[f] = k
+                for f in [f for f in inflight if f.done()]:
+                    k = inflight.pop(f)
+                    self._arrived(k, f.result(), mine=True)
+                waiting = self._check_others()
+                if not inflight and not waiting and not (self.todo and self._budget_left()):
+                    return
+                time.sleep(self.POLL_S)
+        except BaseException:
+            if dask:
+                try:
+                    ex.cancel(list(inflight))
+                except Exception:
+                    pass
+            else:
+                for f in inflight:
+                    f.cancel()
+            raise
 
 
 def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wall: float,

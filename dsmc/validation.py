@@ -214,11 +214,12 @@ def _se(x):
 def summarize(point: Point, res) -> dict:
     """The JSON record of a point from a RunResult (all replicas that exist)."""
     from . import analysis
-    from .runner import _load_replica
+    from .store import ReplicaStore
     run_dir = Path(res.run_dir)
+    store = ReplicaStore(run_dir, run_dir.name, point.seed)     # verified as the run verified them
     reps = []
     for k in range(point.n_replicas):
-        r = _load_replica(run_dir / f"replica_{k:03d}.npz")
+        r = store.load(k)
         if r is not None:
             reps.append((k, r))
     skip = res.schedule["skip_sweeps"]

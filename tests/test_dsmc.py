@@ -227,9 +227,10 @@ def test_halving_the_sweep_length_changes_nothing(tmp_path):
 
 
 def test_no_plateau_gives_nan_and_a_reason(tmp_path):
-    """Light impurities (μ = 0.01) started 100× too cold and not relaxed: their temperature
-    relaxes on τ_E ≈ 1 ≫ τ_v ≈ 0.02, D drifts across the window and the result says so."""
-    r = dsmc.run(1, 0.01, 1, gas=2000, impurities=2000, replicas=2, relax=0, init_gamma=0.01,
+    """Light impurities (μ = 0.01) started 100× too cold and relaxed only over the gas's own
+    transient (the shortest relaxation allowed, ≈ 1 τ): their temperature relaxes on
+    τ_E ≈ 1 ≫ τ_v ≈ 0.02, D drifts across the window and the result says so."""
+    r = dsmc.run(1, 0.01, 1, gas=2000, impurities=2000, replicas=2, relax=dsmc.runner.RELAX_MIN, init_gamma=0.01,
                  seed=2, dir=tmp_path, **SMALL)
     assert math.isnan(r.D_star) and math.isnan(r.D_over_D01)
     assert r.D_reason and "plateau" in r.D_reason

@@ -22,17 +22,38 @@ CFG = dsmc.Settings(alpha=0.8, mu=2.0, omega=1.0, gas=3000, impurities=1500, rep
 
 
 @needs_numba
-def test_numba_and_numpy_give_the_same_replica_for_the_same_seed():
+def test_numba_and_numpy_give_the_same_replica_for_the_same_seed(report):
     a = run_replica({**CFG, "engine": "numpy"}, np.random.SeedSequence(3))
     b = run_replica({**CFG, "engine": "numba"}, np.random.SeedSequence(3))
     assert (a["engine"], b["engine"]) == ("numpy", "numba")
     # the same events: counts exactly equal
     for k in ("n_gg", "n_ig", "n_candidates", "majorant_violations", "relax_sweeps"):
         assert a[k] == b[k], k
-    # the same trajectory up to rounding (sums taken in another order)
-    for k in ("m_gamma", "m_a2_gas", "m_a3_imp", "sweep_dtau", "sweep_lnE", "msd_wg", "gk_I"):
-        np.testing.assert_allclose(a[k], b[k], rtol=1e-9, atol=1e-12, err_msg=k)
+    # the same trajectory up to rounding (sums taken in another order), which is what the
+    # README says: every recorded array within 1e-11 of its own scale (measured ~5e-13)
+    worst = 0.0
+    for k, x in a.items():
+        if isinstance(x, np.ndarray) and x.dtype.kind == "f" and x.size:
+            scale = np.max(np.abs(x))
+            dev = np.max(np.abs(x - b[k])) / scale if scale else np.max(np.abs(b[k]))
+            assert dev <= 1e-11, k
+            worst = max(worst, dev)
+    report["numba vs numpy, worst deviation / scale of a recorded array"] = f"{worst:.2e}"
     np.testing.assert_array_equal(a["speed_hist"], b["speed_hist"])
+
+
+@needs_numba
+def test_numba_and_numpy_runs_give_the_same_results_to_rounding(tmp_path, report):
+    kw = dict(gas=2000, impurities=1000, replicas=2, relax=10, measure=40, seed=6)
+    a = dsmc.run(0.9, 2, 1, engine="numpy", dir=tmp_path / "a", **kw)
+    b = dsmc.run(0.9, 2, 1, engine="numba", dir=tmp_path / "b", **kw)
+    assert a.stats["collisions"] == b.stats["collisions"]
+    worst = 0.0
+    for key in ("gamma", "a2_gas", "a2_imp", "zeta_star", "D_star", "D_star_gk"):
+        x, y = getattr(a, key), getattr(b, key)
+        worst = max(worst, abs(x - y) / abs(x))
+        assert abs(x - y) <= 1e-11 * abs(x), key
+    report["numba vs numpy, worst relative deviation of a run's results"] = f"{worst:.2e}"
 
 
 @needs_numba

@@ -1,0 +1,49 @@
+"""What the two command lines (python -m dsmc, python -m dsmc.validation) share: signals,
+warnings shown as one line, the version string."""
+from __future__ import annotations
+
+import signal
+import sys
+import warnings
+
+#: exit status after a signal, as a shell reports a process killed by it (128 + number)
+_SIGNALLED: list[int] = []
+
+
+def _on_signal(signum, frame):
+    _SIGNALLED.append(signum)
+    raise KeyboardInterrupt       # → the run stops its workers and says what it kept
+
+
+def install_signal_handlers() -> None:
+    """SIGTERM behaves like Ctrl-C: the run stops every worker and reports what is stored."""
+    signal.signal(signal.SIGTERM, _on_signal)
+    signal.signal(signal.SIGINT, _on_signal)
+
+
+def interrupted_status() -> int:
+    return 128 + (_SIGNALLED[-1] if _SIGNALLED else signal.SIGINT)
+
+
+def show_warnings_as_lines(prog: str, quiet: bool) -> None:
+    """Warnings as one 'prog: warning: …' line (no source line); with quiet, the notice that
+    numba is missing is dropped (a stored file rejected is still said)."""
+    from .engine import NumbaMissingWarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        (file or sys.stderr).write(f"{prog}: warning: {message}\n")
+
+    warnings.showwarning = show
+    if quiet:
+        warnings.filterwarnings("ignore", category=NumbaMissingWarning)
+
+
+def version_string(prog: str) -> str:
+    from importlib import metadata
+
+    from .runner import ENGINE_VERSION, SCHEME, VERSION
+    try:
+        pkg = metadata.version("tracerdiff")
+    except metadata.PackageNotFoundError:
+        pkg = "not installed (source checkout)"
+    return f"{prog} {VERSION} (engine {ENGINE_VERSION}, scheme {SCHEME}; tracerdiff {pkg})"
