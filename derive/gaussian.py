@@ -18,7 +18,7 @@ class UnsupportedIntegrand(ValueError):
 
 @dataclass(frozen=True)
 class GaussianPolynomial:
-    """Φ(v) = poly(v) · exp(−width · v²); poly is a scalar or a 3-vector (sympy Matrix)."""
+    """Φ(v) = poly(v) · exp(−width · v²); poly is a scalar or a d-vector (sympy Matrix)."""
 
     poly: sp.Expr | sp.Matrix
     width: sp.Expr
@@ -29,10 +29,11 @@ class GaussianPolynomial:
         return isinstance(self.poly, sp.MatrixBase)
 
 
-def components(expr):
+def components(expr, dim=3):
+    """The components of a scalar or a d-vector (d = `dim`, the dimension of the velocities)."""
     if isinstance(expr, sp.MatrixBase):
-        if expr.shape not in ((3, 1), (1, 3)):
-            raise UnsupportedIntegrand(f"vector quantities must be 3-vectors, got shape {expr.shape}")
+        if expr.shape not in ((dim, 1), (1, dim)):
+            raise UnsupportedIntegrand(f"vector quantities must be {dim}-vectors, got shape {expr.shape}")
         return list(expr)
     return [sp.sympify(expr)]
 
@@ -41,7 +42,7 @@ def exact_form(expr, what):
     """Column-vector or scalar SymPy form of expr, refusing floating-point coefficients
     (the engine's results are exact; a Float would make them, and the invariance test, inexact)."""
     if isinstance(expr, sp.MatrixBase):
-        expr = sp.Matrix(list(expr)) if expr.shape == (1, 3) else expr
+        expr = sp.Matrix(list(expr)) if expr.shape[0] == 1 else expr
         comps = list(expr)
     else:
         expr = sp.sympify(expr)
@@ -52,7 +53,7 @@ def exact_form(expr, what):
 
 
 def check_polynomial(expr, vec, what):
-    for comp in components(expr):
+    for comp in components(expr, len(vec)):
         if comp.has(sp.exp) or not comp.is_polynomial(*vec):
             raise UnsupportedIntegrand(
                 f"{what} must be a polynomial in the velocity components {tuple(vec)}; got {comp}")
@@ -76,11 +77,12 @@ def _velocity_exponentials(comps, vec):
 def gaussian_form(expr, vec) -> GaussianPolynomial:
     """Split a distribution Φ(v) = P(v)·exp(−β v²) into P and β, or raise UnsupportedIntegrand.
 
-    `expr` is a scalar expression or a 3-vector Matrix whose components share one Gaussian.
+    `expr` is a scalar expression or a d-vector Matrix (d = len(vec)) whose components share
+    one Gaussian.
     """
     if isinstance(expr, GaussianPolynomial):
         return expr
-    comps = components(expr)
+    comps = components(expr, len(vec))
     if len(_velocity_exponentials(comps, vec)) == 1:
         # Usually the Gaussian is already one factor of every term (sums of P·exp and their
         # derivatives): split it off as it stands, without `expand` breaking it into

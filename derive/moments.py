@@ -45,6 +45,21 @@ def weight_average(coeffs, s):
     return sum((c * gamma_ratio(l, s) for l, c in enumerate(coeffs)), QQ(0))
 
 
+def sphere_area(d):
+    """|S^{d−1}| = 2π^{d/2}/Γ(d/2), the area of the unit sphere of ℝ^d (4π for d = 3, 2π for d = 2):
+    the ∫dσ̂ of (b7) once rotational invariance has made the integrand independent of σ̂."""
+    if d == 3:
+        return 4 * sp.pi
+    return 2 * sp.pi ** sp.Rational(d, 2) / sp.gamma(sp.Rational(d, 2))
+
+
+def flux_integral(n, d):
+    """∫dσ̂ Θ(σ̂·ĝ)(σ̂·ĝ)^n over the unit sphere S^{d−1}, exactly:
+    π^{(d−1)/2} Γ((n+1)/2)/Γ((n+d)/2) (with |g|^n it is the σ̂ integral of (b7) for a flux
+    factor (σ̂·g)^n; d = 3, n = 1: π; d = 2, n = 1: 2)."""
+    return sp.pi ** sp.Rational(d - 1, 2) * sp.gamma(sp.Rational(n + 1, 2)) / sp.gamma(sp.Rational(n + d, 2))
+
+
 def _rational(q):
     return sp.Rational(int(q.numerator), int(q.denominator))
 
@@ -64,7 +79,7 @@ def half_line_moment(n):
 
 
 def velocity_average(expr, vec):
-    """∫ d³v expr for expr = (polynomial in vec) × exp(−β v²), exactly.
+    """∫ d^d v expr for expr = (polynomial in vec) × exp(−β v²), exactly (d = len(vec)).
 
     Used for the single-velocity moments: normalizations, the v⁴ moment of the HCS
     equations (2.13), (2.16), the projections of the −ζT∂T term of (3.11) and its

@@ -71,26 +71,29 @@ def sonine_poly(k, x, order=sp.Rational(3, 2)):
 
 
 def phi2(vec=W, c2=S.c2):
-    """Gas distribution in the first Sonine approximation, (2.14)."""
+    """Gas distribution in the first Sonine approximation, (2.14); in d = len(vec) dimensions
+    c2/4 (x² − (d+2)x + d(d+2)/4) = (c2/2) L_2^{(d/2−1)}(x), normalized by π^{-d/2} v0^{-d}."""
     x = vsq(vec)
-    return (1 + c2 / 4 * (x**2 - 5 * x + sp.Rational(15, 4))) * sp.exp(-x)
+    d = len(vec)
+    return (1 + c2 / 4 * (x**2 - (d + 2) * x + sp.Rational(d * (d + 2), 4))) * sp.exp(-x)
 
 
 def phi1(vec=V, theta=S.theta, c1=S.c1):
-    """Impurity distribution in the first Sonine approximation, (2.18)."""
+    """Impurity distribution in the first Sonine approximation, (2.18) (d = len(vec))."""
     x = vsq(vec)
-    return theta**sp.Rational(3, 2) * (
-        1 + c1 / 4 * (theta**2 * x**2 - 5 * theta * x + sp.Rational(15, 4))) * sp.exp(-theta * x)
+    d = len(vec)
+    return theta**sp.Rational(d, 2) * (
+        1 + c1 / 4 * (theta**2 * x**2 - (d + 2) * theta * x + sp.Rational(d * (d + 2), 4))) * sp.exp(-theta * x)
 
 
 def maxwellian1(vec=V, theta=S.theta):
-    """Reduced impurity Maxwellian at T1, (3.15): f_{1,M} = n1 π^{-3/2} v0^{-3} θ^{3/2} e^{-θv*²}."""
-    return theta**sp.Rational(3, 2) * sp.exp(-theta * vsq(vec))
+    """Reduced impurity Maxwellian at T1, (3.15): f_{1,M} = n1 π^{-d/2} v0^{-d} θ^{d/2} e^{-θv*²}."""
+    return theta**sp.Rational(len(vec), 2) * sp.exp(-theta * vsq(vec))
 
 
 def density(phi_expr, vec):
-    """∫ d³v* π^{-3/2} Φ(v*): must be 1 for a distribution normalized to n_i."""
-    return sp.cancel(velocity_average(phi_expr, vec) / sp.pi**sp.Rational(3, 2))
+    """∫ d^d v* π^{-d/2} Φ(v*): must be 1 for a distribution normalized to n_i."""
+    return sp.cancel(velocity_average(phi_expr, vec) / sp.pi**sp.Rational(len(vec), 2))
 
 
 @lru_cache(maxsize=None)
@@ -132,11 +135,12 @@ def truncate(expr, params, degree=1):
 
 
 def divergence_term(psi, phi_expr, vec):
-    """∫ d³v ψ(v) (1/2) ∂_v·(v Φ(v)): the −ζT∂T side of (2.13) and (2.16), per unit ζ."""
+    """∫ d^d v ψ(v) (1/2) ∂_v·(v Φ(v)): the −ζT∂T side of (2.13) and (2.16), per unit ζ."""
     form = gaussian_form(phi_expr, vec)
     P, beta = form.poly, form.width
-    # ∂·(v P e^{-βv²}) = e^{-βv²} [3P + v·∇P − 2β v² P]
-    div = 3 * P + sum(vec[i] * sp.diff(P, vec[i]) for i in range(3)) - 2 * beta * vsq(vec) * P
+    d = len(vec)
+    # ∂·(v P e^{-βv²}) = e^{-βv²} [dP + v·∇P − 2β v² P]
+    div = d * P + sum(vec[i] * sp.diff(P, vec[i]) for i in range(d)) - 2 * beta * vsq(vec) * P
     return velocity_average(GaussianPolynomial(sp.expand(psi * div / 2), beta, vec), vec)
 
 

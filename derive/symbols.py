@@ -87,3 +87,16 @@ w_parallel = sp.Symbol("w", real=True)
 r_perp = sp.Symbol("r", positive=True)
 v_gas = sp.Symbol("v", positive=True)
 erf_c = sp.Symbol("erf_c", positive=True)
+
+# Hard disks (d = 2): the same reduced velocities with two components (σ̂ = the last axis).
+V2 = sp.Matrix(sp.symbols("v_x v_y", real=True))
+W2 = sp.Matrix(sp.symbols("w_x w_y", real=True))
+U2 = sp.Matrix(sp.symbols("c_x c_y", real=True))
+VELOCITIES = {3: (V, W, U), 2: (V2, W2, U2)}
+
+
+def velocities(dim):
+    """(V, W, U) in d = dim dimensions (2 or 3); ValueError for any other dim."""
+    if dim not in VELOCITIES:
+        raise ValueError(f"dim must be 2 or 3, got {dim!r}")
+    return VELOCITIES[dim]
