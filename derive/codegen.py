@@ -30,7 +30,7 @@ from .emit import BANNER, Kernel, float_literal, render_kernel_module
 from .freegas import kernels as freegas_kernels
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
-from .limits import limits
+from .limits import lambda_elastic, limits
 from .results import canonical
 
 # Kernel argument symbols (what generated/ users see; their names: emit.ARG_NAMES).
@@ -77,10 +77,18 @@ def _total_d_dtheta(e):
     return sp.diff(e, theta) + sp.diff(e, B_SYM) * A_SYM
 
 
-def kernels():
-    """The kernel set: only what the API's uses need, each path as cheap as it can be."""
-    gas, imp, son = gas_hcs(), impurity_hcs(), sonine_system()
-    lim = limits()
+# ζ1 = P (h10 + h11 c1 + h12 c2) with P = −√π a ρ_d/(√θ (1+θ)^{3/2}): ρ_3 = 1/12 (spheres), and for
+# disks every λ of (c1)-(c4) is 3/4 of the sphere's (the ratio of the σ̂ integrals, ζ0(d)), ρ_2 = 1/16.
+ZETA1_PREFACTOR = {3: sp.Rational(1, 12), 2: sp.Rational(1, 16)}
+
+
+def kernels(dim=3):
+    """The kernel set: only what the API's uses need, each path as cheap as it can be
+    (d = dim dimensions: 3 the paper's spheres, generated/_kernels.py; 2 hard disks,
+    generated/_kernels_2d.py, the same names and arguments)."""
+    gas, imp, son = gas_hcs(dim), impurity_hcs(dim), sonine_system(dim)
+    lambda_el = limits()["Lambda_elastic"] if dim == 3 else lambda_elastic(dim)
+    chi22_form, chi12_form = enskog.CHI[dim]
     dil = lambda e: canonical(e)                      # dilute forms, χ applied by the API
     ref = lambda e: in_mu(dil(e))                     # the derived form in the kernel variables
     # c1 of (c10) as derived, and its emitted form in B, θ, c2: c1 = −N/Den (see LET_B).
@@ -93,7 +101,9 @@ def kernels():
     D_B = sp.horner(sp.Poly(sp.expand(sp.cancel(d_a.subs(A_SYM, (B_SYM + 2) / (1 + theta)))), B_SYM, theta))
     c1_B = N_B / D_B
     # ζ1 = λ10 + λ11 c1 + λ12 c2 (c1)-(c4) = P (h10 + h11 c1 + h12 c2), P = −√π a/(12 √θ (1+θ)^{3/2}).
-    P = -sp.sqrt(sp.pi) * A_SYM / (12 * sp.sqrt(theta) * (1 + theta) ** sp.Rational(3, 2))
+    rho = ZETA1_PREFACTOR[dim]
+    P = (-sp.sqrt(sp.pi) * A_SYM / (12 * sp.sqrt(theta) * (1 + theta) ** sp.Rational(3, 2)) if dim == 3 else
+         -sp.sqrt(sp.pi) * A_SYM * rho / (sp.sqrt(theta) * (1 + theta) ** sp.Rational(3, 2)))
     h = [_poly_in_B(sp.cancel(sp.powsimp(l.xreplace({S.chi12: 1}) / P, force=True))) for l in imp.lam]
     # d/dθ: P' = −P (1 + 4θ)/(2θ(1+θ)), so (P H)' = P (H' − H (1 + 4θ)/(2θ(1+θ))).
     dlogP = -(1 + 4 * theta) / (2 * theta * (1 + theta))
@@ -151,14 +161,27 @@ def kernels():
                 {S.alpha: 1, S.c2: 0, zeta: 0, theta: mu}).xreplace({mu21: 1 / (1 + mu)}))),),
                "Elastic D*0[1] = D0[1] ν0/(n2 v0²): the elastic limit of (3.20), which is\n"
                "Chapman–Cowling's first approximation (the printed (3.22) has m1 for sqrt(m1 m2))."),
-        Kernel("lambda_elastic", (mu,), (lim["Lambda_elastic"],),
+        Kernel("lambda_elastic", (mu,), (lambda_el,),
                "D0[2]/D0[1] = (30μ²+16μ+13)/(30μ²+16μ+12), eq. (3.23), derived."),
-        Kernel("chi22", (S.phi,), (enskog.chi22(),),
+        Kernel("chi22", (S.phi,), (chi22_form(),),
                "Enskog pair correlation at contact for gas–gas pairs, eq. (5.1) (an input of the model)."),
-        Kernel("chi12", (S.phi, S.omega), (enskog.chi12(),),
+        Kernel("chi12", (S.phi, S.omega), (chi12_form(),),
                "Enskog pair correlation at contact for impurity–gas pairs, eq. (5.2) (an input)."),
     ]
     return ks
+
+
+def render_kernels_disks(ks=None) -> str:
+    """generated/_kernels_2d.py: the same kernels for hard disks (d = 2)."""
+    ks = kernels(2) if ks is None else ks
+    return render_kernel_module(
+        "derive/codegen.py (kernels, d = 2)",
+        'Emitted NumPy kernels of the tracer-diffusion derivation for hard disks (d = 2, see derive/).\n\n'
+        'The same names, arguments and equations as generated/_kernels.py, derived in two dimensions:\n'
+        'σ̂ on the unit circle, normalizations π^{-1} v0^{-2}, ν0 = n2 σ2 v0 (λ\'s over n2 σ12 v0),\n'
+        'D* = ν0 D/(n2 v0²) with D = −(1/2)∫v·𝒜; the Enskog factors are Henderson\'s χ22 and the\n'
+        'tracer limit of Jenkins & Mancini\'s χ12 (φ the area fraction).  theta = μ/γ, mu = m1/m2,\n'
+        'alpha = α12, s12 = σ12/σ2 (rates carry (σ12/σ2)^1).\n', ks)
 
 
 def render_kernels(ks=None) -> str:
@@ -190,6 +213,7 @@ def render_all(check_rows) -> dict:
              "_hcs_tables.py": render_hcs_tables(), "_hcs_d_tables.py": render_hcs_d_tables(),
              "__init__.py": render_index(ks)}
     files["_freegas.py"] = render_freegas()
+    files["_kernels_2d.py"] = render_kernels_disks()
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 

@@ -24,6 +24,14 @@ def elastic_point(mu=S.mu):
             S.mu21: 1 / (1 + mu), S.mu12: mu / (1 + mu), S.chi12: 1, S.chi22: 1}
 
 
+def lambda_elastic(dim=3):
+    """Mason's ratio D0[2]/D0[1] (3.23), derived: Λ of the 2×2 system at the elastic point
+    (in d = dim dimensions)."""
+    son = sonine_system(dim)
+    nu = {k: v.xreplace({S.a: S.mu21 * (1 + S.alpha)}) for k, v in son.nu.items()}
+    return sp.factor(_in_nu(son.Lambda, nu).xreplace(elastic_point()))
+
+
 @lru_cache(maxsize=None)
 def limits():
     son = sonine_system()
@@ -42,8 +50,7 @@ def limits():
     cond = canonical(imp.cooling_condition).subs({S.alpha: 1, S.alpha22: 1, S.c2: 0, S.c1: 0})
     out["elastic_cooling_at_gamma1"] = zero_residual(cond.subs({S.theta: S.mu}).subs(S.mu21, 1 / (1 + S.mu)))
     # Mason's ratio (3.23).
-    lam = _in_nu(son.Lambda, nu).xreplace(el)
-    out["Lambda_elastic"] = sp.factor(lam)
+    out["Lambda_elastic"] = lambda_elastic()
     # D0[1]: the elastic limit of D[1], in physical units, with μ = m1/m2, σ12 = s12 σ2.
     Dstar0 = _in_nu(son.Dstar_first, nu).xreplace(el)
     D0 = S.n2 * v0**2 * Dstar0 / nu0

@@ -153,16 +153,20 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
     truncated state, then marks, so that its own failure codes keep precedence there."""
     n = pts.size
     nan = np.full(n, np.nan)
+    if pts.dim != 3 and hcs_order != 1:
+        raise NotImplementedError(f"dim={pts.dim}: for hard disks the reference state is available at hcs_order=1 "
+                                  f"(the first Sonine approximation) only, got hcs_order={hcs_order!r}")
     if hcs_order == "exact":
         return exact_state(pts, exact.hcs_points(pts))
-    c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections)
+    c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections, pts.dim)
     if hcs_order == 1:
         if equipartition:
             theta = pts.mu.copy()
             status = np.zeros(n, dtype=np.int8)
         else:
-            theta, status = first_sonine.solve_theta(pts.mu, pts.alpha, c2, zeta / pts.scale, sonine_corrections)
-        c1 = first_sonine.impurity_c1(theta, pts.mu, pts.alpha, c2, sonine_corrections)
+            theta, status = first_sonine.solve_theta(pts.mu, pts.alpha, c2, zeta / pts.scale, sonine_corrections,
+                                                     dim=pts.dim)
+        c1 = first_sonine.impurity_c1(theta, pts.mu, pts.alpha, c2, sonine_corrections, pts.dim)
         a, b = _coefficients(n, c2, c1)
         method = "first_sonine" if sonine_corrections else "gaussian"
         order = np.ones(n, dtype=np.int16)
@@ -175,7 +179,7 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
     gamma = pts.mu / theta
     ordered = np.zeros(n, dtype=bool)
     if check_ordered and not equipartition:
-        ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi) & (status == OK)
+        ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi, dim=pts.dim) & (status == OK)
     state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
     return state.marked() if mark else state
 

@@ -12,6 +12,7 @@ from numbers import Integral
 import numpy as np
 
 from generated import _kernels as kernels
+from generated import _kernels_2d as kernels_2d
 
 PHI_MAX = 0.5      # the Enskog factors (5.1), (5.2) of the package diverge at φ = 1 and lose meaning above random close packing
 
@@ -63,6 +64,25 @@ def positive(name, x):
     return a
 
 
+DIMS = (3, 2)
+
+
+def dimension(dim):
+    """The spatial dimension: 3 (hard spheres, the paper) or 2 (hard disks); TypeError for a
+    non-integer, ValueError for any other integer."""
+    if isinstance(dim, (bool, np.bool_)) or not isinstance(dim, Integral):
+        raise TypeError(f"dim must be the integer 3 (spheres) or 2 (disks), got {dim!r}")
+    if dim not in DIMS:
+        raise ValueError(f"dim must be 3 (spheres) or 2 (disks), got {dim!r}")
+    return int(dim)
+
+
+def kernels_of(dim):
+    """The emitted kernels of dimension dim: generated._kernels (spheres) or generated._kernels_2d
+    (disks), the same names and arguments."""
+    return kernels if dim == 3 else kernels_2d
+
+
 def packing(phi):
     """The solid volume fraction φ ∈ [0, PHI_MAX)."""
     a = real_array("phi", phi)
@@ -111,7 +131,8 @@ class Points:
     alpha = α12, mu = m1/m2, omega = σ1/σ2, alpha22 = α22, phi = solid fraction.  The derived
     scales are defined here once: s12 = σ12/σ2 = (1 + ω)/2, the Enskog factors χ22 (5.1),
     χ12 (5.2), scale = χ12 (σ12/σ2)² (the impurity–gas collision rate over the gas's), and
-    a = (1 + α12)/(1 + μ) = μ21(1 + α12), the momentum transfer factor of (b8)."""
+    a = (1 + α12)/(1 + μ) = μ21(1 + α12), the momentum transfer factor of (b8).  dim = 2 (hard
+    disks): φ is the area fraction, χ's of Henderson / Jenkins–Mancini, scale = χ12 (σ12/σ2)^{d−1}."""
     alpha: np.ndarray
     mu: np.ndarray
     omega: np.ndarray
@@ -119,6 +140,12 @@ class Points:
     phi: np.ndarray
     shape: tuple = ()
     scalar: bool = True
+    dim: int = 3
+
+    @property
+    def kernels(self):
+        """The emitted kernels of the points' dimension (`kernels_of`)."""
+        return kernels_of(self.dim)
 
     @property
     def size(self):
@@ -130,15 +157,15 @@ class Points:
 
     @cached_property
     def chi12(self):
-        return kernels.chi12(self.phi, self.omega)
+        return self.kernels.chi12(self.phi, self.omega)
 
     @cached_property
     def chi22(self):
-        return kernels.chi22(self.phi)
+        return self.kernels.chi22(self.phi)
 
     @cached_property
     def scale(self):
-        return self.chi12 * self.s12**2
+        return self.chi12 * self.s12**2 if self.dim == 3 else self.chi12 * self.s12 ** (self.dim - 1)
 
     @cached_property
     def a(self):
@@ -147,7 +174,7 @@ class Points:
     def take(self, idx):
         """The points idx (flat indices) as a flat Points."""
         return Points(self.alpha[idx], self.mu[idx], self.omega[idx], self.alpha22[idx], self.phi[idx],
-                      (np.size(idx),), False)
+                      (np.size(idx),), False, self.dim)
 
     def out(self, x):
         """A flat (n, ...) array in the call's shape: a scalar for scalar input."""
@@ -161,8 +188,9 @@ class Points:
                 float(self.phi[i]))
 
 
-def points(alpha, mu, omega, alpha22=None, phi=0.0):
+def points(alpha, mu, omega, alpha22=None, phi=0.0, dim=3):
     """Check and broadcast the physical arguments of a call (errors name the argument)."""
+    dim = dimension(dim)
     al = restitution("alpha", alpha)
     mu_ = positive("mu", mu)
     om = positive("omega", omega)
@@ -176,4 +204,4 @@ def points(alpha, mu, omega, alpha22=None, phi=0.0):
         raise ValueError(f"the arguments do not broadcast to one shape: {shapes}") from None
     scalar = all(a.ndim == 0 for a in arrays.values())
     flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).ravel() for a in arrays.values()]
-    return Points(*flat, shape=tuple(shape), scalar=scalar)
+    return Points(*flat, shape=tuple(shape), scalar=scalar, dim=dim)

@@ -3,22 +3,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from generated import _kernels as kernels
-
 from .. import reference
 from ..reference import ReferenceState
 from ..solvers import first_sonine, hcs_sonine
 from ..solvers.gas_fixed_point import gas_exact
 from ..status import OK, Result
-from ..validate import flag, packing, points, restitution
+from ..validate import dimension, flag, kernels_of, packing, points, restitution
 from .options import ArrayLike, Value, hcs_order_of, reference_options, result
 
 __all__ = ["temperature_ratio", "c1", "c2", "zeta_star", "reference_state"]
 
 
 def _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
-           equipartition=False):
-    pts = points(alpha, mu, omega, alpha22, phi)
+           equipartition=False, dim=3):
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
     hcs, rtol, sonine, check, equi = reference_options(hcs_order, hcs_rtol, sonine_corrections, check_ordered,
                                                        equipartition)
     if hcs == "exact" and not sonine:
@@ -29,7 +27,8 @@ def _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_correctio
 
 def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
                     phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
-                    check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False) -> ReferenceState:
+                    check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
+                    dim: int = 3) -> ReferenceState:
     """The HCS reference state at the points: γ, θ, ζ*, the gas a_k and impurity b_k.
 
     Parameters
@@ -53,6 +52,10 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
         False: the Gaussian HCS (c1 = c2 = 0; hcs_order 1 only).
     equipartition : bool, optional
         True: impose γ = 1 (hcs_order 1 only; no ordered-phase check).
+    dim : {3, 2}, optional
+        Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
+        Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
+        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -70,13 +73,13 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
     1.000000 -0.029121 -0.029121 first_sonine
     """
     return _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
-                  equipartition)[1].reshaped()
+                  equipartition, dim)[1].reshaped()
 
 
 def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
                       phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
                       hcs_rtol: float | None = None, check_ordered: bool = True,
-                      sonine_corrections: bool = True, full_output: bool = False) -> Value | Result:
+                      sonine_corrections: bool = True, full_output: bool = False, dim: int = 3) -> Value | Result:
     """γ = T1/T, the impurity-to-gas temperature ratio of the homogeneous cooling state.
 
     γ follows from the cooling condition ζ1 = ζ2, (c11): with c1 of (c10) and c2 of (2.15) in the
@@ -87,7 +90,7 @@ def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alph
     ----------
     alpha, mu, omega : array_like
         α12, μ = m1/m2, ω = σ1/σ2 (broadcast together).
-    alpha22, phi, hcs_order, hcs_rtol, check_ordered, sonine_corrections
+    alpha22, phi, hcs_order, hcs_rtol, check_ordered, sonine_corrections, dim
         As for `reference_state`.
     full_output : bool, optional
         Return a `Result` (value γ, status, method, error, order, reference) instead of γ.
@@ -115,7 +118,8 @@ def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alph
     1.0000000000 1.0000000000
     """
     full = flag("full_output", full_output)
-    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered)
+    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_corrections, check_ordered,
+                     dim=dim)
     if not full:
         return pts.out(st.gamma)
     return result(pts, st.gamma, st.status, st.method, st.error, st.order, st)
@@ -123,7 +127,7 @@ def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alph
 
 def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
        phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
-       check_ordered: bool = True, full_output: bool = False) -> Value | Result:
+       check_ordered: bool = True, full_output: bool = False, dim: int = 3) -> Value | Result:
     """c1 = 2 b2, the impurity's fourth cumulant (2.18): (c10) at the HCS γ (hcs_order 1), or of the
     order-M or exact distribution.
 
@@ -132,7 +136,7 @@ def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike 
 
     Parameters
     ----------
-    alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, check_ordered
+    alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, check_ordered, dim
         As for `temperature_ratio`.
     full_output : bool, optional
         Return a `Result` (value c1, the reference state, status and reasons).
@@ -151,7 +155,7 @@ def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike 
     -0.029121
     """
     full = flag("full_output", full_output)
-    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, True, check_ordered)
+    pts, st = _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, True, check_ordered, dim=dim)
     value = np.where(st.status == OK, st.c1, np.nan)
     if not full:
         return pts.out(value)
@@ -168,15 +172,19 @@ def _gas_sonine(alpha22, hcs_order):
     return 2.0 * coef[:, 1], zd
 
 
-def _gas_order(hcs_order):
+def _gas_order(hcs_order, dim=3):
     hcs = hcs_order_of(hcs_order)
     if hcs == "auto":
         raise ValueError("hcs_order: the gas alone has no 'auto' order (it needs gamma's convergence); use "
                          "temperature_ratio(..., hcs_order='auto', full_output=True).reference")
-    return 1 if hcs is None else hcs
+    hcs = 1 if hcs is None else hcs
+    if dim != 3 and hcs != 1:
+        raise NotImplementedError(f"dim={dim}: for hard disks the gas HCS is available at hcs_order=1 (the first "
+                                  f"Sonine approximation) only, got hcs_order={hcs!r}")
+    return hcs
 
 
-def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
+def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None, dim: int = 3) -> Value:
     """c2 = 2 a2 of the gas HCS (2.14): (2.15) for hcs_order 1, the order-M or tail-resolved gas.
 
     A property of the gas alone, so it takes the gas–gas restitution α22 only.
@@ -186,6 +194,10 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
     alpha22 : array_like
         Gas–gas restitution, in (0, 1].
     hcs_order : {None, 1, ..., HCS_MAX, "exact"}, optional
+    dim : {3, 2}, optional
+        Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
+        Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
+        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -201,15 +213,16 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
     >>> print(f"{td.c2(0.9):.6f}")
     -0.029121
     """
+    dim = dimension(dim)
     a = restitution("alpha22", alpha22)
-    hcs = _gas_order(hcs_order)
+    hcs = _gas_order(hcs_order, dim)
     if hcs == 1:
-        return kernels.c2_hcs(a)[()]
+        return kernels_of(dim).c2_hcs(a)[()]
     return _gas_sonine(a, hcs)[0].reshape(a.shape)[()]
 
 
 def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
-              sonine_corrections: bool = True) -> Value:
+              sonine_corrections: bool = True, dim: int = 3) -> Value:
     """ζ* = ζ/ν0, the gas cooling rate (3.21), times χ22 (5.1) for phi > 0.
 
     Parameters
@@ -222,6 +235,10 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
         The gas HCS used for c2 (and the higher a_k).
     sonine_corrections : bool, optional
         False: the Gaussian gas (c2 = 0; hcs_order 1 only).
+    dim : {3, 2}, optional
+        Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
+        Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
+        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -236,14 +253,15 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
     >>> print(f"{td.zeta_star(0.9):.6f}")
     0.316639
     """
+    dim = dimension(dim)
     a = restitution("alpha22", alpha22)
     ph = packing(phi)
     sonine = flag("sonine_corrections", sonine_corrections)
-    hcs = _gas_order(hcs_order)
+    hcs = _gas_order(hcs_order, dim)
     if hcs != 1 and not sonine:
         raise ValueError(f"sonine_corrections=False sets c2 = 0 (the Gaussian HCS); it does not apply with "
                          f"hcs_order={hcs!r}")
     a, ph = np.broadcast_arrays(a, ph)
     if hcs == 1:
-        return first_sonine.gas(a, ph, sonine)[1][()]
-    return (kernels.chi22(ph) * _gas_sonine(a, hcs)[1].reshape(a.shape))[()]
+        return first_sonine.gas(a, ph, sonine, dim)[1][()]
+    return (kernels_of(dim).chi22(ph) * _gas_sonine(a, hcs)[1].reshape(a.shape))[()]

@@ -6,12 +6,10 @@ from dataclasses import replace
 
 import numpy as np
 
-from generated import _kernels as kernels
-
 from .. import reference
 from ..solvers import first_sonine, galerkin
 from ..status import OK, Result, worst
-from ..validate import flag, points, positive, tolerance
+from ..validate import dimension, flag, kernels_of, points, positive, tolerance
 from .auto import auto_d
 from .models import exact_d, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
@@ -19,10 +17,17 @@ from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_o
 __all__ = ["diffusion", "diffusion_ratio", "nu_star", "Lambda", "D0_1", "D0_2"]
 
 
-def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition):
+def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
+           dim=3):
     """The validated keywords of a D computation: (order, hcs, hcs_rtol, rtol, float_rtol, sonine,
-    check, equipartition); a keyword that the chosen method would ignore is a ValueError."""
+    check, equipartition); a keyword that the chosen method would ignore is a ValueError.  For
+    hard disks (dim = 2) only the closed forms D[1], D[2] on the first Sonine HCS are available:
+    any other order or hcs_order is a NotImplementedError naming dim."""
     order = order_of(order)
+    if dim != 3 and (order not in (1, 2) or hcs_order not in (None, 1)):
+        raise NotImplementedError(f"dim={dim}: for hard disks D is available at order=1 and order=2 on the first "
+                                  f"Sonine HCS (hcs_order=1) only, got order={order!r}, hcs_order={hcs_order!r} "
+                                  f"(the N×N system, the higher HCS orders and the exact solver are 3-D only)")
     if order == "auto":
         for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
                          (hcs_rtol is not None, "hcs_rtol"),
@@ -81,7 +86,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
               alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
               check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
-              full_output: bool = False) -> Value | Result:
+              full_output: bool = False, dim: int = 3) -> Value | Result:
     """Reduced tracer diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) in the HCS.
 
     Parameters
@@ -116,6 +121,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         True: γ = 1 imposed (the dotted line of Fig. 7).
     full_output : bool, optional
         Return a `Result`.
+    dim : {3, 2}, optional
+        Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
+        order 1 and 2 on the first Sonine HCS only (NotImplementedError otherwise).
 
     Returns
     -------
@@ -136,8 +144,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     0.149603
     """
     full = flag("full_output", full_output)
-    pts = points(alpha, mu, omega, alpha22, phi)
-    opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition)
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
+    opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
+                  pts.dim)
     f = _flat(pts, *opts)
     return _result(pts, f) if full else pts.out(f.value)
 
@@ -145,16 +154,16 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
 def _elastic_d(pts, opts, f):
     """The elastic D (α12 = α22 = 1) in the same approximation as the answer f, and its status."""
     order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi = opts
-    el = points(1.0, pts.mu, pts.omega, 1.0, pts.phi)
+    el = points(1.0, pts.mu, pts.omega, 1.0, pts.phi, pts.dim)
     if order in ("auto", "exact"):
         return _flat(el, *opts)
     n = pts.size
     ok = np.zeros(n, dtype=np.int8)
-    d0 = kernels.dstar0_first(pts.mu, pts.s12) / pts.chi12
+    d0 = pts.kernels.dstar0_first(pts.mu, pts.s12) / pts.chi12
     if order == 1:
         return replace(f, value=d0, status=ok)
     if order == 2 and hcs == 1:
-        return replace(f, value=d0 * kernels.lambda_elastic(pts.mu), status=ok)
+        return replace(f, value=d0 * pts.kernels.lambda_elastic(pts.mu), status=ok)
     # The N×N system at the order(s) the inelastic element used: the elastic HCS is Maxwellian
     # exactly (γ = 1, c1 = c2 = 0 at every Sonine order).
     zero = np.zeros(n)
@@ -173,7 +182,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
                     hcs_order: int | str | None = None, hcs_rtol: float | None = None,
                     rtol: float | None = None, float_rtol: float | None = None, check_ordered: bool = True,
                     sonine_corrections: bool = True, equipartition: bool = False,
-                    full_output: bool = False) -> Value | Result:
+                    full_output: bool = False, dim: int = 3) -> Value | Result:
     """D/D0[1] (Figs. 4–6) or D(α)/D(1) (Figs. 7–9).
 
     Parameters
@@ -186,8 +195,8 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
         the same approximation (D0[1]/χ12, D0[2]/χ12; for order ≥ 3 and "sonine" the N×N system at
         α12 = α22 = 1 at the order the inelastic element used; for "exact" and "auto" the same
         method at α12 = α22 = 1, "auto" then adding the two estimated errors).
-    order, alpha22, phi, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition
-        As for `diffusion`.
+    order, alpha22, phi, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition, dim
+        As for `diffusion` (D0[1] of disks for dim=2).
     full_output : bool, optional
         Return a `Result` (status: the worse of the two Ds').
 
@@ -204,11 +213,12 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
     if not (isinstance(reference, str) and reference in ("D0[1]", "elastic")):
         raise ValueError(f"reference must be 'D0[1]' or 'elastic', got {reference!r}")
     full = flag("full_output", full_output)
-    pts = points(alpha, mu, omega, alpha22, phi)
-    opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition)
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
+    opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
+                  pts.dim)
     f = _flat(pts, *opts)
     if reference == "D0[1]":
-        ref = kernels.dstar0_first(pts.mu, pts.s12)
+        ref = pts.kernels.dstar0_first(pts.mu, pts.s12)
         status, error = f.status, f.error
     else:
         el = _elastic_d(pts, opts, f)
@@ -223,7 +233,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
 
 def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
             phi: ArrayLike = 0.0, check_ordered: bool = True, sonine_corrections: bool = True,
-            full_output: bool = False) -> dict[str, Value] | Result:
+            full_output: bool = False, dim: int = 3) -> dict[str, Value] | Result:
     """The collision frequencies ν_a*, ν_b*, ν_c*, ν_d* of (b1)–(b5), (b12) at the HCS (with χ12).
 
     They are moments of the first-Sonine HCS (γ of (c11), c2 of (2.15)) around a Maxwellian at
@@ -232,7 +242,7 @@ def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: Array
 
     Parameters
     ----------
-    alpha, mu, omega, alpha22, phi, check_ordered, sonine_corrections
+    alpha, mu, omega, alpha22, phi, check_ordered, sonine_corrections, dim
         As for `diffusion`.
     full_output : bool, optional
         Return a `Result` whose value is the dict.
@@ -252,7 +262,7 @@ def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: Array
     3.342171
     """
     full = flag("full_output", full_output)
-    pts = points(alpha, mu, omega, alpha22, phi)
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
     _, _, sonine, check, _ = reference_options(None, None, sonine_corrections, check_ordered)
     state = reference.build(pts, 1, None, sonine, False, check)
     nus = first_sonine.nu_star(np.where(state.status == OK, state.theta, 1.0), state.c2, pts, sonine)
@@ -268,12 +278,12 @@ def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: Array
 def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
            phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
            check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
-           full_output: bool = False) -> Value | Result:
+           full_output: bool = False, dim: int = 3) -> Value | Result:
     """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first.
 
     Parameters
     ----------
-    alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, check_ordered, sonine_corrections, equipartition
+    alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, check_ordered, sonine_corrections, equipartition, dim
         As for `diffusion`.
     full_output : bool, optional
         Return a `Result` (status: the worse of D[2]'s and D[1]'s).
@@ -292,10 +302,11 @@ def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayL
     1.017241379310
     """
     full = flag("full_output", full_output)
-    pts = points(alpha, mu, omega, alpha22, phi)
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
     f = []
     for order in (2, 1):
-        opts = _check(order, hcs_order, hcs_rtol, None, None, check_ordered, sonine_corrections, equipartition)
+        opts = _check(order, hcs_order, hcs_rtol, None, None, check_ordered, sonine_corrections, equipartition,
+                      pts.dim)
         f.append(_flat(pts, *opts))
     status = worst(f[0].status, f[1].status)
     value = np.where(status == OK, f[0].value / f[1].value, np.nan)
@@ -304,13 +315,15 @@ def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayL
     return result(pts, value, status, "D[2]/D[1]", np.nan, 2, f[0].state)
 
 
-def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
+def D0_1(mu: ArrayLike, omega: ArrayLike, *, dim: int = 3) -> Value:
     """Elastic first Sonine D*0[1] (dilute): the derived elastic limit of (3.20), (3.28c).
 
     Parameters
     ----------
     mu, omega : array_like
         μ = m1/m2 > 0, ω = σ1/σ2 > 0.
+    dim : {3, 2}, optional
+        3 spheres (default); 2 disks, D*0[1] = √(1+μ)/(4√(πμ) σ12/σ2) (1/(2√(2π)) for self-diffusion).
 
     Returns
     -------
@@ -322,18 +335,21 @@ def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
     >>> print(f"{td.D0_1(1.0, 1.0):.6f}")     # 3√2/(8√π)
     0.149603
     """
+    dim = dimension(dim)
     mu_ = positive("mu", mu)
     om = positive("omega", omega)
-    return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
+    return kernels_of(dim).dstar0_first(mu_, (1.0 + om) / 2.0)[()]
 
 
-def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:
+def D0_2(mu: ArrayLike, omega: ArrayLike, *, dim: int = 3) -> Value:
     """Elastic second Sonine D*0[2] = D*0[1] (30μ²+16μ+13)/(30μ²+16μ+12), (3.23).
 
     Parameters
     ----------
     mu, omega : array_like
         μ = m1/m2 > 0, ω = σ1/σ2 > 0.
+    dim : {3, 2}, optional
+        3 spheres (default); 2 disks, Λ0 = (24μ²+8μ+11)/(24μ²+8μ+10), derived the same way.
 
     Returns
     -------
@@ -345,5 +361,6 @@ def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:
     >>> print(f"{td.D0_2(1.0, 1.0):.6f}")     # (59/58) 3√2/(8√π)
     0.152183
     """
+    dim = dimension(dim)
     mu_ = positive("mu", mu)
-    return (D0_1(mu, omega) * kernels.lambda_elastic(mu_))[()]
+    return (D0_1(mu, omega, dim=dim) * kernels_of(dim).lambda_elastic(mu_))[()]

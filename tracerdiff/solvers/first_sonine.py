@@ -1,14 +1,14 @@
 """The paper's first Sonine approximation: the gas c2, ζ* (2.15), (3.21); γ from the cooling
 condition (c11) with c1 of (c10); D[1], D[2] in closed form (3.20), (3.19); ν_a* … ν_d*
-(b1)-(b5), (b12).  The kernels are emitted by `python -m derive` into generated/_kernels.py.
+(b1)-(b5), (b12).  The kernels are emitted by `python -m derive` into generated/_kernels.py
+(hard disks, dim = 2: generated/_kernels_2d.py, the same names).
 
 θ = μ/γ is the root of ζ1(θ) = ζ2, found by a vectorized safeguarded Newton iteration with
 per-point status (NO_ROOT, POLE, NOT_CONVERGED).
 """
 import numpy as np
 
-from generated import _kernels as kernels
-
+from ..validate import kernels_of
 from ..status import D_NONPOSITIVE, DET_NONPOSITIVE, NO_CE_SOLUTION, NO_ROOT, NOT_CONVERGED, OK, POLE
 from .maxwellian import WINDOW, theta_gaussian
 
@@ -16,25 +16,27 @@ _EPS = np.finfo(float).eps
 _TOL = 4 * _EPS           # relative step (or bracket width) at which θ is converged
 
 
-def gas(alpha22, phi, sonine=True):
-    """(c2, ζ*) of the gas HCS: c2 of (2.15) (0 for the Gaussian HCS), ζ* of (3.21) times χ22 (5.1)."""
+def gas(alpha22, phi, sonine=True, dim=3):
+    """(c2, ζ*) of the gas HCS: c2 of (2.15) (0 for the Gaussian HCS), ζ* of (3.21) times χ22 (5.1)
+    (in dim dimensions)."""
+    kernels = kernels_of(dim)
     c2 = kernels.c2_hcs(alpha22) if sonine else np.zeros_like(alpha22)
     zeta = kernels.chi22(phi) * kernels.zeta_star_dilute(alpha22, c2)
     return c2, zeta
 
 
-def _zeta1(theta, mu, alpha, c2, sonine):
+def _zeta1(theta, mu, alpha, c2, sonine, kernels):
     if sonine:
         return kernels.zeta1_hcs(theta, mu, alpha, c2)
     return kernels.zeta1_gaussian(theta, mu, alpha)
 
 
-def impurity_c1(theta, mu, alpha, c2, sonine=True):
+def impurity_c1(theta, mu, alpha, c2, sonine=True, dim=3):
     """c1 of (c10) at θ (0 for the Gaussian HCS)."""
-    return kernels.c1_hcs(theta, mu, alpha, c2) if sonine else np.zeros_like(theta)
+    return kernels_of(dim).c1_hcs(theta, mu, alpha, c2) if sonine else np.zeros_like(theta)
 
 
-def solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
+def solve_theta(mu, alpha, c2, target, sonine, maxiter=200, dim=3):
     """Root θ of ζ1(θ)/(n2σ12²v0) = target, the cooling condition (c11); vectorized.
 
     Safeguarded Newton from the root of the Gaussian condition (`theta_gaussian`; the exact root
@@ -49,13 +51,14 @@ def solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     rate of the last two steps), or the bracket is that narrow, or the residual is exactly 0.
     Status per point: NO_ROOT when the search leaves [μ 4^-60, μ 4^60] without a sign change,
     POLE when the bracket closed on a sign change of c1's denominator (a pole, not a root),
-    NOT_CONVERGED after maxiter steps.
+    NOT_CONVERGED after maxiter steps.  dim: the kernels of spheres (3) or disks (2).
     """
+    kernels = kernels_of(dim)
     n = mu.size
     theta = np.full(n, np.nan)
     status = np.full(n, NOT_CONVERGED, dtype=np.int8)
     idx = np.arange(n)
-    th = theta_gaussian(mu, alpha, target)
+    th = theta_gaussian(mu, alpha, target, dim=dim)
     m, al, cc, tg = mu, alpha, c2, target
     lo, hi = np.zeros(n), np.full(n, np.inf)
     last = np.zeros(n)                        # previous Newton step / θ (0: not a Newton step)
@@ -63,7 +66,7 @@ def solve_theta(mu, alpha, c2, target, sonine, maxiter=200):
     for _ in range(maxiter):
         if idx.size == 0:
             break
-        f, df = _zeta1(th, m, al, cc, sonine)
+        f, df = _zeta1(th, m, al, cc, sonine, kernels)
         f -= tg
         pos = f > 0
         lo = np.where(pos, th, lo)
@@ -122,6 +125,7 @@ def dstar(order, gamma, theta, c1, c2, zeta, status, pts, sonine=True):
     """D*[1] of (3.20) or D*[2] of (3.19) at the reference state, with per-point status
     (NO_CE_SOLUTION: ν_a* − ζ*/2 ≤ 0; DET_NONPOSITIVE: det of (a11) ≤ 0; D_NONPOSITIVE)."""
     th, mu_, al, s12, chi12 = theta, pts.mu, pts.alpha, pts.s12, pts.chi12
+    kernels = pts.kernels
     status = status.copy()
     good = status == OK
     if order == 1:
@@ -146,7 +150,7 @@ def dstar(order, gamma, theta, c1, c2, zeta, status, pts, sonine=True):
 def nu_star(theta, c2, pts, sonine=True):
     """ν_a*, ν_b*, ν_c*, ν_d* of (b1)-(b5), (b12) at θ, with χ12 (tuple of arrays)."""
     if sonine:
-        nus = kernels.nu_star(theta, pts.mu, pts.alpha, c2, pts.s12)
+        nus = pts.kernels.nu_star(theta, pts.mu, pts.alpha, c2, pts.s12)
     else:
-        nus = kernels.nu_star_gaussian(theta, pts.mu, pts.alpha, pts.s12)
+        nus = pts.kernels.nu_star_gaussian(theta, pts.mu, pts.alpha, pts.s12)
     return tuple(pts.chi12 * v for v in nus)

@@ -35,7 +35,7 @@ def _is_ordered(alpha, mu, omega, alpha22, phi):
     return h.status == OK and h.curvature0() > 0
 
 
-def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
+def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0, dim=3):
     """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
     Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
     μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (`maxwellian.mu_c_estimate`) can be ordered: the exact μ_c lies
@@ -45,10 +45,16 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
     is made for) a point is taken as ordered without a solve; in between, one HCS solve decides,
     and points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c,
     so their boundary is found by bisection over the sorted μ's (log2 of their number of
-    solves); arrays of equal shape."""
+    solves); arrays of equal shape.
+
+    Hard disks (dim = 2): the tail-resolving HCS solve is not available in two dimensions, so
+    every point above the Maxwellian estimate for disks is taken as ordered (conservative: NaN
+    rather than a Sonine number past μ_c; in 3-D the exact μ_c lies above the estimate)."""
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
-    est = mu_c_estimate(al, al22, om, ph)
+    est = mu_c_estimate(al, al22, om, ph, dim=dim)
+    if dim != 3:
+        return (mu_ > est).reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)
     sure = (est >= 1) & (mu_ > ORDERED_SURE * est)
     out = sure.copy()
     cand = np.nonzero((mu_ > margin * est) & ~sure)[0]
