@@ -13,6 +13,14 @@ D: 1 … N_MAX, "sonine", "auto", "exact"), ``hcs_order`` (of the reference stat
     diffusion_ratio     D/D0[1] (Figs. 4–6) or D(α)/D(1) (Figs. 7–9)
     c1, c2, zeta_star, nu_star, Lambda, D0_1, D0_2   the pieces
 
+Dimension.  ``dim=3`` (default) is the paper's hard spheres; ``dim=2`` hard disks.  In d
+dimensions the units are ν0 = n2 σ2^{d−1} v0, v0 = √(2T/m2), and D* = ν0 D/(n2 v0²) of (3.26) with
+the paper's D (its n2 × the tracer diffusivity in m²/s): D* = n2 σ2^{d−1} D_tracer / v0, i.e.
+⟨|Δℓ|²⟩ = 2d D* τ with τ = ∫ν0 dt, ℓ = (ν0/v0) r (for d = 3 the paper's convention, for disks
+D*[1] = 1/(2√(2π)) in elastic self-diffusion).  c2 = 2 a2, c1 = 2 b2 in L_k^{(d/2−1)} as in 3-D;
+φ is the area fraction for disks (Henderson's χ22, Jenkins–Mancini's χ12).  Disks: hcs_order 1 and
+D[1], D[2] only; the N×N system, higher HCS orders, "auto" and "exact" raise NotImplementedError.
+
 Failure is explicit.  Out-of-domain input raises ValueError naming the argument, input that is
 not a real number TypeError, a keyword that would be ignored ValueError.  Where the method has
 no answer the element is NaN, and `full_output=True` gives its status code (`tracerdiff.status`)
