@@ -53,6 +53,9 @@ def build(timer):
     print("    CPU s per new order: " + ", ".join(f"{n + 1}: {s:.2f}" for n, s in enumerate(per_order)),
           file=sys.stderr)
     timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
+    timer.run("disks (d = 2): gas HCS, impurity HCS, 2x2 system", lambda: (gas_hcs(2), impurity_hcs(2),
+                                                                           sonine_system(2)))
+    timer.run(f"disks (d = 2): N x N Sonine entries, N = 1..{N_MAX}", derive_all, N_MAX, 2)
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)

@@ -214,6 +214,7 @@ def render_all(check_rows) -> dict:
              "__init__.py": render_index(ks)}
     files["_freegas.py"] = render_freegas()
     files["_kernels_2d.py"] = render_kernels_disks()
+    files["_sonine_tables_2d.py"] = render_sonine_tables(dim=2)
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 
@@ -227,29 +228,39 @@ def render_freegas() -> str:
         "rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n", freegas_kernels())
 
 
-def render_sonine_tables(n_max=None) -> str:
+def render_sonine_tables(n_max=None, dim=3) -> str:
     """generated/_sonine_tables.py: the exact order-N Galerkin entries of derive/galerkin.py,
-    as coefficient tables (rounded once, from exact rationals, to the nearest double)."""
+    as coefficient tables (rounded once, from exact rationals, to the nearest double);
+    dim=2: generated/_sonine_tables_2d.py, the same layout for hard disks."""
     n_max = G.N_MAX if n_max is None else n_max
     f = float_literal
+    if dim == 3:
+        head = ["C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n",
+                'M = −ζ* P − χ12 (σ12/σ2)² C;  M a* = R;  D* = −a0*/(2θ).\n"""\n']
+        title = "Order-N Sonine system of (3.11), exact coefficients (see derive/galerkin.py).\n\n"
+        tau = G.tau_form
+    else:
+        head = ["C[i, j] = 2√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n",
+                'M = −ζ* P − χ12 (σ12/σ2) C;  M a* = R;  D* = −a0*/(2θ).\n"""\n']
+        title = ("Order-N Sonine system of (3.11) for hard disks (d = 2, basis L_k^(1)), exact coefficients\n"
+                 "(see derive/galerkin.py).\n\n")
+        tau = lambda i, j: G.tau_form(i, j, None, dim)
     out = [BANNER.format(source="derive/codegen.py (render_sonine_tables) and derive/galerkin.py"),
-           '"""Order-N Sonine system of (3.11), exact coefficients (see derive/galerkin.py).\n\n'
-           "C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n"
+           '"""' + title + head[0] +
            "a = μ21(1+α12); COLLISION[(i, j)] lists (r, k, (c for p = 0, 1, ...)).\n"
-           "P[i][j]: the −ζT∂_T projections; R0[i] + c1 R1[i]: the right-hand side.\n"
-           'M = −ζ* P − χ12 (σ12/σ2)² C;  M a* = R;  D* = −a0*/(2θ).\n"""\n',
+           "P[i][j]: the −ζT∂_T projections; R0[i] + c1 R1[i]: the right-hand side.\n" + head[1],
            f"N_MAX = {n_max}\n"]
-    q = [[G.tau_form(i, j)[0] for j in range(n_max)] for i in range(n_max)]
+    q = [[tau(i, j)[0] for j in range(n_max)] for i in range(n_max)]
     out.append("Q = [\n" + "".join(f"    {row!r},\n" for row in q) + "]\n")
-    P = G.time_derivative_matrix(n_max)
+    P = G.time_derivative_matrix(n_max, dim)
     out.append("P = [\n" + "".join("    [" + ", ".join(f(c) for c in row) + "],\n" for row in P) + "]\n")
-    R = G.rhs_table(n_max)
+    R = G.rhs_table(n_max, dim)
     out.append("R0 = [" + ", ".join(f(r[0]) for r in R) + "]\n")
     out.append("R1 = [" + ", ".join(f(r[1]) for r in R) + "]\n")
     out.append("COLLISION = {\n")
     for i in range(n_max):
         for j in range(n_max):
-            table = G.tau_form(i, j)[1]
+            table = tau(i, j)[1]
             groups = {}
             for (p, k, r), c in table.items():
                 groups.setdefault((r, k), {})[p] = c

@@ -32,6 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from fractions import Fraction
+import math
 import time
 
 import sympy as sp
@@ -53,19 +54,25 @@ _Rp, _pth, _pa, _pc2 = ring("theta a c2", QQ)
 _VELOCITY = QQ(3, 2)        # S_k = L_k^{(3/2)}, weight x^{3/2} e^{-x}/Γ(5/2)
 
 
+def velocity_order(dim=3):
+    """The order d/2 of the velocity Sonine basis L_k^{(d/2)} in d dimensions (3/2 for spheres)."""
+    return _VELOCITY if dim == 3 else QQ(dim, 2)
+
+
 @lru_cache(maxsize=None)
-def _gain_loss(i):
-    """d_i θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring."""
-    cs = integer_sonine(i)[1]
+def _gain_loss(i, dim=3):
+    """d_i θ [(v1''·v1) S_i(θ v1''²) − v1² S_i(θ v1²)] with v1'' = v1 − a x ẑ (b8), in the ring
+    (t = θ v1⊥², of the d − 1 transverse components)."""
+    cs = integer_sonine(i, velocity_order(dim))[1]
     arg = _t + _th * _z**2
     arg2 = _t + _th * (_z - _a * _x) ** 2
     return (arg - _a * _th * _x * _z) * horner(cs, arg2) - arg * horner(cs, arg)
 
 
 @lru_cache(maxsize=None)
-def _basis(j):
+def _basis(j, dim=3):
     """d_j S_j(θ v1²)."""
-    return horner(integer_sonine(j)[1], _t + _th * _z**2)
+    return horner(integer_sonine(j, velocity_order(dim))[1], _t + _th * _z**2)
 
 
 # Gas factor after its transverse average (s^k → k!): 1 + (c2/4)(w_z⁴ − 3w_z² + 3/4), (2.14),
@@ -79,19 +86,38 @@ def _gas_factor():
 
 
 @lru_cache(maxsize=None)
-def _collision_core(i, j):
+def _collision_core(i, j, dim=3):
     """d_i d_j × the integrand of C_ij before the gas factor, transverse impurity average done:
-    shared by the (2.14) entries and every gas Sonine term a_k C_ij^(k)."""
-    return transverse_average(_gain_loss(i) * _basis(j), 0)
+    shared by the (2.14) entries and every gas Sonine term a_k C_ij^(k).  Disks (dim = 2): the
+    transverse part is one component, t = θ v_x² with the weight t^{-1/2} e^{-t}, whose moments
+    ⟨t^k⟩ = (2k−1)!!/2^k are scaled by 2^K (K the highest power of t) to stay integers:
+    returns (core, 2^K)."""
+    if dim == 3:
+        return transverse_average(_gain_loss(i) * _basis(j), 0)
+    p = _gain_loss(i, dim) * _basis(j, dim)
+    K = max(mono[0] for mono, _ in p.terms())
+    out = {}
+    for mono, c in p.terms():
+        k = mono[0]
+        key = (0,) + mono[1:]
+        out[key] = out.get(key, 0) + c * math.prod(range(1, 2 * k, 2)) * 2 ** (K - k)
+    return p.ring(out), 2**K
 
 
 @lru_cache(maxsize=None)
-def _entry_numerators(i, j, gas_k=None):
+def _entry_numerators(i, j, gas_k=None, dim=3):
     """`collision_entry` over the integers: (den, {class: (rows, E1, E2)}) with rows =
     {(power of a, power of c2): [integer coefficients of θ^0, θ^1, ...]} (rows that cancel
     to zero left out) and every coefficient over the common denominator den."""
-    core = _collision_core(i, j)
+    core = _collision_core(i, j, dim)
+    transverse_scale = 1
+    if dim != 3:
+        if gas_k is not None:
+            raise ValueError("the gas Sonine terms C_ij^(k) are derived for spheres only")
+        core, transverse_scale = core
     if gas_k is None:
+        # (2.14) averaged over the gas's transverse components: the same polynomial in w_z for
+        # every d (⟨(s + w_z²)²⟩ − (d+2)⟨s + w_z²⟩ + d(d+2)/4 = w_z⁴ − 3w_z² + 3/4).
         integrand, gas_scale = core * _gas_factor(), _GAS_SCALE
     else:
         # The gas's S_k term, averaged over its transverse components, is folded into the axial
@@ -99,7 +125,7 @@ def _entry_numerators(i, j, gas_k=None):
         # every entry's integrand by it (~36 times more monomials at k = 5).
         gas_scale, gas_weight = gas_transverse_sonine(gas_k)
         integrand = core
-    scale = integer_sonine(i)[0] * integer_sonine(j)[0] * gas_scale
+    scale = integer_sonine(i)[0] * integer_sonine(j)[0] * gas_scale * transverse_scale
     groups = {}
     for mono, c in integrand.terms():
         _, m, n, pt, pa, pc = mono
@@ -143,7 +169,7 @@ def _entry_numerators(i, j, gas_k=None):
     return scale * 2**E, out
 
 
-def collision_entry(i, j, gas_k=None):
+def collision_entry(i, j, gas_k=None, dim=3):
     """C_ij of the module docstring (units ν0, with the factor χ12 (σ12/σ2)² left out), exact.
 
     gas_k=k ≥ 2: the same entry with the gas distribution f_M S_k(w²) alone (its coefficient
@@ -151,57 +177,68 @@ def collision_entry(i, j, gas_k=None):
     Returns {class: (numerator in QQ[θ, a, c2], E1, E2)}: value = Σ_class num · (1+θ)^{E1} θ^{E2}
     × √(1+θ) (class 0) or θ^{-1/2} (class 1), times `_prefactor(class)`.
     """
-    den, parts = _entry_numerators(i, j, gas_k)
+    den, parts = _entry_numerators(i, j, gas_k, dim)
     return {cls: (_Rp({(p, pa, pc): QQ(c, den) for (pa, pc), row in rows.items()
                        for p, c in enumerate(row) if c}), e1, e2)
             for cls, (rows, e1, e2) in parts.items()}
 
 
-def _prefactor(cls):
-    """(2θ/3) π^{-3} · 4π θ^{3/2} · (π/θ) · π · θ^{-1} · (√π | π): the π's and θ's outside the sums."""
+def _prefactor(cls, dim=3):
+    """(2θ/3) π^{-3} · 4π θ^{3/2} · (π/θ) · π · θ^{-1} · (√π | π): the π's and θ's outside the sums
+    (`PREFACTOR` in d dimensions)."""
     pis = sp.sqrt(sp.pi) if cls == 0 else sp.pi
-    return sp.Rational(8, 3) * S.theta ** sp.Rational(1, 2) * pis
+    return PREFACTOR[dim] * S.theta ** sp.Rational(1, 2) * pis
 
 
-def collision_entry_expr(i, j):
-    """C_ij as a SymPy expression in θ, a, c2 (χ12 (σ12/σ2)² not included)."""
+def collision_entry_expr(i, j, dim=3):
+    """C_ij as a SymPy expression in θ, a, c2 (χ12 (σ12/σ2)^{d−1} not included)."""
     th = S.theta
     total = sp.Integer(0)
-    for cls, (num, e1, e2) in sorted(collision_entry(i, j).items()):
+    for cls, (num, e1, e2) in sorted(collision_entry(i, j, None, dim).items()):
         expr = num.as_expr().subs({sp.Symbol("theta"): th, sp.Symbol("a"): S.a, sp.Symbol("c2"): S.c2},
                                   simultaneous=True)
         root = sp.sqrt(1 + th) if cls == 0 else th ** sp.Rational(-1, 2)
-        total += _prefactor(cls) * expr * (1 + th) ** e1 * th ** e2 * root
+        total += _prefactor(cls, dim) * expr * (1 + th) ** e1 * th ** e2 * root
     return total
 
 
 # --- the single-velocity parts: −ζT∂_T projection and right-hand side ----------------------
 
-def _average(coeffs):
-    """⟨F⟩ of the module docstring (weight x^{3/2} e^{-x}/Γ(5/2))."""
-    return weight_average(coeffs, _VELOCITY)
+def _average(coeffs, dim=3):
+    """⟨F⟩ of the module docstring (weight x^{3/2} e^{-x}/Γ(5/2); x^{d/2} e^{-x}/Γ(d/2+1) in d dimensions)."""
+    return weight_average(coeffs, velocity_order(dim))
 
 
 @lru_cache(maxsize=None)
-def time_derivative_entry(i, j):
+def time_derivative_entry(i, j, dim=3):
     """P_ij = ⟨S_i [(x − 2) S_j − x S_j']⟩: T∂_T of a_j f_{1,M} v S_j(x) at fixed v, with
-    a_j ∝ ν0^{-1} ∝ T^{-1/2}, f_{1,M} ∝ T^{-3/2} e^{-x} and T∂_T x = −x (a11)."""
-    sj = sonine_coefficients(j)
+    a_j ∝ ν0^{-1} ∝ T^{-1/2}, f_{1,M} ∝ T^{-3/2} e^{-x} and T∂_T x = −x (a11).  In d dimensions
+    f_{1,M} ∝ T^{-d/2}: (x − (d+1)/2) S_j − x S_j'."""
+    order = velocity_order(dim)
+    sj = sonine_coefficients(j, order)
     d = [QQ(0)] + [k * c for k, c in enumerate(sj)][1:]          # x S_j'(x)
     shifted = [QQ(0)] + sj                                      # x S_j
-    inner = [a - 2 * b - c for a, b, c in zip(shifted, sj + [QQ(0)], d + [QQ(0)])]
-    return _average(poly_mul(sonine_coefficients(i), inner))
+    if dim == 3:
+        inner = [a - 2 * b - c for a, b, c in zip(shifted, sj + [QQ(0)], d + [QQ(0)])]
+    else:
+        h = QQ(dim + 1, 2)
+        inner = [a - h * b - c for a, b, c in zip(shifted, sj + [QQ(0)], d + [QQ(0)])]
+    return _average(poly_mul(sonine_coefficients(i, order), inner), dim)
 
 
-# σ1(x) of (2.18): Φ1 ∝ 1 + c1 (x² − 5x + 15/4)/4.
+# σ1(x) of (2.18): Φ1 ∝ 1 + c1 (x² − 5x + 15/4)/4; in d dimensions (x² − (d+2)x + d(d+2)/4)/4.
 _SIGMA1 = [QQ(15, 16), QQ(-5, 4), QQ(1, 4)]
 
 
+def _sigma1(dim):
+    return _SIGMA1 if dim == 3 else [QQ(dim * (dim + 2), 16), QQ(-(dim + 2), 4), QQ(1, 4)]
+
+
 @lru_cache(maxsize=None)
-def rhs_entry(i):
+def rhs_entry(i, dim=3):
     """r_i = −⟨S_i (1 + c1 σ1)⟩ as (constant, coefficient of c1)."""
-    s = sonine_coefficients(i)
-    return -_average(s), -_average(poly_mul(s, _SIGMA1))
+    s = sonine_coefficients(i, velocity_order(dim))
+    return -_average(s, dim), -_average(poly_mul(s, _sigma1(dim)), dim)
 
 
 zeta_star = S.zeta_star
@@ -220,17 +257,17 @@ class GalerkinSystem:
         return -a0 / (2 * S.theta)
 
 
-def galerkin_system(N) -> GalerkinSystem:
+def galerkin_system(N, dim=3) -> GalerkinSystem:
     """The order-N system, exact; entries C_ij from `collision_entry_expr`."""
     M = sp.zeros(N, N)
     r = sp.zeros(N, 1)
     for i in range(N):
-        r0, r1 = rhs_entry(i)
+        r0, r1 = rhs_entry(i, dim)
         r[i] = sp.Rational(r0.numerator, r0.denominator) + sp.Rational(r1.numerator, r1.denominator) * S.c1
         for j in range(N):
-            P = time_derivative_entry(i, j)
+            P = time_derivative_entry(i, j, dim)
             M[i, j] = (-zeta_star * sp.Rational(P.numerator, P.denominator)
-                       - S.chi12 * S.s12**2 * collision_entry_expr(i, j))
+                       - S.chi12 * S.s12 ** (dim - 1) * collision_entry_expr(i, j, dim))
     return GalerkinSystem(N, M, r)
 
 
@@ -243,8 +280,13 @@ def _fraction(c):
     return Fraction(int(c.numerator), int(c.denominator))
 
 
+# The π's and θ's outside the sums of C_ij: (2θ/d) π^{-d} |S^{d−1}| θ^{d/2} (π/θ)^{(d−1)/2}
+# π^{(d−1)/2} θ^{-1} = (8/3)√θ for spheres, 2√θ for disks (times √π or π by class).
+PREFACTOR = {3: sp.Rational(8, 3), 2: sp.Integer(2)}
+
+
 @lru_cache(maxsize=None)
-def tau_form(i, j, gas_k=None):
+def tau_form(i, j, gas_k=None, dim=3):
     """C_ij = (8/3)√π τ^{-1/2} (1−τ)^{q} Σ c[p, k, r] τ^p a^k c2^r,  τ = θ/(1+θ) ∈ (0, 1).
 
     Returns (q, {(p, k, r): Fraction}).  Why τ: θ spans many decades (θ ~ μ/γ), and the
@@ -253,7 +295,7 @@ def tau_form(i, j, gas_k=None):
     of 1+θ become powers of τ and 1−τ, which are divided out exactly, leaving a polynomial
     on the unit square whose monomials are all ≤ 1 in size (measured in tests/test_galerkin.py).
     """
-    den, parts = _entry_numerators(i, j, gas_k)
+    den, parts = _entry_numerators(i, j, gas_k, dim)
     if set(parts) != {0}:
         raise RuntimeError(f"C_{i}{j}: unexpected θ^(-1/2) class in the collision integral")
     rows, e1, e2 = parts[0]
@@ -299,16 +341,16 @@ def tau_form(i, j, gas_k=None):
     return q_om, table
 
 
-def time_derivative_matrix(N):
-    return [[Fraction(time_derivative_entry(i, j).numerator, time_derivative_entry(i, j).denominator)
+def time_derivative_matrix(N, dim=3):
+    return [[Fraction(time_derivative_entry(i, j, dim).numerator, time_derivative_entry(i, j, dim).denominator)
              for j in range(N)] for i in range(N)]
 
 
-def rhs_table(N):
-    return [tuple(_fraction(x) for x in rhs_entry(i)) for i in range(N)]
+def rhs_table(N, dim=3):
+    return [tuple(_fraction(x) for x in rhs_entry(i, dim)) for i in range(N)]
 
 
-def derive_all(n_max=N_MAX):
+def derive_all(n_max=N_MAX, dim=3):
     """Every entry up to n_max, order by order; returns CPU seconds spent on each new order."""
     seconds = []
     for N in range(1, n_max + 1):
@@ -316,6 +358,6 @@ def derive_all(n_max=N_MAX):
         for i in range(N):
             for j in range(N):
                 if i == N - 1 or j == N - 1:
-                    tau_form(i, j)
+                    tau_form(i, j) if dim == 3 else tau_form(i, j, None, dim)
         seconds.append(time.process_time() - t)
     return seconds

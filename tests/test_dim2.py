@@ -201,3 +201,49 @@ def test_heavy_disk_beyond_the_estimate_is_nan():
     # (here the 2×2 determinant) keeps precedence where both apply, as in 3-D
     assert np.isnan(r.value) and r.status in (td.ORDERED_PHASE, td.DET_NONPOSITIVE)
     assert bool(r.reference.ordered)
+
+
+# --- the N×N Sonine system for disks (derive/galerkin.py, generated/_sonine_tables_2d.py) -----
+
+def test_galerkin_disks_reproduces_the_2x2_system():
+    from derive import galerkin as G
+    from derive.diffusion import sonine_system
+    ss = sonine_system(2)
+    nu = {S.nu_a: ss.nu["nu_a"], S.nu_b: ss.nu["nu_b"], S.nu_c: ss.nu["nu_c"], S.nu_d: ss.nu["nu_d"]}
+    pt = {S.theta: sp.Rational(7, 3), S.a: sp.Rational(5, 4), S.c2: sp.Rational(-1, 10), S.c1: sp.Rational(1, 7),
+          S.zeta_star: sp.Rational(1, 3), S.chi12: 1, S.s12: sp.Rational(3, 2), S.gamma: sp.Rational(2, 5)}
+    for N, ref in ((1, ss.Dstar_first), (2, ss.Dstar_second)):
+        got = G.galerkin_system(N, 2).dstar().xreplace(pt)
+        want = ref.xreplace(nu).xreplace(pt)
+        assert abs(sp.N(got - want, 30)) < 1e-25 * abs(sp.N(want, 30))
+
+
+def _lorentz_ratio(N, mu=mp.mpf("1e-7")):
+    """D[N]/D[1] for an elastic tracer with μ → 0 from the emitted 2-D tables (60 digits)."""
+    from generated import _sonine_tables_2d as T
+    with mp.workdps(60):
+        tau = mu / (1 + mu)
+        a = 2 / (1 + mu)
+
+        def C(i, j):
+            s = mp.mpf(0)
+            for r, k, cs in T.COLLISION[(i, j)]:
+                if r == 0:
+                    s += sum(mp.mpf(c) * tau**p for p, c in enumerate(cs)) * a**k
+            return 2 * mp.sqrt(mp.pi) / mp.sqrt(tau) * (1 - tau) ** T.Q[i][j] * s
+
+        def d(n):
+            M = mp.matrix([[-C(i, j) for j in range(n)] for i in range(n)])
+            x = mp.lu_solve(M, mp.matrix([mp.mpf(T.R0[i]) for i in range(n)]))
+            return -x[0] / (2 * mu)
+
+        return float(d(N) / d(1))
+
+
+def test_galerkin_disks_lorentz_limit():
+    # The 2-D Lorentz gas (μ → 0, elastic): D_exact/D[1] = 3π/8 (the 3-D value is 32/(9π)); the
+    # Sonine series approaches it from below, monotonically.
+    ratios = [_lorentz_ratio(N) for N in (2, 4, 6, 8, 10)]
+    assert all(b > a for a, b in zip(ratios, ratios[1:]))
+    assert ratios[-1] < 3 * math.pi / 8
+    assert abs(ratios[-1] - 3 * math.pi / 8) < 0.01 * 3 * math.pi / 8
