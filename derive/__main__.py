@@ -56,6 +56,8 @@ def build(timer):
     timer.run("disks (d = 2): gas HCS, impurity HCS, 2x2 system", lambda: (gas_hcs(2), impurity_hcs(2),
                                                                            sonine_system(2)))
     timer.run(f"disks (d = 2): N x N Sonine entries, N = 1..{N_MAX}", derive_all, N_MAX, 2)
+    timer.run(f"disks (d = 2): HCS Sonine tables to order {hcs_sonine.HCS_MAX}", hcs_sonine.derive_all,
+              hcs_sonine.HCS_MAX, 2)
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)

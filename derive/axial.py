@@ -136,6 +136,34 @@ def transverse_average(p, var):
     return p.ring(out)
 
 
+def line_transverse_average(p, var):
+    """Average of the ring element p over a one-dimensional transverse Gaussian (disks): the
+    generator number `var` is t = β v_x², weight t^{-1/2} e^{-t}/Γ(1/2), ⟨t^k⟩ = (2k−1)!!/2^k.
+    Scaled by 2^K (K the highest power of t) to stay over the integers: returns (average × 2^K, 2^K)."""
+    K = max((mono[var] for mono, _ in p.terms()), default=0)
+    out = {}
+    for mono, c in p.terms():
+        k = mono[var]
+        key = mono[:var] + (0,) + mono[var + 1:]
+        out[key] = out.get(key, 0) + c * math.prod(range(1, 2 * k, 2)) * 2 ** (K - k)
+    return p.ring(out), 2**K
+
+
+@lru_cache(maxsize=None)
+def gas_transverse_sonine_disks(k):
+    """`gas_transverse_sonine` for disks: S_k = L_k^{(0)}, w² = s + w_z² with one transverse
+    component, ⟨s^j⟩ = (2j−1)!!/2^j; returns (d_k 2^k, ((dz, dx, c), ...)) with integer c."""
+    d, cs = integer_sonine(k, QQ(0))
+    R, z, x = ring("z x", QQ)[0:3]
+    wz2 = (z - x) ** 2
+    out = R.zero
+    for l, c in enumerate(cs):
+        out += c * sum((math.comb(l, j) * QQ(math.prod(range(1, 2 * j, 2)) * 2 ** (k - j)) * wz2 ** (l - j)
+                        for j in range(l + 1)), R.zero)
+    assert all(c.denominator == 1 for _, c in out.terms())
+    return d * 2**k, tuple((mz, mx, int(c)) for (mz, mx), c in sorted(out.terms()))
+
+
 @lru_cache(maxsize=None)
 def gas_transverse_sonine(k):
     """(d_k, ((dz, dx, c), ...)): d_k S_k(w²) of the gas averaged over its transverse

@@ -215,6 +215,7 @@ def render_all(check_rows) -> dict:
     files["_freegas.py"] = render_freegas()
     files["_kernels_2d.py"] = render_kernels_disks()
     files["_sonine_tables_2d.py"] = render_sonine_tables(dim=2)
+    files["_hcs_tables_2d.py"] = render_hcs_tables(dim=2)
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 
@@ -274,9 +275,24 @@ def render_sonine_tables(n_max=None, dim=3) -> str:
     return "".join(out)
 
 
-def render_hcs_tables(order=None) -> str:
+_HCS_DOC_DISKS = ('"""HCS Sonine moment tables of hard disks (d = 2) to order HCS_MAX, exact coefficients\n'
+                  "(see derive/hcs_sonine.py).\n\n"
+                  "Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)], Φ1 ∝ e^{-θc²}[1 + Σ b_k S_k(θc²)], S_k = L_k^(0);\n"
+                  "π^-2 I[x^p] = Σ_ij b_i a_j T_p[i, j] (x = θc² for the impurity, c² for the gas).\n"
+                  "MOMENT[p][k] = <x^p S_k(x)> over the Maxwellian speed weight e^-x.\n"
+                  "GAS[(p, i, j)] = (g_0, g_1, ...): T_p[i, j] at θ = 1 is 2√(2π) Σ_l g_l a^l, a = (1+α22)/2.\n"
+                  "IMPURITY[(p, i)] = (A, B, ((j, l, (c_0, c_1, ...)), ...)): T_p[i, j] =\n"
+                  "    2√π τ^(A+1/2) (1−τ)^B Σ_{l,k} c_k τ^k a^l,  τ = θ/(1+θ), a = μ21(1+α12).\n"
+                  "Gas: p ζ* <x^p> + π^-2 I22[x^p] = 0 (p = 2..K), ζ* = −π^-2 I22[x];\n"
+                  "impurity: p ζ*/(χ12 σ12/σ2) <x^p> + π^-2 I12[x^p] = 0 (p = 2..M), ζ1 = −π^-2 I12[x].\n"
+                  '"""\n')
+
+
+def render_hcs_tables(order=None, dim=3) -> str:
     """generated/_hcs_tables.py: the HCS moment tables of derive/hcs_sonine.py to Sonine
-    order HCS_MAX (rounded once, from exact rationals, to the nearest double)."""
+    order HCS_MAX (rounded once, from exact rationals, to the nearest double); dim=2:
+    generated/_hcs_tables_2d.py for hard disks (no D-system right-hand side: the D system on
+    the improved reference is derived for spheres only)."""
     order = H.HCS_MAX if order is None else order
     f = float_literal
     idx = [0] + list(range(2, order + 1))
@@ -290,26 +306,27 @@ def render_hcs_tables(order=None) -> str:
            "    4√π τ^(A+1/2) (1−τ)^B Σ_{l,k} c_k τ^k a^l,  τ = θ/(1+θ), a = μ21(1+α12).\n"
            "Gas: p ζ* <x^p> + π^-3 I22[x^p] = 0 (p = 2..K), ζ* = −(2/3) π^-3 I22[x];\n"
            "impurity: p ζ*/(χ12 (σ12/σ2)²) <x^p> + π^-3 I12[x^p] = 0 (p = 2..M), ζ1 = −(2/3) π^-3 I12[x].\n"
-           '"""\n',
+           '"""\n' if dim == 3 else _HCS_DOC_DISKS,
            f"HCS_MAX = {order}\n"]
-    out.append("# SPEED_SONINE[k] = coefficients of S_k(x) = L_k^(1/2)(x), lowest power first\n")
+    out.append("# SPEED_SONINE[k] = coefficients of S_k(x) = L_k^(1/2)(x), lowest power first\n" if dim == 3 else
+               "# SPEED_SONINE[k] = coefficients of S_k(x) = L_k^(0)(x), lowest power first\n")
     out.append("SPEED_SONINE = [\n" + "".join(
-        "    (" + ", ".join(f(c) for c in H.speed_sonine(k)) + ",),\n" for k in range(order + 1)) + "]\n")
+        "    (" + ", ".join(f(c) for c in H.speed_sonine(k, dim)) + ",),\n" for k in range(order + 1)) + "]\n")
     out.append("MOMENT = [\n" + "".join(
-        "    [" + ", ".join(f(H.weight_moment(p, k)) for k in range(order + 1)) + "],\n"
+        "    [" + ", ".join(f(H.weight_moment(p, k, dim)) for k in range(order + 1)) + "],\n"
         for p in range(order + 1)) + "]\n")
     out.append("GAS = {\n")
     for p in range(1, order + 1):
         for i in idx:
             for j in idx:
-                g = H.gas_table(p, i, j)
+                g = H.gas_table(p, i, j, dim)
                 coeffs = ", ".join(f(g.get(l, 0)) for l in range(max(g) + 1)) if g else ""
                 out.append(f"    ({p}, {i}, {j}): ({coeffs}{',' if g else ''}),\n")
     out.append("}\n")
     out.append("IMPURITY = {\n")
     for p in range(1, order + 1):
         for i in idx:
-            A, B, rows = H.impurity_row(p, i, order)
+            A, B, rows = H.impurity_row(p, i, order, dim)
             out.append(f"    ({p}, {i}): ({A}, {B}, (\n")
             for j in sorted(rows):
                 by_l = {}
@@ -321,6 +338,8 @@ def render_hcs_tables(order=None) -> str:
                     out.append(f"        ({j}, {l}, ({coeffs},)),\n")
             out.append("    )),\n")
     out.append("}\n")
+    if dim != 3:
+        return "".join(out)
     # The Chapman–Enskog (D) system on the improved reference: the RHS (its collision entries
     # are in _hcs_d_tables.py, `render_hcs_d_tables`).
     out.append("# R_D[i][k] = −<S_i^(3/2) S_k^(1/2)>: the D right-hand side per unit b_k\n")

@@ -32,7 +32,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from fractions import Fraction
-import math
 import time
 
 import sympy as sp
@@ -41,7 +40,7 @@ from sympy.polys.rings import ring
 
 from . import symbols as S
 from .axial import (axial_exponent, axial_moment, folded_axial, gas_transverse_sonine, integer_axial,
-                    integer_folded_axial, transverse_average)
+                    integer_folded_axial, line_transverse_average, transverse_average)
 from .moments import weight_average
 from .sonine import horner, integer_sonine, poly_mul, sonine_coefficients
 
@@ -94,14 +93,7 @@ def _collision_core(i, j, dim=3):
     returns (core, 2^K)."""
     if dim == 3:
         return transverse_average(_gain_loss(i) * _basis(j), 0)
-    p = _gain_loss(i, dim) * _basis(j, dim)
-    K = max(mono[0] for mono, _ in p.terms())
-    out = {}
-    for mono, c in p.terms():
-        k = mono[0]
-        key = (0,) + mono[1:]
-        out[key] = out.get(key, 0) + c * math.prod(range(1, 2 * k, 2)) * 2 ** (K - k)
-    return p.ring(out), 2**K
+    return line_transverse_average(_gain_loss(i, dim) * _basis(j, dim), 0)
 
 
 @lru_cache(maxsize=None)

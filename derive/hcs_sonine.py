@@ -44,7 +44,8 @@ import time
 from sympy.polys.domains import QQ, ZZ
 from sympy.polys.rings import ring
 
-from .axial import axial_exponent, axial_moment, gas_transverse_sonine, integer_axial, transverse_average
+from .axial import (axial_exponent, axial_moment, gas_transverse_sonine, gas_transverse_sonine_disks, integer_axial,
+                    line_transverse_average, transverse_average)
 from .galerkin import N_MAX, tau_form
 from .moments import gamma_ratio, weight_average
 from .sonine import horner, integer_sonine, poly_mul, sonine_coefficients
@@ -59,9 +60,14 @@ _Rax = ring("z x theta a", ZZ)[0]
 _Rza, _ztau, _za = ring("tau a", ZZ)
 
 
-def speed_sonine(k):
-    """Coefficients of S_k = L_k^{(1/2)}, exact (Σ_l c_l x^l)."""
-    return sonine_coefficients(k, order=_SPEED)
+def speed_order(dim=3):
+    """The order d/2 − 1 of the speed Sonine basis in d dimensions (1/2 spheres, 0 disks)."""
+    return _SPEED if dim == 3 else QQ(dim - 2, 2)
+
+
+def speed_sonine(k, dim=3):
+    """Coefficients of S_k = L_k^{(1/2)} (L_k^{(d/2−1)} in d dimensions), exact (Σ_l c_l x^l)."""
+    return sonine_coefficients(k, order=speed_order(dim))
 
 
 def _to_axial(p):
@@ -70,21 +76,34 @@ def _to_axial(p):
 
 
 @lru_cache(maxsize=None)
-def _impurity_part(p, i):
-    """avg_t1 { d_i S_i(θ v1²) [(θ v1''²)^p − (θ v1²)^p] }, v1'' = v1 − a x ẑ (b8)."""
+def _impurity_part(p, i, dim=3):
+    """avg_t1 { d_i S_i(θ v1²) [(θ v1''²)^p − (θ v1²)^p] }, v1'' = v1 − a x ẑ (b8).  Disks
+    (dim = 2): one transverse component (`axial.line_transverse_average`); returns (part, scale)."""
     x1 = _t1 + _th * _z**2
     x1pp = _t1 + _th * (_z - _a * _x) ** 2
-    return _to_axial(transverse_average(horner(integer_sonine(i, _SPEED)[1], x1) * (x1pp**p - x1**p), 0))
+    if dim == 3:
+        return _to_axial(transverse_average(horner(integer_sonine(i, _SPEED)[1], x1) * (x1pp**p - x1**p), 0))
+    part, scale = line_transverse_average(horner(integer_sonine(i, speed_order(dim))[1], x1) * (x1pp**p - x1**p), 0)
+    return _to_axial(part), scale
 
 
 @lru_cache(maxsize=None)
-def _gas_part(j):
-    """avg_t2 { d_j S_j(v2²) },  v2_z = z1 − x (`axial.gas_transverse_sonine`)."""
-    return _Rax({(mz, mx, 0, 0): c for mz, mx, c in gas_transverse_sonine(j)[1]})
+def _gas_part(j, dim=3):
+    """avg_t2 { d_j S_j(v2²) },  v2_z = z1 − x (`axial.gas_transverse_sonine`; disks: the
+    `gas_transverse_sonine_disks` form, returned with its scale)."""
+    if dim == 3:
+        return _Rax({(mz, mx, 0, 0): c for mz, mx, c in gas_transverse_sonine(j)[1]})
+    d, terms = gas_transverse_sonine_disks(j)
+    return _Rax({(mz, mx, 0, 0): c for mz, mx, c in terms}), d
+
+
+# The factor outside the sums of T_p: 4√π for spheres (module docstring), and for disks
+# π^{-2} · 2π · (π/θ)^{1/2} θ (impurity transverse, θ^{d/2}) · π^{1/2} (gas) · √π = 2√π θ^{1/2}.
+TABLE_PREFACTOR = {3: 4, 2: 2}
 
 
 @lru_cache(maxsize=None)
-def moment_table(p, i, j):
+def moment_table(p, i, j, dim=3):
     """T_p[i, j] of the module docstring, exact, in τ = θ/(1+θ) and a:
 
         T_p[i, j] = (4√π) τ^{A + 1/2} (1 − τ)^{B} Σ_{k, l} c[k, l] τ^k a^l.
@@ -94,13 +113,20 @@ def moment_table(p, i, j):
     Derivation: π^{-3} · 4π (σ̂ integral) · π θ^{1/2} (impurity transverse, θ^{3/2}/θ) · π (gas
     transverse) × the axial moments, √π (1+θ)^{1/2+E1} θ^{E2} poly(θ) each.  Integer
     arithmetic throughout (Sonine polynomials scaled by d_i d_j, moments by 2^E)."""
-    integrand = _impurity_part(p, i) * _gas_part(j)
+    if dim == 3:
+        integrand = _impurity_part(p, i) * _gas_part(j)
+        extra = 1
+    else:
+        (imp, s1), (gas, s2) = _impurity_part(p, i, dim), _gas_part(j, dim)
+        integrand = imp * gas
+        # the disks' gas scale d_j 2^j replaces d_j (integer_sonine) below
+        extra = s1 * s2 // integer_sonine(j, speed_order(dim))[0]
     groups = {}
     for (m, n, pt, pa), c in integrand.terms():
         d = groups.setdefault((m, n), {})
         d[(pt, pa)] = d.get((pt, pa), 0) + c
     E = max((axial_exponent(m, n) for m, n in groups), default=0)
-    scale = integer_sonine(i, _SPEED)[0] * integer_sonine(j, _SPEED)[0] * 2**E
+    scale = integer_sonine(i, _SPEED)[0] * integer_sonine(j, _SPEED)[0] * 2**E * extra
     # Each (m, n) group is num(θ, a) θ^{E2} (1+θ)^{1/2+E1} × poly(θ); in τ, θ^k (1+θ)^l =
     # τ^k (1−τ)^{−k−l}.  Collect Σ c τ^A (1−τ)^B a^l, then bring to the smallest A, B.
     terms = {}
@@ -138,9 +164,10 @@ def moment_table(p, i, j):
     return A0, B0 - 1, {m: Fraction(int(c), scale) for m, c in total.terms()}
 
 
-def gas_table(p, i, j):
-    """T_p[i, j] at θ = 1 (τ = 1/2), equal masses: 4√(2π) Σ_l g_l a^l; returns {l: g_l}."""
-    A, B, tab = moment_table(p, i, j)
+def gas_table(p, i, j, dim=3):
+    """T_p[i, j] at θ = 1 (τ = 1/2), equal masses: 4√(2π) Σ_l g_l a^l; returns {l: g_l}
+    (2√(2π) Σ_l g_l a^l for disks)."""
+    A, B, tab = moment_table(p, i, j) if dim == 3 else moment_table(p, i, j, dim)
     out = {}
     for (k, l), c in tab.items():
         out[l] = out.get(l, Fraction(0)) + c * Fraction(1, 2) ** (k + A + B + 1)
@@ -148,27 +175,30 @@ def gas_table(p, i, j):
     return {l: c for l, c in out.items() if c}
 
 
-def weight_moment(p, k):
-    """⟨x^p S_k(x)⟩ over the Maxwellian speed weight x^{1/2} e^{-x}/Γ(3/2), exact."""
-    return sum((c * gamma_ratio(p + l, _SPEED) for l, c in enumerate(speed_sonine(k))), QQ(0))
+def weight_moment(p, k, dim=3):
+    """⟨x^p S_k(x)⟩ over the Maxwellian speed weight x^{1/2} e^{-x}/Γ(3/2), exact (x^{d/2−1}
+    e^{-x}/Γ(d/2) in d dimensions)."""
+    order = speed_order(dim)
+    return sum((c * gamma_ratio(p + l, order) for l, c in enumerate(speed_sonine(k, dim))), QQ(0))
 
 
-def derive_all(order=HCS_MAX):
+def derive_all(order=HCS_MAX, dim=3):
     """Every table up to `order` (p = 1 … order, i, j ∈ {0, 2, …, order}); CPU seconds."""
     t = time.process_time()
     idx = [0] + list(range(2, order + 1))
     for p in range(1, order + 1):
         for i in idx:
             for j in idx:
-                moment_table(p, i, j)
+                moment_table(p, i, j) if dim == 3 else moment_table(p, i, j, dim)
     return time.process_time() - t
 
 
-def impurity_row(p, i, order=HCS_MAX):
+def impurity_row(p, i, order=HCS_MAX, dim=3):
     """T_p[i, j] for every gas index j ∈ {0, 2, …, order} on a common τ^{A+1/2} (1−τ)^B:
     (A, B, {j: {(k, l): Fraction}}), so that Σ_j a_j T_p[i, j] is one polynomial in τ per
     point (the runtime contracts the gas coefficients and the powers of a first)."""
-    tabs = {j: moment_table(p, i, j) for j in [0] + list(range(2, order + 1))}
+    tabs = {j: moment_table(p, i, j) if dim == 3 else moment_table(p, i, j, dim)
+            for j in [0] + list(range(2, order + 1))}
     tabs = {j: t for j, t in tabs.items() if t[2]}
     A = min(t[0] for t in tabs.values())
     B = min(t[1] for t in tabs.values())

@@ -247,3 +247,41 @@ def test_galerkin_disks_lorentz_limit():
     assert all(b > a for a, b in zip(ratios, ratios[1:]))
     assert ratios[-1] < 3 * math.pi / 8
     assert abs(ratios[-1] - 3 * math.pi / 8) < 0.01 * 3 * math.pi / 8
+
+
+# --- the HCS Sonine hierarchy for disks (derive/hcs_sonine.py, generated/_hcs_tables_2d.py) -----
+
+@pytest.mark.parametrize("alpha", [0.3, 0.7, 0.9])
+def test_hcs_tables_disks_linear_order_is_van_noije_ernst(alpha):
+    # The p = 1, 2 moment equations of the gas, linear in a2, are van Noije & Ernst's a2 at d = 2.
+    from generated import _hcs_tables_2d as T
+    a = (1 + alpha) / 2
+    pref = 2 * math.sqrt(2 * math.pi)
+
+    def t(p, i, j):
+        return pref * sum(g * a**l for l, g in enumerate(T.GAS[(p, i, j)]))
+
+    z0, z1 = -t(1, 0, 0), -(t(1, 2, 0) + t(1, 0, 2))          # ζ* = −π^-2 I22[x] = z0 + a2 z1
+    m0, m1 = T.MOMENT[2][0], T.MOMENT[2][2]
+    e0 = 2 * z0 * m0 + t(2, 0, 0)
+    e1 = 2 * (z0 * m1 + z1 * m0) + t(2, 2, 0) + t(2, 0, 2)
+    d = 2
+    vne = 16 * (1 - alpha) * (1 - 2 * alpha**2) / (9 + 24 * d - alpha * (41 - 8 * d) + 30 * alpha**2 * (1 - alpha))
+    assert -e0 / e1 == pytest.approx(vne, rel=1e-12)
+
+
+@pytest.mark.parametrize("p, i, j", [(2, 2, 0), (3, 2, 3)])
+def test_hcs_tables_disks_against_the_engine(p, i, j):
+    from derive import hcs_sonine as H
+    from derive.sonine import sonine_poly
+    V, W = S.V2, S.W2
+    xv, xw = (V.T * V)[0, 0], (W.T * W)[0, 0]
+    th, av = sp.Rational(7, 3), sp.Rational(5, 4)
+    f1 = th * sonine_poly(i, th * xv, 0) * sp.exp(-th * xv)
+    f2 = sonine_poly(j, xw, 0) * sp.exp(-xw)
+    ref = collision_moment((th * xv) ** p, f1, f2, a=S.a, v=V, w=W).xreplace({S.a: av}) / sp.pi**2
+    A, B, tab = H.moment_table(p, i, j, 2)
+    tau = th / (1 + th)
+    got = 2 * sp.sqrt(sp.pi) * tau ** (A + sp.Rational(1, 2)) * (1 - tau) ** B * sum(
+        sp.Rational(c.numerator, c.denominator) * tau**k * av**l for (k, l), c in tab.items())
+    assert sp.simplify(got - ref) == 0
