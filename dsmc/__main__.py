@@ -23,6 +23,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--omega", type=float, required=True, help="size ratio sigma1/sigma2")
     p.add_argument("--alpha22", type=float, default=None, help="gas-gas restitution (default: --alpha)")
     p.add_argument("--phi", type=float, default=0.0, help="solid fraction for the Enskog chi factors (5.1)-(5.2)")
+    p.add_argument("--dim", type=int, default=3, choices=(2, 3),
+                   help="3: hard spheres (default, the paper); 2: hard disks (dilute, phi = 0)")
     p.add_argument("--gas", type=int, default=100_000, help="gas particles (default 100000)")
     p.add_argument("--impurities", type=int, default=50_000, help="impurities (default 50000)")
     p.add_argument("--replicas", type=int, default=5, help="independent replicas (default 5)")
@@ -55,7 +57,7 @@ def main(argv=None) -> int:
     try:
         res = run(a.alpha, a.mu, a.omega, alpha22=a.alpha22, phi=a.phi, gas=a.gas,
                   impurities=a.impurities, replicas=a.replicas, relax=a.relax, measure=a.measure,
-                  window=a.window, seed=a.seed, dt=a.dt, engine=a.engine, workers=a.workers,
+                  window=a.window, seed=a.seed, dt=a.dt, dim=a.dim, engine=a.engine, workers=a.workers,
                   scheduler=a.scheduler, dir=a.dir, progress=not a.quiet, strict=a.strict)
     except ValueError as exc:
         sys.stderr.write(f"{p.prog}: error: {exc}\n")     # one line naming the argument

@@ -88,10 +88,12 @@ def _fill(base0, n, p_imp, inv_p, inv_q, N1, N2, G12, G22, W, A, B, TH):
 
 @numba.njit(cache=True, boundscheck=False)
 def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
-          G12, G22, f22, q22, f12, v0fac, E):
+          G12, G22, f22, q22, f12, v0fac, E, dim):
     """One sweep of length T: c (N, 4) = velocity, |c| per particle; el (N1, 4) = impurity
     position ℓ and the time of its last velocity change; cnt += (gas–gas, impurity–gas,
-    majorant violations, candidates).  Returns (Δτ, E at the end)."""
+    majorant violations, candidates).  Returns (Δτ, E at the end).  dim = 3 (spheres) or 2
+    (disks: column 2 of c and el is 0 and stays 0, so only the direction of a collision
+    differs — collisions.py)."""
     inv_R = 1.0 / R
     inv_p = 1.0 / p_imp
     inv_q = 1.0 / (1.0 - p_imp)
@@ -159,13 +161,22 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
             if not thr < gn:
                 continue
             cb = base0 + np.uint64(j) * step
-            z = 2.0 * uniform(cb + GAM * np.uint64(5)) - 1.0
-            ph = two_pi * uniform(cb + GAM * np.uint64(6))
             tj = (S_fold - math.log(P)) * inv_R
-            rr = math.sqrt(max(0.0, 1.0 - z * z))
-            p0 = 0.5 * (g0 - gn * (rr * math.cos(ph)))
-            p1 = 0.5 * (g1 - gn * (rr * math.sin(ph)))
-            p2 = 0.5 * (g2 - gn * z)
+            if dim == 3:
+                z = 2.0 * uniform(cb + GAM * np.uint64(5)) - 1.0
+                ph = two_pi * uniform(cb + GAM * np.uint64(6))
+                rr = math.sqrt(max(0.0, 1.0 - z * z))
+                p0 = 0.5 * (g0 - gn * (rr * math.cos(ph)))
+                p1 = 0.5 * (g1 - gn * (rr * math.sin(ph)))
+                p2 = 0.5 * (g2 - gn * z)
+            else:
+                # disks: s = sin θ uniform, (σ̂·g)σ̂ = (1 − s²) g + s√(1 − s²) g⊥
+                sn = 2.0 * uniform(cb + GAM * np.uint64(5)) - 1.0
+                cs = 1.0 - sn * sn
+                sq = sn * math.sqrt(max(0.0, cs))
+                p0 = cs * g0 - sq * g1
+                p1 = cs * g1 + sq * g0
+                p2 = 0.0
             if imp:
                 i = a - N2
                 dt = tj - el[i, 3]
@@ -206,10 +217,10 @@ def sweep(key, T, R, c, el, cnt, N2, N1, p_imp,
 
 
 @numba.njit(cache=True, boundscheck=False)
-def end_sweep(c, el, T, N2, s2, mom):
-    """Flush the impurity positions to T, remove the gas drift, rescale to v0 = 1; s2 = |c|²,
-    mom = the gas and impurity moments of engine._moments.  Returns the gas Σ|c|² before the
-    rescaling.  Three passes over c (drift; shift and |c|²; rescale and moments); every sum
+def end_sweep(c, el, T, N2, s2, mom, half_d):
+    """Flush the impurity positions to T, remove the gas drift, rescale to v0 = 1 (⟨c²⟩ =
+    half_d = d/2 over the gas); s2 = |c|², mom = the gas and impurity moments of
+    engine._moments.  Returns the gas Σ|c|² before the rescaling.  Three passes over c (drift; shift and |c|²; rescale and moments); every sum
     runs over the particles in index order in a scalar accumulator, as the NumPy path's."""
     N = c.shape[0]
     for i in range(N2, N):
@@ -241,7 +252,7 @@ def end_sweep(c, el, T, N2, s2, mom):
         s2[i] = q
         if i < N2:
             E1 += q
-    lam2 = 1.5 * N2 / E1
+    lam2 = half_d * N2 / E1
     lam = math.sqrt(lam2)
     for o, lo, hi in ((0, 0, N2), (4, N2, N)):
         m1 = 0.0

@@ -57,7 +57,7 @@ def _load():
     from . import _nbkernels as k
     # compile (or load from the on-disk cache) on tiny problems
     k.sweep(np.uint64(1), 0.0, 1.0, np.zeros((3, 4)), np.zeros((1, 4)),
-            np.zeros(5, dtype=np.int64), 2, 1, 0.5, 1.0, 1.0, 0.9, 0.1, 0.6, 1.0, 3.0)
-    k.end_sweep(np.arange(12.0).reshape(3, 4), np.zeros((1, 4)), 1.0, 2, np.zeros(3), np.zeros(8))
+            np.zeros(5, dtype=np.int64), 2, 1, 0.5, 1.0, 1.0, 0.9, 0.1, 0.6, 1.0, 3.0, 3)
+    k.end_sweep(np.arange(12.0).reshape(3, 4), np.zeros((1, 4)), 1.0, 2, np.zeros(3), np.zeros(8), 1.5)
     _COMPILE_S = time.perf_counter() - t0
     _KERNEL, _END = k.sweep, k.end_sweep

@@ -1,12 +1,13 @@
 """From replica arrays to numbers with honest error bars (standard errors over replicas).
 
 D* is measured as the paper does, eq. (3.28b): in each measurement window the mean-square
-displacement of the impurities from the window's origin gives D(τ) = Δ⟨|ℓ − ℓ0|²⟩/(6Δτ), and
+displacement of the impurities from the window's origin gives D(τ) = Δ⟨|ℓ − ℓ0|²⟩/(2dΔτ), and
 the plateau value is its average over [τ_skip, τ_W], i.e. the chord slope of the MSD over that
-span, with (3.27) ⟨|ℓ(τ)−ℓ(0)|²⟩ → 6 D* τ.  The independent cross-check is Green–Kubo in
-scaled variables: because dℓ/dτ = c and the HCS is stationary in τ, D* = (1/3)∫0^∞ ⟨c1(0)·c1(τ)⟩dτ,
-evaluated without quadrature error as (1/3)⟨c1(0)·[ℓ(T) − ℓ(0)]⟩ at a cutoff T ≫ τ_v, averaged
-over many time origins.
+span, with (3.27) ⟨|ℓ(τ)−ℓ(0)|²⟩ → 2d D* τ (d = 3: the paper's 6 D* τ; d = 2 for disks: 4 D* τ).
+The independent cross-check is Green–Kubo in scaled variables: because dℓ/dτ = c and the HCS
+is stationary in τ, D* = (1/d)∫0^∞ ⟨c1(0)·c1(τ)⟩dτ, evaluated without quadrature error as
+(1/d)⟨c1(0)·[ℓ(T) − ℓ(0)]⟩ at a cutoff T ≫ τ_v (the engine records it with the 1/d applied),
+averaged over many time origins.
 
 Errors: the standard error over independent replicas (≥ 4 of them); with fewer, pooled
 impurity groups / time blocks (see `combine`) — said so in `error_method`.
@@ -42,21 +43,22 @@ def _blocks(x: np.ndarray, nb: int = 8) -> np.ndarray:
     return np.array([b.mean() for b in np.array_split(x, nb)])
 
 
-def chord(tau: np.ndarray, msd: np.ndarray, k0: int, k1: int) -> np.ndarray:
-    """D* from the MSD chord between sweep indices k0 < k1 (last axis): (3.28b) averaged."""
-    return (msd[..., k1] - msd[..., k0]) / (6.0 * (tau[..., k1] - tau[..., k0]))
+def chord(tau: np.ndarray, msd: np.ndarray, k0: int, k1: int, dim: int = 3) -> np.ndarray:
+    """D* from the MSD chord between sweep indices k0 < k1 (last axis): (3.28b) averaged, in
+    d = dim dimensions (⟨|Δℓ|²⟩ = 2d D* τ)."""
+    return (msd[..., k1] - msd[..., k0]) / ((2.0 * dim) * (tau[..., k1] - tau[..., k0]))
 
 
-def replica_summary(rep: dict, skip_sweeps: int) -> dict:
+def replica_summary(rep: dict, skip_sweeps: int, dim: int = 3) -> dict:
     """Per-replica scalars: D (and its halves) per group, GK per group, moments, ζ*."""
     tau_w, msd_wg = rep["tau_w"], rep["msd_wg"]          # (W, S+1), (W, G, S+1)
     n_win, G, S1 = msd_wg.shape
     ks, kn = skip_sweeps, S1 - 1
     km = (ks + kn) // 2
     t = tau_w[:, None, :]
-    D_g = chord(t, msd_wg, ks, kn).mean(axis=0)            # (G,) averaged over windows
-    D1_g = chord(t, msd_wg, ks, km).mean(axis=0)
-    D2_g = chord(t, msd_wg, km, kn).mean(axis=0)
+    D_g = chord(t, msd_wg, ks, kn, dim).mean(axis=0)       # (G,) averaged over windows
+    D1_g = chord(t, msd_wg, ks, km, dim).mean(axis=0)
+    D2_g = chord(t, msd_wg, km, kn, dim).mean(axis=0)
     L = rep["gk_n"].size - 1
     n_orig = rep["gk_n"][L]
     gk_g = rep["gk_I"][:, L] / n_orig if n_orig > 0 else np.full(G, np.nan)
@@ -79,7 +81,7 @@ def replica_summary(rep: dict, skip_sweeps: int) -> dict:
 MIN_REPLICAS_FOR_REPLICA_SE = 4
 
 
-def combine(reps: list[dict], skip_sweeps: int) -> dict:
+def combine(reps: list[dict], skip_sweeps: int, dim: int = 3) -> dict:
     """Mean ± standard error of every measured quantity, plus the plateau test.
 
     With ≥ 4 replicas the error is the standard error over replicas.  With fewer, a standard
@@ -88,7 +90,7 @@ def combine(reps: list[dict], skip_sweeps: int) -> dict:
     time blocks of every replica for γ, a2 and ζ*.  The plateau test always uses the pooled
     group differences (R × groups samples).
     """
-    sums = [replica_summary(r, skip_sweeps) for r in reps]
+    sums = [replica_summary(r, skip_sweeps, dim) for r in reps]
     R = len(sums)
     res = {}
     if R >= MIN_REPLICAS_FOR_REPLICA_SE:
@@ -138,24 +140,24 @@ def combine(reps: list[dict], skip_sweeps: int) -> dict:
     return res
 
 
-def series(reps: list[dict], coarse: int) -> dict:
+def series(reps: list[dict], coarse: int, dim: int = 3) -> dict:
     """D*(τ) by (3.28b) on a grid of `coarse` sweeps, averaged over windows; error over replicas."""
     tau = np.mean([r["tau_w"].mean(axis=0) for r in reps], axis=0)
     msd_r = np.array([r["msd_wg"].mean(axis=(0, 1)) for r in reps])          # (R, S+1)
     S1 = tau.size
     idx = np.arange(0, S1, max(1, coarse))
     k0, k1 = idx[:-1], idx[1:]
-    D_r = (msd_r[:, k1] - msd_r[:, k0]) / (6.0 * (tau[k1] - tau[k0]))
+    D_r = (msd_r[:, k1] - msd_r[:, k0]) / ((2.0 * dim) * (tau[k1] - tau[k0]))
     R = len(reps)
     if R >= MIN_REPLICAS_FOR_REPLICA_SE:
         D_err = D_r.std(axis=0, ddof=1) / math.sqrt(R)
         msd_err = msd_r.std(axis=0, ddof=1) / math.sqrt(R)
     else:
         g = np.concatenate([r["msd_wg"].mean(axis=0) for r in reps])          # (R·G, S+1)
-        Dg = (g[:, k1] - g[:, k0]) / (6.0 * (tau[k1] - tau[k0]))
+        Dg = (g[:, k1] - g[:, k0]) / ((2.0 * dim) * (tau[k1] - tau[k0]))
         D_err = Dg.std(axis=0, ddof=1) / math.sqrt(g.shape[0])
         msd_err = g.std(axis=0, ddof=1) / math.sqrt(g.shape[0])
-    # VACF, normalised, and the running Green–Kubo integral (1/3)∫0^T C
+    # VACF, normalised, and the running Green–Kubo integral (1/d)∫0^T C
     gkC = np.array([r["gk_C"].mean(axis=0) / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
     gkI = np.array([r["gk_I"].mean(axis=0) / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
     gk_tau = np.array([r["gk_tau"] / np.maximum(r["gk_n"], 1) for r in reps]).mean(axis=0)
@@ -177,7 +179,7 @@ def vacf_time(lag_tau: np.ndarray, vacf: np.ndarray) -> float:
 def gk_blocks(reps: list[dict]) -> dict:
     """The velocity autocorrelation of every impurity group of every replica, on the lag grid.
 
-    C[b, m] = ⟨c1(0)·c1(t_m)⟩ and I[b, m] = (1/3)⟨c1(0)·[ℓ(t_m) − ℓ(0)]⟩ = (1/3)∫0^t_m C, averaged
+    C[b, m] = ⟨c1(0)·c1(t_m)⟩ and I[b, m] = (1/d)⟨c1(0)·[ℓ(t_m) − ℓ(0)]⟩ = (1/d)∫0^t_m C, averaged
     over the time origins of block b (group g of replica r, b = r·G + g); w[b] its impurity count;
     lag[m] the mean elapsed τ.  Groups are disjoint sets of impurities, so the blocks are
     independent samples (they share only the gas bath, an O(1/N2) correlation)."""
@@ -192,8 +194,8 @@ def gk_blocks(reps: list[dict]) -> dict:
             "w": np.concatenate(w), "replica": np.repeat(np.arange(len(reps)), [x.size for x in w])}
 
 
-def _tail_estimate(lag, C, I, m_cut, fit_lo):
-    """D* = I(t_c) + (1/3)∫_{t_c}^∞ A e^{−t/τ} dt from the mean C, I of some blocks; A, τ by
+def _tail_estimate(lag, C, I, m_cut, fit_lo, dim=3):
+    """D* = I(t_c) + (1/d)∫_{t_c}^∞ A e^{−t/τ} dt from the mean C, I of some blocks; A, τ by
     weighted least squares of ln C on the lags in [fit_lo, t_c] (weights C², i.e. uniform
     absolute errors of C).  Returns (D, τ, A, I(t_c), tail) or NaNs when C ≤ 0 leaves < 3 lags."""
     k = np.flatnonzero((lag >= fit_lo) & (np.arange(lag.size) <= m_cut))
@@ -209,11 +211,11 @@ def _tail_estimate(lag, C, I, m_cut, fit_lo):
     tau = -1.0 / slope
     A = math.exp(ym - slope * tm)
     tc = lag[m_cut]
-    tail = A * tau * math.exp(-tc / tau) / 3.0
+    tail = A * tau * math.exp(-tc / tau) / float(dim)
     return I[m_cut] + tail, tau, A, I[m_cut], tail
 
 
-def gk_tail(blocks: dict, t_cut: float | None = None, fit_from: float = 0.5) -> dict:
+def gk_tail(blocks: dict, t_cut: float | None = None, fit_from: float = 0.5, dim: int = 3) -> dict:
     """D* as the t → ∞ limit of the Green–Kubo integral: the integral to the cutoff t_c plus the
     exponential tail of the velocity autocorrelation fitted over [fit_from·t_c, t_c].
 
@@ -221,7 +223,7 @@ def gk_tail(blocks: dict, t_cut: float | None = None, fit_from: float = 0.5) -> 
     direction diffuses, so C(t) decays over 10³–10⁴ τ and the MSD slope at any reachable lag
     ((3.27): 6 D* t asymptotically; its slope at lag t is I(t)) is still well below D*.  Past the
     fast speed relaxation C(t) ∝ e^{−t/τ_c} (rotational diffusion of the direction), so the
-    missing part is (1/3)C(t_c)τ_c.
+    missing part is (1/d)C(t_c)τ_c (dim = d).
 
     blocks: from `gk_blocks`; t_cut: cutoff in τ (default the last lag).  Errors: delete-one
     jackknife over the blocks, fit included (`D_err`), and over whole replicas as a check
@@ -242,9 +244,9 @@ def gk_tail(blocks: dict, t_cut: float | None = None, fit_from: float = 0.5) -> 
     def est(sel):
         ws = w[sel]
         Cm, Im = (ws @ C[sel]) / ws.sum(), (ws @ I[sel]) / ws.sum()
-        D, tau, A, Itc, tail = _tail_estimate(lag, Cm, Im, m_cut, fit_from * tc)
-        early = _tail_estimate(lag, Cm, Im, m_mid, fit_from * tc)
-        late = _tail_estimate(lag, Cm, Im, m_cut, lag[m_mid])
+        D, tau, A, Itc, tail = _tail_estimate(lag, Cm, Im, m_cut, fit_from * tc, dim)
+        early = _tail_estimate(lag, Cm, Im, m_mid, fit_from * tc, dim)
+        late = _tail_estimate(lag, Cm, Im, m_cut, lag[m_mid], dim)
         return np.array([D, tau, A / Cm[0], Itc, tail, early[0], early[1], late[0], late[1]])
 
     full = est(np.ones(w.size, bool))

@@ -6,7 +6,11 @@ velocity changes (the tracer limit of Sec. IV: no 1–1 collisions, f2 unaffecte
 state: no spatial grid, collision partners drawn from the whole population, impurity
 positions ℓ integrated only to measure their displacement.
 
-Units.  Lengths in units with n2 σ2² = 1, so ℓ = (ν0/v0) r of (3.24) is just the position.
+Dimension d = 3 (hard spheres, the paper) or d = 2 (hard disks, cfg["dim"]); everything below
+holds in both with σ^{d−1} for σ² and the solid angle of S^{d−1} where it enters.
+
+Units.  Lengths in units with n2 σ2^{d−1} = 1, so ℓ = (ν0/v0) r of (3.24) is just the position
+(ν0 = n2 σ2^{d−1} v0).
 Velocities in units in which the gas thermal speed v0 = √(2T/m2) is 1 at the start of every
 *sweep*; at the end of each sweep all velocities (gas and impurities) are multiplied by the
 factor that restores it.  That uniform rescaling is only a change of unit, so the HCS, which
@@ -18,11 +22,15 @@ Scheme: exact event-driven simulation of the N-particle master equation by thinn
 (uniformisation).  Within a sweep the velocities only change at collisions, so the candidate
 events form a Poisson process with the constant majorant rate
 
-    R = χ22 π G22 N2/2 + χ12 π (σ12/σ2)² G12 N1,
+    R = χ22 β_d G22 N2/2 + χ12 β_d (σ12/σ2)^{d−1} G12 N1,
 
 G22 ≥ |c_i − c_j| (gas pairs), G12 ≥ |c1 − c2| (impurity–gas), each pair drawn uniformly and
-accepted with probability g/G (per-pair rate χ π g / N, i.e. χ22 π ⟨g⟩ collisions per gas
-particle per unit τ — eq. (2.2) integrated over σ̂).  Candidates are generated in batches
+accepted with probability g/G (per-pair rate χ β_d g / N, i.e. χ22 β_d ⟨g⟩ collisions per gas
+particle per unit τ — eq. (2.2) integrated over σ̂), with β_d = ∫dσ̂ Θ(σ̂·ĝ)(σ̂·ĝ) over the unit
+sphere S^{d−1} = π^{(d−1)/2}/Γ((d+1)/2): β_3 = π (the disk of radius σ seen along ĝ), β_2 = 2
+(the diameter 2σ a disk sweeps).  For disks in a Maxwellian gas this is, per particle,
+β_2 n σ ⟨|v − v'|⟩ = 2nσ√(πT/m) (|v − v'| is Rayleigh-distributed with mean √(πT/m)), i.e.
+√(2π) per unit τ (2√(2π) for spheres; dsmc.estimates).  Candidates are generated in batches
 and processed in *rounds*: an event is executed once every earlier event of the batch that
 shares a particle with it has been, so disjoint events are updated together in bulk yet
 every event sees exactly the velocities it would see one at a time in time order.  There is
@@ -45,7 +53,7 @@ import time
 
 import numpy as np
 
-from .collisions import unit_vectors_from_uniforms
+from .collisions import transfer_from_uniforms
 
 ENGINES = ("numpy", "numba")
 
@@ -111,22 +119,24 @@ def resolve_engine(engine: str) -> str:
     return engine
 
 
-# Sonine coefficients of f = f_M(x)[1 + Σ_k a_k S_k(x)], S_k = L_k^{(1/2)} (associated Laguerre),
-# x = c²/(2⟨c²⟩/3), i.e. each species scaled by its own temperature.  Orthogonality with weight
-# x^{1/2} e^{−x} gives a_k = ⟨S_k⟩ / ⟨S_k²⟩_M, ⟨S_k²⟩_M = Γ(k + 3/2)/(k! Γ(3/2)); with
-# ⟨x⟩ = 3/2 exactly this is
-#   a2 = (4/15)⟨x²⟩ − 1                 = (3/5)⟨c⁴⟩/⟨c²⟩² − 1,
-#   a3 = 1 + 3 a2 − (8/105)⟨x³⟩         = 1 + 3 a2 − (9/35)⟨c⁶⟩/⟨c²⟩³.
+# Sonine coefficients of f = f_M(x)[1 + Σ_k a_k S_k(x)], S_k = L_k^{(d/2−1)} (associated Laguerre),
+# x = c²/(2⟨c²⟩/d), i.e. each species scaled by its own temperature.  Orthogonality with weight
+# x^{d/2−1} e^{−x} gives a_k = ⟨S_k⟩ / ⟨S_k²⟩_M, ⟨S_k²⟩_M = Γ(k + d/2)/(k! Γ(d/2)); with
+# ⟨x⟩ = d/2 exactly this is
+#   a2 = ⟨x²⟩/((d/2)(d/2+1)) − 1                    = d/(d+2) ⟨c⁴⟩/⟨c²⟩² − 1,
+#   a3 = 1 + 3 a2 − ⟨x³⟩/((d/2)(d/2+1)(d/2+2))     = 1 + 3 a2 − d²/((d+2)(d+4)) ⟨c⁶⟩/⟨c²⟩³,
+# i.e. at d = 3: (3/5), (9/35); at d = 2: (1/2), (1/6).
 # The paper's (2.14) is [1 + (c2/4)(x² − 5x + 15/4)] = [1 + (c2/2) L_2^{(1/2)}(x)], so c2 = 2 a2
 # for the gas and, by (2.18) with x = θ v*², c1 = 2 b2 for the impurity (b_k: the a_k of f1).
-def sonine_a2(m2: float, m4: float) -> float:
-    """a2 from ⟨c²⟩, ⟨c⁴⟩ (normalisation in the comment above): c2 = 2 a2 of (2.14)."""
-    return 0.6 * m4 / (m2 * m2) - 1.0
+def sonine_a2(m2: float, m4: float, dim: int = 3) -> float:
+    """a2 from ⟨c²⟩, ⟨c⁴⟩ in d = dim dimensions (normalisation above): c2 = 2 a2 of (2.14)."""
+    return (dim / (dim + 2.0)) * m4 / (m2 * m2) - 1.0
 
 
-def sonine_a3(m2: float, m4: float, m6: float) -> float:
-    """a3 from ⟨c²⟩, ⟨c⁴⟩, ⟨c⁶⟩ (normalisation in the comment above)."""
-    return 1.0 + 3.0 * sonine_a2(m2, m4) - (9.0 / 35.0) * m6 / (m2 * m2 * m2)
+def sonine_a3(m2: float, m4: float, m6: float, dim: int = 3) -> float:
+    """a3 from ⟨c²⟩, ⟨c⁴⟩, ⟨c⁶⟩ in d = dim dimensions (normalisation in the comment above)."""
+    k3 = float(dim * dim) / float((dim + 2) * (dim + 4))
+    return 1.0 + 3.0 * sonine_a2(m2, m4, dim) - k3 * m6 / (m2 * m2 * m2)
 
 
 _HUGE = 2 << 20          # bytes in a transparent huge page (x86-64, arm64 with 4 KiB base pages)
@@ -167,16 +177,22 @@ class HCSSimulation:
         self.mu = mu
         a12, a22 = float(cfg["alpha12"]), float(cfg["alpha22"])
         phi = float(cfg["phi"])
-        from .estimates import chi12, chi22
-        self.chi22, self.chi12 = chi22(phi), chi12(phi, omega)
-        self.s2 = (0.5 * (1.0 + omega)) ** 2          # (σ12/σ2)²
+        self.dim = d = int(cfg.get("dim", 3))
+        if d not in (2, 3):
+            raise ValueError(f"dim must be 2 or 3, got {cfg.get('dim')!r}")
+        from .estimates import chi12, chi22, sphere_flux
+        self.chi22, self.chi12 = chi22(phi, d), chi12(phi, omega, d)
+        self.beta = sphere_flux(d)                     # β_d: π for spheres, 2 for disks
+        # (σ12/σ2)^{d−1}; the d = 3 expression is kept as it was (bit for bit)
+        self.s2 = (0.5 * (1.0 + omega)) ** 2 if d == 3 else 0.5 * (1.0 + omega)
         self.f22 = 0.5 * (1.0 + a22)                   # μ(1+α22) with μ = 1/2
         self.q22 = 0.5 * (1.0 - a22 * a22)             # energy loss per (σ̂·g)²
         self.f12 = (1.0 + a12) / (1.0 + mu)            # μ21 (1+α12)
         self.safety = float(cfg.get("safety", 1.05))
         self.K = max(int(cfg.get("batch_min", 4096)), int(cfg.get("batch_frac", 0.15) * (N2 + N1)))
         self.n_groups = int(cfg.get("n_groups", 8))
-        self.v0fac = 2.0 / (3.0 * N2)                  # v0² = (2/3)⟨c²⟩ over the gas
+        self.v0fac = 2.0 / (float(d) * N2)             # v0² = (2/d)⟨c²⟩ over the gas
+        self.half_d = 0.5 * d                          # ⟨c²⟩ = d/2 when v0 = 1
         self.engine = resolve_engine(cfg.get("engine", "auto"))
         if self.engine == "numba":
             from . import _numba
@@ -186,24 +202,26 @@ class HCSSimulation:
 
         # velocities and speeds side by side, one 32-byte row per particle: a candidate's
         # pre-rejection reads |c_a|, |c_b| and an accepted one then finds c_a, c_b in the same
-        # cache lines; huge pages keep these random reads from missing the TLB (particle_array)
+        # cache lines; huge pages keep these random reads from missing the TLB (particle_array).
+        # Columns 0 … d−1 the velocity, column 3 the speed; for disks column 2 stays 0, so the
+        # compiled kernel runs the same row arithmetic in both dimensions.
         self._c4 = particle_array(N2 + N1)
-        c = self._c4[:, :3]
-        gas = rng.standard_normal((N2, 3)) * math.sqrt(0.5)
+        c = self._c4[:, :d]
+        gas = rng.standard_normal((N2, d)) * math.sqrt(0.5)
         gas -= gas.mean(axis=0)                        # total gas momentum zero, conserved
         c[:N2] = gas
         g0 = float(cfg["init_gamma"])
-        c[N2:] = rng.standard_normal((N1, 3)) * math.sqrt(g0 / (2.0 * mu))   # ⟨c1²⟩ = 3γ/(2μ)
+        c[N2:] = rng.standard_normal((N1, d)) * math.sqrt(g0 / (2.0 * mu))   # ⟨c1²⟩ = dγ/(2μ)
         self.c = c                                       # view of _c4
         s2 = np.einsum("ij,ij->i", c, c)
-        lam2 = 1.5 * N2 / s2[:N2].sum()
+        lam2 = self.half_d * N2 / s2[:N2].sum()
         c *= math.sqrt(lam2)
         self._s2 = s2 * lam2                            # |c|² cache, valid at sweep starts
         # impurity position ℓ and the time of its last velocity change side by side, one
         # 32-byte row (a single cache line) per impurity: an accepted impurity collision reads
         # and writes both, at a random row
         self._el4 = particle_array(N1)
-        self.ell = self._el4[:, :3]
+        self.ell = self._el4[:, :d]
         self.tlast = self._el4[:, 3]
         self.spd = self._c4[:, 3]                        # |c|, kept current at every collision
         self.spd[:] = np.sqrt(self._s2)
@@ -234,18 +252,18 @@ class HCSSimulation:
             "tau": self.tau,
             "coll": 2.0 * self.n_gg / N2,
             "gamma": self.mu * m2i / m2g,                    # T1/T = μ⟨c1²⟩/⟨c2²⟩
-            "a2_gas": sonine_a2(m2g, m4g),
-            "a2_imp": sonine_a2(m2i, m4i),
-            "a3_gas": sonine_a3(m2g, m4g, m6g),
-            "a3_imp": sonine_a3(m2i, m4i, m6i),
+            "a2_gas": sonine_a2(m2g, m4g, self.dim),
+            "a2_imp": sonine_a2(m2i, m4i, self.dim),
+            "a3_gas": sonine_a3(m2g, m4g, m6g, self.dim),
+            "a3_imp": sonine_a3(m2i, m4i, m6i, self.dim),
         }
 
     # ------------------------------------------------------------------ dynamics
     def sweep(self, T: float) -> tuple[float, float]:
         """Advance the clock by T in the current unit (v0 = 1 at entry); returns (Δτ, ln E0/E1)."""
         N2, N1 = self.N2, self.N1
-        R22 = 0.5 * N2 * self.chi22 * math.pi * self.G22
-        R12 = N1 * self.chi12 * math.pi * self.s2 * self.G12
+        R22 = 0.5 * N2 * self.chi22 * self.beta * self.G22
+        R12 = N1 * self.chi12 * self.beta * self.s2 * self.G12
         R = R22 + R12
         p_imp = R12 / R
         E0 = self._mom[0] * N2
@@ -261,7 +279,7 @@ class HCSSimulation:
             cnt[:] = 0
             dtau, E = self._nb_sweep(np.uint64(key), T, R, self._c4, self._el4, cnt,
                                      N2, N1, p_imp, self.G12, self.G22, self.f22, self.q22,
-                                     self.f12, self.v0fac, E)
+                                     self.f12, self.v0fac, E, self.dim)
             self.n_gg += int(cnt[0])
             self.n_ig += int(cnt[1])
             self.n_viol += int(cnt[2])
@@ -291,14 +309,14 @@ class HCSSimulation:
         # bulk flow that swallows the fixed energy after ~35/ζ* units of τ (seen at α = 0.9,
         # τ ≈ 230: γ → μ, a2_imp → −0.4).  A Galilean shift of every velocity removes it.
         if self.engine == "numba":
-            E1 = self._nb_end(self._c4, self._el4, T, N2, self._s2, self._mom)
+            E1 = self._nb_end(self._c4, self._el4, T, N2, self._s2, self._mom, self.half_d)
         else:
             self.ell += self.c[N2:] * (T - self.tlast)[:, None]
             self.tlast[:] = 0.0
             self.c -= self.c[:N2].mean(axis=0)
             s2 = np.einsum("ij,ij->i", self.c, self.c)
             E1 = float(s2[:N2].sum())
-            lam2 = 1.5 * N2 / E1
+            lam2 = self.half_d * N2 / E1
             self.c *= math.sqrt(lam2)
             self._s2 = s2 * lam2
             self.spd[:] = np.sqrt(self._s2)
@@ -379,17 +397,17 @@ class HCSSimulation:
             return None, None
         e, A, B, im, thr, te, w0, w1 = e[k0], A[k0], B[k0], im[k0], thr[k0], te[k0], w0[k0], w1[k0]
         c = self.c
-        # rows of the contiguous (N, 4) array: np.take on the strided (N, 3) view is ~5x slower
-        ca = np.take(self._c4, A, axis=0)[:, :3]
-        cb = np.take(self._c4, B, axis=0)[:, :3]
+        d = self.dim
+        # rows of the contiguous (N, 4) array: np.take on the strided (N, d) view is ~5x slower
+        ca = np.take(self._c4, A, axis=0)[:, :d]
+        cb = np.take(self._c4, B, axis=0)[:, :d]
         g = ca - cb
         gn = np.sqrt(np.einsum("ij,ij->i", g, g))
         self.n_viol += int(np.count_nonzero(gn > np.where(im, self.G12, self.G22)))
         acc = np.flatnonzero(thr < gn)
         if acc.size == 0:
             return None, None
-        nvec = unit_vectors_from_uniforms(w0[acc], w1[acc])
-        p = 0.5 * (g[acc] - gn[acc, None] * nvec)          # (σ̂·g)σ̂ with σ̂ ∝ (σ̂·ĝ), see collisions.py
+        p = transfer_from_uniforms(g[acc], gn[acc], w0[acc], w1[acc])   # (σ̂·g)σ̂, collisions.py
         imp_acc = im[acc]
         gi = np.flatnonzero(~imp_acc)
         ii = np.flatnonzero(imp_acc)
@@ -512,7 +530,7 @@ def run_replica(cfg: dict, seed, progress=None) -> dict:
                 m = k - k0
                 gk_C[:, m] += np.bincount(grp, weights=np.einsum("ij,ij->i", c0, c1), minlength=G) / gsz
                 gk_I[:, m] += np.bincount(grp, weights=np.einsum("ij,ij->i", c0, sim.ell - l0),
-                                          minlength=G) / (3.0 * gsz)
+                                          minlength=G) / (float(sim.dim) * gsz)
                 gk_n[m] += 1
                 gk_tau[m] += sim.tau - t0
                 if m < L:

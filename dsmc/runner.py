@@ -46,6 +46,7 @@ class Settings:
     groups: int = 8                   # impurity groups for within-replica errors
     window: float | None = None       # MSD window length in τ (skip = window/5); None → from τ_v
     lag: float | None = None          # Green–Kubo lag cutoff in τ; None → 8 τ_v (at most the window)
+    dim: int = 3                      # 3: hard spheres (the paper); 2: hard disks
 
     def __post_init__(self):
         _validate(self)
@@ -56,8 +57,8 @@ class Settings:
 
     def resolved(self) -> dict:
         """The concrete schedule: relaxation length, window, skip, GK cutoff (see module doc)."""
-        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.a22, self.phi)
-        rate = estimates.collision_rate_gas(self.phi)  # collisions per gas particle per τ
+        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.a22, self.phi, self.dim)
+        rate = estimates.collision_rate_gas(self.phi, self.dim)  # collisions per gas particle per τ
         tau_v, tau_E = rt["tau_v"], rt["tau_E"]
         # relax: ≥ 25 collisions per particle and 8 relaxation times of the slower of the
         # impurity's momentum (heavy: ∝ μ) and energy (light: ∝ 1/√μ) relaxation.
@@ -116,7 +117,7 @@ class Settings:
             "n_groups": self.groups,
             "relax_sweeps_estimate": max(1, math.ceil(relax / rate / self.dt)),
             "tau_v_est": tau_v, "tau_E_est": tau_E, "gamma_est": rt["gamma"],
-            "engine_version": ENGINE_VERSION, "scheme": SCHEME,
+            "engine_version": ENGINE_VERSION, "scheme": SCHEME, "dim": self.dim,
         }
 
     def key(self) -> str:
@@ -125,6 +126,9 @@ class Settings:
         d.pop("replicas")
         for name in _HASH_NEUTRAL_IF_NONE:   # fields added later: unset, the old hash stays
             if d[name] is None:
+                d.pop(name)
+        for name, default in _HASH_NEUTRAL_IF_DEFAULT.items():   # likewise at their default
+            if d[name] == default:
                 d.pop(name)
         d["engine_version"] = ENGINE_VERSION
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
@@ -139,6 +143,9 @@ MAX_RECORD_BYTES = 2e9
 
 #: settings added after data were stored under the hash: left at None they are not hashed
 _HASH_NEUTRAL_IF_NONE = ("lag",)
+#: settings added later that keep the old hash at their default: dim = 3 is hashed as before,
+#: dim = 2 enters the hash, so replicas of disks and of spheres never share a directory
+_HASH_NEUTRAL_IF_DEFAULT = {"dim": 3}
 
 
 def _validate(s: Settings) -> None:
@@ -161,8 +168,13 @@ def _validate(s: Settings) -> None:
         raise ValueError(f"mu must be positive, got {s.mu!r}")
     if s.omega <= 0:
         raise ValueError(f"omega must be positive, got {s.omega!r}")
+    if isinstance(s.dim, bool) or s.dim not in (2, 3):
+        raise ValueError(f"dim must be 2 (hard disks) or 3 (hard spheres), got {s.dim!r}")
     if not 0.0 <= s.phi < 0.5:
         raise ValueError(f"phi must lie in [0, 0.5), got {s.phi!r}")
+    if s.dim == 2 and s.phi != 0.0:
+        raise ValueError(f"phi: the Enskog factors of disks are not implemented; dim=2 needs "
+                         f"phi = 0, got {s.phi!r}")
     for name, lo in (("gas", 2), ("impurities", 1), ("replicas", 1), ("groups", 2)):
         v = getattr(s, name)
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
@@ -236,7 +248,8 @@ class RunResult:
                 out["warnings"] = "; ".join(self.warnings)
                 continue
             out[f.name] = getattr(self, f.name)
-        out["D_over_D01_gk"] = theory.d_ratio_from_dstar(self.D_star_gk, self.settings["mu"], self.settings["omega"])
+        out["D_over_D01_gk"] = theory.d_ratio_from_dstar(self.D_star_gk, self.settings["mu"], self.settings["omega"],
+                                                         dim=self.settings.get("dim", 3))
         for k, v in self.theory.items():
             if k == "notes":
                 out["theory_notes"] = "; ".join(v)
@@ -247,7 +260,8 @@ class RunResult:
         # the automatic choices, as resolved (settings keep None for "automatic")
         out["relax_resolved"] = self.schedule["relax"]
         out["measure_resolved"] = (self.schedule["n_windows"] * self.schedule["window_sweeps"]
-                                   * self.schedule["dt"] * estimates.collision_rate_gas(self.settings["phi"]))
+                                   * self.schedule["dt"] * estimates.collision_rate_gas(
+                                       self.settings["phi"], self.settings.get("dim", 3)))
         out.update(self.stats)
         out["version"] = VERSION
         out["scheme"] = SCHEME
@@ -260,7 +274,7 @@ class RunResult:
         """CSV of D(τ) by (3.28b) (for Fig. 3) and the MSD; τ measured from the window origin."""
         s = self.series
         mu, om = self.settings["mu"], self.settings["omega"]
-        fac = theory.d_ratio_from_dstar(1.0, mu, om)
+        fac = theory.d_ratio_from_dstar(1.0, mu, om, dim=self.settings.get("dim", 3))
         with open(path, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(["tau", "D_star", "D_star_err", "D_over_D01", "D_over_D01_err"])
@@ -280,7 +294,7 @@ class RunResult:
             return f"  {name:<12} {vstr:<24} theory: {tstr}"
 
         st = self.settings
-        lines = [f"DSMC HCS  alpha={st['alpha']:g} mu={st['mu']:g} omega={st['omega']:g} "
+        lines = [f"DSMC HCS{' (hard disks, d = 2)' if st.get('dim', 3) == 2 else ''}  alpha={st['alpha']:g} mu={st['mu']:g} omega={st['omega']:g} "
                  f"alpha22={st['alpha22']:g} phi={st['phi']:g}  N2={st['gas']} N1={st['impurities']} "
                  f"replicas={st['replicas']} seed={st['seed']}",
                  fmt("gamma", self.gamma, self.gamma_err, "gamma"),
@@ -373,14 +387,16 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         gas: int = 100_000, impurities: int = 50_000, replicas: int = 5, relax: float | None = None,
         measure: float | None = None, seed: int = 1, dt: float = 0.1, batch_frac: float = 0.15,
         safety: float = 1.05, init_gamma: float | None = None, groups: int = 8,
-        window: float | None = None, lag: float | None = None, engine: str = "auto", workers: int = 1,
+        window: float | None = None, lag: float | None = None, dim: int = 3, engine: str = "auto",
+        workers: int = 1,
         executor=None, scheduler: str | None = None, dir: str | os.PathLike = "runs",
         progress: bool = False, max_new: int | None = None, with_theory: bool = True,
         strict: bool = False) -> RunResult:
     """Simulate `replicas` independent replicas of the HCS at (α, μ, ω) and combine them.
 
     Arguments follow the package's convention: α (= α12, and α22 unless given), μ = m1/m2,
-    ω = σ1/σ2, then keywords.  Replica k uses SeedSequence(seed).spawn(replicas)[k], so its
+    ω = σ1/σ2, then keywords.  dim: 3 (hard spheres, the paper's) or 2 (hard disks, dilute:
+    phi = 0), with ν0 = n2 σ2^{d−1} v0, τ = ∫ν0 dt, ⟨|Δℓ|²⟩ → 2d D* τ, D* = n2 σ2^{d−1} D/v0.  Replica k uses SeedSequence(seed).spawn(replicas)[k], so its
     numbers do not depend on how many replicas are asked for, which ran first, or where.  Each
     finished replica is written to <dir>/<settings hash>/replica_KKK.npz the moment it
     arrives, with its seed, index, engine, the settings hash and a checksum (dsmc/store.py);
@@ -417,7 +433,7 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
     s = Settings(alpha=alpha, mu=mu, omega=omega, alpha22=alpha22, phi=phi, gas=gas,
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
-                 window=window, lag=lag)
+                 window=window, lag=lag, dim=dim)
     if engine != "auto":
         resolve_engine(engine)            # a clear error here, not in a worker
     elif scheduler is None and executor is None:
@@ -611,15 +627,15 @@ class _Job:
 
 def _result(s: Settings, cfg: dict, reps: list[dict], loaded: int, ran: int, wall: float,
             run_dir: str, with_theory: bool = True) -> RunResult:
-    comb = analysis.combine(reps, cfg["skip_sweeps"])
-    ser = analysis.series(reps, coarse=max(1, round(0.2 / cfg["dt"])))
-    fac = theory.d_ratio_from_dstar(1.0, s.mu, s.omega)
+    comb = analysis.combine(reps, cfg["skip_sweeps"], dim=s.dim)
+    ser = analysis.series(reps, coarse=max(1, round(0.2 / cfg["dt"])), dim=s.dim)
+    fac = theory.d_ratio_from_dstar(1.0, s.mu, s.omega, dim=s.dim)
     D, De = comb["D"], comb["D_err"]
     if comb["D_reason"]:
         D_out, De_out = math.nan, math.nan
     else:
         D_out, De_out = D, De
-    th = theory.theory_values(s.alpha, s.mu, s.omega, alpha22=s.a22, phi=s.phi) if with_theory else {}
+    th = theory.theory_values(s.alpha, s.mu, s.omega, alpha22=s.a22, phi=s.phi, dim=s.dim) if with_theory else {}
     n_coll = sum(r["n_gg"] + r["n_ig"] for r in reps)
     t_cpu = sum(r["wall_s"] for r in reps)
     stats = {
