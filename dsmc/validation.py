@@ -4,6 +4,7 @@
     python -m dsmc.validation --plan          # the points, their sizes and estimated cost
     python -m dsmc.validation --only normal   # or: transition, or a point name
     python -m dsmc.validation --scheduler local --workers 2     # on dask (extra [distributed])
+    python -m dsmc.validation --dim 2         # the hard-disk set (docs/data/validation_2d/)
 
 Every replica is stored the moment it finishes (<runs>/<settings hash>/replica_KKK.npz, default
 runs/validation/), so an interrupted campaign resumes where it stopped; after every point
@@ -43,6 +44,9 @@ from .runner import ENGINE_VERSION, SCHEME, VERSION, Settings, run
 
 OUT = Path("docs") / "data" / "validation"
 RUNS = Path("runs") / "validation"
+#: the hard-disk (d = 2) set
+OUT_2D = Path("docs") / "data" / "validation_2d"
+RUNS_2D = Path("runs") / "validation_2d"
 
 #: targets of issue 13: s.e. of γ and D* relative, of a2 absolute
 TARGETS = {"gamma_rel": 5e-4, "D_star_rel": 1e-3, "a2_gas_abs": 2e-4}
@@ -65,19 +69,23 @@ class Point:
     window: float | None = None       # MSD window in τ; None → the run's default
     extra_replicas: int = 0           # more replicas of the same length (replica k is unchanged)
     lag: float | None = None          # Green–Kubo lag cutoff in τ; None → the run's default (8 τ_v)
+    dim: int = 3                      # 3: spheres; 2: disks
 
     def sizing(self) -> dict:
-        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.alpha)
-        rate = estimates.collision_rate_gas()
+        d = self.dim
+        rt = estimates.relaxation_times(self.alpha, self.mu, self.omega, self.alpha, dim=d)
+        rate = estimates.collision_rate_gas(dim=d)
         tot = self.tau_total if self.tau_total is not None else max(100.0, 400.0 * max(rt["tau_v"], rt["tau_E"]))
         per = tot / self.replicas
         skip = self.window / 5 if self.window else max(1.0, 5.0 * rt["tau_v"])
         per = max(per, 1.6 * skip)            # the run needs ≥ 1.5 skips of plateau
         relax_tau = self.relax_tau if self.relax_tau is not None else max(5.0, 8 * rt["tau_v"], 8 * rt["tau_E"])
-        # collisions per τ: gas–gas 2√(2π) N2/2, impurity–gas π (σ12/σ2)² ⟨|c1 − c2|⟩ N1
-        s2 = (0.5 * (1 + self.omega)) ** 2
-        g_mean = 2.0 * math.sqrt(0.5 + rt["gamma"] / (2 * self.mu)) * math.sqrt(2 / math.pi)
-        per_tau = 0.5 * rate * self.gas + math.pi * s2 * g_mean * self.impurities
+        # collisions per τ: gas–gas (rate) N2/2, impurity–gas β_d (σ12/σ2)^{d−1} ⟨|c1 − c2|⟩ N1,
+        # |c1 − c2| Maxwell (d = 3) or Rayleigh (d = 2) distributed
+        s2 = (0.5 * (1 + self.omega)) ** (d - 1)
+        v = math.sqrt(0.5 + rt["gamma"] / (2 * self.mu))
+        g_mean = 2.0 * v * math.sqrt(2 / math.pi) if d == 3 else v * math.sqrt(math.pi / 2)
+        per_tau = 0.5 * rate * self.gas + estimates.sphere_flux(d) * s2 * g_mean * self.impurities
         coll = per_tau * (per + relax_tau) * self.n_replicas
         return {"tau_v_est": rt["tau_v"], "tau_E_est": rt["tau_E"], "gamma_est": rt["gamma"],
                 "measure_tau_per_replica": per, "relax_tau_per_replica": relax_tau,
@@ -92,7 +100,7 @@ class Point:
         return dict(alpha=self.alpha, mu=self.mu, omega=self.omega, gas=self.gas,
                     impurities=self.impurities, replicas=self.n_replicas, dt=self.dt, seed=self.seed,
                     measure=round(sz["measure"], 1), relax=round(sz["relax"], 1), window=self.window,
-                    lag=self.lag)
+                    lag=self.lag, **({} if self.dim == 3 else {"dim": self.dim}))
 
 
 def _normal(name, alpha, mu, omega, seed, **kw):
@@ -200,6 +208,51 @@ HEAVY_OUT = OUT / "heavy"
 _BY_NAME.update({p.name: p for p in HEAVY})
 
 
+def _disk(alpha, mu, omega, seed, **kw):
+    return Point(f"{'light' if mu < 1 else 'equal' if mu == 1 else 'heavy'}_mu{mu:g}_om{omega:g}_a{alpha:g}",
+                 alpha, float(mu), float(omega), seed, dim=2, **kw)
+
+
+#: Hard disks (d = 2): light, equal, heavy, α 0.5…0.9, ω ½…2, then small systems at large μ
+#: across the transition.  Sized for one shared, niced core within about an hour: 2·10⁴ gas
+#: and 2·10⁴ impurities, 8 replicas, 400 max(τ_v, τ_E) of τ in total (at least 150 τ); the
+#: cheap points first.
+NORMAL_2D = [
+    _disk(0.9, 1.0, 1.0, 5001, gas=20_000, impurities=20_000),
+    _disk(0.7, 1.0, 1.0, 5002, gas=20_000, impurities=20_000),
+    _disk(0.5, 1.0, 1.0, 5003, gas=20_000, impurities=20_000),
+    _disk(0.9, 0.125, 0.5, 5004, gas=20_000, impurities=20_000),
+    _disk(0.7, 0.25, 0.5, 5005, gas=20_000, impurities=20_000),
+    _disk(0.7, 0.25, 2.0, 5006, gas=20_000, impurities=20_000),
+    _disk(0.5, 0.125, 0.5, 5007, gas=20_000, impurities=20_000),
+    _disk(0.9, 4.0, 1.0, 5008, gas=20_000, impurities=20_000, dt=0.2),
+    _disk(0.7, 4.0, 0.5, 5009, gas=20_000, impurities=20_000, dt=0.2),
+    _disk(0.8, 8.0, 2.0, 5010, gas=20_000, impurities=20_000, dt=0.2),
+    _disk(0.5, 8.0, 2.0, 5011, gas=20_000, impurities=20_000, dt=0.2),
+]
+
+
+def _tau_budget(p: Point) -> float:
+    """400 max(τ_v, τ_E) of τ in total (the 3-D set's rule), at least 150 τ."""
+    rt = estimates.relaxation_times(p.alpha, p.mu, p.omega, p.alpha, dim=p.dim)
+    return max(150.0, 400.0 * max(rt["tau_v"], rt["tau_E"]))
+
+
+NORMAL_2D = [dataclasses.replace(p, tau_total=_tau_budget(p)) for p in NORMAL_2D]
+TRANSITION_2D = [
+    Point(f"transition_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 6000 + i, kind="transition",
+          gas=10_000, impurities=5_000, replicas=2, dt=0.5, tau_total=2 * 400.0, relax_tau=150.0,
+          window=400.0, dim=2)
+    for i, (a, m) in enumerate([(0.7, 8), (0.9, 20), (0.9, 40), (0.7, 15)])
+]
+POINTS_2D = NORMAL_2D + TRANSITION_2D
+
+
+def registry(dim: int = 3) -> list[Point]:
+    """The points of the set in d = dim dimensions, in run order."""
+    return list(POINTS) if dim == 3 else list(POINTS_2D)
+
+
 def _seeds(point: Point) -> dict:
     ss = np.random.SeedSequence(point.seed)
     return {"seed": point.seed, "replica_seeds": "numpy.random.SeedSequence(seed).spawn(replicas)[k]",
@@ -225,7 +278,7 @@ def summarize(point: Point, res) -> dict:
     skip = res.schedule["skip_sweeps"]
     per = []
     for k, r in reps:
-        sm = analysis.replica_summary(r, skip)
+        sm = analysis.replica_summary(r, skip, point.dim)
         per.append({"replica": k, "engine": str(r.get("engine", "numpy")), "gamma": sm["gamma"],
                     "zeta_star": sm["zeta_star"], "a2_gas": sm["a2_gas"], "a3_gas": sm["a3_gas"],
                     "b2_imp": sm["a2_imp"], "b3_imp": sm["a3_imp"], "D_star": sm["D"],
@@ -256,9 +309,7 @@ def summarize(point: Point, res) -> dict:
         "D_star_slope_lag_tau": res.schedule["gk_lag_sweeps"] * res.schedule["dt"],
         "tau_v_measured": res.stats["tau_v_measured"], "error_method": res.error_method,
         "warnings": res.warnings,
-        "normalisation": ("f = f_M(x)[1 + sum_k a_k L_k^(1/2)(x)], x = c^2/(2<c^2>/3) per species; "
-                          "a2 = (3/5)<c^4>/<c^2>^2 - 1, a3 = 1 + 3 a2 - (9/35)<c^6>/<c^2>^3; "
-                          "paper (2.14)/(2.18): c2 = 2 a2 (gas), c1 = 2 b2 (impurity)"),
+        "normalisation": _normalisation(point.dim), "dim": point.dim,
         "theory_first_sonine": res.theory,
         "targets": TARGETS,
         "settings": dataclasses.asdict(Settings(**{k: v for k, v in point.run_kwargs().items()})),
@@ -280,6 +331,16 @@ def summarize(point: Point, res) -> dict:
     if point.kind == "transition":
         out.update(_transition(point, res, [r for _, r in reps]))
     return _clean(out)
+
+
+def _normalisation(dim: int) -> str:
+    if dim == 3:
+        return ("f = f_M(x)[1 + sum_k a_k L_k^(1/2)(x)], x = c^2/(2<c^2>/3) per species; "
+                "a2 = (3/5)<c^4>/<c^2>^2 - 1, a3 = 1 + 3 a2 - (9/35)<c^6>/<c^2>^3; "
+                "paper (2.14)/(2.18): c2 = 2 a2 (gas), c1 = 2 b2 (impurity)")
+    return ("hard disks, d = 2: f = f_M(x)[1 + sum_k a_k L_k^(0)(x)], x = c^2/<c^2> per species; "
+            "a2 = (1/2)<c^4>/<c^2>^2 - 1, a3 = 1 + 3 a2 - (1/6)<c^6>/<c^2>^3; c2 = 2 a2, c1 = 2 b2; "
+            "<|dl|^2> = 4 D* tau")
 
 
 def _transition(point: Point, res, reps) -> dict:
@@ -321,14 +382,15 @@ def _clean(v):
     return v
 
 
-def select(only: str | None) -> list[Point]:
+def select(only: str | None, dim: int = 3) -> list[Point]:
+    base = registry(dim)
     if only is None:
-        return list(POINTS)
+        return base
     if only in ("normal", "transition"):
-        return [p for p in POINTS if p.kind == only]
-    if only == "heavy":
+        return [p for p in base if p.kind == only]
+    if only == "heavy" and dim == 3:
         return list(HEAVY)
-    pts = [p for p in POINTS + HEAVY if p.name == only or p.name.startswith(only)]
+    pts = [p for p in base + (HEAVY if dim == 3 else []) if p.name == only or p.name.startswith(only)]
     if not pts:
         raise ValueError(f"only: no point or kind named {only!r}")
     return pts
@@ -357,7 +419,7 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
             bar.set_postfix_str(p.name)
     finally:
         bar.close()
-    write_table(out)
+    write_table(out, dim=points[0].dim if points else 3)
     return recs
 
 
@@ -372,11 +434,12 @@ def refresh(points, *, out=OUT, runs=RUNS) -> None:
         (out / f"{p.name}.json").write_text(json.dumps(summarize(p, res), indent=1, sort_keys=True) + "\n")
 
 
-def write_table(out=OUT) -> Path:
-    """docs/data/validation/TABLE.md from every point file present, theory beside DSMC."""
+def write_table(out=OUT, dim: int = 3) -> Path:
+    """docs/data/validation/TABLE.md (validation_2d/ for dim=2) from every point file present,
+    theory beside DSMC."""
     out = Path(out)
     rows = []
-    for p in POINTS:
+    for p in registry(dim):
         f = out / f"{p.name}.json"
         if f.exists():
             rows.append(json.loads(f.read_text()))
@@ -393,13 +456,17 @@ def write_table(out=OUT) -> Path:
         return "—" if v is None else f"{v:.{digits}f}"
 
     from .theory import exact_values
-    exact = {d["name"]: exact_values(d["alpha"], d["mu"], d["omega"]) for d in rows}   # the theory of the day
+    exact = {d["name"]: exact_values(d["alpha"], d["mu"], d["omega"], **({} if dim == 3 else {"dim": dim}))
+             for d in rows}   # the theory of the day
 
     def ex(d, k, digits=4):
         v = exact[d["name"]].get(k)
         return "—" if v is None else f"{v:.{digits}f}"
 
-    lines = ["# DSMC validation set (generated by `python -m dsmc.validation`; do not edit)", "",
+    title = ("# DSMC validation set (generated by `python -m dsmc.validation`; do not edit)" if dim == 3 else
+             "# DSMC validation set, hard disks d = 2 (generated by `python -m dsmc.validation --dim 2`; "
+             "do not edit)")
+    lines = [title, "",
              "Mean ± standard error over independent replicas.  Sonine normalisation: "
              "f = f_M(x)[1 + Σ a_k L_k^(1/2)(x)], x = c²/(2⟨c²⟩/3) per species; a2, a3 gas; b2, b3 "
              "impurity; paper c2 = 2 a2, c1 = 2 b2.  `theory` = the runtime `tracerdiff` "
@@ -407,7 +474,13 @@ def write_table(out=OUT) -> Path:
              "tail-resolving solver on the tail-resolved gas (order='exact', hcs_order='exact', "
              "computed when this table is written).  D* slope: (3.28) at lag L "
              "(D_star_slope_lag_tau), (1/3)⟨c(0)·Δℓ(0,L)⟩ over time origins every L/2; D* chord: "
-             "the (3.28b) plateau from each window's origin, as in the paper.", "",
+             "the (3.28b) plateau from each window's origin, as in the paper." if dim == 3 else
+             "Hard disks (d = 2), dilute.  Mean ± standard error over independent replicas.  Conventions: "
+             "ν0 = n2σ2v0, v0 = √(2T/m2), τ = ∫ν0 dt, ⟨|Δℓ|²⟩ → 4D*τ, D* = n2σ2 D/v0.  Sonine "
+             "normalisation: f = f_M(x)[1 + Σ a_k L_k^(0)(x)], x = c²/⟨c²⟩ per species; a2, a3 gas; "
+             "b2, b3 impurity; c2 = 2 a2, c1 = 2 b2.  `theory`/`exact`: the runtime `tracerdiff` "
+             "with dim=2 (— where it has no 2-D theory).  D* slope: (1/2)⟨c(0)·Δℓ(0,L)⟩ at lag L "
+             "over time origins every L/2; D* chord: the MSD plateau from each window's origin.", "",
              "| point | reps | γ | γ theory | γ exact | ζ* | ζ* theory | ζ* exact | a2 gas | a2 theory | "
              "a2 exact | a3 gas | b2 imp | b2 theory | b2 exact | b3 imp | D* slope (3.28) | "
              "D* chord (3.28b) | D* theory | D* exact | targets γ/D*/a2 |",
@@ -459,9 +532,11 @@ def plan(points) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dsmc.validation", description=__doc__.split("\n")[0])
     ap.add_argument("--only", default=None, help="'normal', 'transition' or a point name (prefix)")
+    ap.add_argument("--dim", type=int, default=3, choices=(2, 3),
+                    help=f"3: the hard-sphere set; 2: the hard-disk set (default out {OUT_2D}, runs {RUNS_2D})")
     ap.add_argument("--plan", action="store_true", help="print the points and their estimated cost")
-    ap.add_argument("--out", default=str(OUT), help=f"result folder (default {OUT})")
-    ap.add_argument("--runs", default=str(RUNS), help=f"replica store (default {RUNS})")
+    ap.add_argument("--out", default=None, help=f"result folder (default {OUT})")
+    ap.add_argument("--runs", default=None, help=f"replica store (default {RUNS})")
     ap.add_argument("--engine", default="auto", choices=("auto", "numpy", "numba"))
     ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
@@ -471,17 +546,21 @@ def main(argv=None) -> int:
                     help="rewrite every point file from the stored replicas, running nothing new")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     a = ap.parse_args(argv)
+    if a.out is None:
+        a.out = str(OUT if a.dim == 3 else OUT_2D)
+    if a.runs is None:
+        a.runs = str(RUNS if a.dim == 3 else RUNS_2D)
     try:
-        pts = select(a.only)
+        pts = select(a.only, a.dim)
         if a.plan:
             print(plan(pts))
             return 0
         if a.table:
-            print(write_table(a.out))
+            print(write_table(a.out, dim=a.dim))
             return 0
         if a.refresh:
             refresh(pts, out=a.out, runs=a.runs)
-            print(write_table(a.out))
+            print(write_table(a.out, dim=a.dim))
             return 0
         run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
                    scheduler=a.scheduler, progress=not a.quiet, max_new=a.max_new)
@@ -490,7 +569,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
         return 130
-    print(write_table(a.out))
+    print(write_table(a.out, dim=a.dim))
     return 0
 
 
