@@ -55,3 +55,20 @@ def test_a_killed_worker_loses_no_replica_and_counts_none_twice(tmp_path):
     for key in ("gamma", "a2_gas", "a3_imp", "zeta_star", "D_star", "D_star_gk"):
         np.testing.assert_equal(getattr(r, key), getattr(ref, key))
     assert r.stats["collisions"] == ref.stats["collisions"]
+
+
+def test_disks_on_dask_give_the_in_process_numbers(tmp_path):
+    """dim=2 travels with the settings to the workers: the same seeds, the same numbers."""
+    kw = dict(gas=1200, impurities=600, replicas=2, relax=10, measure=30, seed=23, dim=2)
+    ref = dsmc.run(0.8, 2, 1, dir=tmp_path / "ref", **kw)
+    cluster = distributed.LocalCluster(silence_logs=50, n_workers=2, threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
+    client = distributed.Client(cluster)
+    try:
+        r = dsmc.run(0.8, 2, 1, dir=tmp_path / "dask", executor=client, **kw)
+    finally:
+        client.close()
+        cluster.close()
+    assert r.settings["dim"] == 2 and Path(r.run_dir).name == Path(ref.run_dir).name
+    for key in ("gamma", "a2_gas", "zeta_star", "D_star_gk"):
+        np.testing.assert_equal(getattr(r, key), getattr(ref, key))
