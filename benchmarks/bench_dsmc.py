@@ -10,6 +10,8 @@
     python benchmarks/bench_dsmc.py relax      impurity relaxation times, heavy and light
     python benchmarks/bench_dsmc.py fig3       D/D0[1](τ) for Fig. 3 (μ = 2, ω = 1, α = 0.7, 0.8, 0.9)
     python benchmarks/bench_dsmc.py elastic    elastic self-diffusion D/D0[1]
+    python benchmarks/bench_dsmc.py dim        disks (dim=2) vs spheres (dim=3): collisions/s/core
+                                               of both engines at the same sizes and (α, μ, ω)
 
 Outputs go to benchmarks/results/dsmc_*.csv; runs are cached under ./runs (resumable).
 """
@@ -48,14 +50,15 @@ def _write(name, header, rows):
     print(f"wrote {OUT / name}")
 
 
-def engine_rate(n_gas, n_imp, engine, mu=2.0, omega=1.0, alpha=0.9, min_coll=3e6, seed=1, dt=0.1):
+def engine_rate(n_gas, n_imp, engine, mu=2.0, omega=1.0, alpha=0.9, min_coll=3e6, seed=1, dt=0.1, dim=3):
     """Accepted collisions per second of the bare engine on one core, after a warm-up sweep.
 
     Returns (per wall second, per CPU second of this process, sim): on a shared machine the CPU
     rate is the fairer figure (the wall rate counts time other processes held the core).
     """
     cfg = dict(n_gas=n_gas, n_imp=n_imp, mu=mu, omega=omega, alpha12=alpha, alpha22=alpha, phi=0.0,
-               init_gamma=estimates.gamma_maxwellian(alpha, mu, omega, alpha), engine=engine)
+               init_gamma=estimates.gamma_maxwellian(alpha, mu, omega, alpha, dim=dim), engine=engine,
+               dim=dim)
     sim = HCSSimulation(cfg, np.random.default_rng(seed))     # numba compiles here, not timed
     sim.observe()
     sim.sweep(dt)
@@ -272,10 +275,29 @@ def cmd_elastic(a):
              1.0195, 59 / 58]])
 
 
+def cmd_dim(a):
+    """Cost per collision of disks against spheres: the same engine, sizes and (α, μ, ω); CPU
+    seconds of this process (fair on a shared machine).  A disk collision skips one velocity
+    component and the trigonometry of the sphere's direction; the candidate stream, the
+    random row reads and the rejection rate (about the same: g/G) are the same."""
+    rows = []
+    for n_gas, n_imp in ((20_000, 20_000), (100_000, 50_000)):
+        for engine in ("numba", "numpy"):
+            rate = {}
+            for dim in (3, 2):
+                rate[dim] = engine_rate(n_gas, n_imp, engine, dim=dim,
+                                        min_coll=3e6 if engine == "numba" else 1e6)[1]
+            print(f"N2={n_gas} N1={n_imp} {engine:>5}: spheres {rate[3]:.3g}/s, disks {rate[2]:.3g}/s per CPU "
+                  f"second; cost per collision disks/spheres = {rate[3] / rate[2]:.2f}")
+            rows.append([n_gas, n_imp, engine, rate[3], rate[2], rate[3] / rate[2]])
+    _write("dsmc_dim_speed.csv", ["n_gas", "n_imp", "engine", "coll_per_cpu_s_3d", "coll_per_cpu_s_2d",
+                                  "cost_ratio_2d_over_3d"], rows)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("what", nargs="*", default=["speed"],
-                   choices=["speed", "a2", "dt", "relax", "fig3", "elastic"])
+                   choices=["speed", "a2", "dt", "relax", "fig3", "elastic", "dim"])
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--quick", action="store_true", help="speed: only the engine rates and compile time")
     p.add_argument("--against", default=None,
