@@ -14,8 +14,9 @@ import tracerdiff as td
 
 __all__ = ["d_ratio_from_dstar", "exact_values", "theory_values"]
 
-#: the note of a 2-D request to a runtime that has no 2-D theory
+#: the notes of a 2-D request to a runtime that has no 2-D theory / no 2-D exact solver
 NO_2D = "this tracerdiff has no theory for hard disks (dim=2)"
+NO_2D_EXACT = "this tracerdiff has no exact solver for hard disks (dim=2)"
 
 
 def _dim_kw(dim: int) -> dict:
@@ -90,7 +91,7 @@ def exact_values(alpha: float, mu: float, omega: float, *, alpha22: float | None
             except (TypeError, ValueError, NotImplementedError):
                 return {"source": "tracerdiff exact", "gamma": None, "gamma_over_mu": None,
                         "D_star": None, "tau_v": None, "a2_gas": None, "a2_imp": None,
-                        "kurtosis_excess_imp": None, "zeta_star": None, "notes": [NO_2D]}
+                        "kurtosis_excess_imp": None, "zeta_star": None, "notes": [NO_2D_EXACT]}
             return _exact_record(r, mu)
         # one solve: the exact D's full output carries γ, c1 = 2 b2, c2 = 2 a2, ζ* and τ_v
         r = td.diffusion(alpha, mu, omega, order="exact", full_output=True, **kw)

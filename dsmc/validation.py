@@ -239,6 +239,13 @@ def _tau_budget(p: Point) -> float:
 
 
 NORMAL_2D = [dataclasses.replace(p, tau_total=_tau_budget(p)) for p in NORMAL_2D]
+#: top-up of 20 Dec: with 8 replicas the s.e. of D* (slope) was 0.15-0.35 % and of γ 0.04-0.07 %;
+#: n ≈ 8 · 1.2 · max((s.e./1.5e-3)² for D*, (s.e./5e-4)² for γ) replicas in all, replica k unchanged
+_EXTRA_2D = {"equal_mu1_om1_a0.5": 25, "equal_mu1_om1_a0.7": 22, "equal_mu1_om1_a0.9": 26,
+             "heavy_mu4_om0.5_a0.7": 6, "heavy_mu4_om1_a0.9": 16, "heavy_mu8_om2_a0.5": 20,
+             "heavy_mu8_om2_a0.8": 16, "light_mu0.125_om0.5_a0.5": 9, "light_mu0.125_om0.5_a0.9": 10,
+             "light_mu0.25_om0.5_a0.7": 4, "light_mu0.25_om2_a0.7": 7}
+NORMAL_2D = [dataclasses.replace(p, extra_replicas=_EXTRA_2D.get(p.name, 0)) for p in NORMAL_2D]
 TRANSITION_2D = [
     Point(f"transition_mu{m:g}_om1_a{a:g}", a, float(m), 1.0, 6000 + i, kind="transition",
           gas=10_000, impurities=5_000, replicas=2, dt=0.5, tau_total=2 * 400.0, relax_tau=150.0,
@@ -451,11 +458,16 @@ def write_table(out=OUT, dim: int = 3) -> Path:
         es = f"{e * scale:.{digits}f}" if e is not None else "?"
         return f"{v * scale:.{digits}f} ± {es}"
 
+    from .theory import exact_values, theory_values
+    # disks: the first-Sonine theory of the runtime in use when the table is written (like
+    # `exact`), so a runtime that gains its 2-D theory fills the column without a rerun
+    now = ({d["name"]: theory_values(d["alpha"], d["mu"], d["omega"], dim=dim) for d in rows}
+           if dim != 3 else {})
+
     def th(d, k, digits=4):
-        v = (d.get("theory_first_sonine") or {}).get(k)
+        v = (now[d["name"]] if dim != 3 else (d.get("theory_first_sonine") or {})).get(k)
         return "—" if v is None else f"{v:.{digits}f}"
 
-    from .theory import exact_values
     exact = {d["name"]: exact_values(d["alpha"], d["mu"], d["omega"], **({} if dim == 3 else {"dim": dim}))
              for d in rows}   # the theory of the day
 
