@@ -160,15 +160,16 @@ def test_disk_lorentz_limit(tmp_path, report):
 def test_disk_hcs_cooling_rate_and_a2_against_van_noije_ernst(alpha, tmp_path, report):
     """ζ* and a2 of the gas of disks against van Noije–Ernst at d = 2 (their first Sonine
     a2(d), ζ* with the (1 + 3a2/16) factor).  Allowances for the Sonine truncation: 0.5 % on
-    ζ* (the a2 factor itself is < 0.2 % here) and 0.006 on a2 (the first-Sonine a2 is known to
-    miss the DSMC one by a few 10⁻³ at α = 0.5)."""
+    ζ* (the a2 factor itself is < 0.2 % here); on a2, 0.006 for α ≥ 0.7 and 0.015 at α = 0.5,
+    where the first Sonine a2 of disks overshoots: 0.0829 against 0.0716 ± 0.0005 in the
+    long runs of docs/data/validation_2d (in 3-D the same gap is 0.005)."""
     r = dsmc.run(alpha, 1, 1, dim=2, gas=16_000, impurities=64, replicas=2, relax=40, measure=90, seed=3,
                  dir=tmp_path)
     a2, z = zeta_star_vne(alpha)
     report[f"disks alpha={alpha}: zeta*/vNE, a2 - vNE"] = (f"{r.zeta_star / z:.4f} ± {r.zeta_star_err / z:.4f}, "
                                                            f"{r.a2_gas - a2:+.4f} ± {r.a2_gas_err:.4f}")
     assert abs(r.zeta_star / z - 1) < 0.005 + 4 * r.zeta_star_err / z
-    assert abs(r.a2_gas - a2) < 0.006 + 4 * r.a2_gas_err
+    assert abs(r.a2_gas - a2) < (0.006 if alpha >= 0.7 else 0.015) + 4 * r.a2_gas_err
 
 
 def test_disk_equipartition_for_a_mechanically_equivalent_impurity(tmp_path):
