@@ -168,7 +168,7 @@ def _validate(s: Settings) -> None:
         raise ValueError(f"mu must be positive, got {s.mu!r}")
     if s.omega <= 0:
         raise ValueError(f"omega must be positive, got {s.omega!r}")
-    if isinstance(s.dim, bool) or s.dim not in (2, 3):
+    if isinstance(s.dim, bool) or not isinstance(s.dim, (int, np.integer)) or s.dim not in (2, 3):
         raise ValueError(f"dim must be 2 (hard disks) or 3 (hard spheres), got {s.dim!r}")
     if not 0.0 <= s.phi < 0.5:
         raise ValueError(f"phi must lie in [0, 0.5), got {s.phi!r}")

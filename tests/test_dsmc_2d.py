@@ -207,7 +207,7 @@ def test_dim_enters_the_settings_hash_only_when_it_is_2():
     assert s2.resolved()["dim"] == 2 and s3.resolved()["dim"] == 3
 
 
-@pytest.mark.parametrize("kw,name", [({"dim": 4}, "dim"), ({"dim": 1}, "dim"), ({"dim": True}, "dim"),
+@pytest.mark.parametrize("kw,name", [({"dim": 4}, "dim"), ({"dim": 1}, "dim"), ({"dim": True}, "dim"), ({"dim": 2.0}, "dim"),
                                      ({"dim": 2, "phi": 0.1}, "phi")])
 def test_bad_dim_raises_value_error_naming_the_argument(kw, name, tmp_path):
     with pytest.raises(ValueError, match=rf"\b{name}\b"):
