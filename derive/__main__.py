@@ -6,6 +6,11 @@ exits 1.  generated/ is emitted with the SymPy release `derive.SYMPY_PIN`: under
 release the printed text may differ everywhere, so `--check` then says so and exits 2
 without a diff, and the default mode derives and reports but writes generated/ only with
 --force (or into another folder with --out).
+
+Writing replaces the emitted files and deletes only files that an earlier run emitted there
+(those its manifest.json names) and this one no longer does: anything else in the folder is
+left alone.  generated/ itself is written only in a source checkout; from an installed
+package the default target would be the installed package, so that is refused (use --out).
 """
 import argparse
 import difflib
@@ -19,7 +24,7 @@ import sympy
 from . import SYMPY_PIN
 from . import hcs_sonine
 from .check import paper_check
-from .codegen import render_all
+from .codegen import MANIFEST, manifest_names, render_all
 from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
 from .galerkin import derive_all, N_MAX
@@ -29,6 +34,16 @@ from .limits import limits
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
+
+
+def source_checkout(root: Path = ROOT) -> bool:
+    """Whether `root` is a source tree of the project (its pyproject.toml beside derive/), not
+    the site-packages folder of an installed (non-editable) package."""
+    try:
+        text = (root / "pyproject.toml").read_text(encoding="utf-8")
+    except OSError:
+        return False
+    return 'name = "tracerdiff"' in text and (root / "derive").is_dir()
 
 
 class Timer:
@@ -60,12 +75,19 @@ def build(timer):
 
 
 def write(files, folder):
+    """Write `files` into `folder`; delete the files an earlier run emitted there (its
+    manifest) that this run no longer emits, and nothing else."""
+    folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
+    try:
+        before = manifest_names((folder / MANIFEST).read_text(encoding="utf-8"))
+    except OSError:
+        before = set()
     for name, text in files.items():
         (folder / name).write_text(text, encoding="utf-8")
-    # Update mode deletes what is no longer produced.
-    for old in folder.iterdir():
-        if old.is_file() and old.name not in files:
+    for name in sorted(before - set(files)):
+        old = folder / name
+        if old.is_file() and not old.is_symlink():
             old.unlink()
 
 
@@ -102,11 +124,20 @@ def print_table(rows):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true",
-                    help="regenerate into a temporary folder and diff against generated/")
-    ap.add_argument("--out", type=Path, default=GENERATED, help="where to write (default generated/)")
+                    help="regenerate into a temporary folder and diff against generated/ (or --out DIR)")
+    ap.add_argument("--out", type=Path, default=None, metavar="DIR",
+                    help=f"where to write (default generated/ of a source checkout). The emitted files "
+                         f"are replaced; of the other files in DIR only those an earlier run emitted "
+                         f"(listed in DIR/{MANIFEST}) and this one does not are deleted, nothing else")
     ap.add_argument("--force", action="store_true",
                     help=f"write generated/ even when the installed SymPy is not {SYMPY_PIN}")
     args = ap.parse_args(argv)
+    if args.out is None:
+        args.out = GENERATED
+    if not args.check and not source_checkout(ROOT) and args.out.resolve() == GENERATED.resolve():
+        print(f"{ap.prog}: error: {GENERATED} belongs to an installed package, not a source checkout; "
+              f"not writing there. Use --out DIR to write the generated files elsewhere", file=sys.stderr)
+        return 2
     pinned = sympy.__version__ == SYMPY_PIN
     if args.check and not pinned:
         print(f"cannot check generated/: it is emitted with SymPy {SYMPY_PIN} and SymPy "

@@ -191,7 +191,30 @@ def render_all(check_rows) -> dict:
              "__init__.py": render_index(ks)}
     files["_freegas.py"] = render_freegas()
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
+    files[MANIFEST] = render_manifest(files)
     return files
+
+
+#: the list of what one `python -m derive` run emitted, written with it: a later run into the
+#: same folder deletes only the files named there (never a file it did not write)
+MANIFEST = "manifest.json"
+
+
+def render_manifest(files) -> str:
+    """generated/manifest.json: the names of the emitted files (itself included)."""
+    names = sorted(set(files) | {MANIFEST})
+    return json.dumps({"emitted_by": "python -m derive", "files": names}, indent=1) + "\n"
+
+
+def manifest_names(text: str) -> set[str]:
+    """The file names a manifest lists; plain names only (no folder part), so that a damaged
+    or hand-edited manifest can name nothing outside its own folder."""
+    try:
+        names = json.loads(text).get("files", [])
+    except (ValueError, AttributeError):
+        return set()
+    return {n for n in names if isinstance(n, str) and n and "/" not in n and "\\" not in n
+            and n not in (".", "..")}
 
 
 def render_freegas() -> str:
