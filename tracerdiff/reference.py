@@ -136,11 +136,13 @@ def exact_state(pts, r):
     n = pts.size
     ordered = np.array([r["status"][i] == OK and r["distribution"][i].curvature0() > 0 for i in range(n)],
                        dtype=bool)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        theta = pts.mu / r["gamma"]
     hcs_status = np.array([OK if d is not None and d.status == OK else r["status"][i]
                            for i, d in enumerate(r["distribution"])], dtype=np.int8)
-    return ReferenceState(r["gamma"], theta, r["zeta"], r["a"], r["b"], hcs_status, "exact",
+    # γ of a resolved HCS even where the D solve on it was not resolved (r["gamma"] is NaN there)
+    gamma = np.array([d.gamma if hcs_status[i] == OK else np.nan for i, d in enumerate(r["distribution"])])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta = pts.mu / gamma
+    return ReferenceState(gamma, theta, r["zeta"], r["a"], r["b"], hcs_status, "exact",
                           np.zeros(n, dtype=np.int16), np.full(n, np.nan), ordered, False, pts, r["distribution"])
 
 

@@ -4,6 +4,7 @@ Every element of a vectorized call carries one code: OK, or the reason the metho
 answer there (the value is then NaN).  The codes are ints so that status arrays are compact
 and comparable; `Result.reasons` turns them into text.
 """
+import functools
 from dataclasses import dataclass, field
 from typing import Any, Mapping
 
@@ -82,6 +83,20 @@ def worst(*codes):
         out = np.where(fail, c, out)
         slow |= c == SLOW_RELAXATION
     return np.where((out == OK) & slow, SLOW_RELAXATION, out).astype(np.int8)
+
+
+def floats_quiet(fn):
+    """Run `fn` with NumPy's floating-point errors ignored, whatever `np.errstate` the caller set.
+
+    Why: a public function reports the points where it has no answer by status (NaN and a
+    code), so overflow, underflow and 0/0 on the way (μ = 1e300, ω = 1e-300 …) must neither
+    raise FloatingPointError under a caller's ``np.errstate(all="raise")`` nor print
+    RuntimeWarnings; the solvers check finiteness where it matters and set the code."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with np.errstate(all="ignore"):
+            return fn(*args, **kwargs)
+    return wrapper
 
 
 def reasons_of(status):

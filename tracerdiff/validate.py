@@ -85,23 +85,39 @@ def flag(name, x):
     return bool(x)
 
 
-def count(name, x, minimum=1):
-    """A scalar integer ≥ minimum (grid sizes, orders): TypeError for arrays, floats, bools."""
+def count(name, x, minimum=1, maximum=None):
+    """A scalar integer in [minimum, maximum] (grid sizes, orders): TypeError for arrays,
+    floats, bools."""
     if isinstance(x, (bool, np.bool_)) or not isinstance(x, Integral):
         raise TypeError(f"{name} must be an integer, got {x!r}")
     if x < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {x}")
+    if maximum is not None and x > maximum:
+        raise ValueError(f"{name} must be <= {maximum}, got {x}")
     return int(x)
 
 
-def scalar_real(name, x, minimum=None):
-    """A scalar finite real number, optionally > minimum (TypeError for arrays, strings, bools)."""
+def scalar_real(name, x, minimum=None, maximum=None):
+    """A scalar finite real number, optionally > minimum and ≤ maximum (TypeError for arrays,
+    strings, bools)."""
     if not isinstance(x, (str, bytes)) and x is not None and np.ndim(x) != 0:
         raise TypeError(f"{name} must be one number, got an array of shape {np.shape(x)}")
     v = float(real_array(name, x))
     if minimum is not None and not v > minimum:
         raise ValueError(f"{name} must be > {minimum}, got {x!r}")
+    if maximum is not None and not v <= maximum:
+        raise ValueError(f"{name} must be <= {maximum}, got {x!r}")
     return v
+
+
+def broadcast_shape(**arrays):
+    """The common shape of the named arrays; ValueError naming them (with their shapes) where
+    they do not broadcast, instead of NumPy's positional "arg 0 … arg 1"."""
+    try:
+        return np.broadcast_shapes(*(np.shape(a) for a in arrays.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in arrays.items() if np.ndim(v))
+        raise ValueError(f"the arguments do not broadcast to one shape: {shapes}") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,11 +185,8 @@ def points(alpha, mu, omega, alpha22=None, phi=0.0):
     al22 = al if alpha22 is None else restitution("alpha22", alpha22)
     ph = packing(phi)
     arrays = {"alpha": al, "mu": mu_, "omega": om, "alpha22": al22, "phi": ph}
-    try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{k} {v.shape}" for k, v in arrays.items() if v.ndim)
-        raise ValueError(f"the arguments do not broadcast to one shape: {shapes}") from None
+    given = {k: v for k, v in arrays.items() if k != "alpha22" or alpha22 is not None}
+    shape = broadcast_shape(**given)
     scalar = all(a.ndim == 0 for a in arrays.values())
     flat = [np.ascontiguousarray(np.broadcast_to(a, shape)).ravel() for a in arrays.values()]
     return Points(*flat, shape=tuple(shape), scalar=scalar)

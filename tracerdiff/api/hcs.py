@@ -9,8 +9,8 @@ from .. import reference
 from ..reference import ReferenceState
 from ..solvers import first_sonine, hcs_sonine
 from ..solvers.gas_fixed_point import gas_exact
-from ..status import OK, Result
-from ..validate import flag, packing, points, restitution
+from ..status import OK, Result, floats_quiet
+from ..validate import broadcast_shape, flag, packing, points, restitution
 from .options import ArrayLike, Value, hcs_order_of, reference_options, result
 
 __all__ = ["temperature_ratio", "c1", "c2", "zeta_star", "reference_state"]
@@ -27,6 +27,7 @@ def _state(alpha, mu, omega, alpha22, phi, hcs_order, hcs_rtol, sonine_correctio
     return pts, reference.build(pts, hcs, rtol, sonine, equi, check)
 
 
+@floats_quiet
 def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
                     phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
                     check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False) -> ReferenceState:
@@ -73,6 +74,7 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
                   equipartition)[1].reshaped()
 
 
+@floats_quiet
 def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
                       phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
                       hcs_rtol: float | None = None, check_ordered: bool = True,
@@ -121,6 +123,7 @@ def temperature_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alph
     return result(pts, st.gamma, st.status, st.method, st.error, st.order, st)
 
 
+@floats_quiet
 def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
        phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
        check_ordered: bool = True, full_output: bool = False) -> Value | Result:
@@ -176,6 +179,7 @@ def _gas_order(hcs_order):
     return 1 if hcs is None else hcs
 
 
+@floats_quiet
 def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
     """c2 = 2 a2 of the gas HCS (2.14): (2.15) for hcs_order 1, the order-M or tail-resolved gas.
 
@@ -208,6 +212,7 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None) -> Value:
     return _gas_sonine(a, hcs)[0].reshape(a.shape)[()]
 
 
+@floats_quiet
 def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               sonine_corrections: bool = True) -> Value:
     """ζ* = ζ/ν0, the gas cooling rate (3.21), times χ22 (5.1) for phi > 0.
@@ -243,6 +248,7 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
     if hcs != 1 and not sonine:
         raise ValueError(f"sonine_corrections=False sets c2 = 0 (the Gaussian HCS); it does not apply with "
                          f"hcs_order={hcs!r}")
+    broadcast_shape(alpha22=a, phi=ph)
     a, ph = np.broadcast_arrays(a, ph)
     if hcs == 1:
         return first_sonine.gas(a, ph, sonine)[1][()]

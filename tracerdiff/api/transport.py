@@ -10,8 +10,8 @@ from generated import _kernels as kernels
 
 from .. import reference
 from ..solvers import first_sonine, galerkin
-from ..status import OK, Result, worst
-from ..validate import flag, points, positive, tolerance
+from ..status import OK, Result, floats_quiet, worst
+from ..validate import broadcast_shape, flag, points, positive, tolerance
 from .auto import auto_d
 from .models import exact_d, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
@@ -77,6 +77,7 @@ def _result(pts, f):
     return result(pts, f.value, f.status, f.method, f.error, f.order, f.state, **f.diagnostics)
 
 
+@floats_quiet
 def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int | str = 2,
               alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
@@ -168,6 +169,7 @@ def _elastic_d(pts, opts, f):
     return replace(f, value=value, status=ok)
 
 
+@floats_quiet
 def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, reference: str = "D0[1]",
                     order: int | str = 2, alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0,
                     hcs_order: int | str | None = None, hcs_rtol: float | None = None,
@@ -221,6 +223,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
     return result(pts, value, status, f.method, error, f.order, f.state, **f.diagnostics)
 
 
+@floats_quiet
 def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
             phi: ArrayLike = 0.0, check_ordered: bool = True, sonine_corrections: bool = True,
             full_output: bool = False) -> dict[str, Value] | Result:
@@ -265,6 +268,7 @@ def nu_star(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: Array
                   out(np.ones(pts.size, dtype=np.int16)), state.reshaped(), {})
 
 
+@floats_quiet
 def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike | None = None,
            phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
            check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
@@ -304,6 +308,7 @@ def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayL
     return result(pts, value, status, "D[2]/D[1]", np.nan, 2, f[0].state)
 
 
+@floats_quiet
 def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
     """Elastic first Sonine D*0[1] (dilute): the derived elastic limit of (3.20), (3.28c).
 
@@ -324,9 +329,11 @@ def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
     """
     mu_ = positive("mu", mu)
     om = positive("omega", omega)
+    broadcast_shape(mu=mu_, omega=om)
     return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
 
 
+@floats_quiet
 def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:
     """Elastic second Sonine D*0[2] = D*0[1] (30μ²+16μ+13)/(30μ²+16μ+12), (3.23).
 
@@ -345,5 +352,7 @@ def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:
     >>> print(f"{td.D0_2(1.0, 1.0):.6f}")     # (59/58) 3√2/(8√π)
     0.152183
     """
-    mu_ = positive("mu", mu)
-    return (D0_1(mu, omega) * kernels.lambda_elastic(mu_))[()]
+    d0 = D0_1(mu, omega)
+    # Λ_el = 1 + 1/(30μ² + 16μ + 12) is 1 in float64 beyond μ ~ 1e8; capping μ keeps the ratio
+    # of the two quadratics from becoming inf/inf at μ ≳ 1e154
+    return (d0 * kernels.lambda_elastic(np.minimum(positive("mu", mu), 1e100)))[()]

@@ -10,16 +10,17 @@ import numpy as np
 
 from generated import _kernels as kernels
 
-from ..status import OK
-from ..validate import count, flag, points, scalar_real, tolerance
+from ..status import OK, floats_quiet
+from ..validate import count, flag, packing, points, restitution, scalar_real, tolerance
 from .gas_fixed_point import gas_exact
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
 
-__all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS"]
+__all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
 
 GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
 
 
+@floats_quiet
 def background(alpha22, phi, gas=None, zeta=None):
     """((a2, a3, a4, a5), ζ*) of the background, ζ* with χ22 (5.1).
 
@@ -27,7 +28,8 @@ def background(alpha22, phi, gas=None, zeta=None):
     where that has no solution); gas="sonine": the order-5 Sonine gas (no gas solve: 0.2–1 s per
     new α22 saved); gas=(a2[, a3[, a4[, a5]]]): as given (the rest 0), with ζ* of (3.21) in the
     first-Sonine c2 of (2.15) unless zeta is given.  zeta, when given, is used as it is."""
-    alpha22, phi = float(alpha22), float(phi)
+    alpha22 = float(restitution("alpha22", scalar_real("alpha22", alpha22)))
+    phi = float(packing(scalar_real("phi", phi)))
     if gas is None or (isinstance(gas, str) and gas == "sonine"):
         code = None
         if gas is None:
@@ -37,6 +39,8 @@ def background(alpha22, phi, gas=None, zeta=None):
     elif isinstance(gas, str):
         raise ValueError(f"gas must be None (the tail-resolved gas), 'sonine' (the order-5 Sonine gas) "
                          f"or a tuple (a2[, …, a5]), got {gas!r}")
+    elif not isinstance(gas, (tuple, list, np.ndarray)) or np.ndim(gas) != 1:
+        raise TypeError(f"gas must be None, 'sonine' or a sequence (a2[, …, a5]), got {gas!r}")
     else:
         if not 1 <= len(gas) <= GAS_K - 1:
             raise ValueError(f"gas: 1 … {GAS_K - 1} Sonine coefficients (a2, …, a{GAS_K}), got {len(gas)}")
@@ -50,20 +54,36 @@ def background(alpha22, phi, gas=None, zeta=None):
     return coef, float(zeta)
 
 
+#: the ranges of the grid options: beyond them a grid is either degenerate (a map length of
+#: 1e-300 thermal speeds makes the collocation matrix singular; a speed range of 1e300 puts
+#: every node in the empty tail) or larger than memory (each refinement multiplies n, m, q by
+#: 1.4, and rtol adds two 1.3× grids: n = 400 with refine = 5 reaches n ≈ 3600, 100 MB matrices)
+GRID_LIMITS = dict(n=(4, 400), m=(2, 240), q=(2, 160), scale=(0.1, 100.0), cut=(2.0, 100.0), refine=(0, 5))
+
+
 def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], scale=DEFAULT_GRID["scale"],
                  cut=DEFAULT_GRID["cut"], refine=REFINE):
-    """The grid options, validated: n speed nodes, m c' nodes per side, q u nodes per piece (None:
-    chosen from the mass ratio), scale (map length over the thermal speed), cut (speed range in
-    thermal speeds), refine (retries on finer grids)."""
-    return dict(n=count("n", n, 4), m=count("m", m, 2), q=None if q is None else count("q", q, 2),
-                scale=scalar_real("scale", scale, minimum=0.0), cut=scalar_real("cut", cut, minimum=1.0),
-                refine=count("refine", refine, 0))
+    """The grid options, validated (ranges: GRID_LIMITS): n speed nodes, m c' nodes per side, q u
+    nodes per piece (None: chosen from the mass ratio), scale (map length over the thermal
+    speed), cut (speed range in thermal speeds), refine (retries on finer grids)."""
+    L = GRID_LIMITS
+    out = dict(n=count("n", n, *L["n"]), m=count("m", m, *L["m"]), q=None if q is None else count("q", q, *L["q"]),
+               refine=count("refine", refine, *L["refine"]))
+    for name, x in (("scale", scale), ("cut", cut)):
+        v = scalar_real(name, x)
+        if not L[name][0] <= v <= L[name][1]:
+            raise ValueError(f"{name} must lie in [{L[name][0]:g}, {L[name][1]:g}], got {x!r}")
+        out[name] = v
+    return out
 
 
 def _scale(phi, omega):
-    return float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+    """χ12 (σ12/σ2)², in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155."""
+    om = np.float64(omega)
+    return float(kernels.chi12(np.float64(phi), om) * ((1.0 + om) / 2) ** 2)
 
 
+@floats_quiet
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
     """The impurity HCS of (2.16) at one point without Sonine truncation: `grid.ExactHCS` (γ, Φ1
     at the grid speeds, status, `evaluate`, `peak_speed`, `curvature0`, `sonine_moments`).
@@ -133,6 +153,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     return out
 
 
+@floats_quiet
 def diffusion(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, rtol=None, full_output=False,
               **grid):
     """D* of (3.26) from the l = 1 Chapman–Enskog equation (3.11) on the exact HCS, arrays

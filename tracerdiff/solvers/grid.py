@@ -245,13 +245,17 @@ def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
     M[k] = norm
     rhs = np.zeros(n)
     rhs[k] = 1.0
-    phi1 = np.linalg.solve(M, rhs)
+    try:
+        phi1 = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
+        phi1 = np.full(n, np.nan)
     gamma = 2 * mu / 3 * float(norm @ (grid.c**2 * phi1))
     status = OK
     peak = np.max(np.abs(phi1))
     # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
+    # (and a temperature must be one)
     if not (np.all(np.isfinite(phi1)) and np.abs(phi1[-1]) < 1e-8 * peak
-            and phi1.min() > -1e-8 * peak):
+            and phi1.min() > -1e-8 * peak and 0 < gamma < np.inf):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
                    dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q))
@@ -338,9 +342,12 @@ def l1_solve(h):
     if h.status != OK:
         return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h), np.nan
     L1 = h.ops["L1"]
-    psi = np.linalg.solve(L1, h.c * h.phi1)
+    try:
+        psi = np.linalg.solve(L1, h.c * h.phi1)
+        lam = slowest(L1)
+    except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
+        return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
     dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
-    lam = slowest(L1)
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:

@@ -55,4 +55,4 @@ def thermal_speed(alpha, mu, scale, zeta):
     """The impurity thermal speed √(γ/μ) = θ^{-1/2} (in v0) at the Gaussian-HCS root, for a
     collision scale χ12 (σ12/σ2)² and cooling rate ζ*: a length scale for speed grids."""
     th = float(theta_gaussian(np.array([mu]), np.array([alpha]), np.array([zeta / scale]))[0])
-    return 1.0 / math.sqrt(th)
+    return float(1.0 / np.sqrt(np.float64(th)))      # inf or NaN where extreme input has no root: the grid then fails its checks
