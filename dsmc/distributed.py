@@ -8,6 +8,7 @@ worker gives the same numbers, and the parent stores each replica once, as it ar
 from __future__ import annotations
 
 import contextlib
+import logging
 import socket
 
 
@@ -47,6 +48,25 @@ def check_address(scheduler: str, timeout: float = 5.0) -> None:
         raise ValueError(f"scheduler: nothing answers at {scheduler!r} ({why})") from None
 
 
+def _ignore_sigint_plugin(distributed):
+    """A worker plugin by which the worker processes ignore SIGINT.  Why: Ctrl-C goes to the
+    whole process group; the run's own process stops the cluster and says what it kept, while
+    each worker of a LocalCluster would otherwise print a KeyboardInterrupt traceback.
+    Registered with the scheduler, so workers the nanny restarts get it too.  (Defined here
+    because dask is optional; cloudpickle sends the class by value.)"""
+
+    class IgnoreSigint(distributed.WorkerPlugin):
+        name = "dsmc-ignore-sigint"
+
+        def setup(self, worker):
+            import signal as _signal
+            import threading
+            if threading.current_thread() is threading.main_thread():
+                _signal.signal(_signal.SIGINT, _signal.SIG_IGN)
+
+    return IgnoreSigint()
+
+
 @contextlib.contextmanager
 def client_for(scheduler: str, workers: int = 2):
     """A Client: scheduler 'local' starts a LocalCluster of `workers` single-threaded
@@ -55,13 +75,21 @@ def client_for(scheduler: str, workers: int = 2):
     if not isinstance(scheduler, str) or not scheduler:
         raise ValueError(f"scheduler must be 'local' or a scheduler address, got {scheduler!r}")
     if scheduler == "local":
+        # its workers log at ERROR only: a run stopped by a signal cancels their tasks and kills
+        # them, which dask reports as warnings that say nothing the run's own message does not
+        # (no dashboard; the scheduler's HTTP server on a free port, not 8787, which another
+        # cluster may hold: dask would print a warning about it)
         cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                           dashboard_address=None)
-        client = distributed.Client(cluster)
+                                           dashboard_address=None, scheduler_kwargs={"dashboard_address": ":0"},
+                                           silence_logs=logging.ERROR)
         try:
-            yield client
+            client = distributed.Client(cluster)
+            try:
+                client.register_plugin(_ignore_sigint_plugin(distributed))
+                yield client
+            finally:
+                client.close()
         finally:
-            client.close()
             cluster.close()
     else:
         check_address(scheduler)

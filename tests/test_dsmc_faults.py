@@ -94,6 +94,46 @@ def test_a_signalled_run_stops_its_workers_and_says_what_it_kept(sig, tmp_path):
         _same(resumed, ref)
 
 
+def _descendants(pid: int) -> list[int]:
+    out = []
+    for k in _children(pid):
+        out += [k, *_descendants(k)]
+    return out
+
+
+@linux_only
+def test_ctrl_c_stops_a_dask_cluster_run_with_one_line(tmp_path):
+    """Ctrl-C reaches the whole process group, the LocalCluster's worker processes included:
+    the run stops them all, prints only its own line (no worker traceback, no dask log), and
+    the replicas it reports are stored whole (a strict rerun that computes nothing uses them)."""
+    pytest.importorskip("distributed")
+    d = tmp_path / "runs"
+    p = subprocess.Popen([*CLI, "--measure", "200", "--replicas", "6", "--workers", "2", "--engine", "numpy",
+                          "--scheduler", "local", "--quiet", "--dir", str(d)], env=ENV, cwd=tmp_path,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    kids, t0 = [], time.monotonic()
+    while time.monotonic() - t0 < 120:        # the cluster up and one replica stored
+        kids = _descendants(p.pid)
+        if len(kids) >= 2 and list(d.glob("*/replica_*.npz")):
+            break
+        time.sleep(0.1)
+    assert len(kids) >= 2, "the cluster never started"
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 128 + signal.SIGINT, err
+    deadline = time.monotonic() + 10
+    while any(_running(k) for k in kids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not [k for k in kids if _running(k)], "a dask worker outlived its run"
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "interrupted:" in lines[0], err
+    stored = sorted(d.glob("*/replica_*.npz"))
+    assert 1 <= len(stored) < 6 and f"{len(stored)} of 6 replicas are stored" in lines[0]
+    kept = dsmc.run(0.9, 2.0, 1.0, gas=2000, impurities=1000, relax=10.0, measure=200.0, replicas=6,
+                    engine="numpy", dir=d, max_new=0, strict=True)
+    assert kept.stats["replicas_loaded"] == len(stored) and kept.stats["replicas_rejected"] == 0
+
+
 # ----------------------------------------------------------------------------- replica files
 @pytest.fixture(scope="module")
 def stored(tmp_path_factory):
