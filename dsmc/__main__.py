@@ -50,6 +50,11 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     p = _parser()
     a = p.parse_args(argv)
+    for flag, out in (("--json", a.json), ("--series", a.series)):
+        why = _cli.unwritable(out)
+        if why:                      # found now, not after the run
+            sys.stderr.write(f"{p.prog}: error: {flag}: {why}\n")
+            return 2
     _cli.install_signal_handlers()
     _cli.show_warnings_as_lines(p.prog, a.quiet)
     try:
@@ -70,10 +75,15 @@ def main(argv=None) -> int:
         sys.stderr.write(f"\n{p.prog}: interrupted before any replica started\n")
         return _cli.interrupted_status()
     print(res.summary())
-    if a.json:
-        res.write_json(a.json)
-    if a.series:
-        res.write_series(a.series)
+    try:
+        if a.json:
+            res.write_json(a.json)
+        if a.series:
+            res.write_series(a.series)
+    except OSError as exc:
+        sys.stderr.write(f"{p.prog}: error: cannot write {exc.filename}: {exc.strerror} (the replicas are "
+                         f"stored: rerun to write it)\n")
+        return 1
     return 0
 
 

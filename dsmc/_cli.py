@@ -2,9 +2,11 @@
 warnings shown as one line, the version string."""
 from __future__ import annotations
 
+import os
 import signal
 import sys
 import warnings
+from pathlib import Path
 
 #: exit status after a signal, as a shell reports a process killed by it (128 + number)
 _SIGNALLED: list[int] = []
@@ -19,6 +21,21 @@ def install_signal_handlers() -> None:
     """SIGTERM behaves like Ctrl-C: the run stops every worker and reports what is stored."""
     signal.signal(signal.SIGTERM, _on_signal)
     signal.signal(signal.SIGINT, _on_signal)
+
+
+def unwritable(path) -> str | None:
+    """Why an output file could not be written at `path` (None: it can, or no path given)."""
+    if not path:
+        return None
+    p = Path(path)
+    if p.is_dir():
+        return f"{p} is a directory"
+    parent = p.parent
+    if not parent.is_dir():
+        return f"the directory {parent} does not exist"
+    if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        return f"{p} is not writable"
+    return None
 
 
 def interrupted_status() -> int:

@@ -88,6 +88,12 @@ class Settings:
                 f"relax: {self.relax:g} collisions per particle is shorter than the gas's own transient "
                 f"from the Maxwellian start (≥ {RELAX_MIN:g}, about 1 τ; the automatic relaxation is "
                 f"≥ 8 impurity relaxation times)")
+        if relax > RELAX_MAX:
+            raise ValueError(
+                f"relax: {relax:.3g} collisions per particle " +
+                (f"(automatic: 8 impurity relaxation times, τ_v ≈ {tau_v:.3g}, τ_E ≈ {tau_E:.3g}; a heavy "
+                 f"impurity beyond the Santos-Dufty point hardly relaxes) " if self.relax is None else "") +
+                f"is more than a run can do (≤ {RELAX_MAX:g}); give a shorter --relax")
         # dt is the recording interval: the plateau's start (skip) and the window are whole
         # numbers of sweeps, so a sweep longer than the skip would silently move both (and a
         # sweep of 1e9 τ is 1e9 collision times of work)
@@ -134,6 +140,10 @@ class Settings:
 #: shortest relaxation, collisions per gas particle: the gas's own transient from the
 #: Maxwellian start (about 1 τ, the paper's; cf. the skip in `Settings.resolved`)
 RELAX_MIN = 5.0
+#: longest relaxation, collisions per gas particle: 1e6 × 1e5 particles is ~10 h at the
+#: compiled engine's speed; the automatic one reaches it only for μ ≳ 1e5 (elastic) or beyond
+#: the Santos–Dufty point, where τ_v diverges
+RELAX_MAX = 1e6
 #: largest per-replica record of MSD windows (bytes): beyond it a window/dt is a typo
 MAX_RECORD_BYTES = 2e9
 
@@ -429,7 +439,10 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         check_address(scheduler)          # an unreachable scheduler fails here, before any work
     key = s.key()
     run_dir = Path(dir) / key
-    run_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"dir: cannot create the run directory {run_dir} ({exc.strerror or exc})") from None
     meta = dataclasses.asdict(s)
     meta.pop("replicas")
     _write_atomic(run_dir / "settings.json", json.dumps({"settings": meta, "schedule": cfg,

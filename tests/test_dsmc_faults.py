@@ -307,15 +307,33 @@ def test_a_live_claim_is_waited_for_not_recomputed(stored, tmp_path):
     (["--window", "1e9", "--dt", "1"], "window"),  # would allocate terabytes
     (["--scheduler", "nosuchhost:1"], "scheduler"),
     (["--scheduler", "127.0.0.1:1"], "scheduler"),
+    (["--relax", "1e12"], "relax"),                # ran (for years)
+    (["--dir", "{tmp}/a-file/runs"], "dir"),       # a traceback before
+    (["--json", "{tmp}/no-such-dir/out.json"], "--json"),   # a traceback after the whole run
+    (["--series", "{tmp}"], "--series"),
 ])
 def test_bad_settings_exit_2_with_one_line_naming_the_argument(argv, name, tmp_path):
     measure = [] if "--window" in argv else ["--measure", "40"]
-    p = subprocess.run([*CLI, *measure, *argv, "--dir", str(tmp_path)], env=ENV, cwd=tmp_path,
+    (tmp_path / "a-file").write_text("")
+    argv = [x.replace("{tmp}", str(tmp_path)) for x in argv]
+    dir_ = [] if "--dir" in argv else ["--dir", str(tmp_path)]
+    p = subprocess.run([*CLI, *measure, *dir_, *argv], env=ENV, cwd=tmp_path,
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.strip().splitlines()
     assert len(lines) == 1 and f"error: {name}" in lines[0], p.stderr
     assert not list(tmp_path.glob("*/replica_*"))
+
+
+def test_an_automatic_relaxation_beyond_reach_is_refused_not_run(tmp_path):
+    """A heavy impurity beyond the Santos-Dufty point (μ = 1000, α = 0.9) hardly relaxes: the
+    automatic relaxation, 8 τ_v, would be ~1e13 collisions per particle.  Refused at once."""
+    p = subprocess.run([sys.executable, "-m", "dsmc", "--alpha", "0.9", "--mu", "1000", "--omega", "1",
+                        "--gas", "2000", "--impurities", "1000", "--dir", str(tmp_path)], env=ENV, cwd=tmp_path,
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1 and "error: relax" in lines[0] and "automatic" in lines[0], p.stderr
 
 
 @pytest.mark.parametrize("kw,name", [({"lag": 0.01}, "lag"), ({"lag": 1e4}, "lag"), ({"max_new": -1}, "max_new")])
