@@ -99,8 +99,9 @@ FLAG = st.sampled_from([True, False])
 
 @st.composite
 def sonine_keywords(draw, d_family=True):
-    """A keyword set of the Sonine models that applies together (the conflicts are refused by
-    name and are tested once each in test_api_faults.py; here they would hide the numbers)."""
+    """A keyword set of the Sonine models that mostly applies together, and in one example of
+    five has one keyword added whatever the others are (a combination the method would ignore
+    must be refused naming it; more often than that, the conflicts would hide the numbers)."""
     hcs = draw(st.sampled_from([None, None, 1, 2, 3, 5, "auto"]))
     kw = {"alpha22": draw(value_of("alpha22")), "phi": draw(value_of("phi")), "check_ordered": draw(FLAG)}
     if hcs is not None:
@@ -119,6 +120,13 @@ def sonine_keywords(draw, d_family=True):
             kw["float_rtol"] = draw(TOL)
     for k in [k for k in kw if draw(st.integers(0, 2)) == 0]:
         del kw[k]                   # and each one sometimes left at its default
+    if draw(st.integers(0, 4)) == 0:
+        extra = {"hcs_rtol": TOL, "rtol": TOL, "float_rtol": TOL, "sonine_corrections": FLAG, "equipartition": FLAG,
+                 "check_ordered": FLAG,
+                 # "exact" only where it is refused at once (a Sonine order of D on the exact HCS)
+                 "hcs_order": st.sampled_from([1, 3, "auto"] + (["exact"] if d_family else []))}
+        name = draw(st.sampled_from(sorted(extra)))
+        kw[name] = draw(extra[name])
     return kw
 
 
