@@ -66,10 +66,15 @@ VALID["alpha22"] = VALID["alpha"]
 @st.composite
 def value_of(draw, name):
     """A valid value of physical argument `name`: a float, or an array of 1, 2 or 3 of them
-    (lengths 2 and 3 do not broadcast with each other)."""
-    n = draw(st.sampled_from([0, 0, 0, 0, 1, 2, 3]))
+    (lengths 2 and 3 do not broadcast with each other), empty, or a (2, 1) column (which
+    broadcasts with a row to a table)."""
+    n = draw(st.sampled_from([0, 0, 0, 0, 1, 2, 3, "empty", "column"]))
     if n == 0:
         return draw(VALID[name])
+    if n == "empty":
+        return np.array([])
+    if n == "column":
+        return np.array([[draw(VALID[name])], [draw(VALID[name])]])
     return np.array([draw(VALID[name]) for _ in range(n)])
 
 
