@@ -173,6 +173,9 @@ def _check_result(r, where):
     ref = r.reference
     ok = np.asarray(ref.status) == OK
     assert np.all(np.isfinite(np.asarray(ref.gamma)[ok])), f"{where}: reference OK with non-finite gamma"
+    # a value stands on its reference state: an answer on a failed state is not one
+    keeps = np.isin(np.broadcast_to(np.asarray(r.status), np.shape(ok)), KEEPS_VALUE)
+    assert np.all(ok[keeps]), f"{where}: a value with status {r.status} on a reference state with {ref.status}"
 
 
 def _check_plain(x, where):
