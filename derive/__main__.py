@@ -14,6 +14,7 @@ package the default target would be the installed package, so that is refused (u
 """
 import argparse
 import difflib
+import re
 import sys
 import tempfile
 import time
@@ -43,7 +44,8 @@ def source_checkout(root: Path = ROOT) -> bool:
         text = (root / "pyproject.toml").read_text(encoding="utf-8")
     except OSError:
         return False
-    return 'name = "tracerdiff"' in text and (root / "derive").is_dir()
+    named = re.search(r"""^name\s*=\s*["']tracerdiff["']""", text, flags=re.M)
+    return bool(named) and (root / "derive").is_dir()
 
 
 class Timer:
