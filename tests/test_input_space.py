@@ -296,3 +296,34 @@ def test_exact_solver_and_auto(data):
         _check_status(out["dstar"], out["status"], f"exact.diffusion{tuple(args)} {kw}")
     else:
         _check_result(out, f"{fn.__name__}{tuple(args)} {kw}")
+
+
+@settings(FAST, max_examples=200)
+@given(st.data())
+def test_hard_disks(data):
+    """dim=2 through the same public functions: the same three outcomes, plus NotImplementedError
+    naming ``dim`` where a method has no 2-D form yet (never a 3-D number)."""
+    fn = data.draw(st.sampled_from([td.diffusion, td.diffusion_ratio, td.Lambda, td.temperature_ratio, td.c1,
+                                    td.nu_star, td.reference_state, td.D0_1, td.D0_2]))
+    if fn in (td.D0_1, td.D0_2):
+        args, kw = data.draw(call(("mu", "omega"), {}))
+        names = ("mu", "omega")
+    else:
+        args, _ = data.draw(call(PHYS, {}))
+        kw = data.draw(sonine_keywords(d_family=fn in (td.diffusion, td.diffusion_ratio)))
+        kw["phi"] = 0.0 if data.draw(st.booleans()) else kw.get("phi", 0.0)
+        for k in {td.nu_star: ("hcs_order", "hcs_rtol", "equipartition"),
+                  td.c1: ("sonine_corrections", "equipartition"),
+                  td.temperature_ratio: ("equipartition",)}.get(fn, ()):
+            kw.pop(k, None)
+        if fn is td.diffusion_ratio:
+            kw["reference"] = "D0[1]"
+        if fn is not td.reference_state:
+            kw["full_output"] = data.draw(st.sampled_from([True, False]))
+        names = PHYS
+    kw["dim"] = data.draw(st.sampled_from([2, 2, 2, 2, 3, 1, 2.0, "2", True]))
+    try:
+        _check(fn, args, kw, names)
+    except NotImplementedError as exc:
+        assert "dim" in str(exc), f"NotImplementedError names no dim: {exc}"
+        event(f"{fn.__name__}: NotImplementedError")
