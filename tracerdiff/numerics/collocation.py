@@ -61,30 +61,96 @@ def differentiation_matrix(n, top=1.0):
 
 @dataclass
 class Grid:
-    """A mapped speed grid: collocation speeds c_j = L x_j/(1 − x_j)."""
+    """A mapped speed grid: collocation speeds c_j = c(x_j) at the Gauss–Legendre nodes x_j of
+    (0, x_max) under a smooth increasing map c(x) (`RationalMap` or `SinhMap`)."""
     c: np.ndarray          # collocation speeds
     weight: np.ndarray     # quadrature weights in c (∫ g dc ≈ Σ weight g(c))
-    L: float               # map length
+    L: float               # the map's length scale (rational map: c = Lx/(1 − x))
     ddc: np.ndarray        # collocation d/dc
-    x: np.ndarray          # nodes in x = c/(L + c), on (0, x_max)
+    x: np.ndarray          # nodes in x, on (0, x_max)
     lam: np.ndarray        # their barycentric weights
     x_max: float
+    map: object = None     # c(x), dc/dx, d²c/dx², x(c)
 
     def interpolate(self, values, c):
         """values (at the nodes) interpolated to the speeds c."""
         c = np.asarray(c, dtype=float)
-        return interpolation_matrix(c / (self.L + c), self.x, self.lam) @ values
+        return interpolation_matrix(self.map.to_x(c), self.x, self.lam) @ values
+
+
+@dataclass(frozen=True)
+class RationalMap:
+    """c = L x/(1 − x), x ∈ [0, 1): reaches an exponential tail with few nodes."""
+    L: float
+
+    def to_c(self, x):
+        with np.errstate(divide="ignore"):
+            return self.L * x / (1 - x)
+
+    def to_x(self, c):
+        return c / (self.L + c)
+
+    def dcdx(self, x):
+        with np.errstate(divide="ignore"):
+            return self.L / (1 - x) ** 2
+
+    def d2cdx2(self, x):
+        with np.errstate(divide="ignore"):
+            return 2 * self.L / (1 - x) ** 3
+
+
+@dataclass(frozen=True)
+class SinhMap:
+    """c = c0 + w sinh(κ x + β), x ∈ [0, 1], from c(0) = c_lo to c(1) = c_hi: nodes dense within
+    a few w of c0 and spreading logarithmically away from it, for a function with an interior
+    layer of width ~w at c0 (Tee & Trefethen, SIAM J. Sci. Comput. 28, 1798 (2006))."""
+    c0: float
+    w: float
+    c_lo: float
+    c_hi: float
+
+    @property
+    def beta(self):
+        return float(np.arcsinh((self.c_lo - self.c0) / self.w))
+
+    @property
+    def kappa(self):
+        return float(np.arcsinh((self.c_hi - self.c0) / self.w)) - self.beta
+
+    def to_c(self, x):
+        c = self.c0 + self.w * np.sinh(self.kappa * x + self.beta)
+        return np.maximum(c, self.c_lo)       # c(0) = c_lo exactly (rounding of sinh∘arcsinh)
+
+    def to_x(self, c):
+        return (np.arcsinh((c - self.c0) / self.w) - self.beta) / self.kappa
+
+    def dcdx(self, x):
+        return self.w * self.kappa * np.cosh(self.kappa * x + self.beta)
+
+    def d2cdx2(self, x):
+        return self.w * self.kappa**2 * np.sinh(self.kappa * x + self.beta)
+
+
+def _grid(n, cmap, x_max):
+    x, w, lam = gauss_legendre(n, x_max)
+    c = cmap.to_c(x)
+    dcdx = cmap.dcdx(x)
+    L = cmap.L if isinstance(cmap, RationalMap) else cmap.w
+    return Grid(c, w * dcdx, L, differentiation_matrix(n, x_max) / dcdx[:, None], x, lam, x_max, cmap)
 
 
 def mapped_grid(n, L, c_max):
     """N Gauss–Legendre nodes on x ∈ (0, x_max), c = L x/(1 − x), c_max = L x_max/(1 − x_max):
     for a function analytic in c on [0, c_max] (the speed range ending where it has decayed by
     hundreds of e-folds), the representation converges spectrally."""
-    x_max = c_max / (L + c_max)
-    x, w, lam = gauss_legendre(n, x_max)
-    c = L * x / (1 - x)
-    dcdx = L / (1 - x) ** 2
-    return Grid(c, w * dcdx, L, differentiation_matrix(n, x_max) / dcdx[:, None], x, lam, x_max)
+    cmap = RationalMap(float(L))
+    return _grid(n, cmap, float(cmap.to_x(c_max)))
+
+
+def sinh_grid(n, c0, w, c_lo, c_hi):
+    """N Gauss–Legendre nodes of x ∈ (0, 1) under the `SinhMap` (c0, w) from c_lo to c_hi: a
+    function concentrated in a shell of width ~w around the speed c0."""
+    return _grid(n, SinhMap(float(c0), float(w), float(c_lo), float(c_hi)), 1.0)
 
 
 def contract_interpolation(v, xp, x, lam, ok):

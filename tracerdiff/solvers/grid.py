@@ -67,7 +67,7 @@ def gain_matrices(grid, a, gas, m, q):
     """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1; gas the
     background's Sonine coefficients (a2, …, a5)."""
     n = grid.c.size
-    L, c = grid.L, grid.c
+    c, cmap = grid.c, grid.map
     x, lam = grid.x, grid.lam
     tm, wm, _ = gauss_legendre(m)
     tq, wq, _ = gauss_legendre(q)
@@ -77,11 +77,17 @@ def gain_matrices(grid, a, gas, m, q):
     # β = 1 − |1 − a| (β → 0 for light impurities: nearly elastic reflections keep the speed).
     beta = 1.0 - abs(1.0 - a)
     c_lo = np.maximum(0.0, np.maximum((c - W_CUT * a) / (1 + a), (c - (beta + 2) * W_CUT) / (1 + beta)))
-    x_lo = c_lo / (L + c_lo)
+    # (iii) from c' < c (A = (c'² − c²)/2 < 0) the gas component is w = A/u − b u ≤ −2√(|A| b),
+    # so |w| ≤ W needs c'² ≥ c² − W²/(2b): for a heavy impurity faster than the gas (c ≫ 1)
+    # this side of the kernel is a layer of width ~a/(4c) that the looser bound (i) buries in
+    # an interval ~a(c + W) wide, where Gauss–Legendre on M nodes does not resolve it
+    b_w = (2 - a) / (2 * a)
+    c_lo = np.maximum(c_lo, np.sqrt(np.maximum(c * c - W_CUT**2 / (2 * b_w), 0.0)))
+    x_lo = np.maximum(cmap.to_x(c_lo), 0.0)       # a map may start above c = 0
     with np.errstate(divide="ignore"):
         c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
                           (c + (beta + 2) * W_CUT) / (1 - beta) if beta < 1 else np.inf)
-    x_hi = np.where(np.isfinite(c_hi), c_hi / (L + np.where(np.isfinite(c_hi), c_hi, 0.0)), 1.0)
+    x_hi = np.where(np.isfinite(c_hi), cmap.to_x(np.where(np.isfinite(c_hi), c_hi, 0.0)), np.inf)
     x_cut = grid.x_max
     x_hi = np.minimum(x_hi, x_cut)
     x_mid = np.minimum(x, x_cut)
@@ -91,10 +97,10 @@ def gain_matrices(grid, a, gas, m, q):
     xp = np.concatenate([x_lo[:, None] + (x_mid - x_lo)[:, None] * tm,
                          x_mid[:, None] + (x_hi - x_mid)[:, None] * tm], axis=1)  # (n, 2m)
     wx = np.concatenate([(x_mid - x_lo)[:, None] * wm, (x_hi - x_mid)[:, None] * wm], axis=1)
-    with np.errstate(divide="ignore"):
-        cp = L * xp / (1 - xp)
-        wcp = wx * L / (1 - xp) ** 2
-    ok = xp < 1
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        cp = cmap.to_c(xp)
+        wcp = wx * cmap.dcdx(xp)
+    ok = np.isfinite(cp) & np.isfinite(wcp)
     cp = np.where(ok, cp, 0.0)
     wcp = np.where(ok, wcp, 0.0)
     ci = c[:, None]
@@ -178,9 +184,9 @@ class ExactHCS:
         f0 = row @ self.phi1
         fx = row @ (Dx @ self.phi1)
         fxx = row @ (Dx @ (Dx @ self.phi1))
-        L = self.grid.L
-        # c = Lx/(1−x): c_x = L, c_xx = 2L at x = 0, so Φ_cc = (Φ_xx − 2Φ_x)/L²
-        return (fxx - 2 * fx) / L**2 / f0
+        # Φ_x = c_x Φ_c, Φ_xx = c_x² Φ_cc + c_xx Φ_c at x = 0 (c = 0)
+        cx, cxx = float(self.grid.map.dcdx(0.0)), float(self.grid.map.d2cdx2(0.0))
+        return (fxx - cxx / cx * fx) / cx**2 / f0
 
     def evaluate(self, c):
         """Φ1 at arbitrary speeds (interpolated in x = c/(L + c))."""
@@ -231,7 +237,16 @@ def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
     coef, s = tuple(gas), scale
     thermal = thermal_speed(alpha, mu, s, zeta)
     L = map_scale * thermal
-    grid = mapped_grid(n, L, cut * thermal)
+    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal)
+
+
+@np.errstate(under="ignore")
+def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm):
+    """The impurity HCS on a given `Grid`: Φ1 as the null vector of L0 (the normalization row at
+    the node nearest the speed c_norm, where Φ1 is large), γ from it."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    coef, s = tuple(gas), scale
+    n = grid.c.size
     G0, G1 = gain_matrices(grid, a, coef, m, q)
     nu = loss_rate(grid.c, coef)
     drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
@@ -240,7 +255,7 @@ def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
     norm = 4 * np.pi * grid.weight * grid.c**2
     # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
     # it is implied by the others through number conservation (1 is a left null vector).
-    k = int(np.argmin(np.abs(grid.c - L / map_scale)))
+    k = int(np.argmin(np.abs(grid.c - c_norm)))
     M = L0.copy()
     M[k] = norm
     rhs = np.zeros(n)
