@@ -22,6 +22,7 @@ from .check import paper_check
 from .codegen import render_all
 from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
+from .brownian import checks as brownian_checks
 from .galerkin import derive_all, N_MAX
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
@@ -55,6 +56,7 @@ def build(timer):
     timer.run("step 5: limits (3.22), (3.23), (3.28c), self-diffusion", limits)
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
+    timer.run("step 7b: Fokker-Planck limit (heavy intruder)", brownian_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)
     return rows, files
 

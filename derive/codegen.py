@@ -28,6 +28,7 @@ from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
 from .emit import BANNER, Kernel, float_literal, render_kernel_module
 from .freegas import kernels as freegas_kernels
+from .brownian import kernels as brownian_kernels, operators as brownian_operators
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .limits import limits
@@ -190,6 +191,7 @@ def render_all(check_rows) -> dict:
              "_hcs_tables.py": render_hcs_tables(), "_hcs_d_tables.py": render_hcs_d_tables(),
              "__init__.py": render_index(ks)}
     files["_freegas.py"] = render_freegas()
+    files["_brownian.py"] = render_brownian()
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     return files
 
@@ -201,6 +203,17 @@ def render_freegas() -> str:
         "The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n"
         "f_M[1 + a2 S2 + … + a5 S5] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
         "rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n", freegas_kernels())
+
+
+def render_brownian() -> str:
+    """generated/_brownian.py: the Fokker–Planck (heavy-intruder) limit of the tracer collision
+    operator (derive/brownian.py)."""
+    return render_kernel_module(
+        "derive/brownian.py (render)",
+        "The heavy-intruder limit of the tracer collision operator (derive/brownian.py): the jump\n"
+        "moments of the collision rule (b8) in the gas f2 = f_M[1 + a2 S2 + … + a5 S5], as closed\n"
+        "forms and Taylor polynomials in the speed, and the radial Fokker–Planck operators.\n",
+        brownian_kernels() + [brownian_operators()])
 
 
 def render_sonine_tables(n_max=None) -> str:

@@ -44,9 +44,9 @@ from generated import _hcs_tables as _H
 from generated import _kernels as kernels
 
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
-                                    interpolation_matrix, mapped_grid)
+                                    interpolation_matrix, mapped_grid, sinh_grid)
 from ..status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
-from . import hcs_sonine
+from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
 from .maxwellian import thermal_speed
 
@@ -60,6 +60,21 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
+# Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
+# Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py): a sinh map at its shell
+# speed and width (or at c = 0 with its range), two successive grids (n, m, q) of HEAVY_GRIDS
+# that agree give the answer and its error; the physical slowest l = 1 mode is the real
+# eigenvalue continuous with the Fokker–Planck one (HEAVY_LAMBDA: within this fraction of it),
+# the complex pairs with Re λ > 0 that the sinh grids grow at their inner end being spurious
+# (they move with n, the D* solve does not).
+HEAVY_A = 0.2
+HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
+HEAVY_LAMBDA = 0.2
+HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
+# Where no two heavy grids agree: the Fokker–Planck value itself, with the error
+# FP_ERROR/μ (its measured deviation from the converged grid solution in the overlap,
+# μ·|FP/exact − 1| ≤ 2.6 for D* over the points of benchmarks/bench_heavy.py, times 2)
+FP_ERROR = 6.0
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
@@ -209,7 +224,7 @@ _SONINE = [np.array(_H.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
 _SONINE_NORM = [float(sum(c * _H.MOMENT[p][k] for p, c in enumerate(_SONINE[k]))) for k in range(GAS_K + 1)]
 
 
-def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE):
+def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True):
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)², gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
@@ -227,7 +242,40 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A:
+        fine = heavy_pair(alpha, mu, scale, gas, zeta)[0]
+        if fine is not None:
+            res = fine
     return res
+
+
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None):
+    """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
+    at its shell (ordered phase) or from c = 0 over its range (disordered)."""
+    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta) if fp is None else fp
+    if c_peak > 0:
+        grid = sinh_grid(n, c_peak, width, c_lo, c_hi)
+    else:
+        grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width)
+    res.ops["heavy"] = True
+    return res
+
+
+def heavy_pair(alpha, mu, scale, gas, zeta):
+    """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
+    agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
+    fp = brownian.solve(alpha, mu, scale, gas, zeta)
+    where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+    prev = None
+    for n, m, q in HEAVY_GRIDS:
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+        if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
+            h.ops["lam_fp"] = -1.0 / fp.tau_v if np.isfinite(fp.tau_v) else np.nan
+            prev.ops["lam_fp"] = h.ops["lam_fp"]
+            return h, prev, fp
+        prev = h if h.status == OK else None
+    return None, None, fp
 
 
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
@@ -302,6 +350,12 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     one more refinement, then EXACT_UNRESOLVED (NaN)."""
     g = dict(DEFAULT_GRID, **grid)
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
+    heavy = (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    if heavy and r.status == EXACT_UNRESOLVED:
+        r = heavy_diffusion(alpha, mu, scale, gas, zeta)
+        if rtol is not None and not r.error <= rtol:
+            r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+        return r
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r
     for attempt in range(2):
@@ -321,6 +375,34 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
 
 
 @np.errstate(under="ignore")
+def heavy_diffusion(alpha, mu, scale, gas, zeta):
+    """A heavy impurity on the Fokker–Planck-placed grids (`heavy_pair`): D*, γ from the finer,
+    `.error` the two grids' difference; where no two grids agree, the Fokker–Planck value
+    (brownian.py) with `.error` = FP_ERROR/μ."""
+    fp = brownian.solve(alpha, mu, scale, gas, zeta)
+    where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+    lam_fp = -1.0 / fp.tau_v if np.isfinite(fp.tau_v) else np.nan
+    prev = None
+    for n, m, q in HEAVY_GRIDS:
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+        h.ops["lam_fp"] = lam_fp
+        r = l1_solve(h)[0] if h.status == OK else None
+        if r is not None and prev is not None:
+            if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
+                r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
+                if r.error <= HEAVY_RTOL:
+                    return r
+            elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
+                return r          # two grids and the Fokker–Planck limit: no normal solution
+        prev = r
+    h = ExactHCS(fp.gamma, fp.status if fp.status != SLOW_RELAXATION else OK, fp.c, fp.phi1, fp.grid,
+                 dict(heavy=True, fokker_planck=True))
+    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
+    out.error = FP_ERROR / mu if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    return out
+
+
+@np.errstate(under="ignore")
 def diffusion_grid(alpha, mu, scale, gas, zeta, g):
     """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
     `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
@@ -330,7 +412,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
     and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
-    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine)
+    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False)
     r, lam = l1_solve(h)
     prev = None
     for _ in range(refine):
@@ -339,7 +421,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
         prev = lam
         used = r.hcs.ops
         n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
-        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0)
+        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
     if r.status == NO_CE_SOLUTION and (prev is None or
@@ -356,6 +438,11 @@ def l1_solve(h):
     psi = np.linalg.solve(L1, h.c * h.phi1)
     dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
     lam = slowest(L1)
+    lam_fp = h.ops.get("lam_fp", np.nan)
+    if h.ops.get("heavy") and np.isfinite(lam_fp):
+        ev = np.linalg.eigvals(L1)
+        near = ev[np.abs(ev - lam_fp) <= HEAVY_LAMBDA * abs(lam_fp)]
+        lam = float(near[np.argmax(near.real)].real) if near.size else np.nan
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:

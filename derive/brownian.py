@@ -1,0 +1,292 @@
+"""The heavy-intruder (Brownian) limit of the tracer collision operator: the Kramers–Moyal
+expansion of the Boltzmann–Lorentz operator to Fokker–Planck order, from the collision rule.
+
+Step 7b of `python -m derive`; emitted into generated/_brownian.py for the heavy-intruder
+solver tracerdiff/solvers/brownian.py.
+
+Collision rule (b8), reduced velocities (units v0 = √(2T/m2)): an impurity of velocity v
+meeting a gas particle v2 jumps by
+
+    Δ = −a (σ̂·g) σ̂,   g = v − v2,   a = μ21 (1 + α12) = (1 + α12)/(1 + μ),
+    at the rate Θ(σ̂·g)(σ̂·g) dσ̂ f2(v2) dv2   (per n2 σ12² v0, as in derive/freegas.py).
+
+A heavy impurity (a → 0) changes its velocity by O(a) per collision, while its thermal speed
+is O(μ^{-1/2}) = O(a^{1/2}): the Kramers–Moyal series J[f] = Σ_n (−1)^n/n! ∂^n·(M_n f) in the
+jump moments M_n(v) = ∫ rate Δ^{⊗n} ∝ aⁿ is ordered in a^{1/2}, and its first two terms are
+the Fokker–Planck operator (Santos & Dufty, Phys. Rev. Lett. 86, 4823 (2001) and PRL 87,
+254301 (2001); Brey, Ruiz-Montero & Cubero, Phys. Rev. E 60, 3150 (1999): the Brownian intruder
+in a granular gas)
+
+    J_FP[f] = −∂_i (A_i f) + ½ ∂_i ∂_j (B_ij f),   A = M_1,  B = M_2,                     (FP)
+
+with the full speed dependence of A and B kept (the ordered phase puts the intruder at speeds
+of the order of the gas thermal speed, where A is far from linear in v).  Here the σ̂
+integrals of the rule, ∫dσ̂ Θ(x) x^k σ̂ = 2π/(k+2) ĝ and ∫dσ̂ Θ(x) x^k σ̂σ̂ = α_k 1 + β_k ĝĝ
+(x = σ̂·ĝ), give
+
+    A = −a (π/2) ∫ f2 |g| g dv2,   B = a² ∫ f2 |g| (α_3 g² 1 + β_3 g g) dv2,
+
+and with v = c ẑ, the radial (zz) and transverse (xx) parts are shell means over the gas
+velocity directions (t = v̂·v̂2; polynomials in t and |g|, integrated in s = |g|) followed by the
+Gaussian radial integrals of the Sonine gas split at v2 = c (as for the loss rate in
+freegas.py).  The emitted functions are regular at c = 0:
+
+    A_z = −a c F(c),   B_xx = a² P(c),   B_zz = a² (P(c) + c² R(c)),
+
+F the friction rate, P the transverse and P + c²R the longitudinal velocity diffusion.  At
+c → 0 (a Maxwellian gas) F(0) = 8√π/3, P(0) = 4√π/3 (... the elastic fluctuation–dissipation
+relation P(0) = F(0)/2 at the gas temperature, ½ in the units v0² = 2T/m2), the textbook
+friction of a heavy hard sphere (`checks`).
+
+The radial forms of (FP) on f = Φ(c) (l = 0) and on f = Ψ(c) ĉ_z (l = 1) are derived from the
+Cartesian operator (`radial_operators`): J_FP = k2 Φ'' + k1 Φ' + k0 Φ with k's in F, P, R and
+their derivatives.  Near c = 0 the closed forms (erf, e^{-c²}, inverse powers of c) cancel, so
+a Taylor series in c is emitted as well (`SERIES_ORDER` terms), and the runtime switches at
+`SERIES_SWITCH`.
+"""
+from functools import lru_cache
+
+import sympy as sp
+
+from . import symbols as S
+from .emit import Kernel
+from .freegas import GAS, _radial, gas_density
+from .moments import half_line_moment
+from .zero_test import zero_residual
+
+c, v, E = S.c_speed, S.v_gas, S.erf_c
+SERIES_ORDER = 40            # Taylor terms in c (even powers up to c^(2·SERIES_ORDER − 2))
+SERIES_SWITCH = 2.0          # the runtime uses the series for c < this (documented in the solver)
+
+
+@lru_cache(maxsize=None)
+def sigma_integrals(k):
+    """(2π/(k+2), α_k, β_k): ∫dσ̂ Θ(x) x^k σ̂ = 2π/(k+2) ĝ, ∫dσ̂ Θ(x) x^k σ̂σ̂ = α_k 1 + β_k ĝĝ,
+    by integration over the hemisphere x = σ̂·ĝ > 0 (azimuth φ: ⟨σ̂_⊥²⟩ = (1 − x²)/2)."""
+    x = sp.Symbol("x", positive=True)
+    vec = 2 * sp.pi * sp.integrate(x**k * x, (x, 0, 1))
+    par = 2 * sp.pi * sp.integrate(x**k * x**2, (x, 0, 1))           # ĝĝ component
+    perp = 2 * sp.pi * sp.integrate(x**k * (1 - x**2) / 2, (x, 0, 1))  # ⊥⊥ component
+    return sp.nsimplify(vec), sp.nsimplify(perp), sp.nsimplify(par - perp)
+
+
+def _shell_mean(poly_ts):
+    """(1/2)∫_{-1}^{1} P(t, |g|) dt for the gas velocity v2 = v (…, t) on a shell of radius v,
+    |g|² = c² + v² − 2cvt: in s = |g| (t = (c² + v² − s²)/(2cv), dt = −s ds/(cv)), for v < c
+    ("in", s from c − v to c + v) and v > c ("out", from v − c)."""
+    s = sp.Symbol("s_g", positive=True)
+    t = sp.Symbol("t_angle", real=True)
+    integrand = sp.expand(poly_ts.subs(t, (c**2 + v**2 - s**2) / (2 * c * v)) * s / (c * v))
+    prim = sp.integrate(integrand, s)
+    out = {}
+    for name, lo in (("in", c - v), ("out", v - c)):
+        out[name] = sp.expand(sp.cancel((prim.subs(s, c + v) - prim.subs(s, lo)) / 2))
+    return out, (s, t)
+
+
+@lru_cache(maxsize=None)
+def _parts():
+    """The shell-mean integrands of A_z, B_xx, B_zz per unit a (A) or a² (B), as polynomials in
+    t = v̂·ẑ and s = |g| (odd powers of s only: |g| g_z, |g|³, |g| g_z², |g| g_x²)."""
+    s = sp.Symbol("s_g", positive=True)
+    t = sp.Symbol("t_angle", real=True)
+    vec, al, be = sigma_integrals(2)[0], *sigma_integrals(3)[1:]
+    gz = c - v * t
+    gx2 = v**2 * (1 - t**2) / 2                  # azimuthal mean of g_x² = v2_x²
+    return {"A": -vec * s * gz,
+            "Bxx": al * s**3 + be * s * gx2,
+            "Bzz": al * s**3 + be * s * gz**2}, (s, t)
+
+
+def _gas_average(poly_ts):
+    """∫ d³v2 f2(v2) P(t, |g|) as a function of c (erf(c) → E), f2 the Sonine gas."""
+    s = sp.Symbol("s_g", positive=True)
+    t = sp.Symbol("t_angle", real=True)
+    shell, _ = _shell_mean(poly_ts)
+    radial = sp.expand(4 * sp.pi * v**2 * gas_density(v**2) * sp.exp(v**2))   # × e^{-v²}
+    return sp.expand(_radial(radial * shell["in"], True) + _radial(radial * shell["out"], False))
+
+
+@lru_cache(maxsize=None)
+def moments():
+    """(F, P, R): A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R), closed forms in c, E =
+    erf(c), e^{-c²} and the gas coefficients."""
+    parts, _ = _parts()
+    Az = _gas_average(parts["A"])
+    Bxx = _gas_average(parts["Bxx"])
+    Bzz = _gas_average(parts["Bzz"])
+    F = sp.expand(-Az / c)
+    P = Bxx
+    R = sp.expand((Bzz - Bxx) / c**2)
+    return F, P, R
+
+
+def _series(expr, order=SERIES_ORDER):
+    """Taylor series in c of a closed form in c, E = erf(c), e^{-c²}: coefficients of c^0 …
+    c^(2 order − 2) (the functions are even in c), exact rationals times powers of √π."""
+    N = 2 * order + 8                       # inverse powers of c up to c^-7 cancel
+    erf_s = 2 / sp.sqrt(sp.pi) * sum((-1)**k * c**(2 * k + 1) / (sp.factorial(k) * (2 * k + 1))
+                                     for k in range(N // 2 + 2))
+    exp_s = sum((-1)**k * c**(2 * k) / sp.factorial(k) for k in range(N // 2 + 2))
+    e = sp.expand(expr.subs(sp.exp(-c**2), sp.Symbol("X_exp")))
+    e = sp.expand(e.subs({E: erf_s, sp.Symbol("X_exp"): exp_s}))
+    terms = sp.Poly(sp.expand(e * c**8), c)
+    coeffs = {}
+    for (p,), co in terms.terms():
+        k = p - 8
+        if k < 0:
+            if sp.simplify(co) != 0:
+                raise AssertionError(f"series: c^{k} does not cancel")
+            continue
+        if k <= 2 * order - 2:
+            coeffs[k] = sp.nsimplify(co)
+    odd = [k for k, co in coeffs.items() if k % 2 and co != 0]
+    if odd:
+        raise AssertionError(f"series: odd powers {odd}")
+    return [coeffs.get(2 * j, sp.Integer(0)) for j in range(order)]
+
+
+@lru_cache(maxsize=None)
+def radial_operators():
+    """((k2, k1, k0) for l = 0, (k2, k1, k0) for l = 1): the Fokker–Planck operator (FP) with
+    A_i = −a c F(c) ĉ_i, B_ij = a² [P δ_ij + c² R ĉ_i ĉ_j], applied to Φ(c) and to Ψ(c) ĉ_z,
+    per unit a (the drift) and a² (the diffusion) separately: J_FP = a·drift + a²·diffusion,
+    each a (k2, k1, k0) in F, F', P, P', P'', R, R', R'' (symbols F0, F1, P0, P1, P2, R0, R1,
+    R2), from the Cartesian derivatives on the z axis."""
+    x, y = sp.symbols("x y", real=True)
+    z = sp.Symbol("z", positive=True)
+    r = sp.sqrt(x**2 + y**2 + z**2)
+    Ff, Pf, Rf, Yf = (sp.Function(n) for n in ("Ff", "Pf", "Rf", "Yf"))
+    X = (x, y, z)
+    out = []
+    for l in (0, 1):
+        f = Yf(r) * (z / r if l else 1)
+        drift = -sum(sp.diff(-Ff(r) * X[i] * f, X[i]) for i in range(3))
+        diff = sum(sp.diff(((Pf(r) if i == j else 0) + Rf(r) * X[i] * X[j]) * f, X[i], X[j])
+                   for i in range(3) for j in range(3)) / 2
+        res = []
+        for e in (drift, diff):
+            e = e.subs({x: 0, y: 0}).doit().subs(z, c)
+            e = sp.expand(e)
+            # functions of r at r = c: derivatives as symbols
+            rep = {}
+            for fn, base in ((Ff, "F"), (Pf, "P"), (Rf, "R"), (Yf, "Y")):
+                for k in (3, 2, 1):
+                    rep[sp.Derivative(fn(c), (c, k))] = sp.Symbol(f"{base}{k}")
+                rep[fn(c)] = sp.Symbol(f"{base}0")
+            e = e.subs(rep)
+            e = sp.expand(e)
+            Y = [sp.Symbol(f"Y{k}") for k in range(4)]
+            ks = tuple(sp.factor(e.coeff(Y[k])) for k in (2, 1, 0))
+            assert sp.expand(e - sum(k * Yk for k, Yk in zip(ks, (Y[2], Y[1], Y[0])))) == 0
+            res.append(ks)
+        out.append(tuple(res))
+    return tuple(out)
+
+
+def _with_derivatives(F, P, R):
+    """(F, F', P, P', P'', R, R', R'') from closed forms in E = erf(c): dE/dc = 2 e^{-c²}/√π."""
+    def d(e):
+        return sp.expand(sp.diff(e.subs(E, sp.erf(c)), c).subs(sp.erf(c), E))
+    return (F, d(F), P, d(P), d(d(P)), R, d(R), d(d(R)))
+
+
+MOMENT_NAMES = ("F", "dF", "P", "dP", "d2P", "R", "dR", "d2R")
+
+
+@lru_cache(maxsize=None)
+def moment_forms():
+    """The eight functions of MOMENT_NAMES as closed forms (c, E, gas) and as Taylor
+    polynomials in c (exact coefficients), the series differentiated term by term."""
+    F, P, R = moments()
+    closed = _with_derivatives(F, P, R)
+    series = []
+    for e in (F, P, R):
+        co = _series(e)
+        poly = sum(k * c**(2 * j) for j, k in enumerate(co))
+        series.append(poly)
+    Fs, Ps, Rs = series
+    ser = (Fs, sp.diff(Fs, c), Ps, sp.diff(Ps, c), sp.diff(Ps, c, 2), Rs, sp.diff(Rs, c), sp.diff(Rs, c, 2))
+    return closed, tuple(sp.expand(e) for e in ser)
+
+
+@lru_cache(maxsize=None)
+def checks():
+    """Identities (each must be 0): the σ̂ integrals by their traces, the Maxwellian-gas
+    small-speed limits F(0) = 8√π/3 · ½ per unit a (the heavy hard-sphere friction
+    (8/3)√(π) n σ² v0 m2/m1 with a → 2 m2/m1), the elastic fluctuation–dissipation relation
+    P(0) = F(0)/2, the large-c
+    limits F → π c/2 (a fast intruder: −a (π/2)|v| v, the ballistic drag), the series against
+    the closed forms at c = 1/2 (60 digits) and the l = 0 radial operator as the divergence
+    form c^{-2}(c³ F Φ)'."""
+    vec, al, be = sigma_integrals(3)[0], *sigma_integrals(3)[1:]
+    F, P, R = moments()
+    closed, ser = moment_forms()
+    zero_gas = {ak: 0 for ak in GAS}
+    Fm, Pm, Rm = (e.subs(zero_gas) for e in (F, P, R))
+    out = {
+        "sigma trace": zero_residual(3 * al + be - 2 * sp.pi / 4),
+        "sigma zz": zero_residual(al + be - 2 * sp.pi / 6),
+        "F(0) = 4 sqrt(pi)/3": zero_residual(_series(Fm, 2)[0] - 4 * sp.sqrt(sp.pi) / 3),
+        "P(0) = F(0)/2": zero_residual(_series(Pm, 2)[0] - 2 * sp.sqrt(sp.pi) / 3),
+    }
+    big = sp.limit((Fm.subs(E, 1) - sp.pi * c / 2) / c, c, sp.oo)
+    out["F ~ pi c/2"] = zero_residual(big)
+    Y = sp.Function("Y")
+    k2, k1, k0 = radial_operators()[0][0]
+    FF = sp.Function("FF")
+    form = {sp.Symbol("F0"): FF(c), sp.Symbol("F1"): sp.diff(FF(c), c)}
+    lhs = (k2 * sp.diff(Y(c), c, 2) + k1 * sp.diff(Y(c), c) + k0 * Y(c)).subs(form)
+    out["l=0 drift divergence form"] = zero_residual(sp.simplify(lhs - sp.diff(c**3 * FF(c) * Y(c), c) / c**2))
+    import mpmath as mp
+    with mp.workdps(60):
+        pt = {c: sp.Rational(1, 2), **{ak: sp.Rational(1, 10 * (k + 3)) for k, ak in enumerate(GAS)}}
+        for name, e1, e2 in zip(MOMENT_NAMES, closed, ser):
+            v1 = sp.N(e1.subs(E, sp.erf(c)).subs(pt), 50)
+            v2 = sp.N(e2.subs(pt), 50)
+            out[f"series {name}"] = 0 if abs(v1 - v2) < 1e-30 * max(1, abs(v1)) else v1 - v2
+    return out
+
+
+def kernels():
+    """The emitted kernels of generated/_brownian.py: the eight moment functions as closed forms
+    (for c ≥ SERIES_SWITCH) and as Taylor polynomials (for c below), after `checks`."""
+    bad = {k: v for k, v in checks().items() if v != 0}
+    if bad:
+        raise AssertionError(f"Brownian-limit identities fail: {bad}")
+    closed, ser = moment_forms()
+    t = sp.Symbol("t")
+    ser_t = []
+    for e in ser:
+        p = sp.Poly(e, c)
+        even = sp.Integer(0)
+        odd = sp.Integer(0)
+        for (k,), co in p.terms():
+            if k % 2 == 0:
+                even += co * t**(k // 2)
+            else:
+                odd += co * t**(k // 2)
+        ser_t.append(sp.horner(even, wrt=t) + c * sp.horner(odd, wrt=t) if odd != 0 else sp.horner(even, wrt=t))
+    return [
+        Kernel("moments_closed", (c, E, *GAS), closed,
+               "(F, F', P, P', P'', R, R', R'') at speed c ≥ SERIES_SWITCH: the jump moments of the\n"
+               "collision rule, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R) (erf_c = erf(c))."),
+        Kernel("moments_series", (c, *GAS), tuple(ser_t),
+               "The same eight functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
+               lets=((t, c**2),), reference=ser),
+    ]
+
+
+def operators():
+    """The radial Fokker–Planck operators, per unit a (drift) and a² (diffusion): for l = 0, 1
+    the coefficients (k2, k1, k0) of Y'', Y', Y, as a kernel of the eight moment values."""
+    syms = [sp.Symbol(n) for n in ("F0", "F1", "P0", "P1", "P2", "R0", "R1", "R2")]
+    ops = radial_operators()
+    exprs = []
+    for l in (0, 1):
+        for part in ops[l]:
+            exprs.extend(part)
+    return Kernel("fp_operators", (c, *syms), tuple(exprs),
+                  "(l = 0 drift k2, k1, k0, l = 0 diffusion k2, k1, k0, then the same for l = 1): the\n"
+                  "radial Fokker–Planck operator k2 Y'' + k1 Y' + k0 Y per unit a (drift) and a²\n"
+                  "(diffusion), from the moment values (F, F', P, P', P'', R, R', R'').")

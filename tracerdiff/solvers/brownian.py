@@ -1,0 +1,193 @@
+"""The heavy-intruder method: the Fokker–Planck (Brownian) limit of the tracer equations.
+
+For a heavy impurity (a = (1 + α12)/(1 + μ) → 0) the Boltzmann–Lorentz operator of (2.16),
+(3.11) becomes, at leading order of its Kramers–Moyal expansion, the Fokker–Planck operator
+J_FP[f] = −∂·(A f) + ½ ∂∂:(B f) with the jump moments of the collision rule (derive/brownian.py,
+emitted into generated/_brownian.py): A = −a c F(c) ĉ, B = a² [P 1 + c² R ĉĉ], full speed
+dependence kept (Santos & Dufty, PRL 87, 254301 (2001); Brey, Ruiz-Montero & Cubero, PRE 60,
+3150 (1999)).  Relative error O(1/μ) (the next Kramers–Moyal orders).
+
+HCS (l = 0).  (ζ*/2)∇·(cΦ) = s J_FP[Φ] has zero radial flux, a first-order equation solved by
+quadrature: with B_zz = a²(P + c²R) and H(c) = 2F/a + 2R − ζ*/(s a²),
+
+    Φ ∝ G(c)/(P + c² R),   d ln G/dc = −c H(c)/(P + c² R).                              (Q)
+
+H(0) > 0: Φ peaks at c = 0 (disordered); H(0) < 0: Φ is a shell at the root c_s of H (the
+Santos–Dufty ordered phase, width ~ (c_s H'(c_s)/(P + c_s²R))^{-1/2} ~ μ^{-1/2}).
+γ = (2μ/3)⟨c²⟩.
+
+Diffusion (l = 1).  L1 Ψ = c Φ with L1 = s J_FP,1 − (ζ*/2)(3 + c d/dc), J_FP,1 the l = 1 radial
+Fokker–Planck operator; solved for χ = Ψ/Φ (smooth where Φ is a narrow Gaussian or shell) by
+collocation on a grid resolving Φ (a `SinhMap` at the shell in the ordered phase), no boundary
+rows: the weighted operator maps polynomials to polynomials (Hermite-like), so the decaying
+solution is the one represented.  D* = −(4π/3)∫c³ Φ χ dc; τ_v = −1/λ, λ the slowest eigenvalue.
+"""
+from dataclasses import dataclass, field
+import math
+
+import numpy as np
+
+from generated import _brownian as fp
+
+from ..numerics.collocation import gauss_legendre, sinh_grid
+from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+
+SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this speed, closed forms above
+DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
+SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
+DEFAULT_N = 48
+
+_erf = np.frompyfunc(math.erf, 1, 1)
+
+
+def moments(c, gas):
+    """(F, F', P, P', P'', R, R', R'') at the speeds c (array (8, c.size)): the Taylor
+    polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel)."""
+    c = np.asarray(c, dtype=float)
+    out = np.empty((8, c.size))
+    lo = c < SERIES_SWITCH
+    if lo.any():
+        out[:, lo] = np.array(np.broadcast_arrays(*fp.moments_series(c[lo], *gas)))
+    if (~lo).any():
+        ch = c[~lo]
+        out[:, ~lo] = np.array(np.broadcast_arrays(*fp.moments_closed(ch, _erf(ch).astype(float), *gas)))
+    return out
+
+
+def _h(c, a, s, zeta, gas):
+    """d ln G/dc of (Q) and H(c)."""
+    F, _, P, _, _, R, _, _ = moments(c, gas)
+    H = 2 * F / a + 2 * R - zeta / (s * a * a)
+    return -c * H / (P + c * c * R), H
+
+
+@dataclass
+class BrownianResult:
+    """γ, D*, τ_v and status of the Fokker–Planck limit at one point, with its grid."""
+    gamma: float
+    dstar: float
+    tau_v: float
+    status: int
+    ordered: bool
+    shell: float              # the speed of the maximum of Φ (0 in the disordered phase)
+    width: float              # its width (the Gaussian width of ln Φ at the maximum)
+    c_lo: float               # the speed range where ln Φ is within DROP of its maximum
+    c_hi: float
+    c: np.ndarray = field(repr=False, default=None)
+    phi1: np.ndarray = field(repr=False, default=None)
+    grid: object = field(repr=False, default=None)
+
+    @property
+    def reason(self):
+        return REASONS[self.status]
+
+
+def shell(alpha, mu, scale, gas, zeta):
+    """(c_peak, width, c_lo, c_hi): the maximum of Φ of (Q), its width and the speed range where
+    ln Φ is within DROP of its maximum, from (Q) on a fine trial grid (positions only)."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    s = scale
+    _, H0 = _h(np.array([0.0]), a, s, zeta, gas)
+    c_peak = 0.0
+    if H0[0] < 0:
+        # the root of H: H grows with c (the friction rate of a faster impurity is larger)
+        lo, hi = 0.0, 1.0
+        while _h(np.array([hi]), a, s, zeta, gas)[1][0] < 0:
+            lo, hi = hi, 2 * hi
+            if hi > 1e12:
+                raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            if _h(np.array([mid]), a, s, zeta, gas)[1][0] < 0:
+                lo = mid
+            else:
+                hi = mid
+        c_peak = 0.5 * (lo + hi)
+    # width: curvature of ln G at the peak (numerical derivative of d ln G/dc)
+    eps = 1e-6 * max(c_peak, 1e-3)
+    if c_peak > 0:
+        d = _h(np.array([c_peak - eps, c_peak + eps]), a, s, zeta, gas)[0]
+        kappa = -(d[1] - d[0]) / (2 * eps)
+        width = 1 / math.sqrt(max(kappa, 1e-300))
+    else:
+        d = _h(np.array([eps]), a, s, zeta, gas)[0][0]
+        kappa = -d / eps
+        width = 1 / math.sqrt(kappa) if kappa > 0 else np.nan
+        if not kappa > 1e-8:          # at the transition: quartic, use the fourth-root scale
+            width = np.nan
+    # range: march ln G away from the peak in steps of a fraction of the local scale
+    step0 = width if np.isfinite(width) else 0.05
+
+    def march(direction):
+        cc, lg = c_peak, 0.0
+        step = step0 / 4
+        t, w, _ = gauss_legendre(8)
+        while lg > -DROP:
+            nxt = cc + direction * step
+            if nxt <= 0:
+                return 0.0
+            pts = cc + (nxt - cc) * t
+            lg += float(np.sum(_h(pts, a, s, zeta, gas)[0] * w) * (nxt - cc))
+            cc = nxt
+            step *= 1.25
+        return cc
+    c_hi = march(+1)
+    c_lo = march(-1) if c_peak > 0 else 0.0
+    if not np.isfinite(width):
+        width = c_hi / 10
+    return c_peak, width, c_lo, c_hi
+
+
+def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
+    """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)², gas =
+    (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    s = scale
+    c_peak, width, c_lo, c_hi = shell(alpha, mu, scale, gas, zeta)
+    ordered = c_peak > 0
+    if ordered:
+        grid = sinh_grid(n, c_peak, width, c_lo, c_hi)
+    else:
+        grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
+    c = grid.c
+    # ln G at the nodes: (Q) integrated from the peak, Gauss–Legendre per node
+    t, w, _ = gauss_legendre(24)
+    pts = c_peak + (c[:, None] - c_peak) * t
+    hv = _h(pts.ravel(), a, s, zeta, gas)[0].reshape(pts.shape)
+    lnG = (hv @ w) * (c - c_peak)
+    M = moments(c, gas)
+    F, dF, P, dP, d2P, R, dR, d2R = M
+    B = P + c * c * R
+    dB = dP + 2 * c * R + c * c * dR
+    d2B = d2P + 2 * R + 4 * c * dR + c * c * d2R
+    phi = np.exp(lnG - lnG.max()) / B
+    norm = 4 * np.pi * grid.weight * c**2
+    phi /= norm @ phi
+    gamma = 2 * mu / 3 * float(norm @ (c**2 * phi))
+    # g = (ln Φ)', g' from (Q)
+    H = 2 * F / a + 2 * R - zeta / (s * a * a)
+    dH = 2 * dF / a + 2 * dR
+    h = -c * H / B
+    dh = -(H + c * dH) / B + c * H * dB / B**2
+    g = h - dB / B
+    dg = dh - (d2B / B - (dB / B) ** 2)
+    k = np.array(np.broadcast_arrays(*fp.fp_operators(c, *M)))   # (12, n)
+    l1 = k[6:]
+    K2 = s * (a * l1[0] + a * a * l1[3])
+    K1 = s * (a * l1[1] + a * a * l1[4]) - 0.5 * zeta * c
+    K0 = s * (a * l1[2] + a * a * l1[5]) - 1.5 * zeta
+    D1 = grid.ddc
+    D2 = D1 @ D1
+    L = (K2[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
+         + K1[:, None] * (D1 + np.diag(g)) + np.diag(K0))
+    chi = np.linalg.solve(L, c)
+    dstar = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * chi))
+    ev = np.linalg.eigvals(L)
+    lam = float(ev[np.argmax(ev.real)].real)
+    tau = -1.0 / lam if lam < 0 else np.inf
+    status = OK
+    if not lam < 0 or not dstar > 0:
+        status, dstar = NO_CE_SOLUTION, np.nan
+    elif tau > SLOW_TAU:
+        status = SLOW_RELAXATION
+    return BrownianResult(gamma, dstar, tau, status, ordered, c_peak, width, c_lo, c_hi, c, phi, grid)
