@@ -61,19 +61,16 @@ DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 # Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
-# Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py): a sinh map at its shell
-# speed and width (or at c = 0 with its range), two successive grids (n, m, q) of HEAVY_GRIDS
-# that agree give the answer and its error; the physical slowest l = 1 mode is the real
-# eigenvalue continuous with the Fokker–Planck one (HEAVY_LAMBDA: within this fraction of it),
-# the complex pairs with Re λ > 0 that the sinh grids grow at their inner end being spurious
-# (they move with n, the D* solve does not).
+# Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py), a sinh map at its shell
+# speed and width (or at c = 0 over its range); two successive grids (n, m, q) of HEAVY_GRIDS
+# that agree to HEAVY_RTOL give the answer and its error.
 HEAVY_A = 0.2
 HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
-HEAVY_LAMBDA = 0.2
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
 # Where no two heavy grids agree: the Fokker–Planck value itself, with the error
 # FP_ERROR/μ (its measured deviation from the converged grid solution in the overlap,
-# μ·|FP/exact − 1| ≤ 2.6 for D* over the points of benchmarks/bench_heavy.py, times 2)
+# μ·|FP/exact − 1| ≤ 2.73 for D* over the points of benchmarks/bench_heavy.py (ordered phase;
+# ≤ 0.22 disordered, O(1/μ²) elastic), times 2)
 FP_ERROR = 6.0
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
@@ -253,8 +250,10 @@ def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None):
     """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
     at its shell (ordered phase) or from c = 0 over its range (disordered)."""
     c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta) if fp is None else fp
+    # from c = 0 even where Φ1 is a shell far from it: a grid cut at the shell's inner edge loses
+    # the gain below it and grows spurious l = 1 modes there (Re λ > 0, moving with n)
     if c_peak > 0:
-        grid = sinh_grid(n, c_peak, width, c_lo, c_hi)
+        grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
     res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width)
@@ -271,8 +270,6 @@ def heavy_pair(alpha, mu, scale, gas, zeta):
     for n, m, q in HEAVY_GRIDS:
         h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
-            h.ops["lam_fp"] = -1.0 / fp.tau_v if np.isfinite(fp.tau_v) else np.nan
-            prev.ops["lam_fp"] = h.ops["lam_fp"]
             return h, prev, fp
         prev = h if h.status == OK else None
     return None, None, fp
@@ -371,6 +368,10 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
             break
     if not r.error <= rtol:
         r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+        if heavy:
+            r = heavy_diffusion(alpha, mu, scale, gas, zeta)
+            if not r.error <= rtol:
+                r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
     return r
 
 
@@ -381,12 +382,13 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta):
     (brownian.py) with `.error` = FP_ERROR/μ."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta)
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
-    lam_fp = -1.0 / fp.tau_v if np.isfinite(fp.tau_v) else np.nan
-    prev = None
+    prev = prev_h = None
+    gamma, gamma_err = fp.gamma, np.inf       # the best grid γ (where two grids agree on it)
     for n, m, q in HEAVY_GRIDS:
         h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
-        h.ops["lam_fp"] = lam_fp
         r = l1_solve(h)[0] if h.status == OK else None
+        if h.status == OK and prev_h is not None and abs(h.gamma / prev_h.gamma - 1) < gamma_err:
+            gamma, gamma_err = h.gamma, abs(h.gamma / prev_h.gamma - 1)
         if r is not None and prev is not None:
             if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
                 r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
@@ -394,11 +396,14 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta):
                     return r
             elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
                 return r          # two grids and the Fokker–Planck limit: no normal solution
-        prev = r
-    h = ExactHCS(fp.gamma, fp.status if fp.status != SLOW_RELAXATION else OK, fp.c, fp.phi1, fp.grid,
+        prev, prev_h = r, (h if h.status == OK else None)
+    # no two grids agree on D*: the Fokker–Planck D* (and τ_v), γ from the grids where they agree on it
+    if not gamma_err <= HEAVY_RTOL:
+        gamma, gamma_err = fp.gamma, FP_ERROR / mu
+    h = ExactHCS(gamma, fp.status if fp.status != SLOW_RELAXATION else OK, fp.c, fp.phi1, fp.grid,
                  dict(heavy=True, fokker_planck=True))
-    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
-    out.error = FP_ERROR / mu if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    out = ExactDiffusion(fp.dstar, gamma, fp.tau_v, fp.status, h)
+    out.error = max(FP_ERROR / mu, gamma_err) if fp.status in (OK, SLOW_RELAXATION) else np.nan
     return out
 
 
@@ -438,11 +443,6 @@ def l1_solve(h):
     psi = np.linalg.solve(L1, h.c * h.phi1)
     dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
     lam = slowest(L1)
-    lam_fp = h.ops.get("lam_fp", np.nan)
-    if h.ops.get("heavy") and np.isfinite(lam_fp):
-        ev = np.linalg.eigvals(L1)
-        near = ev[np.abs(ev - lam_fp) <= HEAVY_LAMBDA * abs(lam_fp)]
-        lam = float(near[np.argmax(near.real)].real) if near.size else np.nan
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:

@@ -1,0 +1,111 @@
+"""Heavy intruders: the exact solver against its Fokker–Planck limit, the elastic check, DSMC and
+coverage up to μ = 10⁴.
+
+Prints (1) the overlap table: the exact grid solver (its standard grids, then the grids the
+Fokker–Planck limit places) against the Fokker–Planck limit (solvers/brownian.py) for
+μ = 30 … 10⁴, with μ·|FP/exact − 1| (the FP error is O(1/μ), O(1/μ²) in the elastic case);
+(2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
+transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
+the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴.  Run:
+`nice python benchmarks/bench_heavy.py [--quick]`.
+"""
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+import tracerdiff
+from tracerdiff.solvers import brownian, exact
+from tracerdiff.status import REASONS
+
+QUICK = "--quick" in sys.argv
+CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
+
+
+def fp_point(al, mu, om):
+    coef, z = exact.background(al, 0.0)
+    return brownian.solve(al, mu, exact._scale(0.0, om), coef, z)
+
+
+def overlap():
+    print("(1) overlap: exact (grid) vs Fokker-Planck limit")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma exact':>13} {'D* exact':>13} {'err':>8} st | "
+          f"{'gamma FP':>13} {'D* FP':>13} | {'mu*dg':>8} {'mu*dD':>8}  s")
+    pts = [(0.9, mu, 1.0) for mu in (30, 50, 100, 300, 1000)] + \
+          [(0.95, mu, 3.0) for mu in (30, 100, 300, 1000)] + \
+          [(0.9, mu, mu ** (1 / 3)) for mu in (30, 125, 300, 1000, 10000)] + \
+          [(0.5, mu, 5.0) for mu in (30, 100, 300, 1000)]
+    if QUICK:
+        pts = pts[::3]
+    for al, mu, om in pts:
+        t = time.perf_counter()
+        r = exact.diffusion(al, mu, om, full_output=True, rtol=1e-5)
+        f = fp_point(al, mu, om)
+        dt = time.perf_counter() - t
+        g, d = float(r["gamma"]), float(r["dstar"])
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.7g} {d:13.7g} {float(r['error']):8.1e} {int(r['status']):2d} | "
+              f"{f.gamma:13.7g} {f.dstar:13.7g} | {mu * abs(f.gamma / g - 1):8.3f} {mu * abs(f.dstar / d - 1):8.3f} {dt:5.1f}",
+              flush=True)
+
+
+def elastic():
+    print("\n(2) elastic heavy tracer (alpha = 1, omega = 1): exact and FP against the Sonine D[10]")
+    for mu in (100, 300, 1000, 3000, 10000):
+        d10 = float(tracerdiff.diffusion(1.0, mu, 1.0, order=10))
+        r = exact.diffusion(1.0, mu, 1.0, full_output=True, rtol=1e-7)
+        f = fp_point(1.0, mu, 1.0)
+        print(f"mu {mu:6d}  D[10] {d10:.12f}  exact/D[10]-1 {float(r['dstar']) / d10 - 1:9.1e} "
+              f"(gamma-1 {float(r['gamma']) - 1:9.1e}, err {float(r['error']):7.1e})  FP/D[10]-1 {f.dstar / d10 - 1:9.1e}",
+              flush=True)
+
+
+def dsmc():
+    print("\n(3) DSMC (campaign branch, docs/data/validation): heavy and transition points")
+    if not CAMPAIGN.exists():
+        print("   no campaign checkout")
+        return
+    for p in sorted(CAMPAIGN.glob("*.json")):
+        d = json.loads(p.read_text())
+        if d.get("kind") not in ("heavy",) and not p.name.startswith("transition"):
+            continue
+        if not d.get("mu", 0) >= 8:
+            continue
+        r = exact.diffusion(d["alpha"], d["mu"], d["omega"], full_output=True, rtol=1e-5)
+        D, De = d.get("D_star"), d.get("D_star_err")
+        if D is None:
+            D, De = d.get("D_star_gk"), d.get("D_star_gk_err")
+        g = float(r["gamma"]); dd = float(r["dstar"])
+        line = (f"{p.name:40s} gamma {d['gamma']:.5g}±{d['gamma_err']:.2g} exact {g:.6g} ({(g / d['gamma'] - 1) * 100:+.2f} %)")
+        if D is not None:
+            line += f"  D* {D:.5g}±{De:.2g} exact {dd:.6g} ({(dd / D - 1) * 100:+.2f} %, {(dd - D) / De:+.1f} sigma)"
+        print(line, flush=True)
+
+
+def coverage():
+    print("\n(4) coverage: status per point, mu up to 1e4 (every point must answer or carry an explicit status)")
+    mus = np.geomspace(30, 1e4, 4 if QUICK else 7)
+    alphas = (0.3, 0.6, 0.9, 1.0) if QUICK else (0.3, 0.5, 0.7, 0.9, 0.95, 1.0)
+    counts = {}
+    t0 = time.perf_counter()
+    for om in (1.0, 10.0):
+        for al in alphas:
+            row = []
+            for mu in mus:
+                r = exact.diffusion(al, mu, om, full_output=True)
+                st = int(r["status"])
+                finite = np.isfinite(r["dstar"]) and np.isfinite(r["gamma"]) and np.isfinite(r["error"])
+                key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+                counts[key] = counts.get(key, 0) + 1
+                row.append(f"{st:2d}{'' if finite else '*'}")
+            print(f"omega {om:4.1f} alpha {al:4.2f}: " + " ".join(row), flush=True)
+    print("statuses:", counts)
+    print(f"{sum(counts.values())} points, {time.perf_counter() - t0:.0f} s ('*': no finite value with error)")
+
+
+if __name__ == "__main__":
+    overlap()
+    elastic()
+    dsmc()
+    coverage()

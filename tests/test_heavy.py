@@ -1,0 +1,136 @@
+"""Heavy intruders: the Fokker–Planck limit (solvers/brownian.py, derive/brownian.py) and the
+exact solver's heavy grids against independent numbers: the jump moments by direct quadrature
+of the collision rule, the Brownian-limit closed forms (an inelastic heavy intruder in an
+elastic gas: T1/T → (1+α12)/2, D* → 3/(16√π s)), the elastic heavy tracer's converged Sonine
+series, and DSMC."""
+import math
+
+import numpy as np
+import pytest
+
+import tracerdiff as td
+from tracerdiff.solvers import brownian, exact
+from tracerdiff.status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION
+
+_GL = np.polynomial.legendre.leggauss(160)
+
+
+def _hemisphere(k):
+    """∫dσ̂ Θ(x) x^k σ̂σ̂ = α 1 + β ĝĝ and ∫dσ̂ Θ(x) x^k σ̂ = ν ĝ by Gauss–Legendre in x = σ̂·ĝ."""
+    t, w = _GL
+    x, wx = 0.5 * (t + 1), 0.5 * w
+    par = 2 * np.pi * np.sum(wx * x**k * x**2)
+    perp = 2 * np.pi * np.sum(wx * x**k * (1 - x**2) / 2)
+    vec = 2 * np.pi * np.sum(wx * x**k * x)
+    return vec, perp, par - perp
+
+
+def _moments_quadrature(c):
+    """(F, P, R) at speed c in a Maxwellian gas, from the jump moments of the collision rule
+    Δ = −a (σ̂·g) σ̂ at the rate Θ(σ̂·g)(σ̂·g): A = −a ν2 ∫ f |g| g, B = a² ∫ f |g| (α3 g² 1 + β3 g g),
+    by Gauss–Legendre over the gas speed v ∈ (0, 7) and t = cos θ (split at v = c)."""
+    nu2 = _hemisphere(2)[0]
+    _, al3, be3 = _hemisphere(3)
+    t, w = _GL
+    tt, wt = t, w                                           # t ∈ (−1, 1)
+    out = np.zeros(3)
+    for lo, hi in ((0.0, c), (c, 7.0)):
+        v = lo + (hi - lo) * 0.5 * (t + 1)
+        wv = (hi - lo) * 0.5 * w
+        V, T = np.meshgrid(v, tt, indexing="ij")
+        W = np.outer(wv, wt) * 2 * np.pi * V**2 * np.exp(-V**2) / np.pi**1.5
+        g2 = c * c + V * V - 2 * c * V * T
+        g = np.sqrt(g2)
+        gz = c - V * T
+        gx2 = V * V * (1 - T * T) / 2
+        Az = -nu2 * np.sum(W * g * gz)
+        Bxx = np.sum(W * g * (al3 * g2 + be3 * gx2))
+        Bzz = np.sum(W * g * (al3 * g2 + be3 * gz * gz))
+        out += (-Az / c, Bxx, (Bzz - Bxx) / c**2)
+    return out
+
+
+@pytest.mark.parametrize("c", [0.05, 0.7, 1.9, 2.1, 3.5])
+def test_jump_moments_match_quadrature_of_the_rule(c):
+    F, _, P, _, _, R, _, _ = brownian.moments(np.array([c]), (0.0,) * 4)[:, 0]
+    np.testing.assert_allclose([F, P, R], _moments_quadrature(c), rtol=1e-9)
+
+
+def test_jump_moment_derivatives_are_derivatives():
+    c = np.array([0.4, 1.5, 2.6])
+    gas = (0.02, -0.01, 0.003, 0.0)
+    h = 1e-5
+    m = brownian.moments(c, gas)
+    dp, dm = brownian.moments(c + h, gas), brownian.moments(c - h, gas)
+    for k, dk in ((0, 1), (2, 3), (3, 4), (5, 6), (6, 7)):
+        np.testing.assert_allclose(m[dk], (dp[k] - dm[k]) / (2 * h), rtol=1e-7, atol=1e-9)
+
+
+def test_small_speed_limits_textbook_friction():
+    """F(0) = 4√π/3 per unit a: the heavy hard sphere's friction (8/3)√π n σ² v0 m2/m1 at
+    a = 2 m2/m1; P(0) = F(0)/2 (elastic fluctuation–dissipation, v0² = 2T/m2)."""
+    F, _, P, _, _, _, _, _ = brownian.moments(np.array([1e-8]), (0.0,) * 4)[:, 0]
+    assert F == pytest.approx(4 * math.sqrt(math.pi) / 3, rel=1e-12)
+    assert P == pytest.approx(2 * math.sqrt(math.pi) / 3, rel=1e-12)
+
+
+@pytest.mark.parametrize("alpha,omega", [(0.5, 1.0), (0.8, 3.0)])
+def test_brownian_closed_forms_elastic_gas(alpha, omega):
+    """An inelastic heavy intruder in an elastic gas (α22 = 1, ζ* = 0): at Fokker–Planck order
+    the intruder is Maxwellian at T1/T = μ a P(0)/F(0) = (1+α12) μ/(2(1+μ)) and
+    D* = γ/(2μ s a F(0)) (the l = 1 equation with linear friction), s = ((1+ω)/2)²; the
+    corrections are O(1/μ)."""
+    mu = 1e4
+    s = ((1 + omega) / 2) ** 2
+    a = (1 + alpha) / (1 + mu)
+    gamma0 = (1 + alpha) * mu / (2 * (1 + mu))
+    d0 = gamma0 / (2 * mu * s * a * 4 * math.sqrt(math.pi) / 3)
+    r = brownian.solve(alpha, mu, s, (0.0,) * 4, 0.0)
+    assert r.gamma == pytest.approx(gamma0, rel=5e-4)
+    assert r.dstar == pytest.approx(d0, rel=5e-4)
+    ex = exact.diffusion(alpha, mu, omega, alpha22=1.0, gas="sonine", full_output=True, rtol=1e-5)
+    assert float(ex["gamma"]) == pytest.approx(gamma0, rel=5e-4)
+    assert float(ex["dstar"]) == pytest.approx(d0, rel=5e-4)
+
+
+@pytest.mark.parametrize("mu", [1000.0, 10000.0])
+def test_elastic_heavy_tracer_against_sonine(mu):
+    """α = 1: the Sonine series converges fast for a heavy tracer; the exact solver on its
+    heavy grids agrees with D[10] to 1e-6 and γ = 1."""
+    d10 = float(td.diffusion(1.0, mu, 1.0, order=10))
+    r = exact.diffusion(1.0, mu, 1.0, full_output=True, rtol=1e-7)
+    assert int(r["status"]) in (OK, SLOW_RELAXATION)
+    assert float(r["dstar"]) == pytest.approx(d10, rel=1e-6)
+    assert float(r["gamma"]) == pytest.approx(1.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("point", [(0.9, 1000.0, 10.0), (0.9, 100.0, 1.0)])
+def test_big_intruders_answer_with_error(point):
+    """Points where the standard grids do not resolve Φ1 (a shell at large μ): finite γ and D*
+    with a two-grid error, or an explicit status — never a silent NaN."""
+    r = exact.diffusion(*point, gas="sonine", full_output=True)
+    st = int(r["status"])
+    assert st != EXACT_UNRESOLVED
+    if st in (OK, SLOW_RELAXATION):
+        assert np.isfinite(r["dstar"]) and np.isfinite(r["gamma"])
+        assert float(r["error"]) < 1e-5
+    else:
+        assert st == NO_CE_SOLUTION
+
+
+def test_fokker_planck_converges_to_the_shell():
+    """In the ordered phase the Fokker–Planck Φ is a shell at the root of H (module docstring),
+    and γ = (2μ/3)⟨c²⟩ → (2μ/3) c_s² as its width (∝ μ^{-1/2}) shrinks."""
+    coef, z = exact.background(0.8, 0.0, "sonine")
+    s = ((1 + 10.0) / 2) ** 2
+    r = brownian.solve(0.8, 1000.0, s, coef, z)
+    assert r.ordered and r.shell > 1
+    assert r.gamma == pytest.approx(2 * 1000.0 / 3 * r.shell**2, rel=5 * (r.width / r.shell) ** 2 + 1e-3)
+
+
+def test_heavy_dsmc_point():
+    """DSMC (campaign, docs/data/validation/heavy_mu125_om5_a0.95.json, 8 replicas):
+    γ = 1.28805 ± 0.00082, D* = 0.020695 ± 0.00011; within max(0.5 %, 3σ) and max(2 %, 3σ)."""
+    r = exact.diffusion(0.95, 125.0, 5.0, full_output=True, rtol=1e-5)
+    assert float(r["gamma"]) == pytest.approx(1.28805, abs=max(0.005 * 1.28805, 3 * 0.00082))
+    assert float(r["dstar"]) == pytest.approx(0.020695, abs=max(0.02 * 0.020695, 3 * 0.00011))
