@@ -2,8 +2,9 @@
 coverage up to μ = 10⁴.
 
 Prints (1) the overlap table: the exact grid solver (its standard grids, then the grids the
-Fokker–Planck limit places) against the Fokker–Planck limit (solvers/brownian.py) for
-μ = 30 … 10⁴, with μ·|FP/exact − 1| (the FP error is O(1/μ), O(1/μ²) in the elastic case);
+heavy-intruder method places) against the heavy-intruder method (solvers/brownian.py: the
+Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, error O(1/μ²)) for
+μ = 30 … 3000;
 (2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
 the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴.  Run:
@@ -18,9 +19,12 @@ import numpy as np
 
 import tracerdiff
 from tracerdiff.solvers import brownian, exact
+from tracerdiff.solvers.grid import KM_ERROR
 from tracerdiff.status import REASONS
+from tracerdiff.validate import points
 
 QUICK = "--quick" in sys.argv
+RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Planck) error up to 1 %
 CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
 
 
@@ -29,25 +33,44 @@ def fp_point(al, mu, om):
     return brownian.solve(al, mu, exact._scale(0.0, om), coef, z)
 
 
+def grid_point(al, mu, om, rtol=1e-6):
+    """The exact grid solver (standard grids, then the heavy grids) at rtol, and whether the value
+    is the grid's (not the heavy-intruder method's own, which the solver returns where no two
+    grids agree)."""
+    r = exact.diffusion_points(points(al, mu, om, None, 0.0), rtol=rtol)
+    ops = r["distribution"][0].ops or {}
+    return float(r["gamma"][0]), float(r["dstar"][0]), float(r["error"][0]), int(r["status"][0]), \
+        not ops.get("kramers_moyal", False)
+
+
 def overlap():
-    print("(1) overlap: exact (grid) vs Fokker-Planck limit")
-    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma exact':>13} {'D* exact':>13} {'err':>8} st | "
-          f"{'gamma FP':>13} {'D* FP':>13} | {'mu*dg':>8} {'mu*dD':>8}  s")
+    print("(1) overlap: exact grid solver vs the heavy-intruder method (FP: Fokker-Planck order; KM: with the")
+    print("    next Kramers-Moyal order); relative differences times mu (FP) and mu^2 (KM)")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>14} {'D* grid':>14} {'err':>8} st | "
+          f"{'gamma KM':>14} {'D* KM':>14} | {'KM dg':>8} {'KM dD':>8} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9}  s")
     pts = [(0.9, mu, 1.0) for mu in (30, 50, 100, 300, 1000)] + \
           [(0.95, mu, 3.0) for mu in (30, 100, 300, 1000)] + \
-          [(0.9, mu, mu ** (1 / 3)) for mu in (30, 125, 300, 1000, 10000)] + \
-          [(0.5, mu, 5.0) for mu in (30, 100, 300, 1000)]
+          [(0.9, mu, mu ** (1 / 3)) for mu in (30, 125, 300, 1000, 3000)] + \
+          [(0.5, mu, 5.0) for mu in (30, 100, 300, 1000)] + [(0.3, 100, 1.0), (0.3, 300, 10.0)]
     if QUICK:
         pts = pts[::3]
+    worst = {}
     for al, mu, om in pts:
         t = time.perf_counter()
-        r = exact.diffusion(al, mu, om, full_output=True, rtol=1e-5)
+        g, d, err, st, is_grid = grid_point(al, mu, om)
         f = fp_point(al, mu, om)
         dt = time.perf_counter() - t
-        g, d = float(r["gamma"]), float(r["dstar"])
-        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.7g} {d:13.7g} {float(r['error']):8.1e} {int(r['status']):2d} | "
-              f"{f.gamma:13.7g} {f.dstar:13.7g} | {mu * abs(f.gamma / g - 1):8.3f} {mu * abs(f.dstar / d - 1):8.3f} {dt:5.1f}",
-              flush=True)
+        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:14.8g} {d:14.8g} {err:8.1e} {st:2d} | "
+              f"{f.gamma:14.8g} {f.dstar:14.8g} | {dg:8.1e} {dd:8.1e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} {dt:5.1f}"
+              + ("" if is_grid else "  (grid unresolved: KM value)"), flush=True)
+        if is_grid and np.isfinite(dg):
+            worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
+            worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
+    print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
+          f"(grid.KM_ERROR = {KM_ERROR})")
 
 
 def elastic():
@@ -57,7 +80,8 @@ def elastic():
         r = exact.diffusion(1.0, mu, 1.0, full_output=True, rtol=1e-7)
         f = fp_point(1.0, mu, 1.0)
         print(f"mu {mu:6d}  D[10] {d10:.12f}  exact/D[10]-1 {float(r['dstar']) / d10 - 1:9.1e} "
-              f"(gamma-1 {float(r['gamma']) - 1:9.1e}, err {float(r['error']):7.1e})  FP/D[10]-1 {f.dstar / d10 - 1:9.1e}",
+              f"(gamma-1 {float(r['gamma']) - 1:9.1e}, err {float(r['error']):7.1e})  FP/D[10]-1 "
+              f"{f.dstar_fp / d10 - 1:9.1e}  KM/D[10]-1 {f.dstar / d10 - 1:9.1e} (gamma-1 {f.gamma - 1:8.1e})",
               flush=True)
 
 
@@ -93,7 +117,7 @@ def coverage():
         for al in alphas:
             row = []
             for mu in mus:
-                r = exact.diffusion(al, mu, om, full_output=True)
+                r = exact.diffusion(al, mu, om, full_output=True, rtol=RTOL_COVERAGE)
                 st = int(r["status"])
                 finite = np.isfinite(r["dstar"]) and np.isfinite(r["gamma"]) and np.isfinite(r["error"])
                 key = REASONS[st][:30] + (" (finite, with error)" if finite else "")

@@ -1,5 +1,6 @@
 """The heavy-intruder (Brownian) limit of the tracer collision operator: the Kramers–Moyal
-expansion of the Boltzmann–Lorentz operator to Fokker–Planck order, from the collision rule.
+expansion of the Boltzmann–Lorentz operator, Fokker–Planck order and the next one (the O(1/μ)
+correction: the third and fourth jump moments), from the collision rule.
 
 Step 7b of `python -m derive`; emitted into generated/_brownian.py for the heavy-intruder
 solver tracerdiff/solvers/brownian.py.
@@ -43,6 +44,10 @@ Cartesian operator (`radial_operators`): J_FP = k2 Φ'' + k1 Φ' + k0 Φ with k'
 their derivatives.  Near c = 0 the closed forms (erf, e^{-c²}, inverse powers of c) cancel, so
 a Taylor series in c is emitted as well (`SERIES_ORDER` terms), and the runtime switches at
 `SERIES_SWITCH`.
+
+Next order.  The third and fourth jump moments (`km_moments`, five functions of c) and the
+radial forms of ∂³·(M_3 f), ∂⁴·(M_4 f) (`km_radial_operators`) give the O(1/μ) correction,
+applied by the runtime as a first-order perturbation of the Fokker–Planck solution.
 """
 from functools import lru_cache
 
@@ -55,7 +60,7 @@ from .moments import half_line_moment
 from .zero_test import zero_residual
 
 c, v, E = S.c_speed, S.v_gas, S.erf_c
-SERIES_ORDER = 40            # Taylor terms in c (even powers up to c^(2·SERIES_ORDER − 2))
+SERIES_ORDER = 34            # Taylor terms in c (even powers up to c^(2·SERIES_ORDER − 2)): c^66/33! < 1e-16 at c = 2
 SERIES_SWITCH = 2.0          # the runtime uses the series for c < this (documented in the solver)
 
 
@@ -124,16 +129,16 @@ def moments():
 def _series(expr, order=SERIES_ORDER):
     """Taylor series in c of a closed form in c, E = erf(c), e^{-c²}: coefficients of c^0 …
     c^(2 order − 2) (the functions are even in c), exact rationals times powers of √π."""
-    N = 2 * order + 8                       # inverse powers of c up to c^-7 cancel
+    N = 2 * order + 14                      # inverse powers of c up to c^-13 cancel
     erf_s = 2 / sp.sqrt(sp.pi) * sum((-1)**k * c**(2 * k + 1) / (sp.factorial(k) * (2 * k + 1))
                                      for k in range(N // 2 + 2))
     exp_s = sum((-1)**k * c**(2 * k) / sp.factorial(k) for k in range(N // 2 + 2))
     e = sp.expand(expr.subs(sp.exp(-c**2), sp.Symbol("X_exp")))
     e = sp.expand(e.subs({E: erf_s, sp.Symbol("X_exp"): exp_s}))
-    terms = sp.Poly(sp.expand(e * c**8), c)
+    terms = sp.Poly(sp.expand(e * c**14), c)
     coeffs = {}
     for (p,), co in terms.terms():
-        k = p - 8
+        k = p - 14
         if k < 0:
             if sp.simplify(co) != 0:
                 raise AssertionError(f"series: c^{k} does not cancel")
@@ -224,7 +229,11 @@ def checks():
     closed, ser = moment_forms()
     zero_gas = {ak: 0 for ak in GAS}
     Fm, Pm, Rm = (e.subs(zero_gas) for e in (F, P, R))
+    al4, be4, ga5, de5, ep5 = sigma_integrals_high()
     out = {
+        # traces of the rank-3 and rank-4 σ̂ integrals: ∫Θ x⁴ σ̂ (σ̂·σ̂) = 2π/6 ĝ, ∫Θ x⁵ (σ̂·σ̂)² = 2π/6
+        "sigma3 trace": zero_residual(5 * al4 + be4 - 2 * sp.pi / 6),
+        "sigma4 trace": zero_residual(15 * ga5 + 10 * de5 + ep5 - 2 * sp.pi / 6),
         "sigma trace": zero_residual(3 * al + be - 2 * sp.pi / 4),
         "sigma zz": zero_residual(al + be - 2 * sp.pi / 6),
         "F(0) = 4 sqrt(pi)/3": zero_residual(_series(Fm, 2)[0] - 4 * sp.sqrt(sp.pi) / 3),
@@ -241,7 +250,9 @@ def checks():
     import mpmath as mp
     with mp.workdps(60):
         pt = {c: sp.Rational(1, 2), **{ak: sp.Rational(1, 10 * (k + 3)) for k, ak in enumerate(GAS)}}
-        for name, e1, e2 in zip(MOMENT_NAMES, closed, ser):
+        kc, ks = km_forms()
+        pairs = list(zip(MOMENT_NAMES, closed, ser)) + list(zip(KM_NAMES, kc, ks))
+        for name, e1, e2 in pairs:
             v1 = sp.N(e1.subs(E, sp.erf(c)).subs(pt), 50)
             v2 = sp.N(e2.subs(pt), 50)
             out[f"series {name}"] = 0 if abs(v1 - v2) < 1e-30 * max(1, abs(v1)) else v1 - v2
@@ -267,7 +278,14 @@ def kernels():
             else:
                 odd += co * t**(k // 2)
         ser_t.append(sp.horner(even, wrt=t) + c * sp.horner(odd, wrt=t) if odd != 0 else sp.horner(even, wrt=t))
+    kc, ks = km_forms()
     return [
+        Kernel("km_closed", (c, E, *GAS), kc,
+               "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments,\n"
+               "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
+        Kernel("km_series", (c, *GAS), tuple(_horner_even(e) for e in ks),
+               "The same five functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
+               lets=((sp.Symbol("t"), c**2),), reference=ks),
         Kernel("moments_closed", (c, E, *GAS), closed,
                "(F, F', P, P', P'', R, R', R'') at speed c ≥ SERIES_SWITCH: the jump moments of the\n"
                "collision rule, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R) (erf_c = erf(c))."),
@@ -275,6 +293,40 @@ def kernels():
                "The same eight functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
                lets=((t, c**2),), reference=ser),
     ]
+
+
+@lru_cache(maxsize=None)
+def km_forms():
+    """(closed, series) of the five functions of KM_NAMES."""
+    closed = km_moments()
+    series = tuple(sp.expand(sum(k * c**(2 * j) for j, k in enumerate(_series(e)))) for e in closed)
+    return closed, series
+
+
+def _horner_even(e):
+    """An even polynomial in c as a Horner polynomial in t = c²."""
+    t = sp.Symbol("t")
+    p = sp.Poly(e, c)
+    return sp.horner(sum(co * t**(k // 2) for (k,), co in p.terms()), wrt=t)
+
+
+KM_OPERATOR_SLOTS = (("p", 4), ("q", 4), ("u", 5), ("v", 5), ("w", 5))
+
+
+def km_operators():
+    """The radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f) for l = 0, 1 (`km_radial_operators`), as a
+    kernel of c: for each l, the coefficients of p0 … p3, q0 … q3, u0 … u4, v0 … v4, w0 … w4
+    (the k-th derivative of p = T1 Y, q = T2 Y, u = N1 Y, v = U2 Y, w = U3 Y)."""
+    ops = km_radial_operators()
+    exprs = []
+    for l in (0, 1):
+        three, four = ops[l]
+        both = {**three, **four}
+        for name, nk in KM_OPERATOR_SLOTS:
+            exprs.extend(both.get((name, k), sp.Integer(0)) * (1 + 0 * c) for k in range(nk))
+    return Kernel("km_operators", (c,), tuple(exprs),
+                  "For l = 0 then l = 1: the coefficients of p0…p3, q0…q3, u0…u4, v0…v4, w0…w4 in the\n"
+                  "radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f) (derive/brownian.py), 23 per l.")
 
 
 def operators():
@@ -290,3 +342,119 @@ def operators():
                   "(l = 0 drift k2, k1, k0, l = 0 diffusion k2, k1, k0, then the same for l = 1): the\n"
                   "radial Fokker–Planck operator k2 Y'' + k1 Y' + k0 Y per unit a (drift) and a²\n"
                   "(diffusion), from the moment values (F, F', P, P', P'', R, R', R'').")
+
+
+# --- the next Kramers–Moyal order: the third and fourth jump moments -------------------------
+#
+# J_3 + J_4 = −(1/3!) ∂³·(M_3 f) + (1/4!) ∂⁴·(M_4 f), M_n = (−a)ⁿ ∫ f2 |g|^{n+1} ∫dσ̂ Θ(x) x^{n+1} σ̂^{⊗n},
+# both O(a) relative to the Fokker–Planck terms for an impurity distribution of width
+# O(μ^{-1/2}) (the O(1/μ) correction; the next ones, n = 5, 6, are O(1/μ²)).  Axial symmetry
+# about v = c ẑ leaves, per a³ and a⁴,
+#   C_3 = T1 (δ x)_sym + T2 x x x,              M_3 = −a³ C_3,   (δ x)_sym: 3 terms,
+#   C_4 = N1 (δ δ)_sym + U2 (δ x x)_sym + U3 x x x x,  M_4 = a⁴ C_4,  3 and 6 terms,
+# x the impurity velocity (|x| = c), five functions of c regular at 0 (`km_moments`).
+
+KM_NAMES = ("T1", "T2", "N1", "U2", "U3")
+
+
+@lru_cache(maxsize=None)
+def sigma_integrals_high():
+    """(α4, β4) of ∫dσ̂ Θ(x) x⁴ σ̂σ̂σ̂ = α4 (1 ĝ)_sym + β4 ĝĝĝ and (γ5, δ5, ε5) of
+    ∫dσ̂ Θ(x) x⁵ σ̂σ̂σ̂σ̂ = γ5 (1 1)_sym + δ5 (1 ĝĝ)_sym + ε5 ĝĝĝĝ, from components in the frame
+    ĝ = ẑ (σ̂ = (√(1−x²) cos φ, √(1−x²) sin φ, x))."""
+    x, ph = sp.Symbol("x", positive=True), sp.Symbol("phi", real=True)
+    sx, sy, sz = sp.sqrt(1 - x**2) * sp.cos(ph), sp.sqrt(1 - x**2) * sp.sin(ph), x
+
+    def hemi(e):
+        return sp.integrate(sp.integrate(sp.expand(e), (ph, 0, 2 * sp.pi)), (x, 0, 1))
+    zzz, zxx = hemi(x**4 * sz**3), hemi(x**4 * sz * sx**2)
+    al4 = zxx
+    be4 = zzz - 3 * al4
+    xxyy, xxzz, zzzz = hemi(x**5 * sx**2 * sy**2), hemi(x**5 * sx**2 * sz**2), hemi(x**5 * sz**4)
+    ga5 = xxyy
+    de5 = xxzz - ga5
+    ep5 = zzzz - 3 * ga5 - 6 * de5
+    # the isotropic forms are consistent: the xxxx component is 3 γ5
+    assert sp.simplify(hemi(x**5 * sx**4) - 3 * ga5) == 0
+    return tuple(sp.nsimplify(v) for v in (al4, be4, ga5, de5, ep5))
+
+
+@lru_cache(maxsize=None)
+def km_moments():
+    """(T1, T2, N1, U2, U3) of C_3, C_4 (above) as closed forms in c, E = erf(c), e^{-c²} and the
+    gas coefficients: components at v = c ẑ (g = v − v2, azimuthal means over v2 of g_x² =
+    p²/2, g_x² g_y² = p⁴/8, p² = v²(1 − t²)), then the shell and radial means."""
+    s = sp.Symbol("s_g", positive=True)
+    t = sp.Symbol("t_angle", real=True)
+    al4, be4, ga5, de5, ep5 = sigma_integrals_high()
+    gz = c - v * t
+    p2 = v**2 * (1 - t**2)
+    gx2, gx2gy2 = p2 / 2, p2**2 / 8
+    zxx = _gas_average(al4 * s**3 * gz + be4 * s * gz * gx2)
+    zzz = _gas_average(3 * al4 * s**3 * gz + be4 * s * gz**3)
+    xxyy = _gas_average(ga5 * s**5 + de5 * s**3 * 2 * gx2 + ep5 * s * gx2gy2)
+    xxzz = _gas_average(ga5 * s**5 + de5 * s**3 * (gz**2 + gx2) + ep5 * s * gx2 * gz**2)
+    zzzz = _gas_average(3 * ga5 * s**5 + 6 * de5 * s**3 * gz**2 + ep5 * s * gz**4)
+    T1 = sp.expand(zxx / c)
+    T2 = sp.expand((zzz - 3 * zxx) / c**3)
+    N1 = xxyy
+    U2 = sp.expand((xxzz - xxyy) / c**2)
+    U3 = sp.expand((zzzz - 3 * xxyy - 6 * (xxzz - xxyy)) / c**4)
+    return T1, T2, N1, U2, U3
+
+
+@lru_cache(maxsize=None)
+def km_radial_operators():
+    """For l = 0, 1: the radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f), f = Y(c) (l = 0) or Y(c) ĉ_z
+    (l = 1), as linear forms in p = T1 Y, q = T2 Y (third order) and u = N1 Y, v = U2 Y,
+    w = U3 Y (fourth order) and their derivatives: dicts {(name, k): coefficient in c}, from
+    the Cartesian derivatives on the z axis."""
+    import itertools
+    x, y = sp.symbols("x y", real=True)
+    z = sp.Symbol("z", positive=True)
+    r = sp.sqrt(x**2 + y**2 + z**2)
+    X = (x, y, z)
+
+    def d(i, j):
+        return 1 if i == j else 0
+
+    def c3(idx, P):
+        i, j, k = idx
+        return P[0] * (d(i, j) * X[k] + d(i, k) * X[j] + d(j, k) * X[i]) + P[1] * X[i] * X[j] * X[k]
+
+    def c4(idx, P):
+        i, j, k, l = idx
+        dd = d(i, j) * d(k, l) + d(i, k) * d(j, l) + d(i, l) * d(j, k)
+        dxx = (d(i, j) * X[k] * X[l] + d(i, k) * X[j] * X[l] + d(i, l) * X[j] * X[k]
+               + d(j, k) * X[i] * X[l] + d(j, l) * X[i] * X[k] + d(k, l) * X[i] * X[j])
+        return P[0] * dd + P[1] * dxx + P[2] * X[i] * X[j] * X[k] * X[l]
+
+    out = []
+    for l in (0, 1):
+        ang = z / r if l else 1
+        per_l = []
+        for order, form, names in ((3, c3, ("p", "q")), (4, c4, ("u", "v", "w"))):
+            fs = [sp.Function(n) for n in names]
+            tot = 0
+            for idx in itertools.product(range(3), repeat=order):
+                e = ang * form(idx, [f(r) for f in fs])
+                if e != 0:
+                    tot += sp.diff(e, *[X[i] for i in idx])
+            e = sp.expand(tot.subs({x: 0, y: 0}).doit().subs(z, c))
+            rep = {}
+            for f, n in zip(fs, names):
+                for k in range(order, 0, -1):
+                    rep[sp.Derivative(f(c), (c, k))] = sp.Symbol(f"{n}{k}")
+                rep[f(c)] = sp.Symbol(f"{n}0")
+            e = sp.expand(e.subs(rep))
+            coeffs = {}
+            for n in names:
+                for k in range(order + 1):
+                    co = e.coeff(sp.Symbol(f"{n}{k}"))
+                    if co != 0:
+                        coeffs[(n, k)] = sp.factor(co)
+            rest = e - sum(co * sp.Symbol(f"{n}{k}") for (n, k), co in coeffs.items())
+            assert sp.expand(rest) == 0
+            per_l.append(coeffs)
+        out.append(tuple(per_l))
+    return tuple(out)

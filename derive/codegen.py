@@ -28,7 +28,7 @@ from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
 from .emit import BANNER, Kernel, float_literal, render_kernel_module
 from .freegas import kernels as freegas_kernels
-from .brownian import kernels as brownian_kernels, operators as brownian_operators
+from .brownian import km_operators as brownian_km_operators, kernels as brownian_kernels, operators as brownian_operators
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .limits import limits
@@ -213,7 +213,7 @@ def render_brownian() -> str:
         "The heavy-intruder limit of the tracer collision operator (derive/brownian.py): the jump\n"
         "moments of the collision rule (b8) in the gas f2 = f_M[1 + a2 S2 + … + a5 S5], as closed\n"
         "forms and Taylor polynomials in the speed, and the radial Fokker–Planck operators.\n",
-        brownian_kernels() + [brownian_operators()])
+        brownian_kernels() + [brownian_operators(), brownian_km_operators()])
 
 
 def render_sonine_tables(n_max=None) -> str:

@@ -134,3 +134,69 @@ def test_heavy_dsmc_point():
     r = exact.diffusion(0.95, 125.0, 5.0, full_output=True, rtol=1e-5)
     assert float(r["gamma"]) == pytest.approx(1.28805, abs=max(0.005 * 1.28805, 3 * 0.00082))
     assert float(r["dstar"]) == pytest.approx(0.020695, abs=max(0.02 * 0.020695, 3 * 0.00011))
+
+
+def _hemisphere_tensor(k, comps):
+    """∫dσ̂ Θ(x) x^k Π σ̂_i over the components `comps` (0, 1, 2 = x, y, z; ĝ = ẑ), by
+    Gauss–Legendre in x = σ̂_z and the trapezoid rule in the azimuth (exact for these
+    trigonometric polynomials)."""
+    t, w = _GL
+    x, wx = 0.5 * (t + 1), 0.5 * w
+    ph = np.linspace(0, 2 * np.pi, 64, endpoint=False)
+    X, P = np.meshgrid(x, ph, indexing="ij")
+    s = np.sqrt(1 - X**2)
+    sig = (s * np.cos(P), s * np.sin(P), X)
+    f = X**k * np.prod([sig[i] for i in comps], axis=0)
+    return float(np.sum(wx[:, None] * f) * 2 * np.pi / ph.size)
+
+
+def _km_quadrature(c):
+    """(T1, T2, N1, U2, U3) in a Maxwellian gas from the third and fourth jump moments of the
+    rule, M_n = (−a)ⁿ ∫ f2 |g|^{n+1} ∫dσ̂ Θ x^{n+1} σ̂^{⊗n}, by quadrature over the gas velocity
+    in the frame v = c ẑ (the σ̂ tensors rotated to ĝ by their isotropic forms)."""
+    Z, X, Y = 2, 0, 1
+    al4 = _hemisphere_tensor(4, (Z, X, X))
+    be4 = _hemisphere_tensor(4, (Z, Z, Z)) - 3 * al4
+    ga5 = _hemisphere_tensor(5, (X, X, Y, Y))
+    de5 = _hemisphere_tensor(5, (X, X, Z, Z)) - ga5
+    ep5 = _hemisphere_tensor(5, (Z, Z, Z, Z)) - 3 * ga5 - 6 * de5
+    t, w = _GL
+    comp = dict(zxx=0.0, zzz=0.0, xxyy=0.0, xxzz=0.0, zzzz=0.0)
+    ph = np.linspace(0, 2 * np.pi, 48, endpoint=False)
+    for lo, hi in ((0.0, c), (c, 7.0)):
+        v = lo + (hi - lo) * 0.5 * (t + 1)
+        wv = (hi - lo) * 0.5 * w
+        V, T, PH = np.meshgrid(v, t, ph, indexing="ij")
+        W = (wv[:, None, None] * w[None, :, None] / ph.size) * 2 * np.pi * V**2 * np.exp(-V**2) / np.pi**1.5
+        gx = -V * np.sqrt(1 - T**2) * np.cos(PH)
+        gy = -V * np.sqrt(1 - T**2) * np.sin(PH)
+        gz = c - V * T
+        g = np.sqrt(gx**2 + gy**2 + gz**2)
+        comp["zxx"] += np.sum(W * (al4 * g**3 * gz + be4 * g * gz * gx**2))
+        comp["zzz"] += np.sum(W * (3 * al4 * g**3 * gz + be4 * g * gz**3))
+        comp["xxyy"] += np.sum(W * (ga5 * g**5 + de5 * g**3 * (gx**2 + gy**2) + ep5 * g * gx**2 * gy**2))
+        comp["xxzz"] += np.sum(W * (ga5 * g**5 + de5 * g**3 * (gx**2 + gz**2) + ep5 * g * gx**2 * gz**2))
+        comp["zzzz"] += np.sum(W * (3 * ga5 * g**5 + 6 * de5 * g**3 * gz**2 + ep5 * g * gz**4))
+    n1 = comp["xxyy"]
+    n2 = comp["xxzz"] - n1
+    return np.array([comp["zxx"] / c, (comp["zzz"] - 3 * comp["zxx"]) / c**3, n1, n2 / c**2,
+                     (comp["zzzz"] - 3 * n1 - 6 * n2) / c**4])
+
+
+@pytest.mark.parametrize("c", [0.6, 2.5])
+def test_third_fourth_jump_moments_match_quadrature(c):
+    np.testing.assert_allclose(brownian.km_functions(np.array([c]), (0.0,) * 4)[:, 0], _km_quadrature(c),
+                               rtol=1e-8)
+
+
+@pytest.mark.parametrize("mu", [100.0, 300.0, 1000.0, 10000.0])
+def test_elastic_heavy_method_against_sonine(mu):
+    """The heavy-intruder method (Fokker–Planck plus the next Kramers–Moyal order) for the
+    elastic heavy tracer, against the converged Sonine D[10]: 1e-6 (γ = 1)."""
+    d10 = float(td.diffusion(1.0, mu, 1.0, order=10))
+    coef, z = exact.background(1.0, 0.0)
+    r = brownian.solve(1.0, mu, 1.0, coef, z)
+    assert r.dstar == pytest.approx(d10, rel=1e-6)
+    assert r.gamma == pytest.approx(1.0, abs=1e-6)
+    # the Fokker–Planck order alone is O(1/μ²) off here (elastic: the O(1/μ) terms cancel)
+    assert abs(r.dstar_fp / d10 - 1) > 10 * abs(r.dstar / d10 - 1)

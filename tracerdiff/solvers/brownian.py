@@ -5,7 +5,9 @@ For a heavy impurity (a = (1 + α12)/(1 + μ) → 0) the Boltzmann–Lorentz ope
 J_FP[f] = −∂·(A f) + ½ ∂∂:(B f) with the jump moments of the collision rule (derive/brownian.py,
 emitted into generated/_brownian.py): A = −a c F(c) ĉ, B = a² [P 1 + c² R ĉĉ], full speed
 dependence kept (Santos & Dufty, PRL 87, 254301 (2001); Brey, Ruiz-Montero & Cubero, PRE 60,
-3150 (1999)).  Relative error O(1/μ) (the next Kramers–Moyal orders).
+3150 (1999)).  The next order, −(1/3!)∂³·(M_3 f) + (1/4!)∂⁴·(M_4 f) (the third and fourth jump
+moments, O(1/μ) relative), is added as a first-order perturbation (`solve`): relative error
+O(1/μ²) (grid.KM_ERROR states the measured constant).
 
 HCS (l = 0).  (ζ*/2)∇·(cΦ) = s J_FP[Φ] has zero radial flux, a first-order equation solved by
 quadrature: with B_zz = a²(P + c²R) and H(c) = 2F/a + 2R − ζ*/(s a²),
@@ -20,7 +22,13 @@ Diffusion (l = 1).  L1 Ψ = c Φ with L1 = s J_FP,1 − (ζ*/2)(3 + c d/dc), J_F
 Fokker–Planck operator; solved for χ = Ψ/Φ (smooth where Φ is a narrow Gaussian or shell) by
 collocation on a grid resolving Φ (a `SinhMap` at the shell in the ordered phase), no boundary
 rows: the weighted operator maps polynomials to polynomials (Hermite-like), so the decaying
-solution is the one represented.  D* = −(4π/3)∫c³ Φ χ dc; τ_v = −1/λ, λ the slowest eigenvalue.
+solution is the one represented.  D* = −(4π/3)∫c³ Φ χ dc; τ_v = −1/λ, λ the slowest eigenvalue
+(at Fokker–Planck order).
+
+Next order.  With δJ = J_3 + J_4, Φ = Φ_FP (1 + χ1) and Ψ = Φ_FP (χ + ψ1) to first order:
+L0 χ1 = −s δJ[Φ_FP]/Φ_FP with ∫Φ_FP χ1 = 0, and L1 ψ1 = c χ1 − s δJ_1[Φ_FP χ]/Φ_FP (the χ-forms
+of the Fokker–Planck operators), δJ by the radial forms of derive/brownian.py with the
+derivatives of Φ_FP as Φ^{(k)}/Φ from those of ln Φ_FP (smooth: no dynamic range).
 """
 from dataclasses import dataclass, field
 import math
@@ -54,6 +62,43 @@ def moments(c, gas):
     return out
 
 
+def km_functions(c, gas):
+    """(T1, T2, N1, U2, U3) at the speeds c (array (5, c.size)): the third and fourth jump
+    moments (derive/brownian.py), Taylor polynomials below SERIES_SWITCH, closed forms above."""
+    c = np.asarray(c, dtype=float)
+    out = np.empty((5, c.size))
+    lo = c < SERIES_SWITCH
+    if lo.any():
+        out[:, lo] = np.array(np.broadcast_arrays(*fp.km_series(c[lo], *gas)))
+    if (~lo).any():
+        ch = c[~lo]
+        out[:, ~lo] = np.array(np.broadcast_arrays(*fp.km_closed(ch, _erf(ch).astype(float), *gas)))
+    return out
+
+
+_KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))
+
+
+def _km_over_phi(l, c, D1, T, chi, y, a):
+    """(J_3 + J_4)[Φ χ]/Φ at the nodes (per unit s): the radial forms of derive/brownian.py on
+    p = T1 Φχ, …, the k-th derivative of (T χ Φ) over Φ by Leibniz from the derivatives of T χ
+    (collocation) and y_j = Φ^{(j)}/Φ."""
+    ops = np.array(np.broadcast_arrays(*fp.km_operators(c)))[23 * l: 23 * (l + 1)]
+    out = np.zeros(c.size)
+    row = 0
+    for name, nk, fi, order in _KM_SLOTS:
+        f = T[fi] * chi
+        der = [f]
+        for _ in range(nk - 1):
+            der.append(D1 @ der[-1])
+        pref = a**3 / 6 if order == 3 else a**4 / 24
+        for k in range(nk):
+            dk = sum(math.comb(k, j) * der[k - j] * y[j] for j in range(k + 1))
+            out += pref * ops[row + k] * dk
+        row += nk
+    return out
+
+
 def _h(c, a, s, zeta, gas):
     """d ln G/dc of (Q) and H(c)."""
     F, _, P, _, _, R, _, _ = moments(c, gas)
@@ -76,6 +121,8 @@ class BrownianResult:
     c: np.ndarray = field(repr=False, default=None)
     phi1: np.ndarray = field(repr=False, default=None)
     grid: object = field(repr=False, default=None)
+    gamma_fp: float = np.nan  # the Fokker–Planck order alone (γ and D* include the next order)
+    dstar_fp: float = np.nan
 
     @property
     def reason(self):
@@ -182,6 +229,28 @@ def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
          + K1[:, None] * (D1 + np.diag(g)) + np.diag(K0))
     chi = np.linalg.solve(L, c)
     dstar = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * chi))
+    # the next Kramers–Moyal order, as a first-order perturbation: L0 χ1 = −s (J3 + J4)[Φ]/Φ
+    # with ∫Φ χ1 = 0, then L1 ψ1 = c χ1 − s (J3 + J4)_{l=1}[Φ χ]/Φ (χ-forms as above)
+    g3 = D1 @ dg
+    g4 = D1 @ g3
+    y = [np.ones_like(c), g, g * g + dg, g**3 + 3 * g * dg + g3,
+         g**4 + 6 * g * g * dg + 4 * g * g3 + 3 * dg * dg + g4]
+    T = km_functions(c, gas)
+    l0 = k[:6]
+    K2_0 = s * (a * l0[0] + a * a * l0[3])
+    K1_0 = s * (a * l0[1] + a * a * l0[4]) - 0.5 * zeta * c
+    K0_0 = s * (a * l0[2] + a * a * l0[5]) - 1.5 * zeta
+    L0 = (K2_0[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
+          + K1_0[:, None] * (D1 + np.diag(g)) + np.diag(K0_0))
+    rhs0 = -s * _km_over_phi(0, c, D1, T, np.ones_like(c), y, a)
+    kk = int(np.argmax(phi))
+    L0[kk] = norm * phi
+    rhs0[kk] = 0.0
+    chi1 = np.linalg.solve(L0, rhs0)
+    gamma1 = 2 * mu / 3 * float(norm @ (c**2 * phi * chi1))
+    rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a)
+    psi1 = np.linalg.solve(L, rhs1)
+    dstar1 = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * psi1))
     ev = np.linalg.eigvals(L)
     lam = float(ev[np.argmax(ev.real)].real)
     tau = -1.0 / lam if lam < 0 else np.inf
@@ -190,4 +259,5 @@ def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
         status, dstar = NO_CE_SOLUTION, np.nan
     elif tau > SLOW_TAU:
         status = SLOW_RELAXATION
-    return BrownianResult(gamma, dstar, tau, status, ordered, c_peak, width, c_lo, c_hi, c, phi, grid)
+    return BrownianResult(gamma + gamma1, dstar + dstar1, tau, status, ordered, c_peak, width, c_lo, c_hi,
+                          c, phi * (1 + chi1), grid, gamma, dstar)

@@ -32,6 +32,13 @@ marginal), so the c' integral at each node is split at c_i and done by Gauss–L
 nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
 (Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
 benchmarks/bench_exact.py for the refinement table).
+
+Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
+term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
+width ~μ^{-1/2} at speeds of the gas thermal speed), the heavy-intruder method (brownian.py:
+the Kramers–Moyal expansion to the order after Fokker–Planck) places the grid, a sinh map at
+its shell (`heavy_hcs`), or answers alone where its O(1/μ²) error is within the tolerance
+(`heavy_diffusion`).  benchmarks/bench_heavy.py prints the overlap between the two.
 """
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -67,11 +74,12 @@ REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to 
 HEAVY_A = 0.2
 HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
-# Where no two heavy grids agree: the Fokker–Planck value itself, with the error
-# FP_ERROR/μ (its measured deviation from the converged grid solution in the overlap,
-# μ·|FP/exact − 1| ≤ 2.73 for D* over the points of benchmarks/bench_heavy.py (ordered phase;
-# ≤ 0.22 disordered, O(1/μ²) elastic), times 2)
-FP_ERROR = 6.0
+# The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
+# order) is O(1/μ²) off the converged grid solution: |μ²(γ_KM/γ − 1)| ≤ 15, |μ²(D*_KM/D* − 1)|
+# ≤ 8 over the overlap points of benchmarks/bench_heavy.py (μ = 30 … 1000, both phases; ≤ 1e-8
+# elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
+# the tolerance, and where no two heavy grids agree.
+KM_ERROR = 30.0
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
@@ -240,9 +248,11 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
         n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
     if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A:
-        fine = heavy_pair(alpha, mu, scale, gas, zeta)[0]
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
         if fine is not None:
             res = fine
+        elif KM_ERROR / mu**2 <= HEAVY_RTOL:
+            res = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
     return res
 
 
@@ -265,6 +275,8 @@ def heavy_pair(alpha, mu, scale, gas, zeta):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta)
+    if KM_ERROR / mu**2 <= HEAVY_RTOL:
+        return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
     for n, m, q in HEAVY_GRIDS:
@@ -349,7 +361,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
     heavy = (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
     if heavy and r.status == EXACT_UNRESOLVED:
-        r = heavy_diffusion(alpha, mu, scale, gas, zeta)
+        r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
         if rtol is not None and not r.error <= rtol:
             r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
         return r
@@ -369,41 +381,38 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     if not r.error <= rtol:
         r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
         if heavy:
-            r = heavy_diffusion(alpha, mu, scale, gas, zeta)
+            r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
             if not r.error <= rtol:
                 r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
     return r
 
 
 @np.errstate(under="ignore")
-def heavy_diffusion(alpha, mu, scale, gas, zeta):
-    """A heavy impurity on the Fokker–Planck-placed grids (`heavy_pair`): D*, γ from the finer,
-    `.error` the two grids' difference; where no two grids agree, the Fokker–Planck value
-    (brownian.py) with `.error` = FP_ERROR/μ."""
+def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
+    """A heavy impurity: the heavy-intruder method (brownian.py) where its error KM_ERROR/μ² is
+    within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
+    from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
+    difference; where none do, the heavy-intruder method with its error."""
+    tol = HEAVY_RTOL if rtol is None else rtol
     fp = brownian.solve(alpha, mu, scale, gas, zeta)
-    where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
-    prev = prev_h = None
-    gamma, gamma_err = fp.gamma, np.inf       # the best grid γ (where two grids agree on it)
-    for n, m, q in HEAVY_GRIDS:
-        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
-        r = l1_solve(h)[0] if h.status == OK else None
-        if h.status == OK and prev_h is not None and abs(h.gamma / prev_h.gamma - 1) < gamma_err:
-            gamma, gamma_err = h.gamma, abs(h.gamma / prev_h.gamma - 1)
-        if r is not None and prev is not None:
-            if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
-                r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
-                if r.error <= HEAVY_RTOL:
-                    return r
-            elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
-                return r          # two grids and the Fokker–Planck limit: no normal solution
-        prev, prev_h = r, (h if h.status == OK else None)
-    # no two grids agree on D*: the Fokker–Planck D* (and τ_v), γ from the grids where they agree on it
-    if not gamma_err <= HEAVY_RTOL:
-        gamma, gamma_err = fp.gamma, FP_ERROR / mu
-    h = ExactHCS(gamma, fp.status if fp.status != SLOW_RELAXATION else OK, fp.c, fp.phi1, fp.grid,
-                 dict(heavy=True, fokker_planck=True))
-    out = ExactDiffusion(fp.dstar, gamma, fp.tau_v, fp.status, h)
-    out.error = max(FP_ERROR / mu, gamma_err) if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    km_err = KM_ERROR / mu**2
+    if not km_err <= tol:
+        where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+        prev = None
+        for n, m, q in HEAVY_GRIDS:
+            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+            r = l1_solve(h)[0] if h.status == OK else None
+            if r is not None and prev is not None:
+                if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
+                    r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
+                    if r.error <= tol:
+                        return r
+                elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
+                    return r          # two grids and the heavy-intruder method: no normal solution
+            prev = r
+    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
+    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
+    out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
     return out
 
 
