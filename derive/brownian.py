@@ -130,21 +130,32 @@ def _series(expr, order=SERIES_ORDER):
     """Taylor series in c of a closed form in c, E = erf(c), e^{-c²}: coefficients of c^0 …
     c^(2 order − 2) (the functions are even in c), exact rationals times powers of √π."""
     N = 2 * order + 14                      # inverse powers of c up to c^-13 cancel
-    erf_s = 2 / sp.sqrt(sp.pi) * sum((-1)**k * c**(2 * k + 1) / (sp.factorial(k) * (2 * k + 1))
-                                     for k in range(N // 2 + 2))
-    exp_s = sum((-1)**k * c**(2 * k) / sp.factorial(k) for k in range(N // 2 + 2))
-    e = sp.expand(expr.subs(sp.exp(-c**2), sp.Symbol("X_exp")))
-    e = sp.expand(e.subs({E: erf_s, sp.Symbol("X_exp"): exp_s}))
-    terms = sp.Poly(sp.expand(e * c**14), c)
+    X = sp.Symbol("X_exp")
+    # expr = A(c) + B(c) E + C(c) e^{-c²}, A, B, C Laurent polynomials in c: the series as products
+    # of polynomials (Poly arithmetic, not expand) after multiplying by c^14
+    e = sp.expand(expr.subs(sp.exp(-c**2), X) * c**14)
+    parts = sp.Poly(e, E, X)
+    gens = (c,)
+    erf_s = sp.Poly(sum(sp.Rational((-1)**k, sp.factorial(k) * (2 * k + 1)) * c**(2 * k + 1)
+                        for k in range(N // 2 + 2)), c) * (2 / sp.sqrt(sp.pi))
+    exp_s = sp.Poly(sum(sp.Rational((-1)**k, sp.factorial(k)) * c**(2 * k) for k in range(N // 2 + 2)), c)
+    total = sp.Poly(0, *gens, domain=erf_s.domain)
+    for (i, j), co in parts.terms():
+        term = sp.Poly(co, *gens)
+        if i:
+            term = term * erf_s
+        if j:
+            term = term * exp_s
+        total = total + term
     coeffs = {}
-    for (p,), co in terms.terms():
+    for (p,), co in total.terms():
         k = p - 14
         if k < 0:
             if sp.simplify(co) != 0:
                 raise AssertionError(f"series: c^{k} does not cancel")
             continue
         if k <= 2 * order - 2:
-            coeffs[k] = sp.nsimplify(co)
+            coeffs[k] = sp.expand(co)
     odd = [k for k, co in coeffs.items() if k % 2 and co != 0]
     if odd:
         raise AssertionError(f"series: odd powers {odd}")
@@ -252,9 +263,11 @@ def checks():
         pt = {c: sp.Rational(1, 2), **{ak: sp.Rational(1, 10 * (k + 3)) for k, ak in enumerate(GAS)}}
         kc, ks = km_forms()
         pairs = list(zip(MOMENT_NAMES, closed, ser)) + list(zip(KM_NAMES, kc, ks))
+        args = (c, *GAS)
+        x = [mp.mpf(1) / 2] + [mp.mpf(1) / (10 * (k + 3)) for k in range(len(GAS))]
         for name, e1, e2 in pairs:
-            v1 = sp.N(e1.subs(E, sp.erf(c)).subs(pt), 50)
-            v2 = sp.N(e2.subs(pt), 50)
+            v1 = sp.lambdify(args, e1.subs(E, sp.erf(c)), modules="mpmath")(*x)
+            v2 = sp.lambdify(args, e2, modules="mpmath")(*x)
             out[f"series {name}"] = 0 if abs(v1 - v2) < 1e-30 * max(1, abs(v1)) else v1 - v2
     return out
 
@@ -277,7 +290,9 @@ def kernels():
                 even += co * t**(k // 2)
             else:
                 odd += co * t**(k // 2)
-        ser_t.append(sp.horner(even, wrt=t) + c * sp.horner(odd, wrt=t) if odd != 0 else sp.horner(even, wrt=t))
+        ev, od = sp.Poly(even, t), sp.Poly(odd, t) if odd != 0 else None
+        h_even = _horner(list(reversed(ev.all_coeffs())), t)
+        ser_t.append(h_even + c * _horner(list(reversed(od.all_coeffs())), t) if od is not None else h_even)
     kc, ks = km_forms()
     return [
         Kernel("km_closed", (c, E, *GAS), kc,
@@ -303,11 +318,24 @@ def km_forms():
     return closed, series
 
 
+def _horner(coeffs, t):
+    """Σ_k coeffs[k] t^k in Horner form, built as it stands (sp.horner factors the symbolic
+    coefficients first, which costs seconds per polynomial)."""
+    h = sp.Integer(0)
+    for co in reversed(coeffs):
+        h = sp.Add(sp.Mul(h, t, evaluate=False), co, evaluate=False) if h != 0 else co
+    return h
+
+
 def _horner_even(e):
     """An even polynomial in c as a Horner polynomial in t = c²."""
     t = sp.Symbol("t")
     p = sp.Poly(e, c)
-    return sp.horner(sum(co * t**(k // 2) for (k,), co in p.terms()), wrt=t)
+    deg = p.degree()
+    co = [sp.Integer(0)] * (deg // 2 + 1)
+    for (k,), v in p.terms():
+        co[k // 2] += v
+    return _horner(co, t)
 
 
 KM_OPERATOR_SLOTS = (("p", 4), ("q", 4), ("u", 5), ("v", 5), ("w", 5))
@@ -407,54 +435,60 @@ def km_moments():
 def km_radial_operators():
     """For l = 0, 1: the radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f), f = Y(c) (l = 0) or Y(c) ĉ_z
     (l = 1), as linear forms in p = T1 Y, q = T2 Y (third order) and u = N1 Y, v = U2 Y,
-    w = U3 Y (fourth order) and their derivatives: dicts {(name, k): coefficient in c}, from
-    the Cartesian derivatives on the z axis."""
+    w = U3 Y (fourth order) and their derivatives: dicts {(name, k): coefficient in c}.
+
+    The operator is homogeneous under x → λx, so the coefficient of the k-th derivative of a
+    function multiplying a tensor of degree m in x is a_k c^{k+m−n} (n the order): the a_k
+    follow from the Cartesian operator applied to that function = r^j (l = 0, j even) or
+    r^j ĉ_z (l = 1, j odd), polynomials in x, y, z, on the z axis, where it gives
+    c^{j+m−n} Σ_k a_k j(j−1)…(j−k+1)."""
     import itertools
-    x, y = sp.symbols("x y", real=True)
-    z = sp.Symbol("z", positive=True)
-    r = sp.sqrt(x**2 + y**2 + z**2)
+    x, y, z = sp.symbols("x y z", real=True)
     X = (x, y, z)
+    rho = x**2 + y**2 + z**2
 
     def d(i, j):
         return 1 if i == j else 0
 
-    def c3(idx, P):
-        i, j, k = idx
-        return P[0] * (d(i, j) * X[k] + d(i, k) * X[j] + d(j, k) * X[i]) + P[1] * X[i] * X[j] * X[k]
+    def tensors(order):
+        """The tensors of C_3 (order 3) or C_4 (order 4): (name, degree in x, components)."""
+        if order == 3:
+            return (("p", 1, lambda i, j, k: d(i, j) * X[k] + d(i, k) * X[j] + d(j, k) * X[i]),
+                    ("q", 3, lambda i, j, k: X[i] * X[j] * X[k]))
+        return (("u", 0, lambda i, j, k, l: d(i, j) * d(k, l) + d(i, k) * d(j, l) + d(i, l) * d(j, k)),
+                ("v", 2, lambda i, j, k, l: (d(i, j) * X[k] * X[l] + d(i, k) * X[j] * X[l] + d(i, l) * X[j] * X[k]
+                                            + d(j, k) * X[i] * X[l] + d(j, l) * X[i] * X[k] + d(k, l) * X[i] * X[j])),
+                ("w", 4, lambda i, j, k, l: X[i] * X[j] * X[k] * X[l]))
 
-    def c4(idx, P):
-        i, j, k, l = idx
-        dd = d(i, j) * d(k, l) + d(i, k) * d(j, l) + d(i, l) * d(j, k)
-        dxx = (d(i, j) * X[k] * X[l] + d(i, k) * X[j] * X[l] + d(i, l) * X[j] * X[k]
-               + d(j, k) * X[i] * X[l] + d(j, l) * X[i] * X[k] + d(k, l) * X[i] * X[j])
-        return P[0] * dd + P[1] * dxx + P[2] * X[i] * X[j] * X[k] * X[l]
+    def apply(order, comp, fn):
+        tot = sp.Poly(0, *X)
+        # symmetric tensor, commuting derivatives: each index multiset once, times its count
+        for idx in itertools.combinations_with_replacement(range(3), order):
+            mult = sp.factorial(order) / sp.Mul(*[sp.factorial(idx.count(i)) for i in range(3)])
+            e = comp(*idx) * fn
+            if e != 0:
+                tot += sp.Poly(e, *X).diff(*[(X[i], idx.count(i)) for i in range(3) if idx.count(i)]) * mult
+        # on the z axis: the terms free of x and y
+        return sp.Add(*(co * z**k for (i, j, k), co in tot.terms() if i == 0 and j == 0))
 
     out = []
     for l in (0, 1):
-        ang = z / r if l else 1
         per_l = []
-        for order, form, names in ((3, c3, ("p", "q")), (4, c4, ("u", "v", "w"))):
-            fs = [sp.Function(n) for n in names]
-            tot = 0
-            for idx in itertools.product(range(3), repeat=order):
-                e = ang * form(idx, [f(r) for f in fs])
-                if e != 0:
-                    tot += sp.diff(e, *[X[i] for i in idx])
-            e = sp.expand(tot.subs({x: 0, y: 0}).doit().subs(z, c))
-            rep = {}
-            for f, n in zip(fs, names):
-                for k in range(order, 0, -1):
-                    rep[sp.Derivative(f(c), (c, k))] = sp.Symbol(f"{n}{k}")
-                rep[f(c)] = sp.Symbol(f"{n}0")
-            e = sp.expand(e.subs(rep))
+        for order in (3, 4):
             coeffs = {}
-            for n in names:
+            for name, m, comp in tensors(order):
+                js = [2 * t + l for t in range(order + 1)]        # even (l = 0) or odd (l = 1) powers
+                a = sp.symbols(f"a0:{order + 1}")
+                eqs = []
+                for j in js:
+                    fn = rho**((j - l) // 2) * (z if l else 1)     # r^j (l = 0) or r^{j−1} z = r^j ĉ_z
+                    val = sp.expand(apply(order, comp, fn).subs(z, c) / c**(j + m - order))
+                    ff = [sp.ff(j, k) for k in range(order + 1)]
+                    eqs.append(sp.Eq(sum(ak * fk for ak, fk in zip(a, ff)), val))
+                sol = sp.solve(eqs, a, dict=True)[0]
                 for k in range(order + 1):
-                    co = e.coeff(sp.Symbol(f"{n}{k}"))
-                    if co != 0:
-                        coeffs[(n, k)] = sp.factor(co)
-            rest = e - sum(co * sp.Symbol(f"{n}{k}") for (n, k), co in coeffs.items())
-            assert sp.expand(rest) == 0
+                    if sol[a[k]] != 0:
+                        coeffs[(name, k)] = sp.nsimplify(sol[a[k]]) * c**(k + m - order)
             per_l.append(coeffs)
         out.append(tuple(per_l))
     return tuple(out)

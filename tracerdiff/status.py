@@ -53,8 +53,9 @@ REASONS = {
     HCS_SERIES_NOT_CONVERGED: "hcs_order='auto': gamma still changes by more than rtol at HCS_MAX",
     EXACT_UNRESOLVED: "exact solver: the speed grid does not resolve the impurity distribution "
                       "(tail not decayed at the last node, negative values, the two-grid error "
-                      "estimate above rtol, or a growing l = 1 mode that finer grids do not confirm; typical for mu >~ 100, where the net collision term is an "
-                      "O(a^2) difference of gain and loss, and deep in the ordered phase)",
+                      "estimate above rtol, or a growing l = 1 mode that finer grids do not confirm; for heavy "
+                      "impurities (mu >~ 10) also on the grids the heavy-intruder expansion places, and that "
+                      "expansion's own error 30/mu^2 above rtol)",
     ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
                    "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
                    "use order='exact' or 'auto' (diffusion) or hcs_order='exact' (temperature_ratio, c1)",
