@@ -7,8 +7,9 @@ Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, e
 μ = 30 … 3000;
 (2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
-the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴.  Run:
-`nice python benchmarks/bench_heavy.py [--quick]`.
+the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
+instead: coverage over N random points.  Run: `nice python benchmarks/bench_heavy.py [--quick]`
+(results/bench_heavy.txt).
 """
 import json
 import pathlib
@@ -128,7 +129,32 @@ def coverage():
     print(f"{sum(counts.values())} points, {time.perf_counter() - t0:.0f} s ('*': no finite value with error)")
 
 
+def random_sample(n):
+    print(f"\n(5) random sample: {n} points, alpha in [0.3, 1], mu in [30, 1e4], omega in [0.1, 20] (log-uniform), "
+          f"rtol {RTOL_COVERAGE}")
+    rng = np.random.default_rng(19)
+    al = rng.uniform(0.3, 1.0, n)
+    mu = np.exp(rng.uniform(np.log(30), np.log(1e4), n))
+    om = np.exp(rng.uniform(np.log(0.1), np.log(20), n))
+    counts, cost = {}, []
+    for i in range(n):
+        t = time.perf_counter()
+        r = exact.diffusion(al[i], mu[i], om[i], full_output=True, rtol=RTOL_COVERAGE)
+        cost.append(time.perf_counter() - t)
+        st = int(r["status"])
+        finite = bool(np.isfinite(r["dstar"]) and np.isfinite(r["gamma"]) and np.isfinite(r["error"]))
+        key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+        counts[key] = counts.get(key, 0) + 1
+        if not finite:
+            print(f"   no value: alpha {al[i]:.3f} mu {mu[i]:.1f} omega {om[i]:.3f}: {REASONS[st]}")
+    print("statuses:", counts)
+    print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
+
+
 if __name__ == "__main__":
+    if "--random" in sys.argv:
+        random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
+        sys.exit(0)
     overlap()
     elastic()
     dsmc()

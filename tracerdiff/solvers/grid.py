@@ -196,12 +196,17 @@ class ExactHCS:
 
     @np.errstate(under="ignore")
     def curvature0(self):
-        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
+        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side);
+        +inf where Φ1(0) is below 1e-8 of the maximum (a shell far from c = 0)."""
         n = self.c.size
         x, lam = self.grid.x, self.grid.lam
         Dx = differentiation_matrix(n, self.grid.x_max)
         row = interpolation_matrix(np.array([0.0]), x, lam)[0]
         f0 = row @ self.phi1
+        if not abs(f0) > 1e-8 * np.max(np.abs(self.phi1)):
+            # Φ1(0) below the grid's resolution: the maximum is a shell far from c = 0 (on the
+            # heavy grids the second derivative there is rounding noise)
+            return np.inf
         fx = row @ (Dx @ self.phi1)
         fxx = row @ (Dx @ (Dx @ self.phi1))
         # Φ_x = c_x Φ_c, Φ_xx = c_x² Φ_cc + c_xx Φ_c at x = 0 (c = 0)
