@@ -32,6 +32,13 @@ marginal), so the c' integral at each node is split at c_i and done by Gauss–L
 nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
 (Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
 benchmarks/bench_exact.py for the refinement table).
+
+Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
+term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
+width ~μ^{-1/2} at speeds of the gas thermal speed), the heavy-intruder method (brownian.py:
+the Kramers–Moyal expansion to the order after Fokker–Planck) places the grid, a sinh map at
+its shell (`heavy_hcs`), or answers alone where its O(1/μ²) error is within the tolerance
+(`heavy_diffusion`).  benchmarks/bench_heavy.py prints the overlap between the two.
 """
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -44,9 +51,9 @@ from generated import _hcs_tables as _H
 from generated import _kernels as kernels
 
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
-                                    interpolation_matrix, mapped_grid)
+                                    interpolation_matrix, mapped_grid, sinh_grid)
 from ..status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
-from . import hcs_sonine
+from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
 from .maxwellian import thermal_speed
 
@@ -60,6 +67,19 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
+# Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
+# Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py), a sinh map at its shell
+# speed and width (or at c = 0 over its range); two successive grids (n, m, q) of HEAVY_GRIDS
+# that agree to HEAVY_RTOL give the answer and its error.
+HEAVY_A = 0.2
+HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
+HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
+# The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
+# order) is O(1/μ²) off the converged grid solution: |μ²(γ_KM/γ − 1)| ≤ 15, |μ²(D*_KM/D* − 1)|
+# ≤ 8 over the overlap points of benchmarks/bench_heavy.py (μ = 30 … 1000, both phases; ≤ 1e-8
+# elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
+# the tolerance, and where no two heavy grids agree.
+KM_ERROR = 30.0
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
@@ -67,7 +87,7 @@ def gain_matrices(grid, a, gas, m, q):
     """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1; gas the
     background's Sonine coefficients (a2, …, a5)."""
     n = grid.c.size
-    L, c = grid.L, grid.c
+    c, cmap = grid.c, grid.map
     x, lam = grid.x, grid.lam
     tm, wm, _ = gauss_legendre(m)
     tq, wq, _ = gauss_legendre(q)
@@ -77,11 +97,17 @@ def gain_matrices(grid, a, gas, m, q):
     # β = 1 − |1 − a| (β → 0 for light impurities: nearly elastic reflections keep the speed).
     beta = 1.0 - abs(1.0 - a)
     c_lo = np.maximum(0.0, np.maximum((c - W_CUT * a) / (1 + a), (c - (beta + 2) * W_CUT) / (1 + beta)))
-    x_lo = c_lo / (L + c_lo)
+    # (iii) from c' < c (A = (c'² − c²)/2 < 0) the gas component is w = A/u − b u ≤ −2√(|A| b),
+    # so |w| ≤ W needs c'² ≥ c² − W²/(2b): for a heavy impurity faster than the gas (c ≫ 1)
+    # this side of the kernel is a layer of width ~a/(4c) that the looser bound (i) buries in
+    # an interval ~a(c + W) wide, where Gauss–Legendre on M nodes does not resolve it
+    b_w = (2 - a) / (2 * a)
+    c_lo = np.maximum(c_lo, np.sqrt(np.maximum(c * c - W_CUT**2 / (2 * b_w), 0.0)))
+    x_lo = np.maximum(cmap.to_x(c_lo), 0.0)       # a map may start above c = 0
     with np.errstate(divide="ignore"):
         c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
                           (c + (beta + 2) * W_CUT) / (1 - beta) if beta < 1 else np.inf)
-    x_hi = np.where(np.isfinite(c_hi), c_hi / (L + np.where(np.isfinite(c_hi), c_hi, 0.0)), 1.0)
+    x_hi = np.where(np.isfinite(c_hi), cmap.to_x(np.where(np.isfinite(c_hi), c_hi, 0.0)), np.inf)
     x_cut = grid.x_max
     x_hi = np.minimum(x_hi, x_cut)
     x_mid = np.minimum(x, x_cut)
@@ -91,10 +117,10 @@ def gain_matrices(grid, a, gas, m, q):
     xp = np.concatenate([x_lo[:, None] + (x_mid - x_lo)[:, None] * tm,
                          x_mid[:, None] + (x_hi - x_mid)[:, None] * tm], axis=1)  # (n, 2m)
     wx = np.concatenate([(x_mid - x_lo)[:, None] * wm, (x_hi - x_mid)[:, None] * wm], axis=1)
-    with np.errstate(divide="ignore"):
-        cp = L * xp / (1 - xp)
-        wcp = wx * L / (1 - xp) ** 2
-    ok = xp < 1
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        cp = cmap.to_c(xp)
+        wcp = wx * cmap.dcdx(xp)
+    ok = np.isfinite(cp) & np.isfinite(wcp)
     cp = np.where(ok, cp, 0.0)
     wcp = np.where(ok, wcp, 0.0)
     ci = c[:, None]
@@ -170,17 +196,22 @@ class ExactHCS:
 
     @np.errstate(under="ignore")
     def curvature0(self):
-        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side)."""
+        """Φ1''(0)/Φ1(0): negative while the maximum of Φ1 is at c = 0 (the 'disordered' side);
+        +inf where Φ1(0) is below 1e-8 of the maximum (a shell far from c = 0)."""
         n = self.c.size
         x, lam = self.grid.x, self.grid.lam
         Dx = differentiation_matrix(n, self.grid.x_max)
         row = interpolation_matrix(np.array([0.0]), x, lam)[0]
         f0 = row @ self.phi1
+        if not abs(f0) > 1e-8 * np.max(np.abs(self.phi1)):
+            # Φ1(0) below the grid's resolution: the maximum is a shell far from c = 0 (on the
+            # heavy grids the second derivative there is rounding noise)
+            return np.inf
         fx = row @ (Dx @ self.phi1)
         fxx = row @ (Dx @ (Dx @ self.phi1))
-        L = self.grid.L
-        # c = Lx/(1−x): c_x = L, c_xx = 2L at x = 0, so Φ_cc = (Φ_xx − 2Φ_x)/L²
-        return (fxx - 2 * fx) / L**2 / f0
+        # Φ_x = c_x Φ_c, Φ_xx = c_x² Φ_cc + c_xx Φ_c at x = 0 (c = 0)
+        cx, cxx = float(self.grid.map.dcdx(0.0)), float(self.grid.map.d2cdx2(0.0))
+        return (fxx - cxx / cx * fx) / cx**2 / f0
 
     def evaluate(self, c):
         """Φ1 at arbitrary speeds (interpolated in x = c/(L + c))."""
@@ -203,7 +234,7 @@ _SONINE = [np.array(_H.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
 _SONINE_NORM = [float(sum(c * _H.MOMENT[p][k] for p, c in enumerate(_SONINE[k]))) for k in range(GAS_K + 1)]
 
 
-def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE):
+def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True):
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)², gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
@@ -221,7 +252,44 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A:
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
+        if fine is not None:
+            res = fine
+        elif KM_ERROR / mu**2 <= HEAVY_RTOL:
+            res = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
     return res
+
+
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None):
+    """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
+    at its shell (ordered phase) or from c = 0 over its range (disordered)."""
+    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta) if fp is None else fp
+    # from c = 0 even where Φ1 is a shell far from it: a grid cut at the shell's inner edge loses
+    # the gain below it and grows spurious l = 1 modes there (Re λ > 0, moving with n)
+    if c_peak > 0:
+        grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
+    else:
+        grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width)
+    res.ops["heavy"] = True
+    return res
+
+
+def heavy_pair(alpha, mu, scale, gas, zeta):
+    """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
+    agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
+    fp = brownian.solve(alpha, mu, scale, gas, zeta)
+    if KM_ERROR / mu**2 <= HEAVY_RTOL:
+        return None, None, fp             # the heavy-intruder method is accurate enough alone
+    where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+    prev = None
+    for n, m, q in HEAVY_GRIDS:
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+        if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
+            return h, prev, fp
+        prev = h if h.status == OK else None
+    return None, None, fp
 
 
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
@@ -231,7 +299,16 @@ def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
     coef, s = tuple(gas), scale
     thermal = thermal_speed(alpha, mu, s, zeta)
     L = map_scale * thermal
-    grid = mapped_grid(n, L, cut * thermal)
+    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal)
+
+
+@np.errstate(under="ignore")
+def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm):
+    """The impurity HCS on a given `Grid`: Φ1 as the null vector of L0 (the normalization row at
+    the node nearest the speed c_norm, where Φ1 is large), γ from it."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    coef, s = tuple(gas), scale
+    n = grid.c.size
     G0, G1 = gain_matrices(grid, a, coef, m, q)
     nu = loss_rate(grid.c, coef)
     drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
@@ -240,7 +317,7 @@ def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
     norm = 4 * np.pi * grid.weight * grid.c**2
     # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
     # it is implied by the others through number conservation (1 is a left null vector).
-    k = int(np.argmin(np.abs(grid.c - L / map_scale)))
+    k = int(np.argmin(np.abs(grid.c - c_norm)))
     M = L0.copy()
     M[k] = norm
     rhs = np.zeros(n)
@@ -291,6 +368,12 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     one more refinement, then EXACT_UNRESOLVED (NaN)."""
     g = dict(DEFAULT_GRID, **grid)
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
+    heavy = (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    if heavy and r.status == EXACT_UNRESOLVED:
+        r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
+        if rtol is not None and not r.error <= rtol:
+            r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+        return r
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r
     for attempt in range(2):
@@ -306,7 +389,40 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
             break
     if not r.error <= rtol:
         r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
+        if heavy:
+            r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
+            if not r.error <= rtol:
+                r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
     return r
+
+
+@np.errstate(under="ignore")
+def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
+    """A heavy impurity: the heavy-intruder method (brownian.py) where its error KM_ERROR/μ² is
+    within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
+    from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
+    difference; where none do, the heavy-intruder method with its error."""
+    tol = HEAVY_RTOL if rtol is None else rtol
+    fp = brownian.solve(alpha, mu, scale, gas, zeta)
+    km_err = KM_ERROR / mu**2
+    if not km_err <= tol:
+        where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+        prev = None
+        for n, m, q in HEAVY_GRIDS:
+            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+            r = l1_solve(h)[0] if h.status == OK else None
+            if r is not None and prev is not None:
+                if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
+                    r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
+                    if r.error <= tol:
+                        return r
+                elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
+                    return r          # two grids and the heavy-intruder method: no normal solution
+            prev = r
+    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
+    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
+    out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    return out
 
 
 @np.errstate(under="ignore")
@@ -319,7 +435,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
     and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
-    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine)
+    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False)
     r, lam = l1_solve(h)
     prev = None
     for _ in range(refine):
@@ -328,7 +444,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
         prev = lam
         used = r.hcs.ops
         n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
-        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0)
+        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
     if r.status == NO_CE_SOLUTION and (prev is None or

@@ -1,0 +1,161 @@
+"""Heavy intruders: the exact solver against its Fokker–Planck limit, the elastic check, DSMC and
+coverage up to μ = 10⁴.
+
+Prints (1) the overlap table: the exact grid solver (its standard grids, then the grids the
+heavy-intruder method places) against the heavy-intruder method (solvers/brownian.py: the
+Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, error O(1/μ²)) for
+μ = 30 … 3000;
+(2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
+transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
+the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
+instead: coverage over N random points.  Run: `nice python benchmarks/bench_heavy.py [--quick]`
+(results/bench_heavy.txt).
+"""
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+import tracerdiff
+from tracerdiff.solvers import brownian, exact
+from tracerdiff.solvers.grid import KM_ERROR
+from tracerdiff.status import REASONS
+from tracerdiff.validate import points
+
+QUICK = "--quick" in sys.argv
+RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Planck) error up to 1 %
+CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
+
+
+def fp_point(al, mu, om):
+    coef, z = exact.background(al, 0.0)
+    return brownian.solve(al, mu, exact._scale(0.0, om), coef, z)
+
+
+def grid_point(al, mu, om, rtol=1e-6):
+    """The exact grid solver (standard grids, then the heavy grids) at rtol, and whether the value
+    is the grid's (not the heavy-intruder method's own, which the solver returns where no two
+    grids agree)."""
+    r = exact.diffusion_points(points(al, mu, om, None, 0.0), rtol=rtol)
+    ops = r["distribution"][0].ops or {}
+    return float(r["gamma"][0]), float(r["dstar"][0]), float(r["error"][0]), int(r["status"][0]), \
+        not ops.get("kramers_moyal", False)
+
+
+def overlap():
+    print("(1) overlap: exact grid solver vs the heavy-intruder method (FP: Fokker-Planck order; KM: with the")
+    print("    next Kramers-Moyal order); relative differences times mu (FP) and mu^2 (KM)")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>14} {'D* grid':>14} {'err':>8} st | "
+          f"{'gamma KM':>14} {'D* KM':>14} | {'KM dg':>8} {'KM dD':>8} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9}  s")
+    pts = [(0.9, mu, 1.0) for mu in (30, 50, 100, 300, 1000)] + \
+          [(0.95, mu, 3.0) for mu in (30, 100, 300, 1000)] + \
+          [(0.9, mu, mu ** (1 / 3)) for mu in (30, 125, 300, 1000, 3000)] + \
+          [(0.5, mu, 5.0) for mu in (30, 100, 300, 1000)] + [(0.3, 100, 1.0), (0.3, 300, 10.0)]
+    if QUICK:
+        pts = pts[::3]
+    worst = {}
+    for al, mu, om in pts:
+        t = time.perf_counter()
+        g, d, err, st, is_grid = grid_point(al, mu, om)
+        f = fp_point(al, mu, om)
+        dt = time.perf_counter() - t
+        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:14.8g} {d:14.8g} {err:8.1e} {st:2d} | "
+              f"{f.gamma:14.8g} {f.dstar:14.8g} | {dg:8.1e} {dd:8.1e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} {dt:5.1f}"
+              + ("" if is_grid else "  (grid unresolved: KM value)"), flush=True)
+        if is_grid and np.isfinite(dg):
+            worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
+            worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
+    print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
+          f"(grid.KM_ERROR = {KM_ERROR})")
+
+
+def elastic():
+    print("\n(2) elastic heavy tracer (alpha = 1, omega = 1): exact and FP against the Sonine D[10]")
+    for mu in (100, 300, 1000, 3000, 10000):
+        d10 = float(tracerdiff.diffusion(1.0, mu, 1.0, order=10))
+        r = exact.diffusion(1.0, mu, 1.0, full_output=True, rtol=1e-7)
+        f = fp_point(1.0, mu, 1.0)
+        print(f"mu {mu:6d}  D[10] {d10:.12f}  exact/D[10]-1 {float(r['dstar']) / d10 - 1:9.1e} "
+              f"(gamma-1 {float(r['gamma']) - 1:9.1e}, err {float(r['error']):7.1e})  FP/D[10]-1 "
+              f"{f.dstar_fp / d10 - 1:9.1e}  KM/D[10]-1 {f.dstar / d10 - 1:9.1e} (gamma-1 {f.gamma - 1:8.1e})",
+              flush=True)
+
+
+def dsmc():
+    print("\n(3) DSMC (campaign branch, docs/data/validation): heavy and transition points")
+    if not CAMPAIGN.exists():
+        print("   no campaign checkout")
+        return
+    for p in sorted(CAMPAIGN.glob("*.json")):
+        d = json.loads(p.read_text())
+        if d.get("kind") not in ("heavy",) and not p.name.startswith("transition"):
+            continue
+        if not d.get("mu", 0) >= 8:
+            continue
+        r = exact.diffusion(d["alpha"], d["mu"], d["omega"], full_output=True, rtol=1e-5)
+        D, De = d.get("D_star"), d.get("D_star_err")
+        if D is None:
+            D, De = d.get("D_star_gk"), d.get("D_star_gk_err")
+        g = float(r["gamma"]); dd = float(r["dstar"])
+        line = (f"{p.name:40s} gamma {d['gamma']:.5g}±{d['gamma_err']:.2g} exact {g:.6g} ({(g / d['gamma'] - 1) * 100:+.2f} %)")
+        if D is not None:
+            line += f"  D* {D:.5g}±{De:.2g} exact {dd:.6g} ({(dd / D - 1) * 100:+.2f} %, {(dd - D) / De:+.1f} sigma)"
+        print(line, flush=True)
+
+
+def coverage():
+    print("\n(4) coverage: status per point, mu up to 1e4 (every point must answer or carry an explicit status)")
+    mus = np.geomspace(30, 1e4, 4 if QUICK else 7)
+    alphas = (0.3, 0.6, 0.9, 1.0) if QUICK else (0.3, 0.5, 0.7, 0.9, 0.95, 1.0)
+    counts = {}
+    t0 = time.perf_counter()
+    for om in (1.0, 10.0):
+        for al in alphas:
+            row = []
+            for mu in mus:
+                r = exact.diffusion(al, mu, om, full_output=True, rtol=RTOL_COVERAGE)
+                st = int(r["status"])
+                finite = np.isfinite(r["dstar"]) and np.isfinite(r["gamma"]) and np.isfinite(r["error"])
+                key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+                counts[key] = counts.get(key, 0) + 1
+                row.append(f"{st:2d}{'' if finite else '*'}")
+            print(f"omega {om:4.1f} alpha {al:4.2f}: " + " ".join(row), flush=True)
+    print("statuses:", counts)
+    print(f"{sum(counts.values())} points, {time.perf_counter() - t0:.0f} s ('*': no finite value with error)")
+
+
+def random_sample(n):
+    print(f"\n(5) random sample: {n} points, alpha in [0.3, 1], mu in [30, 1e4], omega in [0.1, 20] (log-uniform), "
+          f"rtol {RTOL_COVERAGE}")
+    rng = np.random.default_rng(19)
+    al = rng.uniform(0.3, 1.0, n)
+    mu = np.exp(rng.uniform(np.log(30), np.log(1e4), n))
+    om = np.exp(rng.uniform(np.log(0.1), np.log(20), n))
+    counts, cost = {}, []
+    for i in range(n):
+        t = time.perf_counter()
+        r = exact.diffusion(al[i], mu[i], om[i], full_output=True, rtol=RTOL_COVERAGE)
+        cost.append(time.perf_counter() - t)
+        st = int(r["status"])
+        finite = bool(np.isfinite(r["dstar"]) and np.isfinite(r["gamma"]) and np.isfinite(r["error"]))
+        key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+        counts[key] = counts.get(key, 0) + 1
+        if not finite:
+            print(f"   no value: alpha {al[i]:.3f} mu {mu[i]:.1f} omega {om[i]:.3f}: {REASONS[st]}")
+    print("statuses:", counts)
+    print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
+
+
+if __name__ == "__main__":
+    if "--random" in sys.argv:
+        random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
+        sys.exit(0)
+    overlap()
+    elastic()
+    dsmc()
+    coverage()
