@@ -1,10 +1,10 @@
-"""Speed of the HCS beyond the first Sonine approximation (issue 11): γ per hcs_order.
+"""Speed of the HCS beyond the first Sonine approximation: γ per hcs_order.
 
 Prints µs per point of temperature_ratio(..., hcs_order=M) vectorized over N points
 (default 10⁶; random α ∈ [0.3, 1), μ ∈ [0.05, 20] log-uniform, ω ∈ [0.5, 2]), median of
 --repeat runs: wall time and CPU time (the process's, all threads: with OMP_NUM_THREADS=1
 OPENBLAS_NUM_THREADS=1 the cost on one core, and on a shared machine the steadier figure),
-and the share of points with status OK.  Target (issue 11): hcs_order=4 at ≤ 10 µs per
+and the share of points with status OK.  Target: hcs_order=4 at ≤ 10 µs per
 point.  Columns "solve": the Sonine HCS alone (check_ordered=False); "with check": the
 default, which adds the Santos–Dufty check (one exact HCS solve, ~5 ms, per point between the
 Maxwellian estimate of μ_c and 3× it: the share printed; scans sharing α, ω bisect instead).

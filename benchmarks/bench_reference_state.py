@@ -1,6 +1,6 @@
 """Where the error of D comes from: the HCS reference state or the Chapman–Enskog solution.
 
-The diagnostic of issue 11.  For every point of the DSMC validation set
+The reference-state diagnostic.  For every point of the DSMC validation set
 (docs/data/validation/*.json, `python -m dsmc.validation`), D*[N] of the N×N Sonine system
 of (3.11) (tracerdiff.solvers.galerkin.solve) is evaluated on three reference states and compared
 with the DSMC D* (MSD slope, ± its standard error):

@@ -1,4 +1,4 @@
-"""Sonine orders 1 … N_MAX (issue 6): convergence, speed against accuracy, and where each method fails.
+"""Sonine orders 1 … N_MAX: convergence, speed against accuracy, and where each method fails.
 
     python -m benchmarks.bench_sonine --all                      (or python benchmarks/bench_sonine.py --all)
     python -m benchmarks.bench_sonine --convergence | --speed-accuracy | --stability
@@ -257,7 +257,7 @@ AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
 
 def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
     """order="auto" at every map point for each rtol: value, method, error, status, and the two
-    promises of issue 12 measured against the exact reference `ref` (exact_reference):
+    promises of order='auto' measured against the exact reference `ref` (exact_reference):
     coverage = share of the points where the reference exists (status OK or SLOW_RELAXATION)
     at which auto is finite; honesty = share of the points where both exist and the reference
     is verified (its own error, the change from the check grid, ≤ REF_TRUST) at which

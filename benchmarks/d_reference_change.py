@@ -1,4 +1,4 @@
-"""What the complete Sonine reference changes in D (issue 11, item 3): D[N] on the order-5 HCS
+"""What the complete Sonine reference changes in D: D[N] on the order-5 HCS
 at the DSMC validation points, with every gas a3 … a5 in every collision entry of (3.11) against
 the earlier set (a3 alone, entries i, j < 6).
 

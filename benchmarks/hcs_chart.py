@@ -1,4 +1,4 @@
-"""Speed against accuracy of the HCS reference state (issue 11): γ, D*, the gas a2 and the
+"""Speed against accuracy of the HCS reference state: γ, D*, the gas a2 and the
 impurity b2 against DSMC per hcs_order (1 … HCS_MAX, and the exact solver on the tail-resolved
 gas of tracerdiff/solvers/gas_fixed_point.py), one line per point, with the cost per point.
 

@@ -1,4 +1,4 @@
-"""Where the Sonine HCS stops converging (issue 11, item 5): hcs_order="auto" over (α, μ).
+"""Where the Sonine HCS stops converging: hcs_order="auto" over (α, μ).
 
 For ω = 1/2, 1, 2 and α = α22 on a grid, prints per α: the Santos–Dufty Maxwellian estimate
 μ_c + 1 = (1+α)(1+ω)²/(√2(1−α²)) and the range of μ (log grid 1/64 … 64) where

@@ -1,4 +1,4 @@
-"""γ, a2, b2 and D* per hcs_order against DSMC (issue 11 validation table).
+"""γ, a2, b2 and D* per hcs_order against DSMC (the validation table).
 
 Reads the DSMC validation set (default docs/data/validation/*.json, or --dir)
 and the committed docs/data/dsmc_*.json (dilute points), and prints, per point, the DSMC

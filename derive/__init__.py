@@ -4,4 +4,13 @@ SYMPY_PIN is the SymPy release that generated/ is emitted with: regeneration is 
 only under it (printing and simplification differ between releases), so the `test` extra
 installs exactly this version and `python -m derive --check` refuses to diff under another.
 """
+from importlib.metadata import PackageNotFoundError, version as _version
+
 SYMPY_PIN = "1.14.0"
+
+# The distribution's version, read from its metadata as tracerdiff.__version__ is (derive does
+# not import tracerdiff: it must run where generated/ is missing or stale).
+try:
+    __version__ = _version("tracerdiff")
+except PackageNotFoundError:        # a source tree that is not installed
+    __version__ = "0+unknown"

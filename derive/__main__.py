@@ -16,7 +16,7 @@ from pathlib import Path
 
 import sympy
 
-from . import SYMPY_PIN
+from . import SYMPY_PIN, __version__
 from . import hcs_sonine
 from .check import paper_check
 from .codegen import render_all
@@ -101,6 +101,7 @@ def print_table(rows):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     ap.add_argument("--check", action="store_true",
                     help="regenerate into a temporary folder and diff against generated/")
     ap.add_argument("--out", type=Path, default=GENERATED, help="where to write (default generated/)")

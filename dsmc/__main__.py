@@ -18,6 +18,7 @@ def _parser() -> argparse.ArgumentParser:
         description="DSMC of impurities in a granular gas in the HCS: gamma, zeta*, Sonine a2, a3 "
                     "(gas) and b2, b3 (impurities), D* and D/D0[1] with standard errors over "
                     "replicas, beside the theory of the runtime package tracerdiff.")
+    p.add_argument("--version", action="version", version=_cli.version_string("%(prog)s"))
     p.add_argument("--alpha", type=float, required=True, help="impurity-gas restitution alpha12 (and alpha22 unless given)")
     p.add_argument("--mu", type=float, required=True, help="mass ratio m1/m2")
     p.add_argument("--omega", type=float, required=True, help="size ratio sigma1/sigma2")
@@ -38,7 +39,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="run replicas on dask distributed: a scheduler address, or 'local' for a LocalCluster "
                         "of --workers processes (extra [distributed])")
     p.add_argument("--dir", default="runs", help="run directory root (default ./runs)")
-    p.add_argument("--json", metavar="OUT.json", default=None, help="write the flat result object")
+    p.add_argument("--json", metavar="OUT.json", default=None, help="write the flat result object ('-': onto standard output, the summary then onto standard error)")
     p.add_argument("--series", metavar="OUT.csv", default=None, help="write D(tau) (3.28b) for Fig. 3")
     p.add_argument("--strict", action="store_true",
                    help="refuse a stored replica file that is damaged, from other settings/seed/index, or "
@@ -69,7 +70,7 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"\n{p.prog}: interrupted before any replica started\n")
         return _cli.interrupted_status()
-    print(res.summary())
+    print(res.summary(), file=sys.stderr if a.json == "-" else sys.stdout)
     if a.json:
         res.write_json(a.json)
     if a.series:

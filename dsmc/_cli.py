@@ -6,6 +6,11 @@ import signal
 import sys
 import warnings
 
+import tracerdiff
+
+from .engine import NumbaMissingWarning
+from .runner import ENGINE_VERSION, SCHEME, VERSION
+
 #: exit status after a signal, as a shell reports a process killed by it (128 + number)
 _SIGNALLED: list[int] = []
 
@@ -28,8 +33,6 @@ def interrupted_status() -> int:
 def show_warnings_as_lines(prog: str, quiet: bool) -> None:
     """Warnings as one 'prog: warning: …' line (no source line); with quiet, the notice that
     numba is missing is dropped (a stored file rejected is still said)."""
-    from .engine import NumbaMissingWarning
-
     def show(message, category, filename, lineno, file=None, line=None):
         (file or sys.stderr).write(f"{prog}: warning: {message}\n")
 
@@ -39,11 +42,7 @@ def show_warnings_as_lines(prog: str, quiet: bool) -> None:
 
 
 def version_string(prog: str) -> str:
-    from importlib import metadata
+    """What `--version` prints: the package version (tracerdiff.__version__, from its metadata),
+    then the DSMC scheme and engine version that a stored replica records."""
+    return f"{prog} {tracerdiff.__version__} (dsmc {VERSION}, engine {ENGINE_VERSION}, scheme {SCHEME})"
 
-    from .runner import ENGINE_VERSION, SCHEME, VERSION
-    try:
-        pkg = metadata.version("tracerdiff")
-    except metadata.PackageNotFoundError:
-        pkg = "not installed (source checkout)"
-    return f"{prog} {VERSION} (engine {ENGINE_VERSION}, scheme {SCHEME}; tracerdiff {pkg})"

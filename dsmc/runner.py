@@ -8,6 +8,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import time
 import uuid
 from pathlib import Path
@@ -254,7 +255,13 @@ class RunResult:
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else _plain(v)) for k, v in out.items()}
 
     def write_json(self, path) -> None:
-        Path(path).write_text(json.dumps(self.flat(), indent=1, sort_keys=True) + "\n")
+        """The flat result object as JSON into path, or onto standard output for path '-'."""
+        text = json.dumps(self.flat(), indent=1, sort_keys=True) + "\n"
+        if str(path) == "-":
+            sys.stdout.write(text)
+            sys.stdout.flush()
+        else:
+            Path(path).write_text(text)
 
     def write_series(self, path) -> None:
         """CSV of D(τ) by (3.28b) (for Fig. 3) and the MSD; τ measured from the window origin."""

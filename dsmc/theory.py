@@ -52,7 +52,7 @@ def theory_values(alpha: float, mu: float, omega: float, *, alpha22: float | Non
 
 def exact_values(alpha: float, mu: float, omega: float, *, alpha22: float | None = None,
                  phi: float = 0.0) -> dict:
-    """The tail-resolving solver's numbers beside a run (issue 12: no Sonine truncation, valid on
+    """The tail-resolving solver's numbers beside a run (no Sonine truncation, valid on
     both sides of the Santos–Dufty point, on the tail-resolved gas of tracerdiff/solvers/gas_fixed_point.py):
     gamma, gamma_over_mu, D_star (order="exact"), tau_v, a2_gas, a2_imp (the Sonine moments of
     the exact distributions, our normalisation), kurtosis_excess_imp (3 b2), zeta_star; None

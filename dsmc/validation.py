@@ -1,9 +1,10 @@
-"""The high-precision DSMC validation set (issue 13 item 3, issue 11): one command reruns it.
+"""The high-precision DSMC validation set: one command reruns it.
 
     python -m dsmc.validation                 # every point, resuming finished replicas
     python -m dsmc.validation --plan          # the points, their sizes and estimated cost
-    python -m dsmc.validation --only normal   # or: transition, or a point name
+    python -m dsmc.validation --only normal   # or: transition, heavy, or a point name
     python -m dsmc.validation --scheduler local --workers 2     # on dask (extra [distributed])
+    python -m dsmc.validation --table --data DIR   # TABLE.md from the point files in DIR
 
 Every replica is stored the moment it finishes (<runs>/<settings hash>/replica_KKK.npz, default
 runs/validation/), so an interrupted campaign resumes where it stopped; after every point
@@ -38,13 +39,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import estimates, progress as _progress
+from . import _cli, estimates, progress as _progress
 from .runner import ENGINE_VERSION, SCHEME, VERSION, Settings, run
 
-OUT = Path("docs") / "data" / "validation"
+#: the committed point files: docs/data/validation of the checkout this module lies in
+#: (an installed copy without the checkout has none: --data names the folder)
+OUT = Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
 RUNS = Path("runs") / "validation"
 
-#: targets of issue 13: s.e. of γ and D* relative, of a2 absolute
+#: precision targets of the set: s.e. of γ and D* relative, of a2 absolute
 TARGETS = {"gamma_rel": 5e-4, "D_star_rel": 1e-3, "a2_gas_abs": 2e-4}
 
 
@@ -106,7 +109,7 @@ NORMAL = [
     _normal("light_mu0.125_om0.5_a0.7", 0.7, 0.125, 0.5, 1002),
     # extra replicas where 8 left a target missed (a2 ± 3.0e-4 here, D* ± 0.13-0.16 % for the
     # heavy points): n ≈ n0 (s.e./target)², then ≈ 20 % more because an s.e. from ~10-20
-    # replicas is itself uncertain by 1/√(2(n−1)) ≈ 20 % (issue 13 top-up of 16 Dec)
+    # replicas is itself uncertain by 1/√(2(n−1)) ≈ 20 % (the top-up of 16 Dec)
     _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003, extra_replicas=10),
     _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
@@ -456,9 +459,21 @@ def plan(points) -> str:
     return "\n".join(rows)
 
 
+class NoDataError(Exception):
+    """--table or --refresh found no point file to read."""
+
+
+def _require_points(out) -> None:
+    out = Path(out)
+    if not any((out / f"{p.name}.json").is_file() for p in POINTS):
+        raise NoDataError(f"no validation point files (<point>.json) in {out}: give --data DIR, the folder "
+                          f"docs/data/validation of a tracerdiff checkout, or run the set first")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dsmc.validation", description=__doc__.split("\n")[0])
-    ap.add_argument("--only", default=None, help="'normal', 'transition' or a point name (prefix)")
+    ap.add_argument("--version", action="version", version=_cli.version_string("%(prog)s"))
+    ap.add_argument("--only", default=None, help="'normal', 'transition', 'heavy' or a point name (prefix)")
     ap.add_argument("--plan", action="store_true", help="print the points and their estimated cost")
     ap.add_argument("--out", default=str(OUT), help=f"result folder (default {OUT})")
     ap.add_argument("--runs", default=str(RUNS), help=f"replica store (default {RUNS})")
@@ -466,18 +481,25 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
     ap.add_argument("--max-new", type=int, default=None, help="at most this many new replicas per point")
-    ap.add_argument("--table", action="store_true", help="only rewrite TABLE.md from the point files")
+    ap.add_argument("--table", action="store_true",
+                    help="only rewrite TABLE.md from the point files (in --data, default --out)")
+    ap.add_argument("--data", default=None, metavar="DIR",
+                    help="the folder of point files that --table reads and writes TABLE.md into (default: --out)")
     ap.add_argument("--refresh", action="store_true",
                     help="rewrite every point file from the stored replicas, running nothing new")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     a = ap.parse_args(argv)
+    if a.data is not None and not a.table:
+        ap.error("--data is read by --table only (the results of a run go to --out)")
     try:
         pts = select(a.only)
         if a.plan:
             print(plan(pts))
             return 0
         if a.table:
-            print(write_table(a.out))
+            data = a.out if a.data is None else a.data
+            _require_points(data)
+            print(write_table(data))
             return 0
         if a.refresh:
             refresh(pts, out=a.out, runs=a.runs)
@@ -485,8 +507,9 @@ def main(argv=None) -> int:
             return 0
         run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
                    scheduler=a.scheduler, progress=not a.quiet, max_new=a.max_new)
-    except ValueError as exc:
-        ap.error(str(exc))
+    except (ValueError, NoDataError) as exc:
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")     # one line, naming the argument
+        return 2
     except KeyboardInterrupt:
         sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
         return 130

@@ -175,7 +175,9 @@ def main(argv=None) -> int:
     if a.only:
         bad = [f for f in a.only if f not in figure_points()]
         if bad:
-            ap.error(f"--only: unknown figure(s) {bad}; choose from {sorted(figure_points())}")
+            sys.stderr.write(f"{ap.prog}: error: --only: no figure named {', '.join(map(repr, bad))} "
+                             f"(choose from {', '.join(sorted(figure_points()))})\n")
+            return 2
         pts = [p for p in pts if set(p.figs) & set(a.only)]
     if a.list:
         for p in pts:

@@ -295,12 +295,19 @@ def make(out=OUT, data=campaign.DATA, only=None):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m paper.figures", description="Figs. 1-9 from generated + docs/data")
+    ap.add_argument("--version", action="version", version=f"%(prog)s {td.__version__}")
     ap.add_argument("--out", default=str(OUT))
     ap.add_argument("--data", default=str(campaign.DATA))
-    ap.add_argument("--only", action="append", default=None, metavar="figN")
+    ap.add_argument("--only", action="append", default=None, metavar="figN",
+                    help=f"only this figure (repeatable): {', '.join(FIGURES)}")
     ap.add_argument("--rerun", action="store_true",
                     help="run (or resume) the DSMC campaign for these figures first (slow)")
     a = ap.parse_args(argv)
+    unknown = [f for f in a.only or () if f not in FIGURES]
+    if unknown:
+        sys.stderr.write(f"{ap.prog}: error: --only: no figure named {', '.join(map(repr, unknown))} "
+                         f"(choose from {', '.join(FIGURES)})\n")
+        return 2
     if a.rerun:
         figs = [f for f in (a.only or campaign.figure_points()) if f in campaign.figure_points()]
         args = ["--out", a.data]

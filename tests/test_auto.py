@@ -1,6 +1,6 @@
-"""order="auto" (issue 12, item 4: the cheapest of D[1], D[2], D[N], exact whose estimated error
+"""order="auto" (the cheapest of D[1], D[2], D[N], exact whose estimated error
 meets rtol) against the exact solver, and ORDERED_PHASE of the HCS quantities beyond the
-Santos–Dufty point (issue 12, item 3).
+Santos–Dufty point.
 
 The reference is the tail-resolving solver (tracerdiff/exact.py, an independent method from the
 Sonine series) on a fixed fine grid (n = 80 nodes, no refinement: 1e-9 … 1e-13 from n = 56 in the
@@ -52,8 +52,8 @@ def test_auto_error_covers_the_actual_error(rtol):
 
 
 def test_auto_elastic_self_diffusion_is_chapman_cowling():
-    """Elastic self-diffusion D/D0[1] = 1.018954 (Chapman & Cowling's converged value, quoted in
-    issue 12 to 6 decimals): within auto's estimate (+ the quote's rounding) at rtol 1e-6, and
+    """Elastic self-diffusion D/D0[1] = 1.018954 (Chapman & Cowling's converged value, to
+    6 decimals): within auto's estimate (+ the quote's rounding) at rtol 1e-6, and
     the cheap first model at rtol 5e-2 (D[1] = D0[1]: its error 1.9 % is estimated as ≥ that)."""
     cc = 1.018954
     r = td.diffusion_ratio(1.0, 1.0, 1.0, order="auto", rtol=1e-6, full_output=True)

@@ -1,4 +1,4 @@
-"""The tail-resolving solver (tracerdiff/exact.py, issue 12) against independent numbers:
+"""The tail-resolving solver (tracerdiff/solvers/exact.py) against independent numbers:
 a Monte Carlo of the collision rule for the emitted kernel, exact limits (elastic γ = 1,
 the Lorentz gas 32/(9π), Chapman–Cowling self-diffusion), the converged Sonine series where
 it converges, and grid refinement."""
@@ -162,7 +162,7 @@ def test_near_elastic_close_to_sonine():
 
 
 def test_light_impurity_gamma_above_first_sonine():
-    """Light impurities: DSMC finds the first-Sonine γ 0.6-0.9 % low (issue 11); the exact
+    """Light impurities: DSMC finds the first-Sonine γ 0.6-0.9 % low (docs/data/validation); the exact
     HCS on the same gas is higher by that much."""
     g_exact = td.temperature_ratio(0.5, 0.125, 0.5, hcs_order="exact")
     g_sonine = td.temperature_ratio(0.5, 0.125, 0.5)
@@ -171,7 +171,7 @@ def test_light_impurity_gamma_above_first_sonine():
 
 def test_heavy_ordered_phase():
     """α = 0.7, ω = 1 (Maxwellian μ_c ≈ 8.4): at μ = 15 the maximum of Φ1 has left c = 0,
-    γ is 10-15 % above the first-Sonine value (issue 12's DSMC) and τ_v is tens of collision
+    γ is 10-15 % above the first-Sonine value (the transition DSMC set) and τ_v is tens of collision
     times; at μ = 4 the maximum is still at 0."""
     hot = E.solve_hcs(0.7, 15.0, 1.0)
     cold = E.solve_hcs(0.7, 4.0, 1.0)
