@@ -18,6 +18,7 @@ import tracerdiff as td                                    # noqa: E402
 from tracerdiff.solvers import exact as E                  # noqa: E402
 from tracerdiff.solvers.grid import diffusion_point        # noqa: E402
 from tracerdiff.solvers.maxwellian import mu_c_estimate    # noqa: E402
+from tracerdiff.validate import collision_scale            # noqa: E402
 
 POINTS = [  # (alpha, mu, omega): light, equal, heavy, strong dissipation, both sides of mu_c
     (1.0, 1.0, 1.0), (0.9, 1.0, 1.0), (0.5, 1.0, 1.0), (0.3, 1.0, 1.0),
@@ -32,7 +33,7 @@ def _point(args, grid):
     """One exact D point (α22 = α, φ = 0) on the tail-resolved gas, on the given grid."""
     al, mu, om = args
     coef, zeta = E.background(al, 0.0)
-    return diffusion_point(al, mu, ((1 + om) / 2) ** 2, coef, zeta, grid)
+    return diffusion_point(al, mu, float(collision_scale(om)), coef, zeta, grid)
 
 
 def per_point(args, grid, repeat=3, clock=time.perf_counter):

@@ -47,6 +47,7 @@ sys.path.insert(0, str(ROOT))
 
 import tracerdiff as td                      # noqa: E402
 from generated import _kernels as K        # noqa: E402
+from tracerdiff.validate import size_ratio  # noqa: E402
 
 RESULTS = ROOT / "benchmarks" / "results" / "kernels_speed.csv"
 
@@ -156,7 +157,7 @@ def mpmath_pipeline(dps=30):
     def one(alpha, mu, omega):
         with mp.workdps(dps):
             al, m, om = mp.mpf(alpha), mp.mpf(mu), mp.mpf(omega)
-            s12 = (1 + om) / 2
+            s12 = size_ratio(om)
             c2 = F["c2_hcs"](al)[0]
             z = F["zeta_star_dilute"](al, c2)[0]
             target = z / s12**2

@@ -31,7 +31,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 import tracerdiff as td          # noqa: E402
-from tracerdiff import sonine    # noqa: E402
+from tracerdiff.solvers import galerkin as sonine    # noqa: E402
+from tracerdiff.validate import size_ratio            # noqa: E402
 
 DATA = ROOT / "docs" / "data" / "validation"
 OUT = ROOT / "benchmarks" / "results" / "reference_state.csv"
@@ -41,7 +42,7 @@ def d_on(N, mu, alpha, omega, gamma, c1, c2, zeta):
     """D*[N] on a given reference state (dilute: χ12 = 1)."""
     th = np.array([mu / gamma])
     a = np.array([(1.0 + alpha) / (1.0 + mu)])
-    pack = np.array([((1.0 + omega) / 2.0) ** 2])
+    pack = np.array([size_ratio(omega) ** 2])
     return float(sonine.solve(N, th, a, np.array([c1]), np.array([c2]), np.array([zeta]), pack)[0][0])
 
 

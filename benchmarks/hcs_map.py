@@ -10,6 +10,7 @@ coefficients a_2 … a_5 at order 5 (their growth marks the asymptotic expansion
 import numpy as np
 
 import tracerdiff as td
+from tracerdiff.solvers.maxwellian import mu_c_estimate
 
 NAMES = {td.OK: "ok", td.HCS_SERIES_DIVERGING: "div", td.HCS_SERIES_NOT_CONVERGED: "nc",
          td.HCS_NOT_CONVERGED: "newton", td.HCS_NO_SOLUTION: "nosol"}
@@ -25,7 +26,7 @@ def main():
     for om in (0.5, 1.0, 2.0):
         print(f"\nomega = {om}: auto (hcs_rtol=1e-3) status along mu = 2^-6 … 2^6 (step 2^0.5)")
         for al in alphas:
-            mu_c = (1 + al) * (1 + om) ** 2 / (np.sqrt(2) * (1 - al**2)) - 1
+            mu_c = float(mu_c_estimate(al, al, om))
             res = td.temperature_ratio(al, mus, om, hcs_order="auto", hcs_rtol=1e-3, full_output=True)
             ok = res.status == td.OK
             top = mus[ok].max() if ok.any() else np.nan

@@ -41,14 +41,18 @@ import sympy as sp
 
 from . import symbols as S
 from .emit import Kernel
+from .hcs_sonine import HCS_MAX
 from .moments import half_line_moment
 from .zero_test import zero_residual
 from .sonine import sonine_poly, phi2 as paper_phi2, vsq
 
 a2, a3 = S.a2_gas, S.a3_gas
-# the gas Sonine coefficients the kernel takes: to the order of the Sonine HCS (HCS_MAX = 5), so
-# that the tail-resolved gas (tracerdiff/exact_gas.py) can feed back every coefficient it has
-GAS = (S.a2_gas, S.a3_gas, S.a4_gas, S.a5_gas)
+# the gas Sonine coefficients the kernel takes: a_2 … a_HCS_MAX, to the order of the Sonine HCS,
+# so that the tail-resolved gas (tracerdiff/solvers/gas_fixed_point.py) can feed back every
+# coefficient it has (the runtime reads the count from generated/_hcs_tables.HCS_MAX)
+GAS = (S.a2_gas, S.a3_gas, S.a4_gas, S.a5_gas)[:HCS_MAX - 1]
+if len(GAS) != HCS_MAX - 1:
+    raise ImportError(f"derive/symbols.py defines gas Sonine symbols a2 … a5 only, HCS_MAX = {HCS_MAX}")
 c, cp, u, w, r, v, E = S.c_speed, S.cp_speed, S.u_transfer, S.w_parallel, S.r_perp, S.v_gas, S.erf_c
 A = S.a
 P32 = sp.pi ** sp.Rational(3, 2)

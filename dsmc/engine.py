@@ -45,6 +45,8 @@ import time
 
 import numpy as np
 
+from tracerdiff.validate import size_ratio
+
 from .collisions import unit_vectors_from_uniforms
 
 ENGINES = ("numpy", "numba")
@@ -169,7 +171,7 @@ class HCSSimulation:
         phi = float(cfg["phi"])
         from .estimates import chi12, chi22
         self.chi22, self.chi12 = chi22(phi), chi12(phi, omega)
-        self.s2 = (0.5 * (1.0 + omega)) ** 2          # (σ12/σ2)²
+        self.s2 = size_ratio(omega) ** 2             # (σ12/σ2)²
         self.f22 = 0.5 * (1.0 + a22)                   # μ(1+α22) with μ = 1/2
         self.q22 = 0.5 * (1.0 - a22 * a22)             # energy loss per (σ̂·g)²
         self.f12 = (1.0 + a12) / (1.0 + mu)            # μ21 (1+α12)

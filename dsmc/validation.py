@@ -78,9 +78,8 @@ class Point:
         per = max(per, 1.6 * skip)            # the run needs ≥ 1.5 skips of plateau
         relax_tau = self.relax_tau if self.relax_tau is not None else max(5.0, 8 * rt["tau_v"], 8 * rt["tau_E"])
         # collisions per τ: gas–gas 2√(2π) N2/2, impurity–gas π (σ12/σ2)² ⟨|c1 − c2|⟩ N1
-        s2 = (0.5 * (1 + self.omega)) ** 2
-        g_mean = 2.0 * math.sqrt(0.5 + rt["gamma"] / (2 * self.mu)) * math.sqrt(2 / math.pi)
-        per_tau = 0.5 * rate * self.gas + math.pi * s2 * g_mean * self.impurities
+        per_tau = (0.5 * rate * self.gas
+                   + estimates.collision_rate_impurity(rt["gamma"], self.mu, self.omega) * self.impurities)
         coll = per_tau * (per + relax_tau) * self.n_replicas
         return {"tau_v_est": rt["tau_v"], "tau_E_est": rt["tau_E"], "gamma_est": rt["gamma"],
                 "measure_tau_per_replica": per, "relax_tau_per_replica": relax_tau,

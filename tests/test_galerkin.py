@@ -23,6 +23,7 @@ import sympy as sp
 
 import tracerdiff as td
 from tracerdiff.solvers import galerkin as GA
+from tracerdiff.validate import collision_scale, size_ratio
 from derive import galerkin as G
 from derive import symbols as S
 from derive.reference import lorentz_sequence, mp_sonine
@@ -154,7 +155,7 @@ def test_orders_one_two_match_closed_form_kernels(report):
         ok = res.status == td.OK
         th = mu / res.gamma
         d, _, _, est = GA.solve(N, th[ok], ((1 + al) / (1 + mu))[ok], res.c1[ok], res.c2[ok],
-                                res.zeta_star[ok], ((1 + om) / 2)[ok] ** 2)
+                                res.zeta_star[ok], size_ratio(om)[ok] ** 2)
         rel = np.abs(d / res.value[ok] - 1)
         well = est <= 1e-14
         report[f"N={N} vs closed form, max rel (well conditioned: {well.mean():.0%})"] = (
@@ -205,7 +206,7 @@ def test_closed_form_loses_more_where_ill_conditioned():
     closed = td.kernels.dstar_second(nu["nu_a"], nu["nu_b"], nu["nu_c"], nu["nu_d"], res.zeta_star, th,
                                      res.gamma, res.c1)
     a = (1 + al) / (1 + mu)
-    pack = ((1 + om) / 2) ** 2
+    pack = size_ratio(om) ** 2
     ref = float(_mp_dstar(2, th, a, res.c1, res.c2, res.zeta_star, pack))
     d, _, _, est = GA.solve(2, *(np.array([x]) for x in (th, a, res.c1, res.c2, res.zeta_star, pack)))
     assert abs(d[0] / ref - 1) <= est[0]
@@ -337,7 +338,7 @@ def test_options_reach_the_nxn_path(opts):
     al = np.array([0.5, 0.8, 0.95]); mu = np.array([0.3, 1.0, 4.0]); om = np.array([0.5, 1.0, 2.0])
     res = td.diffusion(al, mu, om, order=2, full_output=True, **opts)
     phi = opts.get("phi", 0.0)
-    pack = K.chi12(phi, om) * ((1 + om) / 2) ** 2
+    pack = collision_scale(om, phi)
     d = GA.solve(2, mu / res.gamma, (1 + al) / (1 + mu), res.c1, res.c2, res.zeta_star, pack)[0]
     ok = res.status == td.OK
     assert ok.any()

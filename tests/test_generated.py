@@ -35,6 +35,8 @@ import tracerdiff as td
 from derive.emit import arg_name
 from generated import _kernels as K
 from tracerdiff.solvers import first_sonine
+from tracerdiff.solvers.maxwellian import mu_c_estimate
+from tracerdiff.validate import collision_scale, size_ratio
 
 ROOT = Path(__file__).resolve().parent.parent
 EPS = float(np.finfo(float).eps)
@@ -102,7 +104,7 @@ def random_points(n=N_RANDOM, seed=SEED):
     gamma = _loguniform(rng, 0.2, 5.0, n)
     omega = _loguniform(rng, 0.1, 10.0, n)
     p = dict(mu=mu, gamma=gamma, theta=mu / gamma, mu21=1.0 / (1.0 + mu), omega=omega,
-             s12=(1.0 + omega) / 2.0, alpha=rng.uniform(0.05, 1.0, n),
+             s12=size_ratio(omega), alpha=rng.uniform(0.05, 1.0, n),
              alpha22=rng.uniform(0.05, 1.0, n), c1=rng.uniform(-0.3, 0.3, n),
              c2=rng.uniform(-0.3, 0.3, n), phi=rng.choice([0.0, 0.2, 0.4], n))
     return _with_nus(p)
@@ -122,7 +124,7 @@ def probe_points():
     n = th.size
     mu = th * ga
     omega = np.full(n, 1.6)
-    p = dict(mu=mu, gamma=ga, theta=th, mu21=1.0 / (1.0 + mu), omega=omega, s12=(1.0 + omega) / 2,
+    p = dict(mu=mu, gamma=ga, theta=th, mu21=1.0 / (1.0 + mu), omega=omega, s12=size_ratio(omega),
              alpha=al, alpha22=al.copy(), c1=np.full(n, 0.2), c2=cc,
              phi=np.array([0.0, 0.2, 0.4])[np.arange(n) % 3])
     return _with_nus(p)
@@ -659,7 +661,7 @@ def test_solver_root_is_a_sign_change_of_the_residual():
                                      check_ordered=False)
         assert np.all(r.status == td.OK)
         th = mu / r.gamma
-        target = r.zeta_star / (K.chi12(phi, om) * ((1 + om) / 2) ** 2)
+        target = r.zeta_star / collision_scale(om, phi)
         c2 = r.c2
         res = (lambda t: K.zeta1_hcs(t, mu, al, c2)[0] - target) if son else \
             (lambda t: K.zeta1_gaussian(t, mu, al)[0] - target)
@@ -678,8 +680,7 @@ def test_physical_domain_has_no_solver_failures():
     al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
     mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
     phi = rng.choice([0.0, 0.2, 0.4], n)
-    est = (td.kernels.chi12(phi, om) * (1 + al) * (1 + om) ** 2
-           / (math.sqrt(2) * td.kernels.chi22(phi) * (1 - a22**2)) - 1)
+    est = mu_c_estimate(al, a22, om, phi)
     keep = (mu < est) | (rng.random(n) < 0.005)
     mu = np.where(keep, mu, np.maximum(est, 1e-3) * rng.uniform(0.05, 1, n))
     counts = {}

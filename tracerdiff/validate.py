@@ -16,6 +16,42 @@ from generated import _kernels as kernels
 PHI_MAX = 0.5      # the Enskog factors (5.1), (5.2) of the package diverge at φ = 1 and lose meaning above random close packing
 
 
+def size_ratio(omega):
+    """σ12/σ2 = (1 + ω)/2, the impurity–gas contact distance over the gas diameter for spheres of
+    diameters σ1 = ω σ2 and σ2 (floats, arrays and mpmath numbers alike).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Size ratio ω = σ1/σ2.
+
+    Returns
+    -------
+    float or ndarray
+        σ12/σ2.
+    """
+    return (1.0 + omega) / 2.0
+
+
+def collision_scale(omega, phi=0.0):
+    """χ12 (σ12/σ2)², the impurity–gas collision rate over the gas–gas one at equal relative
+    speeds (the factor of every impurity collision integral, (5.2)).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Size ratio ω = σ1/σ2.
+    phi : float or array_like, optional
+        Solid volume fraction (χ12 of (5.2); 0: dilute, χ12 = 1).
+
+    Returns
+    -------
+    float or ndarray
+        χ12(φ, ω) ((1 + ω)/2)².
+    """
+    return kernels.chi12(phi, omega) * size_ratio(omega) ** 2
+
+
 def _type_error(name, x):
     return TypeError(f"{name} must be a real number or an array of real numbers (not a string, "
                      f"bool, complex or None), got {x!r}")
@@ -126,7 +162,7 @@ class Points:
 
     @cached_property
     def s12(self):
-        return (1.0 + self.omega) / 2.0
+        return size_ratio(self.omega)
 
     @cached_property
     def chi12(self):
@@ -138,7 +174,7 @@ class Points:
 
     @cached_property
     def scale(self):
-        return self.chi12 * self.s12**2
+        return collision_scale(self.omega, self.phi)
 
     @cached_property
     def a(self):

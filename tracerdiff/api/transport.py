@@ -11,7 +11,7 @@ from generated import _kernels as kernels
 from .. import reference
 from ..solvers import first_sonine, galerkin
 from ..status import OK, Result, worst
-from ..validate import flag, points, positive, tolerance
+from ..validate import flag, points, positive, size_ratio, tolerance
 from .auto import auto_d
 from .models import exact_d, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
@@ -324,7 +324,7 @@ def D0_1(mu: ArrayLike, omega: ArrayLike) -> Value:
     """
     mu_ = positive("mu", mu)
     om = positive("omega", omega)
-    return kernels.dstar0_first(mu_, (1.0 + om) / 2.0)[()]
+    return kernels.dstar0_first(mu_, size_ratio(om))[()]
 
 
 def D0_2(mu: ArrayLike, omega: ArrayLike) -> Value:

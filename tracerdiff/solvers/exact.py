@@ -11,9 +11,10 @@ import numpy as np
 from generated import _kernels as kernels
 
 from ..status import OK
-from ..validate import count, flag, points, scalar_real, tolerance
+from ..validate import collision_scale, count, flag, points, scalar_real, tolerance
 from .gas_fixed_point import gas_exact
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
+from .maxwellian import zeta_star_gaussian
 
 __all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS"]
 
@@ -61,7 +62,7 @@ def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], 
 
 
 def _scale(phi, omega):
-    return float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+    return float(collision_scale(omega, phi))
 
 
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
@@ -119,7 +120,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
         if isinstance(gas, str) and gas == "gaussian":
-            coef, z = (0.0,) * (GAS_K - 1), float(kernels.chi22(ph) * kernels.zeta_star_dilute(al22, 0.0))
+            coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph))
         else:
             coef, z = background(al22, ph, gas, zeta)
         r = diffusion_point(al, mu_, _scale(ph, om), coef, z, g, rtol=rtol)

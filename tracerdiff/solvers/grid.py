@@ -50,7 +50,7 @@ from . import hcs_sonine
 from .hcs_sonine import HCS_MAX
 from .maxwellian import thermal_speed
 
-GAS_K = 5                  # the kernel's background f_M[1 + a2 S2 + … + a5 S5] (derive/freegas.py)
+GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S_K] (derive/freegas.py)
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)

@@ -1,15 +1,18 @@
-"""Maxwellian-level quantities: the root of the Gaussian cooling condition and the Maxwellian
-estimate of the Santos–Dufty point.
+"""Maxwellian-level quantities: the root of the Gaussian cooling condition (γ of the Gaussian
+HCS), the Gaussian ζ*, the Maxwellian collision rates and the Maxwellian estimate of the
+Santos–Dufty point.
 
-Both are approximations used to start, scale or pre-screen the solvers (a Newton start, the
-length of a speed map, the band in which the ordered-phase check runs); no returned value of
-the package is one of them.
+They start, scale or pre-screen the solvers (a Newton start, the length of a speed map, the
+band in which the ordered-phase check runs) and size DSMC runs (dsmc/estimates.py); no
+returned value of the package's API is one of them.  Each is defined here once.
 """
 import math
 
 import numpy as np
 
 from generated import _kernels as kernels
+
+from ..validate import collision_scale
 
 WINDOW = 4.0**60         # θ is sought in [μ/WINDOW, μ·WINDOW]: γ of heavy impurities grows like μ³
 _SQRT_PI = math.sqrt(math.pi)
@@ -41,14 +44,52 @@ def theta_gaussian(mu, alpha, target, steps=3):
     return np.clip(theta, mu / WINDOW, mu * WINDOW)
 
 
+#: Newton steps on the emitted λ10 (c2) after `theta_gaussian`'s start (≈ 1e-9 relative there;
+#: quadratic convergence: two steps reach rounding, the third is a margin)
+GAUSSIAN_POLISH = 3
+
+
+def zeta_star_gaussian(alpha22, phi=0.0):
+    """ζ* = ζ/ν0 of (3.21) for a Maxwellian gas (c2 = 0), times χ22 (5.1): (2/3)√(2π) χ22 (1 − α22²)."""
+    return kernels.chi22(phi) * kernels.zeta_star_dilute(alpha22, 0.0)
+
+
+def gamma_gaussian(alpha, mu, omega, alpha22, phi=0.0):
+    """γ = T1/T of the Gaussian HCS (Maxwellian f1, f2: (c11) with c1 = c2 = 0), converged:
+    μ/θ with θ the root of λ10(θ) = ζ*/(χ12 (σ12/σ2)²), by Newton on the emitted λ10 and its
+    derivative (`kernels.zeta1_gaussian`) from `theta_gaussian`'s start."""
+    target = zeta_star_gaussian(alpha22, phi) / collision_scale(omega, phi)
+    mu_, al, tg = (np.asarray(x, dtype=float) for x in np.broadcast_arrays(mu, alpha, target))
+    theta = theta_gaussian(mu_, al, tg)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(GAUSSIAN_POLISH):
+            lam, dlam = kernels.zeta1_gaussian(theta, mu_, al)
+            step = np.where(lam == tg, 0.0, (lam - tg) / dlam)
+            theta = np.where(np.isfinite(step) & (step < theta), theta - step, theta)
+    return mu_ / theta
+
+
+#: collisions per particle per unit τ (ν0 = n2 σ2² v0) of a dilute Maxwellian gas with itself:
+#: π ⟨|c − c'|⟩ = π · 2√2 · √(2/π) = 2√(2π) (relative-velocity components of variance 1)
+_GAS_RATE = 2.0 * math.sqrt(2.0 * math.pi)
+
+
+def collision_rate(theta, scale):
+    """Collisions per particle per unit τ with Maxwellian gas particles, π scale ⟨|c1 − c2|⟩ in
+    ν0 = n2 σ2² v0: ⟨|g|⟩ = 2 s √(2/π) for relative-velocity components of variance s² =
+    1/2 + 1/(2θ) (c = v/v0, v0 = √(2T/m2); θ = μ/γ), i.e. 2√(2π) scale √((1 + 1/θ)/2).  The
+    gas itself: θ = 1, scale = χ22 (2√(2π) χ22); an impurity: scale = χ12 (σ12/σ2)²."""
+    return _GAS_RATE * scale * np.sqrt(0.5 * (1.0 + 1.0 / np.asarray(theta, dtype=float)))
+
+
 def mu_c_estimate(alpha, alpha22, omega, phi=0.0):
     """The Maxwellian estimate of the Santos–Dufty point: ν_a*(θ → ∞) = ζ*/2 with c1 = c2 = 0,
     i.e. μ_c + 1 = χ12 (1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (inf in the elastic gas).  Santos &
     Dufty, PRL 87, 254301 (2001); the exact μ_c lies 1.03–1.92 × above it where charted."""
     al, al22, om, ph = (np.asarray(x, dtype=float) for x in (alpha, alpha22, omega, phi))
     with np.errstate(divide="ignore"):
-        return kernels.chi12(ph, om) * (1 + al) * (1 + om) ** 2 / (
-            math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
+        # χ12 (1 + ω)² = 4 χ12 (σ12/σ2)²
+        return 4.0 * collision_scale(om, ph) * (1 + al) / (math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
 
 
 def thermal_speed(alpha, mu, scale, zeta):

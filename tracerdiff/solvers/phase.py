@@ -10,6 +10,7 @@ import numpy as np
 from generated import _kernels as kernels
 
 from ..status import OK
+from ..validate import collision_scale
 from .grid import DEFAULT_GRID, hcs_point, sonine_background
 from .maxwellian import mu_c_estimate
 
@@ -27,7 +28,7 @@ def _is_ordered(alpha, mu, omega, alpha22, phi):
     # moves, and a tail-resolved gas solve per new α22 would cost more than the check
     *coef, z = sonine_background(alpha22)
     zeta = float(kernels.chi22(phi)) * z
-    scale = float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+    scale = float(collision_scale(omega, phi))
     with np.errstate(under="ignore"):        # the exponential tail underflows harmlessly
         h = hcs_point(alpha, mu, scale, coef, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"], refine=0)
         if h.status != OK:
