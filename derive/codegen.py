@@ -27,6 +27,7 @@ from . import hcs_sonine as H
 from . import symbols as S
 from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
 from .emit import BANNER, Kernel, float_literal, render_kernel_module
+from .tables import TableSpec, render_table
 from .freegas import kernels as freegas_kernels
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
@@ -203,6 +204,21 @@ def render_freegas() -> str:
         "rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n", freegas_kernels())
 
 
+#: The tables of generated/, each one `derive.tables.TableSpec` (its layout is stated in the file).
+SONINE_COLLISION = TableSpec(
+    "COLLISION", ("i", "j"), ("c2", "a", "tau"), (8, 3, 1), -1,
+    "C[i, j] of (3.11) in units ν0, without χ12 (σ12/σ2)², τ = θ/(1+θ), a = μ21(1+α12) (A = 0)")
+HCS_GAS = TableSpec(
+    "GAS", ("p", "i", "j"), ("a",), (4, 1, 2), 0,
+    "T_p[i, j] of the gas at θ = 1, a = (1+α22)/2 (A = B = 0: no τ)")
+HCS_IMPURITY = TableSpec(
+    "IMPURITY", ("p", "i", "j"), ("a", "tau"), (4, 1, 1), 1,
+    "T_p[i, j] of the impurity, τ = θ/(1+θ), a = μ21(1+α12)")
+HCS_D_COLLISION = TableSpec(
+    "GAS_COLLISION_D", ("k", "i", "j"), ("a", "tau"), (8, 3, 1), -1,
+    "C^(k)[i, j]: the gas a_k term of the collision entry C[i, j] of (3.11), units as COLLISION (A = 0)")
+
+
 def render_sonine_tables(n_max=None) -> str:
     """generated/_sonine_tables.py: the exact order-N Galerkin entries of derive/galerkin.py,
     as coefficient tables (rounded once, from exact rationals, to the nearest double)."""
@@ -210,32 +226,24 @@ def render_sonine_tables(n_max=None) -> str:
     f = float_literal
     out = [BANNER.format(source="derive/codegen.py (render_sonine_tables) and derive/galerkin.py"),
            '"""Order-N Sonine system of (3.11), exact coefficients (see derive/galerkin.py).\n\n'
-           "C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^Q[i][j] Σ_{r,k,p} c τ^p a^k c2^r with τ = θ/(1+θ),\n"
-           "a = μ21(1+α12); COLLISION[(i, j)] lists (r, k, (c for p = 0, 1, ...)).\n"
+           "COLLISION: the collision entries C[i, j], layout `derive.tables` (stated below).\n"
            "P[i][j]: the −ζT∂_T projections; R0[i] + c1 R1[i]: the right-hand side.\n"
            'M = −ζ* P − χ12 (σ12/σ2)² C;  M a* = R;  D* = −a0*/(2θ).\n"""\n',
            f"N_MAX = {n_max}\n"]
-    q = [[G.tau_form(i, j)[0] for j in range(n_max)] for i in range(n_max)]
-    out.append("Q = [\n" + "".join(f"    {row!r},\n" for row in q) + "]\n")
     P = G.time_derivative_matrix(n_max)
     out.append("P = [\n" + "".join("    [" + ", ".join(f(c) for c in row) + "],\n" for row in P) + "]\n")
     R = G.rhs_table(n_max)
     out.append("R0 = [" + ", ".join(f(r[0]) for r in R) + "]\n")
     out.append("R1 = [" + ", ".join(f(r[1]) for r in R) + "]\n")
-    out.append("COLLISION = {\n")
+    entries = []
     for i in range(n_max):
         for j in range(n_max):
-            table = G.tau_form(i, j)[1]
+            q, table = G.tau_form(i, j)
             groups = {}
             for (p, k, r), c in table.items():
                 groups.setdefault((r, k), {})[p] = c
-            out.append(f"    ({i}, {j}): (\n")
-            for (r, k) in sorted(groups):
-                d = groups[(r, k)]
-                coeffs = ", ".join(f(d.get(p, 0)) for p in range(max(d) + 1))
-                out.append(f"        ({r}, {k}, ({coeffs},)),\n")
-            out.append("    ),\n")
-    out.append("}\n")
+            entries.append(((i, j), 0, q, [(rk, groups[rk]) for rk in sorted(groups)]))
+    out.append(render_table(SONINE_COLLISION, entries))
     return "".join(out)
 
 
@@ -250,9 +258,7 @@ def render_hcs_tables(order=None) -> str:
            "Φ2 ∝ e^{-c²}[1 + Σ a_k S_k(c²)], Φ1 ∝ e^{-θc²}[1 + Σ b_k S_k(θc²)], S_k = L_k^(1/2);\n"
            "π^-3 I[x^p] = Σ_ij b_i a_j T_p[i, j] (x = θc² for the impurity, c² for the gas).\n"
            "MOMENT[p][k] = <x^p S_k(x)> over the Maxwellian speed weight x^(1/2) e^-x / Γ(3/2).\n"
-           "GAS[(p, i, j)] = (g_0, g_1, ...): T_p[i, j] at θ = 1 is 4√(2π) Σ_l g_l a^l, a = (1+α22)/2.\n"
-           "IMPURITY[(p, i)] = (A, B, ((j, l, (c_0, c_1, ...)), ...)): T_p[i, j] =\n"
-           "    4√π τ^(A+1/2) (1−τ)^B Σ_{l,k} c_k τ^k a^l,  τ = θ/(1+θ), a = μ21(1+α12).\n"
+           "GAS, IMPURITY: the tables T_p[i, j], layout `derive.tables` (stated below).\n"
            "Gas: p ζ* <x^p> + π^-3 I22[x^p] = 0 (p = 2..K), ζ* = −(2/3) π^-3 I22[x];\n"
            "impurity: p ζ*/(χ12 (σ12/σ2)²) <x^p> + π^-3 I12[x^p] = 0 (p = 2..M), ζ1 = −(2/3) π^-3 I12[x].\n"
            '"""\n',
@@ -263,29 +269,23 @@ def render_hcs_tables(order=None) -> str:
     out.append("MOMENT = [\n" + "".join(
         "    [" + ", ".join(f(H.weight_moment(p, k)) for k in range(order + 1)) + "],\n"
         for p in range(order + 1)) + "]\n")
-    out.append("GAS = {\n")
+    gas = []
     for p in range(1, order + 1):
         for i in idx:
             for j in idx:
                 g = H.gas_table(p, i, j)
-                coeffs = ", ".join(f(g.get(l, 0)) for l in range(max(g) + 1)) if g else ""
-                out.append(f"    ({p}, {i}, {j}): ({coeffs}{',' if g else ''}),\n")
-    out.append("}\n")
-    out.append("IMPURITY = {\n")
+                gas.append(((p, i, j), 0, 0, [((), g)] if g else []))
+    out.append(render_table(HCS_GAS, gas))
+    imp = []
     for p in range(1, order + 1):
         for i in idx:
             A, B, rows = H.impurity_row(p, i, order)
-            out.append(f"    ({p}, {i}): ({A}, {B}, (\n")
-            for j in sorted(rows):
+            for j in idx:
                 by_l = {}
-                for (k, l), c in rows[j].items():
+                for (k, l), c in rows.get(j, {}).items():
                     by_l.setdefault(l, {})[k] = c
-                for l in sorted(by_l):
-                    d = by_l[l]
-                    coeffs = ", ".join(f(d.get(k, 0)) for k in range(max(d) + 1))
-                    out.append(f"        ({j}, {l}, ({coeffs},)),\n")
-            out.append("    )),\n")
-    out.append("}\n")
+                imp.append(((p, i, j), A, B, [((l,), by_l[l]) for l in sorted(by_l)]))
+    out.append(render_table(HCS_IMPURITY, imp))
     # The Chapman–Enskog (D) system on the improved reference: the RHS (its collision entries
     # are in _hcs_d_tables.py, `render_hcs_d_tables`).
     out.append("# R_D[i][k] = −<S_i^(3/2) S_k^(1/2)>: the D right-hand side per unit b_k\n")
@@ -300,12 +300,10 @@ def render_hcs_d_tables() -> str:
     N_GAS_D) of the collision entries of (3.11) on the improved reference (derive/hcs_sonine.py,
     galerkin.tau_form).  A module of its own, imported only by D on hcs_order > 1: its 0.6 MB of
     literals cost 0.4 s to parse without a bytecode cache, which γ alone should not pay."""
-    f = float_literal
     out = [BANNER.format(source="derive/codegen.py (render_hcs_d_tables) and derive/hcs_sonine.py"),
            '"""Exact collision entries of the D system on the Sonine-order HCS (NumPy-free data)."""\n',
            f"GAS_K_D = {tuple(H.GAS_K_D)!r}\nN_GAS_D = {H.N_GAS_D}\n"]
-    out.append("# C^(k)[i, j] = (8/3)√π τ^(-1/2) (1−τ)^q Σ_l Σ_p c τ^p a^l: (q, ((l, (c_0, ...)), ...))\n")
-    out.append("GAS_COLLISION_D = {\n")
+    entries = []
     for k in H.GAS_K_D:
         for i in range(H.N_GAS_D):
             for j in range(H.N_GAS_D):
@@ -313,8 +311,6 @@ def render_hcs_d_tables() -> str:
                 by_l = {}
                 for (p, l, r), c in table.items():
                     by_l.setdefault(l, {})[p] = c
-                rows = "".join(f"({l}, ({', '.join(f(by_l[l].get(p, 0)) for p in range(max(by_l[l]) + 1))},)), "
-                               for l in sorted(by_l))
-                out.append(f"    ({k}, {i}, {j}): ({q}, ({rows})),\n")
-    out.append("}\n")
+                entries.append(((k, i, j), 0, q, [((l,), by_l[l]) for l in sorted(by_l)]))
+    out.append(render_table(HCS_D_COLLISION, entries))
     return "".join(out)

@@ -122,11 +122,12 @@ def test_emitted_tables_are_the_derived_entries():
     """The float tables in generated/_sonine_tables.py are the exact τ-form coefficients,
     each rounded once."""
     from generated import _sonine_tables as T
+    entries = T.COLLISION["entries"]
     for (i, j) in [(0, 0), (3, 5), (9, 9), (9, 0)]:
         q, table = G.tau_form(i, j)
-        assert T.Q[i][j] == q
+        assert entries[(i, j)][:2] == (0, q)
         emitted = {}
-        for r, k, coeffs in T.COLLISION[(i, j)]:
+        for r, k, coeffs in entries[(i, j)][2]:
             for p, c in enumerate(coeffs):
                 if c:
                     emitted[(p, k, r)] = c

@@ -277,7 +277,8 @@ def test_d_entries_cover_every_gas_coefficient_and_order():
     from derive import galerkin as G
     from generated import _hcs_d_tables as T
     assert T.GAS_K_D == tuple(range(3, H.HCS_MAX + 1)) and T.N_GAS_D == G.N_MAX
-    assert set(T.GAS_COLLISION_D) == {(k, i, j) for k in T.GAS_K_D for i in range(G.N_MAX) for j in range(G.N_MAX)}
+    assert set(T.GAS_COLLISION_D["entries"]) == {(k, i, j) for k in T.GAS_K_D for i in range(G.N_MAX)
+                                                 for j in range(G.N_MAX)}
 
 
 def _exact_extra(i, j, gas, tau, om, a):

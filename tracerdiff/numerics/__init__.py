@@ -5,6 +5,8 @@ collocation  Gauss–Legendre nodes, barycentric interpolation and differentiati
 linalg       LU factors of stacks of small matrices, points last (the order-M HCS Newton)
 chebyshev    piecewise Chebyshev interpolation tables, fitted and checked (the gas HCS)
 powers       integer powers by products
+tables       the emitted coefficient tables (layout of derive/tables.py): decoded once, their
+             prefactors and entries evaluated (the solvers pass the generated module in)
 
 Modules here import NumPy and each other only: nothing from `tracerdiff.solvers`, the
 reference state or the API, and nothing from generated/.

@@ -20,16 +20,16 @@ import numpy as np
 from generated import _hcs_tables as _H
 from generated import _sonine_tables as _T
 
+from ..numerics.tables import Table
 from ..status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
                       SERIES_DIVERGING, SERIES_NOT_CONVERGED)
 
 N_MAX = _T.N_MAX
 _EPS = np.finfo(float).eps
-_PREF = 8.0 / 3.0 * np.sqrt(np.pi)
+_C = Table.load(_T, "COLLISION")        # C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^B Σ c c2^r a^k τ^p
 _P = np.array(_T.P)
 _R0 = np.array(_T.R0)
 _R1 = np.array(_T.R1)
-_Q = {(i, j): _T.Q[i][j] for i in range(N_MAX) for j in range(N_MAX)}
 
 
 # Every (entry, c2 power r, a power k) row of the tables, as one matrix over the τ powers:
@@ -41,7 +41,7 @@ _COEF = []
 for _i in range(N_MAX):
     for _j in range(N_MAX):
         _first = len(_RK)
-        for _r, _k, _c in _T.COLLISION[(_i, _j)]:
+        for _r, _k, _c in _C.terms[_C.index[(_i, _j)]]:
             _RK.append((_r, _k))
             _COEF.append(list(_c))
         _ROWS[(_i, _j)] = (_first, len(_RK))
@@ -66,7 +66,7 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None):
     starts = np.cumsum([0] + [_ROWS[p][1] - _ROWS[p][0] for p in pairs])[:-1]
     KT, KA = _KT[rows].T, _KT_ABS[rows].T
     kr = _K_OF[rows] + _DEG_A * _R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
-    q = np.array([_Q[p] for p in pairs])
+    keys = [_C.index[p] for p in pairs]
     n = tau.size
     if chunk is None:        # points per block: keep the (points × rows) work arrays in cache
         chunk = int(np.clip(2**18 // rows.size, 64, 4096))
@@ -78,7 +78,7 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None):
         tp = t[:, None] ** np.arange(_DEG_T)
         ap = x[:, None] ** np.arange(_DEG_A)
         # a^k c2^r for every row by one gather from [a^k, a^k c2] (a > 0: only c2 has a sign).
-        scale = _PREF / np.sqrt(t)[:, None] * w[:, None] ** q[None, :]
+        scale = _C.factor(t, w, keys)
         y = tp @ KT
         y *= np.concatenate([ap, ap * c[:, None]], axis=1)[:, kr]
         val[sl] = np.add.reduceat(y, starts, axis=1) * scale
@@ -193,13 +193,13 @@ def _d_layout():
     # Imported here, not at the top: its 0.5 MB of literals cost 0.4 s to parse, which the
     # first-Sonine paths (and γ alone) never need.
     from generated import _hcs_d_tables as T
+    table = Table.load(T, "GAS_COLLISION_D")   # C^(k)[i, j] = (8/3)√π τ^(-1/2) (1−τ)^B Σ c a^l τ^p
     nk, ne = len(T.GAS_K_D), T.N_GAS_D * T.N_GAS_D
-    mono = sorted({(p, l) for q, tab in T.GAS_COLLISION_D.values() for l, cs in tab
-                   for p, c in enumerate(cs) if c})
+    mono = sorted({(p, l) for tab in table.terms for l, cs in tab for p, c in enumerate(cs) if c})
     where = {m: r for r, m in enumerate(mono)}
     C = np.zeros((len(mono), nk * ne))
     q_of = np.zeros(C.shape[1], dtype=int)
-    for (k, i, j), (q, tab) in T.GAS_COLLISION_D.items():
+    for (k, i, j), q, tab in zip(table.keys, table.B, table.terms):
         col = T.GAS_K_D.index(k) * ne + i * T.N_GAS_D + j
         q_of[col] = q
         for l, cs in tab:
@@ -207,7 +207,7 @@ def _d_layout():
                 if c:
                     C[where[(p, l)], col] = c
     # The bound needs a digit, not sixteen: its product in float32 (|C| ≤ 3e10, monomials ≤ 2^19).
-    return SimpleNamespace(K=T.GAS_K_D, N=T.N_GAS_D, NK=nk, NE=ne, P=np.array([m[0] for m in mono]),
+    return SimpleNamespace(K=T.GAS_K_D, N=T.N_GAS_D, NK=nk, NE=ne, table=table, P=np.array([m[0] for m in mono]),
                            L=np.array([m[1] for m in mono]), C=C, C_ABS32=np.abs(C).astype(np.float32),
                            Q=q_of, QS=np.unique(q_of))     # QS: the powers of 1 − τ that occur
 
@@ -249,7 +249,7 @@ def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
         for k in range(1, len(ks)):
             v = v + y[:, k * ne:(k + 1) * ne]
             b = b + yb[:, k * ne:(k + 1) * ne]
-        rt = (_PREF / np.sqrt(t))[:, None]
+        rt = D.table.base(t)[:, None]            # (8/3)√π τ^(-1/2); the (1−τ)^B are in gq
         val[sl, out] = v * rt
         bound[sl, out] = b * (_D_ROUND * rt)
     return val, bound

@@ -24,13 +24,12 @@ from generated import _hcs_tables as _H
 from ..numerics import chebyshev
 from ..numerics.linalg import lu, lu_solve, lu_solve_transposed
 from ..numerics.powers import ipow, powers
+from ..numerics.tables import Table
 from ..status import (DIVERGENCE_FACTOR, HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED,
                       HCS_SERIES_DIVERGING, HCS_SERIES_NOT_CONVERGED, OK)
 
 HCS_MAX = _H.HCS_MAX
 _EPS = np.finfo(float).eps
-_G_PREF = 4.0 * np.sqrt(2.0 * np.pi)
-_I_PREF = 4.0 * np.sqrt(np.pi)
 THETA_TOL = 1e-13     # predicted relative error of θ at which the order-M Newton stops
 _BLOCK = 8192         # points per block: fewer NumPy calls per point; the [p, i, n] work arrays of 1 MB
 
@@ -41,11 +40,12 @@ def _index(order):
 
 
 # --- the gas tables: G_p[i, j] = 4√(2π) Σ_l g_l a^l ------------------------------------------
-_GDEG = max(len(v) for v in _H.GAS.values())
+_GT = Table.load(_H, "GAS")
+_GDEG = _GT.coef.shape[1]
 _GAS = np.zeros((HCS_MAX, HCS_MAX, HCS_MAX, _GDEG))        # [p−1, i', j', l], i' = position in _index
-for (_p, _i, _j), _c in _H.GAS.items():
+for (_p, _i, _j), _c in zip(_GT.keys, _GT.coef):
     _pi, _pj = _index(HCS_MAX).index(_i), _index(HCS_MAX).index(_j)
-    _GAS[_p - 1, _pi, _pj, :len(_c)] = _c
+    _GAS[_p - 1, _pi, _pj] = _c
 _MOM = np.array(_H.MOMENT)                                  # ⟨x^p S_k⟩, [p, k]
 
 
@@ -142,7 +142,7 @@ def gas_newton(al, K):
     for s in range(0, n, _BLOCK):
         sl = slice(s, min(n, s + _BLOCK))
         a = (1.0 + al[sl]) / 2.0
-        T = (_G_PREF * G @ (a[None, :] ** np.arange(_GDEG)[:, None])).reshape(K, K, K, a.size)
+        T = (_GT.prefactor * G @ (a[None, :] ** np.arange(_GDEG)[:, None])).reshape(K, K, K, a.size)
         S = T + np.swapaxes(T, 1, 2)
         c = np.zeros((K, a.size))
         c[0] = 1.0
@@ -181,17 +181,16 @@ def gas_newton(al, K):
 
 
 # --- the impurity tables: T_p[i, j] = 4√π τ^{A+1/2} (1−τ)^B Σ_{l,k} c τ^k a^l ------------------
+_IT = Table.load(_H, "IMPURITY")                             # keys (p, i, j), terms (l, coefficients over τ^k)
 _ROWS = [(p, i) for p in range(1, HCS_MAX + 1) for i in _index(HCS_MAX)]
-_IDEG = max(len(c) for v in _H.IMPURITY.values() for _, _, c in v[2])
-_LDEG = 1 + max(l for v in _H.IMPURITY.values() for _, l, _ in v[2])
+_LDEG, _IDEG = _IT.coef.shape[1:]
 _IMP = np.zeros((len(_ROWS), HCS_MAX, _LDEG, _IDEG))        # [row, j', l, k]
 _IMP_A = np.zeros(len(_ROWS), dtype=int)
 _IMP_B = np.zeros(len(_ROWS), dtype=int)
-for _r, (_p, _i) in enumerate(_ROWS):
-    _A, _B, _entries = _H.IMPURITY[(_p, _i)]
-    _IMP_A[_r], _IMP_B[_r] = _A, _B
-    for _j, _l, _c in _entries:
-        _IMP[_r, _index(HCS_MAX).index(_j), _l, :len(_c)] = _c
+for (_p, _i, _j), _A, _B, _c in zip(_IT.keys, _IT.A, _IT.B, _IT.coef):
+    _r = _ROWS.index((_p, _i))
+    _IMP_A[_r], _IMP_B[_r] = _A, _B                          # the same for every j of the row
+    _IMP[_r, _index(HCS_MAX).index(_j)] = _c
 
 
 def _rows(order):
@@ -268,7 +267,7 @@ def _evaluate(P, order, tau, om):
     inv_t, inv_o = 1.0 / tau, 1.0 / om
     op = powers(om, max(r.max(), c.max()))
     rows = op[r]
-    rows *= _I_PREF * np.sqrt(tau) * ipow(tau, inv_t, A0) * ipow(om, inv_o, B0)
+    rows *= _IT.base(tau) * ipow(tau, inv_t, A0) * ipow(om, inv_o, B0)
     pref = (rows[:, None, :] * op[c][None, :, :]).reshape(R, n)
     # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ):  val [(A + ½)/τ − B/(1−τ)] + der, with
     # the bracket g_p + h_i: g_p = (A0 + ½)/τ − (B0 + r_p)/(1−τ), h_i = −c_i/(1−τ).
