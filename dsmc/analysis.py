@@ -170,7 +170,8 @@ def vacf_time(lag_tau: np.ndarray, vacf: np.ndarray) -> float:
     """Measured velocity relaxation time: ∫ C(τ)/C(0) dτ (trapezoid) up to the cutoff."""
     if lag_tau.size < 2:
         return math.nan
-    return float(np.trapezoid(vacf, lag_tau))
+    # the trapezoid rule as numpy.trapezoid forms it (NumPy ≥ 2 only; 1.x calls it trapz)
+    return float(np.add.reduce(np.diff(lag_tau) * (vacf[1:] + vacf[:-1]) / 2.0))
 
 
 # ----------------------------------------------------------------------------- Green–Kubo + tail

@@ -199,7 +199,8 @@ def test_normalization_2_12_needs_v0_cubed():
     # ∫ d³v n π^{-3/2} v0^{-k} exp(-v²/v0²) = n v0^{3-k}: a density needs k = 3, not 3/2.
     v0 = 1.7
     r = np.linspace(0, 12 * v0, 200001)
-    integral = np.trapezoid(4 * np.pi * r**2 * np.exp(-(r / v0) ** 2), r) * np.pi**-1.5
+    y = 4 * np.pi * r**2 * np.exp(-(r / v0) ** 2)
+    integral = float(np.sum(np.diff(r) * (y[1:] + y[:-1]) / 2)) * np.pi**-1.5     # trapezoid rule
     assert integral * v0**-3 == pytest.approx(1, rel=1e-9)
     assert abs(integral * v0**-1.5 - 1) > 0.1
 

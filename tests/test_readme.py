@@ -66,3 +66,15 @@ def test_outputs_do_not_depend_on_the_numpy_repr(numpy_repr):
     text = README.read_text(encoding="utf-8")
     test = doctest.DocTestParser().get_doctest(text, {}, "README.md", str(README), 0)
     assert not [ex.want for ex in test.examples if numpy_repr in ex.want]
+
+
+def test_ci_runs_the_readme_set_up_commands():
+    """.ci/run runs the README's two set-up commands verbatim (comments apart)."""
+    text = README.read_text(encoding="utf-8")
+    setup = text[text.index("## Set-up"):]
+    block = _fences(setup)[0][1]
+    commands = [line.split("#")[0].strip() for line in block.splitlines() if line.strip()]
+    assert len(commands) == 2
+    ci = (README.parent / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    for cmd in commands:
+        assert cmd in [line.strip() for line in ci], cmd
