@@ -425,11 +425,11 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
                  window=window, lag=lag)
+    cfg = s.resolved()                    # bad settings fail first, before any notice about numba
     if engine != "auto":
         resolve_engine(engine)            # a clear error here, not in a worker
     elif scheduler is None and executor is None:
         engine = resolve_engine(engine)   # tell the user once if numba is missing
-    cfg = s.resolved()
     cfg["engine"] = engine
     if scheduler is not None:
         from .distributed import check_address
