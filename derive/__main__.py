@@ -22,7 +22,7 @@ from pathlib import Path
 
 import sympy
 
-from . import SYMPY_PIN
+from . import SYMPY_PIN, __version__
 from . import hcs_sonine
 from .check import paper_check
 from .codegen import MANIFEST, manifest_names, render_all
@@ -132,6 +132,7 @@ def print_table(rows):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__.splitlines()[0])
+    ap.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     ap.add_argument("--check", action="store_true",
                     help="regenerate into a temporary folder and diff against generated/ (or --out DIR)")
     ap.add_argument("--out", type=Path, default=None, metavar="DIR",

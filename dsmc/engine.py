@@ -53,6 +53,8 @@ import time
 
 import numpy as np
 
+from tracerdiff.validate import size_ratio
+
 from .collisions import transfer_from_uniforms
 
 ENGINES = ("numpy", "numba")
@@ -183,8 +185,7 @@ class HCSSimulation:
         from .estimates import chi12, chi22, sphere_flux
         self.chi22, self.chi12 = chi22(phi, d), chi12(phi, omega, d)
         self.beta = sphere_flux(d)                     # β_d: π for spheres, 2 for disks
-        # (σ12/σ2)^{d−1}; the d = 3 expression is kept as it was (bit for bit)
-        self.s2 = (0.5 * (1.0 + omega)) ** 2 if d == 3 else 0.5 * (1.0 + omega)
+        self.s2 = size_ratio(omega) ** (d - 1)         # (σ12/σ2)^{d−1}
         self.f22 = 0.5 * (1.0 + a22)                   # μ(1+α22) with μ = 1/2
         self.q22 = 0.5 * (1.0 - a22 * a22)             # energy loss per (σ̂·g)²
         self.f12 = (1.0 + a12) / (1.0 + mu)            # μ21 (1+α12)

@@ -8,6 +8,7 @@ import hashlib
 import json
 import math
 import os
+import sys
 import time
 import uuid
 from pathlib import Path
@@ -278,7 +279,13 @@ class RunResult:
         return {k: (None if isinstance(v, float) and not math.isfinite(v) else _plain(v)) for k, v in out.items()}
 
     def write_json(self, path) -> None:
-        Path(path).write_text(json.dumps(self.flat(), indent=1, sort_keys=True) + "\n")
+        """The flat result object as JSON into path, or onto standard output for path '-'."""
+        text = json.dumps(self.flat(), indent=1, sort_keys=True) + "\n"
+        if str(path) == "-":
+            sys.stdout.write(text)
+            sys.stdout.flush()
+        else:
+            Path(path).write_text(text)
 
     def write_series(self, path) -> None:
         """CSV of D(τ) by (3.28b) (for Fig. 3) and the MSD; τ measured from the window origin."""
@@ -444,11 +451,11 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
                  impurities=impurities, replicas=replicas, relax=relax, measure=measure, seed=seed,
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
                  window=window, lag=lag, dim=dim)
+    cfg = s.resolved()                    # bad settings fail first, before any notice about numba
     if engine != "auto":
         resolve_engine(engine)            # a clear error here, not in a worker
     elif scheduler is None and executor is None:
         engine = resolve_engine(engine)   # tell the user once if numba is missing
-    cfg = s.resolved()
     cfg["engine"] = engine
     if scheduler is not None:
         from .distributed import check_address

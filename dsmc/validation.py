@@ -1,10 +1,11 @@
-"""The high-precision DSMC validation set (issue 13 item 3, issue 11): one command reruns it.
+"""The high-precision DSMC validation set: one command reruns it.
 
     python -m dsmc.validation                 # every point, resuming finished replicas
     python -m dsmc.validation --plan          # the points, their sizes and estimated cost
-    python -m dsmc.validation --only normal   # or: transition, or a point name
+    python -m dsmc.validation --only normal   # or: transition, heavy, or a point name
     python -m dsmc.validation --scheduler local --workers 2     # on dask (extra [distributed])
     python -m dsmc.validation --dim 2         # the hard-disk set (docs/data/validation_2d/)
+    python -m dsmc.validation --table --data DIR   # TABLE.md from the point files in DIR
 
 Every replica is stored the moment it finishes (<runs>/<settings hash>/replica_KKK.npz, default
 runs/validation/), so an interrupted campaign resumes where it stopped; after every point
@@ -39,16 +40,18 @@ from pathlib import Path
 
 import numpy as np
 
-from . import estimates, progress as _progress
+from . import _cli, estimates, progress as _progress
 from .runner import ENGINE_VERSION, SCHEME, VERSION, Settings, run
 
-OUT = Path("docs") / "data" / "validation"
+#: the committed point files: docs/data/validation of the checkout this module lies in
+#: (an installed copy without the checkout has none: --data names the folder)
+OUT = Path(__file__).resolve().parent.parent / "docs" / "data" / "validation"
 RUNS = Path("runs") / "validation"
 #: the hard-disk (d = 2) set
-OUT_2D = Path("docs") / "data" / "validation_2d"
+OUT_2D = OUT.parent / "validation_2d"
 RUNS_2D = Path("runs") / "validation_2d"
 
-#: targets of issue 13: s.e. of γ and D* relative, of a2 absolute
+#: precision targets of the set: s.e. of γ and D* relative, of a2 absolute
 TARGETS = {"gamma_rel": 5e-4, "D_star_rel": 1e-3, "a2_gas_abs": 2e-4}
 
 
@@ -80,12 +83,9 @@ class Point:
         skip = self.window / 5 if self.window else max(1.0, 5.0 * rt["tau_v"])
         per = max(per, 1.6 * skip)            # the run needs ≥ 1.5 skips of plateau
         relax_tau = self.relax_tau if self.relax_tau is not None else max(5.0, 8 * rt["tau_v"], 8 * rt["tau_E"])
-        # collisions per τ: gas–gas (rate) N2/2, impurity–gas β_d (σ12/σ2)^{d−1} ⟨|c1 − c2|⟩ N1,
-        # |c1 − c2| Maxwell (d = 3) or Rayleigh (d = 2) distributed
-        s2 = (0.5 * (1 + self.omega)) ** (d - 1)
-        v = math.sqrt(0.5 + rt["gamma"] / (2 * self.mu))
-        g_mean = 2.0 * v * math.sqrt(2 / math.pi) if d == 3 else v * math.sqrt(math.pi / 2)
-        per_tau = 0.5 * rate * self.gas + estimates.sphere_flux(d) * s2 * g_mean * self.impurities
+        # collisions per τ: gas–gas (rate) N2/2, impurity–gas β_d (σ12/σ2)^{d−1} ⟨|c1 − c2|⟩ N1
+        per_tau = (0.5 * rate * self.gas
+                   + estimates.collision_rate_impurity(rt["gamma"], self.mu, self.omega, dim=d) * self.impurities)
         coll = per_tau * (per + relax_tau) * self.n_replicas
         return {"tau_v_est": rt["tau_v"], "tau_E_est": rt["tau_E"], "gamma_est": rt["gamma"],
                 "measure_tau_per_replica": per, "relax_tau_per_replica": relax_tau,
@@ -114,7 +114,7 @@ NORMAL = [
     _normal("light_mu0.125_om0.5_a0.7", 0.7, 0.125, 0.5, 1002),
     # extra replicas where 8 left a target missed (a2 ± 3.0e-4 here, D* ± 0.13-0.16 % for the
     # heavy points): n ≈ n0 (s.e./target)², then ≈ 20 % more because an s.e. from ~10-20
-    # replicas is itself uncertain by 1/√(2(n−1)) ≈ 20 % (issue 13 top-up of 16 Dec)
+    # replicas is itself uncertain by 1/√(2(n−1)) ≈ 20 % (the top-up of 16 Dec)
     _normal("light_mu0.125_om0.5_a0.5", 0.5, 0.125, 0.5, 1003, extra_replicas=10),
     _normal("light_mu0.25_om0.5_a0.9", 0.9, 0.25, 0.5, 1004),
     _normal("light_mu0.25_om0.5_a0.5", 0.5, 0.25, 0.5, 1005),
@@ -541,9 +541,21 @@ def plan(points) -> str:
     return "\n".join(rows)
 
 
+class NoDataError(Exception):
+    """--table or --refresh found no point file to read."""
+
+
+def _require_points(out, dim: int = 3) -> None:
+    out = Path(out)
+    if not any((out / f"{p.name}.json").is_file() for p in (POINTS if dim == 3 else POINTS_2D)):
+        raise NoDataError(f"no validation point files (<point>.json) in {out}: give --data DIR, the folder "
+                          f"docs/data/validation of a tracerdiff checkout, or run the set first")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m dsmc.validation", description=__doc__.split("\n")[0])
-    ap.add_argument("--only", default=None, help="'normal', 'transition' or a point name (prefix)")
+    ap.add_argument("--version", action="version", version=_cli.version_string("%(prog)s"))
+    ap.add_argument("--only", default=None, help="'normal', 'transition', 'heavy' or a point name (prefix)")
     ap.add_argument("--dim", type=int, default=3, choices=(2, 3),
                     help=f"3: the hard-sphere set; 2: the hard-disk set (default out {OUT_2D}, runs {RUNS_2D})")
     ap.add_argument("--plan", action="store_true", help="print the points and their estimated cost")
@@ -553,11 +565,16 @@ def main(argv=None) -> int:
     ap.add_argument("--workers", type=int, default=1, help="processes (default 1)")
     ap.add_argument("--scheduler", default=None, help="'local' or a dask scheduler address")
     ap.add_argument("--max-new", type=int, default=None, help="at most this many new replicas per point")
-    ap.add_argument("--table", action="store_true", help="only rewrite TABLE.md from the point files")
+    ap.add_argument("--table", action="store_true",
+                    help="only rewrite TABLE.md from the point files (in --data, default --out)")
+    ap.add_argument("--data", default=None, metavar="DIR",
+                    help="the folder of point files that --table reads and writes TABLE.md into (default: --out)")
     ap.add_argument("--refresh", action="store_true",
                     help="rewrite every point file from the stored replicas, running nothing new")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     a = ap.parse_args(argv)
+    if a.data is not None and not a.table:
+        ap.error("--data is read by --table only (the results of a run go to --out)")
     if a.out is None:
         a.out = str(OUT if a.dim == 3 else OUT_2D)
     if a.runs is None:
@@ -568,7 +585,9 @@ def main(argv=None) -> int:
             print(plan(pts))
             return 0
         if a.table:
-            print(write_table(a.out, dim=a.dim))
+            data = a.out if a.data is None else a.data
+            _require_points(data, a.dim)
+            print(write_table(data, dim=a.dim))
             return 0
         if a.refresh:
             refresh(pts, out=a.out, runs=a.runs)
@@ -576,8 +595,9 @@ def main(argv=None) -> int:
             return 0
         run_points(pts, out=a.out, runs=a.runs, engine=a.engine, workers=a.workers,
                    scheduler=a.scheduler, progress=not a.quiet, max_new=a.max_new)
-    except ValueError as exc:
-        ap.error(str(exc))
+    except (ValueError, NoDataError) as exc:
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")     # one line, naming the argument
+        return 2
     except KeyboardInterrupt:
         sys.stderr.write("\ninterrupted: finished replicas are saved; rerun the same command to resume\n")
         return 130

@@ -225,12 +225,16 @@ def _lorentz_ratio(N, mu=mp.mpf("1e-7")):
         tau = mu / (1 + mu)
         a = 2 / (1 + mu)
 
+        table = T.COLLISION                  # layout of derive.tables: terms (c2 power, a power, τ coefficients)
+        assert table["prefactor"] == (2, 1, 1) and table["tau_half"] == -1     # 2√π τ^(A − 1/2): disks
+
         def C(i, j):
+            A, B, terms = table["entries"][(i, j)]
             s = mp.mpf(0)
-            for r, k, cs in T.COLLISION[(i, j)]:
+            for r, k, cs in terms:
                 if r == 0:
                     s += sum(mp.mpf(c) * tau**p for p, c in enumerate(cs)) * a**k
-            return 2 * mp.sqrt(mp.pi) / mp.sqrt(tau) * (1 - tau) ** T.Q[i][j] * s
+            return 2 * mp.sqrt(mp.pi) * tau ** (A - mp.mpf(1) / 2) * (1 - tau) ** B * s
 
         def d(n):
             M = mp.matrix([[-C(i, j) for j in range(n)] for i in range(n)])
@@ -258,8 +262,11 @@ def test_hcs_tables_disks_linear_order_is_van_noije_ernst(alpha):
     a = (1 + alpha) / 2
     pref = 2 * math.sqrt(2 * math.pi)
 
+    assert T.GAS["prefactor"] == (2, 1, 2) and T.GAS["tau_half"] == 0      # 2√(2π), no τ at θ = 1
+
     def t(p, i, j):
-        return pref * sum(g * a**l for l, g in enumerate(T.GAS[(p, i, j)]))
+        terms = T.GAS["entries"][(p, i, j)][2]          # layout of derive.tables: one term, powers of a
+        return pref * sum(g * a**l for (cs,) in terms for l, g in enumerate(cs))
 
     z0, z1 = -t(1, 0, 0), -(t(1, 2, 0) + t(1, 0, 2))          # ζ* = −π^-2 I22[x] = z0 + a2 z1
     m0, m1 = T.MOMENT[2][0], T.MOMENT[2][2]

@@ -9,7 +9,7 @@ import numpy as np
 from .. import reference
 from ..solvers import first_sonine, galerkin
 from ..status import OK, Result, floats_quiet, worst
-from ..validate import broadcast_shape, dimension, flag, kernels_of, points, positive, tolerance
+from ..validate import broadcast_shape, dimension, flag, kernels_of, points, positive, size_ratio, tolerance
 from .auto import auto_d
 from .models import exact_d, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
@@ -344,7 +344,7 @@ def D0_1(mu: ArrayLike, omega: ArrayLike, *, dim: int = 3) -> Value:
     mu_ = positive("mu", mu)
     om = positive("omega", omega)
     broadcast_shape(mu=mu_, omega=om)
-    return kernels_of(dim).dstar0_first(mu_, (1.0 + om) / 2.0)[()]
+    return kernels_of(dim).dstar0_first(mu_, size_ratio(om))[()]
 
 
 @floats_quiet

@@ -11,9 +11,10 @@ import numpy as np
 from generated import _kernels as kernels
 
 from ..status import OK, floats_quiet
-from ..validate import count, flag, packing, points, restitution, scalar_real, tolerance
+from ..validate import collision_scale, count, flag, packing, points, restitution, scalar_real, tolerance
 from .gas_fixed_point import gas_exact
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
+from .maxwellian import zeta_star_gaussian
 
 __all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
 
@@ -79,8 +80,7 @@ def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], 
 
 def _scale(phi, omega):
     """χ12 (σ12/σ2)², in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155."""
-    om = np.float64(omega)
-    return float(kernels.chi12(np.float64(phi), om) * ((1.0 + om) / 2) ** 2)
+    return float(collision_scale(np.float64(omega), np.float64(phi)))
 
 
 @floats_quiet
@@ -139,7 +139,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
         if isinstance(gas, str) and gas == "gaussian":
-            coef, z = (0.0,) * (GAS_K - 1), float(kernels.chi22(ph) * kernels.zeta_star_dilute(al22, 0.0))
+            coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph))
         else:
             coef, z = background(al22, ph, gas, zeta)
         r = diffusion_point(al, mu_, _scale(ph, om), coef, z, g, rtol=rtol)
