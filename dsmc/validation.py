@@ -337,7 +337,24 @@ def summarize(point: Point, res) -> dict:
     }
     if point.kind == "transition":
         out.update(_transition(point, res, [r for _, r in reps]))
+    if point.kind == "heavy" and len(reps) >= 3:
+        out.update(_tail(analysis.gk_tail(analysis.gk_blocks([r for _, r in reps]))))
     return _clean(out)
+
+
+def _tail(t: dict) -> dict:
+    """D* as the t → ∞ Green–Kubo coefficient (`analysis.gk_tail`): the integral to the lag
+    cutoff plus the fitted exponential tail of the velocity autocorrelation.  Beyond the
+    Santos–Dufty point the MSD slope at reachable lags stays well below D* (the direction of a
+    shell-bound intruder decorrelates over τ_c ~ 10³ τ), so this is the D* to compare there;
+    `D_star_tail_consistent` says whether the fits over the two halves of the window agree
+    (within 3σ), i.e. whether the tail is exponential as the method assumes."""
+    agree = (math.isfinite(t["D_early"]) and math.isfinite(t["D_late"])
+             and abs(t["D_early"] - t["D_late"]) <= 3 * math.hypot(t["D_early_err"], t["D_late_err"]))
+    return {"D_star_tail": t["D"], "D_star_tail_err": t["D_err"], "D_star_tail_err_replicas": t["D_err_replicas"],
+            "tau_c": t["tau_c"], "tau_c_err": t["tau_c_err"], "tail_share": t["tail_share"],
+            "tail_cut_tau": t["t_cut"], "D_star_tail_early": t["D_early"], "D_star_tail_late": t["D_late"],
+            "D_star_tail_consistent": bool(agree)}
 
 
 def _normalisation(dim: int) -> str:

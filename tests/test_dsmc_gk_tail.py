@@ -70,3 +70,20 @@ def test_no_decay_or_too_few_lags_is_reported_not_a_number():
         analysis.gk_tail(flat, t_cut=0.5)
     with pytest.raises(ValueError, match="fit_from"):
         analysis.gk_tail(flat, fit_from=1.0)
+
+
+def test_heavy_point_record_flags_a_tail_that_is_not_exponential():
+    """The validation record of a big-intruder point (`validation._tail`): the t → ∞ coefficient
+    A τ/3 of an exponential, consistent; two exponentials (a slow one entering late) inconsistent."""
+    from dsmc import validation
+    lag = np.linspace(0.0, 60.0, 121)
+    rec = validation._tail(analysis.gk_tail(_blocks(1.5, 40.0, lag, noise=1e-3)))
+    assert rec["D_star_tail"] == pytest.approx(1.5 * 40.0 / 3.0, rel=1e-2)
+    assert rec["tau_c"] == pytest.approx(40.0, rel=1e-2)
+    assert rec["D_star_tail_consistent"] is True
+    b = _blocks(1.5, 5.0, lag, noise=1e-4)
+    slow = 0.2 * np.exp(-lag / 400.0)                      # a second, much slower decay
+    b["C"] = b["C"] + slow
+    b["I"] = b["I"] + 0.2 * 400.0 / 3.0 * (1 - np.exp(-lag / 400.0))
+    rec = validation._tail(analysis.gk_tail(b, fit_from=0.1))
+    assert rec["D_star_tail_consistent"] is False
