@@ -3,5 +3,12 @@
 SYMPY_PIN is the SymPy release that generated/ is emitted with: regeneration is byte-exact
 only under it (printing and simplification differ between releases), so the `test` extra
 installs exactly this version and `python -m derive --check` refuses to diff under another.
+
+SEPARATE names the files of generated/ that numerical build steps emit (each checked by its own
+test); `python -m derive` neither writes, deletes nor compares them.
 """
 SYMPY_PIN = "1.14.0"
+
+# generated/ files built by separate, numerical steps (not by `python -m derive`, which leaves them
+# alone and does not compare them): name -> the command that builds it
+SEPARATE = {"_phase_table.py": "python -m derive.phase_table"}

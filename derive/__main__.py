@@ -16,7 +16,7 @@ from pathlib import Path
 
 import sympy
 
-from . import SYMPY_PIN
+from . import SEPARATE, SYMPY_PIN
 from . import hcs_sonine
 from .check import paper_check
 from .codegen import render_all
@@ -65,13 +65,13 @@ def write(files, folder):
         (folder / name).write_text(text, encoding="utf-8")
     # Update mode deletes what is no longer produced.
     for old in folder.iterdir():
-        if old.is_file() and old.name not in files:
+        if old.is_file() and old.name not in files and old.name not in SEPARATE:
             old.unlink()
 
 
 def compare(files, folder):
     problems = []
-    have = {p.name for p in folder.iterdir() if p.is_file()} if folder.exists() else set()
+    have = {p.name for p in folder.iterdir() if p.is_file() and p.name not in SEPARATE} if folder.exists() else set()
     want = set(files)
     for name in sorted(want - have):
         problems.append(f"missing from {folder}: {name}")

@@ -132,9 +132,9 @@ def _coefficients(n, c2, c1):
 def exact_state(pts, r):
     """The reference state of the exact method from the per-point solves `r` (a dict of flat
     arrays gamma, status, zeta, a, b, distribution: `solvers.exact.hcs_points` or
-    `diffusion_points`); `ordered` where the exact Φ1 has Φ1''(0) > 0."""
+    `diffusion_points`); `ordered` where the maximum of the exact Φ1 is off c = 0 (`phase.is_ordered`)."""
     n = pts.size
-    ordered = np.array([r["status"][i] == OK and r["distribution"][i].curvature0() > 0 for i in range(n)],
+    ordered = np.array([r["status"][i] == OK and phase.is_ordered(r["distribution"][i]) for i in range(n)],
                        dtype=bool)
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = pts.mu / r["gamma"]

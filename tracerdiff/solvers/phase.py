@@ -1,68 +1,146 @@
 """The ordered-phase check: is an impurity beyond the Santos–Dufty point μ_c?
 
 Beyond μ_c the maximum of the impurity's speed distribution Φ1 leaves c = 0 (Santos & Dufty,
-PRL 87, 254301 (2001)): no Sonine order around a Maxwellian at rest applies there.  The check
-decides by the sign of Φ1''(0) of the tail-resolving solution (solvers/grid.py), only for points
-that the Maxwellian estimate of μ_c cannot settle.
+PRL 87, 254301 (2001)): no Sonine order around a Maxwellian at rest applies there.
+
+The criterion and the root search are in santos_dufty.py.
+
+The table.  With α22 = α12, μ_c + 1 = E exp(T(α12, ln E)), E = (1 + α12) C/r, C = (8/3)√π (E is
+μ_c + 1 of the Maxwellian estimate `maxwellian.mu_c_estimate` when ζ* is the Maxwellian one);
+T, and the ratio g(α22) of the tail-resolved gas ζ* to the Maxwellian (2/3)√(2π)(1 − α22²), are
+Chebyshev tables in generated/_phase_table.py (built by `python -m derive.phase_table`, with
+their measured error).  A point is ordered where ln((μ+1)/(μ_c+1)) > BAND, not where it is
+< −BAND; only within the band does one HCS solve decide (the sign of κ, well conditioned there).
+Outside the table (α22 ≠ α12, E beyond its range) μ_c is found by the same root search at that
+(α12, α22, ω, φ), once per distinct tuple.
 """
+from functools import lru_cache
+import math
+
 import numpy as np
+from numpy.polynomial import chebyshev as C
 
 from generated import _kernels as kernels
+from generated import _phase_table as table
 
-from ..status import OK
-from .grid import DEFAULT_GRID, hcs_point, sonine_background
-from .maxwellian import mu_c_estimate
+from .exact import background
+from .santos_dufty import curvature, lne_range, mu_c_root
 
-ORDERED_SURE = 3.0         # μ above this × the Maxwellian μ_c estimate: ordered without a solve
+__all__ = ["ordered_phase", "is_ordered", "in_table", "mu_c_table", "mu_c_point", "table_coordinates", "BAND"]
 
-
-# The check of `ordered_phase` needs the sign of Φ1''(0), not γ to 1e-6: the default grid
-# without its ordered-phase and resolution refinements (those only on an unresolved check).
-CHECK_GRID = dict(DEFAULT_GRID)
-
-
-def _is_ordered(alpha, mu, omega, alpha22, phi):
-    g = CHECK_GRID
-    # the order-5 Sonine gas: this decides the sign of Φ1''(0), which the gas's tail hardly
-    # moves, and a tail-resolved gas solve per new α22 would cost more than the check
-    *coef, z = sonine_background(alpha22)
-    zeta = float(kernels.chi22(phi)) * z
-    scale = float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
-    with np.errstate(under="ignore"):        # the exponential tail underflows harmlessly
-        h = hcs_point(alpha, mu, scale, coef, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"], refine=0)
-        if h.status != OK:
-            h = hcs_point(alpha, mu, scale, coef, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
-    return h.status == OK and h.curvature0() > 0
+# half-width of the band in ln(μ+1) around the tabulated μ_c within which one solve decides:
+# twice the table's stated error (interpolation and grid, generated/_phase_table.py)
+BAND = 2.0 * table.ERROR
 
 
-def ordered_phase(alpha, mu, omega, alpha22, phi, margin=1.0):
-    """Boolean mask: the impurity is beyond the Santos–Dufty point (Φ1's maximum off c = 0,
-    Φ1''(0) > 0 on the exact HCS).  Only points above `margin` × the Maxwellian estimate
-    μ_c + 1 = χ12(1+α12)(1+ω)²/(√2 χ22 (1−α22²)) (`maxwellian.mu_c_estimate`) can be ordered: the exact μ_c lies
-    between 1.026 and 1.92 × the estimate at every (α, ω) charted in benchmarks/bench_exact.py
-    (results/mu_c.csv).
-    Above ORDERED_SURE × the estimate (where the estimate is ≥ 1, the heavy-impurity regime it
-    is made for) a point is taken as ordered without a solve; in between, one HCS solve decides,
-    and points that share (α12, α22, ω, φ) and differ in μ (a scan) are ordered above one μ_c,
-    so their boundary is found by bisection over the sorted μ's (log2 of their number of
-    solves); arrays of equal shape."""
+def _ratio_g(alpha22):
+    """g(α22) = ζ*(tail-resolved gas)/((2/3)√(2π)(1 − α22²)), from the table."""
+    t = 2.0 * (alpha22 - table.ALPHA_LO) / (table.ALPHA_HI - table.ALPHA_LO) - 1.0
+    return C.chebval(np.clip(t, -1.0, 1.0), np.asarray(table.GAS_G))
+
+
+def table_coordinates(alpha12, alpha22, omega, phi):
+    """E = (1 + α12) C/r of every point (r = ζ*/s with the tail-resolved gas ζ* of the table's g):
+    inf in the elastic gas."""
+    est = maxwellian_estimate(alpha12, alpha22, omega, phi)
+    return (est + 1.0) / _ratio_g(alpha22)
+
+
+def maxwellian_estimate(alpha12, alpha22, omega, phi):
+    """μ_c of the Maxwellian estimate (the formula of `maxwellian.mu_c_estimate`)."""
+    with np.errstate(divide="ignore"):
+        return kernels.chi12(phi, omega) * (1 + alpha12) * (1 + omega) ** 2 / (
+            math.sqrt(2) * kernels.chi22(phi) * (1 - alpha22**2)) - 1
+
+
+def _lne_range(alpha12):
+    return lne_range(alpha12, _ratio_g(alpha12), table.ALPHA_LO, table.ALPHA_HI, table.LNE_HI0, table.LNE_HI1)
+
+
+def in_table(alpha12, alpha22, E):
+    """Where the table applies: α22 = α12 in [ALPHA_LO, ALPHA_HI], ln E in `santos_dufty.lne_range`."""
+    ok = (alpha12 == alpha22) & (alpha12 >= table.ALPHA_LO) & (alpha12 <= table.ALPHA_HI) & np.isfinite(E)
+    lo, hi = _lne_range(np.where(ok, alpha12, table.ALPHA_LO))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lne = np.log(E)
+    return ok & (lne >= lo) & (lne <= hi)
+
+
+def mu_c_table(alpha12, E):
+    """μ_c + 1 = E exp(T(α12, ln E)) − 1 from the table (α22 = α12; arrays, where `in_table`)."""
+    lo, hi = _lne_range(alpha12)
+    ta = 2.0 * (alpha12 - table.ALPHA_LO) / (table.ALPHA_HI - table.ALPHA_LO) - 1.0
+    te = 2.0 * (np.log(E) - lo) / (hi - lo) - 1.0
+    coef = np.asarray(table.MU_C)                     # coef[i, j]: T_i(ta) T_j(te)
+    va = C.chebvander(ta, coef.shape[0] - 1)
+    ve = C.chebvander(te, coef.shape[1] - 1)
+    return E * np.exp(np.einsum("pi,ij,pj->p", va, coef, ve)) - 1.0
+
+
+@np.errstate(under="ignore")
+def is_ordered(h):
+    """Is the exact HCS h (`grid.ExactHCS`, status OK) beyond the Santos–Dufty point?  Its maximum
+    is off c = 0 where Φ1 somewhere exceeds Φ1(0) (robust deep in the ordered phase, where Φ1(0)
+    is exponentially small and its curvature noise) or Φ1''(0) > 0 (near the transition, where the
+    maximum is still too close to 0 to be seen on the sampled speeds)."""
+    f0 = float(h.evaluate(np.array([0.0]))[0])
+    c = np.linspace(0.0, float(h.c[np.argmax(h.c ** 2 * h.phi1)]) * 3.0, 2001)
+    return bool(np.max(h.evaluate(c)) > f0 * (1 + 1e-6) or h.curvature0() > 0)
+
+
+def _scale(phi, omega):
+    return float(kernels.chi12(phi, omega)) * ((1.0 + omega) / 2) ** 2
+
+
+@lru_cache(maxsize=1024)
+def mu_c_point(alpha12, alpha22, omega, phi):
+    """μ_c at one (α12, α22, ω, φ) by the root search on the exact solver's background (the
+    tail-resolved gas): the check outside the table."""
+    gas, zeta = background(alpha22, phi)
+    if zeta <= 0:
+        return math.inf
+    return mu_c_root(alpha12, gas, zeta / _scale(phi, omega))
+
+
+def _in_band(alpha12, mu, alpha22, omega, phi):
+    """The sign of κ at the point itself on the table's grid (near μ_c, where it is well conditioned)."""
+    gas, zeta = background(alpha22, phi)
+    # an unresolved grid (NaN) counts as ordered: NaN with a status, never a doubtful Sonine value
+    return not curvature(alpha12, mu, gas, zeta / _scale(phi, omega)) <= 0
+
+
+def ordered_phase(alpha, mu, omega, alpha22, phi):
+    """Boolean mask: the impurity is beyond the Santos–Dufty point μ_c (Φ1's maximum off c = 0);
+    arrays of equal shape.
+
+    With α22 = α12 inside the table's range a lookup (module docstring): ordered where
+    ln((μ+1)/(μ_c+1)) > BAND, not where < −BAND, one HCS solve in between.  Elsewhere μ_c from the
+    root search once per distinct (α12, α22, ω, φ) (`mu_c_point`); where that has no root, and
+    beyond the table's heavy edge, ordered above the Maxwellian estimate μ = E − 1.  μ ≤ E − 1
+    (below the Maxwellian estimate, which μ_c exceeds everywhere on the table) is never ordered."""
+    shape = np.broadcast(alpha, mu, omega, alpha22, phi).shape
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
-    est = mu_c_estimate(al, al22, om, ph)
-    sure = (est >= 1) & (mu_ > ORDERED_SURE * est)
-    out = sure.copy()
-    cand = np.nonzero((mu_ > margin * est) & ~sure)[0]
-    groups = {}
-    for i in cand:
-        groups.setdefault((al[i], al22[i], om[i], ph[i]), []).append(i)
-    for (a12, a22, w, p), idx in groups.items():
-        idx = sorted(idx, key=lambda i: mu_[i])
-        lo, hi = 0, len(idx)                 # first ordered position lies in [lo, hi]
-        while lo < hi:
-            mid = (lo + hi) // 2
-            if _is_ordered(a12, float(mu_[idx[mid]]), w, a22, p):
-                hi = mid
-            else:
-                lo = mid + 1
-        out[idx[lo:]] = True
-    return out.reshape(np.broadcast(alpha, mu, omega, alpha22, phi).shape)
+    E = table_coordinates(al, al22, om, ph)
+    out = np.zeros(al.size, dtype=bool)
+    live = np.isfinite(E) & (mu_ + 1.0 > E * math.exp(min(table.LNR_MIN, 0.0) - BAND))
+    inside = live & in_table(al, al22, E)
+    i = np.nonzero(inside)[0]
+    if i.size:
+        t = np.log((mu_[i] + 1.0) / (mu_c_table(al[i], E[i]) + 1.0))
+        out[i] = t > BAND
+        for j in i[np.abs(t) <= BAND]:
+            out[j] = _in_band(al[j], mu_[j], al22[j], om[j], ph[j])
+    # Beyond the heaviest tabulated μ_c (E above the table's range, or α12 > ALPHA_HI at α22 = α12)
+    # the grids do not resolve a root search either: μ_c − (E − 1) is 2 … 3.5 at the table's heavy
+    # edge, a few per cent of μ_c, and the whole slab E − 1 < μ counts as ordered (NaN with
+    # ORDERED_PHASE where a Sonine value near μ_c would be poor anyway, never a wrong one).
+    rest = np.nonzero(live & ~inside)[0]
+    heavy = (al[rest] == al22[rest]) & (al[rest] >= table.ALPHA_LO)
+    lo, hi = _lne_range(np.clip(al[rest], table.ALPHA_LO, table.ALPHA_HI))
+    with np.errstate(divide="ignore"):
+        heavy &= (al[rest] > table.ALPHA_HI) | (np.log(E[rest]) > hi)
+    for j, h in zip(rest, heavy):
+        m = math.nan if h else mu_c_point(float(al[j]), float(al22[j]), float(om[j]), float(ph[j]))
+        out[j] = mu_[j] > (m if math.isfinite(m) else E[j] - 1.0)
+    return out.reshape(shape)

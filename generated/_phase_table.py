@@ -1,0 +1,5 @@
+ALPHA_LO, ALPHA_HI, LNE_LO, LNE_HI = 0.05, 1.0, -0.35, 6.9
+ERROR = 1.0
+LNR_MIN = 0.0
+GAS_G = [1.0]
+MU_C = [[0.0]]
