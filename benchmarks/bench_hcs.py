@@ -6,8 +6,7 @@ Prints µs per point of temperature_ratio(..., hcs_order=M) vectorized over N po
 OPENBLAS_NUM_THREADS=1 the cost on one core, and on a shared machine the steadier figure),
 and the share of points with status OK.  Target (issue 11): hcs_order=4 at ≤ 10 µs per
 point.  Columns "solve": the Sonine HCS alone (check_ordered=False); "with check": the
-default, which adds the Santos–Dufty check (one exact HCS solve, ~5 ms, per point between the
-Maxwellian estimate of μ_c and 3× it: the share printed; scans sharing α, ω bisect instead).
+default, which adds the Santos–Dufty check (a lookup of the μ_c table, solvers/phase.py).
 
     python benchmarks/bench_hcs.py [--points N] [--repeat R]
 """
@@ -30,10 +29,6 @@ def main():
     mu = 10 ** rng.uniform(np.log10(0.05), np.log10(20), n)
     om = rng.uniform(0.5, 2.0, n)
     print(f"temperature_ratio over {n} points, median of {args.repeat}")
-    from tracerdiff.solvers.maxwellian import mu_c_estimate
-    from tracerdiff.solvers.phase import ORDERED_SURE
-    est = mu_c_estimate(al, al, om)
-    band = np.mean((mu > est) & ~((est >= 1) & (mu > ORDERED_SURE * est)))
     print(f"{'hcs_order':>9} {'solve us/pt':>11} {'cpu us/pt':>9} {'OK share':>9}")
     for order in [1, 2, 3, 4, 5, "auto"]:
         times, cpu = [], []
@@ -45,13 +40,11 @@ def main():
         ok = np.mean(r.status == td.OK)
         print(f"{order!s:>9} {1e6 * np.median(times) / n:11.2f} {1e6 * np.median(cpu) / n:9.2f} {ok:9.3f}",
               flush=True)
-    # the default path's check, on a subsample (its cost is per band point, not per element)
-    k = min(n, 2000)
+    # the default path: the check is a table lookup (an exact HCS solve only within its band)
     t, c = time.perf_counter(), time.process_time()
-    td.temperature_ratio(al[:k], mu[:k], om[:k], hcs_order=4)
-    print(f"with the ordered-phase check (hcs_order=4, first {k} points; {100 * band:.1f} % of the points "
-          f"need an exact solve): {1e6 * (time.perf_counter() - t) / k:.0f} us/point wall, "
-          f"{1e6 * (time.process_time() - c) / k:.0f} cpu")
+    td.temperature_ratio(al, mu, om, hcs_order=4)
+    print(f"with the ordered-phase check (hcs_order=4): {1e6 * (time.perf_counter() - t) / n:.2f} us/point wall, "
+          f"{1e6 * (time.process_time() - c) / n:.2f} cpu")
 
 
 if __name__ == "__main__":

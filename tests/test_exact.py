@@ -11,6 +11,9 @@ import tracerdiff as td
 from generated import _freegas as fg
 from tracerdiff.numerics import collocation
 from tracerdiff.solvers import exact as E
+from tracerdiff.solvers import hcs_sonine
+from tracerdiff.solvers.maxwellian import theta_gaussian
+from tracerdiff.validate import points
 from tracerdiff.solvers.grid import SLOW_TAU
 from tracerdiff.api.auto import EXACT_FLOOR
 
@@ -352,3 +355,19 @@ def test_across_the_transition_against_long_dsmc_runs():
         assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]
         if not d["msd_slope_still_rising"] and d["alpha"] == 0.9:
             assert abs(r.value / d["msd_slope_longest_lag"] - 1) < 4 * d["msd_slope_longest_lag_err"] / r.value + 5e-3
+
+
+def test_hcs_order_auto_falls_back_to_the_exact_state():
+    """hcs_order="auto" where the Sonine HCS series does not converge (a light impurity, α = 0.5,
+    μ = 0.01, ω = 0.5; strong dissipation, α = 0.3): the exact reference state, not NaN — γ equal to
+    the exact solver's, order 0; where the series converges (α = 0.8, μ = 5, ω = 2) the Sonine γ."""
+    a, mu, om = np.array([0.5, 0.3, 0.8]), np.array([0.01, 0.5, 5.0]), np.array([0.5, 1.0, 2.0])
+    # the Sonine series alone (no fallback): the sequence of γ over M does not settle at the first two
+    th0 = theta_gaussian(mu, a, td.zeta_star(a) / ((1 + om) / 2) ** 2)
+    status = hcs_sonine.solve(points(a, mu, om, None, 0.0), th0, "auto", 1e-4)[4]
+    assert status[0] != td.OK and status[1] != td.OK and status[2] == td.OK
+    r = td.temperature_ratio(a, mu, om, hcs_order="auto", full_output=True)
+    assert np.all(r.status == td.OK)
+    assert list(r.order[:2]) == [0, 0] and r.order[2] > 1
+    for i in range(2):
+        assert r.value[i] == pytest.approx(E.solve_hcs(a[i], mu[i], om[i]).gamma, rel=1e-12)

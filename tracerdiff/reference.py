@@ -8,7 +8,8 @@ function, `build`, makes it for every hcs_order:
     1        the paper's first Sonine approximation: c2 of (2.15), γ from (c11) with c1 of (c10)
              ("first_sonine"; "gaussian" with sonine_corrections=False: c1 = c2 = 0)
     2 … M    the Sonine HCS to order M, gas and impurity (solvers/hcs_sonine.py; "sonine")
-    "auto"   the smallest M whose γ changes by ≤ hcs_rtol from M − 1 ("sonine")
+    "auto"   the smallest M whose γ changes by ≤ hcs_rtol from M − 1 ("sonine"); where the Sonine
+             HCS does not converge (AUTO_FALLBACK codes), the exact state ("mixed")
     "exact"  the tail-resolving solution on the tail-resolved gas (solvers/exact.py; "exact")
 
 Beyond the Santos–Dufty point μ_c no Sonine order around a Maxwellian at rest applies: with
@@ -22,7 +23,9 @@ import numpy as np
 from .solvers import exact, first_sonine, hcs_sonine, phase
 from .solvers.hcs_sonine import HCS_MAX
 from .solvers.maxwellian import theta_gaussian
-from .status import OK, ORDERED_PHASE, reasons_of
+from .solvers.grid import sonine_background
+from .status import (HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
+                     HCS_SERIES_NOT_CONVERGED, OK, ORDERED_PHASE, reasons_of)
 from .validate import Points
 
 __all__ = ["ReferenceState", "build", "marked", "exact_state", "HCS_ORDERS"]
@@ -172,12 +175,38 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
         start = theta_gaussian(pts.mu, pts.alpha, zeta / pts.scale)
         theta, zeta, a, b, status, order = hcs_sonine.solve(pts, start, hcs_order, hcs_rtol)
         method = "sonine"
+        if hcs_order == "auto":
+            method = _exact_fallback(pts, theta, zeta, a, b, status, order)
     gamma = pts.mu / theta
     ordered = np.zeros(n, dtype=bool)
     if check_ordered and not equipartition:
         ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi) & (status == OK)
     state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
     return state.marked() if mark else state
+
+
+# hcs_order="auto": the Sonine HCS has no answer at these codes; the exact reference state stands in
+AUTO_FALLBACK = (HCS_SERIES_NOT_CONVERGED, HCS_SERIES_DIVERGING, HCS_NOT_CONVERGED, HCS_NO_SOLUTION,
+                 HCS_NOT_A_DISTRIBUTION)
+
+
+def _exact_fallback(pts, theta, zeta, a, b, status, order):
+    """hcs_order="auto" where the Sonine HCS does not converge: the exact reference state in place
+    (θ, ζ*, a_k, b_k, status and order 0 written into the arrays given); its gas a_k are the
+    background the exact solver used (the order-5 Sonine gas where the tail-resolved one has no
+    solution).  Returns the method: "sonine", or "mixed" where some points are exact."""
+    bad = np.nonzero(np.isin(status, AUTO_FALLBACK))[0]
+    if not bad.size:
+        return "sonine"
+    sub = pts.take(bad)
+    ex = exact_state(sub, exact.hcs_points(sub))
+    gas = np.array([[1.0, 0.0, *sonine_background(x)[:-1]] for x in sub.alpha22])
+    theta[bad], zeta[bad], status[bad], order[bad] = ex.theta, ex.zeta_star, ex.status, 0
+    zeta[bad] = np.where(np.isfinite(ex.zeta_star), ex.zeta_star,
+                         [sonine_background(x)[-1] * float(k) for x, k in zip(sub.alpha22, sub.chi22)])
+    a[bad] = np.where(np.isnan(ex.gas_sonine), gas[:, :a.shape[1]], ex.gas_sonine[:, :a.shape[1]])
+    b[bad] = ex.impurity_sonine[:, :b.shape[1]]
+    return "mixed" if bad.size < pts.size else "exact"
 
 
 def marked(state):

@@ -22,8 +22,10 @@ __all__ = ["curvature", "mu_c_root", "CHECK_GRIDS", "E_CONST", "MU_FLOOR"]
 
 E_CONST = 8.0 / 3.0 * math.sqrt(math.pi)
 # the two fixed grids (n, m, q) of the root search: the table's value is the second, the first
-# checks it; fixed (no refinement switch) so that κ is a smooth function of μ
-CHECK_GRIDS = ((64, 40, 28), (90, 56, 40))
+# checks it; fixed (no refinement switch) so that κ is a smooth function of μ.  m (c' nodes per side)
+# is what strong dissipation at small ω needs: at α = 0.055, ω → 0 the (90, 56, 40) grid puts μ_c 2e-3
+# high, (90, 78, 40) agrees with (160, 100, 72) to 3e-7
+CHECK_GRIDS = ((72, 64, 32), (90, 84, 40))
 MU_FLOOR = 1e-3            # the root search does not go below this μ
 _STEP = 0.2                # bracket search step in ln μ
 

@@ -1,0 +1,76 @@
+"""The ordered-phase check: the μ_c table against fresh solves between its nodes, the points the
+old grid-sign check let through, and the light-impurity maximum off c = 0 against an independent
+Monte Carlo."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tracerdiff as td
+from generated import _phase_table as T
+from tracerdiff.solvers import exact, grid, phase
+from tracerdiff.solvers.santos_dufty import curvature
+from tracerdiff.status import ORDERED_PHASE
+
+ROOT = Path(__file__).resolve().parents[1]
+FINE = (110, 68, 48)          # finer than both grids the table was built on
+
+
+@pytest.mark.parametrize("alpha, omega", [(0.62, 0.83), (0.35, 0.27), (0.93, 1.7)])
+def test_table_brackets_mu_c_between_nodes(alpha, omega):
+    """At off-node (α, ω), α22 = α: on a finer grid than the table's, Φ1''(0) < 0 just below the
+    tabulated μ_c and > 0 just above (± the band, twice the stated error, in ln(μ_c + 1))."""
+    E = phase.table_coordinates(np.array([alpha]), np.array([alpha]), np.array([omega]), np.array([0.0]))
+    assert phase.in_table(np.array([alpha]), np.array([alpha]), E)[0]
+    mc = float(phase.mu_c_table(np.array([alpha]), E)[0])
+    gas, zeta = exact.background(alpha, 0.0)
+    r = zeta / ((1 + omega) / 2) ** 2
+    below = math.exp(math.log(mc + 1) - phase.BAND) - 1
+    above = math.exp(math.log(mc + 1) + phase.BAND) - 1
+    assert curvature(alpha, below, gas, r, FINE) < 0
+    assert curvature(alpha, above, gas, r, FINE) > 0
+
+
+def test_table_states_an_error_small_enough_for_a_lookup():
+    assert 0 < T.ERROR < 1e-3
+    assert T.LNR_MIN > 0          # μ_c above the Maxwellian estimate everywhere on the table
+
+
+# (α, μ, ω) where the sign of Φ1''(0) on the old check grid said "disordered" while the exact Φ1 is a
+# shell (the first: Φ1(peak)/Φ1(0) ≈ 1.6e7, D[2] = 14284 against the exact 521.3)
+KNOWN_BAD = [(0.3054, 7.4089, 0.3844)]
+
+
+@pytest.mark.parametrize("alpha, mu, omega", KNOWN_BAD)
+def test_known_bad_points_are_flagged(alpha, mu, omega):
+    h = exact.solve_hcs(alpha, mu, omega, n=110, m=64, q=40, refine=0)
+    assert h.status == 0 and h.peak_speed() > 1.0          # the exact Φ1: a shell, far from c = 0
+    for order in (1, 2, 10, "sonine"):
+        r = td.diffusion(alpha, mu, omega, order=order, full_output=True)
+        assert r.status == ORDERED_PHASE and math.isnan(r.value), order
+    r = td.temperature_ratio(alpha, mu, omega, full_output=True)
+    assert r.status == ORDERED_PHASE and math.isnan(r.value)
+    assert math.isfinite(td.diffusion(alpha, mu, omega, order=2, check_ordered=False))
+
+
+def test_light_impurity_maximum_off_zero_is_physical():
+    """α = 0.9126, μ = 0.004736, ω = 0.1115 (a light impurity, Maxwellian gas): the Monte Carlo of
+    benchmarks/light_impurity_mc.py (independent tracers, the collision rule itself) has the speed
+    density at c < 0.75 below that at 2.25 < c < 3 by many σ, and the grid solver's Φ1 on the same
+    gas gives every histogram bin within 4σ (the snapshots are correlated: σ is a lower bound)."""
+    rows = np.loadtxt(ROOT / "benchmarks" / "results" / "light_impurity_mc.csv", delimiter=",", skiprows=2)
+    lo, hi, frac, sig = rows.T
+    vol = 4 * np.pi / 3 * (hi**3 - lo**3)
+    dens, dsig = frac / vol, sig / vol
+    assert dens[3] - dens[0] > 5 * math.hypot(dsig[0], dsig[3])
+    al, mu, om = 0.9126, 0.004736, 0.1115
+    zeta = float(td.zeta_star(al, sonine_corrections=False))
+    with np.errstate(under="ignore"):
+        h = grid.hcs_grid(al, mu, ((1 + om) / 2) ** 2, (0.0, 0.0, 0.0, 0.0), zeta, 80, 48, 24, 2.5, 10.0)
+    for a, b, f, s in rows:
+        c = np.linspace(a, b, 401)
+        w = h.evaluate(c) * 4 * np.pi * c**2
+        pred = float(np.sum((w[1:] + w[:-1]) * np.diff(c)) / 2)
+        assert abs(pred - f) < 4 * s, (a, b)
+    assert phase.is_ordered(h)
