@@ -121,7 +121,9 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--skip-cost", action="store_true")
     args = ap.parse_args()
-    print(f"mu_c table: stated error {phase.table.ERROR:.1e} in ln(mu_c + 1); band ±{phase.BAND:.1e}")
+    b = phase.band(np.linspace(phase.table.ALPHA_LO, phase.table.ALPHA_HI, 200))
+    print(f"mu_c table: stated error {phase.table.ERROR:.1e} in ln(mu_c + 1) (bound over the table); "
+          f"band at alpha12: ±{b.min():.1e} … ±{b.max():.1e}")
     if not args.skip_cost:
         cost(args.size, args.repeats)
     honesty(args.sample)

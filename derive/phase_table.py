@@ -30,8 +30,8 @@ OUT = ROOT / "generated" / "_phase_table.py"
 
 ALPHA_LO, ALPHA_HI = 0.05, 0.99
 LNE_HI0, LNE_HI1 = math.log(12.0), math.log(60.0)     # ln E_hi at ALPHA_LO, ALPHA_HI
-DEG_ALPHA, DEG_LNE, DEG_GAS = 10, 12, 14
-OFF_NODE = 16
+DEG_ALPHA, DEG_LNE, DEG_GAS = 20, 9, 14
+OFF_NODE = 24
 SEED = 20261220
 
 
@@ -100,9 +100,11 @@ def build(workers=2):
     if not np.all(np.isfinite(grid_err)):
         raise SystemExit(f"phase_table: the coarser grid does not resolve {int(np.sum(~np.isfinite(grid_err)))} points")
     error = max(max(grid_err), max(off_err)) + max(g_err)
+    # the two-grid difference per α node (max over E), for a band that is narrow where the grids agree
+    row_err = grid_err[:len(grid)].reshape(T.shape).max(axis=1)
     print(f"  grid errors: {np.array2string(grid_err[:len(grid)].reshape(T.shape), precision=1)}", file=sys.stderr)
     print(f"  off-node errors: {np.array2string(np.array(off_err), precision=1)}", file=sys.stderr)
-    return dict(coef=coef, node_err=grid_err[:len(grid)].reshape(T.shape), gcoef=gcoef, grid_err=float(max(grid_err)), off_err=float(max(off_err)),
+    return dict(coef=coef, a_nodes=a_nodes, row_err=row_err, node_err=grid_err[:len(grid)].reshape(T.shape), gcoef=gcoef, grid_err=float(max(grid_err)), off_err=float(max(off_err)),
                 g_err=float(max(g_err)), error=float(error), lnr_min=float(T.min()), lnr_max=float(T.max()),
                 wall=time.time() - t0, off=off, off_vals=[v[0] for v in vals[len(grid):]])
 
@@ -118,13 +120,19 @@ from α12 ∈ [ALPHA_LO, ALPHA_HI] and ln E ∈ `santos_dufty.lne_range` (ω →
 HCS on the grid (n, m, q) = {CHECK_GRIDS[1]} (checked on {CHECK_GRIDS[0]}).
 GAS_G: g(α22) = ζ*/((2/3)√(2π)(1 − α22²)) of the tail-resolved gas (Chebyshev on [ALPHA_LO, ALPHA_HI]).
 
-Measured errors, in ln(μ_c + 1): two-grid difference at the nodes {t["grid_err"]:.2e}, interpolation
-at {OFF_NODE} off-node points {t["off_err"]:.2e}; relative error of g {t["g_err"]:.2e}.  ERROR is their sum.
+Measured errors, in ln(μ_c + 1): two-grid difference at the nodes up to {t["grid_err"]:.2e} (GRID_ERROR per
+α node, max over E), interpolation at {OFF_NODE} off-node points {t["off_err"]:.2e}; relative error of g
+{t["g_err"]:.2e}.  ERROR = the larger of the first two plus the third (everywhere on the table).
 T ranges over [{t["lnr_min"]:.6f}, {t["lnr_max"]:.6f}] (μ_c + 1 ≥ E exp(LNR_MIN)).  Built in {t["wall"]:.0f} s.
 """
 ALPHA_LO, ALPHA_HI = {ALPHA_LO!r}, {ALPHA_HI!r}
 LNE_HI0, LNE_HI1 = {LNE_HI0!r}, {LNE_HI1!r}
 ERROR = {float(f"{t['error']:.3g}")!r}
+# the error at α12: OFF_NODE_ERROR + G_ERROR + the larger two-grid difference of the α nodes around it
+OFF_NODE_ERROR = {float(f"{t['off_err']:.3g}")!r}
+G_ERROR = {float(f"{t['g_err']:.3g}")!r}
+ALPHA_NODES = [{", ".join(repr(float(x)) for x in t["a_nodes"][::-1])}]
+GRID_ERROR = [{", ".join(repr(float(f"{x:.3g}")) for x in t["row_err"][::-1])}]
 LNR_MIN = {t["lnr_min"]!r}
 GAS_G = [{", ".join(repr(float(x)) for x in t["gcoef"])}]
 MU_C = {rows(t["coef"])}

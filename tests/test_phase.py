@@ -14,26 +14,28 @@ from tracerdiff.solvers.santos_dufty import curvature
 from tracerdiff.status import ORDERED_PHASE
 
 ROOT = Path(__file__).resolve().parents[1]
-FINE = (110, 68, 48)          # finer than both grids the table was built on
+FINE = (110, 100, 48)         # finer than both grids the table was built on
 
 
 @pytest.mark.parametrize("alpha, omega", [(0.62, 0.83), (0.35, 0.27), (0.93, 1.7)])
 def test_table_brackets_mu_c_between_nodes(alpha, omega):
     """At off-node (α, ω), α22 = α: on a finer grid than the table's, Φ1''(0) < 0 just below the
-    tabulated μ_c and > 0 just above (± the band, twice the stated error, in ln(μ_c + 1))."""
+    tabulated μ_c and > 0 just above (± the band at α, twice the stated error, in ln(μ_c + 1))."""
     E = phase.table_coordinates(np.array([alpha]), np.array([alpha]), np.array([omega]), np.array([0.0]))
     assert phase.in_table(np.array([alpha]), np.array([alpha]), E)[0]
     mc = float(phase.mu_c_table(np.array([alpha]), E)[0])
     gas, zeta = exact.background(alpha, 0.0)
     r = zeta / ((1 + omega) / 2) ** 2
-    below = math.exp(math.log(mc + 1) - phase.BAND) - 1
-    above = math.exp(math.log(mc + 1) + phase.BAND) - 1
+    b = float(phase.band(np.array([alpha]))[0])
+    below = math.exp(math.log(mc + 1) - b) - 1
+    above = math.exp(math.log(mc + 1) + b) - 1
     assert curvature(alpha, below, gas, r, FINE) < 0
     assert curvature(alpha, above, gas, r, FINE) > 0
 
 
 def test_table_states_an_error_small_enough_for_a_lookup():
     assert 0 < T.ERROR < 1e-3
+    assert np.all(phase.band(np.linspace(T.ALPHA_LO, T.ALPHA_HI, 50)) <= 2 * T.ERROR)
     assert T.LNR_MIN > 0          # μ_c above the Maxwellian estimate everywhere on the table
 
 

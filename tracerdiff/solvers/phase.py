@@ -9,10 +9,12 @@ The table.  With α22 = α12, μ_c + 1 = E exp(T(α12, ln E)), E = (1 + α12) C/
 μ_c + 1 of the Maxwellian estimate `maxwellian.mu_c_estimate` when ζ* is the Maxwellian one);
 T, and the ratio g(α22) of the tail-resolved gas ζ* to the Maxwellian (2/3)√(2π)(1 − α22²), are
 Chebyshev tables in generated/_phase_table.py (built by `python -m derive.phase_table`, with
-their measured error).  A point is ordered where ln((μ+1)/(μ_c+1)) > BAND, not where it is
-< −BAND; only within the band does one HCS solve decide (the sign of κ, well conditioned there).
-Outside the table (α22 ≠ α12, E beyond its range) μ_c is found by the same root search at that
-(α12, α22, ω, φ), once per distinct tuple.
+their measured error).  A point is ordered where ln((μ+1)/(μ_c+1)) exceeds the band (`band`:
+twice the table's error at that α12), not where it is below minus the band; only within the
+band does one HCS solve decide (the sign of κ, well conditioned there).
+Beyond the table's heavy edge every μ above the Maxwellian estimate counts as ordered; elsewhere
+outside it (α22 ≠ α12, α12 < ALPHA_LO) one exact HCS solve per point decides by `is_ordered`, or
+for a scan in μ one root search per (α12, α22, ω, φ).
 """
 from functools import lru_cache
 import math
@@ -23,14 +25,21 @@ from numpy.polynomial import chebyshev as C
 from generated import _kernels as kernels
 from generated import _phase_table as table
 
+from ..status import OK
 from .exact import background
+from .grid import DEFAULT_GRID, hcs_point
 from .santos_dufty import curvature, lne_range, mu_c_root
 
-__all__ = ["ordered_phase", "is_ordered", "in_table", "mu_c_table", "mu_c_point", "table_coordinates", "BAND"]
+__all__ = ["ordered_phase", "is_ordered", "band", "in_table", "mu_c_table", "mu_c_point", "table_coordinates",
+           "BAND", "SCAN"]
 
 # half-width of the band in ln(μ+1) around the tabulated μ_c within which one solve decides:
-# twice the table's stated error (interpolation and grid, generated/_phase_table.py)
+# twice the table's stated error (interpolation and grid, generated/_phase_table.py) — its bound
+# over the whole table, and (`band`) at each α12
 BAND = 2.0 * table.ERROR
+_NODES = np.asarray(table.ALPHA_NODES)
+_ROWS = np.asarray(table.GRID_ERROR)
+SCAN = 8                   # outside the table: this many points sharing (α12, α22, ω, φ) get one root search
 
 
 def _ratio_g(alpha22):
@@ -51,6 +60,13 @@ def maxwellian_estimate(alpha12, alpha22, omega, phi):
     with np.errstate(divide="ignore"):
         return kernels.chi12(phi, omega) * (1 + alpha12) * (1 + omega) ** 2 / (
             math.sqrt(2) * kernels.chi22(phi) * (1 - alpha22**2)) - 1
+
+
+def band(alpha12):
+    """The band at α12 (arrays): twice the interpolation error, g's error and the larger two-grid
+    difference of the α nodes on either side (the nearest one beyond the outer nodes)."""
+    k = np.clip(np.searchsorted(_NODES, alpha12), 1, _NODES.size - 1)
+    return 2.0 * (table.OFF_NODE_ERROR + table.G_ERROR + np.maximum(_ROWS[k - 1], _ROWS[k]))
 
 
 def _lne_range(alpha12):
@@ -102,6 +118,16 @@ def mu_c_point(alpha12, alpha22, omega, phi):
     return mu_c_root(alpha12, gas, zeta / _scale(phi, omega))
 
 
+def _point_is_ordered(alpha12, mu, omega, alpha22, phi):
+    """One exact HCS solve at the point (the default grid and its refinements): `is_ordered`, and
+    ordered where the grid does not resolve Φ1 (NaN with a status rather than a doubtful value)."""
+    gas, zeta = background(alpha22, phi)
+    g = DEFAULT_GRID
+    with np.errstate(under="ignore"):
+        h = hcs_point(alpha12, mu, _scale(phi, omega), gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
+    return h.status != OK or is_ordered(h)
+
+
 def _in_band(alpha12, mu, alpha22, omega, phi):
     """The sign of κ at the point itself on the table's grid (near μ_c, where it is well conditioned)."""
     gas, zeta = background(alpha22, phi)
@@ -114,9 +140,10 @@ def ordered_phase(alpha, mu, omega, alpha22, phi):
     arrays of equal shape.
 
     With α22 = α12 inside the table's range a lookup (module docstring): ordered where
-    ln((μ+1)/(μ_c+1)) > BAND, not where < −BAND, one HCS solve in between.  Elsewhere μ_c from the
-    root search once per distinct (α12, α22, ω, φ) (`mu_c_point`); where that has no root, and
-    beyond the table's heavy edge, ordered above the Maxwellian estimate μ = E − 1.  μ ≤ E − 1
+    ln((μ+1)/(μ_c+1)) > `band`(α12), not where < −band, one HCS solve in between.  Elsewhere μ_c from the
+    root search per (α12, α22, ω, φ) shared by SCAN or more points (`mu_c_point`; where it has
+    no root, ordered above the Maxwellian estimate μ = E − 1), one exact HCS solve per point
+    otherwise (`is_ordered`); beyond the table's heavy edge, ordered above μ = E − 1.  μ ≤ E − 1
     (below the Maxwellian estimate, which μ_c exceeds everywhere on the table) is never ordered."""
     shape = np.broadcast(alpha, mu, omega, alpha22, phi).shape
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
@@ -128,8 +155,9 @@ def ordered_phase(alpha, mu, omega, alpha22, phi):
     i = np.nonzero(inside)[0]
     if i.size:
         t = np.log((mu_[i] + 1.0) / (mu_c_table(al[i], E[i]) + 1.0))
-        out[i] = t > BAND
-        for j in i[np.abs(t) <= BAND]:
+        b = band(al[i])
+        out[i] = t > b
+        for j in i[np.abs(t) <= b]:
             out[j] = _in_band(al[j], mu_[j], al22[j], om[j], ph[j])
     # Beyond the heaviest tabulated μ_c (E above the table's range, or α12 > ALPHA_HI at α22 = α12)
     # the grids do not resolve a root search either: μ_c − (E − 1) is 2 … 3.5 at the table's heavy
@@ -140,7 +168,14 @@ def ordered_phase(alpha, mu, omega, alpha22, phi):
     lo, hi = _lne_range(np.clip(al[rest], table.ALPHA_LO, table.ALPHA_HI))
     with np.errstate(divide="ignore"):
         heavy &= (al[rest] > table.ALPHA_HI) | (np.log(E[rest]) > hi)
-    for j, h in zip(rest, heavy):
-        m = math.nan if h else mu_c_point(float(al[j]), float(al22[j]), float(om[j]), float(ph[j]))
-        out[j] = mu_[j] > (m if math.isfinite(m) else E[j] - 1.0)
+    out[rest[heavy]] = True
+    groups = {}
+    for j in rest[~heavy]:
+        groups.setdefault((float(al[j]), float(al22[j]), float(om[j]), float(ph[j])), []).append(j)
+    for key, idx in groups.items():
+        if len(idx) >= SCAN:            # a scan in μ: one root search for all its points
+            m = mu_c_point(*key)
+            out[idx] = mu_[idx] > (m if math.isfinite(m) else E[idx[0]] - 1.0)
+        else:
+            out[idx] = [_point_is_ordered(key[0], float(mu_[j]), key[2], key[1], key[3]) for j in idx]
     return out.reshape(shape)
