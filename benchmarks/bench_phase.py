@@ -10,7 +10,9 @@ returns a plausible wrong number.
 2. Honesty: on M random points of the wide domain, D* of orders 1, 2, 10 and "sonine" (default
    keywords, the check on) against the exact solver; the number of points with status OK more
    than 10 % off (target 0) and the distribution of |D[N]/D_exact − 1| over the OK points.  The
-   exact values are cached in results/phase_sample.csv (delete it to recompute).
+   exact values are cached in results/phase_sample*.csv (delete them to recompute).  The first
+   sample (seed 20) is the one the SONINE_INACCURATE estimate was checked on while it was chosen;
+   the second (seed 21) is held out.
 """
 import argparse
 import sys
@@ -74,19 +76,19 @@ def cost(size, repeats):
             print(f"   {name:<7} {label:<22} {on:9.2f} {off:9.2f} {on / off:6.2f} {c.n // repeats:11d}")
 
 
-def exact_sample(m):
-    path = RESULTS / "phase_sample.csv"
+def exact_sample(m, seed=SEED + 1):
+    path = RESULTS / ("phase_sample.csv" if seed == SEED + 1 else f"phase_sample_{seed}.csv")
     if path.exists():
         d = np.loadtxt(path, delimiter=",", skiprows=2)
         if d.shape[0] == m:
             return d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(int)
-    rng = np.random.default_rng(SEED + 1)
+    rng = np.random.default_rng(seed)
     a, mu, om = domain("wide", m, rng)
     t = time.perf_counter()
     r = exact.diffusion_points(points(a, mu, om, None, 0.0))
     wall = time.perf_counter() - t
     with open(path, "w") as fh:
-        fh.write(f"# bench_phase.exact_sample: {m} points of the wide domain (seed {SEED + 1}), the exact solver "
+        fh.write(f"# bench_phase.exact_sample: {m} points of the wide domain (seed {seed}), the exact solver "
                  f"(default grid and refinements); {wall:.0f} s\n")
         fh.write("alpha,mu,omega,dstar_exact,status\n")
         for row in zip(a, mu, om, r["dstar"], r["status"]):
@@ -94,10 +96,11 @@ def exact_sample(m):
     return a, mu, om, r["dstar"], r["status"].astype(int)
 
 
-def honesty(m):
-    a, mu, om, dex, sex = exact_sample(m)
+def honesty(m, seed):
+    a, mu, om, dex, sex = exact_sample(m, seed)
     ok_ex = np.isin(sex, (OK, td.SLOW_RELAXATION)) & np.isfinite(dex)
-    print(f"\n2. OK-but-wrong: {m} random points of the wide domain; the exact solver answers at {ok_ex.sum()}")
+    print(f"\n2. OK-but-wrong: {m} random points of the wide domain (seed {seed}); the exact solver answers "
+          f"at {ok_ex.sum()}")
     print(f"   {'order':<8} {'OK':>6} {'>10 %':>6} {'>1 %':>6}   |D/D_exact - 1| over OK: median, 90 %, 99 %, max")
     worst = {}
     for order in (1, 2, 10, "sonine"):
@@ -120,13 +123,16 @@ def main():
     ap.add_argument("--sample", type=int, default=2000)
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--skip-cost", action="store_true")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[SEED + 1, SEED + 2],
+                    help="samples: the first calibrated the SONINE_INACCURATE estimate, the others check it")
     args = ap.parse_args()
     b = phase.band(np.linspace(phase.table.ALPHA_LO, phase.table.ALPHA_HI, 200))
     print(f"mu_c table: stated error {phase.table.ERROR:.1e} in ln(mu_c + 1) (bound over the table); "
           f"band at alpha12: ±{b.min():.1e} … ±{b.max():.1e}")
     if not args.skip_cost:
         cost(args.size, args.repeats)
-    honesty(args.sample)
+    for seed in args.seeds:
+        honesty(args.sample, seed)
 
 
 if __name__ == "__main__":

@@ -40,8 +40,9 @@ def test_table_states_an_error_small_enough_for_a_lookup():
 
 
 # (α, μ, ω) where the sign of Φ1''(0) on the old check grid said "disordered" while the exact Φ1 is a
-# shell (the first: Φ1(peak)/Φ1(0) ≈ 1.6e7, D[2] = 14284 against the exact 521.3)
-KNOWN_BAD = [(0.3054, 7.4089, 0.3844)]
+# shell (the first: Φ1(peak)/Φ1(0) ≈ 1.6e7, D[2] = 14284 against the exact 521.3; the second, of a
+# random sample: D[1] = 105.2 with status OK against the exact 598.8)
+KNOWN_BAD = [(0.3054, 7.4089, 0.3844), (0.82264, 17.6808, 0.37248)]
 
 
 @pytest.mark.parametrize("alpha, mu, omega", KNOWN_BAD)
@@ -54,6 +55,24 @@ def test_known_bad_points_are_flagged(alpha, mu, omega):
     r = td.temperature_ratio(alpha, mu, omega, full_output=True)
     assert r.status == ORDERED_PHASE and math.isnan(r.value)
     assert math.isfinite(td.diffusion(alpha, mu, omega, order=2, check_ordered=False))
+
+
+# points of a random sample (benchmarks/bench_phase.py) where D[1] and D[2] had status OK and were
+# 18–64 % off the exact solver: strong dissipation at small ω, light and heavy
+INACCURATE_POINTS = [(0.187525, 0.419264, 0.262631), (0.474069, 1.84689, 0.318651), (0.1525, 0.00578533, 0.154835),
+                     (0.144018, 0.00278264, 0.399398)]
+
+
+@pytest.mark.parametrize("alpha, mu, omega", INACCURATE_POINTS)
+def test_inaccurate_sonine_orders_are_flagged(alpha, mu, omega):
+    """The truncated D[1], D[2] (check_ordered=False) are more than 10 % from the exact solver
+    here; by default they are NaN with SONINE_INACCURATE."""
+    d_exact = float(td.diffusion(alpha, mu, omega, order="exact", rtol=1e-6))
+    for order in (1, 2):
+        raw = float(td.diffusion(alpha, mu, omega, order=order, check_ordered=False))
+        assert abs(raw / d_exact - 1) > 0.1
+        r = td.diffusion(alpha, mu, omega, order=order, full_output=True)
+        assert r.status == td.SONINE_INACCURATE and math.isnan(r.value), order
 
 
 def test_light_impurity_maximum_off_zero_is_physical():

@@ -27,7 +27,9 @@ EXACT_UNRESOLVED = 14  # exact solver (tracerdiff/exact.py): the speed grid does
 ORDERED_PHASE = 15     # Sonine order (D or the HCS γ, c1) beyond the Santos–Dufty point: Φ1's maximum has left c = 0
 SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 HCS_NOT_A_DISTRIBUTION = 17   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
+SONINE_INACCURATE = 18  # a Sonine order of D whose estimated error exceeds INACCURATE (strong dissipation, small ω)
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
+INACCURATE = 0.1           # SONINE_INACCURATE: estimated relative error of a Sonine D above this
 REASONS = {
     OK: "ok",
     NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
@@ -64,6 +66,10 @@ REASONS = {
     HCS_NOT_A_DISTRIBUTION: "the truncated Sonine HCS distribution (impurity or gas) is negative in the thermal "
                             "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
                             "Santos-Dufty point)",
+    SONINE_INACCURATE: "the estimated relative error of this Sonine order of D (its truncation plus the error "
+                       "of the first-Sonine reference state) exceeds 10 %: not an approximation of D here "
+                       "(strong dissipation, mostly at small omega); use order='exact' or 'auto', or "
+                       "check_ordered=False for the truncated number",
 }
 
 

@@ -28,31 +28,15 @@ solver's status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves on
 import numpy as np
 
 from .. import reference
-from ..solvers import hcs_sonine
-from ..solvers.maxwellian import mu_c_estimate
 from ..status import EXACT_UNRESOLVED, OK
-from .models import Flat, exact_d, sonine_d
+from .models import (HCS_C1, HCS_C2, HCS_GAS_HEAVY, HCS_GAS_LIGHT, HCS_MU_C, Flat, exact_d, reference_error,
+                     sonine_d)
 
 __all__ = ["auto_d", "AUTO_METHODS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY",
            "EXACT_FLOOR"]
 
-HCS_C1 = 0.25
-HCS_C2 = 0.06
-HCS_MU_C = 0.05
-HCS_GAS_LIGHT = 0.1
-HCS_GAS_HEAVY = 1.3
 EXACT_FLOOR = 1e-8
 AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
-
-
-def reference_error(pts, state):
-    """The estimated relative error that the first-Sonine reference state adds to a Sonine D."""
-    mu_c = mu_c_estimate(pts.alpha, pts.alpha22, pts.omega, pts.phi)
-    coef, _, gas_status = hcs_sonine.gas(pts.alpha22, hcs_sonine.HCS_MAX)
-    c1, c2 = state.c1, state.c2
-    c2_m = np.where(gas_status == OK, 2.0 * coef[:, 1], c2)     # the exact solver's fallback likewise
-    return (HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (pts.mu / mu_c) ** 4
-            + np.abs(c2 - c2_m) * (HCS_GAS_LIGHT + HCS_GAS_HEAVY * pts.mu / (1.0 + pts.mu)))
 
 
 def sonine_candidates(pts, rtol, float_rtol):

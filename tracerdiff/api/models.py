@@ -10,10 +10,21 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import reference
-from ..solvers import exact, first_sonine, galerkin
-from ..status import OK, ORDERED_PHASE
+from ..solvers import exact, first_sonine, galerkin, hcs_sonine
+from ..solvers.maxwellian import mu_c_estimate
+from ..status import INACCURATE, OK, ORDERED_PHASE, SONINE_INACCURATE
 
-__all__ = ["Flat", "sonine_d", "exact_d", "mark_ordered"]
+__all__ = ["Flat", "sonine_d", "exact_d", "mark_ordered", "mark_inaccurate", "sonine_error", "reference_error",
+           "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY"]
+
+# The error of the first-Sonine reference state in a Sonine D (order="auto"'s estimate, and the
+# SONINE_INACCURATE flag): envelopes of |D[N]/D_exact − 1| at converged N over the stability maps of
+# benchmarks/bench_sonine.py (api/auto.py says how they were measured).
+HCS_C1 = 0.25
+HCS_C2 = 0.06
+HCS_MU_C = 0.05
+HCS_GAS_LIGHT = 0.1
+HCS_GAS_HEAVY = 1.3
 
 
 @dataclass
@@ -47,6 +58,45 @@ def sonine_d(pts, order, state, rtol, float_rtol):
     error = correction if order == "sonine" else nan
     return Flat(d, status, method, np.where(status == OK, error, np.nan), used, state,
                 {"rounding": rounding, "correction": correction})
+
+
+def reference_error(pts, state):
+    """The estimated relative error that the first-Sonine reference state adds to a Sonine D."""
+    mu_c = mu_c_estimate(pts.alpha, pts.alpha22, pts.omega, pts.phi)
+    coef, _, gas_status = hcs_sonine.gas(pts.alpha22, hcs_sonine.HCS_MAX)
+    c1, c2 = state.c1, state.c2
+    c2_m = np.where(gas_status == OK, 2.0 * coef[:, 1], c2)     # the exact solver's fallback likewise
+    return (HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (pts.mu / mu_c) ** 4
+            + np.abs(c2 - c2_m) * (HCS_GAS_LIGHT + HCS_GAS_HEAVY * pts.mu / (1.0 + pts.mu)))
+
+
+def sonine_error(pts, order, flat, rtol, float_rtol):
+    """A cheap estimate of the relative error of a Sonine D on the first-Sonine state (the
+    SONINE_INACCURATE flag): the reference state's (`reference_error`) plus the truncation's —
+    D[1]: 2|D[2] − D[1]|/D[2]; D[2]: |D[2] − D[1]|/D[2] (the closed forms, no N×N solve); D[N]
+    (N ≥ 3, "sonine"): 10 × its last correction.  On 2000 random points (α ∈ [0.05, 1],
+    μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]) every OK value more than 10 % from the exact solver has an
+    estimate above 10 % (benchmarks/bench_phase.py); NaN where the auxiliary order has no value."""
+    herr = reference_error(pts, flat.state)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if order in (1, 2):
+            other = sonine_d(pts, 3 - order, flat.state, rtol, float_rtol).value
+            d1, d2 = (flat.value, other) if order == 1 else (other, flat.value)
+            return (3 - order) * np.abs(d2 - d1) / np.abs(d2) + herr
+        return 10 * flat.diagnostics["correction"] + herr
+
+
+def mark_inaccurate(pts, order, flat, rtol, float_rtol):
+    """SONINE_INACCURATE (NaN) where a Sonine D on the first-Sonine state has status OK and an
+    estimated error (`sonine_error`) not below INACCURATE; other states are returned as given."""
+    if flat.state.method != "first_sonine" or flat.state.equipartition:
+        return flat
+    ok = flat.status == OK
+    if not ok.any():
+        return flat
+    bad = ok & ~(sonine_error(pts, order, flat, rtol, float_rtol) <= INACCURATE)
+    return Flat(np.where(bad, np.nan, flat.value), np.where(bad, SONINE_INACCURATE, flat.status).astype(np.int8),
+                flat.method, np.where(bad, np.nan, flat.error), flat.order, flat.state, flat.diagnostics)
 
 
 def mark_ordered(flat):
