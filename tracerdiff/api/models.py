@@ -6,6 +6,7 @@ ordered points are marked afterwards, so that D's own failure codes (NO_CE_SOLUT
 precedence over ORDERED_PHASE where both apply.
 """
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -60,12 +61,26 @@ def sonine_d(pts, order, state, rtol, float_rtol):
                 {"rounding": rounding, "correction": correction})
 
 
+_C2_NODES = 4097           # `reference_error`'s c2_M(α22) sampled on [0, 1], linearly interpolated
+
+
+@lru_cache(maxsize=1)
+def _c2_sonine_gas():
+    """2 a2 of the gas HCS at Sonine order HCS_MAX on _C2_NODES points of α22 ∈ [0, 1] (the table of
+    hcs_sonine.gas; NaN where it has no solution): linear interpolation in it errs by < 1e-7, far
+    below what an error estimate needs, at 1/100 of the table's cost per point."""
+    x = np.linspace(0.0, 1.0, _C2_NODES)
+    coef, _, status = hcs_sonine.gas(x, hcs_sonine.HCS_MAX)
+    return x, np.where(status == OK, 2.0 * coef[:, 1], np.nan)
+
+
 def reference_error(pts, state):
     """The estimated relative error that the first-Sonine reference state adds to a Sonine D."""
     mu_c = mu_c_estimate(pts.alpha, pts.alpha22, pts.omega, pts.phi)
-    coef, _, gas_status = hcs_sonine.gas(pts.alpha22, hcs_sonine.HCS_MAX)
+    x, c2_grid = _c2_sonine_gas()
     c1, c2 = state.c1, state.c2
-    c2_m = np.where(gas_status == OK, 2.0 * coef[:, 1], c2)     # the exact solver's fallback likewise
+    c2_m = np.interp(pts.alpha22, x, c2_grid)
+    c2_m = np.where(np.isfinite(c2_m), c2_m, c2)     # the exact solver's fallback likewise
     return (HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (pts.mu / mu_c) ** 4
             + np.abs(c2 - c2_m) * (HCS_GAS_LIGHT + HCS_GAS_HEAVY * pts.mu / (1.0 + pts.mu)))
 
