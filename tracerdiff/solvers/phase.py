@@ -40,6 +40,8 @@ BAND = 2.0 * table.ERROR
 _NODES = np.asarray(table.ALPHA_NODES)
 _ROWS = np.asarray(table.GRID_ERROR)
 SCAN = 8                   # outside the table: this many points sharing (α12, α22, ω, φ) get one root search
+# outside the table, μ + 1 > SURE × E is ordered without a solve: on the table (μ_c + 1)/E ≤ e^1.024 = 2.78
+SURE = 3.0
 
 
 def _ratio_g(alpha22):
@@ -143,7 +145,8 @@ def ordered_phase(alpha, mu, omega, alpha22, phi):
     ln((μ+1)/(μ_c+1)) > `band`(α12), not where < −band, one HCS solve in between.  Elsewhere μ_c from the
     root search per (α12, α22, ω, φ) shared by SCAN or more points (`mu_c_point`; where it has
     no root, ordered above the Maxwellian estimate μ = E − 1), one exact HCS solve per point
-    otherwise (`is_ordered`); beyond the table's heavy edge, ordered above μ = E − 1.  μ ≤ E − 1
+    otherwise (`is_ordered`), ordered without one above μ + 1 = SURE × E; beyond the table's heavy
+    edge, ordered above μ = E − 1.  μ ≤ E − 1
     (below the Maxwellian estimate, which μ_c exceeds everywhere on the table) is never ordered."""
     shape = np.broadcast(alpha, mu, omega, alpha22, phi).shape
     al, mu_, om, al22, ph = (np.ravel(np.asarray(x, dtype=float)) for x in
@@ -169,8 +172,10 @@ def ordered_phase(alpha, mu, omega, alpha22, phi):
     with np.errstate(divide="ignore"):
         heavy &= (al[rest] > table.ALPHA_HI) | (np.log(E[rest]) > hi)
     out[rest[heavy]] = True
+    sure = mu_[rest] + 1.0 > SURE * E[rest]
+    out[rest[sure]] = True
     groups = {}
-    for j in rest[~heavy]:
+    for j in rest[~heavy & ~sure]:
         groups.setdefault((float(al[j]), float(al22[j]), float(om[j]), float(ph[j])), []).append(j)
     for key, idx in groups.items():
         if len(idx) >= SCAN:            # a scan in μ: one root search for all its points
