@@ -8,7 +8,7 @@ returns a plausible wrong number.
    log-uniform in μ and ω; narrow: μ ∈ [0.2, 5], ω ∈ [0.5, 2], α ∈ [0.5, 0.99]), medians over R
    repeats, with the number of in-band HCS solves the check made.
 2. Honesty: on M random points of the wide domain, D* of orders 1, 2, 10 and "sonine" (default
-   keywords, the check on) against the exact solver; the number of points with status OK more
+   keywords, and with check_accuracy=True) against the exact solver; the number of points with status OK more
    than 10 % off (target 0) and the distribution of |D[N]/D_exact − 1| over the OK points.  The
    exact values are cached in results/phase_sample*.csv (delete them to recompute).  The first
    sample (seed 20) is the one the SONINE_INACCURATE estimate was checked on while it was chosen;
@@ -101,16 +101,19 @@ def honesty(m, seed):
     ok_ex = np.isin(sex, (OK, td.SLOW_RELAXATION)) & np.isfinite(dex)
     print(f"\n2. OK-but-wrong: {m} random points of the wide domain (seed {seed}); the exact solver answers "
           f"at {ok_ex.sum()}")
-    print(f"   {'order':<8} {'OK':>6} {'>10 %':>6} {'>1 %':>6}   |D/D_exact - 1| over OK: median, 90 %, 99 %, max")
+    print(f"   {'order':<10} {'OK':>6} {'>10 %':>6} {'>1 %':>6}   |D/D_exact - 1| over OK: median, 90 %, 99 %, max"
+          f"   (+acc: check_accuracy=True)")
     worst = {}
-    for order in (1, 2, 10, "sonine"):
-        r = td.diffusion(a, mu, om, order=order, full_output=True)
+    for order, acc in ((1, False), (2, False), (10, False), ("sonine", False),
+                       (1, True), (2, True), (10, True), ("sonine", True)):
+        r = td.diffusion(a, mu, om, order=order, check_accuracy=acc, full_output=True)
+        order = f"{order}{' +acc' if acc else ''}"
         ok = (np.asarray(r.status) == OK) & ok_ex
         err = np.abs(np.asarray(r.value)[ok] / dex[ok] - 1)
         bad = np.nonzero(ok)[0][err > 0.1]
         worst[order] = bad
         q = np.quantile(err, [0.5, 0.9, 0.99]) if err.size else [np.nan] * 3
-        print(f"   {order!s:<8} {ok.sum():6d} {int((err > 0.1).sum()):6d} {int((err > 0.01).sum()):6d}   "
+        print(f"   {order!s:<10} {ok.sum():6d} {int((err > 0.1).sum()):6d} {int((err > 0.01).sum()):6d}   "
               f"{q[0]:.1e}, {q[1]:.1e}, {q[2]:.1e}, {err.max() if err.size else np.nan:.1e}")
     for order, bad in worst.items():
         for i in bad[:5]:

@@ -129,9 +129,7 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             R.append(_missing(claim, f"{paper}%", [campaign.data_file(1, 1, 0.5).name]))
             continue
-        # the paper's truncated values themselves are what these rows compare (check_ordered=False: no
-        # SONINE_INACCURATE flag; none of these points is beyond the Santos–Dufty point)
-        th = float(td.diffusion(0.5, 1, 1, order=order, check_ordered=False))
+        th = float(td.diffusion(0.5, 1, 1, order=order))
         dev = 100 * (th / d["D_star"] - 1)
         err = 100 * th / d["D_star"] * d["D_star_err"] / d["D_star"]
         R.append(_row(claim, f"{paper}%", f"{dev:+.2f}% ± {err:.2f}%", abs(abs(dev) - paper) <= 2 * err + 0.05,
@@ -243,8 +241,8 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             miss.append(campaign.data_file(1, 1, a).name)
             continue
-        pts.append((a, float(td.diffusion(a, 1, 1, order=1, check_ordered=False)) / d["D_star"] - 1,
-                    float(td.diffusion(a, 1, 1, order=2, check_ordered=False)) / d["D_star"] - 1, d["D_star_err"] / d["D_star"]))
+        pts.append((a, float(td.diffusion(a, 1, 1, order=1)) / d["D_star"] - 1,
+                    float(td.diffusion(a, 1, 1, order=2)) / d["D_star"] - 1, d["D_star_err"] / d["D_star"]))
     claim = "Fig. 4: D[2] agrees better with DSMC than D[1] over the whole α range (α < 1)"
     if miss:
         R.append(_missing(claim, "D[2] better for all α", miss))
@@ -256,8 +254,8 @@ def rows(data=campaign.DATA) -> list[dict]:
         good = max(abs(e1) for a, e1, _, _ in pts if a >= 0.8)
         R.append(_row("Fig. 4: D[1] agrees quite well with DSMC for α ≥ 0.8", "quite good", f"max |dev| = {100 * good:.2f}%",
                       good < 0.02, "holds if D[1] is within 2% of DSMC at α = 0.8, 0.9, 1"))
-    c0 = float(td.diffusion_ratio(0.5, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.5, 1, 1, check_ordered=False) - 1)
-    c9 = float(td.diffusion_ratio(0.9, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.9, 1, 1, check_ordered=False) - 1)
+    c0 = float(td.diffusion_ratio(0.5, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.5, 1, 1) - 1)
+    c9 = float(td.diffusion_ratio(0.9, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.9, 1, 1) - 1)
     R.append(_row("Fig. 4: c1 = c2 = 0 changes D[2] negligibly except at strong dissipation",
                   "negligible except large dissipation", f"{100 * c9:+.2f}% at α=0.9, {100 * c0:+.2f}% at α=0.5",
                   abs(c9) < 0.005 and abs(c0) > abs(c9), "holds if < 0.5% at α = 0.9 and larger at α = 0.5"))
@@ -271,8 +269,8 @@ def rows(data=campaign.DATA) -> list[dict]:
             if d is None or d.get("D_star") is None:
                 miss.append(campaign.data_file(*p).name)
                 continue
-            devs.append((p, float(td.diffusion(p[2], p[0], p[1], order=2, check_ordered=False)) / d["D_star"] - 1,
-                         float(td.diffusion(p[2], p[0], p[1], order=1, check_ordered=False)) / d["D_star"] - 1))
+            devs.append((p, float(td.diffusion(p[2], p[0], p[1], order=2)) / d["D_star"] - 1,
+                         float(td.diffusion(p[2], p[0], p[1], order=1)) / d["D_star"] - 1))
         if miss:
             R.append(_missing(claim, "excellent agreement", miss))
             continue

@@ -217,15 +217,16 @@ def test_bad_orders():
 
 def test_auto_converges_or_says_why():
     """Weak dissipation: auto converges to rtol; strong dissipation with a heavy impurity (the
-    γ changes grow with M: asymptotic expansion) or not converged by HCS_MAX: NaN with a status."""
+    γ changes grow with M: asymptotic expansion): the exact reference state, here beyond μ_c."""
     r = td.temperature_ratio(0.95, 2.0, 1.0, hcs_order="auto", hcs_rtol=1e-5, full_output=True)
     assert r.status == td.OK
     g = [td.temperature_ratio(0.95, 2.0, 1.0, hcs_order=M) for M in range(2, H.HCS_MAX + 1)]
     M = int(r.reference.order)
     assert r.value == pytest.approx(g[M - 2], rel=1e-13) and abs(g[M - 2] - g[M - 3]) <= 1e-5 * g[M - 2]
+    # the series alone diverges here; the exact reference state stands in, and it is beyond the
+    # Santos–Dufty point (μ_c = 6.70 at α = 0.5, ω = 1): NaN with ORDERED_PHASE
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
-    assert r.status in (td.HCS_SERIES_DIVERGING, td.HCS_SERIES_NOT_CONVERGED) and np.isnan(r.value)
-    assert "gamma" in str(r.reasons)
+    assert r.status == td.ORDERED_PHASE and np.isnan(r.value) and "Santos" in str(r.reasons)
 
 
 # --- D on the improved reference: the extra entries and right-hand side ------------------------

@@ -56,6 +56,8 @@ def test_known_bad_points_are_flagged(alpha, mu, omega):
     r = td.temperature_ratio(alpha, mu, omega, full_output=True)
     assert r.status == ORDERED_PHASE and math.isnan(r.value)
     assert math.isfinite(td.diffusion(alpha, mu, omega, order=1, check_ordered=False))   # the opt-out
+    with pytest.raises(ValueError, match="check_accuracy"):
+        td.diffusion(alpha, mu, omega, order="exact", check_accuracy=True)
 
 
 # points of a random sample (benchmarks/bench_phase.py) where D[1] and D[2] had status OK and were
@@ -67,12 +69,12 @@ INACCURATE_POINTS = [(0.187525, 0.419264, 0.262631), (0.474069, 1.84689, 0.31865
 @pytest.mark.parametrize("alpha, mu, omega", INACCURATE_POINTS)
 def test_inaccurate_sonine_orders_are_flagged(alpha, mu, omega):
     """The truncated D[1], D[2] (check_ordered=False) are more than 10 % from the exact solver
-    here; by default they are NaN with SONINE_INACCURATE."""
+    here; with check_accuracy=True they are NaN with SONINE_INACCURATE."""
     d_exact = float(exact.diffusion(alpha, mu, omega))
     for order in (1, 2):
-        raw = float(td.diffusion(alpha, mu, omega, order=order, check_ordered=False))
+        raw = float(td.diffusion(alpha, mu, omega, order=order))
         assert abs(raw / d_exact - 1) > 0.1
-        r = td.diffusion(alpha, mu, omega, order=order, full_output=True)
+        r = td.diffusion(alpha, mu, omega, order=order, check_accuracy=True, full_output=True)
         assert r.status == td.SONINE_INACCURATE and math.isnan(r.value), order
 
 

@@ -68,8 +68,8 @@ REASONS = {
                             "Santos-Dufty point)",
     SONINE_INACCURATE: "the estimated relative error of this Sonine order of D (its truncation plus the error "
                        "of the first-Sonine reference state) exceeds 10 %: not an approximation of D here "
-                       "(strong dissipation, mostly at small omega); use order='exact' or 'auto', or "
-                       "check_ordered=False for the truncated number",
+                       "(strong dissipation, mostly at small omega; diffusion(check_accuracy=True)); use order='exact' "
+                       "or 'auto'",
 }
 
 

@@ -63,17 +63,16 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
     return order, hcs, h_rtol, rtol, float_rtol, sonine, check, equi
 
 
-def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accuracy=True):
-    """The model's answer at flat points (a `models.Flat`); accuracy=False: without the
-    SONINE_INACCURATE flag (Λ and D(α)/D(1) are ratios of one approximation, the paper's
-    quantities, not approximations of D)."""
+def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accuracy=False):
+    """The model's answer at flat points (a `models.Flat`); accuracy: with the SONINE_INACCURATE
+    flag (`diffusion(check_accuracy=True)`)."""
     if order == "auto":
         return auto_d(pts, rtol, float_rtol)
     if order == "exact":
         return exact_d(pts, rtol, sonine)
     state = reference.build(pts, hcs, hcs_rtol, sonine, equi, check, mark=False)
     f = mark_ordered(sonine_d(pts, order, state, rtol, float_rtol))
-    return mark_inaccurate(pts, order, f, rtol, float_rtol) if check and accuracy else f
+    return mark_inaccurate(pts, order, f, rtol, float_rtol) if accuracy else f
 
 
 def _result(pts, f):
@@ -84,7 +83,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
               alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
               check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
-              full_output: bool = False) -> Value | Result:
+              check_accuracy: bool = False, full_output: bool = False) -> Value | Result:
     """Reduced tracer diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) in the HCS.
 
     Parameters
@@ -112,14 +111,15 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     float_rtol : float, optional
         The N×N system: estimated float64 rounding of D allowed (FLOAT_LOSS above; default 1e-6).
     check_ordered : bool, optional
-        The validity checks of a Sonine order (default True): NaN with ORDERED_PHASE beyond the
-        Santos–Dufty point, and (on the first-Sonine reference state) with SONINE_INACCURATE
-        where its estimated error exceeds 10 % (`tracerdiff.api.models.sonine_error`).  False:
-        the truncated number everywhere.
+        Sonine orders: NaN with ORDERED_PHASE beyond the Santos–Dufty point (default True).
     sonine_corrections : bool, optional
         False: c1 = c2 = 0 throughout (the Gaussian HCS, the dotted line of Fig. 4).
     equipartition : bool, optional
         True: γ = 1 imposed (the dotted line of Fig. 7).
+    check_accuracy : bool, optional
+        Sonine orders on the first-Sonine reference state: NaN with SONINE_INACCURATE where a cheap
+        estimate of the error (`tracerdiff.api.models.sonine_error`) exceeds 10 % (default False:
+        conservative, it also flags points of the paper's figures that are within a few per cent).
     full_output : bool, optional
         Return a `Result`.
 
@@ -144,7 +144,11 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     full = flag("full_output", full_output)
     pts = points(alpha, mu, omega, alpha22, phi)
     opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition)
-    f = _flat(pts, *opts)
+    accuracy = flag("check_accuracy", check_accuracy)
+    if accuracy and opts[0] in ("auto", "exact"):
+        raise ValueError(f"check_accuracy applies to the Sonine orders, not order={opts[0]!r} (which estimates "
+                         f"its own error)")
+    f = _flat(pts, *opts, accuracy=accuracy)
     return _result(pts, f) if full else pts.out(f.value)
 
 
@@ -191,8 +195,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
         derived prefactor (16√π/3)(σ12/σ2)² √μ12.  "elastic": the elastic value at the same φ in
         the same approximation (D0[1]/χ12, D0[2]/χ12; for order ≥ 3 and "sonine" the N×N system at
         α12 = α22 = 1 at the order the inelastic element used; for "exact" and "auto" the same
-        method at α12 = α22 = 1, "auto" then adding the two estimated errors; a ratio in one
-        approximation, the paper's quantity, so without the SONINE_INACCURATE flag of D).
+        method at α12 = α22 = 1, "auto" then adding the two estimated errors).
     order, alpha22, phi, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition
         As for `diffusion`.
     full_output : bool, optional
@@ -213,7 +216,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
     full = flag("full_output", full_output)
     pts = points(alpha, mu, omega, alpha22, phi)
     opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition)
-    f = _flat(pts, *opts, accuracy=reference == "D0[1]")
+    f = _flat(pts, *opts)
     if reference == "D0[1]":
         ref = kernels.dstar0_first(pts.mu, pts.s12)
         status, error = f.status, f.error
@@ -276,8 +279,7 @@ def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayL
            phi: ArrayLike = 0.0, hcs_order: int | str | None = None, hcs_rtol: float | None = None,
            check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
            full_output: bool = False) -> Value | Result:
-    """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first (a ratio of two
-    approximations, so without the SONINE_INACCURATE flag of D).
+    """Λ = D[2]/D[1] of (3.19): the second Sonine approximation over the first.
 
     Parameters
     ----------
@@ -304,7 +306,7 @@ def Lambda(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayL
     f = []
     for order in (2, 1):
         opts = _check(order, hcs_order, hcs_rtol, None, None, check_ordered, sonine_corrections, equipartition)
-        f.append(_flat(pts, *opts, accuracy=False))
+        f.append(_flat(pts, *opts))
     status = worst(f[0].status, f[1].status)
     value = np.where(status == OK, f[0].value / f[1].value, np.nan)
     if not full:
