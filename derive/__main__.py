@@ -22,7 +22,7 @@ from pathlib import Path
 
 import sympy
 
-from . import SYMPY_PIN, __version__
+from . import SEPARATE, SYMPY_PIN, __version__
 from . import hcs_sonine
 from .check import paper_check
 from .codegen import MANIFEST, manifest_names, render_all
@@ -94,7 +94,7 @@ def write(files, folder):
         before = set()
     for name, text in files.items():
         (folder / name).write_text(text, encoding="utf-8")
-    for name in sorted(before - set(files)):
+    for name in sorted(before - set(files) - set(SEPARATE)):
         old = folder / name
         if old.is_file() and not old.is_symlink():
             old.unlink()
@@ -102,7 +102,7 @@ def write(files, folder):
 
 def compare(files, folder):
     problems = []
-    have = {p.name for p in folder.iterdir() if p.is_file()} if folder.exists() else set()
+    have = {p.name for p in folder.iterdir() if p.is_file() and p.name not in SEPARATE} if folder.exists() else set()
     want = set(files)
     for name in sorted(want - have):
         problems.append(f"missing from {folder}: {name}")

@@ -11,7 +11,7 @@ from ..solvers import first_sonine, galerkin
 from ..status import OK, Result, floats_quiet, worst
 from ..validate import broadcast_shape, dimension, flag, kernels_of, points, positive, size_ratio, tolerance
 from .auto import auto_d
-from .models import exact_d, mark_ordered, sonine_d
+from .models import exact_d, mark_inaccurate, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
 
 __all__ = ["diffusion", "diffusion_ratio", "nu_star", "Lambda", "D0_1", "D0_2"]
@@ -68,14 +68,16 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
     return order, hcs, h_rtol, rtol, float_rtol, sonine, check, equi
 
 
-def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi):
-    """The model's answer at flat points (a `models.Flat`)."""
+def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accuracy=False):
+    """The model's answer at flat points (a `models.Flat`); accuracy: with the SONINE_INACCURATE
+    flag (`diffusion(check_accuracy=True)`)."""
     if order == "auto":
         return auto_d(pts, rtol, float_rtol)
     if order == "exact":
         return exact_d(pts, rtol, sonine)
     state = reference.build(pts, hcs, hcs_rtol, sonine, equi, check, mark=False)
-    return mark_ordered(sonine_d(pts, order, state, rtol, float_rtol))
+    f = mark_ordered(sonine_d(pts, order, state, rtol, float_rtol))
+    return mark_inaccurate(pts, order, f, rtol, float_rtol) if accuracy else f
 
 
 def _result(pts, f):
@@ -87,7 +89,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
               alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
               check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
-              full_output: bool = False, dim: int = 3) -> Value | Result:
+              check_accuracy: bool = False, full_output: bool = False, dim: int = 3) -> Value | Result:
     """Reduced tracer diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) in the HCS.
 
     Parameters
@@ -120,6 +122,10 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         False: c1 = c2 = 0 throughout (the Gaussian HCS, the dotted line of Fig. 4).
     equipartition : bool, optional
         True: γ = 1 imposed (the dotted line of Fig. 7).
+    check_accuracy : bool, optional
+        Sonine orders on the first-Sonine reference state: NaN with SONINE_INACCURATE where a cheap
+        estimate of the error (`tracerdiff.api.models.sonine_error`) exceeds 10 % (default False:
+        conservative, it also flags points of the paper's figures that are within a few per cent).
     full_output : bool, optional
         Return a `Result`.
     dim : {3, 2}, optional
@@ -148,7 +154,14 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     pts = points(alpha, mu, omega, alpha22, phi, dim)
     opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
                   pts.dim)
-    f = _flat(pts, *opts)
+    accuracy = flag("check_accuracy", check_accuracy)
+    if accuracy and opts[0] in ("auto", "exact"):
+        raise ValueError(f"check_accuracy applies to the Sonine orders, not order={opts[0]!r} (which estimates "
+                         f"its own error)")
+    if accuracy and pts.dim != 3:
+        raise NotImplementedError(f"dim={pts.dim}: check_accuracy needs the error estimate of the spheres' "
+                                  f"reference state")
+    f = _flat(pts, *opts, accuracy=accuracy)
     return _result(pts, f) if full else pts.out(f.value)
 
 
