@@ -55,8 +55,9 @@ EDGES = (0, 0.75, 1.5, 2.25, 3.0, 3.75, 4.5, 6, 8, 10, 13)
 if __name__ == "__main__":
     from pathlib import Path
     from generated import _kernels as K
+    from tracerdiff.validate import collision_scale
     al, mu, om = POINT
-    z = float(K.zeta_star_dilute(al, 0.0)); s = ((1 + om) / 2) ** 2
+    z = float(K.zeta_star_dilute(al, 0.0)); s = float(collision_scale(om))
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 100000
     t = time.time()
     sp = run(al, mu, s, z, N=n)

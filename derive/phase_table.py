@@ -23,7 +23,8 @@ import numpy as np
 from numpy.polynomial import chebyshev as C
 
 from tracerdiff.solvers import exact
-from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, E_CONST, lne_range, mu_c_root
+from tracerdiff.solvers.maxwellian import santos_dufty_coordinate
+from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, lne_range, mu_c_root
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "generated" / "_phase_table.py"
@@ -50,7 +51,7 @@ def node_value(args):
     alpha, lne = args
     E = math.exp(lne)
     gas, _ = exact.background(alpha, 0.0)
-    r = (1 + alpha) * E_CONST / E
+    r = santos_dufty_coordinate(alpha, 1.0) / E        # E = (1 + α) C/r
     m = [mu_c_root(alpha, gas, r, g) for g in CHECK_GRIDS]
     return math.log((m[1] + 1) / E), abs(math.log((m[1] + 1) / (m[0] + 1)))
 

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
+from tracerdiff.solvers.maxwellian import mu_c_estimate
+
 from . import analysis, estimates, progress as _progress, theory
 from .engine import resolve_engine, run_replica
 from .store import ReplicaFileError, ReplicaStore
@@ -90,6 +92,15 @@ class Settings:
                 f"relax: {self.relax:g} collisions per particle is shorter than the gas's own transient "
                 f"from the Maxwellian start (≥ {RELAX_MIN:g}, about 1 τ; the automatic relaxation is "
                 f"≥ 8 impurity relaxation times)")
+        if self.relax is None and self.mu + 1.0 > ORDERED_DEEP * (1.0 + float(mu_c_estimate(
+                self.alpha, self.a22, self.omega, self.phi, dim=self.dim))):
+            # deep beyond the Santos-Dufty point the Maxwellian τ_v is the small difference
+            # ν_a* − ζ*/2 of two nearly equal rates and means nothing (it even falls with μ):
+            # no automatic relaxation can be trusted there
+            raise ValueError(
+                f"relax: no automatic relaxation for a heavy impurity deep beyond the Santos-Dufty point "
+                f"(μ = {self.mu:g} > {ORDERED_DEEP:g} × the Maxwellian μ_c + 1), where the velocity "
+                f"decorrelates over 10³-10⁴ τ; give --relax (e.g. 400 τ worth of collisions) and --window/--lag")
         if relax > RELAX_MAX:
             raise ValueError(
                 f"relax: {relax:.3g} collisions per particle " +
@@ -149,6 +160,9 @@ RELAX_MIN = 5.0
 #: compiled engine's speed; the automatic one reaches it only for μ ≳ 1e5 (elastic) or beyond
 #: the Santos–Dufty point, where τ_v diverges
 RELAX_MAX = 1e6
+#: μ + 1 above this × (the Maxwellian μ_c + 1): deep in the ordered phase (the exact μ_c lies
+#: 1.03-2.8 × above the estimate), where the automatic relaxation is refused
+ORDERED_DEEP = 3.0
 #: largest per-replica record of MSD windows (bytes): beyond it a window/dt is a typo
 MAX_RECORD_BYTES = 2e9
 

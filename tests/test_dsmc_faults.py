@@ -326,8 +326,9 @@ def test_bad_settings_exit_2_with_one_line_naming_the_argument(argv, name, tmp_p
 
 
 def test_an_automatic_relaxation_beyond_reach_is_refused_not_run(tmp_path):
-    """A heavy impurity beyond the Santos-Dufty point (μ = 1000, α = 0.9) hardly relaxes: the
-    automatic relaxation, 8 τ_v, would be ~1e13 collisions per particle.  Refused at once."""
+    """A heavy impurity deep beyond the Santos-Dufty point (μ = 1000, α = 0.9, ω = 1: 36 × the
+    Maxwellian μ_c) hardly relaxes, and the Maxwellian τ_v that would size the automatic
+    relaxation is meaningless there (a difference of nearly equal rates).  Refused at once."""
     p = subprocess.run([sys.executable, "-m", "dsmc", "--alpha", "0.9", "--mu", "1000", "--omega", "1",
                         "--gas", "2000", "--impurities", "1000", "--dir", str(tmp_path)], env=ENV, cwd=tmp_path,
                        capture_output=True, text=True, timeout=60)

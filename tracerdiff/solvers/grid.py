@@ -80,6 +80,16 @@ HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) 
 # elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
 # the tolerance, and where no two heavy grids agree.
 KM_ERROR = 30.0
+# The heavy-intruder path works in float64 with μ², 1/a² and the collision scale in its
+# coefficients: beyond these it has no representable answer (EXACT_UNRESOLVED, not an
+# OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
+HEAVY_MU_MAX = 1e12
+HEAVY_SCALE_MAX = 1e12
+
+
+def heavy_in_range(mu, scale):
+    """Whether the heavy-intruder path can represent the point (HEAVY_MU_MAX, HEAVY_SCALE_MAX)."""
+    return bool(mu <= HEAVY_MU_MAX and 0.0 < scale <= HEAVY_SCALE_MAX)
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
@@ -224,8 +234,11 @@ class ExactHCS:
         c, w = self.grid.c, self.grid.weight
         nrm = 4 * np.pi * w * c**2 * self.phi1
         m = [float(nrm @ c ** (2 * p)) for p in range(GAS_K + 1)]
-        th = 1.5 * m[0] / m[1]
-        x = [th**p * m[p] / m[0] for p in range(GAS_K + 1)]          # ⟨x^p⟩, x = θc²
+        try:
+            th = 1.5 * m[0] / m[1]
+            x = [th**p * m[p] / m[0] for p in range(GAS_K + 1)]          # ⟨x^p⟩, x = θc²
+        except (OverflowError, ZeroDivisionError):      # speeds beyond float range: no moments
+            return (math.nan,) * (GAS_K - 1)
         return tuple(float(_SONINE[k] @ np.array(x[:k + 1])) / _SONINE_NORM[k] for k in range(2, GAS_K + 1))
 
 
@@ -252,7 +265,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
-    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A:
+    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
         if fine is not None:
             res = fine
@@ -368,7 +381,8 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     one more refinement, then EXACT_UNRESOLVED (NaN)."""
     g = dict(DEFAULT_GRID, **grid)
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
-    heavy = (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+             and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
         r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
         if rtol is not None and not r.error <= rtol:

@@ -103,6 +103,14 @@ def mu_c_estimate(alpha, alpha22, omega, phi=0.0, dim=3):
         return 4.0 * collision_scale(om, ph, dim) * (1 + al) / (math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
 
 
+def santos_dufty_coordinate(alpha12, r):
+    """E = μ_c + 1 of the Maxwellian estimate (`mu_c_estimate`) for a ratio r = ζ*/(χ12 (σ12/σ2)²)
+    of the gas cooling rate to the collision scale: ν_a*(θ → ∞) = ζ*/2 reads E = (1 + α12) C/r with
+    C = 4 ζ*_M/(√2 (1 − α²)) = (8/3)√π, ζ*_M the Gaussian ζ* of (3.21) (the emitted kernel at α = 0)."""
+    c = 4.0 * float(kernels_of(3).zeta_star_dilute(0.0, 0.0)) / math.sqrt(2.0)
+    return (1.0 + alpha12) * c / r
+
+
 def thermal_speed(alpha, mu, scale, zeta):
     """The impurity thermal speed √(γ/μ) = θ^{-1/2} (in v0) at the Gaussian-HCS root, for a
     collision scale χ12 (σ12/σ2)² and cooling rate ζ*: a length scale for speed grids."""

@@ -17,10 +17,10 @@ import numpy as np
 
 from ..status import OK
 from .grid import CUT, DEFAULT_GRID, hcs_grid
+from .maxwellian import santos_dufty_coordinate
 
-__all__ = ["curvature", "mu_c_root", "CHECK_GRIDS", "E_CONST", "MU_FLOOR"]
+__all__ = ["curvature", "mu_c_root", "CHECK_GRIDS", "MU_FLOOR"]
 
-E_CONST = 8.0 / 3.0 * math.sqrt(math.pi)
 # the two fixed grids (n, m, q) of the root search: the table's value is the second, the first
 # checks it; fixed (no refinement switch) so that κ is a smooth function of μ.  m (c' nodes per side)
 # is what strong dissipation at small ω needs: at α = 0.055, ω → 0 the (90, 56, 40) grid puts μ_c 2e-3
@@ -48,7 +48,7 @@ def mu_c_root(alpha12, gas, r, grid=CHECK_GRIDS[1], xtol=1e-10):
     The search starts at the Maxwellian estimate μ = E − 1 (E = (1+α12) C/r, at least MU_FLOOR),
     steps up (κ < 0) or down (κ > 0) by e^0.2 to a sign change, then refines ln μ by safeguarded
     secant steps (Illinois) to xtol."""
-    E = (1.0 + alpha12) * E_CONST / r
+    E = santos_dufty_coordinate(alpha12, r)
     x = math.log(max(E - 1.0, MU_FLOOR))
     k = curvature(alpha12, math.exp(x), gas, r, grid)
     if not math.isfinite(k):
