@@ -18,8 +18,9 @@ dimensions the units are ν0 = n2 σ2^{d−1} v0, v0 = √(2T/m2), and D* = ν0 
 the paper's D (its n2 × the tracer diffusivity in m²/s): D* = n2 σ2^{d−1} D_tracer / v0, i.e.
 ⟨|Δℓ|²⟩ = 2d D* τ with τ = ∫ν0 dt, ℓ = (ν0/v0) r (for d = 3 the paper's convention, for disks
 D*[1] = 1/(2√(2π)) in elastic self-diffusion).  c2 = 2 a2, c1 = 2 b2 in L_k^{(d/2−1)} as in 3-D;
-φ is the area fraction for disks (Henderson's χ22, Jenkins–Mancini's χ12).  Disks: hcs_order 1 and
-D[1], D[2] only; the N×N system, higher HCS orders, "auto" and "exact" raise NotImplementedError.
+φ is the area fraction for disks (Henderson's χ22, Jenkins–Mancini's χ12).  Disks: the Sonine HCS
+orders 1 … 5 and D at the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS; D on a
+higher HCS order, "auto" and "exact" raise NotImplementedError.
 
 Failure is explicit.  Out-of-domain input raises ValueError naming the argument, input that is
 not a real number TypeError, a keyword that would be ignored ValueError.  Where the method has

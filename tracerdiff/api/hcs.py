@@ -56,7 +56,7 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
         Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
+        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -165,13 +165,13 @@ def c1(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha22: ArrayLike 
     return result(pts, value, st.status, st.method, st.error, st.order, st)
 
 
-def _gas_sonine(alpha22, hcs_order):
+def _gas_sonine(alpha22, hcs_order, dim=3):
     """(c2 = 2 a2, dilute ζ*) of the order-M or tail-resolved gas HCS, per element."""
     a = np.ravel(alpha22)
     if hcs_order == "exact":
         sol = [gas_exact(float(x)) for x in a]
         return np.array([2.0 * s[0] for s in sol]), np.array([s[-2] for s in sol])
-    coef, zd, _ = hcs_sonine.gas(a, hcs_order)
+    coef, zd, _ = hcs_sonine.gas(a, hcs_order, dim)
     return 2.0 * coef[:, 1], zd
 
 
@@ -181,9 +181,9 @@ def _gas_order(hcs_order, dim=3):
         raise ValueError("hcs_order: the gas alone has no 'auto' order (it needs gamma's convergence); use "
                          "temperature_ratio(..., hcs_order='auto', full_output=True).reference")
     hcs = 1 if hcs is None else hcs
-    if dim != 3 and hcs != 1:
-        raise NotImplementedError(f"dim={dim}: for hard disks the gas HCS is available at hcs_order=1 (the first "
-                                  f"Sonine approximation) only, got hcs_order={hcs!r}")
+    if dim != 3 and hcs == "exact":
+        raise NotImplementedError(f"dim={dim}: for hard disks the gas HCS is available at the Sonine orders "
+                                  f"(hcs_order 1 … HCS_MAX) only, got hcs_order={hcs!r}")
     return hcs
 
 
@@ -201,7 +201,7 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None, dim: int = 3) 
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
         Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
+        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -222,7 +222,7 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None, dim: int = 3) 
     hcs = _gas_order(hcs_order, dim)
     if hcs == 1:
         return kernels_of(dim).c2_hcs(a)[()]
-    return _gas_sonine(a, hcs)[0].reshape(a.shape)[()]
+    return _gas_sonine(a, hcs, dim)[0].reshape(a.shape)[()]
 
 
 @floats_quiet
@@ -243,7 +243,7 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
         Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks only the first Sonine HCS (hcs_order 1) is available (NotImplementedError otherwise).
+        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
 
     Returns
     -------
@@ -270,4 +270,4 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
     a, ph = np.broadcast_arrays(a, ph)
     if hcs == 1:
         return first_sonine.gas(a, ph, sonine, dim)[1][()]
-    return (kernels_of(dim).chi22(ph) * _gas_sonine(a, hcs)[1].reshape(a.shape))[()]
+    return (kernels_of(dim).chi22(ph) * _gas_sonine(a, hcs, dim)[1].reshape(a.shape))[()]

@@ -21,13 +21,14 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
            dim=3):
     """The validated keywords of a D computation: (order, hcs, hcs_rtol, rtol, float_rtol, sonine,
     check, equipartition); a keyword that the chosen method would ignore is a ValueError.  For
-    hard disks (dim = 2) only the closed forms D[1], D[2] on the first Sonine HCS are available:
-    any other order or hcs_order is a NotImplementedError naming dim."""
+    hard disks (dim = 2) the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS are
+    available: any other order or hcs_order is a NotImplementedError naming dim."""
     order = order_of(order)
-    if dim != 3 and (order not in (1, 2) or hcs_order not in (None, 1)):
-        raise NotImplementedError(f"dim={dim}: for hard disks D is available at order=1 and order=2 on the first "
-                                  f"Sonine HCS (hcs_order=1) only, got order={order!r}, hcs_order={hcs_order!r} "
-                                  f"(the N×N system, the higher HCS orders and the exact solver are 3-D only)")
+    if dim != 3 and (order in ("auto", "exact") or hcs_order not in (None, 1)):
+        raise NotImplementedError(f"dim={dim}: for hard disks D is available at the Sonine orders (1 … N_MAX, "
+                                  f"'sonine') on the first Sonine HCS (hcs_order=1) only, got order={order!r}, "
+                                  f"hcs_order={hcs_order!r} (the improved reference state in D and the exact "
+                                  f"solver are 3-D only)")
     if order == "auto":
         for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
                          (hcs_rtol is not None, "hcs_rtol"),
@@ -130,7 +131,8 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         Return a `Result`.
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
-        order 1 and 2 on the first Sonine HCS only (NotImplementedError otherwise).
+        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS only (NotImplementedError
+        otherwise).
 
     Returns
     -------
@@ -187,7 +189,7 @@ def _elastic_d(pts, opts, f):
             continue
         k = np.nonzero(f.order == N)[0]
         value[k] = galerkin.solve(int(N), pts.mu[k], 2.0 / (1.0 + pts.mu[k]), zero[k], zero[k], zero[k],
-                                  el.scale[k])[0]
+                                  el.scale[k], dim=pts.dim)[0]
     return replace(f, value=value, status=ok)
 
 

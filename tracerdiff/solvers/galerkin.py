@@ -19,6 +19,7 @@ import numpy as np
 
 from generated import _hcs_tables as _H
 from generated import _sonine_tables as _T
+from generated import _sonine_tables_2d as _T2
 
 from ..numerics.tables import Table
 from ..status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_LOSS, NO_CE_SOLUTION, OK,
@@ -26,47 +27,55 @@ from ..status import (D_NONPOSITIVE, DET_NONPOSITIVE, DIVERGENCE_FACTOR, FLOAT_L
 
 N_MAX = _T.N_MAX
 _EPS = np.finfo(float).eps
-_C = Table.load(_T, "COLLISION")        # C[i, j] = (8/3)√π τ^(-1/2) (1−τ)^B Σ c c2^r a^k τ^p
-_P = np.array(_T.P)
-_R0 = np.array(_T.R0)
-_R1 = np.array(_T.R1)
 
 
-# Every (entry, c2 power r, a power k) row of the tables, as one matrix over the τ powers:
-# the τ part of all entries is then a single BLAS product, the a and c2 powers a gather,
-# and each entry a contiguous run of rows (summed with reduceat).
-_ROWS = {}          # (i, j) -> (first row, one past the last)
-_RK = []
-_COEF = []
-for _i in range(N_MAX):
-    for _j in range(N_MAX):
-        _first = len(_RK)
-        for _r, _k, _c in _C.terms[_C.index[(_i, _j)]]:
-            _RK.append((_r, _k))
-            _COEF.append(list(_c))
-        _ROWS[(_i, _j)] = (_first, len(_RK))
-_DEG_T = max(len(c) for c in _COEF)
-_KT = np.zeros((len(_COEF), _DEG_T))
-for _n, _c in enumerate(_COEF):
-    _KT[_n, :len(_c)] = _c
-_KT_ABS = np.abs(_KT)
-_R_OF = np.array([rk[0] for rk in _RK])
-_K_OF = np.array([rk[1] for rk in _RK])
-_DEG_A = int(_K_OF.max()) + 1
+def _layout(T):
+    """The emitted N×N tables of one dimension (generated/_sonine_tables.py for spheres,
+    _sonine_tables_2d.py for disks: the same layout, their own prefactor) in evaluation form.
+
+    Every (entry, c2 power r, a power k) row of the tables, as one matrix over the τ powers:
+    the τ part of all entries is then a single BLAS product, the a and c2 powers a gather,
+    and each entry a contiguous run of rows (summed with reduceat)."""
+    C = Table.load(T, "COLLISION")     # C[i, j] = prefactor τ^(-1/2) (1−τ)^B Σ c c2^r a^k τ^p
+    rows = {}                          # (i, j) -> (first row, one past the last)
+    rk, coef = [], []
+    for i in range(T.N_MAX):
+        for j in range(T.N_MAX):
+            first = len(rk)
+            for r, k, c in C.terms[C.index[(i, j)]]:
+                rk.append((r, k))
+                coef.append(list(c))
+            rows[(i, j)] = (first, len(rk))
+    deg_t = max(len(c) for c in coef)
+    KT = np.zeros((len(coef), deg_t))
+    for n, c in enumerate(coef):
+        KT[n, :len(c)] = c
+    k_of = np.array([x[1] for x in rk])
+    return SimpleNamespace(C=C, P=np.array(T.P), R0=np.array(T.R0), R1=np.array(T.R1), ROWS=rows, KT=KT,
+                           KT_ABS=np.abs(KT), DEG_T=deg_t, R_OF=np.array([x[0] for x in rk]), K_OF=k_of,
+                           DEG_A=int(k_of.max()) + 1)
 
 
-def collision_entries(pairs, tau, om, a, c2, chunk=None):
-    """C_ij (units ν0, without χ12 (σ12/σ2)²) at the points, for the (i, j) in `pairs`.
+# The collision scale of the entries is χ12 (σ12/σ2)^(d−1) (validate.collision_scale) in both.
+_LAYOUTS = {3: _layout(_T), 2: _layout(_T2)}
+if _T2.N_MAX != N_MAX:
+    raise RuntimeError("generated/_sonine_tables_2d.py: N_MAX differs from the spheres' tables")
+
+
+def collision_entries(pairs, tau, om, a, c2, chunk=None, dim=3):
+    """C_ij (units ν0, without χ12 (σ12/σ2)^(d−1)) at the points, for the (i, j) in `pairs`;
+    dim: 3 spheres, 2 disks (their tables, `_layout`).
 
     tau = θ/(1+θ) and om = 1/(1+θ) = 1 − τ are passed separately (1 − τ would cancel for
     heavy impurities).  Returns (values, rounding bound), both of shape (points, len(pairs)).
     """
+    L = _LAYOUTS[dim]
     pairs = list(pairs)
-    rows = np.concatenate([np.arange(*_ROWS[p]) for p in pairs])
-    starts = np.cumsum([0] + [_ROWS[p][1] - _ROWS[p][0] for p in pairs])[:-1]
-    KT, KA = _KT[rows].T, _KT_ABS[rows].T
-    kr = _K_OF[rows] + _DEG_A * _R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
-    keys = [_C.index[p] for p in pairs]
+    rows = np.concatenate([np.arange(*L.ROWS[p]) for p in pairs])
+    starts = np.cumsum([0] + [L.ROWS[p][1] - L.ROWS[p][0] for p in pairs])[:-1]
+    KT, KA = L.KT[rows].T, L.KT_ABS[rows].T
+    kr = L.K_OF[rows] + L.DEG_A * L.R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
+    keys = [L.C.index[p] for p in pairs]
     n = tau.size
     if chunk is None:        # points per block: keep the (points × rows) work arrays in cache
         chunk = int(np.clip(2**18 // rows.size, 64, 4096))
@@ -75,10 +84,10 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None):
     for s in range(0, n, chunk):
         sl = slice(s, min(n, s + chunk))
         t, w, x, c = tau[sl], om[sl], a[sl], c2[sl]
-        tp = t[:, None] ** np.arange(_DEG_T)
-        ap = x[:, None] ** np.arange(_DEG_A)
+        tp = t[:, None] ** np.arange(L.DEG_T)
+        ap = x[:, None] ** np.arange(L.DEG_A)
         # a^k c2^r for every row by one gather from [a^k, a^k c2] (a > 0: only c2 has a sign).
-        scale = _C.factor(t, w, keys)
+        scale = L.C.factor(t, w, keys)
         y = tp @ KT
         y *= np.concatenate([ap, ap * c[:, None]], axis=1)[:, kr]
         val[sl] = np.add.reduceat(y, starts, axis=1) * scale
@@ -88,12 +97,12 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None):
     return val, bound
 
 
-def solve(N, theta, a, c1, c2, zeta, pack):
-    """D*[N] = −a0*/(2θ) of the order-N system; pack = χ12 (σ12/σ2)².
+def solve(N, theta, a, c1, c2, zeta, pack, dim=3):
+    """D*[N] = −a0*/(2θ) of the order-N system; pack = χ12 (σ12/σ2)^(d−1) (`collision_scale`).
 
     Returns (D*, M00, det sign, relative rounding estimate), each of shape (points,).
     """
-    inc = Incremental(theta, a, c1, c2, zeta, pack)
+    inc = Incremental(theta, a, c1, c2, zeta, pack, dim=dim)
     every = np.arange(inc.theta.size)
     inc.fill(N, every)
     return inc.order(N, every)
@@ -129,10 +138,16 @@ class Incremental:
     """The order-by-order solve: M grows by one row and column per order, only on the points
     still active (`auto`), or is filled once up to a known order (`fill`, for order=N)."""
 
-    def __init__(self, theta, a, c1, c2, zeta, pack, hcs=None):
+    def __init__(self, theta, a, c1, c2, zeta, pack, hcs=None, dim=3):
         # hcs: {"a": gas a_k, "b": impurity b_k} (n, HCS_MAX+1) of the Sonine-order HCS
-        # (solvers/hcs_sonine.py): their a_{k≥3} collision and b_{k≥3} right-hand-side terms.
+        # (solvers/hcs_sonine.py): their a_{k≥3} collision and b_{k≥3} right-hand-side terms
+        # (spheres only: the disks' tables of those terms are not emitted).
+        if hcs is not None and dim != 3:
+            raise NotImplementedError(f"dim={dim}: the N×N system on an improved reference state "
+                                      f"(hcs_order > 1) is available for spheres only")
         self.hcs = hcs
+        self.dim = dim
+        self.L = _LAYOUTS[dim]
         self.theta = np.asarray(theta, dtype=float)
         self.tau = self.theta / (1.0 + self.theta)
         self.om = 1.0 / (1.0 + self.theta)
@@ -143,14 +158,14 @@ class Incremental:
         self.filled = 0
 
     def _store(self, pairs, idx):
-        v, b = collision_entries(pairs, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx])
+        v, b = collision_entries(pairs, self.tau[idx], self.om[idx], self.a[idx], self.c2[idx], dim=self.dim)
         if self.hcs is not None:
             ve, be = d_collision_extra(pairs, self.tau[idx], self.om[idx], self.a[idx], self.hcs["a"][idx])
             v, b = v + ve, b + be
         z, pk = self.zeta[idx], self.pack[idx]
         for k, (i, j) in enumerate(pairs):
-            self.M[idx, i, j] = -z * _P[i, j] - pk * v[:, k]
-            self.E[idx, i, j] = pk * b[:, k] + _EPS * np.abs(z * _P[i, j])
+            self.M[idx, i, j] = -z * self.L.P[i, j] - pk * v[:, k]
+            self.E[idx, i, j] = pk * b[:, k] + _EPS * np.abs(z * self.L.P[i, j])
 
     def fill(self, N, idx):
         """Every entry below order N on the points idx, in one evaluation."""
@@ -161,7 +176,7 @@ class Incremental:
         """D*[N] and diagnostics on the points idx; entries of order < N must exist there."""
         if N > self.filled:
             self._store([(i, N - 1) for i in range(N)] + [(N - 1, j) for j in range(N - 1)], idx)
-        r = _R0[:N] + self.c1[idx][:, None] * _R1[:N]
+        r = self.L.R0[:N] + self.c1[idx][:, None] * self.L.R1[:N]
         if self.hcs is not None:
             r = r + d_rhs_extra(N, self.hcs["b"][idx])
         return _finish(self.M[idx, :N, :N], self.E[idx, :N, :N], r, self.theta[idx])
@@ -301,7 +316,7 @@ def dstar(order, theta, c1, c2, zeta, status, pts, rtol, float_rtol, hcs=None):
         float_rtol = max(float_rtol, rtol / 10)
     if hcs is not None:      # NaN rows (points without a reference state) are not OK anyway
         hcs = {k: np.nan_to_num(hcs[k]) for k in ("a", "b")}
-    inc = Incremental(th, a, c1, c2, zeta, scale, hcs)
+    inc = Incremental(th, a, c1, c2, zeta, scale, hcs, dim=pts.dim)
     if not converge and good.size:
         inc.fill(order, good)                # a fixed order needs every entry: one evaluation
     prev = np.full(n, np.nan)

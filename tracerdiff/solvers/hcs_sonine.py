@@ -17,9 +17,12 @@ Order M here means K = M (gas and impurity to the same order; self-diffusion the
 b_k = a_k exactly).  Everything is vectorized over points in cache-sized blocks; θ stops at a
 predicted relative error of THETA_TOL = 1e-13.
 """
+from types import SimpleNamespace
+
 import numpy as np
 
 from generated import _hcs_tables as _H
+from generated import _hcs_tables_2d as _H2
 
 from ..numerics import chebyshev
 from ..numerics.linalg import lu, lu_solve, lu_solve_transposed
@@ -39,37 +42,57 @@ def _index(order):
     return [0] + list(range(2, order + 1))
 
 
-# --- the gas tables: G_p[i, j] = 4√(2π) Σ_l g_l a^l ------------------------------------------
-_GT = Table.load(_H, "GAS")
-_GDEG = _GT.coef.shape[1]
-_GAS = np.zeros((HCS_MAX, HCS_MAX, HCS_MAX, _GDEG))        # [p−1, i', j', l], i' = position in _index
-for (_p, _i, _j), _c in zip(_GT.keys, _GT.coef):
-    _pi, _pj = _index(HCS_MAX).index(_i), _index(HCS_MAX).index(_j)
-    _GAS[_p - 1, _pi, _pj] = _c
-_MOM = np.array(_H.MOMENT)                                  # ⟨x^p S_k⟩, [p, k]
+def _tables(H, dim):
+    """The emitted HCS tables of one dimension (generated/_hcs_tables.py for spheres,
+    _hcs_tables_2d.py for disks: one layout, their own prefactors and Sonine polynomials) in
+    the arrays this module evaluates: gas G_p[i, j] = prefactor Σ_l g_l a^l as [p−1, i', j', l]
+    (i' = position in _index), impurity T_p[i, j] as [row (p, i), j', l, k] with the row's τ^A
+    (1−τ)^B, the moments ⟨x^p S_k⟩ [p, k], S_k on the thermal grid, and ZF = 2/d of
+    ζ = −(2/d) Σ_ij a_i a_j G_1[i, j] (the temperature's moment of the energy loss)."""
+    if H.HCS_MAX != HCS_MAX:
+        raise RuntimeError(f"generated: the HCS tables of dim={dim} have HCS_MAX {H.HCS_MAX}, not {HCS_MAX}")
+    idx = _index(HCS_MAX)
+    gt = Table.load(H, "GAS")
+    gdeg = gt.coef.shape[1]
+    gas = np.zeros((HCS_MAX, HCS_MAX, HCS_MAX, gdeg))
+    for (p, i, j), c in zip(gt.keys, gt.coef):
+        gas[p - 1, idx.index(i), idx.index(j)] = c
+    it = Table.load(H, "IMPURITY")                  # keys (p, i, j), terms (l, coefficients over τ^k)
+    ldeg, ideg = it.coef.shape[1:]
+    imp = np.zeros((len(_ROWS), HCS_MAX, ldeg, ideg))
+    imp_a = np.zeros(len(_ROWS), dtype=int)
+    imp_b = np.zeros(len(_ROWS), dtype=int)
+    for (p, i, j), A, B, c in zip(it.keys, it.A, it.B, it.coef):
+        r = _ROWS.index((p, i))
+        imp_a[r], imp_b[r] = A, B                   # the same for every j of the row
+        imp[r, idx.index(j)] = c
+    sgrid = np.array([np.polyval(np.asarray(H.SPEED_SONINE[k][::-1]), _XGRID) for k in range(HCS_MAX + 1)])
+    return SimpleNamespace(dim=dim, GT=gt, GDEG=gdeg, GAS=gas, MOM=np.array(H.MOMENT), IT=it, IMP=imp,
+                           IMP_A=imp_a, IMP_B=imp_b, SGRID_T=np.ascontiguousarray(sgrid.T),
+                           ZF=2.0 / dim, contract={}, gas_tables={})
 
 
-def _moments(order):
+def _moments(order, dim=3):
     """⟨x^p S_k⟩ for p = 0 … order and k in _index(order): [p, k']."""
-    return _MOM[:order + 1][:, _index(order)]
+    return _TABLES[dim].MOM[:order + 1][:, _index(order)]
 
 
-def gas(alpha22, order):
+def gas(alpha22, order, dim=3):
     """Gas HCS to order K = `order`: (coefficients (n, K) with a_0 = 1 in column 0 and a_2 …
     a_K after it, ζ* of the dilute gas (χ22 not applied), status).  The gas depends on α22
     alone: the roots of the moment equations (Newton from the elastic point, `gas_newton`)
     are tabulated once per order on α22 ∈ [0, 1] and interpolated (`gas_table`: checked
     against Newton at points between its nodes to GAS_TABLE_TOL when it is built, else not
-    used); without a table every distinct α22 is solved by Newton."""
+    used); without a table every distinct α22 is solved by Newton.  dim: 3 spheres, 2 disks."""
     al = np.ravel(np.asarray(alpha22, dtype=float))
-    table = gas_table(order)
+    table = gas_table(order, dim)
     if table is not None and al.size and al.min() >= 0.0 and al.max() <= 1.0:
         coef, zeta = _gas_interpolate(table, al, order)
         status = np.zeros(al.size, dtype=np.int8)
         inverse = slice(None)
     else:
         al, inverse = np.unique(al, return_inverse=True)
-        coef, zeta, status = gas_newton(al, order)
+        coef, zeta, status = gas_newton(al, order, dim)
     # α22 = 1: the Maxwellian is the exact HCS (no cooling); the tables' rounding would leave
     # coefficients of 1e-17 instead of the exact zeros.
     el = al == 1.0
@@ -81,10 +104,9 @@ def gas(alpha22, order):
 _GAS_PIECES, _GAS_DEG = 32, 7      # equal pieces of [0, 1] in α22, Chebyshev degree per piece
 _GAS_CHECK = (-0.95, -0.6, -0.2, 0.1, 0.45, 0.77, 0.99)     # off-node check points (local t)
 GAS_TABLE_TOL = 1e-12              # |interpolant − Newton root| at the check points (a_k and ζ*)
-_GAS_TABLES = {}
 
 
-def gas_table(order):
+def gas_table(order, dim=3):
     """The piecewise Chebyshev table (numerics.chebyshev) of the gas HCS on α22 ∈ [0, 1], components
     a_2 … a_K, ζ*/(1 − α22²) (ζ* vanishes at the elastic
     point: the ratio keeps its relative accuracy there); None where a node has no solution or the
@@ -97,12 +119,13 @@ def gas_table(order):
     on 16 pieces of degree 9; 32 of degree 6 is 10× worse).  Cost: 256 + 224 Newton solves
     once per order (≈ 10 ms); per point, a gather and eight Clenshaw steps instead of two
     Newton residuals (about 3 µs per point before)."""
-    if order not in _GAS_TABLES:
+    cache = _TABLES[dim].gas_tables
+    if order not in cache:
         d, P = _GAS_DEG, _GAS_PIECES
 
         def solve(t):
             x = chebyshev.local_to_global(t, P)
-            coef, zeta, status = gas_newton(x, order)
+            coef, zeta, status = gas_newton(x, order, dim)
             return np.vstack([coef[1:], zeta[None] / (1.0 - x * x)]), status, x   # [q, piece·node]
 
         vals, status, _ = solve(chebyshev.nodes(d))
@@ -116,8 +139,8 @@ def gas_table(order):
             err[-1] *= 1.0 - xc * xc
             if not (np.all(cstatus == OK) and err.max() <= GAS_TABLE_TOL):
                 table = None
-        _GAS_TABLES[order] = table
-    return _GAS_TABLES[order]
+        cache[order] = table
+    return cache[order]
 
 
 def _gas_interpolate(table, al, order):
@@ -129,20 +152,21 @@ def _gas_interpolate(table, al, order):
     return coef, v[-1] * ((1.0 - al) * (1.0 + al))
 
 
-def gas_newton(al, K):
+def gas_newton(al, K, dim=3):
     """Newton on the moment equations p = 2 … K from the elastic point a = 0 (the physical
     branch); (coefficients (K, n), ζ*, status)."""
     n = al.size
     coef = np.full((K, n), np.nan)
     zeta = np.full(n, np.nan)
     status = np.full(n, HCS_NOT_CONVERGED, dtype=np.int8)
-    mom = _moments(K)[1:]                                   # [p−1, k'], p = 1 … K
+    H = _TABLES[dim]
+    mom = _moments(K, dim)[1:]                                   # [p−1, k'], p = 1 … K
     pw = np.arange(2, K + 1, dtype=float)[:, None]          # the p of the rows p = 2 … K
-    G = np.ascontiguousarray(_GAS[:K, :K, :K]).reshape(-1, _GDEG)
+    G = np.ascontiguousarray(H.GAS[:K, :K, :K]).reshape(-1, H.GDEG)
     for s in range(0, n, _BLOCK):
         sl = slice(s, min(n, s + _BLOCK))
         a = (1.0 + al[sl]) / 2.0
-        T = (_GT.prefactor * G @ (a[None, :] ** np.arange(_GDEG)[:, None])).reshape(K, K, K, a.size)
+        T = (H.GT.prefactor * G @ (a[None, :] ** np.arange(H.GDEG)[:, None])).reshape(K, K, K, a.size)
         S = T + np.swapaxes(T, 1, 2)
         c = np.zeros((K, a.size))
         c[0] = 1.0
@@ -152,8 +176,8 @@ def gas_newton(al, K):
             Tc = np.einsum("pijn,jn->pin", T, c)            # Σ_j T_pij c_j
             Q = np.einsum("pin,in->pn", Tc, c)
             dQ = np.einsum("pijn,jn->pin", S, c)            # ∂Q_p/∂c_i
-            z = -2.0 / 3.0 * Q[0]
-            dz = -2.0 / 3.0 * dQ[0]
+            z = -H.ZF * Q[0]
+            dz = -H.ZF * dQ[0]
             m = mom @ c                                      # ⟨x^p⟩, p = 1 … K
             R = pw * z * m[1:] + Q[1:]
             J = pw[:, :, None] * (dz[None, :, :] * m[1:, None, :] + z * mom[1:, :, None]) + dQ[1:]
@@ -181,26 +205,14 @@ def gas_newton(al, K):
 
 
 # --- the impurity tables: T_p[i, j] = 4√π τ^{A+1/2} (1−τ)^B Σ_{l,k} c τ^k a^l ------------------
-_IT = Table.load(_H, "IMPURITY")                             # keys (p, i, j), terms (l, coefficients over τ^k)
 _ROWS = [(p, i) for p in range(1, HCS_MAX + 1) for i in _index(HCS_MAX)]
-_LDEG, _IDEG = _IT.coef.shape[1:]
-_IMP = np.zeros((len(_ROWS), HCS_MAX, _LDEG, _IDEG))        # [row, j', l, k]
-_IMP_A = np.zeros(len(_ROWS), dtype=int)
-_IMP_B = np.zeros(len(_ROWS), dtype=int)
-for (_p, _i, _j), _A, _B, _c in zip(_IT.keys, _IT.A, _IT.B, _IT.coef):
-    _r = _ROWS.index((_p, _i))
-    _IMP_A[_r], _IMP_B[_r] = _A, _B                          # the same for every j of the row
-    _IMP[_r, _index(HCS_MAX).index(_j)] = _c
 
 
 def _rows(order):
     return [r for r, (p, i) in enumerate(_ROWS) if p <= order and i <= order]
 
 
-_CONTRACT = {}
-
-
-def _contraction(order):
+def _contraction(order, dim=3):
     """The order's tables as one matrix (cached): (mat, blocks, l's, r, c, A0, B0).
 
     mat[(k, p ≥ first_k, i), (j', l)]: the τ^k coefficient of row (p, i) per gas coefficient
@@ -208,13 +220,14 @@ def _contraction(order):
     powers l in `ls` occur: 40 % of the dense [k, row] × [j', l] matrix at order 4); blocks[k]
     = (first row index, offset in mat) of power k; row (p, i) carries τ^{A0 + 1/2}
     (1−τ)^{B0 + r_p + c_i}."""
-    if order not in _CONTRACT:
+    H = _TABLES[dim]
+    if order not in H.contract:
         rows = _rows(order)
-        C = _IMP[rows][:, :order]                            # [row, j', l, k]
+        C = H.IMP[rows][:, :order]                            # [row, j', l, k]
         deg = 1 + max(np.nonzero(np.any(C != 0, axis=(0, 1, 2)))[0])   # this order's τ degree
         ls = np.nonzero(np.any(C != 0, axis=(0, 1, 3)))[0]
         C = C[:, :, ls, :deg]
-        A, B = _IMP_A[rows], _IMP_B[rows]
+        A, B = H.IMP_A[rows], H.IMP_B[rows]
         Cp = C.reshape(order, order, order, ls.size, deg)   # [p, i, j', l, k]
         dp = [max(np.nonzero(np.any(Cp[p] != 0, axis=(0, 1, 2)))[0], default=0) for p in range(order)]
         first = [min([p for p in range(order) if dp[p] >= k], default=order) for k in range(deg)]
@@ -232,24 +245,24 @@ def _contraction(order):
         if np.any(A != A[0]) or np.any(dB != r[:, None] + c[None, :]):
             raise RuntimeError("generated/_hcs_tables.py: the impurity rows' τ^A (1−τ)^B prefactors "
                                "are no longer of the form τ^A0 (1−τ)^(B0 + r_p + c_i); see _evaluate")
-        _CONTRACT[order] = (mat, blocks, ls, r, c, int(A[0]), int(B.min()))
-    return _CONTRACT[order]
+        H.contract[order] = (mat, blocks, ls, r, c, int(A[0]), int(B.min()))
+    return H.contract[order]
 
 
-def _impurity_polys(a, gas_coef, order):
+def _impurity_polys(a, gas_coef, order, dim=3):
     """Per point, the τ-polynomial coefficients of W_p[i] = Σ_j a_j T_p[i, j] (τ prefactors
     apart) for p = 1 … M, i ∈ _index(M), in the layout of `_contraction` (rows, n)."""
-    mat, _, ls, *_ = _contraction(order)
+    mat, _, ls, *_ = _contraction(order, dim)
     ap = powers(a, ls[-1])[ls]
     u = (np.ascontiguousarray(gas_coef.T)[:, None, :] * ap[None]).reshape(-1, a.size)
     return mat @ u
 
 
-def _evaluate(P, order, tau, om):
+def _evaluate(P, order, tau, om, dim=3):
     """W and dW/dθ at τ, [p, i, n] (om = 1 − τ passed separately: it cancels for heavy
     impurities).  Horner in τ; the prefactors τ^{A0+1/2} (1−τ)^{B0 + r_p + c_i} as one outer
     product of two small power tables."""
-    _, blocks, _, r, c, A0, B0 = _contraction(order)
+    _, blocks, _, r, c, A0, B0 = _contraction(order, dim)
     n = tau.size
     R = order * order
     # In place: a fresh [row, n] temporary per operation would cost more than its arithmetic.
@@ -267,7 +280,7 @@ def _evaluate(P, order, tau, om):
     inv_t, inv_o = 1.0 / tau, 1.0 / om
     op = powers(om, max(r.max(), c.max()))
     rows = op[r]
-    rows *= _IT.base(tau) * ipow(tau, inv_t, A0) * ipow(om, inv_o, B0)
+    rows *= _TABLES[dim].IT.base(tau) * ipow(tau, inv_t, A0) * ipow(om, inv_o, B0)
     pref = (rows[:, None, :] * op[c][None, :, :]).reshape(R, n)
     # d/dθ = (1−τ)² d/dτ of τ^{A+1/2} (1−τ)^B P(τ):  val [(A + ½)/τ − B/(1−τ)] + der, with
     # the bracket g_p + h_i: g_p = (A0 + ½)/τ − (B0 + r_p)/(1−τ), h_i = −c_i/(1−τ).
@@ -282,20 +295,20 @@ def _evaluate(P, order, tau, om):
     return val.reshape(order, order, n), pref.reshape(order, order, n)
 
 
-def _cooling(W, dW, target, mom, pw):
+def _cooling(W, dW, target, mom, pw, zf=2.0 / 3.0):
     """b(θ) from the p = 2 … M rows, ζ1 − target and its θ-derivative (adjoint); [.., n].
     Also the LU factors and r' − A' b, from which `_db` gives db/dθ (needed only where the
-    iteration stops)."""
+    iteration stops).  zf = 2/d (`_tables`)."""
     Amat = pw[:, None, None] * target * mom[2:, 1:, None] + W[1:, 1:]
     rhs = -(pw[:, None] * target * mom[2:, 0, None] + W[1:, 0])
     LU = lu(Amat)
     b = lu_solve(LU, rhs)
     w1 = W[0, 1:]
     y = lu_solve_transposed(LU, w1.copy())
-    # dζ1/dθ = −(2/3)[W'_10 + W'_1·b + w1·b'],  A b' = r' − A' b,  w1·b' = y·(r' − A' b).
+    # dζ1/dθ = −(2/d)[W'_10 + W'_1·b + w1·b'],  A b' = r' − A' b,  w1·b' = y·(r' − A' b).
     dr = -dW[1:, 0] - np.einsum("pin,in->pn", dW[1:, 1:], b)
-    zeta1 = -2.0 / 3.0 * (W[0, 0] + np.einsum("in,in->n", w1, b))
-    dzeta1 = -2.0 / 3.0 * (dW[0, 0] + np.einsum("in,in->n", dW[0, 1:], b) + np.einsum("in,in->n", y, dr))
+    zeta1 = -zf * (W[0, 0] + np.einsum("in,in->n", w1, b))
+    dzeta1 = -zf * (dW[0, 0] + np.einsum("in,in->n", dW[0, 1:], b) + np.einsum("in,in->n", y, dr))
     return b, zeta1 - target, dzeta1, LU, dr
 
 
@@ -304,7 +317,7 @@ def _db(LU, dr, sel):
     return lu_solve(LU[..., sel], dr[:, sel])
 
 
-def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=16):
+def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=16, dim=3):
     """θ = μ/γ and b_2 … b_M from the cooling condition, Newton from theta0 (the root of
     the Gaussian cooling condition, or the previous order's θ in "auto").  Returns (theta, coefficients (n, M) with
     b_0 = 1 in column 0, status).  A first pass of 4 steps per block converges nearly every
@@ -328,29 +341,30 @@ def impurity(theta0, mu, alpha, gas_coef, target, order, maxiter=16):
         for s in range(0, todo.size, _BLOCK):
             idx = todo[s:s + _BLOCK]
             left.append(_newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef,
-                                      target, M, steps, blind))
+                                      target, M, steps, blind, dim))
         todo = np.concatenate(left) if left else todo[:0]
         if not todo.size:
             break
     return theta, coef, status
 
 
-def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, target, M, steps, blind=0):
+def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, target, M, steps, blind=0, dim=3):
     """`steps` Newton steps on the points idx (state arrays updated in place), the first
     `blind` of them without convergence tests (a point at its root stays there: f = 0 keeps
     θ, and rounding-level steps are harmless); returns the indices still unconverged."""
-    mom = _moments(M)
+    mom = _moments(M, dim)
+    zf = _TABLES[dim].ZF
     pw = np.arange(2, M + 1, dtype=float)
     a = (1.0 + alpha[idx]) / (1.0 + mu[idx])
-    P = _impurity_polys(a, gas_coef[idx, :M], M)
+    P = _impurity_polys(a, gas_coef[idx, :M], M, dim)
     tg = target[idx]
     done = np.zeros(idx.size, dtype=bool)
     live = np.arange(idx.size)               # the columns of P (compacted as points converge)
     with np.errstate(all="ignore"):
         for _ in range(blind):
             t = th[idx]
-            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t))
-            _, f, df, _, _ = _cooling(W, dW, tg, mom, pw)
+            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t), dim)
+            _, f, df, _, _ = _cooling(W, dW, tg, mom, pw, zf)
             new = np.clip(t - f / df, 0.5 * t, 2.0 * t)
             last[idx] = np.abs(new - t) / t
             th[idx] = np.where(f == 0, t, new)
@@ -363,8 +377,8 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
                 run = np.ones(live.size, dtype=bool)
             k = idx[live]
             t = th[k]
-            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t))
-            b, f, df, LU, dr = _cooling(W, dW, tg[live], mom, pw)
+            W, dW = _evaluate(P, M, t / (1.0 + t), 1.0 / (1.0 + t), dim)
+            b, f, df, LU, dr = _cooling(W, dW, tg[live], mom, pw, zf)
             act, k, t, b, f, df = live[run], k[run], t[run], b[:, run], f[run], df[run]
             new = t - f / df
             # Safeguard: at most a factor 2 per step (θ > 0).
@@ -396,19 +410,16 @@ def _newton_block(idx, th, last, theta, coef, status, mu, alpha, gas_coef, targe
 
 X_THERMAL = 8.0      # speed weight x^{1/2} e^{-x}: 99.9 % of it lies below x = 8
 _XGRID = np.linspace(0.0, X_THERMAL, 81)
-_SGRID = np.array([np.polyval(np.asarray(_H.SPEED_SONINE[k][::-1]), _XGRID) for k in range(HCS_MAX + 1)])
+_TABLES = {3: _tables(_H, 3), 2: _tables(_H2, 2)}
 
 
-_SGRID_T = np.ascontiguousarray(_SGRID.T)
-
-
-def thermal_minimum(coef):
+def thermal_minimum(coef, dim=3):
     """min over x ∈ [0, X_THERMAL] (grid) of Σ_k c_k S_k(x), c_0 = 1: (n,).  Points last and in
     blocks of 1024, so that the (81, block) values stay in cache (2.5× faster than 8192 rows)."""
     out = np.empty(coef.shape[0])
     cT = np.ascontiguousarray(coef.T)
     for s in range(0, coef.shape[0], 1024):
-        out[s:s + 1024] = np.min(_SGRID_T @ cT[:, s:s + 1024], axis=0)
+        out[s:s + 1024] = np.min(_TABLES[dim].SGRID_T @ cT[:, s:s + 1024], axis=0)
     return out
 
 
@@ -450,10 +461,10 @@ def solve(pts, theta0, order, rtol):
         if not active.size:
             break
         k = active
-        ga, zd, sg = gas(alpha22[k], M)
+        ga, zd, sg = gas(alpha22[k], M, pts.dim)
         z = pts.chi22[k] * zd
         target = z / pts.scale[k]
-        th, gb, si = impurity(th_prev[k], mu[k], alpha[k], np.nan_to_num(ga), target, M)
+        th, gb, si = impurity(th_prev[k], mu[k], alpha[k], np.nan_to_num(ga), target, M, dim=pts.dim)
         code = np.where(sg != OK, sg, si)
         if not auto:
             store(k, M, th, z, ga, gb, code)
@@ -479,7 +490,7 @@ def solve(pts, theta0, order, rtol):
     # the impurity far beyond the Santos–Dufty point (its HCS is not near a Maxwellian at rest).
     ok = np.nonzero(status == OK)[0]
     if ok.size:
-        neg = (thermal_minimum(b_out[ok]) < 0) | (thermal_minimum(a_out[ok]) < 0)
+        neg = (thermal_minimum(b_out[ok], pts.dim) < 0) | (thermal_minimum(a_out[ok], pts.dim) < 0)
         status[ok[neg]] = HCS_NOT_A_DISTRIBUTION
     # Elastic collisions (α12 = α22 = 1): Maxwellians at equal temperatures are exact, θ = μ.
     el = (alpha == 1.0) & (alpha22 == 1.0)
