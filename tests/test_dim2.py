@@ -172,18 +172,23 @@ def test_dim3_explicit_is_the_default():
     assert np.array_equal(td.temperature_ratio(*args, dim=3), td.temperature_ratio(*args))
 
 
-@pytest.mark.parametrize("kw", [dict(order="exact"), dict(order=3), dict(order="sonine"), dict(order="auto"),
-                                dict(hcs_order=2)])
+@pytest.mark.parametrize("kw", [dict(order="exact"), dict(order="auto"), dict(hcs_order=2),
+                                dict(order=4, hcs_order=3), dict(order="sonine", hcs_order="auto"),
+                                dict(hcs_order="exact")])
 def test_not_available_in_2d_names_dim(kw):
     with pytest.raises(NotImplementedError, match="dim=2"):
         td.diffusion(0.8, 1.0, 1.0, dim=2, **kw)
 
 
-def test_hcs_orders_not_available_in_2d():
+@pytest.mark.parametrize("hcs_order", ["auto", "exact"])
+def test_hcs_orders_not_available_in_2d(hcs_order):
     with pytest.raises(NotImplementedError, match="dim=2"):
-        td.temperature_ratio(0.8, 1.0, 1.0, hcs_order=3, dim=2)
+        td.temperature_ratio(0.8, 1.0, 1.0, hcs_order=hcs_order, dim=2)
     with pytest.raises(NotImplementedError, match="dim=2"):
-        td.c2(0.8, hcs_order=2, dim=2)
+        td.reference_state(0.8, 1.0, 1.0, hcs_order=hcs_order, dim=2)
+    if hcs_order == "exact":
+        with pytest.raises(NotImplementedError, match="dim=2"):
+            td.c2(0.8, hcs_order=hcs_order, dim=2)
 
 
 @pytest.mark.parametrize("bad, err", [(4, ValueError), (1, ValueError), (2.0, TypeError), ("2", TypeError),
@@ -292,3 +297,90 @@ def test_hcs_tables_disks_against_the_engine(p, i, j):
     got = 2 * sp.sqrt(sp.pi) * tau ** (A + sp.Rational(1, 2)) * (1 - tau) ** B * sum(
         sp.Rational(c.numerator, c.denominator) * tau**k * av**l for (k, l), c in tab.items())
     assert sp.simplify(got - ref) == 0
+
+
+# --- the runtime's N×N system and Sonine HCS for disks (solvers/galerkin.py, hcs_sonine.py) ----
+
+@pytest.mark.parametrize("alpha, mu, omega", [(0.8, 2.0, 1.2), (0.5, 0.3, 0.7), (0.95, 5.0, 2.0), (1.0, 1.0, 1.0)])
+def test_galerkin_runtime_disks_orders_1_2_are_the_closed_forms(alpha, mu, omega):
+    # Orders 1 and 2 of the N×N path against D[1], D[2] of generated/_kernels_2d.py (the
+    # closed forms, derived without the N×N tables), on the same first-Sonine reference state.
+    from tracerdiff.solvers import galerkin
+    from tracerdiff.validate import points
+    st = td.reference_state(alpha, mu, omega, dim=2)
+    pts = points(alpha, mu, omega, dim=2)
+    for N in (1, 2):
+        got = galerkin.solve(N, np.atleast_1d(st.theta), pts.a, np.atleast_1d(st.c1), np.atleast_1d(st.c2),
+                             np.atleast_1d(st.zeta_star), pts.scale, dim=2)[0][0]
+        assert got == pytest.approx(td.diffusion(alpha, mu, omega, order=N, dim=2), rel=1e-12)
+
+
+def test_galerkin_runtime_disks_lorentz_limit():
+    # μ → 0, elastic: D[N]/D[1] rises monotonically towards 3π/8 (the 2-D Lorentz gas), now at runtime.
+    mu = 1e-8
+    d1 = td.diffusion(1.0, mu, 1.0, order=1, dim=2)
+    ratios = [td.diffusion(1.0, mu, 1.0, order=N, dim=2) / d1 for N in range(1, 11)]
+    assert ratios[1] == pytest.approx(1.1, rel=1e-6)           # D[2]/D[1] → 11/10 by hand at μ → 0
+    assert all(b > a for a, b in zip(ratios, ratios[1:]))
+    assert ratios[-1] < 3 * math.pi / 8
+    assert abs(ratios[-1] - 3 * math.pi / 8) < 0.01 * 3 * math.pi / 8
+    # and the runtime agrees with the 60-digit evaluation of the same tables within its own
+    # rounding estimate (float64 D[10] loses ~1e-8 to cancellation; the estimate is ~4e-7)
+    for N in (4, 10):
+        r = td.diffusion(1.0, mu, 1.0, order=N, dim=2, full_output=True)
+        err = abs(r.value / d1 / _lorentz_ratio(N, mp.mpf(mu)) - 1)
+        assert r.status == td.OK and err <= r.diagnostics["rounding"] < 1e-6
+
+
+def test_galerkin_runtime_disks_elastic_self_diffusion():
+    # Elastic self-diffusion D[N]/D[1], N = 1 … 6: 1, 43/42 and the independent Gauss quadrature of
+    # the Boltzmann–Lorentz operator in benchmarks/disk_sonine_quadrature.py (its printed digits).
+    ref = [1.0, 43 / 42, 1.0264436, 1.0269275, 1.0270438, 1.0270770]
+    d1 = td.diffusion(1.0, 1.0, 1.0, order=1, dim=2)
+    got = [td.diffusion(1.0, 1.0, 1.0, order=N, dim=2) / d1 for N in range(1, 7)]
+    assert got[1] == pytest.approx(43 / 42, rel=1e-13)
+    assert np.allclose(got, ref, rtol=0, atol=1e-7)
+    r = td.diffusion(1.0, 1.0, 1.0, order="sonine", rtol=1e-5, dim=2, full_output=True)
+    assert r.status == td.OK and r.value / d1 == pytest.approx(1.02709, abs=1e-5)
+
+
+def _van_noije_ernst_2d(alpha):
+    a2 = 16 * (1 - alpha) * (1 - 2 * alpha**2) / (57 - 25 * alpha + 30 * alpha**2 * (1 - alpha))
+    return a2, math.sqrt(2 * math.pi) / 2 * (1 - alpha**2) * (1 + 3 * a2 / 16)
+
+
+def test_hcs_sonine_disks_order_2_is_van_noije_ernst_at_linear_order():
+    # M = 2: a2 = van Noije–Ernst's a2 up to O((1 − α)²) (relative error O(1 − α)); ζ* with that
+    # a2 up to O(a2²) (relative O((1 − α)²)).
+    for alpha in (0.9, 0.99, 0.999):
+        a2, zeta = _van_noije_ernst_2d(alpha)
+        e = 1 - alpha
+        assert abs(td.c2(alpha, hcs_order=2, dim=2) / (2 * a2) - 1) < 1.5 * e
+        assert abs(td.zeta_star(alpha, hcs_order=2, dim=2) / zeta - 1) < 2 * e**2
+
+
+@pytest.mark.parametrize("alpha", [0.8, 0.9])
+def test_hcs_sonine_disks_converges_in_M(alpha):
+    c2 = [td.c2(alpha, hcs_order=M, dim=2) for M in range(2, 6)]
+    zeta = [td.zeta_star(alpha, hcs_order=M, dim=2) for M in range(2, 6)]
+    gamma = [td.temperature_ratio(alpha, 3.0, 1.5, hcs_order=M, dim=2) for M in range(2, 6)]
+    for seq in (c2, zeta, gamma):
+        steps = np.abs(np.diff(seq))
+        assert np.all(steps[1:] < 0.5 * steps[:-1]), seq
+
+
+@pytest.mark.parametrize("M", [2, 3, 4, 5])
+@pytest.mark.parametrize("alpha", [0.3, 0.6, 0.8])
+def test_hcs_sonine_disks_equipartition_mechanically_equivalent(M, alpha):
+    # A disk of the gas's mass and size: γ = 1 and b_k = a_k exactly at any order.
+    r = td.temperature_ratio(alpha, 1.0, 1.0, hcs_order=M, dim=2, full_output=True)
+    assert r.status == td.OK and r.value == pytest.approx(1.0, abs=1e-12)
+    assert td.c1(alpha, 1.0, 1.0, hcs_order=M, dim=2) == pytest.approx(td.c2(alpha, hcs_order=M, dim=2),
+                                                                         abs=1e-11)
+    st = td.reference_state(alpha, 1.0, 1.0, hcs_order=M, dim=2)
+    assert np.allclose(st.impurity_sonine, st.gas_sonine, rtol=0, atol=1e-11)
+
+
+def test_hcs_sonine_disks_elastic_is_maxwellian():
+    assert np.allclose(td.temperature_ratio(1.0, [0.1, 3.0], [0.5, 2.0], hcs_order=4, dim=2), 1.0, atol=1e-13)
+    assert td.c2(1.0, hcs_order=5, dim=2) == 0.0
