@@ -302,7 +302,8 @@ def test_exact_solver_and_auto(data):
 @given(st.data())
 def test_hard_disks(data):
     """dim=2 through the same public functions: the same three outcomes, plus NotImplementedError
-    naming ``dim`` where a method has no 2-D form yet (never a 3-D number)."""
+    naming ``dim`` where a method has no 2-D form yet (never a 3-D number), and only there: D at
+    the Sonine orders on the first Sonine HCS and the HCS orders 1 … 5 are available."""
     fn = data.draw(st.sampled_from([td.diffusion, td.diffusion_ratio, td.Lambda, td.temperature_ratio, td.c1,
                                     td.nu_star, td.reference_state, td.D0_1, td.D0_2]))
     if fn in (td.D0_1, td.D0_2):
@@ -322,8 +323,16 @@ def test_hard_disks(data):
             kw["full_output"] = data.draw(st.sampled_from([True, False]))
         names = PHYS
     kw["dim"] = data.draw(st.sampled_from([2, 2, 2, 2, 3, 1, 2.0, "2", True]))
+    # Available for disks (never NotImplementedError): the Sonine orders of D on the first Sonine
+    # HCS, and the reference state at the Sonine HCS orders.
+    disks = kw["dim"] == 2 and type(kw["dim"]) is int and "check_accuracy" not in kw
+    available = disks and (
+        (fn in (td.diffusion, td.diffusion_ratio) and kw.get("order", 2) in (1, 2, 3, 5, 10, "sonine")
+         and kw.get("hcs_order") in (None, 1))
+        or (fn in (td.temperature_ratio, td.c1, td.reference_state) and kw.get("hcs_order") in (None, 1, 2, 3, 5)))
     try:
         _check(fn, args, kw, names)
     except NotImplementedError as exc:
         assert "dim" in str(exc), f"NotImplementedError names no dim: {exc}"
+        assert not available, f"{fn.__name__}({kw}) is available for disks: {exc}"
         event(f"{fn.__name__}: NotImplementedError")
