@@ -21,11 +21,18 @@ Sonine value: the printed (3.22)/(3.28c) has m1 where √(m1 m2) belongs (see
 Data are only read (``docs/data``, written by ``python -m paper.campaign``); a missing file
 is named in the figure's legend/title and left out — nothing is simulated unless
 ``--rerun`` is given, which runs (or resumes) the campaign for the figures asked for first.
+
+``fig1_disks``, ``fig8_disks``: Figs. 1 and 8 for hard disks (``dim=2``, solid) beside spheres
+(dashed / grey), with the 2-D DSMC points of ``docs/data/validation_2d`` (``python -m
+dsmc.validation --dim 2``) at the same (μ, ω).  That set has no α = 1 run, so in Fig. 8 the DSMC
+D*(α) is divided by the theory's elastic D*[2](1) (its legend says so); ``--rerun`` does not
+touch it.
 """
 from __future__ import annotations
 
 import argparse
 import csv
+import json
 import math
 import os
 import sys
@@ -278,7 +285,64 @@ def fig9(out, data):
                  "Fig. 9  D(α)/D(1), μ = 1/4, ω = 1/2, φ = 0.2 (Enskog χ of (5.1)-(5.2))")
 
 
+# ------------------------------------------------------------------------------ hard disks (d = 2)
+DATA_2D = ROOT / "docs" / "data" / "validation_2d"
+
+
+def disk_points(mu, om, data_2d=DATA_2D):
+    """The complete 2-D DSMC points (``python -m dsmc.validation --dim 2``) at this (μ, ω), by α."""
+    out = {}
+    for f in sorted(Path(data_2d).glob("*.json")):
+        d = json.loads(f.read_text())
+        if (d.get("dim") == 2 and d.get("complete") and d.get("kind") == "normal"
+                and np.isclose(d["mu"], mu) and np.isclose(d["omega"], om)):
+            out[float(d["alpha"])] = d
+    return dict(sorted(out.items()))
+
+
+def fig1_disks(out, data):
+    F = Fig("fig1_disks", data)
+    for (mu, om), filled, c in (((2.0, 1.0), False, "C0"), ((0.25, 0.5), True, "C3")):
+        pts = [(mu, om, a, 0) for a in AL]
+        F.theory(f"disks μ={mu:g}, ω={om:g}", AL, td.temperature_ratio(AL, mu, om, dim=2), pts, color=c)
+        F.theory(f"spheres μ={mu:g}, ω={om:g}", AL, td.temperature_ratio(AL, mu, om), pts, style="--",
+                 color=c, lw=1.0)
+        ds = disk_points(mu, om)
+        F.dsmc(f"DSMC disks μ={mu:g}, ω={om:g}", list(ds), [d["gamma"] for d in ds.values()],
+               [d["gamma_err"] for d in ds.values()], [(mu, om, a, 0) for a in ds], color=c, filled=filled)
+    F.ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    F.finish(out, "Fig. 1 for hard disks: γ = T1/T in the HCS, d = 2 (solid) beside d = 3 (dashed)", "α",
+             "γ = T1/T", "Lines: tracerdiff.temperature_ratio(dim=2) / (dim=3), first Sonine HCS. "
+             "Symbols: 2-D DSMC (docs/data/validation_2d), ± 1 s.e.; only points at these (μ, ω).")
+
+
+def fig8_disks(out, data):
+    mu, om = 0.125, 0.5
+    F = Fig("fig8_disks", data)
+    pts = [(mu, om, a, 0) for a in AL]
+    for dim, c, lw in ((2, "k", 1.6), (3, "0.55", 1.0)):
+        name = "disks" if dim == 2 else "spheres"
+        F.theory(f"{name} D[1](α)/D[1](1)", AL,
+                 td.diffusion_ratio(AL, mu, om, order=1, reference="elastic", dim=dim), pts, style="--",
+                 color=c, lw=lw)
+        F.theory(f"{name} D[2](α)/D[2](1)", AL,
+                 td.diffusion_ratio(AL, mu, om, order=2, reference="elastic", dim=dim), pts, color=c, lw=lw)
+    # validation_2d has no α = 1 run: the DSMC D*(α) is reduced by the theory's elastic D*[2](1),
+    # which the label says (an elastic D* is the best-tested theory value: the D*[1] = 1/(2√(2π))
+    # self-diffusion check and the Sonine series at α = 1).
+    ds = disk_points(mu, om)
+    ref = float(td.diffusion(1.0, mu, om, order=2, dim=2))
+    F.dsmc("DSMC disks D*(α)/D*[2](1) (no α=1 run: D(1) from theory)", list(ds),
+           [d["D_star"] / ref for d in ds.values()], [d["D_star_err"] / ref for d in ds.values()],
+           [(mu, om, a, 0) for a in ds], color="C3")
+    F.ax.axhline(1.0, color="0.6", lw=0.8, ls=":")
+    F.finish(out, "Fig. 8 for hard disks: D(α)/D(1), μ = 1/8, ω = 1/2; d = 2 (black) beside d = 3 (grey)",
+             "α", "D(α)/D(1)", "Lines: tracerdiff.diffusion_ratio(reference='elastic', dim=2 / 3); "
+             "D[1] dashed, D[2] solid. Symbols: 2-D DSMC D* ± 1 s.e. over the theory's elastic D*[2].")
+
+
 FIGURES = {f"fig{i}": fn for i, fn in enumerate((fig1, fig2, fig3, fig4, fig5, fig6, fig7, fig8, fig9), 1)}
+FIGURES.update(fig1_disks=fig1_disks, fig8_disks=fig8_disks)
 
 
 def make(out=OUT, data=campaign.DATA, only=None):
@@ -294,7 +358,7 @@ def make(out=OUT, data=campaign.DATA, only=None):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m paper.figures", description="Figs. 1-9 from generated + docs/data")
+    ap = argparse.ArgumentParser(prog="python -m paper.figures", description="Figs. 1-9 (and Figs. 1, 8 for hard disks) from generated + docs/data")
     ap.add_argument("--version", action="version", version=f"%(prog)s {td.__version__}")
     ap.add_argument("--out", default=str(OUT))
     ap.add_argument("--data", default=str(campaign.DATA))
