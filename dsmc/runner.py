@@ -466,6 +466,12 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
                  dt=dt, batch_frac=batch_frac, safety=safety, init_gamma=init_gamma, groups=groups,
                  window=window, lag=lag, dim=dim)
     cfg = s.resolved()                    # bad settings fail first, before any notice about numba
+    key = s.key()
+    run_dir = Path(dir) / key
+    try:                                  # an unusable --dir too (its one line, then no notice)
+        run_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"dir: cannot create the run directory {run_dir} ({exc.strerror or exc})") from None
     if engine != "auto":
         resolve_engine(engine)            # a clear error here, not in a worker
     elif scheduler is None and executor is None:
@@ -474,12 +480,6 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
     if scheduler is not None:
         from .distributed import check_address
         check_address(scheduler)          # an unreachable scheduler fails here, before any work
-    key = s.key()
-    run_dir = Path(dir) / key
-    try:
-        run_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ValueError(f"dir: cannot create the run directory {run_dir} ({exc.strerror or exc})") from None
     meta = dataclasses.asdict(s)
     meta.pop("replicas")
     _write_atomic(run_dir / "settings.json", json.dumps({"settings": meta, "schedule": cfg,
