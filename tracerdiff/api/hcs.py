@@ -199,9 +199,7 @@ def c2(alpha22: ArrayLike, *, hcs_order: int | str | None = None, dim: int = 3) 
         Gas–gas restitution, in (0, 1].
     hcs_order : {None, 1, ..., HCS_MAX, "exact"}, optional
     dim : {3, 2}, optional
-        Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
-        Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
+        As for `temperature_ratio`.
 
     Returns
     -------
@@ -241,9 +239,7 @@ def zeta_star(alpha22: ArrayLike, *, phi: ArrayLike = 0.0, hcs_order: int | str 
     sonine_corrections : bool, optional
         False: the Gaussian gas (c2 = 0; hcs_order 1 only).
     dim : {3, 2}, optional
-        Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
-        Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
+        As for `temperature_ratio`.
 
     Returns
     -------
