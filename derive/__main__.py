@@ -28,6 +28,7 @@ from .check import paper_check
 from .codegen import MANIFEST, manifest_names, render_all
 from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
+from .freegas2d import checks as freegas_checks_2d
 from .brownian import checks as brownian_checks
 from .galerkin import derive_all, N_MAX
 from .gas_hcs import gas_hcs
@@ -78,6 +79,7 @@ def build(timer):
               hcs_sonine.HCS_MAX, 2)
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
+    timer.run("disks (d = 2): free-gas speed kernel (exact solver)", freegas_checks_2d)
     timer.run("step 7b: Fokker-Planck limit (heavy intruder)", brownian_checks)
     files = timer.run("codegen: kernels + API", render_all, rows)
     return rows, files

@@ -29,6 +29,7 @@ from .diffusion import sonine_system, zeta_star, NU_SYMBOLS
 from .emit import BANNER, Kernel, float_literal, render_kernel_module
 from .tables import TableSpec, render_table
 from .freegas import kernels as freegas_kernels
+from .freegas2d import kernels as freegas_kernels_2d
 from .brownian import km_operators as brownian_km_operators, kernels as brownian_kernels, operators as brownian_operators
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
@@ -215,6 +216,7 @@ def render_all(check_rows) -> dict:
              "_hcs_tables.py": render_hcs_tables(), "_hcs_d_tables.py": render_hcs_d_tables(),
              "__init__.py": render_index(ks)}
     files["_freegas.py"] = render_freegas()
+    files["_freegas_2d.py"] = render_freegas_disks()
     files["_kernels_2d.py"] = render_kernels_disks()
     files["_sonine_tables_2d.py"] = render_sonine_tables(dim=2)
     files["_hcs_tables_2d.py"] = render_hcs_tables(dim=2)
@@ -253,6 +255,15 @@ def render_freegas() -> str:
         "The tracer collision operator as a speed kernel (derive/freegas.py): gas f2 =\n"
         "f_M[1 + a2 S2 + … + a5 S5] (a2 = c2/2 of (2.14)), collision rule (b8) with a = μ21(1+α12),\n"
         "rates per n2 σ12² v0 (the runtime multiplies by χ12 (σ12/σ2)²).\n", freegas_kernels())
+
+
+def render_freegas_disks() -> str:
+    """generated/_freegas_2d.py: the free-gas speed kernel of hard disks (derive/freegas2d.py)."""
+    return render_kernel_module(
+        "derive/freegas2d.py (render)",
+        "The tracer collision operator of hard disks (d = 2) as a speed kernel (derive/freegas2d.py):\n"
+        "gas Φ2 = π^{-1} e^{-c²}[1 + a2 L2 + … + a5 L5], L_k = L_k^{(0)}, collision rule (b8) with\n"
+        "a = μ21(1+α12), rates per n2 σ12 v0 (the runtime multiplies by χ12 σ12/σ2).\n", freegas_kernels_2d())
 
 
 def render_brownian() -> str:

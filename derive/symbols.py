@@ -87,6 +87,10 @@ w_parallel = sp.Symbol("w", real=True)
 r_perp = sp.Symbol("r", positive=True)
 v_gas = sp.Symbol("v", positive=True)
 erf_c = sp.Symbol("erf_c", positive=True)
+# hard disks (derive/freegas2d.py): the scaled modified Bessel functions e^{-z} I0(z), e^{-z} I1(z)
+# at z = c²/2, passed to the emitted loss rate (NumPy has np.i0 only, unscaled)
+i0e_z = sp.Symbol("i0e", positive=True)
+i1e_z = sp.Symbol("i1e", positive=True)
 
 # Hard disks (d = 2): the same reduced velocities with two components (σ̂ = the last axis).
 V2 = sp.Matrix(sp.symbols("v_x v_y", real=True))

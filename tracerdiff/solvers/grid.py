@@ -33,6 +33,16 @@ nodes per side) on that support, Φ1 interpolated there; the u integral of K_l b
 (Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
 benchmarks/bench_exact.py for the refinement table).
 
+Hard disks (dim = 2).  The same solver in d = 2 (f1 = n1 v0^{-2} Φ1, rates over ν0 = n2 σ2 v0,
+s = χ12 σ12/σ2): −ζT∂T acts on v0^{-d}F(v/v0) as (ζ/2)(d + c d/dc), so the drift of (H) and (D)
+is (ζ*/2)(2 + c d/dc); ∫Φ1 d²c = 2π∫cΦ1 dc = 1; γ = T1/T = m1⟨v²⟩/(2T) = μ⟨c²⟩ (= (2μ/d)⟨c²⟩);
+with 𝒜 = n2 ν0^{-1} v0^{-(d−1)} Ψ(c) ĉ the flux ∫v f1^(1) d^dv = −D∇n1 gives D* = n2 σ2^{d−1} D/v0
+= −(1/d)∫ c Ψ d^dc, i.e. −(4π/3)∫c³Ψ dc (d = 3, (3.26)) and −π∫c²Ψ dc (d = 2); the l = 1 part is
+cos φ (K_1 the cos θ harmonic).  The kernel is generated/_freegas_2d.py (derive/freegas2d.py,
+per dθ: `_angular_integrals_2d`), the gas the order-5 Sonine HCS of disks (`sonine_background`).
+The heavy-intruder method below is 3-D only: a disk grid that does not resolve Φ1 stays
+EXACT_UNRESOLVED.
+
 Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
 term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
 width ~μ^{-1/2} at speeds of the gas thermal speed), the heavy-intruder method (brownian.py:
@@ -47,12 +57,16 @@ import math
 import numpy as np
 
 from generated import _freegas as fg
+from generated import _freegas_2d as fg2
 from generated import _hcs_tables as _H
+from generated import _hcs_tables_2d as _H2
 from generated import _kernels as kernels
 
+from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     interpolation_matrix, mapped_grid, sinh_grid)
 from ..status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+from ..validate import kernels_of
 from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
 from .maxwellian import thermal_speed
@@ -93,9 +107,9 @@ def heavy_in_range(mu, scale):
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
-def gain_matrices(grid, a, gas, m, q):
+def gain_matrices(grid, a, gas, m, q, dim=3):
     """(G0, G1): ∫_0^{c_max} K_l(c_i, c') Φ(c') dc' ≈ Σ_j G_l[i, j] Φ(c_j), l = 0, 1; gas the
-    background's Sonine coefficients (a2, …, a5)."""
+    background's Sonine coefficients (a2, …, a5); dim = 2: the disks' kernel (cos lθ parts)."""
     n = grid.c.size
     c, cmap = grid.c, grid.map
     x, lam = grid.x, grid.lam
@@ -149,6 +163,9 @@ def gain_matrices(grid, a, gas, m, q):
     u_lo = np.where(live, np.maximum(u_lo, 1e-14 * u_hi), 1.0)
     u_hi = np.where(live, u_hi, 2.0)
     u_c = np.clip(np.sqrt(np.abs(A) / b), u_lo, u_hi)
+    if dim == 2:
+        k0, k1 = _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q)
+        return contract_interpolation(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
     # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
     # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
     # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
@@ -176,11 +193,55 @@ def gain_matrices(grid, a, gas, m, q):
     return contract_interpolation(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
 
 
+def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
+    """Disks: K_l(c_i, c') = ∫ h_l dθ (derive/freegas2d.py: h_l per dθ, u² = c² + c'² − 2cc' cos θ)
+    over the u range [u_lo, u_hi] of the kernel's support, on three pieces split at u_c (the
+    peak of F∥, as in 3-D) and u_m (θ = π/2), q Gauss–Legendre nodes each.  Below u_m in
+    t = arccosh(u/δ), δ = |c − c'|: u = δ cosh t, sin(θ/2) = δ sinh t/(2√(cc')), dθ/dt =
+    u/(√(cc') cos(θ/2)) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
+    3-D) and free of the inverse square root that dθ/du has at u = δ; above u_m in θ itself
+    (smooth up to θ = π, where dθ/du has the other one)."""
+    tq, wq, _ = gauss_legendre(q)
+    cb = np.broadcast_to(ci, cp.shape)
+    P = cb * cp
+    delta = np.maximum(np.abs(cb - cp), 1e-14 * (cb + cp))     # c' = c: a layer of zero width
+    u_m = np.sqrt(delta * delta + 2 * P)
+    b1 = np.clip(np.minimum(u_c, u_m), u_lo, u_hi)
+    b2 = np.clip(np.maximum(u_c, u_m), u_lo, u_hi)
+    k0, k1 = np.zeros(cp.size), np.zeros(cp.size)
+    step = max(1, _CHUNK // q)
+    for lo, hi in ((u_lo, b1), (b1, b2), (b2, u_hi)):
+        use = np.flatnonzero((live & (hi > lo)).ravel())
+        lo_u, hi_u = lo.ravel()[use], hi.ravel()[use]
+        c_s, cp_s, d_s, rp = cb.ravel()[use], cp.ravel()[use], delta.ravel()[use], np.sqrt(P.ravel()[use])
+        low = hi_u <= u_m.ravel()[use] * (1 + 1e-12)
+        t_lo, t_hi = (np.arccosh(np.maximum(x / d_s, 1.0)) for x in (lo_u, hi_u))
+        th_lo, th_hi = (2 * np.arcsin(np.minimum(np.sqrt(np.maximum((x - d_s) * (x + d_s), 0.0)) / (2 * rp), 1.0))
+                        for x in (lo_u, hi_u))
+        start = np.where(low, t_lo, th_lo)
+        span = np.where(low, t_hi - t_lo, th_hi - th_lo)
+        for b0 in range(0, use.size, step):
+            sl = slice(b0, b0 + step)
+            s_ = start[sl, None] + span[sl, None] * tq                                # (block, q)
+            d_, r_, lw = d_s[sl, None], rp[sl, None], low[sl, None]
+            half = np.where(lw, d_ * np.sinh(np.where(lw, s_, 0.0)) / (2 * r_), np.sin(0.5 * s_))   # sin(θ/2)
+            uu = np.where(lw, d_ * np.cosh(np.where(lw, s_, 0.0)), np.sqrt(d_ * d_ + 4 * r_ * r_ * half * half))
+            jac = np.where(lw, uu / (r_ * np.sqrt(np.maximum(1.0 - half * half, 0.5))), 1.0)
+            h0, h1 = fg2.gain_integrands(uu, c_s[sl, None], cp_s[sl, None], a, *gas)
+            k0[use[sl]] += ((h0 * jac) @ wq) * span[sl]
+            k1[use[sl]] += ((h1 * jac) @ wq) * span[sl]
+    return k0.reshape(cp.shape), k1.reshape(cp.shape)
+
+
 _erf = np.frompyfunc(math.erf, 1, 1)
 
 
-def loss_rate(c, gas):
-    """ν(c), the impurity's collision rate at speed c in the gas background (a2, …, a5)."""
+def loss_rate(c, gas, dim=3):
+    """ν(c), the impurity's collision rate at speed c in the gas background (a2, …, a5); dim = 2:
+    the disks' ν of derive/freegas2d.py, its Bessel functions e^{-z}I0, e^{-z}I1 (z = c²/2) by
+    `numerics.bessel.i01e`."""
+    if dim == 2:
+        return fg2.loss_rate(c, *i01e(0.5 * c * c), *gas)
     return fg.loss_rate(c, _erf(c).astype(float), *gas)
 
 
@@ -232,40 +293,45 @@ class ExactHCS:
         (x = θc² with θ fixing ⟨x⟩ = 3/2), the coefficients the Sonine HCS uses; c1 = 2 b2 is
         the paper's (c5)."""
         c, w = self.grid.c, self.grid.weight
-        nrm = 4 * np.pi * w * c**2 * self.phi1
+        dim = (self.ops or {}).get("dim", 3)
+        nrm = (4 * np.pi * w * c**2 if dim == 3 else 2 * np.pi * w * c) * self.phi1
         m = [float(nrm @ c ** (2 * p)) for p in range(GAS_K + 1)]
+        sonine, norm = (_SONINE, _SONINE_NORM) if dim == 3 else (_SONINE_2D, _SONINE_NORM_2D)
         try:
-            th = 1.5 * m[0] / m[1]
+            th = 0.5 * dim * m[0] / m[1]
             x = [th**p * m[p] / m[0] for p in range(GAS_K + 1)]          # ⟨x^p⟩, x = θc²
         except (OverflowError, ZeroDivisionError):      # speeds beyond float range: no moments
             return (math.nan,) * (GAS_K - 1)
-        return tuple(float(_SONINE[k] @ np.array(x[:k + 1])) / _SONINE_NORM[k] for k in range(2, GAS_K + 1))
+        return tuple(float(sonine[k] @ np.array(x[:k + 1])) / norm[k] for k in range(2, GAS_K + 1))
 
 
 # S_k(x) = Σ_p s_kp x^p and ⟨S_k²⟩_M = Σ_p s_kp ⟨x^p S_k⟩_M, from the emitted Sonine tables
 _SONINE = [np.array(_H.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
 _SONINE_NORM = [float(sum(c * _H.MOMENT[p][k] for p, c in enumerate(_SONINE[k]))) for k in range(GAS_K + 1)]
+# disks: S_k = L_k^(0), x = θc² with ⟨x⟩ = 1 (generated/_hcs_tables_2d.py)
+_SONINE_2D = [np.array(_H2.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
+_SONINE_NORM_2D = [float(sum(c * _H2.MOMENT[p][k] for p, c in enumerate(_SONINE_2D[k]))) for k in range(GAS_K + 1)]
 
 
-def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True):
-    """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)², gas = (a2, …, a5) and
+def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True, dim=3):
+    """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)^{d−1}, gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
-    ORDERED_GRID."""
+    ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = 12 if 0.5 <= a <= 1.5 else 24
-    res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+    res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
         n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, ORDERED_GRID["q"])
-        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
         n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
-        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut)
-    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
+    if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
         if fine is not None:
             res = fine
@@ -306,28 +372,29 @@ def heavy_pair(alpha, mu, scale, gas, zeta):
 
 
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
-def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut):
+def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim=3):
     """The impurity HCS on one grid (no refinement): Φ1 as the null vector of L0, γ from it."""
     a = (1.0 + alpha) / (1.0 + mu)
     coef, s = tuple(gas), scale
-    thermal = thermal_speed(alpha, mu, s, zeta)
+    thermal = thermal_speed(alpha, mu, s, zeta, dim)
     L = map_scale * thermal
-    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal)
+    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal, dim)
 
 
 @np.errstate(under="ignore")
-def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm):
+def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
     """The impurity HCS on a given `Grid`: Φ1 as the null vector of L0 (the normalization row at
-    the node nearest the speed c_norm, where Φ1 is large), γ from it."""
+    the node nearest the speed c_norm, where Φ1 is large), γ from it; dim = 2: hard disks (the
+    drift (ζ*/2)(d + c d/dc), ∫Φ1 d^dc = 1 and γ = (2μ/d)⟨c²⟩ of the module docstring)."""
     a = (1.0 + alpha) / (1.0 + mu)
     coef, s = tuple(gas), scale
     n = grid.c.size
-    G0, G1 = gain_matrices(grid, a, coef, m, q)
-    nu = loss_rate(grid.c, coef)
-    drift = 0.5 * zeta * (3 * np.eye(n) + grid.c[:, None] * grid.ddc)
+    G0, G1 = gain_matrices(grid, a, coef, m, q, dim)
+    nu = loss_rate(grid.c, coef, dim)
+    drift = 0.5 * zeta * (dim * np.eye(n) + grid.c[:, None] * grid.ddc)
     L0 = s * (G0 - np.diag(nu)) - drift
     L1 = s * (G1 - np.diag(nu)) - drift
-    norm = 4 * np.pi * grid.weight * grid.c**2
+    norm = 4 * np.pi * grid.weight * grid.c**2 if dim == 3 else 2 * np.pi * grid.weight * grid.c
     # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
     # it is implied by the others through number conservation (1 is a left null vector).
     k = int(np.argmin(np.abs(grid.c - c_norm)))
@@ -339,7 +406,7 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm):
         phi1 = np.linalg.solve(M, rhs)
     except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
         phi1 = np.full(n, np.nan)
-    gamma = 2 * mu / 3 * float(norm @ (grid.c**2 * phi1))
+    gamma = 2 * mu / dim * float(norm @ (grid.c**2 * phi1))
     status = OK
     peak = np.max(np.abs(phi1))
     # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
@@ -348,7 +415,7 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm):
             and phi1.min() > -1e-8 * peak and 0 < gamma < np.inf):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
-                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q))
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim))
     return res
 
 
@@ -374,14 +441,14 @@ class ExactDiffusion:
         return REASONS[self.status]
 
 
-def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
-    one more refinement, then EXACT_UNRESOLVED (NaN)."""
+    one more refinement, then EXACT_UNRESOLVED (NaN).  dim = 2: hard disks (no heavy-intruder path)."""
     g = dict(DEFAULT_GRID, **grid)
-    r = diffusion_grid(alpha, mu, scale, gas, zeta, g)
-    heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
+    heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
         r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
@@ -393,7 +460,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None):
     for attempt in range(2):
         used = r.hcs.ops
         g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
-        fine = diffusion_grid(alpha, mu, scale, gas, zeta, g)
+        fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
             r.error = np.inf
             break
@@ -440,7 +507,7 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
 
 
 @np.errstate(under="ignore")
-def diffusion_grid(alpha, mu, scale, gas, zeta, g):
+def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3):
     """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
     `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
     spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
@@ -449,7 +516,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
     and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
-    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False)
+    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim)
     r, lam = l1_solve(h)
     prev = None
     for _ in range(refine):
@@ -458,7 +525,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g):
         prev = lam
         used = r.hcs.ops
         n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
-        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False)
+        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
     if r.status == NO_CE_SOLUTION and (prev is None or
@@ -477,7 +544,10 @@ def l1_solve(h):
         lam = slowest(L1)
     except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
         return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
-    dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
+    if h.ops.get("dim", 3) == 3:
+        dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
+    else:                               # disks: D* = −(1/2) ∫ c Ψ d²c
+        dstar = -np.pi * float(h.grid.weight @ (h.c**2 * psi))
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:
@@ -488,11 +558,12 @@ def l1_solve(h):
 
 
 @lru_cache(maxsize=256)
-def sonine_background(alpha22):
+def sonine_background(alpha22, dim=3):
     """(a2, …, a5, dilute ζ*) of the gas HCS at Sonine order HCS_MAX, as the tail-resolving
     solvers take a background (zeros above HCS_MAX); the first-Sonine gas of (2.15) where that
-    solve has no solution."""
-    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), HCS_MAX)
+    solve has no solution.  dim = 2: the disks' gas (coefficients of L_k^(0))."""
+    kernels = kernels_of(dim)
+    coef, zeta, status = hcs_sonine.gas(np.array([alpha22]), HCS_MAX, dim)
     if status[0] == OK:
         a = [float(coef[0, k]) for k in range(1, HCS_MAX)] + [0.0] * (GAS_K - HCS_MAX)
         return (*a[:GAS_K - 1], float(zeta[0]))

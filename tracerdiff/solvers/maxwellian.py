@@ -111,8 +111,8 @@ def santos_dufty_coordinate(alpha12, r):
     return (1.0 + alpha12) * c / r
 
 
-def thermal_speed(alpha, mu, scale, zeta):
+def thermal_speed(alpha, mu, scale, zeta, dim=3):
     """The impurity thermal speed √(γ/μ) = θ^{-1/2} (in v0) at the Gaussian-HCS root, for a
-    collision scale χ12 (σ12/σ2)² and cooling rate ζ*: a length scale for speed grids."""
-    th = float(theta_gaussian(np.array([mu]), np.array([alpha]), np.array([zeta / scale]))[0])
+    collision scale χ12 (σ12/σ2)^{d−1} and cooling rate ζ*: a length scale for speed grids."""
+    th = float(theta_gaussian(np.array([mu]), np.array([alpha]), np.array([zeta / scale]), dim=dim)[0])
     return float(1.0 / np.sqrt(np.float64(th)))      # inf or NaN where extreme input has no root: the grid then fails its checks
