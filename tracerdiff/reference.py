@@ -158,9 +158,9 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
     truncated state, then marks, so that its own failure codes keep precedence there."""
     n = pts.size
     nan = np.full(n, np.nan)
-    if pts.dim != 3 and hcs_order in ("auto", "exact"):
+    if pts.dim != 3 and hcs_order == "auto":
         raise NotImplementedError(f"dim={pts.dim}: for hard disks the reference state is available at the Sonine "
-                                  f"orders (hcs_order 1 … HCS_MAX) only, got hcs_order={hcs_order!r}")
+                                  f"orders (hcs_order 1 … HCS_MAX) and 'exact' only, got hcs_order={hcs_order!r}")
     if hcs_order == "exact":
         return exact_state(pts, exact.hcs_points(pts))
     c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections, pts.dim)

@@ -21,14 +21,14 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
            dim=3):
     """The validated keywords of a D computation: (order, hcs, hcs_rtol, rtol, float_rtol, sonine,
     check, equipartition); a keyword that the chosen method would ignore is a ValueError.  For
-    hard disks (dim = 2) the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS are
-    available: any other order or hcs_order is a NotImplementedError naming dim."""
+    hard disks (dim = 2) the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS and the
+    exact solver are available: any other order or hcs_order is a NotImplementedError naming dim."""
     order = order_of(order)
-    if dim != 3 and (order in ("auto", "exact") or hcs_order not in (None, 1)):
+    if dim != 3 and (order == "auto" or (order != "exact" and hcs_order not in (None, 1))):
         raise NotImplementedError(f"dim={dim}: for hard disks D is available at the Sonine orders (1 … N_MAX, "
-                                  f"'sonine') on the first Sonine HCS (hcs_order=1) only, got order={order!r}, "
-                                  f"hcs_order={hcs_order!r} (the improved reference state in D and the exact "
-                                  f"solver are 3-D only)")
+                                  f"'sonine') on the first Sonine HCS (hcs_order=1) and order='exact' only, got "
+                                  f"order={order!r}, hcs_order={hcs_order!r} (the improved reference state in D "
+                                  f"and order='auto', whose error model is calibrated on spheres, are 3-D only)")
     if order == "auto":
         for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
                          (hcs_rtol is not None, "hcs_rtol"),

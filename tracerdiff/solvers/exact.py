@@ -5,13 +5,16 @@ cooling rate ζ*: by default the tail-resolved gas (gas_fixed_point.py, the Soni
 where that has no solution), or the order-5 Sonine gas (gas="sonine"), or given coefficients.
 This module resolves the background, validates the grid options and loops the per-point
 solves over arrays of points; the API layer builds results from what it returns.
+
+Hard disks (dim = 2, `Points.dim`): the same with the disks' kernel, a_k of L_k^(0) and
+χ's, ζ* of d = 2; the tail-resolved gas where `gas_exact(α22, 2)` converges, the order-5 Sonine
+gas of disks above ALPHA22_SONINE_2D and where it does not.
 """
 import numpy as np
 
-from generated import _kernels as kernels
-
 from ..status import OK, floats_quiet
-from ..validate import collision_scale, count, flag, packing, points, restitution, scalar_real, tolerance
+from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
+                        scalar_real, tolerance)
 from .gas_fixed_point import gas_exact
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
 from .maxwellian import zeta_star_gaussian
@@ -19,11 +22,23 @@ from .maxwellian import zeta_star_gaussian
 __all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
 
 GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
+# Disks: above this α22 the tail-resolved gas is not sought (the order-5 Sonine gas stands in):
+# near elastic its a4, a5 are below the noise of the fixed point's grid (α22 = 0.95, 0.98: the
+# iterates leave the resolved range), while the Sonine gas is already within 2e-6 of it in ζ*
+# and a2 at α22 = 0.9 (γ and D* move by ~1e-6)
+ALPHA22_SONINE_2D = 0.92
+
+
+def _gas_exact(alpha22, dim):
+    """`gas_exact` where it is sought (disks: α22 < ALPHA22_SONINE_2D), else a status that is not OK."""
+    if dim == 2 and alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
+        return (float("nan"),) * GAS_K + (-1,)
+    return gas_exact(alpha22, dim)
 
 
 @floats_quiet
-def background(alpha22, phi, gas=None, zeta=None):
-    """((a2, a3, a4, a5), ζ*) of the background, ζ* with χ22 (5.1).
+def background(alpha22, phi, gas=None, zeta=None, dim=3):
+    """((a2, a3, a4, a5), ζ*) of the background, ζ* with χ22 (5.1); dim = 2: of hard disks.
 
     gas=None: the tail-resolved gas HCS (`gas_fixed_point.gas_exact`; the Sonine order-5 gas
     where that has no solution); gas="sonine": the order-5 Sonine gas (no gas solve: 0.2–1 s per
@@ -31,12 +46,14 @@ def background(alpha22, phi, gas=None, zeta=None):
     first-Sonine c2 of (2.15) unless zeta is given.  zeta, when given, is used as it is."""
     alpha22 = float(restitution("alpha22", scalar_real("alpha22", alpha22)))
     phi = float(packing(scalar_real("phi", phi)))
+    dim = dimension(dim)
+    kernels = kernels_of(dim)
     if gas is None or (isinstance(gas, str) and gas == "sonine"):
         code = None
         if gas is None:
-            *coef, z, code = gas_exact(alpha22)
+            *coef, z, code = _gas_exact(alpha22, dim)
         if code != OK:
-            *coef, z = sonine_background(alpha22)
+            *coef, z = sonine_background(alpha22, dim)
     elif isinstance(gas, str):
         raise ValueError(f"gas must be None (the tail-resolved gas), 'sonine' (the order-5 Sonine gas) "
                          f"or a tuple (a2[, …, a5]), got {gas!r}")
@@ -78,25 +95,26 @@ def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], 
     return out
 
 
-def _scale(phi, omega):
-    """χ12 (σ12/σ2)², in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155."""
-    return float(collision_scale(np.float64(omega), np.float64(phi)))
+def _scale(phi, omega, dim=3):
+    """χ12 (σ12/σ2)^{d−1}, in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155."""
+    return float(collision_scale(np.float64(omega), np.float64(phi), dim))
 
 
 @floats_quiet
-def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, **grid):
+def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, dim=3, **grid):
     """The impurity HCS of (2.16) at one point without Sonine truncation: `grid.ExactHCS` (γ, Φ1
     at the grid speeds, status, `evaluate`, `peak_speed`, `curvature0`, `sonine_moments`).
 
     gas, zeta: the background (`background`); grid: `grid_options` (n, m, q, scale, cut, refine).
-    Scalar arguments only."""
-    pts = points(alpha, mu, omega, alpha22, phi)
+    Scalar arguments only; dim = 2: hard disks."""
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
     if not pts.scalar:
         raise ValueError("solve_hcs takes one point (scalar alpha, mu, omega): use diffusion or hcs_points for arrays")
     g = grid_options(**grid)
     al, mu_, om, al22, ph = pts.point(0)
-    coef, z = background(al22, ph, gas, zeta)
-    return hcs_point(al, mu_, _scale(ph, om), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"], g["refine"])
+    coef, z = background(al22, ph, gas, zeta, pts.dim)
+    return hcs_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+                     g["refine"], dim=pts.dim)
 
 
 def hcs_points(pts, gas=None, grid=None):
@@ -111,10 +129,11 @@ def hcs_points(pts, gas=None, grid=None):
                distribution=np.empty(n, dtype=object))
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
-        coef, z = background(al22, ph, gas)
-        h = hcs_point(al, mu_, _scale(ph, om), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"], g["refine"])
+        coef, z = background(al22, ph, gas, dim=pts.dim)
+        h = hcs_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+                      g["refine"], dim=pts.dim)
         out["status"][i], out["distribution"][i] = h.status, h
-        if gas is not None or gas_exact(al22)[-1] == OK:
+        if gas is not None or _gas_exact(al22, pts.dim)[-1] == OK:
             out["a"][i] = (1.0, 0.0, *coef)
             out["zeta"][i] = z
         if h.status == OK:
@@ -139,10 +158,10 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
         if isinstance(gas, str) and gas == "gaussian":
-            coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph))
+            coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph, pts.dim))
         else:
-            coef, z = background(al22, ph, gas, zeta)
-        r = diffusion_point(al, mu_, _scale(ph, om), coef, z, g, rtol=rtol)
+            coef, z = background(al22, ph, gas, zeta, pts.dim)
+        r = diffusion_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g, rtol=rtol, dim=pts.dim)
         out["status"][i] = r.status
         out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["zeta"][i] = z
@@ -155,14 +174,15 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
 
 @floats_quiet
 def diffusion(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, rtol=None, full_output=False,
-              **grid):
+              dim=3, **grid):
     """D* of (3.26) from the l = 1 Chapman–Enskog equation (3.11) on the exact HCS, arrays
     broadcast, one solve per point: the solver itself, with its grid options, for convergence
     studies (the API's entry point is `tracerdiff.diffusion(..., order="exact")`).
 
     full_output=True: dict of arrays dstar, gamma, tau_v (slowest l = 1 relaxation time, units
-    1/ν0), status, error (where rtol is given).  gas, zeta: `background`; grid: `grid_options`."""
-    pts = points(alpha, mu, omega, alpha22, phi)
+    1/ν0), status, error (where rtol is given).  gas, zeta: `background`; grid: `grid_options`;
+    dim = 2: hard disks."""
+    pts = points(alpha, mu, omega, alpha22, phi, dim)
     full = flag("full_output", full_output)
     r = diffusion_points(pts, rtol=None if rtol is None else tolerance("rtol", rtol), gas=gas, zeta=zeta, grid=grid)
     out = {k: pts.out(r[k]) for k in ("dstar", "gamma", "tau_v", "status", "error")}

@@ -39,14 +39,19 @@ from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_point, sonine_background
 
 GRID = dict(n=56, m=32, q=24)     # the coefficients converged to 1e-7 under refinement (n = 80, 110)
 TOL = 1e-7                        # on every a_k and on γ − 1: above the float noise of ⟨x⁵⟩ (~1e-8)
+# disks: the higher moments need the finer grid (b5 at α = 0.9: −0.00108 at n = 56, −0.000585 at
+# n = 80, −0.000587 at n = 110), and are resolved to ~1e-6 there, so the tolerance is 1e-6
+GRID_2D = dict(n=80, m=48, q=24)
+TOL_2D = 1e-6
 MAXITER = 30
 K = GAS_K                         # the unknowns: a2 … a5 (the kernel's background) and ζ*
 
 
-def _residual(alpha22, x):
-    # a gas particle as an impurity: μ = ω = 1, α12 = α22, collision scale χ12 (σ12/σ2)² = 1
-    res = hcs_point(alpha22, 1.0, 1.0, tuple(x[:-1]), x[-1], GRID["n"], GRID["m"], GRID["q"],
-                    DEFAULT_GRID["scale"], CUT)
+def _residual(alpha22, x, dim=3):
+    # a gas particle as an impurity: μ = ω = 1, α12 = α22, collision scale χ12 (σ12/σ2)^{d−1} = 1
+    g = GRID if dim == 3 else GRID_2D
+    res = hcs_point(alpha22, 1.0, 1.0, tuple(x[:-1]), x[-1], g["n"], g["m"], g["q"],
+                    DEFAULT_GRID["scale"], CUT, dim=dim)
     if res.status != OK:
         return None, res.status
     b = res.sonine_moments()
@@ -54,17 +59,17 @@ def _residual(alpha22, x):
 
 
 @lru_cache(maxsize=256)
-def gas_exact(alpha22):
+def gas_exact(alpha22, dim=3):
     """(a2, a3, a4, a5, dilute ζ*, status) of the tail-resolved gas HCS at restitution α22
-    (module doc).  Elastic α22 = 1: the Maxwellian, zeros and OK exactly.  Where a solve on
+    (module doc; dim = 2: hard disks, a_k of L_k^(0), the same fixed point on the disks' kernel).  Elastic α22 = 1: the Maxwellian, zeros and OK exactly.  Where a solve on
     the grid is not resolved or the iteration does not converge: NaN with the solver's status
     (EXACT_UNRESOLVED) or HCS_NOT_CONVERGED."""
     alpha22 = float(alpha22)
     fail = lambda code: (math.nan,) * K + (code,)
     if alpha22 == 1.0:
         return (0.0,) * K + (OK,)
-    x = np.array(sonine_background(alpha22), dtype=float)
-    F, code = _residual(alpha22, x)
+    x = np.array(sonine_background(alpha22, dim), dtype=float)
+    F, code = _residual(alpha22, x, dim)
     if F is None:
         return fail(code)
     # Jacobian by one-sided differences, once (chord method): the start is within a few per
@@ -73,15 +78,15 @@ def gas_exact(alpha22):
     for j in range(K):
         xh = x.copy()
         xh[j] += 1e-5 if j < K - 1 else 1e-6 * max(x[-1], 1e-3)
-        Fh, code = _residual(alpha22, xh)
+        Fh, code = _residual(alpha22, xh, dim)
         if Fh is None:
             return fail(code)
         J[:, j] = (Fh - F) / (xh[j] - x[j])
     for _ in range(MAXITER):
-        if np.max(np.abs(F)) < TOL:
+        if np.max(np.abs(F)) < (TOL if dim == 3 else TOL_2D):
             return (*(float(v) for v in x), OK)
         x = x - np.linalg.solve(J, F)
-        F, code = _residual(alpha22, x)
+        F, code = _residual(alpha22, x, dim)
         if F is None:
             return fail(code)
     return fail(HCS_NOT_CONVERGED)
