@@ -214,10 +214,14 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
         use = np.flatnonzero((live & (hi > lo)).ravel())
         lo_u, hi_u = lo.ravel()[use], hi.ravel()[use]
         c_s, cp_s, d_s, rp = cb.ravel()[use], cp.ravel()[use], delta.ravel()[use], np.sqrt(P.ravel()[use])
+        s_s = c_s + cp_s
         low = hi_u <= u_m.ravel()[use] * (1 + 1e-12)
-        t_lo, t_hi = (np.arccosh(np.maximum(x / d_s, 1.0)) for x in (lo_u, hi_u))
-        th_lo, th_hi = (2 * np.arcsin(np.minimum(np.sqrt(np.maximum((x - d_s) * (x + d_s), 0.0)) / (2 * rp), 1.0))
-                        for x in (lo_u, hi_u))
+        # t = arcsinh(√(u² − δ²)/δ) and θ = 2 atan2(√(u² − δ²), √(S² − u²)), S = c + c' (sin²(θ/2) =
+        # (u² − δ²)/(4cc'), cos²(θ/2) = (S² − u²)/(4cc')): arccosh(u/δ) and arcsin(sin(θ/2)) would
+        # turn a rounding error ε of u near δ or S into errors √ε of the piece's ends
+        sq = [np.sqrt(np.maximum((x - d_s) * (x + d_s), 0.0)) for x in (lo_u, hi_u)]
+        t_lo, t_hi = (np.arcsinh(v / d_s) for v in sq)
+        th_lo, th_hi = (2 * np.arctan2(v, np.sqrt(np.maximum((s_s - x) * (s_s + x), 0.0))) for v, x in zip(sq, (lo_u, hi_u)))
         start = np.where(low, t_lo, th_lo)
         span = np.where(low, t_hi - t_lo, th_hi - th_lo)
         for b0 in range(0, use.size, step):
