@@ -172,23 +172,23 @@ def test_dim3_explicit_is_the_default():
     assert np.array_equal(td.temperature_ratio(*args, dim=3), td.temperature_ratio(*args))
 
 
-@pytest.mark.parametrize("kw", [dict(order="exact"), dict(order="auto"), dict(hcs_order=2),
+@pytest.mark.parametrize("kw", [dict(order="auto"), dict(hcs_order=2),
                                 dict(order=4, hcs_order=3), dict(order="sonine", hcs_order="auto"),
                                 dict(hcs_order="exact")])
 def test_not_available_in_2d_names_dim(kw):
+    # order="exact" is available for disks (tests/test_exact_2d.py); a Sonine order on the exact
+    # HCS is not (in 3-D it is a ValueError, here the 2-D refusal comes first)
     with pytest.raises(NotImplementedError, match="dim=2"):
         td.diffusion(0.8, 1.0, 1.0, dim=2, **kw)
 
 
-@pytest.mark.parametrize("hcs_order", ["auto", "exact"])
-def test_hcs_orders_not_available_in_2d(hcs_order):
+def test_hcs_orders_not_available_in_2d():
     with pytest.raises(NotImplementedError, match="dim=2"):
-        td.temperature_ratio(0.8, 1.0, 1.0, hcs_order=hcs_order, dim=2)
+        td.temperature_ratio(0.8, 1.0, 1.0, hcs_order="auto", dim=2)
     with pytest.raises(NotImplementedError, match="dim=2"):
-        td.reference_state(0.8, 1.0, 1.0, hcs_order=hcs_order, dim=2)
-    if hcs_order == "exact":
-        with pytest.raises(NotImplementedError, match="dim=2"):
-            td.c2(0.8, hcs_order=hcs_order, dim=2)
+        td.reference_state(0.8, 1.0, 1.0, hcs_order="auto", dim=2)
+    with pytest.raises(NotImplementedError, match="dim=2"):
+        td.c2(0.8, hcs_order="exact", dim=2)
 
 
 @pytest.mark.parametrize("bad, err", [(4, ValueError), (1, ValueError), (2.0, TypeError), ("2", TypeError),
