@@ -5,6 +5,10 @@
 Points: alpha ~ U[0.5, 1], mu log-uniform in [0.1, 10], omega ~ U[0.5, 2] (check_ordered=False,
 so that both dimensions do the same work).  Prints the best time of each call per dimension and
 the ratio d=2 / d=3 (the target of the d-dimensional kernels: ≤ 1.5).
+
+The exact solver (solvers.exact.diffusion, default grids, on the order-5 Sonine gas so that the
+one-off gas fixed point is not timed): the median over --repeats of one pass over 9 points
+(α = 0.5, 0.7, 0.9 × μ = 0.25, 1, 4, ω = 1), per dimension, and the ratio.
 """
 import argparse
 import time
@@ -12,6 +16,7 @@ import time
 import numpy as np
 
 import tracerdiff as td
+from tracerdiff.solvers import exact
 
 
 def main():
@@ -35,6 +40,16 @@ def main():
                 f(d)
                 best[d] = min(best.get(d, np.inf), time.perf_counter() - t)
         print(f"{name:20s} d=3 {best[3] * 1e3:8.1f} ms   d=2 {best[2] * 1e3:8.1f} ms   ratio {best[2] / best[3]:.2f}")
+    ea, em = np.meshgrid([0.5, 0.7, 0.9], [0.25, 1.0, 4.0])
+    times = {3: [], 2: []}
+    for _ in range(args.repeats):
+        for d in (3, 2):
+            t = time.perf_counter()
+            exact.diffusion(ea.ravel(), em.ravel(), 1.0, gas="sonine", dim=d)
+            times[d].append(time.perf_counter() - t)
+    med = {d: float(np.median(v)) for d, v in times.items()}
+    print(f"{'exact, 9 points':20s} d=3 {med[3] * 1e3:8.1f} ms   d=2 {med[2] * 1e3:8.1f} ms   ratio "
+          f"{med[2] / med[3]:.2f}  (median of {args.repeats})")
 
 
 if __name__ == "__main__":

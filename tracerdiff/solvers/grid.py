@@ -199,42 +199,58 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
     peak of F∥, as in 3-D) and u_m (θ = π/2), q Gauss–Legendre nodes each.  Below u_m in
     t = arccosh(u/δ), δ = |c − c'|: u = δ cosh t, sin(θ/2) = δ sinh t/(2√(cc')), dθ/dt =
     u/(√(cc') cos(θ/2)) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
-    3-D) and free of the inverse square root that dθ/du has at u = δ; above u_m in θ itself
-    (smooth up to θ = π, where dθ/du has the other one)."""
+    3-D) and free of the inverse square root that dθ/du has at u = δ; above u_m in
+    y = cos(θ/2) = √(S² − u²)/(2√(cc')), S = c + c': u = √(S² − 4cc' y²), dθ/dy = −2/√(1 − y²),
+    smooth up to θ = π (y = 0), where dθ/du has the other one (and no sine per node)."""
     tq, wq, _ = gauss_legendre(q)
-    cb = np.broadcast_to(ci, cp.shape)
-    P = cb * cp
-    delta = np.maximum(np.abs(cb - cp), 1e-14 * (cb + cp))     # c' = c: a layer of zero width
+    cb = np.broadcast_to(ci, cp.shape).ravel()
+    cpf = cp.ravel()
+    P = cb * cpf
+    delta = np.maximum(np.abs(cb - cpf), 1e-14 * (cb + cpf))     # c' = c: a layer of zero width
     u_m = np.sqrt(delta * delta + 2 * P)
-    b1 = np.clip(np.minimum(u_c, u_m), u_lo, u_hi)
-    b2 = np.clip(np.maximum(u_c, u_m), u_lo, u_hi)
-    k0, k1 = np.zeros(cp.size), np.zeros(cp.size)
+    lo_all, c_all, hi_all, live_f = u_lo.ravel(), u_c.ravel(), u_hi.ravel(), live.ravel()
+    b1 = np.clip(np.minimum(c_all, u_m), lo_all, hi_all)
+    b2 = np.clip(np.maximum(c_all, u_m), lo_all, hi_all)
+    # the pieces, flat: (pair index, u ends); each lies wholly below or above u_m
+    segs = [(np.flatnonzero(live_f & (hi > lo)), lo, hi) for lo, hi in ((lo_all, b1), (b1, b2), (b2, hi_all))]
+    seg = np.concatenate([k for k, _, _ in segs])
+    lo_u = np.concatenate([lo[k] for k, lo, _ in segs])
+    hi_u = np.concatenate([hi[k] for k, _, hi in segs])
+    d_s, rp, s_s = delta[seg], np.sqrt(P[seg]), cb[seg] + cpf[seg]
+    low = hi_u <= u_m[seg] * (1 + 1e-12)
+    # t = arcsinh(√(u² − δ²)/δ) and y = √(S² − u²)/(2√(cc')) from the differences u ∓ δ, S ∓ u:
+    # arccosh(u/δ) would turn a rounding error ε of u near δ into an error √ε of a piece's end
+    ends = []
+    for x in (lo_u, hi_u):
+        t = np.arcsinh(np.sqrt(np.maximum((x - d_s) * (x + d_s), 0.0)) / d_s)
+        y = np.sqrt(np.maximum((s_s - x) * (s_s + x), 0.0)) / (2 * rp)
+        ends.append(np.where(low, t, y))
+    start, span = ends[0], ends[1] - ends[0]          # y decreases with u: span < 0, |dθ/dy| below
+    c_seg, cp_seg = cb[seg], cpf[seg]
+    out0, out1 = np.empty(seg.size), np.empty(seg.size)
+    # nodes as (q, block): the long axis innermost (q is 12 … 48, a block thousands of pieces)
     step = max(1, _CHUNK // q)
-    for lo, hi in ((u_lo, b1), (b1, b2), (b2, u_hi)):
-        use = np.flatnonzero((live & (hi > lo)).ravel())
-        lo_u, hi_u = lo.ravel()[use], hi.ravel()[use]
-        c_s, cp_s, d_s, rp = cb.ravel()[use], cp.ravel()[use], delta.ravel()[use], np.sqrt(P.ravel()[use])
-        s_s = c_s + cp_s
-        low = hi_u <= u_m.ravel()[use] * (1 + 1e-12)
-        # t = arcsinh(√(u² − δ²)/δ) and θ = 2 atan2(√(u² − δ²), √(S² − u²)), S = c + c' (sin²(θ/2) =
-        # (u² − δ²)/(4cc'), cos²(θ/2) = (S² − u²)/(4cc')): arccosh(u/δ) and arcsin(sin(θ/2)) would
-        # turn a rounding error ε of u near δ or S into errors √ε of the piece's ends
-        sq = [np.sqrt(np.maximum((x - d_s) * (x + d_s), 0.0)) for x in (lo_u, hi_u)]
-        t_lo, t_hi = (np.arcsinh(v / d_s) for v in sq)
-        th_lo, th_hi = (2 * np.arctan2(v, np.sqrt(np.maximum((s_s - x) * (s_s + x), 0.0))) for v, x in zip(sq, (lo_u, hi_u)))
-        start = np.where(low, t_lo, th_lo)
-        span = np.where(low, t_hi - t_lo, th_hi - th_lo)
-        for b0 in range(0, use.size, step):
-            sl = slice(b0, b0 + step)
-            s_ = start[sl, None] + span[sl, None] * tq                                # (block, q)
-            d_, r_, lw = d_s[sl, None], rp[sl, None], low[sl, None]
-            half = np.where(lw, d_ * np.sinh(np.where(lw, s_, 0.0)) / (2 * r_), np.sin(0.5 * s_))   # sin(θ/2)
-            uu = np.where(lw, d_ * np.cosh(np.where(lw, s_, 0.0)), np.sqrt(d_ * d_ + 4 * r_ * r_ * half * half))
-            jac = np.where(lw, uu / (r_ * np.sqrt(np.maximum(1.0 - half * half, 0.5))), 1.0)
-            h0, h1 = fg2.gain_integrands(uu, c_s[sl, None], cp_s[sl, None], a, *gas)
-            k0[use[sl]] += ((h0 * jac) @ wq) * span[sl]
-            k1[use[sl]] += ((h1 * jac) @ wq) * span[sl]
-    return k0.reshape(cp.shape), k1.reshape(cp.shape)
+    for rows, in_t in ((np.flatnonzero(low), True), (np.flatnonzero(~low), False)):
+        for b0 in range(0, rows.size, step):
+            r = rows[b0:b0 + step]
+            s_ = start[r] + tq[:, None] * span[r]                                   # (q, block)
+            d_, r_ = d_s[r], rp[r]
+            if in_t:
+                e = np.exp(s_)
+                inv = 1 / e
+                uu = (0.5 * d_) * (e + inv)
+                half = (0.25 * d_ / r_) * (e - inv)                                 # sin(θ/2) ≤ 1/√2
+                jac = uu / (r_ * np.sqrt(1.0 - half * half))
+            else:
+                s2, r2 = s_s[r], 2 * r_
+                uu = np.sqrt(np.maximum((s2 - r2 * s_) * (s2 + r2 * s_), 0.0))
+                jac = -2.0 / np.sqrt(1.0 - s_ * s_)
+            h0, h1 = fg2.gain_integrands(uu, c_seg[r], cp_seg[r], a, *gas)
+            out0[r] = (wq @ (h0 * jac)) * span[r]
+            out1[r] = (wq @ (h1 * jac)) * span[r]
+    k0 = np.bincount(seg, out0, cp.size).reshape(cp.shape)
+    k1 = np.bincount(seg, out1, cp.size).reshape(cp.shape)
+    return k0, k1
 
 
 _erf = np.frompyfunc(math.erf, 1, 1)
