@@ -206,3 +206,17 @@ def test_done_when_point_against_dsmc():
     assert abs(r.value - d["D_star"]) < 2 * d["D_star_err"]
     assert abs(r.gamma - d["gamma"]) < 2 * d["gamma_err"]
     assert abs(r.zeta_star - d["zeta_star"]) < 2 * d["zeta_star_err"]
+
+
+def test_across_the_2d_transition_against_dsmc():
+    """The 2-D transition points (2 replicas each: rough errors, hence 4σ plus 0.1 % / 0.005, as
+    for the 3-D long runs): γ/μ and the impurity's kurtosis excess 3 b2 of the exact Φ1."""
+    files = sorted((ROOT / "docs" / "data" / "validation_2d").glob("transition_*.json"))
+    assert len(files) >= 4
+    for f in files:
+        d = json.loads(f.read_text())
+        r = td.diffusion(d["alpha"], d["mu"], d["omega"], dim=2, order="exact", full_output=True)
+        assert r.status in (td.OK, td.SLOW_RELAXATION), d["name"]
+        g = r.gamma / d["mu"]
+        assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
+        assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]

@@ -58,7 +58,8 @@ REASONS = {
                       "(tail not decayed at the last node, negative values, the two-grid error "
                       "estimate above rtol, or a growing l = 1 mode that finer grids do not confirm; for heavy "
                       "impurities (mu >~ 10) also on the grids the heavy-intruder expansion places, and that "
-                      "expansion's own error 30/mu^2 above rtol)",
+                      "expansion's own error 30/mu^2 above rtol; hard disks, dim=2, have no heavy-intruder "
+                      "method: there the speed grids alone)",
     ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
                    "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
                    "use order='exact' or 'auto' (diffusion) or hcs_order='exact' (temperature_ratio, c1)",
