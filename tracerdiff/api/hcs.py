@@ -56,7 +56,9 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (the paper, default), 2 hard disks (φ the area fraction,
         Henderson's χ22 and the tracer limit of Jenkins–Mancini's χ12; ν0 = n2 σ2^{d−1} v0).  For
-        disks the Sonine HCS orders 1 … HCS_MAX are available (NotImplementedError otherwise).
+        disks the Sonine HCS orders 1 … HCS_MAX and "exact" are available (the tail-resolving solver
+        on the disks' kernel; for the gas alone, c2 and zeta_star, the Sonine orders only), and
+        NotImplementedError otherwise.
 
     Returns
     -------

@@ -131,8 +131,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         Return a `Result`.
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
-        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS only (NotImplementedError
-        otherwise).
+        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, and "exact" (the
+        tail-resolving solver on the disks' kernel; no heavy-intruder fallback); "auto" and
+        improved reference states are NotImplementedError.
 
     Returns
     -------
