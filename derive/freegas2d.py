@@ -28,8 +28,8 @@ cos θ only, ∫d²v' K Ψ cos(lφ') = cos(lφ) ∫dc' K_l(c, c') Ψ(c') with
 In u the measure is dθ = 2u du/√(((c+c')² − u²)(u² − (c−c')²)): the 1/u does not cancel as in
 3-D, it leaves inverse square roots at both ends of [|c − c'|, c + c'].  So the kernel is
 emitted per dθ (`gain_integrands`: (2c'/a²) F∥(w(u)) T_l(cos θ), T_0 = 1, T_1 = cos θ = μ(u)),
-smooth in θ, and the runtime chooses the variable (θ, or t = arccosh(u/|c − c'|) where the layer
-at u ≈ |c − c'| needs a logarithmic one).
+smooth in θ, and the runtime chooses the variable (tracerdiff/solvers/grid.py: t = arccosh(u/|c − c'|)
+below θ = π/2, where the layer at u ≈ |c − c'| needs a logarithmic one, y = cos(θ/2) above).
 
 Loss rate.  ν(c) = ∫d²v2 f2 ∫dσ̂ Θ(σ̂·g)(σ̂·g) = 2 ∫ d²v Φ2(v) |c − v| (∫_{−π/2}^{π/2} cos φ dφ = 2).
 The Sonine terms are temperature derivatives of a Maxwellian: Σ_k t^k π^{-1} e^{-x} L_k^{(0)}(x)

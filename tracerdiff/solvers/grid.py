@@ -39,7 +39,8 @@ is (ζ*/2)(2 + c d/dc); ∫Φ1 d²c = 2π∫cΦ1 dc = 1; γ = T1/T = m1⟨v²⟩
 with 𝒜 = n2 ν0^{-1} v0^{-(d−1)} Ψ(c) ĉ the flux ∫v f1^(1) d^dv = −D∇n1 gives D* = n2 σ2^{d−1} D/v0
 = −(1/d)∫ c Ψ d^dc, i.e. −(4π/3)∫c³Ψ dc (d = 3, (3.26)) and −π∫c²Ψ dc (d = 2); the l = 1 part is
 cos φ (K_1 the cos θ harmonic).  The kernel is generated/_freegas_2d.py (derive/freegas2d.py,
-per dθ: `_angular_integrals_2d`), the gas the order-5 Sonine HCS of disks (`sonine_background`).
+per dθ: `_angular_integrals_2d`, ν(c) in e^{-z}I0, e^{-z}I1), on a disk gas in L_k^(0) (the
+tail-resolved one of gas_fixed_point.py, or the order-5 Sonine one, `sonine_background`: exact.py).
 The heavy-intruder method below is 3-D only: a disk grid that does not resolve Φ1 stays
 EXACT_UNRESOLVED.
 
@@ -311,7 +312,7 @@ class ExactHCS:
     def sonine_moments(self):
         """(b2, …, b5): the Sonine moments b_k = ⟨S_k(x)⟩/⟨S_k²⟩_M of Φ1 in its own temperature
         (x = θc² with θ fixing ⟨x⟩ = 3/2), the coefficients the Sonine HCS uses; c1 = 2 b2 is
-        the paper's (c5)."""
+        the paper's (c5).  Disks: S_k = L_k^(0), ⟨x⟩ = 1 (d/2)."""
         c, w = self.grid.c, self.grid.weight
         dim = (self.ops or {}).get("dim", 3)
         nrm = (4 * np.pi * w * c**2 if dim == 3 else 2 * np.pi * w * c) * self.phi1
