@@ -13,6 +13,7 @@ import tracerdiff as td
 from tracerdiff.solvers import exact as E
 from tracerdiff.solvers import gas_fixed_point as G
 from tracerdiff.solvers import hcs_sonine
+from generated import _gas_table as GAS_TABLE
 from tracerdiff.solvers.gas_fixed_point import GRID, gas_exact
 from tracerdiff.status import OK
 
@@ -96,8 +97,9 @@ def test_against_dsmc(alpha):
     assert n >= 4
     *a, z, code = gas_exact(alpha)
     assert code == OK
-    # the public API gives the same gas
-    assert td.c2(alpha, hcs_order="exact") == 2 * a[0] and td.zeta_star(alpha, hcs_order="exact") == z
+    # the public API gives the same gas: its table (generated/_gas_table.py), within the stated error
+    assert abs(td.c2(alpha, hcs_order="exact") - 2 * a[0]) <= 2 * 2 * GAS_TABLE.ERROR_A[0]
+    assert abs(td.zeta_star(alpha, hcs_order="exact") / z - 1) <= 2 * GAS_TABLE.ERROR_G
     for value, key in ((a[0], "a2_gas"), (a[1], "a3_gas"), (z, "zeta_star")):
         mean, err = ref[key]
         assert abs(value - mean) < 3 * err, (key, value, mean, err)

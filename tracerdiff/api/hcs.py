@@ -6,7 +6,7 @@ import numpy as np
 from .. import reference
 from ..reference import ReferenceState
 from ..solvers import first_sonine, hcs_sonine
-from ..solvers.gas_fixed_point import gas_exact
+from ..solvers.gas_fixed_point import gas_tabulated
 from ..status import OK, Result, floats_quiet
 from ..validate import broadcast_shape, dimension, flag, kernels_of, packing, points, restitution
 from .options import ArrayLike, Value, hcs_order_of, reference_options, result
@@ -171,8 +171,9 @@ def _gas_sonine(alpha22, hcs_order, dim=3):
     """(c2 = 2 a2, dilute ζ*) of the order-M or tail-resolved gas HCS, per element."""
     a = np.ravel(alpha22)
     if hcs_order == "exact":
-        sol = [gas_exact(float(x)) for x in a]
-        return np.array([2.0 * s[0] for s in sol]), np.array([s[-2] for s in sol])
+        # the table of the tail-resolved gas (gas_fixed_point.gas_tabulated): the background the exact solver uses
+        *v, _ = gas_tabulated(a)
+        return 2.0 * v[0], v[-1]
     coef, zd, _ = hcs_sonine.gas(a, hcs_order, dim)
     return 2.0 * coef[:, 1], zd
 

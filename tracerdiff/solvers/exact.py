@@ -15,7 +15,7 @@ import numpy as np
 from ..status import OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
-from .gas_fixed_point import gas_exact
+from .gas_fixed_point import gas_exact, gas_tabulated
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
 from .maxwellian import zeta_star_gaussian
 
@@ -30,8 +30,11 @@ ALPHA22_SONINE_2D = 0.92
 
 
 def _gas_exact(alpha22, dim):
-    """`gas_exact` where it is sought (disks: α22 < ALPHA22_SONINE_2D), else a status that is not OK."""
-    if dim == 2 and alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
+    """The tail-resolved gas: spheres from its table (`gas_tabulated`), disks by `gas_exact` where it
+    is sought (α22 < ALPHA22_SONINE_2D); elsewhere a status that is not OK."""
+    if dim == 3:
+        return tuple(v[()] for v in gas_tabulated(alpha22))
+    if alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
         return (float("nan"),) * GAS_K + (-1,)
     return gas_exact(alpha22, dim)
 
@@ -40,7 +43,8 @@ def _gas_exact(alpha22, dim):
 def background(alpha22, phi, gas=None, zeta=None, dim=3):
     """((a2, a3, a4, a5), ζ*) of the background, ζ* with χ22 (5.1); dim = 2: of hard disks.
 
-    gas=None: the tail-resolved gas HCS (`gas_fixed_point.gas_exact`; the Sonine order-5 gas
+    gas=None: the tail-resolved gas HCS (spheres: its table `gas_fixed_point.gas_tabulated`, a lookup;
+    disks: `gas_exact`; the Sonine order-5 gas
     where that has no solution); gas="sonine": the order-5 Sonine gas (no gas solve: 0.2–1 s per
     new α22 saved); gas=(a2[, a3[, a4[, a5]]]): as given (the rest 0), with ζ* of (3.21) in the
     first-Sonine c2 of (2.15) unless zeta is given.  zeta, when given, is used as it is."""

@@ -28,11 +28,20 @@ a3 = −0.01360 against DSMC 0.0475 ± 0.0002 and −0.0138 ± 0.0001 (Sonine K 
 differences once), on the finer GRID: at α ≥ 0.9 the default impurity grid resolves γ to 1e-6
 but the higher Sonine moments only to per cent (they are differences of nearly equal numbers
 there).  One solve per α22, cached.
+
+The runtime takes the spheres' gas from a table of these solves (`gas_tabulated`:
+generated/_gas_table.py, `python -m derive.gas_table`, Chebyshev in α22 with its interpolation
+error against held-out solves stated there, ~1e-8 in a2 … a4, 1.7e-7 in a5, 3e-7 relative in ζ*:
+the size of gas_exact's own convergence noise at TOL): a lookup instead of ~30 ms of solves per new
+α22.  gas_exact stays the reference the table is built from and tested against (and the disks' solve).
 """
 from functools import lru_cache
 import math
 
 import numpy as np
+from numpy.polynomial import chebyshev as C
+
+from generated import _gas_table as table
 
 from ..status import HCS_NOT_CONVERGED, OK
 from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_point, sonine_background
@@ -90,3 +99,22 @@ def gas_exact(alpha22, dim=3):
         if F is None:
             return fail(code)
     return fail(HCS_NOT_CONVERGED)
+
+
+_TABLE = np.array([table.A2, table.A3, table.A4, table.A5, table.GAS_G]).T       # (degree + 1, K)
+_ZETA_M = 2.0 / 3.0 * math.sqrt(2 * math.pi)     # the Maxwellian ζ*/(1 − α²) of spheres, the table's unit of ζ*
+
+
+def gas_tabulated(alpha22):
+    """(a2, a3, a4, a5, dilute ζ*, status) of the spheres' tail-resolved gas HCS from its table
+    (generated/_gas_table.py, module doc), arrays of α22 in (0, 1]: a2 … a5 as arrays of shape α22.
+    Elastic α22 = 1: zeros exactly, as gas_exact.  Outside the table's range: NaN with
+    HCS_NOT_CONVERGED (the callers' Sonine-gas fallback applies there, as for gas_exact)."""
+    a = np.asarray(alpha22, dtype=float)
+    inside = (a >= table.ALPHA_LO) & (a <= table.ALPHA_HI)
+    t = 2.0 * (np.clip(a, table.ALPHA_LO, table.ALPHA_HI) - table.ALPHA_LO) / (table.ALPHA_HI - table.ALPHA_LO) - 1.0
+    v = C.chebval(t, _TABLE)                       # (K, *shape)
+    v[K - 1] *= _ZETA_M * (1.0 - a * a)
+    v = np.where(a == 1.0, 0.0, v)
+    v = np.where(inside, v, np.nan)
+    return (*v, np.where(inside, OK, HCS_NOT_CONVERGED).astype(np.int8))
