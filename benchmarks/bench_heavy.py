@@ -22,7 +22,7 @@ import tracerdiff
 from tracerdiff.solvers import brownian, exact
 from tracerdiff.solvers.grid import KM_ERROR
 from tracerdiff.status import REASONS
-from tracerdiff.validate import points
+from tracerdiff.validate import collision_scale, points
 
 QUICK = "--quick" in sys.argv
 RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Planck) error up to 1 %
@@ -31,7 +31,7 @@ CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
 
 def fp_point(al, mu, om):
     coef, z = exact.background(al, 0.0)
-    return brownian.solve(al, mu, exact._scale(0.0, om), coef, z)
+    return brownian.solve(al, mu, float(collision_scale(om)), coef, z)
 
 
 def grid_point(al, mu, om, rtol=1e-6):

@@ -26,6 +26,7 @@ import numpy as np
 from numpy.polynomial import chebyshev as C
 
 from tracerdiff.solvers.gas_fixed_point import TOL, gas_exact
+from tracerdiff.solvers.maxwellian import zeta_star_gaussian
 from tracerdiff.status import OK
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -35,7 +36,6 @@ ALPHA_LO, ALPHA_HI = 0.0, 1.0
 DEG = 20
 OFF_NODE = 24
 SEED = 20261223
-ZETA_M = 2.0 / 3.0 * math.sqrt(2 * math.pi)        # the Maxwellian ζ*/(1 − α²)
 
 
 def nodes(deg, lo, hi):
@@ -52,7 +52,7 @@ def values(alpha):
     *a, zeta, code = gas_exact(float(alpha))
     if code != OK:
         raise SystemExit(f"gas_table: gas_exact({alpha!r}) has no solution (status {code})")
-    return [*a, zeta / (ZETA_M * (1 - alpha**2))]
+    return [*a, zeta / zeta_star_gaussian(alpha)]
 
 
 def build(deg=DEG):
@@ -70,7 +70,7 @@ def build(deg=DEG):
     err = np.abs(table - direct)
     return dict(coef=coef, err_a=[float(e) for e in err[:, :4].max(axis=0)],
                 err_g=float((err[:, 4] / direct[:, 4]).max()),
-                err_z=float((err[:, 4] * ZETA_M * (1 - off**2)).max()),
+                err_z=float((err[:, 4] * zeta_star_gaussian(off)).max()),
                 err=err, off=off, wall=time.time() - t0, deg=deg)
 
 
@@ -89,7 +89,7 @@ Measured errors against direct gas_exact solves at {2 * OFF_NODE} random off-nod
 log-uniform in 1 − α22 ∈ (1e-4, 0.05)): ERROR_A =
 ({", ".join(f"{e:.2e}" for e in t["err_a"])}) (absolute, on a2 … a5), ERROR_G = {t["err_g"]:.2e} (relative, on g and so on ζ*; largest
 near α22 → 1, where ζ* → 0), ERROR_ZETA = {t["err_z"]:.2e} (absolute, on ζ*): of the order of
-gas_exact's own convergence noise (its iteration stops at TOL = {TOL:g} in the residual).  Built in {t["wall"]:.0f} s.
+gas_exact's own convergence noise (its iteration stops at TOL = {TOL:g} in the residual).
 """
 ALPHA_LO, ALPHA_HI = {ALPHA_LO!r}, {ALPHA_HI!r}
 ERROR_A = [{", ".join(repr(float(f"{e:.3g}")) for e in t["err_a"])}]

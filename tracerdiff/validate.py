@@ -51,9 +51,11 @@ def collision_scale(omega, phi=0.0, dim=3):
     Returns
     -------
     float or ndarray
-        χ12(φ, ω) ((1 + ω)/2)^{d−1}.
+        χ12(φ, ω) ((1 + ω)/2)^{d−1} (inf, not OverflowError, beyond float range).
     """
-    return kernels_of(dim).chi12(phi, omega) * size_ratio(omega) ** (dim - 1)
+    # in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155
+    omega, phi = np.asarray(omega, dtype=np.float64), np.asarray(phi, dtype=np.float64)
+    return (kernels_of(dim).chi12(phi, omega) * size_ratio(omega) ** (dim - 1))[()]
 
 
 def _type_error(name, x):

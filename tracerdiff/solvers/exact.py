@@ -99,11 +99,6 @@ def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], 
     return out
 
 
-def _scale(phi, omega, dim=3):
-    """χ12 (σ12/σ2)^{d−1}, in NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155."""
-    return float(collision_scale(np.float64(omega), np.float64(phi), dim))
-
-
 @floats_quiet
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, dim=3, **grid):
     """The impurity HCS of (2.16) at one point without Sonine truncation: `grid.ExactHCS` (γ, Φ1
@@ -117,7 +112,8 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, d
     g = grid_options(**grid)
     al, mu_, om, al22, ph = pts.point(0)
     coef, z = background(al22, ph, gas, zeta, pts.dim)
-    return hcs_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+    s = float(collision_scale(om, ph, pts.dim))
+    return hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                      g["refine"], dim=pts.dim)
 
 
@@ -134,7 +130,8 @@ def hcs_points(pts, gas=None, grid=None):
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
         coef, z = background(al22, ph, gas, dim=pts.dim)
-        h = hcs_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+        s = float(collision_scale(om, ph, pts.dim))
+        h = hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                       g["refine"], dim=pts.dim)
         out["status"][i], out["distribution"][i] = h.status, h
         if gas is not None or _gas_exact(al22, pts.dim)[-1] == OK:
@@ -165,7 +162,7 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
             coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph, pts.dim))
         else:
             coef, z = background(al22, ph, gas, zeta, pts.dim)
-        r = diffusion_point(al, mu_, _scale(ph, om, pts.dim), coef, z, g, rtol=rtol, dim=pts.dim)
+        r = diffusion_point(al, mu_, float(collision_scale(om, ph, pts.dim)), coef, z, g, rtol=rtol, dim=pts.dim)
         out["status"][i] = r.status
         out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["zeta"][i] = z

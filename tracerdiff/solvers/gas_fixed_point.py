@@ -45,6 +45,7 @@ from generated import _gas_table as table
 
 from ..status import HCS_NOT_CONVERGED, OK
 from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_point, sonine_background
+from .maxwellian import zeta_star_gaussian
 
 GRID = dict(n=56, m=32, q=24)     # the coefficients converged to 1e-7 under refinement (n = 80, 110)
 TOL = 1e-7                        # on every a_k and on γ − 1: above the float noise of ⟨x⁵⟩ (~1e-8)
@@ -102,7 +103,6 @@ def gas_exact(alpha22, dim=3):
 
 
 _TABLE = np.array([table.A2, table.A3, table.A4, table.A5, table.GAS_G]).T       # (degree + 1, K)
-_ZETA_M = 2.0 / 3.0 * math.sqrt(2 * math.pi)     # the Maxwellian ζ*/(1 − α²) of spheres, the table's unit of ζ*
 
 
 def gas_tabulated(alpha22):
@@ -114,7 +114,7 @@ def gas_tabulated(alpha22):
     inside = (a >= table.ALPHA_LO) & (a <= table.ALPHA_HI)
     t = 2.0 * (np.clip(a, table.ALPHA_LO, table.ALPHA_HI) - table.ALPHA_LO) / (table.ALPHA_HI - table.ALPHA_LO) - 1.0
     v = C.chebval(t, _TABLE)                       # (K, *shape)
-    v[K - 1] *= _ZETA_M * (1.0 - a * a)
+    v[K - 1] *= zeta_star_gaussian(a)             # g is ζ* in units of the Maxwellian gas's
     v = np.where(a == 1.0, 0.0, v)
     v = np.where(inside, v, np.nan)
     return (*v, np.where(inside, OK, HCS_NOT_CONVERGED).astype(np.int8))

@@ -101,11 +101,6 @@ def is_ordered(h):
     return bool(np.max(h.evaluate(c)) > f0 * (1 + 1e-6) or h.curvature0() > 0)
 
 
-def _scale(phi, omega):
-    # NumPy floats: Python float arithmetic raises OverflowError at ω ~ 1e155
-    return float(collision_scale(np.float64(omega), np.float64(phi)))
-
-
 @lru_cache(maxsize=1024)
 def mu_c_point(alpha12, alpha22, omega, phi):
     """μ_c at one (α12, α22, ω, φ) by the root search on the exact solver's background (the
@@ -113,7 +108,7 @@ def mu_c_point(alpha12, alpha22, omega, phi):
     gas, zeta = background(alpha22, phi)
     if zeta <= 0:
         return math.inf
-    return mu_c_root(alpha12, gas, zeta / _scale(phi, omega))
+    return mu_c_root(alpha12, gas, zeta / float(collision_scale(omega, phi)))
 
 
 def _point_is_ordered(alpha12, mu, omega, alpha22, phi):
@@ -122,7 +117,8 @@ def _point_is_ordered(alpha12, mu, omega, alpha22, phi):
     gas, zeta = background(alpha22, phi)
     g = DEFAULT_GRID
     with np.errstate(under="ignore"):
-        h = hcs_point(alpha12, mu, _scale(phi, omega), gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
+        s = float(collision_scale(omega, phi))
+        h = hcs_point(alpha12, mu, s, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
     return h.status != OK or is_ordered(h)
 
 
@@ -130,7 +126,7 @@ def _in_band(alpha12, mu, alpha22, omega, phi):
     """The sign of κ at the point itself on the table's grid (near μ_c, where it is well conditioned)."""
     gas, zeta = background(alpha22, phi)
     # an unresolved grid (NaN) counts as ordered: NaN with a status, never a doubtful Sonine value
-    return not curvature(alpha12, mu, gas, zeta / _scale(phi, omega)) <= 0
+    return not curvature(alpha12, mu, gas, zeta / float(collision_scale(omega, phi))) <= 0
 
 
 def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
