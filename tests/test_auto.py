@@ -82,8 +82,9 @@ def test_auto_rejects_what_it_chooses_itself():
 def test_hcs_quantities_beyond_santos_dufty_point():
     """α = 0.9, ω = 1, μ = 35 (beyond μ_c ≈ 30): γ and c1 of every Sonine hcs_order are NaN with a
     failure status (ORDERED_PHASE where the Sonine HCS itself had one), the reason pointing to
-    hcs_order="exact"; the exact γ is finite and above μ (γ/μ > 1 in the ordered phase)."""
-    for M in (1, 2, 3, 4, 5, "auto"):
+    hcs_order="exact"; the exact γ is finite and above μ (γ/μ > 1 in the ordered phase), and
+    hcs_order="auto" falls back to it there (never NaN where the exact solver answers)."""
+    for M in (1, 2, 3, 4, 5):
         r = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order=M, full_output=True)
         assert np.isnan(r.value) and np.isnan(r.gamma) and np.isnan(r.c1) and r.status != td.OK, M
         assert np.all(np.isnan(r.reference.impurity_sonine[2:])), M
@@ -92,6 +93,8 @@ def test_hcs_quantities_beyond_santos_dufty_point():
     assert r.status == td.ORDERED_PHASE and "hcs_order='exact'" in str(r.reasons) and "mu_c" in str(r.reasons)
     g = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order="exact")
     assert np.isfinite(g) and g / 35.0 > 1
+    r = td.temperature_ratio(0.9, 35.0, 1.0, hcs_order="auto", full_output=True)
+    assert r.status == td.OK and r.method == "exact" and r.order == 0 and r.value == g
     # the opt-out gives the truncated expansion's number back (the paper's first-Sonine curve)
     keep = td.temperature_ratio(0.9, 35.0, 1.0, full_output=True, check_ordered=False)
     assert keep.status == td.OK and np.isfinite(keep.value)

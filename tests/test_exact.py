@@ -131,7 +131,7 @@ def test_lorentz_gas_limit():
     """μ → 0 elastic: D/D[1] → 32/(9π) (the exact hard-sphere Lorentz gas over its first
     Sonine approximation), with a correction linear in μ."""
     lorentz = 32 / (9 * np.pi)
-    dev = [E.diffusion(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1) - lorentz
+    dev = [E.diffusion(1.0, mu, 1.0) / td.diffusion(1.0, mu, 1.0, order=1, check_accuracy=False) - lorentz
            for mu in (1e-2, 1e-3)]
     assert abs(dev[1]) < 5e-4 * lorentz
     assert dev[0] / dev[1] == pytest.approx(10.0, rel=0.15)
@@ -276,8 +276,9 @@ def test_sonine_orders_beyond_santos_dufty_point_are_nan():
         assert np.isnan(res.value) and res.status == td.ORDERED_PHASE
         assert "mu_c" in str(res.reasons) and "exact" in str(res.reasons)
     assert np.isfinite(td.diffusion(0.7, 15.0, 1.0, order="exact"))
-    # below the point the Sonine orders keep their values
-    assert td.diffusion(0.7, 8.0, 1.0, order=2, full_output=True).status == td.OK
+    # below the point the ordered-phase check keeps the Sonine values (the default accuracy check
+    # flags D[2] there: its estimate 0.18 > 0.15, actual error 5 %)
+    assert td.diffusion(0.7, 8.0, 1.0, order=2, check_accuracy=False, full_output=True).status == td.OK
 
 
 def test_auto_picks_cheapest_honest_model():

@@ -224,9 +224,10 @@ def test_auto_converges_or_says_why():
     M = int(r.reference.order)
     assert r.value == pytest.approx(g[M - 2], rel=1e-13) and abs(g[M - 2] - g[M - 3]) <= 1e-5 * g[M - 2]
     # the series alone diverges here; the exact reference state stands in, and it is beyond the
-    # Santos–Dufty point (μ_c = 6.70 at α = 0.5, ω = 1): NaN with ORDERED_PHASE
+    # Santos–Dufty point (μ_c = 6.70 at α = 0.5, ω = 1), where it is valid too: γ > μ (ordered phase)
     r = td.temperature_ratio(0.5, 8.0, 1.0, hcs_order="auto", hcs_rtol=1e-6, full_output=True)
-    assert r.status == td.ORDERED_PHASE and np.isnan(r.value) and "Santos" in str(r.reasons)
+    assert r.status == td.OK and r.method == "exact" and r.order == 0 and r.value > 8.0
+    assert bool(r.reference.ordered) and "exact solver" in str(td.REASONS[td.EXACT_UNRESOLVED])
 
 
 # --- D on the improved reference: the extra entries and right-hand side ------------------------
@@ -337,7 +338,7 @@ def test_d_elastic_independent_of_hcs_order():
     orders 1, 2 come from the N×N system instead of the closed forms when hcs_order > 1)."""
     mu = np.array([0.1, 1.0, 5.0])
     for N in (1, 2, 4):
-        ref = td.diffusion(1.0, mu, 1.0, order=N)
+        ref = td.diffusion(1.0, mu, 1.0, order=N, check_accuracy=False)
         for M in (2, 5):
             np.testing.assert_allclose(td.diffusion(1.0, mu, 1.0, order=N, hcs_order=M), ref, rtol=1e-12)
 

@@ -68,14 +68,16 @@ INACCURATE_POINTS = [(0.187525, 0.419264, 0.262631), (0.474069, 1.84689, 0.31865
 
 @pytest.mark.parametrize("alpha, mu, omega", INACCURATE_POINTS)
 def test_inaccurate_sonine_orders_are_flagged(alpha, mu, omega):
-    """The truncated D[1], D[2] (check_ordered=False) are more than 10 % from the exact solver
-    here; with check_accuracy=True they are NaN with SONINE_INACCURATE."""
+    """The truncated D[1], D[2] (check_accuracy=False) are more than 10 % from the exact solver
+    here; by default, and with the stricter check_accuracy=True, they are NaN with SONINE_INACCURATE."""
     d_exact = float(exact.diffusion(alpha, mu, omega))
     for order in (1, 2):
-        raw = float(td.diffusion(alpha, mu, omega, order=order))
+        raw = float(td.diffusion(alpha, mu, omega, order=order, check_accuracy=False))
         assert abs(raw / d_exact - 1) > 0.1
-        r = td.diffusion(alpha, mu, omega, order=order, check_accuracy=True, full_output=True)
-        assert r.status == td.SONINE_INACCURATE and math.isnan(r.value), order
+        for acc in (None, True):
+            r = td.diffusion(alpha, mu, omega, order=order, check_accuracy=acc, full_output=True)
+            assert r.status == td.SONINE_INACCURATE and math.isnan(r.value), (order, acc)
+            assert "estimated relative error" in str(r.reasons)
 
 
 def test_light_impurity_maximum_off_zero_is_physical():

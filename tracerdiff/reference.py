@@ -181,31 +181,35 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
         start = theta_gaussian(pts.mu, pts.alpha, zeta / pts.scale)
         theta, zeta, a, b, status, order = hcs_sonine.solve(pts, start, hcs_order, hcs_rtol)
         method = "sonine"
-        if hcs_order == "auto":
-            method = _exact_fallback(pts, theta, zeta, a, b, status, order)
-    gamma = pts.mu / theta
     ordered = np.zeros(n, dtype=bool)
     if check_ordered and not equipartition:
         ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi, dim=pts.dim) & (status == OK)
+    if hcs_order == "auto":
+        method = _exact_fallback(pts, theta, zeta, a, b, status, order, ordered)
+    gamma = pts.mu / theta
     state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
     return state.marked() if mark else state
 
 
-# hcs_order="auto": the Sonine HCS has no answer at these codes; the exact reference state stands in
+# hcs_order="auto": the Sonine HCS has no answer at these codes (nor beyond the Santos–Dufty
+# point, `ordered`); the exact reference state stands in
 AUTO_FALLBACK = (HCS_SERIES_NOT_CONVERGED, HCS_SERIES_DIVERGING, HCS_NOT_CONVERGED, HCS_NO_SOLUTION,
                  HCS_NOT_A_DISTRIBUTION)
 
 
-def _exact_fallback(pts, theta, zeta, a, b, status, order):
-    """hcs_order="auto" where the Sonine HCS does not converge: the exact reference state in place
-    (θ, ζ*, a_k, b_k, status and order 0 written into the arrays given); its gas a_k are the
-    background the exact solver used (the order-5 Sonine gas where the tail-resolved one has no
-    solution).  Returns the method: "sonine", or "mixed" where some points are exact."""
-    bad = np.nonzero(np.isin(status, AUTO_FALLBACK))[0]
+def _exact_fallback(pts, theta, zeta, a, b, status, order, ordered):
+    """hcs_order="auto" where the Sonine HCS does not converge to hcs_rtol or the point is beyond
+    the Santos–Dufty point (`ordered`, found by the check): the exact reference state in place
+    (θ, ζ*, a_k, b_k, status, order 0 and `ordered` of the exact Φ1 written into the arrays
+    given), so that "auto" is NaN only where the exact solver has no answer either; its gas a_k
+    are the background the exact solver used (the order-5 Sonine gas where the tail-resolved one
+    has no solution).  Returns the method: "sonine", or "mixed" where some points are exact."""
+    bad = np.nonzero(np.isin(status, AUTO_FALLBACK) | ordered)[0]
     if not bad.size:
         return "sonine"
     sub = pts.take(bad)
     ex = exact_state(sub, exact.hcs_points(sub))
+    ordered[bad] = ex.ordered
     gas = np.array([[1.0, 0.0, *sonine_background(x)[:-1]] for x in sub.alpha22])
     theta[bad], zeta[bad], status[bad], order[bad] = ex.theta, ex.zeta_star, ex.status, 0
     zeta[bad] = np.where(np.isfinite(ex.zeta_star), ex.zeta_star,
@@ -216,8 +220,10 @@ def _exact_fallback(pts, theta, zeta, a, b, status, order):
 
 
 def marked(state):
-    """`state` with its ordered points marked: status ORDERED_PHASE, NaN γ, θ and b_k (k ≥ 2)."""
-    o = state.ordered
+    """`state` with its ordered points marked: status ORDERED_PHASE, NaN γ, θ and b_k (k ≥ 2) —
+    the points of a Sonine method (order ≥ 1); the exact points (order 0) of hcs_order="auto"
+    are valid on both sides of the Santos–Dufty point and keep their values."""
+    o = state.ordered & (state.order != 0)
     if not o.any():
         return state
     b = state.impurity_sonine.copy()

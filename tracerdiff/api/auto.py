@@ -1,8 +1,11 @@
 """order="auto": the cheapest diffusion model whose estimated relative error meets rtol.
 
-The ladder is D[1], D[2], the converged D[N] (all on the first-Sonine reference state), then the
-exact solver.  Estimated relative error of a Sonine model = its truncation in the Chapman–Enskog
-series + the error of its reference state (the first-Sonine HCS γ, c1 and the linear c2):
+The ladder, by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
+state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 3, 4, 5, the
+cheapest M that meets rtol; ~0.2–0.8 ms), then the exact solver (today 0.1–1 s on the issue-19
+sample, benchmarks/bench_honesty.py).  Estimated relative error of a first-Sonine model = its
+truncation in the Chapman–Enskog series + the error of its reference state (the first-Sonine
+HCS γ, c1 and the linear c2):
 
   truncation  D[1]: 2|D[2] − D[1]|/D[2];  D[2]: 3|D[3] − D[2]|/D[3] (2× is not enough for light
               impurities);  D[N] (the converged order at rtol/10): 10 × its last correction
@@ -19,24 +22,42 @@ series + the error of its reference state (the first-Sonine HCS γ, c1 and the l
 
 The constants are envelopes of |D[N]/D_exact − 1| at converged N over the stability maps of
 benchmarks/bench_sonine.py (not a derivation; that benchmark measures how often the estimate is
-honest).  The exact solver's error is its two-grid estimate, but at least EXACT_FLOOR: where both
-grids sit at the float64 floor of the collocation solve their difference is no error estimate (on
-the stability maps the default grids scatter by 1e-11 … 2e-9 about the n = 80 reference while
-differing from each other by less).  Where no model meets rtol the value is NaN with the exact
-solver's status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
+honest).
+
+The improved rung (`improved_rung`): D_M = D[N] (rtol/10) on the order-M Sonine HCS, estimated
+error 10 × its last correction + HCS_STEP |D_M − D_{M−1}|/D_M (the change with the HCS order; M
+starts at 3: D_2 against the first-Sonine D_1 is no estimate, the two agree by coincidence — on
+the 2000 points of bench_phase.py's seed 20, |D_2/D_exact − 1| is up to 1500× |D_2 − D_1|/D_2).
+HCS_STEP = 5 measured there (α ∈ [0.05, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]): at rtol 1e-3 the
+estimate covers the actual error at 98 % (M = 3, 4) and 99 % (M = 5) of the points it accepts,
+and on the held-out seed 21 alike (HCS_STEP = 3: 87–98 %); the misses are strong dissipation
+(α ≈ 0.3) where the HCS series is asymptotic.  benchmarks/bench_honesty.py measures it on the
+issue-19 sample.  Beyond the Santos–Dufty point (the check on the first-Sonine state) no Sonine
+rung is used.
+
+The exact solver answers where its two-grid estimate (at least EXACT_FLOOR: where both grids sit
+at the float64 floor of the collocation solve their difference is no error estimate) is ≤ rtol,
+and its reported error is rtol itself: the two-grid difference is no bound — at rtol 1e-3 on the
+seed-20 sample the actual difference from the default (rtol 1e-6) solve was up to 3.6·10³ × the
+two-grid estimate (and 24× at the 95th percentile), yet below 0.42 rtol at every point.  Where no
+model meets rtol the value is NaN with the exact solver's status (EXACT_UNRESOLVED,
+NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
 """
 import numpy as np
 
 from .. import reference
+from ..solvers.hcs_sonine import HCS_MAX
 from ..status import EXACT_UNRESOLVED, OK
 from .models import (HCS_C1, HCS_C2, HCS_GAS_HEAVY, HCS_GAS_LIGHT, HCS_MU_C, Flat, exact_d, reference_error,
                      sonine_d)
 
 __all__ = ["auto_d", "AUTO_METHODS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY",
-           "EXACT_FLOOR"]
+           "EXACT_FLOOR", "HCS_STEP", "IMPROVED_ORDERS"]
 
 EXACT_FLOOR = 1e-8
-AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
+AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "D[N] hcs_order=M", "exact")
+IMPROVED_ORDERS = tuple(range(3, HCS_MAX + 1))      # the M tried on the improved rung, cheapest first
+HCS_STEP = 5.0      # the improved rung's reference-state error: HCS_STEP × |D_M − D_{M−1}|/D_M (see module doc)
 
 
 def sonine_candidates(pts, rtol, float_rtol):
@@ -57,32 +78,78 @@ def sonine_candidates(pts, rtol, float_rtol):
     return cand, state
 
 
+def improved_rung(pts, idx, rtol, float_rtol):
+    """The rung D[N] on the order-M Sonine reference state at the points idx (not ordered):
+    for M = 3, 4, 5 in turn, the converged D_M = D[N] (rtol/10) on the order-M HCS, its estimated
+    error 10 × its last correction + HCS_STEP |D_M − D_{M−1}|/D_M, taken at the first M where that
+    is ≤ rtol.  Returns (positions into idx picked, value, error, Sonine order N, M, the
+    order-M states by M with the positions they hold)."""
+    picked, value, error, n_used, m_used, states = [], [], [], [], [], []
+    live = np.arange(idx.size)                      # positions into idx still open
+    prev = None
+    for M in (IMPROVED_ORDERS[0] - 1,) + IMPROVED_ORDERS:
+        if not live.size:
+            break
+        sub = pts.take(idx[live])
+        st = reference.build(sub, M, check_ordered=False, mark=False)
+        f = sonine_d(sub, "sonine", st, rtol / 10, float_rtol)
+        d = np.where(f.status == OK, f.value, np.nan)
+        if prev is not None:
+            with np.errstate(invalid="ignore", divide="ignore"):
+                e = 10 * f.diagnostics["correction"] + HCS_STEP * np.abs(d - prev) / np.abs(d)
+            pick = np.isfinite(e) & (e <= rtol)
+            k = np.nonzero(pick)[0]
+            if k.size:
+                picked.append(live[k]), value.append(d[k]), error.append(e[k]), n_used.append(f.order[k])
+                m_used.append(np.full(k.size, M, dtype=np.int16)), states.append((live[k], st.take(k)))
+            keep = ~pick & np.isfinite(d)          # where D_M has no value, the higher M is not tried
+            live, d = live[keep], d[keep]
+        prev = d
+    cat = (lambda xs, dt: np.concatenate(xs).astype(dt) if xs else np.zeros(0, dtype=dt))
+    return (cat(picked, np.intp), cat(value, float), cat(error, float), cat(n_used, np.int16),
+            cat(m_used, np.int16), states)
+
+
 def auto_d(pts, rtol, float_rtol):
-    """order="auto" at flat points: a `Flat` with per-point method ("D[1]", "D[2]", "D[N]" or
-    "exact"), the estimated error, the Sonine order (0 for exact), the reference state of the
-    model used (the first-Sonine one, or the exact one where the solver answered) and tau_v (exact
-    solver only, NaN elsewhere).  Beyond the Santos–Dufty point only the solver answers."""
+    """order="auto" at flat points: a `Flat` with per-point method ("D[1]", "D[2]", "D[N]",
+    "D[N] hcs_order=M" or "exact"), the estimated error, the Sonine order (0 for exact), the
+    reference state of the model used (the first-Sonine one, the order-M one, or the exact one
+    where the solver answered) and the diagnostics tau_v (exact solver only, NaN elsewhere) and
+    hcs_order (M of the improved rung, 1 for the first-Sonine rungs, 0 for exact).  Beyond the
+    Santos–Dufty point only the solver answers."""
     n = pts.size
     cand, state = sonine_candidates(pts, rtol, float_rtol)
     value, error, tau_v = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
     method = np.full(n, "exact", dtype=object)
     order = np.zeros(n, dtype=np.int16)
+    hcs = np.zeros(n, dtype=np.int16)
     status = np.zeros(n, dtype=np.int8)
     todo = np.ones(n, dtype=bool)
     for k, (flat, e) in enumerate(cand):
         pick = todo & ~state.ordered & (flat.status == OK) & (e <= rtol)
         value[pick], error[pick], method[pick], order[pick] = flat.value[pick], e[pick], AUTO_METHODS[k], \
             flat.order[pick]
+        hcs[pick] = 1
         todo &= ~pick
+    i = np.nonzero(todo & ~state.ordered & (state.status == OK))[0]
+    if i.size:                  # D[N] on the order-M Sonine HCS
+        k, v, e, nn, mm, states = improved_rung(pts, i, rtol, float_rtol)
+        j = i[k]
+        value[j], error[j], order[j], hcs[j] = v, e, nn, mm
+        method[j] = [f"D[N] hcs_order={m}" for m in mm]
+        todo[j] = False
+        for pos, st in states:
+            state = _splice(state, i[pos], st)
     i = np.nonzero(todo)[0]
     if i.size:                  # the exact solver, to the requested rtol (its two-grid estimate)
         ex = exact_d(pts.take(i), rtol)
         err = np.fmax(ex.error, EXACT_FLOOR)
         ok = np.isfinite(ex.value) & (err <= rtol)
         status[i] = np.where(ok | ~np.isfinite(ex.value), ex.status, EXACT_UNRESOLVED)
-        value[i], error[i], tau_v[i] = np.where(ok, ex.value, np.nan), np.where(ok, err, np.nan), ex.diagnostics["tau_v"]
+        # reported: rtol itself, not the two-grid difference (module doc: it underestimates)
+        value[i], error[i], tau_v[i] = np.where(ok, ex.value, np.nan), np.where(ok, rtol, np.nan), ex.diagnostics["tau_v"]
         state = _splice(state, i, ex.state)
-    return Flat(value, status, method, error, order, state, {"tau_v": tau_v})
+    return Flat(value, status, method, error, order, state, {"tau_v": tau_v, "hcs_order": hcs})
 
 
 def _splice(state, idx, other):

@@ -16,7 +16,7 @@ from ..solvers.maxwellian import mu_c_estimate
 from ..status import INACCURATE, OK, ORDERED_PHASE, SONINE_INACCURATE
 
 __all__ = ["Flat", "sonine_d", "exact_d", "mark_ordered", "mark_inaccurate", "sonine_error", "reference_error",
-           "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY"]
+           "flag_threshold", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY", "FLAG_D1", "FLAG_DN"]
 
 # The error of the first-Sonine reference state in a Sonine D (order="auto"'s estimate, and the
 # SONINE_INACCURATE flag): envelopes of |D[N]/D_exact − 1| at converged N over the stability maps of
@@ -26,6 +26,17 @@ HCS_C2 = 0.06
 HCS_MU_C = 0.05
 HCS_GAS_LIGHT = 0.1
 HCS_GAS_HEAVY = 1.3
+
+# diffusion's default accuracy check (check_accuracy=None): a Sonine D on the first-Sonine state is
+# SONINE_INACCURATE where `sonine_error` exceeds FLAG_D1 (D[1]) or FLAG_DN (D[2], D[N], "sonine").
+# Chosen on the 2×2000 random points of benchmarks/bench_phase.py (seeds 20, 21; α ∈ [0.05, 1],
+# μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]): the smallest estimate at an OK value more than 10 % off the
+# exact solver is 0.144 for D[1] (light impurities, where D[1] is 12 % off even elastically),
+# 0.19 for D[2], 0.18 for "sonine" (none for D[10]); the thresholds keep a margin of 1.2 below
+# them, and flag 3–6× fewer points within 3 % of the exact solver than check_accuracy=True's 10 %.
+# Checked on the held-out sample of benchmarks/bench_honesty.py (μ to 1e4, ω to 20).
+FLAG_D1 = 0.12
+FLAG_DN = 0.15
 
 
 @dataclass
@@ -101,15 +112,22 @@ def sonine_error(pts, order, flat, rtol, float_rtol):
         return 10 * flat.diagnostics["correction"] + herr
 
 
-def mark_inaccurate(pts, order, flat, rtol, float_rtol):
+def flag_threshold(order):
+    """The estimated error (`sonine_error`) above which diffusion's default accuracy check makes a
+    Sonine D on the first-Sonine state SONINE_INACCURATE: FLAG_D1 for D[1], FLAG_DN otherwise."""
+    return FLAG_D1 if order == 1 else FLAG_DN
+
+
+def mark_inaccurate(pts, order, flat, rtol, float_rtol, threshold=INACCURATE):
     """SONINE_INACCURATE (NaN) where a Sonine D on the first-Sonine state has status OK and an
-    estimated error (`sonine_error`) not below INACCURATE; other states are returned as given."""
-    if flat.state.method != "first_sonine" or flat.state.equipartition:
+    estimated error (`sonine_error`) not below `threshold` (INACCURATE: check_accuracy=True's 10 %;
+    `flag_threshold`: the default check); other states are returned as given."""
+    if flat.state.method != "first_sonine" or flat.state.equipartition or pts.dim != 3:
         return flat
     ok = flat.status == OK
     if not ok.any():
         return flat
-    bad = ok & ~(sonine_error(pts, order, flat, rtol, float_rtol) <= INACCURATE)
+    bad = ok & ~(sonine_error(pts, order, flat, rtol, float_rtol) <= threshold)
     return Flat(np.where(bad, np.nan, flat.value), np.where(bad, SONINE_INACCURATE, flat.status).astype(np.int8),
                 flat.method, np.where(bad, np.nan, flat.error), flat.order, flat.state, flat.diagnostics)
 

@@ -8,10 +8,10 @@ import numpy as np
 
 from .. import reference
 from ..solvers import first_sonine, galerkin
-from ..status import OK, Result, floats_quiet, worst
+from ..status import INACCURATE, OK, Result, floats_quiet, worst
 from ..validate import broadcast_shape, dimension, flag, kernels_of, points, positive, size_ratio, tolerance
 from .auto import auto_d
-from .models import exact_d, mark_inaccurate, mark_ordered, sonine_d
+from .models import exact_d, flag_threshold, mark_inaccurate, mark_ordered, sonine_d
 from .options import DEFAULT_FLOAT_RTOL, DEFAULT_RTOL, ArrayLike, Value, order_of, reference_options, result
 
 __all__ = ["diffusion", "diffusion_ratio", "nu_star", "Lambda", "D0_1", "D0_2"]
@@ -69,16 +69,34 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
     return order, hcs, h_rtol, rtol, float_rtol, sonine, check, equi
 
 
-def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accuracy=False):
-    """The model's answer at flat points (a `models.Flat`); accuracy: with the SONINE_INACCURATE
-    flag (`diffusion(check_accuracy=True)`)."""
+def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accuracy=None):
+    """The model's answer at flat points (a `models.Flat`); accuracy: None, or the threshold of
+    the SONINE_INACCURATE flag (`diffusion(check_accuracy=...)`)."""
     if order == "auto":
         return auto_d(pts, rtol, float_rtol)
     if order == "exact":
         return exact_d(pts, rtol, sonine)
     state = reference.build(pts, hcs, hcs_rtol, sonine, equi, check, mark=False)
     f = mark_ordered(sonine_d(pts, order, state, rtol, float_rtol))
-    return mark_inaccurate(pts, order, f, rtol, float_rtol) if accuracy else f
+    return f if accuracy is None else mark_inaccurate(pts, order, f, rtol, float_rtol, accuracy)
+
+
+def _accuracy(check_accuracy, order, dim, check):
+    """The threshold of diffusion's SONINE_INACCURATE flag, or None (no check): check_accuracy
+    None (default) → `models.flag_threshold` for a Sonine order in 3-D with check_ordered (the
+    opt-out returns the truncated expansion's numbers unchecked); True → INACCURATE (10 %),
+    raising where it cannot apply; False → None."""
+    if check_accuracy is None:
+        return flag_threshold(order) if (order not in ("auto", "exact") and dim == 3 and check) else None
+    if not flag("check_accuracy", check_accuracy):
+        return None
+    if order in ("auto", "exact"):
+        raise ValueError(f"check_accuracy applies to the Sonine orders, not order={order!r} (which estimates "
+                         f"its own error)")
+    if dim != 3:
+        raise NotImplementedError(f"dim={dim}: check_accuracy needs the error estimate of the spheres' "
+                                  f"reference state")
+    return INACCURATE
 
 
 def _result(pts, f):
@@ -90,7 +108,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
               alpha22: ArrayLike | None = None, phi: ArrayLike = 0.0, hcs_order: int | str | None = None,
               hcs_rtol: float | None = None, rtol: float | None = None, float_rtol: float | None = None,
               check_ordered: bool = True, sonine_corrections: bool = True, equipartition: bool = False,
-              check_accuracy: bool = False, full_output: bool = False, dim: int = 3) -> Value | Result:
+              check_accuracy: bool | None = None, full_output: bool = False, dim: int = 3) -> Value | Result:
     """Reduced tracer diffusion coefficient D* = ν0 D/(n2 v0²) of (3.26) in the HCS.
 
     Parameters
@@ -123,10 +141,15 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         False: c1 = c2 = 0 throughout (the Gaussian HCS, the dotted line of Fig. 4).
     equipartition : bool, optional
         True: γ = 1 imposed (the dotted line of Fig. 7).
-    check_accuracy : bool, optional
+    check_accuracy : bool or None, optional
         Sonine orders on the first-Sonine reference state: NaN with SONINE_INACCURATE where a cheap
-        estimate of the error (`tracerdiff.api.models.sonine_error`) exceeds 10 % (default False:
-        conservative, it also flags points of the paper's figures that are within a few per cent).
+        estimate of the error (`tracerdiff.api.models.sonine_error`: the truncation from the
+        neighbouring order or the last correction, plus the reference state's error) says the
+        value is no approximation.  None (default, with check_ordered): flag where that estimate
+        exceeds 0.12 (D[1]) or 0.15 (other orders) — on the random samples of
+        benchmarks/bench_phase.py and bench_honesty.py no OK value is then more than 10 % off the
+        exact solver; True: the stricter 10 % (it also flags points of the paper's figures
+        within a few per cent); False: no check.
     full_output : bool, optional
         Return a `Result`.
     dim : {3, 2}, optional
@@ -156,14 +179,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     pts = points(alpha, mu, omega, alpha22, phi, dim)
     opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
                   pts.dim)
-    accuracy = flag("check_accuracy", check_accuracy)
-    if accuracy and opts[0] in ("auto", "exact"):
-        raise ValueError(f"check_accuracy applies to the Sonine orders, not order={opts[0]!r} (which estimates "
-                         f"its own error)")
-    if accuracy and pts.dim != 3:
-        raise NotImplementedError(f"dim={pts.dim}: check_accuracy needs the error estimate of the spheres' "
-                                  f"reference state")
-    f = _flat(pts, *opts, accuracy=accuracy)
+    f = _flat(pts, *opts, accuracy=_accuracy(check_accuracy, opts[0], pts.dim, opts[6]))
     return _result(pts, f) if full else pts.out(f.value)
 
 
