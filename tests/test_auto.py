@@ -143,3 +143,34 @@ def test_nu_star_below_the_point_unchanged():
     for k in ("nu_a", "nu_b", "nu_c", "nu_d"):
         assert np.array_equal(r.value[k][:2], keep[k][:2]) and np.all(np.isfinite(r.value[k][:2])), k
         assert np.isnan(r.value[k][2]), k
+
+
+def test_auto_improved_reference_rung():
+    """Moderately heavy impurities at α = 0.8, 0.9, rtol 1e-3: no first-Sonine rung meets it (their
+    reference state's error is estimated above 1e-3), D[N] on the order-M Sonine HCS does (M = 4,
+    5; the cheapest M whose estimate meets rtol): picked before the exact solver, and its error
+    covers the actual one against the fine-grid exact solver."""
+    al, mu, om = np.array([0.8, 0.9, 0.8]), np.array([2.0, 5.0, 4.0]), np.array([1.0, 1.0, 2.0])
+    r = td.diffusion(al, mu, om, order="auto", rtol=1e-3, full_output=True)
+    assert all(m.startswith("D[N] hcs_order=") for m in r.method), r.method
+    M = np.array([int(m.rsplit("=", 1)[1]) for m in r.method])
+    assert np.all(M >= 3) and np.array_equal(r.diagnostics["hcs_order"], M)
+    assert np.array_equal(r.reference.order, M) and np.all(r.order >= 2)
+    ref = _exact(al, mu, om)
+    assert np.all(r.status == td.OK)
+    assert np.all(np.abs(r.value / ref - 1) <= r.error) and np.all(r.error <= 1e-3), (np.abs(r.value / ref - 1), r.error)
+    # the improved reference state is what makes the difference: the first-Sonine D[N] is ~1e-3 off
+    first = td.diffusion(al, mu, om, order="sonine", rtol=1e-4)
+    assert np.all(np.abs(r.value / ref - 1) < 0.5 * np.abs(first / ref - 1)), (r.value / ref - 1, first / ref - 1)
+
+
+def test_hcs_auto_cheapest_state_then_exact():
+    """hcs_order="auto": the Sonine HCS where its γ series meets hcs_rtol (order ≥ 3), the exact
+    reference state where it does not or beyond μ_c — never NaN where the exact HCS answers; the
+    exact γ itself is the independent reference (hcs_order="exact")."""
+    al, mu, om = np.array([0.9, 0.5, 0.9]), np.array([2.0, 8.0, 35.0]), np.array([1.0, 1.0, 1.0])
+    r = td.temperature_ratio(al, mu, om, hcs_order="auto", hcs_rtol=1e-4, full_output=True)
+    ex = td.temperature_ratio(al, mu, om, hcs_order="exact")
+    assert np.all(r.status == td.OK) and np.all(np.isfinite(r.value))
+    assert r.order[0] >= 3 and abs(r.value[0] / ex[0] - 1) < 1e-3
+    assert np.array_equal(r.order[1:], [0, 0]) and np.array_equal(r.value[1:], ex[1:])

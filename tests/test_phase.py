@@ -100,3 +100,27 @@ def test_light_impurity_maximum_off_zero_is_physical():
         pred = float(np.sum((w[1:] + w[:-1]) * np.diff(c)) / 2)
         assert abs(pred - f) < 4 * s, (a, b)
     assert phase.is_ordered(h)
+
+
+def test_default_check_flags_the_documented_wrong_numbers():
+    """The issue-19 example (α, μ, ω) = (0.3054, 7.4089, 0.3844): D[2] without checks is 14 284
+    where the exact solver gives 521.3 (issue 19): by default no Sonine order returns it with OK."""
+    raw = float(td.diffusion(0.3054, 7.4089, 0.3844, order=2, check_ordered=False))
+    assert raw > 10 * 521.3
+    for order in (1, 2, 10, "sonine"):
+        r = td.diffusion(0.3054, 7.4089, 0.3844, order=order, full_output=True)
+        assert r.status != td.OK and math.isnan(r.value), order
+
+
+def test_default_check_light_elastic_impurity():
+    """α = 1, μ = 1e-3, ω = 1 (the Lorentz-gas limit, closed forms): D/D[1] → 32/(9π) = 1.132
+    and D[2]/D[1] → 13/12 (Mason's Λ at μ → 0), so D[1] is 12 % off and D[2] 4 %: the default
+    check flags D[1] (SONINE_INACCURATE, NaN) and keeps D[2]; check_accuracy=False keeps both."""
+    d1 = float(td.diffusion(1.0, 1e-3, 1.0, order=1, check_accuracy=False))
+    d2 = float(td.diffusion(1.0, 1e-3, 1.0, order=2, full_output=True).value)
+    assert abs(d2 / d1 - 13 / 12) < 2e-3 and abs(32 / (9 * math.pi) / (d2 / d1) - 1) > 0.03
+    r = td.diffusion(1.0, 1e-3, 1.0, order=1, full_output=True)
+    assert r.status == td.SONINE_INACCURATE and math.isnan(r.value)
+    assert td.diffusion(1.0, 1e-3, 1.0, order=2, full_output=True).status == td.OK
+    with pytest.raises(TypeError, match="check_accuracy"):
+        td.diffusion(1.0, 1.0, 1.0, check_accuracy="yes")

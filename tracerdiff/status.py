@@ -28,9 +28,9 @@ EXACT_UNRESOLVED = 14  # exact solver (tracerdiff/exact.py): the speed grid does
 ORDERED_PHASE = 15     # Sonine order (D or the HCS γ, c1) beyond the Santos–Dufty point: Φ1's maximum has left c = 0
 SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 HCS_NOT_A_DISTRIBUTION = 17   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
-SONINE_INACCURATE = 18  # a Sonine order of D whose estimated error exceeds INACCURATE (strong dissipation, small ω)
+SONINE_INACCURATE = 18  # a Sonine order of D whose estimated error exceeds its threshold (api.models.flag_threshold)
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
-INACCURATE = 0.1           # SONINE_INACCURATE: estimated relative error of a Sonine D above this
+INACCURATE = 0.1           # SONINE_INACCURATE with check_accuracy=True: estimated relative error of a Sonine D above this
 REASONS = {
     OK: "ok",
     NO_ROOT: "no physical root gamma > 0 of the cooling condition (c11)",
@@ -69,9 +69,10 @@ REASONS = {
                             "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
                             "Santos-Dufty point)",
     SONINE_INACCURATE: "the estimated relative error of this Sonine order of D (its truncation plus the error "
-                       "of the first-Sonine reference state) exceeds 10 %: not an approximation of D here "
-                       "(strong dissipation, mostly at small omega; diffusion(check_accuracy=True)); use order='exact' "
-                       "or 'auto'",
+                       "of the first-Sonine reference state) exceeds 0.12 (D[1]) or 0.15 (default check) or 10 % "
+                       "(check_accuracy=True): not an approximation of D here (strong dissipation, light "
+                       "impurities for D[1], heavy ones near mu_c); use order='exact' or 'auto' "
+                       "(check_accuracy=False returns the truncated value)",
 }
 
 
