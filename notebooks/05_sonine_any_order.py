@@ -73,12 +73,14 @@ print(f"C_{nmax-1}{nmax-1}: (1-tau)^{q} x polynomial with {len(table)} terms")
 import tracerdiff as td
 from derive.reference import lorentz_sequence as lorentz   # the exact sequence (derive/reference)
 
-d1 = td.diffusion(1.0, 1e-7, 1.0, order=1)
+d1 = td.diffusion(1.0, 1e-7, 1.0, order=1, check_accuracy=False)   # 12 % off D: flagged by default
 
 
 def tight(N):
-    """A tighter float64 rounding bound for the N×N systems (D[1], D[2] are closed forms)."""
-    return {"float_rtol": 1e-6} if N >= 3 else {}
+    """A tighter float64 rounding bound for the N×N systems (D[1], D[2] are closed forms); the
+    truncated values themselves (check_accuracy=False: the default check flags the slowly converging
+    light-tracer orders)."""
+    return {"float_rtol": 1e-6, "check_accuracy": False} if N >= 3 else {"check_accuracy": False}
 
 
 for N in range(1, nmax + 1):

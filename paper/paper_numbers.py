@@ -129,7 +129,7 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             R.append(_missing(claim, f"{paper}%", [campaign.data_file(1, 1, 0.5).name]))
             continue
-        th = float(td.diffusion(0.5, 1, 1, order=order))
+        th = float(td.diffusion(0.5, 1, 1, order=order, check_accuracy=False))   # the paper's truncated values
         dev = 100 * (th / d["D_star"] - 1)
         err = 100 * th / d["D_star"] * d["D_star_err"] / d["D_star"]
         R.append(_row(claim, f"{paper}%", f"{dev:+.2f}% ± {err:.2f}%", abs(abs(dev) - paper) <= 2 * err + 0.05,
@@ -241,8 +241,9 @@ def rows(data=campaign.DATA) -> list[dict]:
         if d is None or d.get("D_star") is None:
             miss.append(campaign.data_file(1, 1, a).name)
             continue
-        pts.append((a, float(td.diffusion(a, 1, 1, order=1)) / d["D_star"] - 1,
-                    float(td.diffusion(a, 1, 1, order=2)) / d["D_star"] - 1, d["D_star_err"] / d["D_star"]))
+        pts.append((a, float(td.diffusion(a, 1, 1, order=1, check_accuracy=False)) / d["D_star"] - 1,
+                    float(td.diffusion(a, 1, 1, order=2, check_accuracy=False)) / d["D_star"] - 1,
+                    d["D_star_err"] / d["D_star"]))
     claim = "Fig. 4: D[2] agrees better with DSMC than D[1] over the whole α range (α < 1)"
     if miss:
         R.append(_missing(claim, "D[2] better for all α", miss))
@@ -269,8 +270,8 @@ def rows(data=campaign.DATA) -> list[dict]:
             if d is None or d.get("D_star") is None:
                 miss.append(campaign.data_file(*p).name)
                 continue
-            devs.append((p, float(td.diffusion(p[2], p[0], p[1], order=2)) / d["D_star"] - 1,
-                         float(td.diffusion(p[2], p[0], p[1], order=1)) / d["D_star"] - 1))
+            devs.append((p, float(td.diffusion(p[2], p[0], p[1], order=2, check_accuracy=False)) / d["D_star"] - 1,
+                         float(td.diffusion(p[2], p[0], p[1], order=1, check_accuracy=False)) / d["D_star"] - 1))
         if miss:
             R.append(_missing(claim, "excellent agreement", miss))
             continue

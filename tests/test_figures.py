@@ -136,7 +136,8 @@ def test_elastic_first_sonine_closed_form(dim, mu, omega):
     # d = 2 this is 1/(2√(2π)) (self-diffusion of disks), d = 3: 3/(16√π)·√2.
     want = (dim * math.gamma(dim / 2) / (8 * math.pi ** ((dim - 1) / 2)) * (2 / (1 + omega)) ** (dim - 1)
             * math.sqrt((1 + mu) / mu))
-    assert float(td.diffusion(1.0, mu, omega, order=1, dim=dim)) == pytest.approx(want, rel=1e-12)
+    # the closed form itself: D[1] of a light impurity (μ = 1/8) is flagged by the default accuracy check
+    assert float(td.diffusion(1.0, mu, omega, order=1, dim=dim, check_accuracy=False)) == pytest.approx(want, rel=1e-12)
     if dim == 2 and mu == 1.0:
         assert want == pytest.approx(1 / (2 * math.sqrt(2 * math.pi)), rel=1e-14)
 

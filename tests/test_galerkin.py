@@ -221,7 +221,7 @@ def test_lorentz_gas_sequence(report):
     assert float(seq[-1]) < 32 / (9 * math.pi) and float(seq[-1]) > float(seq[-2])
     mu = 1e-7
     # float_rtol applies to the N×N systems only: D[1], D[2] are closed forms
-    d = [td.diffusion(1.0, mu, 1.0, order=N, **({"float_rtol": 1e-6} if N >= 3 else {}))
+    d = [td.diffusion(1.0, mu, 1.0, order=N, check_accuracy=False, **({"float_rtol": 1e-6} if N >= 3 else {}))
          for N in range(1, G.N_MAX + 1)]
     dev = [abs(d[N] / d[0] / float(seq[N]) - 1) for N in range(G.N_MAX)]
     report["Lorentz mu=1e-7: max |D[N]/D[1] / exact - 1|"] = f"{max(dev):.1e}"
@@ -359,9 +359,9 @@ def test_pinned_series_diverging_confirmed_by_mpmath():
     steps = [abs(seq[k] - seq[k - 1]) / abs(seq[k]) for k in range(1, 10)]      # Δ2 … Δ10
     assert steps[-1] > 2 * min(steps[:-1]) and steps[-1] > steps[-2] > steps[-3]
     for N, want in ((6, td.OK), (9, td.SERIES_DIVERGING), (10, td.SERIES_DIVERGING)):
-        r = td.diffusion(al, mu, om, order=N, full_output=True)
+        r = td.diffusion(al, mu, om, order=N, check_accuracy=False, full_output=True)
         assert r.status == want, N
-    r6 = td.diffusion(al, mu, om, order=6)
+    r6 = td.diffusion(al, mu, om, order=6, check_accuracy=False)
     assert r6 == pytest.approx(seq[5], rel=1e-12)
     conv = td.diffusion(al, mu, om, order="sonine", rtol=1e-6, full_output=True)
     assert conv.status == td.SERIES_DIVERGING and np.isnan(conv.value)

@@ -408,8 +408,10 @@ def test_mechanically_equivalent_particles():
 
 
 def _elastic_check(mu, omega):
-    r1 = td.diffusion(1.0, mu, omega, order=1, full_output=True)
-    r2 = td.diffusion(1.0, mu, omega, order=2, full_output=True)
+    # the closed forms themselves (the default accuracy check flags D[1] of light impurities, which
+    # is 12 % from the exact D in the Lorentz limit)
+    r1 = td.diffusion(1.0, mu, omega, order=1, check_accuracy=False, full_output=True)
+    r2 = td.diffusion(1.0, mu, omega, order=2, check_accuracy=False, full_output=True)
     lam = td.Lambda(1.0, mu, omega)
     mason = (30 * mu**2 + 16 * mu + 13) / (30 * mu**2 + 16 * mu + 12)
     return dict(gamma=np.max(np.abs(r1.gamma - 1)), c1=np.max(np.abs(r1.c1)),
@@ -509,7 +511,8 @@ def test_scalars_and_broadcasting(name):
 
 
 def test_full_output_shapes():
-    r = td.diffusion(np.full((3, 1), 0.6), np.array([0.5, 1.0, 2.0, 4.0]), 1.0, full_output=True)
+    r = td.diffusion(np.full((3, 1), 0.6), np.array([0.5, 1.0, 2.0, 4.0]), 1.0, check_accuracy=False,
+                     full_output=True)
     for x in (r.value, r.status, r.gamma, r.c1, r.c2, r.zeta_star, r.reasons):
         assert np.shape(x) == (3, 4)
     assert np.all(r.reasons == "ok")
@@ -532,7 +535,7 @@ def test_no_ce_solution_only_with_imposed_equipartition():
     mu = np.logspace(-3, 3, 121)
     for al in (0.05, 0.3, 0.7):
         with np.errstate(all="raise"):
-            d1 = td.diffusion(al, mu, 1.0, order=1, full_output=True)
+            d1 = td.diffusion(al, mu, 1.0, order=1, check_accuracy=False, full_output=True)
             nu = td.nu_star(al, mu, 1.0, check_ordered=False)    # the first-Sonine ν_a* itself, beyond μ_c too
         assert set(np.unique(d1.status).tolist()) <= {td.OK, td.ORDERED_PHASE}
         assert np.all(d1.status[mu < 1] == td.OK)
@@ -575,7 +578,7 @@ def test_d_nonpositive():
         r = td.diffusion(0.3, 0.847, 0.103, full_output=True)
         _assert_failure(r, td.D_NONPOSITIVE, "D <= 0")
         assert r.c1 > 1.0
-        assert int(td.diffusion(0.3, 0.847, 0.2, full_output=True).status) == td.OK
+        assert int(td.diffusion(0.3, 0.847, 0.2, check_accuracy=False, full_output=True).status) == td.OK
         _assert_failure(td.diffusion(0.3, 3.0, 1.0, equipartition=True, full_output=True),
                         td.D_NONPOSITIVE, "D <= 0")
 
@@ -688,7 +691,7 @@ def test_physical_domain_has_no_solver_failures():
         for order in (1, 2):
             for son in (True, False):
                 r = td.diffusion(al, mu, om, alpha22=a22, phi=phi, order=order, sonine_corrections=son,
-                                full_output=True)
+                                 check_accuracy=False, full_output=True)
                 assert set(np.unique(r.status).tolist()) <= {td.OK, td.DET_NONPOSITIVE, td.D_NONPOSITIVE,
                                                              td.ORDERED_PHASE}
                 assert np.array_equal(np.isnan(r.value), r.status != td.OK)
@@ -745,9 +748,9 @@ def test_non_numbers_raise_type_error_naming_the_argument(fn, arg, bad):
 
 def test_numbers_of_every_real_kind_are_accepted():
     """ints, numpy ints and floats, lists and 0-d arrays are real numbers: same value as floats."""
-    ref = td.diffusion(0.5, 2.0, 1.0)
-    for args in [(0.5, 2, 1), (np.float32(0.5), np.int64(2), np.uint8(1)), ([0.5], [2.0], (1.0,)),
-                 (np.array(0.5), np.array(2), 1.0)]:
+    ref = td.diffusion(0.75, 2.0, 1.0)
+    for args in [(0.75, 2, 1), (np.float32(0.75), np.int64(2), np.uint8(1)), ([0.75], [2.0], (1.0,)),
+                 (np.array(0.75), np.array(2), 1.0)]:
         assert np.all(td.diffusion(*args) == ref), args
 
 
