@@ -180,10 +180,13 @@ def hcs_auto_report(d, s):
     r = td.temperature_ratio(a, mu, om, hcs_order="auto", hcs_rtol=1e-4, full_output=True)
     wall = time.perf_counter() - t
     v = np.asarray(r.value)
-    ex = np.isfinite(g)
+    # where auto is NaN: does the exact HCS itself answer? (the sample's γ comes from the D solve,
+    # which also has a γ where hcs_order="exact" does not)
+    nan = np.nonzero(~np.isfinite(v))[0]
+    ex_nan = td.temperature_ratio(a[nan], mu[nan], om[nan], hcs_order="exact") if nan.size else np.zeros(0)
     print(f"\n   temperature_ratio(hcs_order='auto', hcs_rtol=1e-4), {n} points: {wall / n * 1e3:.2f} ms/pt; "
-          f"exact γ finite at {int(ex.sum())}, auto finite at {int(np.isfinite(v).sum())}, NaN where exact "
-          f"finite: {int((ex & ~np.isfinite(v)).sum())}; exact reference state used at "
+          f"finite at {int(np.isfinite(v).sum())}; NaN at {nan.size}, where hcs_order='exact' is finite at "
+          f"{int(np.isfinite(ex_nan).sum())}; exact reference state used at "
           f"{int((np.asarray(r.order) == 0).sum())}; max |γ/γ_exact − 1| at the Sonine points "
           f"{np.nanmax(np.where(np.asarray(r.order) > 0, np.abs(v / g - 1), np.nan)):.1e}")
 

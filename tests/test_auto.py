@@ -154,7 +154,7 @@ def test_auto_improved_reference_rung():
     r = td.diffusion(al, mu, om, order="auto", rtol=1e-3, full_output=True)
     assert all(m.startswith("D[N] hcs_order=") for m in r.method), r.method
     M = np.array([int(m.rsplit("=", 1)[1]) for m in r.method])
-    assert np.all(M >= 3) and np.array_equal(r.diagnostics["hcs_order"], M)
+    assert np.all(M >= 4) and np.array_equal(r.diagnostics["hcs_order"], M)
     assert np.array_equal(r.reference.order, M) and np.all(r.order >= 2)
     ref = _exact(al, mu, om)
     assert np.all(r.status == td.OK)

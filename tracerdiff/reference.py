@@ -9,7 +9,8 @@ function, `build`, makes it for every hcs_order:
              ("first_sonine"; "gaussian" with sonine_corrections=False: c1 = c2 = 0)
     2 … M    the Sonine HCS to order M, gas and impurity (solvers/hcs_sonine.py; "sonine")
     "auto"   the smallest M whose γ changes by ≤ hcs_rtol from M − 1 ("sonine"); where the Sonine
-             HCS does not converge (AUTO_FALLBACK codes), the exact state ("mixed")
+             HCS does not converge (AUTO_FALLBACK codes) or, with check_ordered, beyond the
+             Santos–Dufty point, the exact state ("mixed")
     "exact"  the tail-resolving solution on the tail-resolved gas (solvers/exact.py; "exact")
 
 Beyond the Santos–Dufty point μ_c no Sonine order around a Maxwellian at rest applies: with

@@ -1,8 +1,8 @@
 """order="auto": the cheapest diffusion model whose estimated relative error meets rtol.
 
 The ladder, by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
-state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 3, 4, 5, the
-cheapest M that meets rtol; ~0.2–0.8 ms), then the exact solver (today 0.1–1 s on the issue-19
+state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 4, 5, the
+cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (today 0.1–1 s on the issue-19
 sample, benchmarks/bench_honesty.py).  Estimated relative error of a first-Sonine model = its
 truncation in the Chapman–Enskog series + the error of its reference state (the first-Sonine
 HCS γ, c1 and the linear c2):
@@ -26,13 +26,14 @@ honest).
 
 The improved rung (`improved_rung`): D_M = D[N] (rtol/10) on the order-M Sonine HCS, estimated
 error 10 × its last correction + HCS_STEP |D_M − D_{M−1}|/D_M (the change with the HCS order; M
-starts at 3: D_2 against the first-Sonine D_1 is no estimate, the two agree by coincidence — on
-the 2000 points of bench_phase.py's seed 20, |D_2/D_exact − 1| is up to 1500× |D_2 − D_1|/D_2).
+starts at 4: D_2 against the first-Sonine D_1 is no estimate, the two agree by coincidence — on
+the 2000 points of bench_phase.py's seed 20, |D_2/D_exact − 1| is up to 1500× |D_2 − D_1|/D_2 —
+and D_3 against D_2 covered the actual error at only 90–93 % of the points it accepted).
 HCS_STEP = 5 measured there (α ∈ [0.05, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]): at rtol 1e-3 the
-estimate covers the actual error at 98 % (M = 3, 4) and 99 % (M = 5) of the points it accepts,
-and on the held-out seed 21 alike (HCS_STEP = 3: 87–98 %); the misses are strong dissipation
-(α ≈ 0.3) where the HCS series is asymptotic.  benchmarks/bench_honesty.py measures it on the
-issue-19 sample.  Beyond the Santos–Dufty point (the check on the first-Sonine state) no Sonine
+estimate covers the actual error at 97 % (M = 4) and 99 % (M = 5) of the points it accepts, and
+on the held-out seed 21 alike (HCS_STEP = 3: 96–98 %); the misses are strong dissipation
+(α ≈ 0.3) where the HCS series is asymptotic.  On the issue-19 sample (benchmarks/bench_honesty.py,
+results/bench_honesty.txt, 4379 points): 99.2 % (M = 4) and 100 % (M = 5).  Beyond the Santos–Dufty point (the check on the first-Sonine state) no Sonine
 rung is used.
 
 The exact solver answers where its two-grid estimate (at least EXACT_FLOOR: where both grids sit
@@ -56,7 +57,7 @@ __all__ = ["auto_d", "AUTO_METHODS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LI
 
 EXACT_FLOOR = 1e-8
 AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "D[N] hcs_order=M", "exact")
-IMPROVED_ORDERS = tuple(range(3, HCS_MAX + 1))      # the M tried on the improved rung, cheapest first
+IMPROVED_ORDERS = tuple(range(4, HCS_MAX + 1))      # the M tried on the improved rung, cheapest first
 HCS_STEP = 5.0      # the improved rung's reference-state error: HCS_STEP × |D_M − D_{M−1}|/D_M (see module doc)
 
 
@@ -80,7 +81,8 @@ def sonine_candidates(pts, rtol, float_rtol):
 
 def improved_rung(pts, idx, rtol, float_rtol):
     """The rung D[N] on the order-M Sonine reference state at the points idx (not ordered):
-    for M = 3, 4, 5 in turn, the converged D_M = D[N] (rtol/10) on the order-M HCS, its estimated
+    for M = 4, 5 in turn (D_3 computed first for the difference), the converged D_M = D[N] (rtol/10)
+    on the order-M HCS, its estimated
     error 10 × its last correction + HCS_STEP |D_M − D_{M−1}|/D_M, taken at the first M where that
     is ≤ rtol.  Returns (positions into idx picked, value, error, Sonine order N, M, the
     order-M states by M with the positions they hold)."""

@@ -42,8 +42,10 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
         Solid volume fraction (χ22 (5.1), χ12 (5.2)); default 0, the dilute gas.
     hcs_order : {None, 1, 2, ..., HCS_MAX, "auto", "exact"}, optional
         None or 1: the paper's first Sonine approximation ((2.15), (c10), (c11)); M: the Sonine
-        HCS to order M; "auto": the smallest M whose γ changes by ≤ hcs_rtol from M − 1;
-        "exact": the tail-resolving solution (no Sonine truncation).
+        HCS to order M; "auto": the smallest M whose γ changes by ≤ hcs_rtol from M − 1, and the
+        exact state where the series does not get there or beyond the Santos–Dufty point (NaN
+        only where the exact solver has no answer either); "exact": the tail-resolving solution
+        (no Sonine truncation).
     hcs_rtol : float, optional
         Tolerance of hcs_order="auto" (default 1e-4).
     check_ordered : bool, optional
