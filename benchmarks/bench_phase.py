@@ -8,7 +8,7 @@ returns a plausible wrong number.
    log-uniform in μ and ω; narrow: μ ∈ [0.2, 5], ω ∈ [0.5, 2], α ∈ [0.5, 0.99]), medians over R
    repeats, with the number of in-band HCS solves the check made.
 2. Honesty: on M random points of the wide domain, D* of orders 1, 2, 10 and "sonine" (default
-   keywords, and with check_accuracy=True) against the exact solver; the number of points with status OK more
+   keywords — since issue 19 with the default accuracy check — and with check_accuracy=True) against the exact solver; the number of points with status OK more
    than 10 % off (target 0) and the distribution of |D[N]/D_exact − 1| over the OK points.  The
    exact values are cached in results/phase_sample*.csv (delete them to recompute).  The first
    sample (seed 20) is the one the SONINE_INACCURATE estimate was checked on while it was chosen;
@@ -104,7 +104,7 @@ def honesty(m, seed):
     print(f"   {'order':<10} {'OK':>6} {'>10 %':>6} {'>1 %':>6}   |D/D_exact - 1| over OK: median, 90 %, 99 %, max"
           f"   (+acc: check_accuracy=True)")
     worst = {}
-    for order, acc in ((1, False), (2, False), (10, False), ("sonine", False),
+    for order, acc in ((1, None), (2, None), (10, None), ("sonine", None),
                        (1, True), (2, True), (10, True), ("sonine", True)):
         r = td.diffusion(a, mu, om, order=order, check_accuracy=acc, full_output=True)
         order = f"{order}{' +acc' if acc else ''}"

@@ -129,7 +129,9 @@ mom = lambda n, d: sp.gamma(sp.Rational(d + n, 2)) / sp.gamma(sp.Rational(d, 2))
 for d, closed in ((2, 3 * sp.pi / 8), (3, 32 / (9 * sp.pi))):
     ratio = sp.simplify(mom(1, d) * mom(3, d) / mom(2, d)**2)
     lam0 = sp.limit(lambda_elastic(d), S.mu, 0)
-    run = float(td.diffusion(1.0, 1e-4, 1, order=2, dim=d) / td.diffusion(1.0, 1e-4, 1, order=1, dim=d))
+    # the truncated closed forms themselves (3-D: the default accuracy check flags D[1] of a light impurity)
+    run = float(td.diffusion(1.0, 1e-4, 1, order=2, dim=d, check_accuracy=False)
+                / td.diffusion(1.0, 1e-4, 1, order=1, dim=d, check_accuracy=False))
     print(f"d = {d}: Lorentz D_exact/D[1] = {ratio} = {float(ratio):.5f};  D[2]/D[1] -> Lambda(mu->0) = {lam0}"
           f" = {float(lam0):.5f};  runtime at mu=1e-4: {run:.5f}")
     assert sp.simplify(ratio - closed) == 0 and abs(run - float(lam0)) < 1e-4
