@@ -120,8 +120,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         (3.11); with hcs_order > 1 every order uses it (it also takes a_3 … a_M, b_3 … b_M).
         "sonine": the smallest N whose next order changes D by ≤ rtol (SERIES_NOT_CONVERGED at
         N_MAX, SERIES_DIVERGING where the corrections grow again: at strong dissipation the series
-        is asymptotic).  "auto": the cheapest of D[1], D[2], D[N] and the exact solver whose
-        estimated relative error is ≤ rtol (`tracerdiff.api.auto`).  "exact": the tail-resolving
+        is asymptotic).  "auto": the cheapest of D[1], D[2], D[N], D[N] on the order-M Sonine HCS
+        (M = 4, 5) and the exact solver whose estimated relative error is ≤ rtol
+        (`tracerdiff.api.auto`).  "exact": the tail-resolving
         solver (no Sonine truncation of the HCS or of (3.11)), grid error ≤ rtol.
     alpha22 : array_like, optional
         Gas–gas restitution α22 (default: alpha).
@@ -164,7 +165,8 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         "D[N]", "exact"), error (order "sonine": the last correction; "auto": the estimated error;
         "exact": the two-grid estimate), order (the Sonine order used; 0 for exact), reference
         (the HCS state), diagnostics: "rounding" and "correction" (the N×N system), "tau_v"
-        (the exact solver: the slowest l = 1 relaxation time, units 1/ν0).
+        (the exact solver: the slowest l = 1 relaxation time, units 1/ν0), "hcs_order" ("auto":
+        M of the reference state per point, 1 first-Sonine, 0 exact).
 
     Examples
     --------
