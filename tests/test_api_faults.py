@@ -37,6 +37,16 @@ def test_a_huge_size_ratio_is_a_status_not_an_overflow(order):
     _no_answer(_strict(td.diffusion, 0.9, 2.0, 1e300, order=order, full_output=True))
 
 
+def test_a_massless_elastic_impurity_is_a_status_not_a_zero_division():
+    """α = 1, μ = 1e-16: the mass-ratio parameter a = 2(1 + μ)^{-1} rounds to 2, where the kernel's
+    layer bound divided by b = (2 − a)/(2a) = 0 (ZeroDivisionError, found by the Hypothesis sweep);
+    the exact solver answers or says why not, and Lambda is NaN or finite without an exception."""
+    r = _strict(td.diffusion, 1.0, 1e-16, 0.1, alpha22=0.5, phi=0.4999, order="exact", full_output=True)
+    assert np.isfinite(r.value) == (r.status in (td.OK, td.SLOW_RELAXATION)), (r.value, r.status)
+    v = td.Lambda(1.0, 1e-16, 0.1, alpha22=0.5, phi=0.4999, full_output=True)
+    assert np.isfinite(v.value) == (v.status == td.OK)
+
+
 @pytest.mark.parametrize("fn", [td.temperature_ratio, td.c1, td.Lambda, td.diffusion, td.nu_star])
 @pytest.mark.parametrize("mu,omega", [(1e-300, 1e-300), (1e300, 1e-30), (1.0, 1e300), (1.7976931348623157e308, 1.0)])
 def test_extreme_points_raise_no_floating_point_error(fn, mu, omega):

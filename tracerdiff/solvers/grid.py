@@ -127,7 +127,9 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # this side of the kernel is a layer of width ~a/(4c) that the looser bound (i) buries in
     # an interval ~a(c + W) wide, where Gauss–Legendre on M nodes does not resolve it
     b_w = (2 - a) / (2 * a)
-    c_lo = np.maximum(c_lo, np.sqrt(np.maximum(c * c - W_CUT**2 / (2 * b_w), 0.0)))
+    # (b_w = 0 at a = 2, a massless elastic impurity: no such layer, the bound is vacuous)
+    layer = W_CUT**2 / (2 * b_w) if b_w > 0 else math.inf
+    c_lo = np.maximum(c_lo, np.sqrt(np.maximum(c * c - layer, 0.0)))
     x_lo = np.maximum(cmap.to_x(c_lo), 0.0)       # a map may start above c = 0
     with np.errstate(divide="ignore"):
         c_hi = np.minimum((c + W_CUT * a) / (1 - a) if a < 1 else np.inf,
