@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 from numpy.polynomial import chebyshev as C
 
+from tracerdiff.numerics import chebyshev
 from tracerdiff.solvers.gas_fixed_point import TOL, gas_exact
 from tracerdiff.solvers.maxwellian import zeta_star_gaussian
 from tracerdiff.status import OK
@@ -39,8 +40,8 @@ SEED = 20261223
 
 
 def nodes(deg, lo, hi):
-    t = np.cos(np.pi * (np.arange(deg + 1) + 0.5) / (deg + 1))
-    return lo + (hi - lo) * (t + 1) / 2
+    """Chebyshev points of the first kind mapped to (lo, hi)."""
+    return lo + (hi - lo) * (chebyshev.nodes(deg) + 1) / 2
 
 
 def to_t(alpha):

@@ -22,8 +22,9 @@ from pathlib import Path
 import numpy as np
 from numpy.polynomial import chebyshev as C
 
+from tracerdiff.numerics import chebyshev
 from tracerdiff.solvers import exact
-from tracerdiff.solvers.maxwellian import santos_dufty_coordinate
+from tracerdiff.solvers.maxwellian import santos_dufty_coordinate, zeta_star_gaussian
 from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, lne_range, mu_c_root
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,13 +38,13 @@ SEED = 20261220
 
 
 def nodes(deg, lo, hi):
-    t = np.cos(np.pi * (np.arange(deg + 1) + 0.5) / (deg + 1))
-    return lo + (hi - lo) * (t + 1) / 2
+    """Chebyshev points of the first kind mapped to (lo, hi)."""
+    return lo + (hi - lo) * (chebyshev.nodes(deg) + 1) / 2
 
 
 def gas_ratio(alpha):
     _, zeta = exact.background(alpha, 0.0)
-    return zeta / (2.0 / 3.0 * math.sqrt(2 * math.pi) * (1 - alpha**2))
+    return zeta / zeta_star_gaussian(alpha)
 
 
 def node_value(args):
