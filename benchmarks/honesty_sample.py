@@ -7,7 +7,9 @@ N points (default 10⁴) of the issue-19 domain: α ∈ [0.05, 1] uniform, μ �
 `td.diffusion(α, μ, ω, order="exact", full_output=True)` (default rtol 1e-6): D*, its status, its
 two-grid error estimate, γ of its reference state, τ_v and the wall time of that call.  Rows are
 appended as they finish (flushed), so an interrupted run leaves a usable prefix of the sample;
-a rerun continues after the last row written.
+a rerun continues after the last row written.  `--refresh CODE` recomputes, in place, the rows
+written with that status (after a solver change that only touches such points, e.g. 14 →
+ABOVE_RTOL), rewriting the file once per 100 rows so that an interruption keeps the work done.
 """
 import argparse
 import sys
@@ -49,9 +51,12 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--size", type=int, default=10_000)
     ap.add_argument("--seed", type=int, default=SEED)
+    ap.add_argument("--refresh", type=int, default=None, metavar="CODE")
     args = ap.parse_args()
     a, mu, om = sample(args.size, args.seed)
     path = path_of(args.seed)
+    if args.refresh is not None:
+        return refresh(path, args.refresh)
     done = 0
     if path.exists():
         done = sum(1 for line in open(path) if line and line[0] not in "#a")
@@ -62,13 +67,31 @@ def main():
                      f"logU[0.1,20]; seconds = wall time of that call\n{HEADER}\n")
     with open(path, "a") as fh:
         for i in range(done, args.size):
-            t = time.perf_counter()
-            r = td.diffusion(a[i], mu[i], om[i], order="exact", full_output=True)
-            dt = time.perf_counter() - t
-            row = (a[i], mu[i], om[i], float(r.value), int(r.status), float(r.error),
-                   float(r.reference.gamma), float(r.tau_v), dt)
-            fh.write(",".join(f"{x:.10g}" for x in row) + "\n")
+            fh.write(row_of(a[i], mu[i], om[i]))
             fh.flush()
+
+
+def row_of(a, mu, om):
+    """One CSV row: the exact solver at (α, μ, ω) and the wall time of the call."""
+    t = time.perf_counter()
+    r = td.diffusion(a, mu, om, order="exact", full_output=True)
+    dt = time.perf_counter() - t
+    row = (a, mu, om, float(r.value), int(r.status), float(r.error), float(r.reference.gamma), float(r.tau_v), dt)
+    return ",".join(f"{x:.10g}" for x in row) + "\n"
+
+
+def refresh(path, code):
+    """Recompute the rows of status `code` in place (the points are read back from the file:
+    they were written with 10 significant digits, the same the rows keep)."""
+    lines = open(path).read().splitlines(keepends=True)
+    todo = [k for k, line in enumerate(lines) if line[0] not in "#a" and int(float(line.split(",")[4])) == code]
+    for j, k in enumerate(todo):
+        a, mu, om = (float(x) for x in lines[k].split(",")[:3])
+        lines[k] = row_of(a, mu, om)
+        if j % 100 == 99 or j == len(todo) - 1:
+            tmp = path.with_suffix(".tmp")
+            tmp.write_text("".join(lines))
+            tmp.replace(path)
 
 
 if __name__ == "__main__":

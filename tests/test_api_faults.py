@@ -82,9 +82,10 @@ def test_a_ratio_to_an_unresolved_elastic_reference_is_not_ok(order):
 
 def test_the_reference_state_of_an_unresolved_exact_d_keeps_its_temperature():
     """At α = 1 the HCS is elastic, γ = 1 exactly.  The exact D there (μ = 1e-3, default rtol)
-    is not resolved to rtol; its HCS is.  The reference state said status OK with γ = NaN."""
+    is not resolved to rtol (kept with its estimate: ABOVE_RTOL); its HCS is.  The reference
+    state said status OK with γ = NaN."""
     r = td.diffusion(1.0, 1e-3, 1.0, order="exact", full_output=True)
-    assert np.isnan(r.value) and r.status == td.EXACT_UNRESOLVED
+    assert r.status == td.ABOVE_RTOL and np.isfinite(r.value) and 1e-6 < r.error < 1e-2
     assert r.reference.status == td.OK
     assert float(r.reference.gamma) == pytest.approx(1.0, abs=1e-6)
 

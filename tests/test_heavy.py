@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 import tracerdiff as td
-from tracerdiff.solvers import brownian, exact
-from tracerdiff.status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION
+from tracerdiff.solvers import brownian, exact, grid
+from tracerdiff.validate import collision_scale
+from tracerdiff.status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, SLOW_RELAXATION, worst
 
 _GL = np.polynomial.legendre.leggauss(160)
 
@@ -116,6 +117,38 @@ def test_big_intruders_answer_with_error(point):
         assert float(r["error"]) < 1e-5
     else:
         assert st == NO_CE_SOLUTION
+
+
+# deep in the ordered phase (γ ≈ 2·10⁷): the heavy grids of the solver do not resolve the shell
+# at c ≈ 170, the heavy-intruder method's stated error 30/μ² = 2.3e-5 is above the default rtol
+DEEP = (0.6966011246, 1132.824705, 1.07387655)
+
+
+def test_above_rtol_keeps_the_value_with_its_error():
+    """Where no method meets rtol the best answer is kept with its estimate (ABOVE_RTOL), not
+    NaN; a looser rtol that the estimate meets returns it as OK; γ agrees with an independent,
+    much finer Fokker–Planck-placed grid (n = 300) within the stated error."""
+    r = td.diffusion(*DEEP, order="exact", full_output=True)
+    assert int(r.status) == ABOVE_RTOL
+    assert np.isfinite(r.value) and r.error == pytest.approx(grid.KM_ERROR / DEEP[1] ** 2)
+    loose = td.diffusion(*DEEP, order="exact", rtol=1e-4, full_output=True)
+    assert int(loose.status) in (OK, SLOW_RELAXATION) and loose.value == r.value
+    g = td.temperature_ratio(*DEEP, hcs_order="exact", full_output=True)
+    assert int(g.status) == ABOVE_RTOL and np.isfinite(g.error)
+    coef, z = exact.background(DEEP[0], 0.0)
+    s = float(collision_scale(DEEP[2]))
+    fp = brownian.solve(DEEP[0], DEEP[1], s, coef, z)
+    fine = grid.heavy_hcs(DEEP[0], DEEP[1], s, coef, z, 300, 160, 72, (fp.shell, fp.width, fp.c_lo, fp.c_hi))
+    assert fine.status == OK
+    assert float(g.value) == pytest.approx(fine.gamma, rel=g.error)
+
+
+def test_worst_keeps_values_and_ranks_above_rtol_first():
+    """A composed quantity keeps its value where every part does, and says the strongest
+    warning: ABOVE_RTOL over SLOW_RELAXATION over OK; any failing code wins."""
+    got = worst([OK, SLOW_RELAXATION, ABOVE_RTOL, OK, ABOVE_RTOL],
+                [SLOW_RELAXATION, ABOVE_RTOL, SLOW_RELAXATION, EXACT_UNRESOLVED, NO_CE_SOLUTION])
+    assert got.tolist() == [SLOW_RELAXATION, ABOVE_RTOL, ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION]
 
 
 def test_fokker_planck_converges_to_the_shell():

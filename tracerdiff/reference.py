@@ -25,8 +25,8 @@ from .solvers import exact, first_sonine, hcs_sonine, phase
 from .solvers.hcs_sonine import HCS_MAX
 from .solvers.maxwellian import theta_gaussian
 from .solvers.grid import sonine_background
-from .status import (HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
-                     HCS_SERIES_NOT_CONVERGED, OK, ORDERED_PHASE, reasons_of)
+from .status import (ABOVE_RTOL, HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
+                     HCS_SERIES_NOT_CONVERGED, KEEPS_VALUE, OK, ORDERED_PHASE, reasons_of)
 from .validate import Points
 
 __all__ = ["ReferenceState", "build", "marked", "exact_state", "HCS_ORDERS"]
@@ -138,16 +138,20 @@ def exact_state(pts, r):
     arrays gamma, status, zeta, a, b, distribution: `solvers.exact.hcs_points` or
     `diffusion_points`); `ordered` where the maximum of the exact Φ1 is off c = 0 (`phase.is_ordered`)."""
     n = pts.size
-    ordered = np.array([r["status"][i] == OK and phase.is_ordered(r["distribution"][i]) for i in range(n)],
-                       dtype=bool)
-    hcs_status = np.array([OK if d is not None and d.status == OK else r["status"][i]
-                           for i, d in enumerate(r["distribution"])], dtype=np.int8)
-    # γ of a resolved HCS even where the D solve on it was not resolved (r["gamma"] is NaN there)
-    gamma = np.array([d.gamma if hcs_status[i] == OK else np.nan for i, d in enumerate(r["distribution"])])
+    dist = r["distribution"]
+    hcs_status = np.array([d.status if d is not None and d.status in KEEPS_VALUE else r["status"][i]
+                           for i, d in enumerate(dist)], dtype=np.int8)
+    kept = np.isin(hcs_status, KEEPS_VALUE)
+    ordered = np.array([bool(kept[i]) and phase.is_ordered(dist[i]) for i in range(n)], dtype=bool)
+    # γ of a resolved HCS even where the D solve on it was not resolved (r["gamma"] is NaN there);
+    # the error of a heavy-intruder HCS above the grids' tolerance (ABOVE_RTOL), else not estimated
+    gamma = np.array([d.gamma if kept[i] else np.nan for i, d in enumerate(dist)])
+    error = np.array([d.ops.get("error", np.nan) if hcs_status[i] == ABOVE_RTOL else np.nan
+                      for i, d in enumerate(dist)])
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = pts.mu / gamma
     return ReferenceState(gamma, theta, r["zeta"], r["a"], r["b"], hcs_status, "exact",
-                          np.zeros(n, dtype=np.int16), np.full(n, np.nan), ordered, False, pts, r["distribution"])
+                          np.zeros(n, dtype=np.int16), error, ordered, False, pts, dist)
 
 
 def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartition=False, check_ordered=True,

@@ -1,7 +1,8 @@
 """Status codes of every tracerdiff solve, their reasons, and the `Result` object.
 
 Every element of a vectorized call carries one code: OK, or the reason the method has no
-answer there (the value is then NaN).  The codes are ints so that status arrays are compact
+answer there (the value is then NaN), or one of the two codes that keep a value with a warning
+(SLOW_RELAXATION, ABOVE_RTOL: KEEPS_VALUE).  The codes are ints so that status arrays are compact
 and comparable; `Result.reasons` turns them into text.
 """
 import functools
@@ -29,6 +30,7 @@ ORDERED_PHASE = 15     # Sonine order (D or the HCS γ, c1) beyond the Santos–
 SLOW_RELAXATION = 16   # exact solver: τ_v above SLOW_TAU collision times (the value is kept)
 HCS_NOT_A_DISTRIBUTION = 17   # hcs_order > 1: the Sonine form 1 + Σ b_k S_k(x) is negative in the thermal range
 SONINE_INACCURATE = 18  # a Sonine order of D whose estimated error exceeds its threshold (api.models.flag_threshold)
+ABOVE_RTOL = 19        # exact solver: the best answer's estimated error `.error` exceeds rtol (the value is kept)
 DIVERGENCE_FACTOR = 2.0    # "grow again": last correction > this × the smallest one before it
 INACCURATE = 0.1           # SONINE_INACCURATE with check_accuracy=True: estimated relative error of a Sonine D above this
 REASONS = {
@@ -74,24 +76,27 @@ REASONS = {
                        "(check_accuracy=True): not an approximation of D here (strong dissipation, light "
                        "impurities for D[1], heavy ones near mu_c); use order='exact' or 'auto' "
                        "(check_accuracy=False returns the truncated value)",
+    ABOVE_RTOL: "exact solver: the best answer available (the finest speed grids, and for heavy impurities the "
+                "heavy-intruder expansion with its error 30/mu^2) has an estimated relative error `.error` above "
+                "the requested rtol: the value is kept with that error (tau_v in the diagnostics); a looser rtol "
+                "that the error meets returns it as OK",
 }
 
-
-KEEPS_VALUE = (OK, SLOW_RELAXATION)     # the codes whose element carries a value (the rest are NaN)
+KEEPS_VALUE = (OK, SLOW_RELAXATION, ABOVE_RTOL)     # the codes whose element carries a value (the rest are NaN)
 
 
 def worst(*codes):
     """The status of a quantity composed of parts with the status arrays `codes` (broadcast):
-    the first failing code in the order given, else SLOW_RELAXATION where any part has it (its
-    value is kept), else OK.  A ratio, a reference and auto's ladder carry it: never NaN with OK."""
+    the first failing code in the order given, else ABOVE_RTOL where any part has it, else
+    SLOW_RELAXATION where any part has it (both keep their value), else OK.  A ratio, a reference
+    and auto's ladder carry it: never NaN with a value-keeping code."""
     arrays = np.broadcast_arrays(*(np.asarray(c, dtype=np.int8) for c in codes))
     out = np.full(arrays[0].shape, OK, dtype=np.int8)
-    slow = np.zeros(arrays[0].shape, dtype=bool)
+    kept = np.full(arrays[0].shape, OK, dtype=np.int8)
     for c in reversed(arrays):
-        fail = (c != OK) & (c != SLOW_RELAXATION)
-        out = np.where(fail, c, out)
-        slow |= c == SLOW_RELAXATION
-    return np.where((out == OK) & slow, SLOW_RELAXATION, out).astype(np.int8)
+        out = np.where(~np.isin(c, KEEPS_VALUE), c, out)
+        kept = np.where(c == ABOVE_RTOL, ABOVE_RTOL, np.where((c == SLOW_RELAXATION) & (kept == OK), c, kept))
+    return np.where(out == OK, kept, out).astype(np.int8)
 
 
 def floats_quiet(fn):

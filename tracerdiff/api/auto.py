@@ -41,14 +41,15 @@ at the float64 floor of the collocation solve their difference is no error estim
 and its reported error is rtol itself: the two-grid difference is no bound — at rtol 1e-3 on the
 seed-20 sample the actual difference from the default (rtol 1e-6) solve was up to 3.6·10³ × the
 two-grid estimate (and 24× at the 95th percentile), yet below 0.42 rtol at every point.  Where no
-model meets rtol the value is NaN with the exact solver's status (EXACT_UNRESOLVED,
-NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
+model meets rtol: the exact solver's best answer with its own estimate as `.error` and status
+ABOVE_RTOL (heavy impurities, whose heavy-intruder error 30/μ² and finest grids stay above rtol),
+or NaN with its status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
 """
 import numpy as np
 
 from .. import reference
 from ..solvers.hcs_sonine import HCS_MAX
-from ..status import EXACT_UNRESOLVED, OK
+from ..status import ABOVE_RTOL, OK
 from .models import (HCS_C1, HCS_C2, HCS_GAS_HEAVY, HCS_GAS_LIGHT, HCS_MU_C, Flat, exact_d, reference_error,
                      sonine_d)
 
@@ -146,10 +147,12 @@ def auto_d(pts, rtol, float_rtol):
     if i.size:                  # the exact solver, to the requested rtol (its two-grid estimate)
         ex = exact_d(pts.take(i), rtol)
         err = np.fmax(ex.error, EXACT_FLOOR)
-        ok = np.isfinite(ex.value) & (err <= rtol)
-        status[i] = np.where(ok | ~np.isfinite(ex.value), ex.status, EXACT_UNRESOLVED)
-        # reported: rtol itself, not the two-grid difference (module doc: it underestimates)
-        value[i], error[i], tau_v[i] = np.where(ok, ex.value, np.nan), np.where(ok, rtol, np.nan), ex.diagnostics["tau_v"]
+        have = np.isfinite(ex.value)
+        ok = have & (err <= rtol)
+        status[i] = np.where(ok | ~have, ex.status, ABOVE_RTOL)
+        # reported: rtol itself, not the two-grid difference (module doc: it underestimates);
+        # above rtol the solver's own estimate, with ABOVE_RTOL
+        value[i], error[i], tau_v[i] = ex.value, np.where(ok, rtol, err), ex.diagnostics["tau_v"]
         state = _splice(state, i, ex.state)
     return Flat(value, status, method, error, order, state, {"tau_v": tau_v, "hcs_order": hcs})
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import reference
 from ..solvers import first_sonine, galerkin
-from ..status import INACCURATE, OK, Result, floats_quiet, worst
+from ..status import INACCURATE, KEEPS_VALUE, OK, Result, floats_quiet, worst
 from ..validate import broadcast_shape, dimension, flag, kernels_of, points, positive, size_ratio, tolerance
 from .auto import auto_d
 from .models import exact_d, flag_threshold, mark_inaccurate, mark_ordered, sonine_d
@@ -261,7 +261,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
         ref = el.value
         status = worst(f.status, el.status)
         error = f.error + el.error if opts[0] == "auto" else f.error
-    value = np.where(status == OK, f.value / ref, np.nan) if reference == "elastic" else f.value / ref
+    value = np.where(np.isin(status, KEEPS_VALUE), f.value / ref, np.nan) if reference == "elastic" else f.value / ref
     if not full:
         return pts.out(value)
     return result(pts, value, status, f.method, error, f.order, f.state, **f.diagnostics)

@@ -12,7 +12,7 @@ gas of disks above ALPHA22_SONINE_2D and where it does not.
 """
 import numpy as np
 
-from ..status import OK, floats_quiet
+from ..status import KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
 from .gas_fixed_point import gas_exact, gas_tabulated
@@ -137,7 +137,7 @@ def hcs_points(pts, gas=None, grid=None):
         if gas is not None or _gas_exact(al22, pts.dim)[-1] == OK:
             out["a"][i] = (1.0, 0.0, *coef)
             out["zeta"][i] = z
-        if h.status == OK:
+        if h.status in KEEPS_VALUE:
             out["gamma"][i] = h.gamma
             out["b"][i] = (1.0, 0.0, *h.sonine_moments())
     return out

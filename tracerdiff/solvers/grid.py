@@ -66,7 +66,7 @@ from generated import _kernels as kernels
 from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     interpolation_matrix, mapped_grid, sinh_grid)
-from ..status import EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 from ..validate import kernels_of
 from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
@@ -358,8 +358,11 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
         if fine is not None:
             res = fine
-        elif KM_ERROR / mu**2 <= HEAVY_RTOL:
-            res = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
+        elif np.isfinite(fp.gamma):
+            # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
+            err = KM_ERROR / mu**2
+            res = ExactHCS(fp.gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
+                           dict(heavy=True, kramers_moyal=True, error=err))
     return res
 
 
@@ -468,16 +471,16 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
-    one more refinement, then EXACT_UNRESOLVED (NaN).  dim = 2: hard disks (no heavy-intruder path)."""
+    one more refinement, then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
+    and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
+    that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
+    dim = 2: hard disks (no heavy-intruder path)."""
     g = dict(DEFAULT_GRID, **grid)
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
-        r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
-        if rtol is not None and not r.error <= rtol:
-            r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
-        return r
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r
     for attempt in range(2):
@@ -491,12 +494,22 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
         r = fine
         if r.error <= rtol:
             break
-    if not r.error <= rtol:
+    if not r.error <= rtol and heavy:
+        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
+        if h.error < r.error or not np.isfinite(r.error):
+            r = h
+    return _graded(r, rtol)
+
+
+def _graded(r, rtol):
+    """r with its status for the tolerance asked: ABOVE_RTOL where a kept value's estimated error
+    exceeds rtol, EXACT_UNRESOLVED (NaN) where it has no finite estimate; rtol None: r as it is."""
+    if rtol is None or r.status not in (OK, SLOW_RELAXATION) or r.error <= rtol:
+        return r
+    if np.isfinite(r.error):
+        r.status = ABOVE_RTOL
+    else:
         r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
-        if heavy:
-            r = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
-            if not r.error <= rtol:
-                r.status, r.dstar, r.gamma = EXACT_UNRESOLVED, np.nan, np.nan
     return r
 
 
@@ -505,10 +518,12 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
     """A heavy impurity: the heavy-intruder method (brownian.py) where its error KM_ERROR/μ² is
     within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
     from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
-    difference; where none do, the heavy-intruder method with its error."""
+    difference; where none do, whichever of the heavy-intruder method (with its error) and the
+    closest pair of successive grids has the smaller error."""
     tol = HEAVY_RTOL if rtol is None else rtol
     fp = brownian.solve(alpha, mu, scale, gas, zeta)
     km_err = KM_ERROR / mu**2
+    best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
         prev = None
@@ -520,12 +535,16 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
                     r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
                     if r.error <= tol:
                         return r
+                    if best is None or r.error < best.error:
+                        best = r
                 elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
                     return r          # two grids and the heavy-intruder method: no normal solution
             prev = r
     h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
     out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
     out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    if best is not None and not best.error >= out.error:
+        return best
     return out
 
 

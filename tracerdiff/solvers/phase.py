@@ -25,7 +25,7 @@ from numpy.polynomial import chebyshev as C
 from generated import _kernels as kernels
 from generated import _phase_table as table
 
-from ..status import OK
+from ..status import KEEPS_VALUE, OK
 from ..validate import collision_scale
 from .exact import background
 from .grid import DEFAULT_GRID, hcs_point
@@ -119,7 +119,7 @@ def _point_is_ordered(alpha12, mu, omega, alpha22, phi):
     with np.errstate(under="ignore"):
         s = float(collision_scale(omega, phi))
         h = hcs_point(alpha12, mu, s, gas, zeta, g["n"], g["m"], g["q"], g["scale"], g["cut"])
-    return h.status != OK or is_ordered(h)
+    return h.status not in KEEPS_VALUE or is_ordered(h)
 
 
 def _in_band(alpha12, mu, alpha22, omega, phi):
