@@ -7,7 +7,10 @@ The random sample is that of benchmarks/honesty_sample.py (seed 1904: α ∈ [0.
 μ ∈ [1e-3, 1e4] and ω ∈ [0.1, 20] log-uniform), with its exact values read from
 results/honesty_sample_1904.csv (computed once, in the background, by that script: the first M
 rows present are used; the header line says how many).  "The exact solver answers" = finite D*
-with status OK or SLOW_RELAXATION there (default rtol 1e-6).
+with status OK or SLOW_RELAXATION there (default rtol 1e-6); ABOVE_RTOL values (kept with an
+error above 1e-6) count for coverage (0.) but are not used as a reference.
+
+0. Coverage of the exact solver on the sample, by status and μ decade (the grey region).
 
 1. Default-path cost: diffusion(order=1, 2) with its checks (ordered phase + the default accuracy
    check), with the ordered-phase check only (check_accuracy=False) and with none
@@ -37,7 +40,8 @@ import tracerdiff as td                                   # noqa: E402
 import tracerdiff.api.auto as auto_mod                    # noqa: E402
 from tracerdiff import reference                          # noqa: E402
 from tracerdiff.api.models import Flat                    # noqa: E402
-from tracerdiff.status import OK, SLOW_RELAXATION         # noqa: E402
+from tracerdiff.status import (ABOVE_RTOL, EXACT_UNRESOLVED, KEEPS_VALUE, NO_CE_SOLUTION, OK,  # noqa: E402
+                              SLOW_RELAXATION)
 import honesty_sample                                     # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -79,6 +83,36 @@ def reference_rows(m):
     d = {k: v[:n] for k, v in d.items()}
     d["answers"] = np.isfinite(d["dstar_exact"]) & np.isin(d["status"].astype(int), (OK, SLOW_RELAXATION))
     return d
+
+
+def coverage(d):
+    """The exact solver's answers on the sample (default rtol 1e-6), by status, and by μ decade:
+    the grey region is what has neither a value nor a confirmed NO_CE_SOLUTION."""
+    st = d["status"].astype(int)
+    n = st.size
+    print(f"0. coverage of the exact solver (order='exact', rtol 1e-6) on {n} sample points")
+    for code in (OK, SLOW_RELAXATION, ABOVE_RTOL, NO_CE_SOLUTION, EXACT_UNRESOLVED):
+        m = st == code
+        extra = ""
+        if code == ABOVE_RTOL and m.any():
+            e = d["error"][m]
+            extra = (f"   .error median {np.median(e):.1e}, 90 % {np.quantile(e, 0.9):.1e}, max {e.max():.1e}; "
+                     f"μ > 30 at {int((d['mu'][m] > 30).sum())}")
+        print(f"   {code:>3} {_NAME[code]:<17} {int(m.sum()):>6} "
+              f"({100 * m.mean():5.1f} %){extra}")
+    other = ~np.isin(st, (OK, SLOW_RELAXATION, ABOVE_RTOL, NO_CE_SOLUTION, EXACT_UNRESOLVED))
+    if other.any():
+        print(f"   other codes: {sorted(set(st[other]))}")
+    grey = ~(np.isin(st, KEEPS_VALUE) & np.isfinite(d["dstar_exact"])) & (st != NO_CE_SOLUTION)
+    print(f"   grey (no value, no confirmed NO_CE_SOLUTION): {int(grey.sum())} of {n}")
+    edges = 10.0 ** np.arange(-3, 5)
+    print("   by μ decade, value kept (OK / SLOW / ABOVE_RTOL) of points:",
+          ", ".join(f"[{lo:g},{hi:g}) {int((~grey & (d['mu'] >= lo) & (d['mu'] < hi)).sum())}/"
+                    f"{int(((d['mu'] >= lo) & (d['mu'] < hi)).sum())}" for lo, hi in zip(edges[:-1], edges[1:])))
+
+
+_NAME = {OK: "OK", SLOW_RELAXATION: "SLOW_RELAXATION", ABOVE_RTOL: "ABOVE_RTOL", NO_CE_SOLUTION: "NO_CE_SOLUTION",
+         EXACT_UNRESOLVED: "EXACT_UNRESOLVED"}
 
 
 def ok_but_wrong(label, a, mu, om, dex, answers):
@@ -204,6 +238,7 @@ def main():
     print(f"sample: honesty_sample_1904.csv, {d['alpha'].size} points with exact values "
           f"(exact solver per point: median {np.median(d['seconds']) * 1e3:.0f} ms, mean "
           f"{np.mean(d['seconds']) * 1e3:.0f} ms, today's per-point solver)")
+    coverage(d)
     if not args.skip_cost:
         cost(args.size, args.repeats)
     print("\n2. OK-but-wrong Sonine values (check: default = check_accuracy None, none = False, strict = True)")

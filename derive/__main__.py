@@ -13,7 +13,9 @@ left alone.  generated/ itself is written only in a source checkout; from an ins
 package the default target would be the installed package, so that is refused (use --out).
 """
 import argparse
+import concurrent.futures
 import difflib
+import os
 import re
 import sys
 import tempfile
@@ -25,7 +27,7 @@ import sympy
 from . import SEPARATE, SYMPY_PIN, __version__
 from . import hcs_sonine
 from .check import paper_check
-from .codegen import MANIFEST, manifest_names, render_all
+from .codegen import MANIFEST, manifest_names, render_all, render_brownian
 from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
 from .freegas2d import checks as freegas_checks_2d
@@ -62,7 +64,37 @@ class Timer:
         return out
 
 
+def _brownian_part():
+    """Step 7b and the file it emits, in one process (the longest independent piece of the
+    derivation): (text of generated/_brownian.py, seconds)."""
+    t = time.perf_counter()
+    brownian_checks()
+    return render_brownian(), time.perf_counter() - t
+
+
+def _start_brownian():
+    """Step 7b in a second process while the other steps run here (a pure function of the
+    derivation: the same text either way), or None on a one-core machine or where processes
+    cannot be started; then it runs in line."""
+    if (os.cpu_count() or 1) < 2:
+        return None, None
+    try:
+        pool = concurrent.futures.ProcessPoolExecutor(max_workers=1)
+        return pool, pool.submit(_brownian_part)
+    except (OSError, NotImplementedError, PermissionError):
+        return None, None
+
+
 def build(timer):
+    pool, future = _start_brownian()
+    try:
+        return _build(timer, future)
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
+
+
+def _build(timer, brownian_future):
     timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
     timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
     timer.run(f"step 3b: HCS Sonine tables to order {hcs_sonine.HCS_MAX}", hcs_sonine.derive_all)
@@ -80,8 +112,15 @@ def build(timer):
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     timer.run("disks (d = 2): free-gas speed kernel (exact solver)", freegas_checks_2d)
-    timer.run("step 7b: Fokker-Planck limit (heavy intruder)", brownian_checks)
-    files = timer.run("codegen: kernels + API", render_all, rows)
+    if brownian_future is None:
+        brownian = timer.run("step 7b: Fokker-Planck limit (heavy intruder)", lambda: _brownian_part()[0])
+    else:
+        t = time.perf_counter()
+        brownian, seconds = brownian_future.result()
+        timer.steps.append(("step 7b", time.perf_counter() - t))
+        print(f"  {'step 7b: Fokker-Planck limit (heavy intruder)':<46s} {seconds:7.2f} s in a second process "
+              f"(waited {timer.steps[-1][1]:.2f} s)", file=sys.stderr, flush=True)
+    files = timer.run("codegen: kernels + API", render_all, rows, brownian)
     return rows, files
 
 
