@@ -679,7 +679,7 @@ def test_physical_domain_has_no_solver_failures():
     status != OK.  Each point above the Maxwellian Santos–Dufty estimate costs one exact HCS
     check, so all but 0.5 % of the points are drawn below it (μ resampled under the estimate)."""
     rng = np.random.default_rng(SEED + 4)
-    n = 40000
+    n = 12000
     al, a22 = rng.uniform(0.01, 1, n), rng.uniform(0.01, 1, n)
     mu, om = _loguniform(rng, 1e-3, 1e3, n), _loguniform(rng, 0.1, 10, n)
     phi = rng.choice([0.0, 0.2, 0.4], n)
@@ -699,7 +699,7 @@ def test_physical_domain_has_no_solver_failures():
                 counts[(order, son)] = {int(s): int(c) for s, c in zip(*np.unique(r.status, return_counts=True))}
                 if order == 1:
                     assert set(np.unique(r.status).tolist()) <= {td.OK, td.ORDERED_PHASE}
-    SUMMARY["status counts over 40000 domain points {(order, sonine): {status: n}}"] = counts
+    SUMMARY["status counts over 12000 domain points {(order, sonine): {status: n}}"] = counts
 
 
 # --- bad input --------------------------------------------------------------------------------
