@@ -25,7 +25,7 @@ import json
 
 
 import tracerdiff as td
-from paper import campaign
+from paper import campaign, ratio   # ratio: diffusion_ratio of the truncated values, no accuracy flag
 
 man = json.loads((campaign.DATA / "manifest.json").read_text())
 print("campaign settings:", man["settings"])
@@ -56,13 +56,13 @@ pts = (campaign.figure_points()["fig4"] + campaign.figure_points()["fig5"] + cam
 for p in dict.fromkeys(pts):
     mu, om, a, phi = p
     d = campaign.load(*p)
-    d1 = float(td.diffusion_ratio(a, mu, om, order=1))
-    d2 = float(td.diffusion_ratio(a, mu, om, order=2))
+    d1 = float(ratio(a, mu, om, order=1))
+    d2 = float(ratio(a, mu, om, order=2))
     print(f"mu={mu:<5g} omega={om:<4g} alpha={a:.1f}  DSMC {d['D_over_D01']:.4f} ± {d['D_over_D01_err']:.4f}"
           f"   D[1] {d1:.4f}   D[2] {d2:.4f}   D[2]/DSMC-1 = {100 * (d2 / d['D_over_D01'] - 1):+.2f}%")
     assert abs(d2 / d["D_over_D01"] - 1) < 0.03
 d = campaign.load(1, 1, 0.5)
-assert abs(td.diffusion_ratio(0.5, 1, 1, order=2) - d["D_over_D01"]) < abs(td.diffusion_ratio(0.5, 1, 1, order=1) - d["D_over_D01"])
+assert abs(ratio(0.5, 1, 1, order=2) - d["D_over_D01"]) < abs(ratio(0.5, 1, 1, order=1) - d["D_over_D01"])
 
 # %% [markdown]
 # ## Figs. 7–9: D(α)/D(1), DSMC reduced by its own α = 1 run
@@ -75,8 +75,8 @@ for mu, om, phi in ((8, 2, 0.0), (0.125, 0.5, 0.0), (0.25, 0.5, 0.2)):
     for a in campaign.ALPHAS[:-1]:
         d = campaign.load(mu, om, a, phi)
         q, qe = campaign.elastic_ratio(d, ref)
-        t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
-        t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
+        t1 = float(ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
+        t2 = float(ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
         print(f"mu={mu:<5g} omega={om:<4g} phi={phi:<4g} alpha={a:.1f}  DSMC {q:.4f} ± {qe:.4f}   D[1] {t1:.4f}   D[2] {t2:.4f}")
         if mu == 8:
             assert abs(t2 / q - 1) < 0.03

@@ -47,6 +47,7 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 import tracerdiff as td  # noqa: E402
 
 from . import campaign  # noqa: E402
+from . import ratio  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "docs" / "figures"
@@ -175,8 +176,8 @@ def fig3(out, data):
             F.missing.append(sfile.name)
         tmax = float(t.max()) if d and sfile.exists() else 10.0
         xs = np.array([0.0, tmax])
-        v2 = float(td.diffusion_ratio(a, 2, 1, order=2))
-        v1 = float(td.diffusion_ratio(a, 2, 1, order=1))
+        v2 = float(ratio(a, 2, 1, order=2))
+        v1 = float(ratio(a, 2, 1, order=1))
         F.theory(f"_D[2]/D0[1] α={a:g}", xs, [v2, v2], [p, p], color=c, lw=1.2)
         F.theory(f"_D[1]/D0[1] α={a:g}", xs, [v1, v1], [p, p], style="--", color=c, lw=1.0)
     ax.plot([], [], "-", color="k", lw=1.2, label="D[2]/D0[1] (theory)")
@@ -204,9 +205,9 @@ def _d_over_d01(F, pts, xkey, label, color, marker="o"):
 def fig4(out, data):
     F = Fig("fig4", data)
     pts = [(1, 1, a, 0) for a in AL]
-    F.theory("D[1]/D0[1] (first Sonine)", AL, td.diffusion_ratio(AL, 1, 1, order=1), pts, style="--")
-    F.theory("D[2]/D0[1] (second Sonine)", AL, td.diffusion_ratio(AL, 1, 1, order=2), pts)
-    F.theory("D[2]/D0[1] with c1 = c2 = 0", AL, td.diffusion_ratio(AL, 1, 1, order=2, sonine_corrections=False),
+    F.theory("D[1]/D0[1] (first Sonine)", AL, ratio(AL, 1, 1, order=1), pts, style="--")
+    F.theory("D[2]/D0[1] (second Sonine)", AL, ratio(AL, 1, 1, order=2), pts)
+    F.theory("D[2]/D0[1] with c1 = c2 = 0", AL, ratio(AL, 1, 1, order=2, sonine_corrections=False),
              pts, style=":", lw=2.0)
     _d_over_d01(F, [(1.0, 1.0, a, 0.0) for a in campaign.ALPHAS], 2, "DSMC", "C3")
     F.finish(out, "Fig. 4  self-diffusion D/D0[1], μ = ω = 1", "α", "D/D0[1]",
@@ -217,8 +218,8 @@ def fig5(out, data):
     F = Fig("fig5", data)
     mus = np.round(np.geomspace(0.2, 5.0, 61), 6)
     pts = [(m, 1, 0.7, 0) for m in mus]
-    F.theory("D[1]/D0[1]", mus, td.diffusion_ratio(0.7, mus, 1, order=1), pts, style="--")
-    F.theory("D[2]/D0[1]", mus, td.diffusion_ratio(0.7, mus, 1, order=2), pts)
+    F.theory("D[1]/D0[1]", mus, ratio(0.7, mus, 1, order=1), pts, style="--")
+    F.theory("D[2]/D0[1]", mus, ratio(0.7, mus, 1, order=2), pts)
     _d_over_d01(F, [tuple(map(float, p)) for p in campaign.figure_points()["fig5"]], 0, "DSMC", "C3")
     F.ax.set_xscale("log")
     F.ax.set_xticks([0.25, 0.5, 1, 2, 4])
@@ -233,8 +234,8 @@ def fig6(out, data):
     F = Fig("fig6", data)
     oms = np.round(np.linspace(0.3, 2.2, 58), 6)
     pts = [(0.25, w, 0.7, 0) for w in oms]
-    F.theory("D[1]/D0[1]", oms, td.diffusion_ratio(0.7, 0.25, oms, order=1), pts, style="--")
-    F.theory("D[2]/D0[1]", oms, td.diffusion_ratio(0.7, 0.25, oms, order=2), pts)
+    F.theory("D[1]/D0[1]", oms, ratio(0.7, 0.25, oms, order=1), pts, style="--")
+    F.theory("D[2]/D0[1]", oms, ratio(0.7, 0.25, oms, order=2), pts)
     _d_over_d01(F, [tuple(map(float, p)) for p in campaign.figure_points()["fig6"]], 1, "DSMC", "C3")
     F.finish(out, f"Fig. 6  D/D0[1] vs size ratio, α = 0.7, μ = 1/4\n{D01_NOTE}", "ω = σ1/σ2", "D/D0[1]",
              "Lines: tracerdiff.diffusion_ratio(reference='D0[1]'). Symbols: DSMC ± 1 s.e.")
@@ -243,9 +244,9 @@ def fig6(out, data):
 def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
     F = Fig(name, data)
     pts = [(mu, om, a, phi) for a in AL]
-    F.theory("D[1](α)/D[1](1)", AL, td.diffusion_ratio(AL, mu, om, order=1, phi=phi, reference="elastic"),
+    F.theory("D[1](α)/D[1](1)", AL, ratio(AL, mu, om, order=1, phi=phi, reference="elastic"),
              pts, style="--")
-    F.theory("D[2](α)/D[2](1)", AL, td.diffusion_ratio(AL, mu, om, order=2, phi=phi, reference="elastic"), pts)
+    F.theory("D[2](α)/D[2](1)", AL, ratio(AL, mu, om, order=2, phi=phi, reference="elastic"), pts)
     if extra:
         extra(F, pts)
     ref = F.load(mu, om, 1.0, phi)
@@ -271,7 +272,7 @@ def _elastic_fig(name, out, data, mu, om, phi, title, extra=None):
 def fig7(out, data):
     def eq(F, pts):
         F.theory("D[1](α)/D[1](1) with T1 = T (γ = 1)", AL,
-                 td.diffusion_ratio(AL, 8, 2, order=1, reference="elastic", equipartition=True),
+                 ratio(AL, 8, 2, order=1, reference="elastic", equipartition=True),
                  pts, style=":", color="C0", lw=2.0)
     _elastic_fig("fig7", out, data, 8.0, 2.0, 0.0, "Fig. 7  D(α)/D(1), μ = 8, ω = 2", eq)
 
@@ -323,10 +324,10 @@ def fig8_disks(out, data):
     for dim, c, lw in ((2, "k", 1.6), (3, "0.55", 1.0)):
         name = "disks" if dim == 2 else "spheres"
         F.theory(f"{name} D[1](α)/D[1](1)", AL,
-                 td.diffusion_ratio(AL, mu, om, order=1, reference="elastic", dim=dim), pts, style="--",
+                 ratio(AL, mu, om, order=1, reference="elastic", dim=dim), pts, style="--",
                  color=c, lw=lw)
         F.theory(f"{name} D[2](α)/D[2](1)", AL,
-                 td.diffusion_ratio(AL, mu, om, order=2, reference="elastic", dim=dim), pts, color=c, lw=lw)
+                 ratio(AL, mu, om, order=2, reference="elastic", dim=dim), pts, color=c, lw=lw)
     # validation_2d has no α = 1 run: the DSMC D*(α) is reduced by the theory's elastic D*[2](1),
     # which the label says (an elastic D* is the best-tested theory value: the D*[1] = 1/(2√(2π))
     # self-diffusion check and the Sonine series at α = 1).

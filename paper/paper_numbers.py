@@ -31,7 +31,7 @@ from dsmc.estimates import DILUTE_COLLISION_RATE
 
 import tracerdiff as td
 
-from . import campaign
+from . import campaign, ratio
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
@@ -255,8 +255,8 @@ def rows(data=campaign.DATA) -> list[dict]:
         good = max(abs(e1) for a, e1, _, _ in pts if a >= 0.8)
         R.append(_row("Fig. 4: D[1] agrees quite well with DSMC for α ≥ 0.8", "quite good", f"max |dev| = {100 * good:.2f}%",
                       good < 0.02, "holds if D[1] is within 2% of DSMC at α = 0.8, 0.9, 1"))
-    c0 = float(td.diffusion_ratio(0.5, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.5, 1, 1) - 1)
-    c9 = float(td.diffusion_ratio(0.9, 1, 1, sonine_corrections=False) / td.diffusion_ratio(0.9, 1, 1) - 1)
+    c0 = float(ratio(0.5, 1, 1, sonine_corrections=False) / ratio(0.5, 1, 1) - 1)
+    c9 = float(ratio(0.9, 1, 1, sonine_corrections=False) / ratio(0.9, 1, 1) - 1)
     R.append(_row("Fig. 4: c1 = c2 = 0 changes D[2] negligibly except at strong dissipation",
                   "negligible except large dissipation", f"{100 * c9:+.2f}% at α=0.9, {100 * c0:+.2f}% at α=0.5",
                   abs(c9) < 0.005 and abs(c0) > abs(c9), "holds if < 0.5% at α = 0.9 and larger at α = 0.5"))
@@ -295,8 +295,8 @@ def rows(data=campaign.DATA) -> list[dict]:
                 miss.append(campaign.data_file(mu, om, a, phi).name)
                 continue
             q, qe = campaign.elastic_ratio(d, ref)
-            t1 = float(td.diffusion_ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
-            t2 = float(td.diffusion_ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
+            t1 = float(ratio(a, mu, om, order=1, phi=phi, reference="elastic"))
+            t2 = float(ratio(a, mu, om, order=2, phi=phi, reference="elastic"))
             out.append((a, q, qe, t1 / q - 1, t2 / q - 1))
         if miss:
             R.append(_missing(claim, "agreement with DSMC", miss))
@@ -322,8 +322,8 @@ def rows(data=campaign.DATA) -> list[dict]:
                  "fig9": "D[2] very good except α ≈ 0.5"}[fig]
         R.append(_row(claim, paper, txt, holds, note + "; ratios D(α)/D(1), error combines both runs"))
 
-    eq = float(td.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic", equipartition=True)
-               / td.diffusion_ratio(0.8, 8, 2, order=1, reference="elastic"))
+    eq = float(ratio(0.8, 8, 2, order=1, reference="elastic", equipartition=True)
+               / ratio(0.8, 8, 2, order=1, reference="elastic"))
     R.append(_row("Fig. 7: neglecting T1 ≠ T makes a significant difference to D[1] (μ = 8, ω = 2)",
                   "significant difference", f"D[1](γ=1)/D[1] = {eq:.3f} at α = 0.8",
                   abs(eq - 1) > 0.1, "holds if more than 10% at α = 0.8"))

@@ -80,6 +80,23 @@ def test_a_ratio_to_an_unresolved_elastic_reference_is_not_ok(order):
     assert np.isnan(r.value) and r.status == td.EXACT_UNRESOLVED
 
 
+@pytest.mark.parametrize("reference", ["D0[1]", "elastic"])
+def test_a_ratio_is_flagged_where_its_d_is(reference):
+    """diffusion_ratio carries diffusion's default SONINE_INACCURATE flag (a ratio is no more
+    trusted than its numerator); check_accuracy=False gives the truncated ratio, D/D0[1] with
+    D0[1] the closed form D0_1."""
+    al, mu, om = np.array([0.5, 0.9, 0.5]), np.array([1.0, 1.0, 8.0]), np.array([1.0, 1.0, 2.0])
+    for order in (1, 2):
+        d = td.diffusion(al, mu, om, order=order, full_output=True)
+        r = td.diffusion_ratio(al, mu, om, order=order, reference=reference, full_output=True)
+        flagged = d.status == td.SONINE_INACCURATE
+        assert np.array_equal(r.status == td.SONINE_INACCURATE, flagged) and np.all(np.isnan(r.value[flagged]))
+    assert (td.diffusion(0.5, 1.0, 1.0, order=1, full_output=True).status == td.SONINE_INACCURATE)
+    raw = td.diffusion_ratio(0.5, 1.0, 1.0, order=1, check_accuracy=False)
+    assert raw == pytest.approx(td.diffusion(0.5, 1.0, 1.0, order=1, check_accuracy=False) / td.D0_1(1.0, 1.0),
+                                rel=1e-14)
+
+
 def test_the_reference_state_of_an_unresolved_exact_d_keeps_its_temperature():
     """At α = 1 the HCS is elastic, γ = 1 exactly.  The exact D there (μ = 1e-3, default rtol)
     is not resolved to rtol (kept with its estimate: ABOVE_RTOL); its HCS is.  The reference

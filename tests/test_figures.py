@@ -16,6 +16,11 @@ import tracerdiff as td
 ROOT = Path(__file__).resolve().parent.parent
 
 
+def _ratio(*args, **kw):
+    """diffusion_ratio as the figures plot it: the truncated values, no accuracy flag."""
+    return td.diffusion_ratio(*args, check_accuracy=False, **kw)
+
+
 @pytest.fixture(scope="module")
 def figdir(tmp_path_factory):
     out = tmp_path_factory.mktemp("figs")
@@ -55,18 +60,18 @@ def test_theory_values(figdir):
     _check(theory(rows(figdir, "fig1"), "theory μ=2, ω=1"), lambda a, m, w, p: td.temperature_ratio(a, m, w))
     _check(theory(rows(figdir, "fig2"), "(a) μ=1/8, ω=1/2"), lambda a, m, w, p: td.Lambda(a, m, w))
     f4 = rows(figdir, "fig4")
-    _check(theory(f4, "D[1]/D0[1] (first Sonine)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1))
-    _check(theory(f4, "D[2]/D0[1] (second Sonine)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=2))
+    _check(theory(f4, "D[1]/D0[1] (first Sonine)"), lambda a, m, w, p: _ratio(a, m, w, order=1))
+    _check(theory(f4, "D[2]/D0[1] (second Sonine)"), lambda a, m, w, p: _ratio(a, m, w, order=2))
     _check(theory(f4, "D[2]/D0[1] with c1 = c2 = 0"),
-           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=2, sonine_corrections=False))
-    _check(theory(rows(figdir, "fig5"), "D[2]/D0[1]"), lambda a, m, w, p: td.diffusion_ratio(a, m, w))
-    _check(theory(rows(figdir, "fig6"), "D[1]/D0[1]"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1))
+           lambda a, m, w, p: _ratio(a, m, w, order=2, sonine_corrections=False))
+    _check(theory(rows(figdir, "fig5"), "D[2]/D0[1]"), lambda a, m, w, p: _ratio(a, m, w))
+    _check(theory(rows(figdir, "fig6"), "D[1]/D0[1]"), lambda a, m, w, p: _ratio(a, m, w, order=1))
     f7 = rows(figdir, "fig7")
-    _check(theory(f7, "D[2](α)/D[2](1)"), lambda a, m, w, p: td.diffusion_ratio(a, m, w, reference="elastic"))
+    _check(theory(f7, "D[2](α)/D[2](1)"), lambda a, m, w, p: _ratio(a, m, w, reference="elastic"))
     _check(theory(f7, "D[1](α)/D[1](1) with T1 = T (γ = 1)"),
-           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1, reference="elastic", equipartition=True))
+           lambda a, m, w, p: _ratio(a, m, w, order=1, reference="elastic", equipartition=True))
     _check(theory(rows(figdir, "fig9"), "D[1](α)/D[1](1)"),
-           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1, phi=p, reference="elastic"))
+           lambda a, m, w, p: _ratio(a, m, w, order=1, phi=p, reference="elastic"))
 
 
 def test_dsmc_symbols_are_the_committed_data(figdir):
@@ -120,9 +125,9 @@ def test_disk_figure_theory_values(figdir):
     _check(theory(f1, "disks μ=0.25, ω=0.5"), lambda a, m, w, p: td.temperature_ratio(a, m, w, dim=2))
     _check(theory(f1, "spheres μ=2, ω=1"), lambda a, m, w, p: td.temperature_ratio(a, m, w))
     _check(theory(f8, "disks D[2](α)/D[2](1)"),
-           lambda a, m, w, p: td.diffusion_ratio(a, m, w, reference="elastic", dim=2))
+           lambda a, m, w, p: _ratio(a, m, w, reference="elastic", dim=2))
     _check(theory(f8, "spheres D[1](α)/D[1](1)"),
-           lambda a, m, w, p: td.diffusion_ratio(a, m, w, order=1, reference="elastic"))
+           lambda a, m, w, p: _ratio(a, m, w, order=1, reference="elastic"))
     # disks and spheres differ away from α = 1 (the figure is not one curve drawn twice)
     d1, s1 = theory(f1, "disks μ=0.25, ω=0.5")[0], theory(f1, "spheres μ=0.25, ω=0.5")[0]
     assert abs(float(d1["y"]) - float(s1["y"])) > 0.05

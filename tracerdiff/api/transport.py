@@ -218,7 +218,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
                     hcs_order: int | str | None = None, hcs_rtol: float | None = None,
                     rtol: float | None = None, float_rtol: float | None = None, check_ordered: bool = True,
                     sonine_corrections: bool = True, equipartition: bool = False,
-                    full_output: bool = False, dim: int = 3) -> Value | Result:
+                    check_accuracy: bool | None = None, full_output: bool = False, dim: int = 3) -> Value | Result:
     """D/D0[1] (Figs. 4–6) or D(α)/D(1) (Figs. 7–9).
 
     Parameters
@@ -233,6 +233,10 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
         method at α12 = α22 = 1, "auto" then adding the two estimated errors).
     order, alpha22, phi, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition, dim
         As for `diffusion` (D0[1] of disks for dim=2).
+    check_accuracy : bool or None, optional
+        As for `diffusion`: the inelastic D's SONINE_INACCURATE flag, so that a ratio is no more
+        trusted than its numerator (the paper's figures, which plot the truncated expansions at
+        every α, pass False).
     full_output : bool, optional
         Return a `Result` (status: the worse of the two Ds').
 
@@ -252,7 +256,7 @@ def diffusion_ratio(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, refere
     pts = points(alpha, mu, omega, alpha22, phi, dim)
     opts = _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_corrections, equipartition,
                   pts.dim)
-    f = _flat(pts, *opts)
+    f = _flat(pts, *opts, accuracy=_accuracy(check_accuracy, opts[0], pts.dim, opts[6]))
     if reference == "D0[1]":
         ref = pts.kernels.dstar0_first(pts.mu, pts.s12)
         status, error = f.status, f.error
