@@ -136,6 +136,31 @@ def _gain_emitted():
     return exprs, ((w, w_split), (t, w**2))
 
 
+@lru_cache(maxsize=None)
+def gain_factored():
+    """The gain integrands factored for a u rule that evaluates the gas marginal once per node
+    for both l: g_l = F(w(u)) (f_l + h_l u²), F(w) = π F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k}
+    (F∥ = e^{-w²} × a polynomial in w², `marginal`), f_0 = 2c'/c, h_0 = 0 and, since P_1(μ(u))
+    is linear in u², f_1 = (c² + c'²)/c², h_1 = −1/c².  Returns ((p_0, …), (f_0, f_1, h_1)),
+    checked: F (f_l + h_l u²) is `gain_integrands` before w → w(u)."""
+    t = sp.Symbol("t")
+    poly = sp.Poly(sp.expand(marginal() * sp.exp(w**2)).subs(w**2, t), t)
+    p = tuple(sp.factor(sp.pi * poly.coeff_monomial(t**k) / A**2) for k in range(poly.degree() + 1))
+    w_u, mu_u, _ = geometry()
+    base = sp.cancel(_gain_prefactor() * A**2 / sp.pi)             # 2c'/c
+    leg = sp.Poly(sp.expand(base * mu_u), u)
+    if leg.degree() != 2 or leg.coeff_monomial(u) != 0:
+        raise AssertionError(f"P_1(μ(u)) factor not of the form f + h u²: {leg}")
+    factors = (base, sp.factor(leg.coeff_monomial(1)), sp.factor(leg.coeff_monomial(u**2)))
+    F = sp.exp(-w**2) * sum(pk * w**(2 * k) for k, pk in enumerate(p))
+    for out, (f, h) in zip((base, base * mu_u), ((factors[0], 0), factors[1:])):
+        g = _gain_prefactor() * marginal() * out / base             # gain_integrands before w → w(u)
+        bad = zero_residual(sp.expand((F * (f + h * u**2) - g) * sp.exp(w**2)))
+        if bad != 0:
+            raise AssertionError(f"factored gain integrand differs from the derivation: {bad}")
+    return p, factors
+
+
 def _gauss_moment_0c(n):
     """∫_0^c v^n e^{-v²} dv with erf(c) → E: I_0 = (√π/2) E, I_1 = (1 − e^{-c²})/2,
     I_n = ((n−1)/2) I_{n−2} − c^{n−1} e^{-c²}/2 (integration by parts)."""
@@ -230,6 +255,7 @@ def kernels():
     if bad:
         raise AssertionError(f"free-gas kernel identities fail: {bad}")
     (g0, g1), lets = _gain_emitted()
+    p, legendre = gain_factored()
     return [
         Kernel("gas_marginal", (w, *GAS), (marginal(),),
                "F∥(w): the gas distribution's one-dimensional marginal along any direction."),
@@ -237,6 +263,12 @@ def kernels():
                "(g0, g1)(u): K_l(c, c') = ∫_{|c−c'|}^{c+c'} g_l du, the l = 0, 1 Legendre parts of the\n"
                "transition kernel K(v' → v) = F∥(w)/(a² u) (from c' to c).",
                lets=lets, reference=gain_integrands()),
+        Kernel("gain_profile_coefficients", (A, *GAS), p,
+               "(p_0, …, p_K): F(w) = π F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k}, the gas factor of both gain\n"
+               "integrands: g_l = F(w(u)) (f_l + h_l u²) (`gain_legendre`; the same g_l as `gain_integrands`)."),
+        Kernel("gain_legendre", (c, cp), legendre,
+               "(f_0, f_1, h_1): the Legendre factors of the gain integrands, g_0 = F (f_0), g_1 = F (f_1 + h_1 u²)\n"
+               "(F of `gain_profile_coefficients`; P_1(μ(u)) is linear in u²)."),
         Kernel("loss_rate", (c, E, *GAS), (loss_rate(),),
                "ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c\n"
                "(erf_c = erf(c), passed in: NumPy has no erf)."),

@@ -37,6 +37,24 @@ def gain_integrands(u, c, cp, a, a2, a3, a4, a5):
     return (2*_t6*cp/c, -_t6*(-_t7 - cp**2 + u**2)/_t7)
 
 
+def gain_profile_coefficients(a, a2, a3, a4, a5):
+    """(p_0, …, p_K): F(w) = π F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k}, the gas factor of both gain
+    integrands: g_l = F(w(u)) (f_l + h_l u²) (`gain_legendre`; the same g_l as `gain_integrands`)."""
+    _t0 = 70*a4
+    _t1 = 63*a5
+    _t2 = np.sqrt(np.pi)/a**2
+    _t3 = (1/48)*_t2
+    return ((1/256)*_t2*(_t0 + _t1 + 96*a2 + 80*a3 + 256), -1/128*_t2*(192*a2 + 240*a3 + 280*a4 + 315*a5), (1/32)*_t2*(_t0 + 16*a2 + 40*a3 + 105*a5), -_t3*(_t1 + 8*a3 + 28*a4), _t3*(2*a4 + 9*a5), -1/120*_t2*a5)
+
+
+def gain_legendre(c, cp):
+    """(f_0, f_1, h_1): the Legendre factors of the gain integrands, g_0 = F (f_0), g_1 = F (f_1 + h_1 u²)
+    (F of `gain_profile_coefficients`; P_1(μ(u)) is linear in u²)."""
+    _t0 = c**2
+    _t1 = (1/_t0)
+    return (2*cp/c, _t1*(_t0 + cp**2), -_t1)
+
+
 def loss_rate(c, erf_c, a2, a3, a4, a5):
     """ν(c) = π ∫ f2(v) |c − v| d³v, the collision frequency of an impurity of speed c
     (erf_c = erf(c), passed in: NumPy has no erf)."""

@@ -181,15 +181,38 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     seg, lo, span = np.concatenate(segs), np.concatenate(los), np.concatenate(spans)
     c_seg = np.broadcast_to(ci, cp.shape).ravel()[seg]
     cp_seg = cp.ravel()[seg]
-    s0 = np.empty(seg.size)
-    s1 = np.empty(seg.size)
+    A_seg = A.ravel()[seg]
+    # g_l = F(w(u)) (f_l + h_l u²) (derive/freegas.py `gain_factored`): per piece the two u moments
+    # ∫F u^{1,3} d(ln u) of the one gas factor F = e^{-w²} Σ p_k w^{2k}, evaluated in place (Horner
+    # in w², one exp) — the same integrand values as `gain_integrands`, half the array passes
+    p = fg.gain_profile_coefficients(a, *gas)
+    f0, f1, h1 = fg.gain_legendre(c_seg, cp_seg)
+    m0 = np.empty(seg.size)
+    m2 = np.empty(seg.size)
     step = max(1, _CHUNK // q)
     for b0 in range(0, seg.size, step):
         sl = slice(b0, b0 + step)
-        uu = lo[sl, None] * np.exp(span[sl, None] * tq)                               # (block, q)
-        g0, g1 = fg.gain_integrands(uu, c_seg[sl, None], cp_seg[sl, None], a, *gas)
-        s0[sl] = ((g0 * uu) @ wq) * span[sl]
-        s1[sl] = ((g1 * uu) @ wq) * span[sl]
+        uu = np.exp(span[sl, None] * tq)                                             # (block, q)
+        uu *= lo[sl, None]
+        t = A_seg[sl, None] / uu
+        t -= b * uu                                                                  # w(u)
+        t *= t
+        F = np.full_like(t, p[-1])
+        for pk in p[-2::-1]:
+            F *= t
+            F += pk
+        np.negative(t, out=t)
+        np.exp(t, out=t)
+        F *= t
+        F *= uu                                                                      # F u (d ln u = du/u)
+        m0[sl] = F @ wq
+        F *= uu
+        F *= uu
+        m2[sl] = F @ wq
+    m0 *= span
+    m2 *= span
+    s0 = f0 * m0
+    s1 = f1 * m0 + h1 * m2
     size = cp.size
     k0 = np.bincount(seg, s0, size).reshape(cp.shape)
     k1 = np.bincount(seg, s1, size).reshape(cp.shape)
