@@ -13,6 +13,7 @@ per point over a random sample (α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], ω
 [0.1, 10]), for all points and split at a = (1+α)/(1+μ) = 0.2 (the heavy path below); and the
 agreement, max over points of max(|D*_new/D*_ref − 1|, |γ_new/γ_ref − 1|) over the reference's
 stated error `.error` (≤ 1: equal within the reference's grid error), with the statuses.
+Both workers run on one core (OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = 1) unless --blas-threads.
 """
 import argparse
 import json
@@ -47,8 +48,10 @@ for line in sys.stdin:
 
 
 class Worker:
-    def __init__(self, root):
+    def __init__(self, root, one_core=True):
         env = dict(os.environ, PYTHONPATH=root)
+        if one_core:                # the cost on one core (BLAS threads on a shared machine only wait)
+            env.update(OMP_NUM_THREADS="1", OPENBLAS_NUM_THREADS="1")
         self.p = subprocess.Popen([sys.executable, "-c", WORKER], cwd=root, env=env, text=True,
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         self.file = json.loads(self.p.stdout.readline())["file"]
@@ -106,16 +109,19 @@ def main():
     ap.add_argument("--points", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--blas-threads", action="store_true",
+                    help="leave OMP/OPENBLAS_NUM_THREADS as they are (default: 1, the cost on one core)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory(prefix="bench_exact_speed_") as tmp:
         rev = export(args.ref, tmp)
         here = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True, text=True).stdout.strip()
         dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT, capture_output=True,
                                text=True).stdout.strip()
-        new, old = Worker(ROOT), Worker(tmp)
+        new, old = Worker(ROOT, not args.blas_threads), Worker(tmp, not args.blas_threads)
         print(f"new: this tree ({here}{' + uncommitted changes' if dirty else ''}), {new.file}")
         print(f"old: {args.ref} ({rev}), exported to {old.file}")
-        print("diffusion(α, μ, ω, order='exact', full_output=True): γ and D* with .error (rtol 1e-6)\n")
+        print("diffusion(α, μ, ω, order='exact', full_output=True): γ and D* with .error (rtol 1e-6); "
+              + ("BLAS threads as in the environment\n" if args.blas_threads else "one core (OMP/OPENBLAS_NUM_THREADS=1)\n"))
         for k, p in enumerate(PROFILE_POINTS):        # warm-up: imports, gas tables, caches
             both(new, old, p, 1, k)
         print(f"single point, median of {args.repeats} (alternating old/new):")

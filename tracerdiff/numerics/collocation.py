@@ -30,6 +30,43 @@ def gauss_legendre(n, top=1.0):
     return x * top, w * top, lam
 
 
+@lru_cache(maxsize=16)
+def gauss_laguerre(n):
+    """Nodes and weights of the n-point Gauss–Laguerre rule, ∫_0^∞ e^{-r} g(r) dr (NumPy's)."""
+    out = np.polynomial.laguerre.laggauss(n)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
+@lru_cache(maxsize=16)
+def half_range_hermite(n):
+    """Nodes y_k and weights ω_k of the n-point Gauss rule for the weight e^{-y²} on (0, ∞)
+    (half-range Gauss–Hermite): Σ ω_k g(y_k) = ∫_0^∞ e^{-y²} g(y) dy for g a polynomial of degree
+    ≤ 2n − 1.  The three-term recurrence of the orthonormal polynomials by the discretized
+    Stieltjes procedure (Gautschi, Orthogonal Polynomials (2004), §2.2.3) on 8 panels of 48
+    Gauss–Legendre points over (0, 13) (e^{-169}: the rest of the half line is below rounding;
+    panels, since NumPy's leggauss loses digits at several hundred points), then Golub–Welsch."""
+    t, w = np.polynomial.legendre.leggauss(48)
+    x = (np.arange(8)[:, None] + 0.5 * (t + 1)).ravel() * (13 / 8)
+    wt = np.tile(w, 8) * (13 / 16) * np.exp(-x * x)
+    alpha, beta = np.zeros(n), np.zeros(n)
+    beta[0] = wt.sum()
+    p_prev, p = np.zeros_like(x), np.full_like(x, 1 / np.sqrt(beta[0]))
+    for k in range(n):
+        alpha[k] = np.sum(wt * x * p * p)
+        r = (x - alpha[k]) * p - (np.sqrt(beta[k]) * p_prev if k else 0.0)
+        if k + 1 < n:
+            beta[k + 1] = np.sum(wt * r * r)
+            p_prev, p = p, r / np.sqrt(beta[k + 1])
+    off = np.sqrt(beta[1:])
+    y, V = np.linalg.eigh(np.diag(alpha) + np.diag(off, 1) + np.diag(off, -1))
+    out = (y, beta[0] * V[0] ** 2)
+    for a in out:
+        a.flags.writeable = False
+    return out
+
+
 def interpolation_matrix(xs, x, lam):
     """Rows: barycentric Lagrange interpolation from the nodes x (weights lam) to the points xs;
     a point on a node takes that node's value."""
@@ -40,6 +77,22 @@ def interpolation_matrix(xs, x, lam):
     if bad.any():
         r[bad] = (xs[bad][:, None] == x).astype(float)
     return r
+
+
+def barycentric(values, xs, x, lam):
+    """values at the nodes x (barycentric weights lam) interpolated to the points xs, by the
+    barycentric formula Σ_j (λ_j f_j/(xs − x_j)) / Σ_j (λ_j/(xs − x_j)) as two products with one
+    matrix of 1/(xs − x_j) (the same interpolant as `interpolation_matrix`, without normalizing
+    its rows); points on a node (or a 1/(xs − x_j) that overflows) by `interpolation_matrix`."""
+    xs = np.asarray(xs, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        R = np.subtract.outer(xs, x)
+        np.reciprocal(R, out=R)
+        out = (R @ (lam * values)) / (R @ lam)
+    bad = ~np.isfinite(out)
+    if bad.any():
+        out[bad] = interpolation_matrix(xs[bad], x, lam) @ values
+    return out
 
 
 @lru_cache(maxsize=64)
@@ -73,9 +126,8 @@ class Grid:
     map: object = None     # c(x), dc/dx, d²c/dx², x(c)
 
     def interpolate(self, values, c):
-        """values (at the nodes) interpolated to the speeds c."""
-        c = np.asarray(c, dtype=float)
-        return interpolation_matrix(self.map.to_x(c), self.x, self.lam) @ values
+        """values (at the nodes) interpolated to the speeds c (`barycentric`)."""
+        return barycentric(values, self.map.to_x(np.asarray(c, dtype=float)), self.x, self.lam)
 
 
 @dataclass(frozen=True)

@@ -65,7 +65,8 @@ from generated import _kernels as kernels
 
 from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
-                                    interpolation_matrix, mapped_grid, sinh_grid)
+                                    gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
+                                    sinh_grid)
 from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 from ..validate import kernels_of
 from . import brownian, hcs_sonine
@@ -79,8 +80,10 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 # n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
 # loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+Q_WIDE = 16
+Q_ORDERED = 24
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
-ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
+ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 # Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
 # Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py), a sinh map at its shell
@@ -105,6 +108,19 @@ HEAVY_SCALE_MAX = 1e12
 def heavy_in_range(mu, scale):
     """Whether the heavy-intruder path can represent the point (HEAVY_MU_MAX, HEAVY_SCALE_MAX)."""
     return bool(mu <= HEAVY_MU_MAX and 0.0 < scale <= HEAVY_SCALE_MAX)
+# u pieces with a whole Gaussian (see gain_matrices) by a GAUSS_Q-point half-range Gauss–Hermite
+# rule, directly where C = 4|A|b ≥ GAUSS_C, split into polynomial and root parts below (_gauss_pieces)
+GAUSS_Q = 12
+MID_A = (0.5, 1.5)
+GAUSS_C = 4.0
+# ... where the piece's far end (the |w| = W cut or a kinematic end) is at |y| = Y ≥ Y_GAUSS (the
+# Gaussian there at most e^{-9} of its peak); the rule's tail beyond Y is subtracted (by the
+# GAUSS_Q-point Gauss–Laguerre rule) where Y < W_GAUSS (beyond it e^{-36} ≈ 2e-16 of the peak,
+# times the gas polynomial, ≲ 20 there)
+Y_GAUSS = 3.0
+Y_NEAR = 1.5
+W_GAUSS = 6.0
+_GH = True
 _CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
 
 
@@ -172,9 +188,33 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
     # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
     # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
+    # A piece whose Gaussian is whole, from its peak (u_c inside the range: w = 0, or |w| smallest)
+    # to the |w| = W cut (not the kinematic end |c − c'| or c + c'), and not too narrow in y below,
+    # is done by the half-range Gauss–Hermite rule in y (`_gauss_pieces`): the Gaussian that GL in
+    # ln u resolves only slowly (a half Gaussian over ~7 widths: 12 nodes give ~1e-5) is its weight.
+    absA = np.abs(A)
+    C = 4 * b * absA
+    u_c0 = np.sqrt(absA / b)
+    # a piece in y, y = A/u − sgn(A) b u (y = 0 at u_c0; `_gauss_pieces`), runs from |y| = y_near
+    # (0 where the peak u_c0 lies inside the u range, else at the kinematic end next to it) to
+    # |y| = Y at its far end (the |w| = W cut or a kinematic end).  It goes to the Gauss–Hermite
+    # rule where Y ≥ Y_GAUSS (the Gaussian there at most e^{-9} of its peak) and the peak is inside
+    # or within y_near ≤ Y_NEAR of an end (and y_near ≤ √C: R has no layer in the part [0, y_near]
+    # it subtracts)
+    sgn = np.where(A < 0, -1.0, 1.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y_of = lambda u: np.abs(A / u - sgn * b * u)
+        y_c = y_of(u_c)
+        Y = (y_of(u_lo), y_of(u_hi))
+    inside = (u_lo < u_c0) & (u_c0 < u_hi)
+    near = (np.where(inside, 0.0, y_c),) * 2
+    ok_near = inside | ((y_c <= Y_NEAR) & (y_c * y_c <= C))
+    rule = _GH and not MID_A[0] <= a <= MID_A[1]
+    gauss = tuple(live & (hi > lo) & ok_near & (y >= Y_GAUSS) & (y > y0) & rule
+                  for (lo, hi), y, y0 in zip(((u_lo, u_c), (u_c, u_hi)), Y, near))
     segs, los, spans = [], [], []
-    for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
-        use = np.flatnonzero(live & (hi > lo))
+    for (lo, hi), gh in zip(((u_lo, u_c), (u_c, u_hi)), gauss):
+        use = np.flatnonzero(live & (hi > lo) & ~gh)
         segs.append(use)
         los.append(lo.ravel()[use])
         spans.append(np.log(hi.ravel()[use] / los[-1]))
@@ -213,10 +253,130 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     m2 *= span
     s0 = f0 * m0
     s1 = f1 * m0 + h1 * m2
+    seg_g, s0_g, s1_g = _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p)
+    seg, s0, s1 = np.concatenate([seg, seg_g]), np.concatenate([s0, s0_g]), np.concatenate([s1, s1_g])
     size = cp.size
     k0 = np.bincount(seg, s0, size).reshape(cp.shape)
     k1 = np.bincount(seg, s1, size).reshape(cp.shape)
     return contract_interpolation(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
+
+
+def _horner(t, p):
+    """Σ_k p_k t^k for an array t (in place on a new array)."""
+    F = np.full_like(t, p[-1])
+    for pk in p[-2::-1]:
+        F *= t
+        F += pk
+    return F
+
+
+def _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p):
+    """(pair index, s0, s1) of the u pieces marked in `gauss` (piece 1: u < u_c, piece 2: u > u_c)
+    by the GAUSS_Q-point half-range Gauss–Hermite rule (`half_range_hermite`).  The variable is
+    y, 0 at u_c, with e^{-w²} = e^{-y²} e^{-C[A<0]}, C = 4|A|b: y = w = A/u − bu for A > 0,
+    y = A/u + bu for A < 0 (w² = y² + C); in both |du/dy| = u/R, R = √(y² + C), and
+    u = (R + σ|y|)/(2b), σ = −1 on piece 1, +1 on piece 2 (for σ = −1 as 2|A|/(R + |y|), without
+    cancellation).  A piece runs from y = 0 to |y| = ∞ (it ends at the |w| = W cut: the rest is
+    below rounding), so with G(y) = Σ p_k w^{2k} e^{-C[A<0]} the two u moments are
+        M0 = ∫_0^∞ e^{-y²} G u/R dy,   M2 = ∫_0^∞ e^{-y²} G u³/R dy.
+    C ≥ GAUSS_C: the rule on these integrands directly (analytic but for R's branch points
+    ±i√C).  C < GAUSS_C (near c' = c, where R has a layer of width √C at y = 0): split into
+    polynomial and root parts, u/R = (1 + σ|y|/R)/(2b), u³/R = (4y² + C + σ(3R|y| + |y|³/R))/(8b³),
+    and the root parts in R = √C + s (|y| dy = R dR): ∫e^{-y²}G |y|/R dy = ∫_0^∞ e^{-s²}
+    e^{-2s√C} G ds and ∫e^{-y²}G (3R|y| + |y|³/R) dy = ∫_0^∞ e^{-s²} e^{-2s√C} G (4y² + 3C) ds,
+    y² = s² + 2s√C: smooth integrands for the same rule (both forms are ≤ 1e-13 at 12 nodes
+    for the model integrand 1 + σ|y|/R on either side of C = 4, tests/test_exact_urule.py).
+    A piece that ends at Y < W_GAUSS (the kinematic end |c − c'| or c + c' inside the Gaussian)
+    loses the tail ∫_Y^∞, there in the direct form (R ≥ Y ≥ Y_GAUSS: no layer) by Gauss–Laguerre
+    in r, y = Y + r/(2Y): e^{-y²} = e^{-Y²} e^{-r} e^{-r²/(4Y²)} (≤ 1e-14 of the piece at Y ≥ 3)."""
+    yk, wk = half_range_hermite(GAUSS_Q)
+    rl, wl = gauss_laguerre(GAUSS_Q)
+    tq, wq, _ = gauss_legendre(GAUSS_Q)
+    y2 = yk * yk
+    Af, Cf = A.ravel(), C.ravel()
+    c_all, cp_all = np.broadcast_to(ci, cp.shape).ravel(), cp.ravel()
+    out_seg, out0, out1 = [], [], []
+    step = max(1, _CHUNK // GAUSS_Q)
+    for piece, mark in enumerate(gauss):
+        sigma = -1.0 if piece == 0 else 1.0
+        use = np.flatnonzero(mark)
+        for b0 in range(0, use.size, step):
+            k = use[b0:b0 + step]
+            Ak, Ck = Af[k], Cf[k]
+            shift = np.where(Ak < 0, Ck, 0.0)[:, None]                              # w² − y²
+            m0, m2 = np.empty(k.size), np.empty(k.size)
+            d = Ck >= GAUSS_C
+            if d.any():
+                Cd = Ck[d][:, None]
+                R = np.sqrt(y2 + Cd)
+                uu = (R + yk) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[d])[:, None]) / (R + yk)
+                F = _horner(y2 + shift[d], p)
+                F *= uu
+                F /= R
+                m0[d] = F @ wk
+                F *= uu
+                F *= uu
+                m2[d] = F @ wk
+            sm = ~d
+            if sm.any():
+                Cs = Ck[sm][:, None]
+                F = _horner(y2 + shift[sm], p)                                     # polynomial parts
+                p0 = F @ wk
+                F *= 4 * y2 + Cs
+                p2 = F @ wk
+                rc = np.sqrt(Cs)
+                ys2 = y2 + 2 * yk * rc                                              # y² at R = √C + s
+                F = _horner(ys2 + shift[sm], p)
+                F *= np.exp(-2 * yk * rc)
+                r0 = F @ wk
+                F *= 4 * ys2 + 3 * Cs
+                r2 = F @ wk
+                m0[sm] = (p0 + sigma * r0) * (0.5 / b)
+                m2[sm] = (p2 + sigma * r2) * (0.125 / b**3)
+            y0 = near[piece].ravel()[k]
+            t_ = y0 > 0
+            if t_.any():                     # the part [0, y_near] beyond the kinematic end: GL in y
+                Y0 = y0[t_][:, None]
+                yt = Y0 * tq
+                Ct = Ck[t_][:, None]
+                R = np.sqrt(yt * yt + Ct)
+                uu = (R + yt) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[t_])[:, None]) / (R + yt)
+                F = _horner(yt * yt + shift[t_], p)
+                F *= np.exp(-yt * yt)
+                F *= uu
+                F /= R
+                F *= Y0
+                m0[t_] -= F @ wq
+                F *= uu
+                F *= uu
+                m2[t_] -= F @ wq
+            Yk = Y[piece].ravel()[k]
+            t_ = Yk < W_GAUSS
+            if t_.any():
+                Yt = Yk[t_][:, None]
+                yt = Yt + rl / (2 * Yt)
+                Ct = Ck[t_][:, None]
+                R = np.sqrt(yt * yt + Ct)
+                uu = (R + yt) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[t_])[:, None]) / (R + yt)
+                F = _horner(yt * yt + shift[t_], p)
+                F *= np.exp(-Yt * Yt - rl * rl / (4 * Yt * Yt))
+                F *= uu
+                F /= R
+                F /= 2 * Yt
+                m0[t_] -= F @ wl
+                F *= uu
+                F *= uu
+                m2[t_] -= F @ wl
+            scale = np.where(Ak < 0, np.exp(-Ck), 1.0)
+            m0 *= scale
+            m2 *= scale
+            f0, f1, h1 = fg.gain_legendre(c_all[k], cp_all[k])
+            out_seg.append(k)
+            out0.append(f0 * m0)
+            out1.append(f1 * m0 + h1 * m2)
+    if not out_seg:
+        return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
+    return np.concatenate(out_seg), np.concatenate(out0), np.concatenate(out1)
 
 
 def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
@@ -366,7 +526,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if 0.5 <= a <= 1.5 else 24
+        q = 12 if MID_A[0] <= a <= MID_A[1] else Q_WIDE
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
@@ -420,12 +580,18 @@ def heavy_pair(alpha, mu, scale, gas, zeta):
     return None, None, fp
 
 
+@lru_cache(maxsize=256)
+def _thermal_speed(alpha, mu, scale, zeta, dim):
+    """`thermal_speed` per point (each grid of a point and its refinements asks for it)."""
+    return thermal_speed(alpha, mu, scale, zeta, dim)
+
+
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
 def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim=3):
     """The impurity HCS on one grid (no refinement): Φ1 as the null vector of L0, γ from it."""
     a = (1.0 + alpha) / (1.0 + mu)
     coef, s = tuple(gas), scale
-    thermal = thermal_speed(alpha, mu, s, zeta, dim)
+    thermal = _thermal_speed(float(alpha), float(mu), float(s), float(zeta), dim)
     L = map_scale * thermal
     return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal, dim)
 
