@@ -121,7 +121,7 @@ Y_GAUSS = 3.0
 Y_NEAR = 1.5
 W_GAUSS = 6.0
 _GH = True
-_CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
+_CHUNK = 16000             # integrand values per block in gain_matrices (temporaries of 125 kB)
 
 
 def gain_matrices(grid, a, gas, m, q, dim=3):
@@ -192,26 +192,28 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # to the |w| = W cut (not the kinematic end |c − c'| or c + c'), and not too narrow in y below,
     # is done by the half-range Gauss–Hermite rule in y (`_gauss_pieces`): the Gaussian that GL in
     # ln u resolves only slowly (a half Gaussian over ~7 widths: 12 nodes give ~1e-5) is its weight.
-    absA = np.abs(A)
-    C = 4 * b * absA
-    u_c0 = np.sqrt(absA / b)
     # a piece in y, y = A/u − sgn(A) b u (y = 0 at u_c0; `_gauss_pieces`), runs from |y| = y_near
     # (0 where the peak u_c0 lies inside the u range, else at the kinematic end next to it) to
     # |y| = Y at its far end (the |w| = W cut or a kinematic end).  It goes to the Gauss–Hermite
     # rule where Y ≥ Y_GAUSS (the Gaussian there at most e^{-9} of its peak) and the peak is inside
     # or within y_near ≤ Y_NEAR of an end (and y_near ≤ √C: R has no layer in the part [0, y_near]
     # it subtracts)
-    sgn = np.where(A < 0, -1.0, 1.0)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        y_of = lambda u: np.abs(A / u - sgn * b * u)
-        y_c = y_of(u_c)
-        Y = (y_of(u_lo), y_of(u_hi))
-    inside = (u_lo < u_c0) & (u_c0 < u_hi)
-    near = (np.where(inside, 0.0, y_c),) * 2
-    ok_near = inside | ((y_c <= Y_NEAR) & (y_c * y_c <= C))
     rule = _GH and not MID_A[0] <= a <= MID_A[1]
-    gauss = tuple(live & (hi > lo) & ok_near & (y >= Y_GAUSS) & (y > y0) & rule
-                  for (lo, hi), y, y0 in zip(((u_lo, u_c), (u_c, u_hi)), Y, near))
+    near = Y = C = None
+    if rule:
+        C = 4 * b * np.abs(A)
+        u_c0 = np.sqrt(np.abs(A) / b)
+        sgn = np.where(A < 0, -1.0, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y_c = np.abs(A / u_c - sgn * b * u_c)
+            Y = tuple(np.abs(A / u - sgn * b * u) for u in (u_lo, u_hi))
+        inside = (u_lo < u_c0) & (u_c0 < u_hi)
+        near = (np.where(inside, 0.0, y_c),) * 2
+        ok_near = live & (inside | ((y_c <= Y_NEAR) & (y_c * y_c <= C)))
+        gauss = tuple(ok_near & (hi > lo) & (y >= Y_GAUSS) & (y > y0)
+                      for (lo, hi), y, y0 in zip(((u_lo, u_c), (u_c, u_hi)), Y, near))
+    else:
+        gauss = (np.zeros(A.shape, bool),) * 2
     segs, los, spans = [], [], []
     for (lo, hi), gh in zip(((u_lo, u_c), (u_c, u_hi)), gauss):
         use = np.flatnonzero(live & (hi > lo) & ~gh)
@@ -253,8 +255,9 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     m2 *= span
     s0 = f0 * m0
     s1 = f1 * m0 + h1 * m2
-    seg_g, s0_g, s1_g = _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p)
-    seg, s0, s1 = np.concatenate([seg, seg_g]), np.concatenate([s0, s0_g]), np.concatenate([s1, s1_g])
+    if rule:
+        seg_g, s0_g, s1_g = _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p)
+        seg, s0, s1 = np.concatenate([seg, seg_g]), np.concatenate([s0, s0_g]), np.concatenate([s1, s1_g])
     size = cp.size
     k0 = np.bincount(seg, s0, size).reshape(cp.shape)
     k1 = np.bincount(seg, s1, size).reshape(cp.shape)
@@ -656,16 +659,20 @@ class ExactDiffusion:
         return REASONS[self.status]
 
 
-def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
     one more refinement, then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
-    dim = 2: hard disks (no heavy-intruder path)."""
+    dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
+    l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
     g = dict(DEFAULT_GRID, **grid)
-    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
+    # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
+    # (where the finer grid fails, the point is solved again with it, the path without this saving)
+    lazy = lazy and rtol is not None
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
@@ -677,6 +684,8 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
         g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
+            if lazy and attempt == 0:
+                return diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy=False)
             r.error = np.inf
             break
         fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
@@ -738,17 +747,20 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
 
 
 @np.errstate(under="ignore")
-def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3):
+def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
     """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
     `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
     spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
     large ω: at α = 0.7, μ = 215.4, ω = 8.66, a point of the (μ, ω) stability map, the n = 40 and 48
     grids have them, n = 56 … 100 agree on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
-    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
+    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED.
+    slowest_mode=False: a first grid with D* > 0 is returned without its slowest mode (`l1_solve`)."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
     h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim)
-    r, lam = l1_solve(h)
+    r, lam = l1_solve(h, slowest_mode)
+    if r.status != OK and not slowest_mode:
+        r, lam = l1_solve(h)
     prev = None
     for _ in range(refine):
         if r.status != NO_CE_SOLUTION:
@@ -765,14 +777,16 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3):
     return r
 
 
-def l1_solve(h):
-    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ."""
+def l1_solve(h, slowest_mode=True):
+    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ.
+    slowest_mode=False: D* alone (λ and τ_v NaN; the status OK where D* > 0), for the coarser grid
+    of a two-grid error estimate, whose slowest mode the finer grid's decides (`diffusion_point`)."""
     if h.status != OK:
         return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h), np.nan
     L1 = h.ops["L1"]
     try:
         psi = np.linalg.solve(L1, h.c * h.phi1)
-        lam = slowest(L1)
+        lam = slowest(L1) if slowest_mode else -np.inf
     except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
         return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
     if h.ops.get("dim", 3) == 3:
@@ -785,6 +799,8 @@ def l1_solve(h):
         status, dstar = NO_CE_SOLUTION, np.nan
     elif tau > SLOW_TAU:
         status = SLOW_RELAXATION
+    if not slowest_mode:
+        tau, lam = np.nan, np.nan
     return ExactDiffusion(dstar, h.gamma, tau, status, h), lam
 
 
