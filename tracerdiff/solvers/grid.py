@@ -120,7 +120,6 @@ GAUSS_C = 4.0
 Y_GAUSS = 3.0
 Y_NEAR = 1.5
 W_GAUSS = 6.0
-_GH = True
 _CHUNK = 16000             # integrand values per block in gain_matrices (temporaries of 125 kB)
 
 
@@ -198,7 +197,7 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # rule where Y ≥ Y_GAUSS (the Gaussian there at most e^{-9} of its peak) and the peak is inside
     # or within y_near ≤ Y_NEAR of an end (and y_near ≤ √C: R has no layer in the part [0, y_near]
     # it subtracts)
-    rule = _GH and not MID_A[0] <= a <= MID_A[1]
+    rule = not MID_A[0] <= a <= MID_A[1]
     near = Y = C = None
     if rule:
         C = 4 * b * np.abs(A)
