@@ -146,3 +146,24 @@ def test_barycentric_interpolates():
     assert np.max(np.abs(g.interpolate(f(g.c), c) - f(c))) < 1e-12
     v = barycentric(f(g.c), g.x[[3, 9]], g.x, g.lam)
     assert np.array_equal(v, f(g.c)[[3, 9]])
+
+
+def test_one_thread_sets_and_restores():
+    """blas.one_thread: one OpenBLAS thread inside (nested too), the previous count after; where
+    no OpenBLAS control is found it does nothing (and the solver answers the same)."""
+    from tracerdiff.numerics import blas
+    ctl = blas.controls()
+    if ctl is None:
+        pytest.skip("no OpenBLAS thread control in this NumPy")
+    get, put = ctl
+    before = get()
+    put(2)
+    try:
+        with blas.one_thread():
+            assert get() == 1
+            with blas.one_thread():
+                assert get() == 1
+            assert get() == 1
+        assert get() == 2
+    finally:
+        put(before)

@@ -12,6 +12,7 @@ gas of disks above ALPHA22_SONINE_2D and where it does not.
 """
 import numpy as np
 
+from ..numerics.blas import one_thread
 from ..status import KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
@@ -100,6 +101,7 @@ def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], 
 
 
 @floats_quiet
+@one_thread()
 def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, dim=3, **grid):
     """The impurity HCS of (2.16) at one point without Sonine truncation: `grid.ExactHCS` (γ, Φ1
     at the grid speeds, status, `evaluate`, `peak_speed`, `curvature0`, `sonine_moments`).
@@ -117,6 +119,7 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, d
                      g["refine"], dim=pts.dim)
 
 
+@one_thread()           # small dense matrices: BLAS threads only wait (numerics/blas.py)
 def hcs_points(pts, gas=None, grid=None):
     """The exact impurity HCS at every point of a flat `Points`: dict of flat arrays gamma,
     status, zeta (the background's ζ*), a (n, GAS_K + 1: 1, 0, a2 … a5 of the background, NaN where
@@ -143,6 +146,7 @@ def hcs_points(pts, gas=None, grid=None):
     return out
 
 
+@one_thread()
 def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     """D* of (D) at every point of a flat `Points`, with the HCS it stands on: dict of flat arrays
     dstar, gamma, tau_v, status, error (the two-grid estimate where rtol is given), zeta, a
