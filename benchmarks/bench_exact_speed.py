@@ -36,13 +36,14 @@ import tracerdiff as td
 print(json.dumps({"file": td.__file__}), flush=True)
 for line in sys.stdin:
     req = json.loads(line)
-    times = []
+    times, cpu = [], []
     for _ in range(req["repeats"]):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         r = td.diffusion(req["alpha"], req["mu"], req["omega"], order="exact", full_output=True)
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
     f = lambda x: float(x) if math.isfinite(float(x)) else None
-    print(json.dumps({"t": times, "d": f(r.value), "g": f(r.reference.gamma), "err": f(r.error),
+    print(json.dumps({"t": times, "cpu": cpu, "d": f(r.value), "g": f(r.reference.gamma), "err": f(r.error),
                       "status": int(r.status)}), flush=True)
 """
 
@@ -125,37 +126,49 @@ def main():
         for k, p in enumerate(PROFILE_POINTS):        # warm-up: imports, gas tables, caches
             both(new, old, p, 1, k)
         print(f"single point, median of {args.repeats} (alternating old/new):")
-        print(f"  {'(α, μ, ω)':>20} {'a':>6} {'old ms':>9} {'new ms':>9} {'old/new':>8} {'|Δ|/err_old':>11}")
+        print(f"  {'(α, μ, ω)':>20} {'a':>6} {'old ms':>9} {'new ms':>9} {'old/new':>8}   {'CPU old':>8} {'CPU new':>8} "
+              f"{'old/new':>8} {'|Δ|/err_old':>11} {'err_new':>8}")
         for k, p in enumerate(PROFILE_POINTS):
             reps = args.repeats if (1 + p[0]) / (1 + p[1]) >= 0.2 else max(1, args.repeats // 3)
             n, o = both(new, old, p, reps, k)
             tn, to = np.median(n["t"]) * 1e3, np.median(o["t"]) * 1e3
+            cn, co = np.median(n["cpu"]) * 1e3, np.median(o["cpu"]) * 1e3
             dev = deviation(n, o) / o["err"] if o["err"] else np.nan
-            print(f"  {str(p):>20} {(1 + p[0]) / (1 + p[1]):6.3f} {to:9.2f} {tn:9.2f} {to / tn:8.2f} {dev:11.2e}")
+            print(f"  {str(p):>20} {(1 + p[0]) / (1 + p[1]):6.3f} {to:9.2f} {tn:9.2f} {to / tn:8.2f}   {co:8.2f} {cn:8.2f} "
+                  f"{co / cn:8.2f} {dev:11.2e} {n['err'] or np.nan:8.1e}")
         rng = np.random.default_rng(args.seed)
         m = args.points
         al, mu, om = rng.uniform(0.05, 1, m), 10 ** rng.uniform(-3, 3, m), 10 ** rng.uniform(-1, 1, m)
         a = (1 + al) / (1 + mu)
-        tn, to, dev, mism = np.zeros(m), np.zeros(m), np.zeros(m), []
+        tn, to, cn, co, dev, both_bars, mism = np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), []
         for i in range(m):
             n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i)
-            tn[i], to[i] = n["t"][0], o["t"][0]
+            tn[i], to[i], cn[i], co[i] = n["t"][0], o["t"][0], n["cpu"][0], o["cpu"][0]
             d = deviation(n, o)
             dev[i] = d / o["err"] if (o["err"] and np.isfinite(d)) else (0.0 if d == 0 else np.inf)
+            bars = (o["err"] or 0.0) + (n["err"] or 0.0)
+            both_bars[i] = d / bars if (bars and np.isfinite(d)) else (0.0 if d == 0 else np.inf)
             if n["status"] != o["status"]:
                 mism.append((round(float(al[i]), 4), float(f"{mu[i]:.4g}"), float(f"{om[i]:.4g}"), o["status"], n["status"]))
         new.close()
         old.close()
     print(f"\nrandom sample: {m} points (seed {args.seed}; α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], "
           f"ω log-uniform [0.1, 10]), one solve each")
-    for name, sel in (("all", np.ones(m, bool)), ("a >= 0.2", a >= 0.2), ("a < 0.2 (heavy)", a < 0.2)):
-        print(f"  {name:>16} ({sel.sum():3d}):  old {stats(to[sel])}")
-        print(f"  {'':>16}        new {stats(tn[sel])}   old/new of medians {np.median(to[sel]) / np.median(tn[sel]):.2f}, "
-              f"of means {to[sel].mean() / tn[sel].mean():.2f}")
+    for label, (t_old, t_new) in (("wall", (to, tn)), ("CPU", (co, cn))):
+        print(f" {label} time:")
+        for name, sel in (("all", np.ones(m, bool)), ("a >= 0.2", a >= 0.2), ("a < 0.2 (heavy)", a < 0.2)):
+            print(f"  {name:>16} ({sel.sum():3d}):  old {stats(t_old[sel])}")
+            print(f"  {'':>16}        new {stats(t_new[sel])}   old/new of medians "
+                  f"{np.median(t_old[sel]) / np.median(t_new[sel]):.2f}, of means {t_old[sel].mean() / t_new[sel].mean():.2f}")
+        print(f"  points over 50 ms: old {int(np.sum(t_old > 0.05))}, new {int(np.sum(t_new > 0.05))}; over 5 ms: "
+              f"old {int(np.sum(t_old > 0.005))}, new {int(np.sum(t_new > 0.005))}")
     fin = np.isfinite(dev)
     print(f"\nagreement: max(|D*_new/D*_old − 1|, |γ_new/γ_old − 1|) / .error_old: max {np.max(dev[fin]):.3g}, "
           f"median {np.median(dev[fin]):.2g}, points above 1: {int(np.sum(dev[fin] > 1))}, "
           f"answered by one only: {int(np.sum(~fin))}")
+    fb = np.isfinite(both_bars)
+    print(f"           / (.error_old + .error_new): max {np.max(both_bars[fb]):.3g}, points above 1: "
+          f"{int(np.sum(both_bars[fb] > 1))} (the two answers' error bars do not overlap)")
     print(f"status differs at {len(mism)} points" + (f": (α, μ, ω, old, new) {mism}" if mism else ""))
 
 
