@@ -4,7 +4,9 @@ interpolation and the collocation derivative.
 A function of the speed c ∈ (0, c_max) is represented by its values at N Gauss–Legendre
 nodes x_j of (0, x_max) under the map c = L x/(1 − x), which reaches an exponential tail with
 few nodes; it is interpolated in x by the barycentric formula and differentiated by the
-collocation matrix (Berrut & Trefethen, SIAM Rev. 46, 501 (2004)).
+collocation matrix (Berrut & Trefethen, SIAM Rev. 46, 501 (2004)).  Also the Gauss rules the
+exact solver's kernel integrals use: Gauss–Legendre, half-range Gauss–Hermite (weight e^{-y²} on
+(0, ∞)) and Gauss–Laguerre.
 """
 from dataclasses import dataclass
 from functools import lru_cache

@@ -29,9 +29,14 @@ L is the impurity thermal speed √(γ/μ) of the first-Sonine γ times `scale`)
 interpolation in x (barycentric), d/dc by the collocation derivative.  The kernel K_l(c_i, c')
 has a kink at c' = c_i and a support |c' − c_i| ≤ a (c' + W) (|w| ≤ W = 7 of the gas
 marginal), so the c' integral at each node is split at c_i and done by Gauss–Legendre (M
-nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
-(Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
-benchmarks/bench_exact.py for the refinement table).
+nodes per side) on that support, Φ1 interpolated there; the u integral of K_l on the interval
+where |w(u)| ≤ W, in two pieces split at the peak u_c of the gas Gaussian, by Gauss–Legendre in
+ln u (Q nodes), or, outside 1/2 ≤ a ≤ 3/2 and where a piece holds the Gaussian whole, by a
+12-point half-range Gauss–Hermite rule in the variable whose Gaussian it is (`_gauss_pieces`:
+~100× the accuracy of 12 Legendre nodes there, so Q = 16 instead of 24).  The integrand is
+F(w(u)) (f_l + h_l u²) for both l (derive/freegas.py `gain_factored`), F evaluated in place.
+Everything converges spectrally (see benchmarks/bench_exact.py for the refinement table;
+benchmarks/bench_exact_speed.py for the cost).
 
 Hard disks (dim = 2).  The same solver in d = 2 (f1 = n1 v0^{-2} Φ1, rates over ν0 = n2 σ2 v0,
 s = χ12 σ12/σ2): −ζT∂T acts on v0^{-d}F(v/v0) as (ζ/2)(d + c d/dc), so the drift of (H) and (D)
@@ -77,11 +82,13 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
-# loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+# loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
+# the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
+# length L over the thermal speed, cut = speed range in thermal speeds.
 Q_WIDE = 16
-Q_ORDERED = 24
+Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 (outside: Q_WIDE)
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
@@ -532,7 +539,8 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
-        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, ORDERED_GRID["q"])
+        q_ord = ORDERED_GRID["q"] if MID_A[0] <= a <= MID_A[1] else Q_WIDE
+        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, q_ord)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
