@@ -88,6 +88,7 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 # the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
 # length L over the thermal speed, cut = speed range in thermal speeds.
 Q_WIDE = 16
+Q_WIDE_MAX = 24         # refinements outside 1/2 ≤ a ≤ 3/2 refine q up to this (`_finer_q`)
 Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 (outside: Q_WIDE)
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
@@ -110,6 +111,15 @@ KM_ERROR = 30.0
 # OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
 HEAVY_MU_MAX = 1e12
 HEAVY_SCALE_MAX = 1e12
+
+
+def _finer_q(q, factor, a):
+    """q of the next finer grid: × factor, as n and m, but outside MID_A (the Gauss–Hermite
+    pieces) not beyond Q_WIDE_MAX, unless q is already above it (a grid asked for with more)."""
+    out = int(factor * q)
+    if not MID_A[0] <= a <= MID_A[1] and q <= Q_WIDE_MAX:
+        out = min(out, Q_WIDE_MAX)
+    return out
 
 
 def heavy_in_range(mu, scale):
@@ -545,7 +555,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
-        n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
+        n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
@@ -688,7 +698,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
         return r
     for attempt in range(2):
         used = r.hcs.ops
-        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=_finer_q(used["q"], 1.3, used["a"]), refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
             if lazy and attempt == 0:
@@ -774,7 +784,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
             return r
         prev = lam
         used = r.hcs.ops
-        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
+        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"])
         h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
