@@ -82,14 +82,14 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE (disks: 24) for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
 # loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
 # the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
 # length L over the thermal speed, cut = speed range in thermal speeds.
 Q_WIDE = 16
 Q_WIDE_MAX = 24         # refinements outside 1/2 ≤ a ≤ 3/2 refine q up to this (`_finer_q`)
-Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 (outside: Q_WIDE)
+Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 and for disks (else Q_WIDE), of disks outside
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
@@ -113,11 +113,16 @@ HEAVY_MU_MAX = 1e12
 HEAVY_SCALE_MAX = 1e12
 
 
-def _finer_q(q, factor, a):
-    """q of the next finer grid: × factor, as n and m, but outside MID_A (the Gauss–Hermite
-    pieces) not beyond Q_WIDE_MAX, unless q is already above it (a grid asked for with more)."""
+def _wide(a, dim):
+    """Whether the u integral has Gauss–Hermite pieces (spheres outside MID_A: `gain_matrices`)."""
+    return dim == 3 and not MID_A[0] <= a <= MID_A[1]
+
+
+def _finer_q(q, factor, a, dim):
+    """q of the next finer grid: × factor, as n and m, but with the Gauss–Hermite pieces (`_wide`)
+    not beyond Q_WIDE_MAX, unless q is already above it (a grid asked for with more)."""
     out = int(factor * q)
-    if not MID_A[0] <= a <= MID_A[1] and q <= Q_WIDE_MAX:
+    if _wide(a, dim) and q <= Q_WIDE_MAX:
         out = min(out, Q_WIDE_MAX)
     return out
 
@@ -204,17 +209,15 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
     # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
     # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
-    # A piece whose Gaussian is whole, from its peak (u_c inside the range: w = 0, or |w| smallest)
-    # to the |w| = W cut (not the kinematic end |c − c'| or c + c'), and not too narrow in y below,
-    # is done by the half-range Gauss–Hermite rule in y (`_gauss_pieces`): the Gaussian that GL in
-    # ln u resolves only slowly (a half Gaussian over ~7 widths: 12 nodes give ~1e-5) is its weight.
-    # a piece in y, y = A/u − sgn(A) b u (y = 0 at u_c0; `_gauss_pieces`), runs from |y| = y_near
+    # Outside MID_A a piece that holds the gas Gaussian whole goes to the half-range Gauss–Hermite
+    # rule (`_gauss_pieces`): the half Gaussian over ~7 widths that GL in ln u resolves only slowly
+    # (12 nodes: ~1e-5) is that rule's weight.  In y = A/u − sgn(A) b u (0 at u_c0) a piece runs from |y| = y_near
     # (0 where the peak u_c0 lies inside the u range, else at the kinematic end next to it) to
     # |y| = Y at its far end (the |w| = W cut or a kinematic end).  It goes to the Gauss–Hermite
     # rule where Y ≥ Y_GAUSS (the Gaussian there at most e^{-9} of its peak) and the peak is inside
     # or within y_near ≤ Y_NEAR of an end (and y_near ≤ √C: R has no layer in the part [0, y_near]
     # it subtracts)
-    rule = not MID_A[0] <= a <= MID_A[1]
+    rule = _wide(a, dim)
     near = Y = C = None
     if rule:
         C = 4 * b * np.abs(A)
@@ -255,10 +258,7 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
         t = A_seg[sl, None] / uu
         t -= b * uu                                                                  # w(u)
         t *= t
-        F = np.full_like(t, p[-1])
-        for pk in p[-2::-1]:
-            F *= t
-            F += pk
+        F = _horner(t, p)
         np.negative(t, out=t)
         np.exp(t, out=t)
         F *= t
@@ -545,17 +545,17 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if MID_A[0] <= a <= MID_A[1] else Q_WIDE
+        q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
-        q_ord = ORDERED_GRID["q"] if MID_A[0] <= a <= MID_A[1] else Q_WIDE
+        q_ord = Q_WIDE if _wide(a, dim) else ORDERED_GRID["q"]
         n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, q_ord)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
-        n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a)
+        n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
@@ -698,7 +698,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
         return r
     for attempt in range(2):
         used = r.hcs.ops
-        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=_finer_q(used["q"], 1.3, used["a"]), refine=0)
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=_finer_q(used["q"], 1.3, used["a"], dim), refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
             if lazy and attempt == 0:
@@ -784,7 +784,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
             return r
         prev = lam
         used = r.hcs.ops
-        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"])
+        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"], dim)
         h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
