@@ -29,9 +29,14 @@ L is the impurity thermal speed √(γ/μ) of the first-Sonine γ times `scale`)
 interpolation in x (barycentric), d/dc by the collocation derivative.  The kernel K_l(c_i, c')
 has a kink at c' = c_i and a support |c' − c_i| ≤ a (c' + W) (|w| ≤ W = 7 of the gas
 marginal), so the c' integral at each node is split at c_i and done by Gauss–Legendre (M
-nodes per side) on that support, Φ1 interpolated there; the u integral of K_l by Gauss–Legendre
-(Q nodes) on the interval where |w(u)| ≤ W.  Everything converges spectrally (see
-benchmarks/bench_exact.py for the refinement table).
+nodes per side) on that support, Φ1 interpolated there; the u integral of K_l on the interval
+where |w(u)| ≤ W, in two pieces split at the peak u_c of the gas Gaussian, by Gauss–Legendre in
+ln u (Q nodes), or, outside 1/2 ≤ a ≤ 3/2 and where a piece holds the Gaussian whole, by a
+12-point half-range Gauss–Hermite rule in the variable whose Gaussian it is (`_gauss_pieces`:
+~100× the accuracy of 12 Legendre nodes there, so Q = 16 instead of 24).  The integrand is
+F(w(u)) (f_l + h_l u²) for both l (derive/freegas.py `gain_factored`), F evaluated in place.
+Everything converges spectrally (see benchmarks/bench_exact.py for the refinement table;
+benchmarks/bench_exact_speed.py for the cost).
 
 Hard disks (dim = 2).  The same solver in d = 2 (f1 = n1 v0^{-2} Φ1, rates over ν0 = n2 σ2 v0,
 s = χ12 σ12/σ2): −ζT∂T acts on v0^{-d}F(v/v0) as (ζ/2)(d + c d/dc), so the drift of (H) and (D)
@@ -65,7 +70,8 @@ from generated import _kernels as kernels
 
 from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
-                                    interpolation_matrix, mapped_grid, sinh_grid)
+                                    gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
+                                    sinh_grid)
 from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 from ..validate import kernels_of
 from . import brownian, hcs_sonine
@@ -76,11 +82,16 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or 24 for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE (disks: 24) for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
-# loss, and for light ones, a > 3/2, whose u range is long), scale = map length L over the thermal speed, cut = speed range in thermal speeds.
+# loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
+# the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
+# length L over the thermal speed, cut = speed range in thermal speeds.
+Q_WIDE = 16
+Q_WIDE_MAX = 24         # refinements outside 1/2 ≤ a ≤ 3/2 refine q up to this (`_finer_q`)
+Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 and for disks (else Q_WIDE), of disks outside
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
-ORDERED_GRID = dict(n=56, m=32, q=24)   # the default where Φ1''(0) > 0 (ordered phase)
+ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 # Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
 # Φ1: grids placed by the Fokker–Planck limit (solvers/brownian.py), a sinh map at its shell
@@ -102,10 +113,36 @@ HEAVY_MU_MAX = 1e12
 HEAVY_SCALE_MAX = 1e12
 
 
+def _wide(a, dim):
+    """Whether the u integral has Gauss–Hermite pieces (spheres outside MID_A: `gain_matrices`)."""
+    return dim == 3 and not MID_A[0] <= a <= MID_A[1]
+
+
+def _finer_q(q, factor, a, dim):
+    """q of the next finer grid: × factor, as n and m, but with the Gauss–Hermite pieces (`_wide`)
+    not beyond Q_WIDE_MAX, unless q is already above it (a grid asked for with more)."""
+    out = int(factor * q)
+    if _wide(a, dim) and q <= Q_WIDE_MAX:
+        out = min(out, Q_WIDE_MAX)
+    return out
+
+
 def heavy_in_range(mu, scale):
     """Whether the heavy-intruder path can represent the point (HEAVY_MU_MAX, HEAVY_SCALE_MAX)."""
     return bool(mu <= HEAVY_MU_MAX and 0.0 < scale <= HEAVY_SCALE_MAX)
-_CHUNK = 8192              # integrand values per block in gain_matrices (temporaries of 64 kB)
+# u pieces with a whole Gaussian (see gain_matrices) by a GAUSS_Q-point half-range Gauss–Hermite
+# rule, directly where C = 4|A|b ≥ GAUSS_C, split into polynomial and root parts below (_gauss_pieces)
+GAUSS_Q = 12
+MID_A = (0.5, 1.5)
+GAUSS_C = 4.0
+# ... where the piece's far end (the |w| = W cut or a kinematic end) is at |y| = Y ≥ Y_GAUSS (the
+# Gaussian there at most e^{-9} of its peak); the rule's tail beyond Y is subtracted (by the
+# GAUSS_Q-point Gauss–Laguerre rule) where Y < W_GAUSS (beyond it e^{-36} ≈ 2e-16 of the peak,
+# times the gas polynomial, ≲ 20 there)
+Y_GAUSS = 3.0
+Y_NEAR = 1.5
+W_GAUSS = 6.0
+_CHUNK = 16000             # integrand values per block in gain_matrices (temporaries of 125 kB)
 
 
 def gain_matrices(grid, a, gas, m, q, dim=3):
@@ -172,28 +209,193 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
     # Only the (c_i, c') pieces with a non-empty u range are integrated (the others contribute
     # exactly 0), in blocks of about _CHUNK integrand values: large temporaries cost more in
     # fresh pages (one fault per 4 kB) and cache misses than their arithmetic.
+    # Outside MID_A a piece that holds the gas Gaussian whole goes to the half-range Gauss–Hermite
+    # rule (`_gauss_pieces`): the half Gaussian over ~7 widths that GL in ln u resolves only slowly
+    # (12 nodes: ~1e-5) is that rule's weight.  In y = A/u − sgn(A) b u (0 at u_c0) a piece runs from |y| = y_near
+    # (0 where the peak u_c0 lies inside the u range, else at the kinematic end next to it) to
+    # |y| = Y at its far end (the |w| = W cut or a kinematic end).  It goes to the Gauss–Hermite
+    # rule where Y ≥ Y_GAUSS (the Gaussian there at most e^{-9} of its peak) and the peak is inside
+    # or within y_near ≤ Y_NEAR of an end (and y_near ≤ √C: R has no layer in the part [0, y_near]
+    # it subtracts)
+    rule = _wide(a, dim)
+    near = Y = C = None
+    if rule:
+        C = 4 * b * np.abs(A)
+        u_c0 = np.sqrt(np.abs(A) / b)
+        sgn = np.where(A < 0, -1.0, 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            y_c = np.abs(A / u_c - sgn * b * u_c)
+            Y = tuple(np.abs(A / u - sgn * b * u) for u in (u_lo, u_hi))
+        inside = (u_lo < u_c0) & (u_c0 < u_hi)
+        near = (np.where(inside, 0.0, y_c),) * 2
+        ok_near = live & (inside | ((y_c <= Y_NEAR) & (y_c * y_c <= C)))
+        gauss = tuple(ok_near & (hi > lo) & (y >= Y_GAUSS) & (y > y0)
+                      for (lo, hi), y, y0 in zip(((u_lo, u_c), (u_c, u_hi)), Y, near))
+    else:
+        gauss = (np.zeros(A.shape, bool),) * 2
     segs, los, spans = [], [], []
-    for lo, hi in ((u_lo, u_c), (u_c, u_hi)):
-        use = np.flatnonzero(live & (hi > lo))
+    for (lo, hi), gh in zip(((u_lo, u_c), (u_c, u_hi)), gauss):
+        use = np.flatnonzero(live & (hi > lo) & ~gh)
         segs.append(use)
         los.append(lo.ravel()[use])
         spans.append(np.log(hi.ravel()[use] / los[-1]))
     seg, lo, span = np.concatenate(segs), np.concatenate(los), np.concatenate(spans)
     c_seg = np.broadcast_to(ci, cp.shape).ravel()[seg]
     cp_seg = cp.ravel()[seg]
-    s0 = np.empty(seg.size)
-    s1 = np.empty(seg.size)
+    A_seg = A.ravel()[seg]
+    # g_l = F(w(u)) (f_l + h_l u²) (derive/freegas.py `gain_factored`): per piece the two u moments
+    # ∫F u^{1,3} d(ln u) of the one gas factor F = e^{-w²} Σ p_k w^{2k}, evaluated in place (Horner
+    # in w², one exp) — the same integrand values as `gain_integrands`, half the array passes
+    p = fg.gain_profile_coefficients(a, *gas)
+    f0, f1, h1 = fg.gain_legendre(c_seg, cp_seg)
+    m0 = np.empty(seg.size)
+    m2 = np.empty(seg.size)
     step = max(1, _CHUNK // q)
     for b0 in range(0, seg.size, step):
         sl = slice(b0, b0 + step)
-        uu = lo[sl, None] * np.exp(span[sl, None] * tq)                               # (block, q)
-        g0, g1 = fg.gain_integrands(uu, c_seg[sl, None], cp_seg[sl, None], a, *gas)
-        s0[sl] = ((g0 * uu) @ wq) * span[sl]
-        s1[sl] = ((g1 * uu) @ wq) * span[sl]
+        uu = np.exp(span[sl, None] * tq)                                             # (block, q)
+        uu *= lo[sl, None]
+        t = A_seg[sl, None] / uu
+        t -= b * uu                                                                  # w(u)
+        t *= t
+        F = _horner(t, p)
+        np.negative(t, out=t)
+        np.exp(t, out=t)
+        F *= t
+        F *= uu                                                                      # F u (d ln u = du/u)
+        m0[sl] = F @ wq
+        F *= uu
+        F *= uu
+        m2[sl] = F @ wq
+    m0 *= span
+    m2 *= span
+    s0 = f0 * m0
+    s1 = f1 * m0 + h1 * m2
+    if rule:
+        seg_g, s0_g, s1_g = _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p)
+        seg, s0, s1 = np.concatenate([seg, seg_g]), np.concatenate([s0, s0_g]), np.concatenate([s1, s1_g])
     size = cp.size
     k0 = np.bincount(seg, s0, size).reshape(cp.shape)
     k1 = np.bincount(seg, s1, size).reshape(cp.shape)
     return contract_interpolation(np.stack([k0 * wcp, k1 * wcp], axis=1), xp, x, lam, ok)
+
+
+def _horner(t, p):
+    """Σ_k p_k t^k for an array t (in place on a new array)."""
+    F = np.full_like(t, p[-1])
+    for pk in p[-2::-1]:
+        F *= t
+        F += pk
+    return F
+
+
+def _gauss_pieces(gauss, near, Y, A, C, b, ci, cp, p):
+    """(pair index, s0, s1) of the u pieces marked in `gauss` (piece 1: u < u_c, piece 2: u > u_c)
+    by the GAUSS_Q-point half-range Gauss–Hermite rule (`half_range_hermite`).  The variable is
+    y, 0 at u_c, with e^{-w²} = e^{-y²} e^{-C[A<0]}, C = 4|A|b: y = w = A/u − bu for A > 0,
+    y = A/u + bu for A < 0 (w² = y² + C); in both |du/dy| = u/R, R = √(y² + C), and
+    u = (R + σ|y|)/(2b), σ = −1 on piece 1, +1 on piece 2 (for σ = −1 as 2|A|/(R + |y|), without
+    cancellation).  A piece runs from y = 0 to |y| = ∞ (it ends at the |w| = W cut: the rest is
+    below rounding), so with G(y) = Σ p_k w^{2k} e^{-C[A<0]} the two u moments are
+        M0 = ∫_0^∞ e^{-y²} G u/R dy,   M2 = ∫_0^∞ e^{-y²} G u³/R dy.
+    C ≥ GAUSS_C: the rule on these integrands directly (analytic but for R's branch points
+    ±i√C).  C < GAUSS_C (near c' = c, where R has a layer of width √C at y = 0): split into
+    polynomial and root parts, u/R = (1 + σ|y|/R)/(2b), u³/R = (4y² + C + σ(3R|y| + |y|³/R))/(8b³),
+    and the root parts in R = √C + s (|y| dy = R dR): ∫e^{-y²}G |y|/R dy = ∫_0^∞ e^{-s²}
+    e^{-2s√C} G ds and ∫e^{-y²}G (3R|y| + |y|³/R) dy = ∫_0^∞ e^{-s²} e^{-2s√C} G (4y² + 3C) ds,
+    y² = s² + 2s√C: smooth integrands for the same rule (both forms are ≤ 1e-13 at 12 nodes
+    for the model integrand 1 + σ|y|/R on either side of C = 4, tests/test_exact_urule.py).
+    A piece that ends at Y < W_GAUSS (the kinematic end |c − c'| or c + c' inside the Gaussian)
+    loses the tail ∫_Y^∞, there in the direct form (R ≥ Y ≥ Y_GAUSS: no layer) by Gauss–Laguerre
+    in r, y = Y + r/(2Y): e^{-y²} = e^{-Y²} e^{-r} e^{-r²/(4Y²)} (≤ 1e-14 of the piece at Y ≥ 3)."""
+    yk, wk = half_range_hermite(GAUSS_Q)
+    rl, wl = gauss_laguerre(GAUSS_Q)
+    tq, wq, _ = gauss_legendre(GAUSS_Q)
+    y2 = yk * yk
+    Af, Cf = A.ravel(), C.ravel()
+    c_all, cp_all = np.broadcast_to(ci, cp.shape).ravel(), cp.ravel()
+    out_seg, out0, out1 = [], [], []
+    step = max(1, _CHUNK // GAUSS_Q)
+    for piece, mark in enumerate(gauss):
+        sigma = -1.0 if piece == 0 else 1.0
+        use = np.flatnonzero(mark)
+        for b0 in range(0, use.size, step):
+            k = use[b0:b0 + step]
+            Ak, Ck = Af[k], Cf[k]
+            shift = np.where(Ak < 0, Ck, 0.0)[:, None]                              # w² − y²
+            m0, m2 = np.empty(k.size), np.empty(k.size)
+            d = Ck >= GAUSS_C
+            if d.any():
+                Cd = Ck[d][:, None]
+                R = np.sqrt(y2 + Cd)
+                uu = (R + yk) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[d])[:, None]) / (R + yk)
+                F = _horner(y2 + shift[d], p)
+                F *= uu
+                F /= R
+                m0[d] = F @ wk
+                F *= uu
+                F *= uu
+                m2[d] = F @ wk
+            sm = ~d
+            if sm.any():
+                Cs = Ck[sm][:, None]
+                F = _horner(y2 + shift[sm], p)                                     # polynomial parts
+                p0 = F @ wk
+                F *= 4 * y2 + Cs
+                p2 = F @ wk
+                rc = np.sqrt(Cs)
+                ys2 = y2 + 2 * yk * rc                                              # y² at R = √C + s
+                F = _horner(ys2 + shift[sm], p)
+                F *= np.exp(-2 * yk * rc)
+                r0 = F @ wk
+                F *= 4 * ys2 + 3 * Cs
+                r2 = F @ wk
+                m0[sm] = (p0 + sigma * r0) * (0.5 / b)
+                m2[sm] = (p2 + sigma * r2) * (0.125 / b**3)
+            y0 = near[piece].ravel()[k]
+            t_ = y0 > 0
+            if t_.any():                     # the part [0, y_near] beyond the kinematic end: GL in y
+                Y0 = y0[t_][:, None]
+                yt = Y0 * tq
+                Ct = Ck[t_][:, None]
+                R = np.sqrt(yt * yt + Ct)
+                uu = (R + yt) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[t_])[:, None]) / (R + yt)
+                F = _horner(yt * yt + shift[t_], p)
+                F *= np.exp(-yt * yt)
+                F *= uu
+                F /= R
+                F *= Y0
+                m0[t_] -= F @ wq
+                F *= uu
+                F *= uu
+                m2[t_] -= F @ wq
+            Yk = Y[piece].ravel()[k]
+            t_ = Yk < W_GAUSS
+            if t_.any():
+                Yt = Yk[t_][:, None]
+                yt = Yt + rl / (2 * Yt)
+                Ct = Ck[t_][:, None]
+                R = np.sqrt(yt * yt + Ct)
+                uu = (R + yt) * (0.5 / b) if sigma > 0 else (2 * np.abs(Ak[t_])[:, None]) / (R + yt)
+                F = _horner(yt * yt + shift[t_], p)
+                F *= np.exp(-Yt * Yt - rl * rl / (4 * Yt * Yt))
+                F *= uu
+                F /= R
+                F /= 2 * Yt
+                m0[t_] -= F @ wl
+                F *= uu
+                F *= uu
+                m2[t_] -= F @ wl
+            scale = np.where(Ak < 0, np.exp(-Ck), 1.0)
+            m0 *= scale
+            m2 *= scale
+            f0, f1, h1 = fg.gain_legendre(c_all[k], cp_all[k])
+            out_seg.append(k)
+            out0.append(f0 * m0)
+            out1.append(f1 * m0 + h1 * m2)
+    if not out_seg:
+        return np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0)
+    return np.concatenate(out_seg), np.concatenate(out0), np.concatenate(out1)
 
 
 def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
@@ -343,16 +545,17 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if 0.5 <= a <= 1.5 else 24
+        q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
-        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, ORDERED_GRID["q"])
+        q_ord = Q_WIDE if _wide(a, dim) else ORDERED_GRID["q"]
+        n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, q_ord)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
-        n, m, q = int(1.4 * n), int(1.4 * m), int(1.4 * q)
+        n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
         fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
@@ -397,12 +600,18 @@ def heavy_pair(alpha, mu, scale, gas, zeta):
     return None, None, fp
 
 
+@lru_cache(maxsize=256)
+def _thermal_speed(alpha, mu, scale, zeta, dim):
+    """`thermal_speed` per point (each grid of a point and its refinements asks for it)."""
+    return thermal_speed(alpha, mu, scale, zeta, dim)
+
+
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
 def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim=3):
     """The impurity HCS on one grid (no refinement): Φ1 as the null vector of L0, γ from it."""
     a = (1.0 + alpha) / (1.0 + mu)
     coef, s = tuple(gas), scale
-    thermal = thermal_speed(alpha, mu, s, zeta, dim)
+    thermal = _thermal_speed(float(alpha), float(mu), float(s), float(zeta), dim)
     L = map_scale * thermal
     return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal, dim)
 
@@ -467,16 +676,20 @@ class ExactDiffusion:
         return REASONS[self.status]
 
 
-def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
     one more refinement, then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
-    dim = 2: hard disks (no heavy-intruder path)."""
+    dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
+    l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
     g = dict(DEFAULT_GRID, **grid)
-    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
+    # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
+    # (where the finer grid fails, the point is solved again with it, the path without this saving)
+    lazy = lazy and rtol is not None
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
@@ -485,9 +698,11 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3):
         return r
     for attempt in range(2):
         used = r.hcs.ops
-        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=int(1.3 * used["q"]), refine=0)
+        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=_finer_q(used["q"], 1.3, used["a"], dim), refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
+            if lazy and attempt == 0:
+                return diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy=False)
             r.error = np.inf
             break
         fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
@@ -549,24 +764,27 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
 
 
 @np.errstate(under="ignore")
-def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3):
+def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
     """One grid (with the HCS's own refinements), then, where it finds no normal solution, up to
     `refine` 1.4× finer grids: λ ≥ 0 on a grid whose Φ1 passed its checks is also what growing
     spurious collocation modes of L1 look like (complex pairs with Re λ > 0, heavy impurities at
     large ω: at α = 0.7, μ = 215.4, ω = 8.66, a point of the (μ, ω) stability map, the n = 40 and 48
     grids have them, n = 56 … 100 agree on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
-    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED."""
+    and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED.
+    slowest_mode=False: a first grid with D* > 0 is returned without its slowest mode (`l1_solve`)."""
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
     h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim)
-    r, lam = l1_solve(h)
+    r, lam = l1_solve(h, slowest_mode)
+    if r.status != OK and not slowest_mode:
+        r, lam = l1_solve(h)
     prev = None
     for _ in range(refine):
         if r.status != NO_CE_SOLUTION:
             return r
         prev = lam
         used = r.hcs.ops
-        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), int(1.4 * used["q"])
+        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"], dim)
         h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
@@ -576,14 +794,16 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3):
     return r
 
 
-def l1_solve(h):
-    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ."""
+def l1_solve(h, slowest_mode=True):
+    """(ExactDiffusion, λ) on the grid of the HCS h: D* of (D), the slowest l = 1 eigenvalue λ.
+    slowest_mode=False: D* alone (λ and τ_v NaN; the status OK where D* > 0), for the coarser grid
+    of a two-grid error estimate, whose slowest mode the finer grid's decides (`diffusion_point`)."""
     if h.status != OK:
         return ExactDiffusion(np.nan, np.nan, np.nan, h.status, h), np.nan
     L1 = h.ops["L1"]
     try:
         psi = np.linalg.solve(L1, h.c * h.phi1)
-        lam = slowest(L1)
+        lam = slowest(L1) if slowest_mode else -np.inf
     except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
         return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
     if h.ops.get("dim", 3) == 3:
@@ -596,6 +816,8 @@ def l1_solve(h):
         status, dstar = NO_CE_SOLUTION, np.nan
     elif tau > SLOW_TAU:
         status = SLOW_RELAXATION
+    if not slowest_mode:
+        tau, lam = np.nan, np.nan
     return ExactDiffusion(dstar, h.gamma, tau, status, h), lam
 
 
