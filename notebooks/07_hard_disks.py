@@ -153,12 +153,14 @@ for (mu, om), c in (((2, 1), "C0"), ((0.25, 0.5), "C3")):
     for a in (0.5, 0.7, 0.9):
         g2, g3 = float(td.temperature_ratio(a, mu, om, dim=2)), float(td.temperature_ratio(a, mu, om))
         print(f"mu={mu:<4g} omega={om:<4g} alpha={a}:  gamma disks {g2:.5f}  spheres {g3:.5f}")
+# the truncated expansions at every α, as the paper's Fig. 8 (no default accuracy flag)
+truncated = dict(reference="elastic", check_accuracy=False)
 for dim, c in ((2, "k"), (3, "0.55")):
     for order, ls in ((1, "--"), (2, "-")):
-        ax2.plot(al, td.diffusion_ratio(al, 0.125, 0.5, order=order, reference="elastic", dim=dim), ls, color=c,
+        ax2.plot(al, td.diffusion_ratio(al, 0.125, 0.5, order=order, dim=dim, **truncated), ls, color=c,
                  label=f"{'disks' if dim == 2 else 'spheres'} D[{order}](α)/D[{order}](1)")
 for a in (0.5, 0.7, 0.9):
-    r = [float(td.diffusion_ratio(a, 0.125, 0.5, order=o, reference="elastic", dim=d)) for d in (2, 3) for o in (1, 2)]
+    r = [float(td.diffusion_ratio(a, 0.125, 0.5, order=o, dim=d, **truncated)) for d in (2, 3) for o in (1, 2)]
     print(f"mu=1/8 omega=1/2 alpha={a}:  D(a)/D(1) disks D[1] {r[0]:.5f} D[2] {r[1]:.5f};  spheres D[1] {r[2]:.5f} D[2] {r[3]:.5f}")
 ax1.set(xlabel="α", ylabel="γ = T1/T", title="γ, d = 2 (solid) and 3 (dashed)")
 ax2.set(xlabel="α", ylabel="D(α)/D(1)", title="μ = 1/8, ω = 1/2")
