@@ -197,6 +197,19 @@ def test_grid_refinement(args):
     assert coarse["dstar"] == pytest.approx(fine["dstar"], rel=1e-6)
 
 
+@pytest.mark.parametrize("args", [(0.1650054947, 0.001641116497, 2.960449211),
+                                  (0.1244504547, 0.04840962624, 3.215159436)])
+def test_a_refinement_that_does_not_resolve_is_stepped_over(args):
+    """Light impurities at strong dissipation (two of the 10⁴ random points of
+    benchmarks/honesty_sample.py): the first 1.3× finer grid (n = 52) has negative values of Φ1
+    while n = 40, 67, 87 agree; the rtol check steps over it instead of giving up.  The answer is
+    OK at rtol 1e-6 and agrees with the much finer grid n = 110 within its error."""
+    r = td.diffusion(*args, order="exact", full_output=True)
+    assert int(r.status) == td.OK and r.error <= 1e-6
+    ref = E.diffusion(*args, full_output=True, n=110, m=66, q=24, refine=0)
+    assert float(r.value) == pytest.approx(float(ref["dstar"]), rel=max(r.error, 1e-9))
+
+
 # Heavy impurities at large ω (α = 0.7; the second point from a scan of μ ∈ [50, 500] × ω ∈ [4, 10]):
 # the default n = 40 grid's L1 has growing complex collocation modes (λ ≈ 0.60 ± 4.64i at the first),
 # which read as "no normal solution"; grids n = 56 … 140 agree on one with τ_v ≈ 39 and 54.

@@ -680,7 +680,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
-    one more refinement, then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
+    up to two more refinements (a grid that does not resolve Φ1 is stepped over), then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
     dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
@@ -696,19 +696,25 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
         return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r
-    for attempt in range(2):
-        used = r.hcs.ops
-        g = dict(g, n=int(1.3 * used["n"]), m=int(1.3 * used["m"]), q=_finer_q(used["q"], 1.3, used["a"], dim), refine=0)
+    used = r.hcs.ops
+    size, a = (used["n"], used["m"], used["q"]), used["a"]
+    refined = False
+    # up to three 1.3× finer grids; one on which Φ1 is not resolved is stepped over (a light
+    # impurity at α = 0.17, μ = 0.0016, ω = 3: n = 52 has negative values, n = 40, 67, 87 agree)
+    for attempt in range(3):
+        size = (int(1.3 * size[0]), int(1.3 * size[1]), _finer_q(size[2], 1.3, a, dim))
+        g = dict(g, n=size[0], m=size[1], q=size[2], refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
-            if lazy and attempt == 0:
-                return diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy=False)
-            r.error = np.inf
-            break
+            continue
         fine.error = max(abs(fine.dstar / r.dstar - 1), abs(fine.gamma / r.gamma - 1))
-        r = fine
+        r, refined = fine, True
         if r.error <= rtol:
             break
+    if not refined:
+        if lazy:
+            return diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy=False)
+        r.error = np.inf
     if not r.error <= rtol and heavy:
         h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
         if h.error < r.error or not np.isfinite(r.error):
