@@ -44,6 +44,13 @@ two-grid estimate (and 24× at the 95th percentile), yet below 0.42 rtol at ever
 model meets rtol: the exact solver's best answer with its own estimate as `.error` and status
 ABOVE_RTOL (heavy impurities, whose heavy-intruder error 30/μ² and finest grids stay above rtol),
 or NaN with its status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
+
+Hard disks (dim = 2): the ladder D[1] → D[2] → D[N] → exact (the N×N system on an improved
+reference state is 3-D only), the same truncation estimates (at α = 1, where the first-Sonine state
+is exact, they cover the 2-D actual error with room: actual/estimate ≤ 0.83, 0.78, 0.52 for D[1],
+D[2], D[N] at rtol 1e-3; benchmarks/auto2d_calibrate.py) and the reference-state terms with the
+disks' constants (models.ERROR_MODELS[2], measured on the 2-D exact solver), μ_c the disks'
+Maxwellian estimate, beyond which every point goes to the exact solver.
 """
 import numpy as np
 
@@ -135,7 +142,7 @@ def auto_d(pts, rtol, float_rtol):
         hcs[pick] = 1
         todo &= ~pick
     i = np.nonzero(todo & ~state.ordered & (state.status == OK))[0]
-    if i.size:                  # D[N] on the order-M Sonine HCS
+    if i.size and pts.dim == 3:     # D[N] on the order-M Sonine HCS (the N×N system on it: spheres only)
         k, v, e, nn, mm, states = improved_rung(pts, i, rtol, float_rtol)
         j = i[k]
         value[j], error[j], order[j], hcs[j] = v, e, nn, mm

@@ -16,7 +16,8 @@ from ..solvers.maxwellian import mu_c_estimate
 from ..status import INACCURATE, OK, ORDERED_PHASE, SONINE_INACCURATE
 
 __all__ = ["Flat", "sonine_d", "exact_d", "mark_ordered", "mark_inaccurate", "sonine_error", "reference_error",
-           "flag_threshold", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY", "FLAG_D1", "FLAG_DN"]
+           "flag_threshold", "ErrorModel", "ERROR_MODELS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT",
+           "HCS_GAS_HEAVY", "FLAG_D1", "FLAG_DN"]
 
 # The error of the first-Sonine reference state in a Sonine D (order="auto"'s estimate, and the
 # SONINE_INACCURATE flag): envelopes of |D[N]/D_exact − 1| at converged N over the stability maps of
@@ -37,6 +38,33 @@ HCS_GAS_HEAVY = 1.3
 # Checked on the held-out sample of benchmarks/bench_honesty.py (μ to 1e4, ω to 20).
 FLAG_D1 = 0.12
 FLAG_DN = 0.15
+
+
+@dataclass(frozen=True)
+class ErrorModel:
+    """The constants of `reference_error` and of the default accuracy check in one dimension."""
+    c1: float
+    c2: float
+    mu_c: float
+    gas_light: float
+    gas_heavy: float
+    flag_d1: float
+    flag_dn: float
+
+
+# Hard disks: the same forms, their constants measured, not copied, on the 2-D exact solver at the
+# 1000 random points of benchmarks/auto2d_sample.py (seed 210; α ∈ [0.05, 1], μ ∈ [1e-3, 1e3],
+# ω ∈ [0.1, 10]; results/auto2d_calibrate.txt) by benchmarks/auto2d_calibrate.py: the envelope
+# with the smallest mean log estimate that covers, at every point where the exact solver answers
+# and the first-Sonine state is not ordered, what each rung's truncation estimate leaves of its
+# actual error (≤ 5 %; 5-fold cross-validation: 99.8 % of left-out points covered).  It needs only
+# c1 = 0.21 and the gas term 1.1 |c2 − c2_M|: the |c2|, (μ/μ_c)⁴ and heavy terms fit to zero (for
+# disks every point above the Maxwellian μ_c estimate is taken as ordered, phase.ordered_phase).
+# Flag thresholds: the smallest estimate at an OK value > 10 % off (D[1] 0.156, D[2] 0.342,
+# D[10] 0.362, "sonine" none) / 1.2, as in 3-D.  Checked on the held-out seed 211
+# (benchmarks/bench_auto2d.py, results/bench_auto2d.txt).
+ERROR_MODELS = {3: ErrorModel(HCS_C1, HCS_C2, HCS_MU_C, HCS_GAS_LIGHT, HCS_GAS_HEAVY, FLAG_D1, FLAG_DN),
+                2: ErrorModel(c1=0.21, c2=0.0, mu_c=0.0, gas_light=1.1, gas_heavy=0.0, flag_d1=0.12, flag_dn=0.28)}
 
 
 @dataclass
@@ -75,35 +103,37 @@ def sonine_d(pts, order, state, rtol, float_rtol):
 _C2_NODES = 4097           # `reference_error`'s c2_M(α22) sampled on [0, 1], linearly interpolated
 
 
-@lru_cache(maxsize=1)
-def _c2_sonine_gas():
+@lru_cache(maxsize=2)
+def _c2_sonine_gas(dim=3):
     """2 a2 of the gas HCS at Sonine order HCS_MAX on _C2_NODES points of α22 ∈ [0, 1] (the table of
     hcs_sonine.gas; NaN where it has no solution): linear interpolation in it errs by < 1e-7, far
     below what an error estimate needs, at 1/100 of the table's cost per point."""
     x = np.linspace(0.0, 1.0, _C2_NODES)
-    coef, _, status = hcs_sonine.gas(x, hcs_sonine.HCS_MAX)
+    coef, _, status = hcs_sonine.gas(x, hcs_sonine.HCS_MAX, dim)
     return x, np.where(status == OK, 2.0 * coef[:, 1], np.nan)
 
 
-def reference_error(pts, state):
-    """The estimated relative error that the first-Sonine reference state adds to a Sonine D."""
-    mu_c = mu_c_estimate(pts.alpha, pts.alpha22, pts.omega, pts.phi)
-    x, c2_grid = _c2_sonine_gas()
+def reference_error(pts, state, model=None):
+    """The estimated relative error that the first-Sonine reference state adds to a Sonine D;
+    model: the `ErrorModel` (default ERROR_MODELS[pts.dim]); its terms are linear in the constants."""
+    m = ERROR_MODELS[pts.dim] if model is None else model
+    mu_c = mu_c_estimate(pts.alpha, pts.alpha22, pts.omega, pts.phi, pts.dim)
+    x, c2_grid = _c2_sonine_gas(pts.dim)
     c1, c2 = state.c1, state.c2
     c2_m = np.interp(pts.alpha22, x, c2_grid)
     c2_m = np.where(np.isfinite(c2_m), c2_m, c2)     # the exact solver's fallback likewise
-    return (HCS_C1 * np.abs(c1) + HCS_C2 * np.abs(c2) + HCS_MU_C * (pts.mu / mu_c) ** 4
-            + np.abs(c2 - c2_m) * (HCS_GAS_LIGHT + HCS_GAS_HEAVY * pts.mu / (1.0 + pts.mu)))
+    return (m.c1 * np.abs(c1) + m.c2 * np.abs(c2) + m.mu_c * (pts.mu / mu_c) ** 4
+            + np.abs(c2 - c2_m) * (m.gas_light + m.gas_heavy * pts.mu / (1.0 + pts.mu)))
 
 
-def sonine_error(pts, order, flat, rtol, float_rtol):
+def sonine_error(pts, order, flat, rtol, float_rtol, model=None):
     """A cheap estimate of the relative error of a Sonine D on the first-Sonine state (the
     SONINE_INACCURATE flag): the reference state's (`reference_error`) plus the truncation's —
     D[1]: 2|D[2] − D[1]|/D[2]; D[2]: |D[2] − D[1]|/D[2] (the closed forms, no N×N solve); D[N]
     (N ≥ 3, "sonine"): 10 × its last correction.  On 2000 random points (α ∈ [0.05, 1],
     μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]) every OK value more than 10 % from the exact solver has an
     estimate above 10 % (benchmarks/bench_phase.py); NaN where the auxiliary order has no value."""
-    herr = reference_error(pts, flat.state)
+    herr = reference_error(pts, flat.state, model)
     with np.errstate(invalid="ignore", divide="ignore"):
         if order in (1, 2):
             other = sonine_d(pts, 3 - order, flat.state, rtol, float_rtol).value
@@ -112,17 +142,19 @@ def sonine_error(pts, order, flat, rtol, float_rtol):
         return 10 * flat.diagnostics["correction"] + herr
 
 
-def flag_threshold(order):
+def flag_threshold(order, dim=3):
     """The estimated error (`sonine_error`) above which diffusion's default accuracy check makes a
-    Sonine D on the first-Sonine state SONINE_INACCURATE: FLAG_D1 for D[1], FLAG_DN otherwise."""
-    return FLAG_D1 if order == 1 else FLAG_DN
+    Sonine D on the first-Sonine state SONINE_INACCURATE: FLAG_D1 for D[1], FLAG_DN otherwise
+    (ERROR_MODELS[dim]'s)."""
+    m = ERROR_MODELS[dim]
+    return m.flag_d1 if order == 1 else m.flag_dn
 
 
 def mark_inaccurate(pts, order, flat, rtol, float_rtol, threshold=INACCURATE):
     """SONINE_INACCURATE (NaN) where a Sonine D on the first-Sonine state has status OK and an
     estimated error (`sonine_error`) not below `threshold` (INACCURATE: check_accuracy=True's 10 %;
     `flag_threshold`: the default check); other states are returned as given."""
-    if flat.state.method != "first_sonine" or flat.state.equipartition or pts.dim != 3:
+    if flat.state.method != "first_sonine" or flat.state.equipartition:
         return flat
     ok = flat.status == OK
     if not ok.any():

@@ -22,13 +22,14 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
     """The validated keywords of a D computation: (order, hcs, hcs_rtol, rtol, float_rtol, sonine,
     check, equipartition); a keyword that the chosen method would ignore is a ValueError.  For
     hard disks (dim = 2) the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS and the
-    exact solver are available: any other order or hcs_order is a NotImplementedError naming dim."""
+    exact solver, and order="auto" (D[1] → D[2] → D[N] → exact) are available: any other hcs_order is
+    a NotImplementedError naming dim."""
     order = order_of(order)
-    if dim != 3 and (order == "auto" or (order != "exact" and hcs_order not in (None, 1))):
+    if dim != 3 and order not in ("exact", "auto") and hcs_order not in (None, 1):
         raise NotImplementedError(f"dim={dim}: for hard disks D is available at the Sonine orders (1 … N_MAX, "
-                                  f"'sonine') on the first Sonine HCS (hcs_order=1) and order='exact' only, got "
-                                  f"order={order!r}, hcs_order={hcs_order!r} (the improved reference state in D "
-                                  f"and order='auto', whose error model is calibrated on spheres, are 3-D only)")
+                                  f"'sonine') on the first Sonine HCS (hcs_order=1), order='auto' and "
+                                  f"order='exact' only, got order={order!r}, hcs_order={hcs_order!r} (D on an "
+                                  f"improved reference state is 3-D only)")
     if order == "auto":
         for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
                          (hcs_rtol is not None, "hcs_rtol"),
@@ -83,19 +84,16 @@ def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accu
 
 def _accuracy(check_accuracy, order, dim, check):
     """The threshold of diffusion's SONINE_INACCURATE flag, or None (no check): check_accuracy
-    None (default) → `models.flag_threshold` for a Sonine order in 3-D with check_ordered (the
-    opt-out returns the truncated expansion's numbers unchecked); True → INACCURATE (10 %),
+    None (default) → `models.flag_threshold` of the dimension for a Sonine order with check_ordered
+    (the opt-out returns the truncated expansion's numbers unchecked); True → INACCURATE (10 %),
     raising where it cannot apply; False → None."""
     if check_accuracy is None:
-        return flag_threshold(order) if (order not in ("auto", "exact") and dim == 3 and check) else None
+        return flag_threshold(order, dim) if (order not in ("auto", "exact") and check) else None
     if not flag("check_accuracy", check_accuracy):
         return None
     if order in ("auto", "exact"):
         raise ValueError(f"check_accuracy applies to the Sonine orders, not order={order!r} (which estimates "
                          f"its own error)")
-    if dim != 3:
-        raise NotImplementedError(f"dim={dim}: check_accuracy needs the error estimate of the spheres' "
-                                  f"reference state")
     return INACCURATE
 
 

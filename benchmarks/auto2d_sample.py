@@ -1,0 +1,81 @@
+"""The 2-D exact reference values of order="auto"'s calibration for hard disks, computed once.
+
+  nice -n 10 python benchmarks/auto2d_sample.py [--size N] [--seed S]
+
+N points (default 1000) of the wide domain in two dimensions: α ∈ [0.05, 1] uniform, μ ∈ [1e-3, 1e3]
+and ω ∈ [0.1, 10] log-uniform, drawn with numpy's default_rng(S).  Per point, in the drawn order,
+`td.diffusion(α, μ, ω, order="exact", dim=2, full_output=True)` (default rtol 1e-6): D*, its
+status, its two-grid error estimate, γ of its reference state, τ_v and the wall time of that call.
+Rows are appended as they finish (flushed), so an interrupted run leaves a usable prefix; a rerun
+continues after the last row written.  Seed 210 calibrated the 2-D constants of api/models.py and
+api/auto.py; seed 211 is the held-out check (benchmarks/bench_auto2d.py).
+"""
+import argparse
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import tracerdiff as td                                   # noqa: E402
+
+RESULTS = Path(__file__).resolve().parent / "results"
+CALIBRATION_SEED = 210
+HELD_OUT_SEED = 211
+HEADER = "alpha,mu,omega,dstar_exact,status,error,gamma,tau_v,seconds"
+
+
+def sample(n, seed):
+    """The sample's points (α, μ, ω): the first n of the seed's stream of 10⁴."""
+    rng = np.random.default_rng(seed)
+    m = max(n, 10_000)
+    a = rng.uniform(0.05, 1.0, m)
+    mu = 10 ** rng.uniform(-3, 3, m)
+    om = 10 ** rng.uniform(-1, 1, m)
+    return a[:n], mu[:n], om[:n]
+
+
+def path_of(seed):
+    return RESULTS / f"auto2d_sample_{seed}.csv"
+
+
+def load(seed):
+    """The rows computed so far: dict of arrays (HEADER's columns)."""
+    d = np.atleast_2d(np.loadtxt(path_of(seed), delimiter=",", comments="#", skiprows=2))
+    return {k: d[:, j] for j, k in enumerate(HEADER.split(","))}
+
+
+def row_of(a, mu, om):
+    """One CSV row: the 2-D exact solver at (α, μ, ω) and the wall time of the call."""
+    t = time.perf_counter()
+    r = td.diffusion(a, mu, om, order="exact", dim=2, full_output=True)
+    dt = time.perf_counter() - t
+    row = (a, mu, om, float(r.value), int(r.status), float(r.error), float(r.reference.gamma), float(r.tau_v), dt)
+    return ",".join(f"{x:.10g}" for x in row) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--size", type=int, default=1000)
+    ap.add_argument("--seed", type=int, default=CALIBRATION_SEED)
+    args = ap.parse_args()
+    a, mu, om = sample(args.size, args.seed)
+    path = path_of(args.seed)
+    done = 0
+    if path.exists():
+        done = sum(1 for line in open(path) if line and line[0] not in "#a")
+    else:
+        with open(path, "w") as fh:
+            fh.write(f"# auto2d_sample.py: the 2-D exact solver (td.diffusion order='exact', dim=2, default rtol) "
+                     f"at a random sample, seed {args.seed}; alpha U[0.05,1], mu logU[1e-3,1e3], omega "
+                     f"logU[0.1,10]; seconds = wall time of that call\n{HEADER}\n")
+    with open(path, "a") as fh:
+        for i in range(done, args.size):
+            fh.write(row_of(a[i], mu[i], om[i]))
+            fh.flush()
+
+
+if __name__ == "__main__":
+    main()
