@@ -172,12 +172,13 @@ def test_dim3_explicit_is_the_default():
     assert np.array_equal(td.temperature_ratio(*args, dim=3), td.temperature_ratio(*args))
 
 
-@pytest.mark.parametrize("kw", [dict(order="auto"), dict(hcs_order=2),
+@pytest.mark.parametrize("kw", [dict(hcs_order=2),
                                 dict(order=4, hcs_order=3), dict(order="sonine", hcs_order="auto"),
                                 dict(hcs_order="exact")])
 def test_not_available_in_2d_names_dim(kw):
-    # order="exact" is available for disks (tests/test_exact_2d.py); a Sonine order on the exact
-    # HCS is not (in 3-D it is a ValueError, here the 2-D refusal comes first)
+    # order="exact" and "auto" are available for disks (tests/test_exact_2d.py, test_auto_2d.py);
+    # D on an improved or the exact HCS is not (a Sonine order on the exact HCS is a ValueError in
+    # 3-D; here the 2-D refusal comes first)
     with pytest.raises(NotImplementedError, match="dim=2"):
         td.diffusion(0.8, 1.0, 1.0, dim=2, **kw)
 
