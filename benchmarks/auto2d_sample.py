@@ -42,9 +42,18 @@ def path_of(seed):
 
 
 def load(seed):
-    """The rows computed so far: dict of arrays (HEADER's columns)."""
+    """The rows computed so far: dict of arrays (HEADER's columns), the points (α, μ, ω) at full
+    precision from the seed's stream (the file keeps 10 digits; the exact solver is not continuous
+    in them everywhere: at α = 0.3449985274, μ = 4.546686029, ω = 0.6912529011 of seed 211 the
+    10-digit point gives D* 3.9 % below the drawn one, both with a two-grid estimate ~1e-7)."""
     d = np.atleast_2d(np.loadtxt(path_of(seed), delimiter=",", comments="#", skiprows=2))
-    return {k: d[:, j] for j, k in enumerate(HEADER.split(","))}
+    out = {k: d[:, j] for j, k in enumerate(HEADER.split(","))}
+    n = d.shape[0]
+    for k, x in zip(("alpha", "mu", "omega"), sample(n, seed)):
+        if not np.allclose(x, out[k], rtol=1e-9, atol=0):
+            raise ValueError(f"{path_of(seed)}: the rows are not the seed's points ({k})")
+        out[k] = x
+    return out
 
 
 def row_of(a, mu, om):

@@ -72,7 +72,8 @@ REASONS = {
                             "range x = m v^2/(2T) <= 8 (99.9 % of the Maxwellian weight): not near a Maxwellian (heavy impurity beyond the "
                             "Santos-Dufty point)",
     SONINE_INACCURATE: "the estimated relative error of this Sonine order of D (its truncation plus the error "
-                       "of the first-Sonine reference state) exceeds 0.12 (D[1]) or 0.15 (default check) or 10 % "
+                       "of the first-Sonine reference state) exceeds 0.12 (D[1]) or 0.15 (default check; disks "
+                       "0.12, 0.28) or 10 % "
                        "(check_accuracy=True): not an approximation of D here (strong dissipation, light "
                        "impurities for D[1], heavy ones near mu_c); use order='exact' or 'auto' "
                        "(check_accuracy=False returns the truncated value)",

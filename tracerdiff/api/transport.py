@@ -119,7 +119,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         "sonine": the smallest N whose next order changes D by ≤ rtol (SERIES_NOT_CONVERGED at
         N_MAX, SERIES_DIVERGING where the corrections grow again: at strong dissipation the series
         is asymptotic).  "auto": the cheapest of D[1], D[2], D[N], D[N] on the order-M Sonine HCS
-        (M = 4, 5) and the exact solver whose estimated relative error is ≤ rtol
+        (M = 4, 5; spheres only) and the exact solver whose estimated relative error is ≤ rtol
         (`tracerdiff.api.auto`).  "exact": the tail-resolving
         solver (no Sonine truncation of the HCS or of (3.11)), grid error ≤ rtol.
     alpha22 : array_like, optional
@@ -147,15 +147,17 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         value is no approximation.  None (default, with check_ordered): flag where that estimate
         exceeds 0.12 (D[1]) or 0.15 (other orders) — on the random samples of
         benchmarks/bench_phase.py and bench_honesty.py no OK value is then more than 10 % off the
-        exact solver; True: the stricter 10 % (it also flags points of the paper's figures
-        within a few per cent); False: no check.
+        exact solver; for disks (dim=2) the disks' estimate and thresholds 0.12, 0.28
+        (`models.ERROR_MODELS`, benchmarks/bench_auto2d.py); True: the stricter 10 % (it also
+        flags points of the paper's figures within a few per cent); False: no check.
     full_output : bool, optional
         Return a `Result`.
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
-        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, and "exact" (the
-        tail-resolving solver on the disks' kernel; no heavy-intruder fallback); "auto" and
-        improved reference states are NotImplementedError.
+        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, "exact" (the
+        tail-resolving solver on the disks' kernel; no heavy-intruder fallback) and "auto" (the
+        ladder D[1], D[2], D[N], exact with the disks' error model); improved reference states
+        are NotImplementedError.
 
     Returns
     -------
