@@ -313,14 +313,15 @@ def test_galerkin_runtime_disks_orders_1_2_are_the_closed_forms(alpha, mu, omega
     for N in (1, 2):
         got = galerkin.solve(N, np.atleast_1d(st.theta), pts.a, np.atleast_1d(st.c1), np.atleast_1d(st.c2),
                              np.atleast_1d(st.zeta_star), pts.scale, dim=2)[0][0]
-        assert got == pytest.approx(td.diffusion(alpha, mu, omega, order=N, dim=2), rel=1e-12)
+        assert got == pytest.approx(td.diffusion(alpha, mu, omega, order=N, dim=2, check_accuracy=False), rel=1e-12)
 
 
 def test_galerkin_runtime_disks_lorentz_limit():
-    # μ → 0, elastic: D[N]/D[1] rises monotonically towards 3π/8 (the 2-D Lorentz gas), now at runtime.
+    # μ → 0, elastic: D[N]/D[1] rises monotonically towards 3π/8 (the 2-D Lorentz gas), now at runtime
+    # (the truncated values: the default check flags D[1], D[2] there, 15 % and 7 % off).
     mu = 1e-8
-    d1 = td.diffusion(1.0, mu, 1.0, order=1, dim=2)
-    ratios = [td.diffusion(1.0, mu, 1.0, order=N, dim=2) / d1 for N in range(1, 11)]
+    d1 = td.diffusion(1.0, mu, 1.0, order=1, dim=2, check_accuracy=False)
+    ratios = [td.diffusion(1.0, mu, 1.0, order=N, dim=2, check_accuracy=False) / d1 for N in range(1, 11)]
     assert ratios[1] == pytest.approx(1.1, rel=1e-6)           # D[2]/D[1] → 11/10 by hand at μ → 0
     assert all(b > a for a, b in zip(ratios, ratios[1:]))
     assert ratios[-1] < 3 * math.pi / 8

@@ -150,7 +150,8 @@ def test_lorentz_gas_limit_disks():
     """μ → 0 elastic: D/D[1] → 3π/8 (the hard-disk Lorentz gas over its first Sonine
     approximation, derived by hand), with a correction linear in μ."""
     lorentz = 3 * np.pi / 8
-    dev = [E.diffusion(1.0, mu, 1.0, dim=2) / td.diffusion(1.0, mu, 1.0, order=1, dim=2) - lorentz
+    d1 = {mu: td.diffusion(1.0, mu, 1.0, order=1, dim=2, check_accuracy=False) for mu in (1e-2, 1e-3)}
+    dev = [E.diffusion(1.0, mu, 1.0, dim=2) / d1[mu] - lorentz
            for mu in (1e-2, 1e-3)]
     assert abs(dev[1]) < 5e-4 * lorentz
     assert dev[0] / dev[1] == pytest.approx(10.0, rel=0.15)
