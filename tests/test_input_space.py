@@ -324,8 +324,8 @@ def test_hard_disks(data):
         names = PHYS
     kw["dim"] = data.draw(st.sampled_from([2, 2, 2, 2, 3, 1, 2.0, "2", True]))
     # Available for disks (never NotImplementedError): the Sonine orders of D on the first Sonine
-    # HCS, and the reference state at the Sonine HCS orders.
-    disks = kw["dim"] == 2 and type(kw["dim"]) is int and "check_accuracy" not in kw
+    # HCS (with either accuracy check), and the reference state at the Sonine HCS orders.
+    disks = kw["dim"] == 2 and type(kw["dim"]) is int
     available = disks and (
         (fn in (td.diffusion, td.diffusion_ratio) and kw.get("order", 2) in (1, 2, 3, 5, 10, "sonine")
          and kw.get("hcs_order") in (None, 1))
