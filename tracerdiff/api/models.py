@@ -62,7 +62,9 @@ class ErrorModel:
 # disks every point above the Maxwellian μ_c estimate is taken as ordered, phase.ordered_phase).
 # Flag thresholds: the smallest estimate at an OK value > 10 % off (D[1] 0.156, D[2] 0.342,
 # D[10] 0.362, "sonine" none) / 1.2, as in 3-D.  Checked on the held-out seed 211
-# (benchmarks/bench_auto2d.py, results/bench_auto2d.txt).
+# (benchmarks/bench_auto2d.py, results/bench_auto2d.txt): auto's actual error ≤ .error at all 811
+# points where the exact solver answers (rtol 1e-2, 1e-3, 1e-6); OK values > 10 % off with the
+# default check 0 for orders 1, 2, 10, "sonine" (186, 69, 1, 0 unchecked).
 ERROR_MODELS = {3: ErrorModel(HCS_C1, HCS_C2, HCS_MU_C, HCS_GAS_LIGHT, HCS_GAS_HEAVY, FLAG_D1, FLAG_DN),
                 2: ErrorModel(c1=0.21, c2=0.0, mu_c=0.0, gas_light=1.1, gas_heavy=0.0, flag_d1=0.12, flag_dn=0.28)}
 
