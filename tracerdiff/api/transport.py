@@ -22,13 +22,14 @@ def _check(order, hcs_order, hcs_rtol, rtol, float_rtol, check_ordered, sonine_c
     """The validated keywords of a D computation: (order, hcs, hcs_rtol, rtol, float_rtol, sonine,
     check, equipartition); a keyword that the chosen method would ignore is a ValueError.  For
     hard disks (dim = 2) the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS and the
-    exact solver are available: any other order or hcs_order is a NotImplementedError naming dim."""
+    exact solver, and order="auto" (D[1] → D[2] → D[N] → exact) are available: any other hcs_order is
+    a NotImplementedError naming dim."""
     order = order_of(order)
-    if dim != 3 and (order == "auto" or (order != "exact" and hcs_order not in (None, 1))):
+    if dim != 3 and order not in ("exact", "auto") and hcs_order not in (None, 1):
         raise NotImplementedError(f"dim={dim}: for hard disks D is available at the Sonine orders (1 … N_MAX, "
-                                  f"'sonine') on the first Sonine HCS (hcs_order=1) and order='exact' only, got "
-                                  f"order={order!r}, hcs_order={hcs_order!r} (the improved reference state in D "
-                                  f"and order='auto', whose error model is calibrated on spheres, are 3-D only)")
+                                  f"'sonine') on the first Sonine HCS (hcs_order=1), order='auto' and "
+                                  f"order='exact' only, got order={order!r}, hcs_order={hcs_order!r} (D on an "
+                                  f"improved reference state is 3-D only)")
     if order == "auto":
         for bad, why in ((hcs_order is not None, f"hcs_order={hcs_order!r}"),
                          (hcs_rtol is not None, "hcs_rtol"),
@@ -83,19 +84,16 @@ def _flat(pts, order, hcs, hcs_rtol, rtol, float_rtol, sonine, check, equi, accu
 
 def _accuracy(check_accuracy, order, dim, check):
     """The threshold of diffusion's SONINE_INACCURATE flag, or None (no check): check_accuracy
-    None (default) → `models.flag_threshold` for a Sonine order in 3-D with check_ordered (the
-    opt-out returns the truncated expansion's numbers unchecked); True → INACCURATE (10 %),
+    None (default) → `models.flag_threshold` of the dimension for a Sonine order with check_ordered
+    (the opt-out returns the truncated expansion's numbers unchecked); True → INACCURATE (10 %),
     raising where it cannot apply; False → None."""
     if check_accuracy is None:
-        return flag_threshold(order) if (order not in ("auto", "exact") and dim == 3 and check) else None
+        return flag_threshold(order, dim) if (order not in ("auto", "exact") and check) else None
     if not flag("check_accuracy", check_accuracy):
         return None
     if order in ("auto", "exact"):
         raise ValueError(f"check_accuracy applies to the Sonine orders, not order={order!r} (which estimates "
                          f"its own error)")
-    if dim != 3:
-        raise NotImplementedError(f"dim={dim}: check_accuracy needs the error estimate of the spheres' "
-                                  f"reference state")
     return INACCURATE
 
 
@@ -121,7 +119,7 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         "sonine": the smallest N whose next order changes D by ≤ rtol (SERIES_NOT_CONVERGED at
         N_MAX, SERIES_DIVERGING where the corrections grow again: at strong dissipation the series
         is asymptotic).  "auto": the cheapest of D[1], D[2], D[N], D[N] on the order-M Sonine HCS
-        (M = 4, 5) and the exact solver whose estimated relative error is ≤ rtol
+        (M = 4, 5; spheres only) and the exact solver whose estimated relative error is ≤ rtol
         (`tracerdiff.api.auto`).  "exact": the tail-resolving
         solver (no Sonine truncation of the HCS or of (3.11)), grid error ≤ rtol.
     alpha22 : array_like, optional
@@ -149,15 +147,17 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         value is no approximation.  None (default, with check_ordered): flag where that estimate
         exceeds 0.12 (D[1]) or 0.15 (other orders) — on the random samples of
         benchmarks/bench_phase.py and bench_honesty.py no OK value is then more than 10 % off the
-        exact solver; True: the stricter 10 % (it also flags points of the paper's figures
-        within a few per cent); False: no check.
+        exact solver; for disks (dim=2) the disks' estimate and thresholds 0.12, 0.28
+        (`models.ERROR_MODELS`, benchmarks/bench_auto2d.py); True: the stricter 10 % (it also
+        flags points of the paper's figures within a few per cent); False: no check.
     full_output : bool, optional
         Return a `Result`.
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
-        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, and "exact" (the
-        tail-resolving solver on the disks' kernel; no heavy-intruder fallback); "auto" and
-        improved reference states are NotImplementedError.
+        the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, "exact" (the
+        tail-resolving solver on the disks' kernel; no heavy-intruder fallback) and "auto" (the
+        ladder D[1], D[2], D[N], exact with the disks' error model); improved reference states
+        are NotImplementedError.
 
     Returns
     -------
