@@ -31,7 +31,7 @@ there).  One solve per α22, cached.
 
 The runtime takes the spheres' gas from a table of these solves (`gas_tabulated`:
 generated/_gas_table.py, `python -m derive.gas_table`, Chebyshev in α22 with its interpolation
-error against held-out solves stated there, ~1e-8 in a2 … a4, 1.7e-7 in a5, 3e-7 relative in ζ*:
+error against held-out solves stated there, ~2e-8 … 8e-8 in a2 … a4, 2.1e-7 in a5, 3.3e-7 relative in ζ*:
 the size of gas_exact's own convergence noise at TOL): a lookup instead of ~30 ms of solves per new
 α22.  gas_exact stays the reference the table is built from and tested against (and the disks' solve).
 """
@@ -44,7 +44,8 @@ from numpy.polynomial import chebyshev as C
 from generated import _gas_table as table
 
 from ..status import HCS_NOT_CONVERGED, OK
-from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_point, sonine_background
+from ..numerics.collocation import mapped_grid
+from .grid import CUT, DEFAULT_GRID, GAS_K, hcs_on, sonine_background
 from .maxwellian import zeta_star_gaussian
 
 GRID = dict(n=56, m=32, q=24)     # the coefficients converged to 1e-7 under refinement (n = 80, 110)
@@ -57,11 +58,20 @@ MAXITER = 30
 K = GAS_K                         # the unknowns: a2 … a5 (the kernel's background) and ζ*
 
 
-def _residual(alpha22, x, dim=3):
-    # a gas particle as an impurity: μ = ω = 1, α12 = α22, collision scale χ12 (σ12/σ2)^{d−1} = 1
-    g = GRID if dim == 3 else GRID_2D
-    res = hcs_point(alpha22, 1.0, 1.0, tuple(x[:-1]), x[-1], g["n"], g["m"], g["q"],
-                    DEFAULT_GRID["scale"], CUT, dim=dim)
+# the fixed point is sought on one fixed grid at a time (a residual whose grid moves with x is
+# not smooth, and a difference Jacobian across such a move sends the chord iteration away —
+# disks at α22 = 0.3449985274: the ζ* column of J taken on a grid 20 % longer, the next iterate
+# unresolved, and the order-5 Sonine gas, 30 % off in a2, was used silently: D* 3.9 % off with
+# status OK); where it fails on a grid, the whole solve is repeated on a 1.4× finer one
+REFINE_GAS = 2
+
+
+def _residual(alpha22, x, dim, g):
+    # a gas particle as an impurity: μ = ω = 1, α12 = α22, collision scale χ12 (σ12/σ2)^{d−1} = 1;
+    # the speed grid in the gas thermal speed v0 itself (γ = 1 at the root), not the Gaussian-HCS
+    # one of the iterate's ζ*: that root jumps (disks, α22 = 0.345: 0.82 → 1.006 for δζ*/ζ* = 1e-6)
+    grid = mapped_grid(g["n"], DEFAULT_GRID["scale"], CUT)
+    res = hcs_on(alpha22, 1.0, 1.0, tuple(x[:-1]), x[-1], grid, g["m"], g["q"], 1.0, dim)
     if res.status != OK:
         return None, res.status
     b = res.sonine_moments()
@@ -72,14 +82,25 @@ def _residual(alpha22, x, dim=3):
 def gas_exact(alpha22, dim=3):
     """(a2, a3, a4, a5, dilute ζ*, status) of the tail-resolved gas HCS at restitution α22
     (module doc; dim = 2: hard disks, a_k of L_k^(0), the same fixed point on the disks' kernel).  Elastic α22 = 1: the Maxwellian, zeros and OK exactly.  Where a solve on
-    the grid is not resolved or the iteration does not converge: NaN with the solver's status
-    (EXACT_UNRESOLVED) or HCS_NOT_CONVERGED."""
+    the grid is not resolved or the iteration does not converge, the solve on up to REFINE_GAS
+    1.4× finer grids; then NaN with the solver's status (EXACT_UNRESOLVED) or HCS_NOT_CONVERGED."""
     alpha22 = float(alpha22)
-    fail = lambda code: (math.nan,) * K + (code,)
     if alpha22 == 1.0:
         return (0.0,) * K + (OK,)
+    g = dict(GRID if dim == 3 else GRID_2D)
+    for _ in range(REFINE_GAS + 1):
+        out = _fixed_point(alpha22, dim, g)
+        if out[-1] == OK:
+            return out
+        g = {k: int(1.4 * v) for k, v in g.items()}
+    return out
+
+
+def _fixed_point(alpha22, dim, g):
+    """The chord–Newton iteration of gas_exact on the grid g (n, m, q)."""
+    fail = lambda code: (math.nan,) * K + (code,)
     x = np.array(sonine_background(alpha22, dim), dtype=float)
-    F, code = _residual(alpha22, x, dim)
+    F, code = _residual(alpha22, x, dim, g)
     if F is None:
         return fail(code)
     # Jacobian by one-sided differences, once (chord method): the start is within a few per
@@ -88,7 +109,7 @@ def gas_exact(alpha22, dim=3):
     for j in range(K):
         xh = x.copy()
         xh[j] += 1e-5 if j < K - 1 else 1e-6 * max(x[-1], 1e-3)
-        Fh, code = _residual(alpha22, xh, dim)
+        Fh, code = _residual(alpha22, xh, dim, g)
         if Fh is None:
             return fail(code)
         J[:, j] = (Fh - F) / (xh[j] - x[j])
@@ -96,7 +117,7 @@ def gas_exact(alpha22, dim=3):
         if np.max(np.abs(F)) < (TOL if dim == 3 else TOL_2D):
             return (*(float(v) for v in x), OK)
         x = x - np.linalg.solve(J, F)
-        F, code = _residual(alpha22, x, dim)
+        F, code = _residual(alpha22, x, dim, g)
         if F is None:
             return fail(code)
     return fail(HCS_NOT_CONVERGED)
