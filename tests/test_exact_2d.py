@@ -16,7 +16,9 @@ from generated import _freegas_2d as fg2
 from generated import _kernels_2d as k2
 from tracerdiff.numerics.bessel import i01e
 from tracerdiff.solvers import exact as E
+from tracerdiff.solvers.gas_fixed_point import gas_exact
 from tracerdiff.solvers.grid import loss_rate
+from tracerdiff.status import OK
 
 ROOT = Path(__file__).resolve().parent.parent
 GAS = (0.05, -0.02, 0.01, -0.005)          # a2 … a5 of a non-Maxwellian 2-D gas
@@ -221,3 +223,19 @@ def test_across_the_2d_transition_against_dsmc():
         g = r.gamma / d["mu"]
         assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
         assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]
+
+
+def test_gas_fixed_point_and_d_are_continuous_in_alpha():
+    """Disks, α = 0.3449985274 (a point of the 2-D auto sample rounded to 10 digits): the
+    gas fixed point failed there (the grid of an iterate moved with its ζ*) and the order-5
+    Sonine gas was used silently, D* 3.9 % off with status OK.  Continuity is the independent
+    check: the gas and D* at inputs 2e-11 apart agree within the solvers' tolerance."""
+    a, b = 0.3449985274, 0.3449985273798563
+    ga, gb = gas_exact(a, 2), gas_exact(b, 2)
+    assert ga[-1] == OK and gb[-1] == OK
+    assert np.allclose(ga[:-1], gb[:-1], rtol=0, atol=2e-6)
+    p = (4.54668602895006, 0.6912529011165388)
+    ra = td.diffusion(a, *p, order="exact", dim=2, full_output=True)
+    rb = td.diffusion(b, *p, order="exact", dim=2, full_output=True)
+    assert int(ra.status) == OK and int(rb.status) == OK
+    assert float(ra.value) == pytest.approx(float(rb.value), rel=1e-5)
