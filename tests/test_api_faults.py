@@ -42,7 +42,7 @@ def test_a_massless_elastic_impurity_is_a_status_not_a_zero_division():
     layer bound divided by b = (2 − a)/(2a) = 0 (ZeroDivisionError, found by the Hypothesis sweep);
     the exact solver answers or says why not, and Lambda is NaN or finite without an exception."""
     r = _strict(td.diffusion, 1.0, 1e-16, 0.1, alpha22=0.5, phi=0.4999, order="exact", full_output=True)
-    assert np.isfinite(r.value) == (r.status in (td.OK, td.SLOW_RELAXATION)), (r.value, r.status)
+    assert np.isfinite(r.value) == (r.status in td.KEEPS_VALUE), (r.value, r.status)
     v = td.Lambda(1.0, 1e-16, 0.1, alpha22=0.5, phi=0.4999, full_output=True)
     assert np.isfinite(v.value) == (v.status == td.OK)
 
@@ -53,7 +53,7 @@ def test_extreme_points_raise_no_floating_point_error(fn, mu, omega):
     r = _strict(fn, 0.9, mu, omega, full_output=True)
     values = r.value.values() if isinstance(r.value, dict) else [r.value]
     for v in values:
-        assert np.isfinite(v) == (r.status in (td.OK, td.SLOW_RELAXATION)), (v, r.status)
+        assert np.isfinite(v) == (r.status in td.KEEPS_VALUE), (v, r.status)
 
 
 def test_the_errstate_of_the_caller_is_left_as_it_was():
@@ -99,10 +99,10 @@ def test_a_ratio_is_flagged_where_its_d_is(reference):
 
 def test_the_reference_state_of_an_unresolved_exact_d_keeps_its_temperature():
     """At α = 1 the HCS is elastic, γ = 1 exactly.  The exact D there (μ = 1e-3, default rtol)
-    is not resolved to rtol (kept with its estimate: ABOVE_RTOL); its HCS is.  The reference
-    state said status OK with γ = NaN."""
+    was not resolved to rtol (since: kept with its estimate, or resolved by the third
+    refinement); its HCS is.  The reference state said status OK with γ = NaN."""
     r = td.diffusion(1.0, 1e-3, 1.0, order="exact", full_output=True)
-    assert r.status == td.ABOVE_RTOL and np.isfinite(r.value) and 1e-6 < r.error < 1e-2
+    assert r.status in td.KEEPS_VALUE and np.isfinite(r.value) and r.error < 1e-2
     assert r.reference.status == td.OK
     assert float(r.reference.gamma) == pytest.approx(1.0, abs=1e-6)
 
