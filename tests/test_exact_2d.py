@@ -239,3 +239,19 @@ def test_gas_fixed_point_and_d_are_continuous_in_alpha():
     rb = td.diffusion(b, *p, order="exact", dim=2, full_output=True)
     assert int(ra.status) == OK and int(rb.status) == OK
     assert float(ra.value) == pytest.approx(float(rb.value), rel=1e-5)
+
+
+def test_no_exact_answer_on_a_silently_substituted_gas(monkeypatch):
+    """Where the tail-resolved gas has no solution (forced here: the solve reports
+    EXACT_UNRESOLVED), the exact D and γ on the default background are EXACT_UNRESOLVED, not an
+    answer on the order-5 Sonine gas with the grid's error only; gas="sonine" asks for that gas
+    and answers."""
+    def failed(alpha22, dim):
+        return (float("nan"),) * E.GAS_K + (td.EXACT_UNRESOLVED,)
+    monkeypatch.setattr(E, "_gas_exact", failed)
+    r = td.diffusion(0.5, 1.0, 1.0, order="exact", dim=2, full_output=True)
+    assert int(r.status) == td.EXACT_UNRESOLVED and np.isnan(r.value)
+    g = td.temperature_ratio(0.5, 1.0, 1.0, hcs_order="exact", dim=2, full_output=True)
+    assert int(g.status) == td.EXACT_UNRESOLVED and np.isnan(g.value)
+    s = E.diffusion(0.5, 1.0, 1.0, dim=2, gas="sonine", full_output=True)
+    assert int(s["status"]) == OK and np.isfinite(s["dstar"])

@@ -61,7 +61,7 @@ REASONS = {
                       "estimate above rtol, or a growing l = 1 mode that finer grids do not confirm; for heavy "
                       "impurities (mu >~ 10) also on the grids the heavy-intruder expansion places, and that "
                       "expansion's own error 30/mu^2 above rtol; hard disks, dim=2, have no heavy-intruder "
-                      "method: there the speed grids alone)",
+                      "method: there the speed grids alone; or the tail-resolved gas background has no solution at this alpha22)",
     ORDERED_PHASE: "heavy impurity beyond the Santos-Dufty point mu_c (the maximum of the impurity speed "
                    "distribution has left c = 0): no Sonine order around a Maxwellian at rest applies; "
                    "use order='exact' or 'auto' (diffusion) or hcs_order='exact' (temperature_ratio, c1)",

@@ -13,7 +13,7 @@ gas of disks above ALPHA22_SONINE_2D and where it does not.
 import numpy as np
 
 from ..numerics.blas import one_thread
-from ..status import KEEPS_VALUE, OK, floats_quiet
+from ..status import EXACT_UNRESOLVED, KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
 from .gas_fixed_point import gas_exact, gas_tabulated
@@ -30,14 +30,24 @@ GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
 ALPHA22_SONINE_2D = 0.92
 
 
+SONINE_GAS = -1      # _gas_exact's code where the Sonine gas is the background by design (disks, α22 ≥ 0.92)
+
+
 def _gas_exact(alpha22, dim):
     """The tail-resolved gas: spheres from its table (`gas_tabulated`), disks by `gas_exact` where it
-    is sought (α22 < ALPHA22_SONINE_2D); elsewhere a status that is not OK."""
+    is sought (α22 < ALPHA22_SONINE_2D); SONINE_GAS above; elsewhere the solver's failing status."""
     if dim == 3:
         return tuple(v[()] for v in gas_tabulated(alpha22))
     if alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
-        return (float("nan"),) * GAS_K + (-1,)
+        return (float("nan"),) * GAS_K + (SONINE_GAS,)
     return gas_exact(alpha22, dim)
+
+
+def _gas_unresolved(alpha22, gas, dim):
+    """Whether the default background (gas=None) is the Sonine gas only because the tail-resolved
+    gas has no solution there: an exact answer on it would carry the Sonine gas's error unstated
+    (disks at α22 = 0.345: a2 30 % off, D* 3.9 %), so the point is EXACT_UNRESOLVED instead."""
+    return gas is None and _gas_exact(alpha22, dim)[-1] not in (OK, SONINE_GAS)
 
 
 @floats_quiet
@@ -132,12 +142,15 @@ def hcs_points(pts, gas=None, grid=None):
                distribution=np.empty(n, dtype=object))
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
+        if _gas_unresolved(al22, gas, pts.dim):
+            out["status"][i] = EXACT_UNRESOLVED
+            continue
         coef, z = background(al22, ph, gas, dim=pts.dim)
         s = float(collision_scale(om, ph, pts.dim))
         h = hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
                       g["refine"], dim=pts.dim)
         out["status"][i], out["distribution"][i] = h.status, h
-        if gas is not None or _gas_exact(al22, pts.dim)[-1] == OK:
+        if gas is not None or _gas_exact(al22, pts.dim)[-1] in (OK, SONINE_GAS):
             out["a"][i] = (1.0, 0.0, *coef)
             out["zeta"][i] = z
         if h.status in KEEPS_VALUE:
@@ -162,6 +175,9 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     out["distribution"] = np.empty(n, dtype=object)
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
+        if _gas_unresolved(al22, gas, pts.dim):
+            out["status"][i] = EXACT_UNRESOLVED
+            continue
         if isinstance(gas, str) and gas == "gaussian":
             coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph, pts.dim))
         else:
