@@ -12,19 +12,19 @@ api/auto.py; seed 211 is the held-out check (benchmarks/bench_auto2d.py).
 """
 import argparse
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import tracerdiff as td                                   # noqa: E402
+import honesty_sample                                     # noqa: E402
 
 RESULTS = Path(__file__).resolve().parent / "results"
 CALIBRATION_SEED = 210
 HELD_OUT_SEED = 211
-HEADER = "alpha,mu,omega,dstar_exact,status,error,gamma,tau_v,seconds"
+HEADER = honesty_sample.HEADER
 
 
 def sample(n, seed):
@@ -43,9 +43,9 @@ def path_of(seed):
 
 def load(seed):
     """The rows computed so far: dict of arrays (HEADER's columns), the points (α, μ, ω) at full
-    precision from the seed's stream (the file keeps 10 digits; the exact solver is not continuous
-    in them everywhere: at α = 0.3449985274, μ = 4.546686029, ω = 0.6912529011 of seed 211 the
-    10-digit point gives D* 3.9 % below the drawn one, both with a two-grid estimate ~1e-7)."""
+    precision from the seed's stream (the file keeps 10 digits; found so: at α = 0.3449985274,
+    μ = 4.546686029, ω = 0.6912529011 of seed 211 the 10-digit point gave D* 3.9 % below the drawn
+    one, the disks' gas fixed point then failing there — since fixed, tests/test_exact_2d.py)."""
     d = np.atleast_2d(np.loadtxt(path_of(seed), delimiter=",", comments="#", skiprows=2))
     out = {k: d[:, j] for j, k in enumerate(HEADER.split(","))}
     n = d.shape[0]
@@ -56,34 +56,15 @@ def load(seed):
     return out
 
 
-def row_of(a, mu, om):
-    """One CSV row: the 2-D exact solver at (α, μ, ω) and the wall time of the call."""
-    t = time.perf_counter()
-    r = td.diffusion(a, mu, om, order="exact", dim=2, full_output=True)
-    dt = time.perf_counter() - t
-    row = (a, mu, om, float(r.value), int(r.status), float(r.error), float(r.reference.gamma), float(r.tau_v), dt)
-    return ",".join(f"{x:.10g}" for x in row) + "\n"
-
-
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--size", type=int, default=1000)
     ap.add_argument("--seed", type=int, default=CALIBRATION_SEED)
     args = ap.parse_args()
-    a, mu, om = sample(args.size, args.seed)
-    path = path_of(args.seed)
-    done = 0
-    if path.exists():
-        done = sum(1 for line in open(path) if line and line[0] not in "#a")
-    else:
-        with open(path, "w") as fh:
-            fh.write(f"# auto2d_sample.py: the 2-D exact solver (td.diffusion order='exact', dim=2, default rtol) "
-                     f"at a random sample, seed {args.seed}; alpha U[0.05,1], mu logU[1e-3,1e3], omega "
-                     f"logU[0.1,10]; seconds = wall time of that call\n{HEADER}\n")
-    with open(path, "a") as fh:
-        for i in range(done, args.size):
-            fh.write(row_of(a[i], mu[i], om[i]))
-            fh.flush()
+    honesty_sample.append_rows(
+        path_of(args.seed), f"# auto2d_sample.py: the 2-D exact solver (td.diffusion order='exact', dim=2, default "
+        f"rtol) at a random sample, seed {args.seed}; alpha U[0.05,1], mu logU[1e-3,1e3], omega logU[0.1,10]; "
+        f"seconds = wall time of that call", sample(args.size, args.seed), dim=2)
 
 
 if __name__ == "__main__":

@@ -57,24 +57,32 @@ def main():
     path = path_of(args.seed)
     if args.refresh is not None:
         return refresh(path, args.refresh)
+    append_rows(path, f"# honesty_sample.py: the exact solver (td.diffusion order='exact', default rtol) at the "
+                      f"issue-19 random sample, seed {args.seed}; alpha U[0.05,1], mu logU[1e-3,1e4], omega "
+                      f"logU[0.1,20]; seconds = wall time of that call", (a, mu, om))
+
+
+def append_rows(path, comment, points, dim=3):
+    """The rows of `points` (α, μ, ω arrays) after those already in `path`, appended and flushed
+    one by one (a new file starts with the `comment` line and HEADER): an interrupted run leaves a
+    usable prefix, a rerun continues after it.  dim = 2: hard disks (benchmarks/auto2d_sample.py)."""
+    a, mu, om = points
     done = 0
     if path.exists():
         done = sum(1 for line in open(path) if line and line[0] not in "#a")
     else:
         with open(path, "w") as fh:
-            fh.write(f"# honesty_sample.py: the exact solver (td.diffusion order='exact', default rtol) at the "
-                     f"issue-19 random sample, seed {args.seed}; alpha U[0.05,1], mu logU[1e-3,1e4], omega "
-                     f"logU[0.1,20]; seconds = wall time of that call\n{HEADER}\n")
+            fh.write(f"{comment}\n{HEADER}\n")
     with open(path, "a") as fh:
-        for i in range(done, args.size):
-            fh.write(row_of(a[i], mu[i], om[i]))
+        for i in range(done, a.size):
+            fh.write(row_of(a[i], mu[i], om[i], dim))
             fh.flush()
 
 
-def row_of(a, mu, om):
+def row_of(a, mu, om, dim=3):
     """One CSV row: the exact solver at (α, μ, ω) and the wall time of the call."""
     t = time.perf_counter()
-    r = td.diffusion(a, mu, om, order="exact", full_output=True)
+    r = td.diffusion(a, mu, om, order="exact", full_output=True, dim=dim)
     dt = time.perf_counter() - t
     row = (a, mu, om, float(r.value), int(r.status), float(r.error), float(r.reference.gamma), float(r.tau_v), dt)
     return ",".join(f"{x:.10g}" for x in row) + "\n"

@@ -81,7 +81,7 @@ def _start_brownian():
     try:
         pool = concurrent.futures.ProcessPoolExecutor(max_workers=1)
         return pool, pool.submit(_brownian_part)
-    except (OSError, NotImplementedError, PermissionError):
+    except (OSError, NotImplementedError):
         return None, None
 
 

@@ -687,7 +687,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
     g = dict(DEFAULT_GRID, **grid)
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
-    # (where the finer grid fails, the point is solved again with it, the path without this saving)
+    # (where no finer grid resolves, the first grid is solved again with it)
     lazy = lazy and rtol is not None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
@@ -713,7 +713,13 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
             break
     if not refined:
         if lazy:
-            return diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy=False)
+            # no finer grid resolved: the first grid's own slowest mode decides after all (the
+            # finer grids, deterministic, are not tried again)
+            r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
+            if heavy and r.status == EXACT_UNRESOLVED:
+                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+            if r.status not in (OK, SLOW_RELAXATION):
+                return r
         r.error = np.inf
     if not r.error <= rtol and heavy:
         h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
