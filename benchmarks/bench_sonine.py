@@ -34,7 +34,9 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
    1e-3, 1e-4, 1e-6: the model it picks, its coverage (finite wherever the exact solver has a
    D) and honesty (actual error against the exact reference ≤ .error), the exact reference on
    a fixed fine grid cached in results/exact_reference_*.csv (--recompute-exact; ≈ 0.35 s per
-   point), the per-point table in results/auto_map_*.csv.
+   point), and where that grid does not resolve Φ1 (heavy intruders, the ordered phase) the
+   exact solver's own answer at rtol REF_TRUST (refinements, the heavy-intruder method) with its
+   .error; the per-point table in results/auto_map_*.csv.  μ from 1e-3 to --mu-max (1e4).
 
 The mpmath reference (derive.reference.MpSonine): θ = m1/(m2 γ) by Newton's iteration in mpmath (started
 at the float64 root, iterated to 55 digits) on ζ1(θ) = ζ*/s12² with the derived kernels lambdified to mpmath
@@ -78,6 +80,7 @@ import tracerdiff as td                            # noqa: E402
 from tracerdiff.solvers import galerkin                  # noqa: E402
 from tracerdiff.solvers import exact as E                # noqa: E402
 from tracerdiff.solvers.maxwellian import mu_c_estimate  # noqa: E402
+from tracerdiff.solvers import phase                     # noqa: E402
 
 OUT = ROOT / "benchmarks" / "results"
 DATA = ROOT / "docs" / "data"
@@ -235,24 +238,48 @@ def exact_reference(name, alpha, mu, omega, out, recompute=False):
     t0 = time.perf_counter()
     fine = E.diffusion(alpha, mu, omega, full_output=True, **REF_GRID)
     coarse = E.diffusion(alpha, mu, omega, full_output=True, **REF_CHECK_GRID)
-    wall = time.perf_counter() - t0
     with np.errstate(invalid="ignore"):
         ref_err = np.fmax(np.abs(fine["dstar"] / coarse["dstar"] - 1), np.abs(fine["gamma"] / coarse["gamma"] - 1))
-    cols = dict(D_exact=fine["dstar"], gamma_exact=fine["gamma"], tau_v=fine["tau_v"], ref_error=ref_err,
-                status=np.asarray(fine["status"]))
+    cols = dict(D_exact=np.array(fine["dstar"], dtype=float), gamma_exact=np.array(fine["gamma"], dtype=float),
+                tau_v=np.array(fine["tau_v"], dtype=float), ref_error=ref_err, status=np.array(fine["status"]))
+    source = np.full(alpha.shape, "grid", dtype=object)
+    # where the fixed grid does not resolve Φ1 (heavy intruders, the ordered phase) the fixed-grid
+    # pair is no reference: the exact solver's own answer there (its refinements and the
+    # heavy-intruder method), with its stated .error as the reference error
+    miss = ~(np.isin(cols["status"], td.KEEPS_VALUE) & np.isfinite(cols["D_exact"]) & (ref_err <= REF_TRUST))
+    if miss.any():
+        r = td.diffusion(alpha[miss], mu[miss], omega[miss], order="exact", rtol=REF_TRUST, full_output=True)
+        take = np.isin(np.asarray(r.status), td.KEEPS_VALUE) | ~np.isfinite(cols["D_exact"][miss])
+        idx = tuple(np.asarray(i)[take] for i in np.nonzero(miss))
+        cols["D_exact"][idx] = np.asarray(r.value)[take]
+        cols["gamma_exact"][idx] = np.asarray(r.gamma)[take]
+        cols["tau_v"][idx] = np.asarray(r.tau_v)[take]
+        cols["ref_error"][idx] = np.asarray(r.error)[take]
+        cols["status"][idx] = np.asarray(r.status)[take]
+        source[idx] = "api"
+    wall = time.perf_counter() - t0
     rows = [dict(alpha=alpha[i], mu=mu[i], omega=omega[i], D_exact=cols["D_exact"][i],
-                 gamma_exact=cols["gamma_exact"][i], tau_v=cols["tau_v"][i], ref_error=ref_err[i],
-                 status_code=int(cols["status"][i]), status=STATUS_NAMES[int(cols["status"][i])])
+                 gamma_exact=cols["gamma_exact"][i], tau_v=cols["tau_v"][i], ref_error=cols["ref_error"][i],
+                 status_code=int(cols["status"][i]), status=STATUS_NAMES[int(cols["status"][i])], source=source[i])
             for i in np.ndindex(alpha.shape)]
-    write_csv(path, rows, [f"code {code_version()}; tracerdiff.solvers.exact.diffusion on the fixed grid {REF_GRID} "
-                           f"(no refinement); ref_error = max |x/x_check - 1| over D*, gamma against {REF_CHECK_GRID}; "
+    write_csv(path, rows, [f"code {code_version()}; source grid: tracerdiff.solvers.exact.diffusion on the fixed grid "
+                           f"{REF_GRID} (no refinement), ref_error = max |x/x_check - 1| over D*, gamma against "
+                           f"{REF_CHECK_GRID}; source api (where that pair is not resolved to {REF_TRUST:g}): "
+                           f"tracerdiff.diffusion(order='exact', rtol={REF_TRUST:g}), ref_error its .error; "
                            f"{wall:.0f} s wall for {alpha.size} points"])
     return cols
 
 
 AUTO_RTOLS = (1e-2, 1e-3, 1e-4, 1e-6)
 REF_TRUST = 1e-6           # a reference point is judged if n = 80 and n = 56 agree to this
-AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "exact")
+AUTO_METHODS = td.api.auto.AUTO_METHODS      # "D[N] hcs_order=M" stands for M = 4, 5
+
+
+def method_class(method):
+    """auto's per-point method with the improved rung's M folded into "D[N] hcs_order=M"."""
+    m = np.asarray(method, dtype=object)
+    return np.where([str(x).startswith("D[N] hcs_order") for x in m.ravel()], "D[N] hcs_order=M",
+                    m.ravel()).reshape(m.shape)
 
 
 def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
@@ -262,7 +289,7 @@ def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
     at which auto is finite; honesty = share of the points where both exist and the reference
     is verified (its own error, the change from the check grid, ≤ REF_TRUST) at which
     |auto/D_exact − 1| ≤ .error + that reference error (the reference's own resolution)."""
-    have = np.isin(ref["status"], (td.OK, td.SLOW_RELAXATION)) & np.isfinite(ref["D_exact"])
+    have = np.isin(ref["status"], td.KEEPS_VALUE) & np.isfinite(ref["D_exact"])
     judged = have & (ref["ref_error"] <= REF_TRUST)
     out = {}
     for rtol in rtols:
@@ -270,17 +297,18 @@ def auto_map(alpha, mu, omega, ref, rtols=AUTO_RTOLS):
         r = td.diffusion(alpha, mu, omega, order="auto", rtol=rtol, full_output=True)
         wall = time.perf_counter() - t0
         value, err = np.asarray(r.value, dtype=float), np.asarray(r.error, dtype=float)
+        method = method_class(r.method)
         fin = np.isfinite(value)
         with np.errstate(invalid="ignore", divide="ignore"):
             act = np.abs(value / ref["D_exact"] - 1)
         both = fin & judged
         honest = both & (act <= err + ref["ref_error"])
-        out[rtol] = dict(value=value, method=np.asarray(r.method), error=err, status=np.asarray(r.status),
+        out[rtol] = dict(value=value, method=method, error=err, status=np.asarray(r.status),
                          actual=act, wall=wall, fin=fin, have=have, both=both, honest=honest,
                          coverage=(fin & have).sum() / max(have.sum(), 1),
                          honesty=honest.sum() / max(both.sum(), 1),
                          worst=np.nanmax(np.where(both, act / np.maximum(err, 1e-300), np.nan)) if both.any() else np.nan,
-                         counts={m: int(((np.asarray(r.method) == m) & fin).sum()) for m in AUTO_METHODS})
+                         counts={m: int(((method == m) & fin).sum()) for m in AUTO_METHODS})
     return out
 
 
@@ -785,7 +813,9 @@ def status_panel(ax, X, Y, st, title, xlabel, ylabel, ylog):
               fontsize=7, loc="lower left", framealpha=0.85)
 
 
-METHOD_COLORS = {"D[1]": "#c6dbef", "D[2]": "#6baed6", "D[N]": "#2171b5", "exact": "#fd8d3c"}
+METHOD_COLORS = {"D[1]": "#c6dbef", "D[2]": "#6baed6", "D[N]": "#2171b5", "D[N] hcs_order=M": "#08306b",
+                 "exact": "#fd8d3c",
+                 "exact, .error > rtol (ABOVE_RTOL)": "#a63603"}
 CHART_RTOLS = (1e-2, 1e-4)
 
 
@@ -796,8 +826,10 @@ def method_panel(ax, X, Y, auto, title, xlabel, ylabel, ylog):
     colors = [METHOD_COLORS[m] for m in labels] + [STATUS_COLORS.get(c, "#e7298a") if c != td.EXACT_UNRESOLVED
                                                    else "#636363" for c in fails]
     code = np.full(X.shape, np.nan)
-    for k, m in enumerate(labels):
-        code[auto["fin"] & (auto["method"] == m)] = k
+    above = auto["status"] == td.ABOVE_RTOL
+    for k, m in enumerate(labels[:-1]):
+        code[auto["fin"] & (auto["method"] == m) & ~above] = k
+    code[auto["fin"] & above] = len(labels) - 1
     for k, c in enumerate(fails):
         code[~auto["fin"] & (auto["status"] == c)] = len(labels) + k
     cmap = ListedColormap(colors)
@@ -867,6 +899,8 @@ def plot_stability(a, res, ylabel, ylog, fixed):
     for ax in axes[2]:
         if "mu_c_est" in res:
             ax.plot(res["mu_c_est"][0], res["mu_c_est"][1], "k--", lw=1, label="Maxwellian μ_c estimate")
+        if "mu_c_table" in res:
+            ax.plot(res["mu_c_table"][0], res["mu_c_table"][1], "k-", lw=1, label="located μ_c (table)")
         ax.set_xlim(X.min(), X.max())
         ax.set_ylim(Y.min(), Y.max())
     fig.suptitle(f"Where methods fail, and what order='auto' picks: {fixed}")
@@ -949,12 +983,22 @@ def summarize(res, xname, xs, ylab, ys):
     return
 
 
+def located_mu_c(alpha, alpha22, omega):
+    """μ_c of the table (generated/_phase_table.py) where it applies, NaN elsewhere."""
+    E = phase.table_coordinates(alpha, alpha22, omega, 0.0)
+    inside = phase.in_table(alpha, alpha22, E)
+    out = np.full(alpha.shape, np.nan)
+    if inside.any():
+        out[inside] = phase.mu_c_table(alpha[inside], E[inside])
+    return out
+
+
 def cmd_stability(a):
     print("\n## 3. Stability maps")
     mp = mp_reference()
     q = a.quick
     n_mu, n_al, n_om = (13, 9, 9) if q else (a.grid_mu, a.grid_alpha, a.grid_omega)
-    mus = np.logspace(-3, 3, n_mu)
+    mus = np.logspace(-3, math.log10(a.mu_max), n_mu)
     als = np.linspace(0.05, 1.0, n_al)
     oms = np.logspace(-1, 1, n_om)
     step_mu = a.sub_mu if not q else 6
@@ -982,8 +1026,10 @@ def cmd_stability(a):
         res["auto_rows"] = auto_rows(al_, mu_, om_, ref, res["auto"])
     fine = np.linspace(0.05, 0.999, 400)
     resA["mu_c_est"] = (mu_c_estimate(fine, fine, 1.0), fine)
+    resA["mu_c_table"] = located_mu_c(fine, fine, np.ones_like(fine)), fine
     fo = np.logspace(-1, 1, 200)
     resB["mu_c_est"] = (mu_c_estimate(0.7, 0.7, fo), fo)
+    resB["mu_c_table"] = located_mu_c(np.full_like(fo, 0.7), np.full_like(fo, 0.7), fo), fo
     print(f"#   order='auto' on both maps in {time.perf_counter() - t0:.0f} s", flush=True)
     for res, ylab, ys in ((resA, "α", als), (resB, "ω", oms)):
         write_csv(a.out / f"auto_map_{res['name']}.csv", res["auto_rows"],
@@ -991,7 +1037,7 @@ def cmd_stability(a):
                    f"stability-map grid of sonine_stability_{res['name']}.csv; D_exact, exact_status: the exact "
                    f"reference (exact_reference_{res['name']}.csv); auto_<rtol>_actual = |D/D_exact - 1|"])
     for res, ylab, ys in ((resA, "α", als), (resB, "ω", oms)):
-        hdr = [f"grid: mu logspace(1e-3, 1e3, {n_mu}) x " +
+        hdr = [f"grid: mu logspace(1e-3, {a.mu_max:g}, {n_mu}) x " +
                (f"alpha linspace(0.05, 1, {n_al}), omega = 1" if res is resA else
                 f"omega logspace(0.1, 10, {n_om}), alpha = 0.7"),
                f"code {code_version()}; statuses of tracerdiff.diffusion with the defaults (rtol 1e-6, float_rtol "
@@ -1051,7 +1097,8 @@ def main(argv=None):
                    "committed sonine_speed_accuracy.csv instead of running DSMC (the chart then takes minutes)")
     p.add_argument("--recompute-exact", action="store_true", help="stability: recompute the exact reference "
                    "(else read from results/exact_reference_*.csv when its grid matches)")
-    p.add_argument("--grid-mu", type=int, default=37)
+    p.add_argument("--grid-mu", type=int, default=43, help="μ points (default: six per decade to --mu-max)")
+    p.add_argument("--mu-max", type=float, default=1e4)
     p.add_argument("--grid-alpha", type=int, default=39)
     p.add_argument("--grid-omega", type=int, default=33)
     p.add_argument("--sub-mu", type=int, default=3, help="mpmath sub-grid: every k-th μ")
