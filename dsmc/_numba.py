@@ -14,6 +14,10 @@ Import numba only through `available()` / `sweep_kernel()`: it is optional and s
 """
 from __future__ import annotations
 
+import time
+
+import numpy as np
+
 _KERNEL = None
 _END = None
 _COMPILE_S = None
@@ -49,12 +53,8 @@ def end_sweep_kernel():
 
 def _load():
     global _KERNEL, _END, _COMPILE_S
-    import time
-
-    import numpy as np
-
     t0 = time.perf_counter()
-    from . import _nbkernels as k
+    from . import _nbkernels as k        # imports numba (optional) and compiles: only when asked for
     # compile (or load from the on-disk cache) on tiny problems
     k.sweep(np.uint64(1), 0.0, 1.0, np.zeros((3, 4)), np.zeros((1, 4)),
             np.zeros(5, dtype=np.int64), 2, 1, 0.5, 1.0, 1.0, 0.9, 0.1, 0.6, 1.0, 3.0, 3)

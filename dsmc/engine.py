@@ -49,13 +49,17 @@ for the same seed, up to floating-point rounding.  engine='auto' picks numba whe
 from __future__ import annotations
 
 import math
+import mmap
 import time
+import warnings
 
 import numpy as np
 
 from tracerdiff.validate import size_ratio
 
+from . import _numba
 from .collisions import transfer_from_uniforms
+from .estimates import chi12, chi22, sphere_flux
 
 ENGINES = ("numpy", "numba")
 
@@ -102,13 +106,11 @@ class NumbaMissingWarning(RuntimeWarning):
 def resolve_engine(engine: str) -> str:
     """'auto' → 'numba' when numba imports, else 'numpy' (with a warning, once per process);
     'numba' without numba is an error."""
-    from . import _numba
     if engine == "auto":
         if _numba.available():
             return "numba"
         if not _WARNED:
             _WARNED.append(True)
-            import warnings
             warnings.warn("numba is not installed: DSMC runs on the NumPy engine (the same scheme "
                           "and numbers, about 5x slower); pip install 'tracerdiff[fast]' for the "
                           "compiled one", NumbaMissingWarning, stacklevel=3)
@@ -154,7 +156,6 @@ def particle_array(rows: int) -> np.ndarray:
     unchanged — only where the rows live.  Measured: the compiled engine 1.45x faster at
     1e5 gas + 5e4 impurities (benchmarks/bench_dsmc.py speed)."""
     n = 8 * 4 * int(rows)
-    import mmap
     if n < _HUGE // 4 or not hasattr(mmap, "MADV_HUGEPAGE"):
         return np.zeros((rows, 4))               # fits in L2 and a few TLB entries anyway
     size = -(-n // _HUGE) * _HUGE                # whole huge pages
@@ -182,7 +183,6 @@ class HCSSimulation:
         self.dim = d = int(cfg.get("dim", 3))
         if d not in (2, 3):
             raise ValueError(f"dim must be 2 or 3, got {cfg.get('dim')!r}")
-        from .estimates import chi12, chi22, sphere_flux
         self.chi22, self.chi12 = chi22(phi, d), chi12(phi, omega, d)
         self.beta = sphere_flux(d)                     # β_d: π for spheres, 2 for disks
         self.s2 = size_ratio(omega) ** (d - 1)         # (σ12/σ2)^{d−1}
@@ -196,7 +196,6 @@ class HCSSimulation:
         self.half_d = 0.5 * d                          # ⟨c²⟩ = d/2 when v0 = 1
         self.engine = resolve_engine(cfg.get("engine", "auto"))
         if self.engine == "numba":
-            from . import _numba
             self._nb_sweep = _numba.sweep_kernel()
             self._nb_end = _numba.end_sweep_kernel()
             self._counts = np.zeros(5, dtype=np.int64)

@@ -3,11 +3,13 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import csv
+import ctypes
 import dataclasses
 import hashlib
 import json
 import math
 import os
+import signal
 import sys
 import time
 import uuid
@@ -18,6 +20,7 @@ import numpy as np
 from tracerdiff.solvers.maxwellian import mu_c_estimate
 
 from . import analysis, estimates, progress as _progress, theory
+from .distributed import check_address, client_for
 from .engine import resolve_engine, run_replica
 from .store import ReplicaFileError, ReplicaStore
 
@@ -383,11 +386,9 @@ def _pool_worker_init(parent_pid: int):
     """In a pool worker: leave SIGINT to the parent (it stops the pool), restore SIGTERM's
     default (fork copies the parent's handler), and on Linux die with the parent even if it is
     killed outright (PR_SET_PDEATHSIG), so no worker outlives its run."""
-    import signal
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     try:
-        import ctypes
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
     except (OSError, AttributeError):
         pass
@@ -478,7 +479,6 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         engine = resolve_engine(engine)   # tell the user once if numba is missing
     cfg["engine"] = engine
     if scheduler is not None:
-        from .distributed import check_address
         check_address(scheduler)          # an unreachable scheduler fails here, before any work
     meta = dataclasses.asdict(s)
     meta.pop("replicas")
@@ -500,7 +500,6 @@ def run(alpha: float, mu: float, omega: float, *, alpha22: float | None = None, 
         job = _Job(cfg, seeds, store, reps, bar, key, pending, max_new, ran)
         try:
             if scheduler is not None:
-                from .distributed import client_for
                 with client_for(scheduler, workers) as client:
                     job.run_on(client)
             elif executor is None and workers == 1:

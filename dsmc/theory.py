@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 import tracerdiff as td
 
 __all__ = ["d_ratio_from_dstar", "exact_values", "theory_values"]
@@ -111,9 +113,7 @@ class _quiet:
     """Silence NumPy floating-point warnings of points where the theory has no solution."""
 
     def __enter__(self):
-        import numpy as np
         self._old = np.seterr(all="ignore")
 
     def __exit__(self, *exc):
-        import numpy as np
         np.seterr(**self._old)

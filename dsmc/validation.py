@@ -40,7 +40,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import _cli, estimates, progress as _progress
+from . import _cli, analysis, estimates, progress as _progress
+from .distributed import client_for
+from .store import ReplicaStore
+from .theory import exact_values, theory_values
 from .runner import ENGINE_VERSION, SCHEME, VERSION, Settings, run
 
 #: the committed point files: docs/data/validation of the checkout this module lies in
@@ -273,8 +276,6 @@ def _se(x):
 
 def summarize(point: Point, res) -> dict:
     """The JSON record of a point from a RunResult (all replicas that exist)."""
-    from . import analysis
-    from .store import ReplicaStore
     run_dir = Path(res.run_dir)
     store = ReplicaStore(run_dir, run_dir.name, point.seed)     # verified as the run verified them
     reps = []
@@ -426,7 +427,6 @@ def run_points(points, *, out=OUT, runs=RUNS, engine="auto", workers=1, executor
     out, runs = Path(out), Path(runs)
     out.mkdir(parents=True, exist_ok=True)
     if scheduler is not None:
-        from .distributed import client_for
         with client_for(scheduler, workers) as client:
             return run_points(points, out=out, runs=runs, engine=engine, executor=client,
                               progress=progress, max_new=max_new)
@@ -475,7 +475,6 @@ def write_table(out=OUT, dim: int = 3) -> Path:
         es = f"{e * scale:.{digits}f}" if e is not None else "?"
         return f"{v * scale:.{digits}f} ± {es}"
 
-    from .theory import exact_values, theory_values
     # disks: the first-Sonine theory of the runtime in use when the table is written (like
     # `exact`), so a runtime that gains its 2-D theory fills the column without a rerun
     now = ({d["name"]: theory_values(d["alpha"], d["mu"], d["omega"], dim=dim) for d in rows}

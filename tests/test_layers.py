@@ -10,6 +10,8 @@ import sys
 
 import pytest
 
+from derive import SEPARATE
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 PKG = ROOT / "tracerdiff"
 
@@ -102,3 +104,35 @@ def test_the_layers_import_in_order():
             "import tracerdiff.reference, tracerdiff.solvers.exact; "
             "bad = [m for m in sys.modules if m.startswith('tracerdiff.api')]; assert not bad, bad")
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
+
+
+# The packages depend one way too: derive → generated → tracerdiff → dsmc (README, Layout).
+# The emitted kernels need NumPy alone; the runtime never imports the derivation or the Monte
+# Carlo; derive reaches the runtime only in its numerical build steps (derive.SEPARATE: the
+# tables of exact solves), never in the symbolic path `python -m derive` runs.
+PACKAGE_IMPORTS = {"generated": {"numpy", "math", "generated"},
+                   "tracerdiff": None}          # None: anything but the packages named below
+FORBIDDEN = {"tracerdiff": {"derive", "dsmc", "paper", "benchmarks"},
+             "generated": {"derive", "tracerdiff", "dsmc"},
+             "derive": {"dsmc"}}
+# the build steps, read from derive.SEPARATE ("python -m derive.phase_table" → derive/phase_table.py)
+DERIVE_BUILD_STEPS = {"derive/" + cmd.split()[-1].split(".", 1)[1].replace(".", "/") + ".py" for cmd in SEPARATE.values()}
+
+
+def _package_modules():
+    for pkg in ("generated", "tracerdiff", "derive"):
+        for p in sorted((ROOT / pkg).rglob("*.py")):
+            if "__pycache__" not in p.parts:
+                yield pkg, p
+
+
+@pytest.mark.parametrize("pkg,path", list(_package_modules()), ids=lambda x: x if isinstance(x, str) else str(x.relative_to(ROOT)))
+def test_packages_import_one_way(pkg, path):
+    rel = str(path.relative_to(ROOT))
+    for node, mod, _ in _imports(path):
+        top = mod.split(".")[0]
+        assert top not in FORBIDDEN[pkg], f"{rel}:{node.lineno} imports {mod}: {pkg}/ may not depend on {top}/"
+        if PACKAGE_IMPORTS.get(pkg) is not None:
+            assert top in PACKAGE_IMPORTS[pkg] or top == "__future__", f"{rel}:{node.lineno} imports {mod} (generated/ is NumPy only)"
+        if pkg == "derive" and top == "tracerdiff":
+            assert rel in DERIVE_BUILD_STEPS, f"{rel}:{node.lineno} imports the runtime outside derive's build steps"

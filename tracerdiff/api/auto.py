@@ -2,8 +2,8 @@
 
 The ladder, by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
 state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 4, 5, the
-cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (today 0.1–1 s on the issue-19
-sample, benchmarks/bench_honesty.py).  Estimated relative error of a first-Sonine model = its
+cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (median 11 ms, mean
+68 ms per point on the seed-1904 random sample of benchmarks/honesty_sample.py; bench_honesty.py).  Estimated relative error of a first-Sonine model = its
 truncation in the Chapman–Enskog series + the error of its reference state (the first-Sonine
 HCS γ, c1 and the linear c2):
 
@@ -32,7 +32,7 @@ and D_3 against D_2 covered the actual error at only 90–93 % of the points it 
 HCS_STEP = 5 measured there (α ∈ [0.05, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10]): at rtol 1e-3 the
 estimate covers the actual error at 97 % (M = 4) and 99 % (M = 5) of the points it accepts, and
 on the held-out seed 21 alike (HCS_STEP = 3: 96–98 %); the misses are strong dissipation
-(α ≈ 0.3) where the HCS series is asymptotic.  On the issue-19 sample (benchmarks/bench_honesty.py,
+(α ≈ 0.3) where the HCS series is asymptotic.  On the seed-1904 random sample (benchmarks/bench_honesty.py,
 results/bench_honesty.txt, 4379 points): 99.2 % (M = 4) and 100 % (M = 5).  Beyond the Santos–Dufty point (the check on the first-Sonine state) no Sonine
 rung is used.
 
