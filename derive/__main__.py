@@ -16,7 +16,6 @@ import argparse
 import concurrent.futures
 import difflib
 import os
-import re
 import sys
 import tempfile
 import time
@@ -24,7 +23,7 @@ from pathlib import Path
 
 import sympy
 
-from . import SEPARATE, SYMPY_PIN, __version__
+from . import SEPARATE, SYMPY_PIN, __version__, source_checkout
 from . import hcs_sonine
 from .check import paper_check
 from .codegen import MANIFEST, manifest_names, render_all, render_brownian
@@ -39,17 +38,6 @@ from .limits import limits
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
-
-
-def source_checkout(root: Path = ROOT) -> bool:
-    """Whether `root` is a source tree of the project (its pyproject.toml beside derive/), not
-    the site-packages folder of an installed (non-editable) package."""
-    try:
-        text = (root / "pyproject.toml").read_text(encoding="utf-8")
-    except OSError:
-        return False
-    named = re.search(r"""^name\s*=\s*["']tracerdiff["']""", text, flags=re.M)
-    return bool(named) and (root / "derive").is_dir()
 
 
 class Timer:

@@ -30,6 +30,8 @@ from tracerdiff.solvers.gas_fixed_point import TOL, gas_exact
 from tracerdiff.solvers.maxwellian import zeta_star_gaussian
 from tracerdiff.status import OK
 
+from . import refuse_installed_target
+
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "generated" / "_gas_table.py"
 
@@ -104,6 +106,7 @@ def main(argv=None):
     p.add_argument("--out", type=Path, default=OUT)
     p.add_argument("--deg", type=int, default=DEG)
     a = p.parse_args(argv)
+    refuse_installed_target(p.prog, a.out, OUT)
     t = build(a.deg)
     a.out.write_text(render(t), encoding="utf-8")
     print(f"wrote {a.out}: degree {t['deg']}, error a_k {np.array2string(np.array(t['err_a']), precision=2)}, zeta {t['err_g']:.2e} (rel), "

@@ -27,6 +27,8 @@ from tracerdiff.solvers import exact
 from tracerdiff.solvers.maxwellian import santos_dufty_coordinate, zeta_star_gaussian
 from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, lne_range, mu_c_root
 
+from . import refuse_installed_target
+
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "generated" / "_phase_table.py"
 
@@ -146,6 +148,7 @@ def main(argv=None):
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--out", type=Path, default=OUT)
     a = p.parse_args(argv)
+    refuse_installed_target(p.prog, a.out, OUT)
     t = build(a.workers)
     a.out.write_text(render(t), encoding="utf-8")
     print(f"wrote {a.out}: error {t['error']:.2e} (grid {t['grid_err']:.2e}, off-node {t['off_err']:.2e}, "

@@ -133,3 +133,27 @@ def test_an_installed_package_is_not_rewritten(tmp_path, monkeypatch, capsys):
         assert "installed package" in err and "--out DIR" in err and len(err.strip().splitlines()) == 1
     assert [p.name for p in (site / "generated").iterdir()] == ["_kernels.py"]
     assert (site / "generated" / "_kernels.py").read_text() == "installed\n"
+
+
+@pytest.mark.parametrize("step", ["gas_table", "phase_table"])
+def test_an_installed_package_is_not_rewritten_by_a_build_step(step, tmp_path, monkeypatch, capsys):
+    """The numerical build steps (derive.SEPARATE) refuse their default target outside a source
+    checkout, like `python -m derive`, before any solve; --out elsewhere is taken."""
+    import importlib
+    import derive
+    mod = importlib.import_module(f"derive.{step}")
+    site = tmp_path / "site-packages"
+    (site / "generated").mkdir(parents=True)
+    (site / "derive").mkdir()
+    target = site / "generated" / mod.OUT.name
+    target.write_text("installed\n")
+    monkeypatch.setattr(derive, "ROOT", site)
+    monkeypatch.setattr(mod, "OUT", target)
+    monkeypatch.setattr(mod, "build", lambda *a: pytest.fail("solved although it may not write"))
+    monkeypatch.setattr(derive.refuse_installed_target, "__defaults__", (site,))
+    with pytest.raises(SystemExit) as exc:
+        mod.main([])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "installed package" in err and "--out" in err and len(err.strip().splitlines()) == 1
+    assert target.read_text() == "installed\n"

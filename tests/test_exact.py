@@ -231,7 +231,8 @@ def test_heavy_large_omega_is_no_ce_solution_only_if_confirmed(args):
         r = td.diffusion(*args, full_output=True, **kw)
         assert r.status != td.NO_CE_SOLUTION, kw
         if np.isfinite(r.value):
-            assert r.status == td.OK, kw
+            # a value (ABOVE_RTOL at rtol 1e-6: the gas table's ζ* error, carried into .error)
+            assert r.status in td.KEEPS_VALUE, kw
             assert abs(r.value / fine["dstar"] - 1) <= max(r.error, EXACT_FLOOR) + fine_err, kw
             assert r.tau_v == pytest.approx(fine["tau_v"], rel=1e-4), kw
         else:
@@ -363,7 +364,7 @@ def test_across_the_transition_against_long_dsmc_runs():
     for f in files:
         d = json.loads(Path(f).read_text())
         r = td.diffusion(d["alpha"], d["mu"], d["omega"], order="exact", full_output=True)
-        assert r.status in (td.OK, td.SLOW_RELAXATION), d["name"]
+        assert r.status in td.KEEPS_VALUE and r.error < 1e-4, d["name"]
         g = r.gamma / d["mu"]
         assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
         assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]

@@ -196,7 +196,9 @@ def test_against_the_2d_dsmc_set():
     assert len(pts) >= 10
     for d in pts:
         r = td.diffusion(d["alpha"], d["mu"], d["omega"], dim=2, order="exact", full_output=True)
-        assert r.status == td.OK, d["name"]
+        # a value with its error (ABOVE_RTOL at the default 1e-6 where the gas fixed point's ζ*
+        # tolerance, carried into .error, exceeds it)
+        assert r.status in td.KEEPS_VALUE and r.error < 1e-4, d["name"]
         assert abs(r.gamma - d["gamma"]) <= max(1e-3 * d["gamma"], 2 * d["gamma_err"]), d["name"]
         assert abs(r.value - d["D_star_raw"]) <= max(1.5e-3 * d["D_star_raw"], 2 * d["D_star_raw_err"]), d["name"]
 
@@ -219,7 +221,7 @@ def test_across_the_2d_transition_against_dsmc():
     for f in files:
         d = json.loads(f.read_text())
         r = td.diffusion(d["alpha"], d["mu"], d["omega"], dim=2, order="exact", full_output=True)
-        assert r.status in (td.OK, td.SLOW_RELAXATION), d["name"]
+        assert r.status in td.KEEPS_VALUE and r.error < 1e-4, d["name"]
         g = r.gamma / d["mu"]
         assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
         assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]
@@ -237,7 +239,8 @@ def test_gas_fixed_point_and_d_are_continuous_in_alpha():
     p = (4.54668602895006, 0.6912529011165388)
     ra = td.diffusion(a, *p, order="exact", dim=2, full_output=True)
     rb = td.diffusion(b, *p, order="exact", dim=2, full_output=True)
-    assert int(ra.status) == OK and int(rb.status) == OK
+    assert int(ra.status) in td.KEEPS_VALUE and int(rb.status) in td.KEEPS_VALUE
+    assert max(ra.error, rb.error) < 1e-5
     assert float(ra.value) == pytest.approx(float(rb.value), rel=1e-5)
 
 

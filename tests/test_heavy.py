@@ -130,7 +130,9 @@ def test_above_rtol_keeps_the_value_with_its_error():
     much finer Fokker–Planck-placed grid (n = 300) within the stated error."""
     r = td.diffusion(*DEEP, order="exact", full_output=True)
     assert int(r.status) == ABOVE_RTOL
-    assert np.isfinite(r.value) and r.error == pytest.approx(grid.KM_ERROR / DEEP[1] ** 2)
+    # its error: the heavy-intruder method's, plus the gas table's ζ* error carried through (bounded)
+    km = grid.KM_ERROR / DEEP[1] ** 2
+    assert np.isfinite(r.value) and km < r.error <= km + grid.ZETA_SENS * exact.zeta_error(DEEP[0], None, None, 3)
     loose = td.diffusion(*DEEP, order="exact", rtol=1e-4, full_output=True)
     assert int(loose.status) in (OK, SLOW_RELAXATION) and loose.value == r.value
     g = td.temperature_ratio(*DEEP, hcs_order="exact", full_output=True)

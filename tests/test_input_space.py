@@ -336,3 +336,45 @@ def test_hard_disks(data):
         assert "dim" in str(exc), f"NotImplementedError names no dim: {exc}"
         assert not available, f"{fn.__name__}({kw}) is available for disks: {exc}"
         event(f"{fn.__name__}: NotImplementedError")
+
+
+@settings(FAST, max_examples=120)
+@given(st.data())
+def test_hard_disks_physical_inputs_return_values(data):
+    """The disks' sweep above spends its draws on the error branches; this one draws only
+    physical points (α ∈ [0.05, 1], μ ∈ [1e-3, 1e3], ω ∈ [0.1, 10], φ ∈ [0, 0.3], arrays of up
+    to 3 points) and the models disks have, so the value branch is exercised: the same oracle
+    (a kept value stands on an OK state, NaN carries a non-OK status) and, for γ on the first
+    Sonine HCS, a value at every point short of the ordered phase."""
+    n = data.draw(st.integers(1, 3))
+    pts = st.lists(st.floats(0.05, 1.0), min_size=n, max_size=n)
+    alpha = np.array(data.draw(pts))
+    mu = 10.0 ** np.array(data.draw(st.lists(st.floats(-3, 3), min_size=n, max_size=n)))
+    omega = 10.0 ** np.array(data.draw(st.lists(st.floats(-1, 1), min_size=n, max_size=n)))
+    phi = data.draw(st.sampled_from([0.0, 0.1, 0.3]))
+    fn = data.draw(st.sampled_from([td.diffusion, td.diffusion_ratio, td.temperature_ratio, td.c1, td.nu_star,
+                                    td.Lambda, td.reference_state]))
+    kw = dict(phi=phi, dim=2)
+    if fn in (td.diffusion, td.diffusion_ratio):
+        kw["order"] = data.draw(st.sampled_from([1, 2, 3, 5, 10, "sonine"]))
+        kw["check_accuracy"] = data.draw(st.sampled_from([None, False, True]))
+    if fn in (td.temperature_ratio, td.c1, td.reference_state):
+        kw["hcs_order"] = data.draw(st.sampled_from([None, 1, 2, 3, 5]))
+    if fn is not td.reference_state:
+        kw["full_output"] = True
+    where = f"{fn.__name__}({alpha}, {mu}, {omega}, {kw})"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")        # the ordered-phase / accuracy warnings of kept values
+        out = fn(alpha, mu, omega, **kw)
+    if isinstance(out, td.ReferenceState):
+        _check_status(out.gamma, out.status, where)
+        values = np.asarray(out.gamma)
+    else:
+        _check_result(out, where)
+        values = np.asarray(out.value["nu_a"] if isinstance(out.value, dict) else out.value, dtype=float)
+    if fn is td.temperature_ratio and kw["hcs_order"] in (None, 1):
+        # the first Sonine HCS of disks has a root at every physical point of this range: NaN only
+        # as the ordered-phase check's answer beyond μ_c
+        st_ = np.broadcast_to(np.asarray(out.status), values.shape)
+        assert np.all(np.isfinite(values) | (st_ == td.ORDERED_PHASE)), where
+    event(f"{fn.__name__}: {'value' if np.any(np.isfinite(values)) else 'NaN'}")

@@ -16,11 +16,11 @@ from ..numerics.blas import one_thread
 from ..status import EXACT_UNRESOLVED, KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
-from .gas_fixed_point import gas_exact, gas_tabulated
+from .gas_fixed_point import ZETA_ERROR, ZETA_ERROR_2D, gas_exact, gas_tabulated
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
 from .maxwellian import zeta_star_gaussian
 
-__all__ = ["background", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
+__all__ = ["background", "zeta_error", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
 
 GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
 # Disks: above this α22 the tail-resolved gas is not sought (the order-5 Sonine gas stands in):
@@ -28,6 +28,8 @@ GRID_OPTIONS = ("n", "m", "q", "scale", "cut", "refine")
 # iterates leave the resolved range), while the Sonine gas is already within 2e-6 of it in ζ*
 # and a2 at α22 = 0.9 (γ and D* move by ~1e-6)
 ALPHA22_SONINE_2D = 0.92
+# ... and so the relative ζ* error that stand-in carries into `.error` (grid.diffusion_point)
+SONINE_2D_ZETA_ERROR = 2e-6
 
 
 SONINE_GAS = -1      # _gas_exact's code where the Sonine gas is the background by design (disks, α22 ≥ 0.92)
@@ -41,6 +43,17 @@ def _gas_exact(alpha22, dim):
     if alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
         return (float("nan"),) * GAS_K + (SONINE_GAS,)
     return gas_exact(alpha22, dim)
+
+
+def zeta_error(alpha22, gas, zeta, dim):
+    """The relative error of the background's ζ* (`background`): the spheres' gas table's stated
+    error, the disks' fixed-point tolerance or their Sonine stand-in's; 0 for a background given
+    by the caller (gas, zeta), which is the model as stated."""
+    if gas is not None or zeta is not None or alpha22 == 1.0:      # elastic: ζ* = 0, a_k = 0 exactly
+        return 0.0
+    if dim == 3:
+        return ZETA_ERROR
+    return SONINE_2D_ZETA_ERROR if _gas_exact(alpha22, dim)[-1] == SONINE_GAS else ZETA_ERROR_2D
 
 
 def _gas_unresolved(alpha22, gas, dim):
@@ -162,7 +175,7 @@ def hcs_points(pts, gas=None, grid=None):
 @one_thread()
 def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
     """D* of (D) at every point of a flat `Points`, with the HCS it stands on: dict of flat arrays
-    dstar, gamma, tau_v, status, error (the two-grid estimate where rtol is given), zeta, a
+    dstar, gamma, tau_v, status, error (where rtol is given: the two-grid estimate plus the effect of the background ζ*'s error, `zeta_error`), zeta, a
     (1, 0, a2 … a5 of the background), b (1, 0, b2 … b5 of Φ1), distribution (the `ExactHCS`).  gas="gaussian": the Maxwellian
     background (a_k = 0) with ζ* of (3.21) at c2 = 0."""
     g = grid_options(**(grid or {}))
@@ -182,7 +195,8 @@ def diffusion_points(pts, *, rtol=None, gas=None, zeta=None, grid=None):
             coef, z = (0.0,) * (GAS_K - 1), float(zeta_star_gaussian(al22, ph, pts.dim))
         else:
             coef, z = background(al22, ph, gas, zeta, pts.dim)
-        r = diffusion_point(al, mu_, float(collision_scale(om, ph, pts.dim)), coef, z, g, rtol=rtol, dim=pts.dim)
+        r = diffusion_point(al, mu_, float(collision_scale(om, ph, pts.dim)), coef, z, g, rtol=rtol, dim=pts.dim,
+                            zeta_error=zeta_error(al22, gas, zeta, pts.dim))
         out["status"][i] = r.status
         out["dstar"][i], out["gamma"][i], out["tau_v"][i], out["error"][i] = r.dstar, r.gamma, r.tau_v, r.error
         out["zeta"][i] = z

@@ -55,6 +55,10 @@ TOL = 1e-7                        # on every a_k and on γ − 1: above the floa
 GRID_2D = dict(n=80, m=48, q=24)
 TOL_2D = 1e-6
 MAXITER = 30
+# the relative error of ζ* each background carries into the exact solver's `.error` (exact.py):
+# the spheres' table's stated interpolation error, the disks' fixed-point tolerance
+ZETA_ERROR = table.ERROR_G
+ZETA_ERROR_2D = TOL_2D
 K = GAS_K                         # the unknowns: a2 … a5 (the kernel's background) and ζ*
 
 

@@ -72,7 +72,7 @@ from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
                                     sinh_grid)
-from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, KEEPS_VALUE, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 from ..validate import kernels_of
 from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
@@ -676,7 +676,18 @@ class ExactDiffusion:
         return REASONS[self.status]
 
 
-def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True):
+# The background's ζ* error enters `.error` (`diffusion_point`): the impurity equations see ζ* only
+# as ζ*/s, and |∂ln X/∂ln ζ*| of X = γ, D* reached 8.2 over 285 random points (μ ≤ 1e3, both
+# dimensions; the a_k errors of the gas table move γ, D* by ≤ 3e-8, ζ*'s by up to 2.7e-6), 7.0 at
+# Fokker–Planck order over α = 0.05 … 0.99, μ = 1e2 … 1e4, ω = 0.5 … 20, and 12.3 at (0.9, 1000, 10).
+# Where rtol is below ZETA_SOLVE × the bound ZETA_SENS × (the ζ* error) the sensitivity is measured
+# (one more first-grid solve at ζ*(1 + δ)); above, where the bound is under rtol/ZETA_SOLVE, the
+# bound is added
+ZETA_SENS = 30.0
+ZETA_SOLVE = 3.0
+
+
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True, zeta_error=0.0):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
@@ -684,7 +695,31 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
     dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
-    l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
+    l = 1 mode is left to the finer grid (where that fails, the point is solved again without).
+    zeta_error: the relative error of the background's ζ* (the gas table's, the fixed point's),
+    added to `.error` as its effect on γ and D* (`ZETA_SENS`)."""
+    r, first = _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy)
+    if rtol is None or not zeta_error or r.status not in KEEPS_VALUE or not np.isfinite(r.error):
+        return r
+    bound = ZETA_SENS * zeta_error
+    if bound * ZETA_SOLVE > rtol:
+        # the sensitivity on the first grid, or (an answer of the heavy-intruder path) at its
+        # Fokker–Planck order, a few ms
+        if first is not None:
+            p = diffusion_grid(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dict(DEFAULT_GRID, **grid), dim,
+                               slowest_mode=False)
+        else:
+            first = brownian.solve(alpha, mu, scale, gas, zeta)
+            p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error))
+        if p.status in (OK, SLOW_RELAXATION) and first.status in (OK, SLOW_RELAXATION):
+            bound = max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
+    r.error = r.error + bound
+    return _graded(r, rtol)
+
+
+def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
+    """`diffusion_point` on its background as given: (the answer, the first grid's solution where
+    the answer stands on grids, else None)."""
     g = dict(DEFAULT_GRID, **grid)
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
     # (where no finer grid resolves, the first grid is solved again with it)
@@ -693,9 +728,10 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
-        return r
+        return r, None
+    first = r
     used = r.hcs.ops
     size, a = (used["n"], used["m"], used["q"]), used["a"]
     refined = False
@@ -717,15 +753,15 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
             # finer grids, deterministic, are not tried again)
             r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
             if heavy and r.status == EXACT_UNRESOLVED:
-                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
             if r.status not in (OK, SLOW_RELAXATION):
-                return r
+                return r, None
         r.error = np.inf
     if not r.error <= rtol and heavy:
         h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
         if h.error < r.error or not np.isfinite(r.error):
-            r = h
-    return _graded(r, rtol)
+            r, first = h, None
+    return _graded(r, rtol), first
 
 
 def _graded(r, rtol):
