@@ -680,11 +680,12 @@ class ExactDiffusion:
 # as ζ*/s, and |∂ln X/∂ln ζ*| of X = γ, D* reached 8.2 over 285 random points (μ ≤ 1e3, both
 # dimensions; the a_k errors of the gas table move γ, D* by ≤ 3e-8, ζ*'s by up to 2.7e-6), 7.0 at
 # Fokker–Planck order over α = 0.05 … 0.99, μ = 1e2 … 1e4, ω = 0.5 … 20, and 12.3 at (0.9, 1000, 10).
-# Where rtol is below ZETA_SOLVE × the bound ZETA_SENS × (the ζ* error) the sensitivity is measured
-# (one more first-grid solve at ζ*(1 + δ)); above, where the bound is under rtol/ZETA_SOLVE, the
-# bound is added
+# The bound ZETA_SENS × (the ζ* error) is added where the answer meets rtol with it; where it
+# would not, the sensitivity is measured instead (one more first-grid solve at ζ*(1 + δ)).  Light
+# impurities (μ ≤ 1) see ζ* less: 1.45 at most over their 166 points, hence ZETA_SENS_LIGHT (the
+# spheres' light points then need no extra solve at rtol 1e-6)
 ZETA_SENS = 30.0
-ZETA_SOLVE = 3.0
+ZETA_SENS_LIGHT = 2.0
 
 
 def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True, zeta_error=0.0):
@@ -701,8 +702,8 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     r, first = _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy)
     if rtol is None or not zeta_error or r.status not in KEEPS_VALUE or not np.isfinite(r.error):
         return r
-    bound = ZETA_SENS * zeta_error
-    if bound * ZETA_SOLVE > rtol:
+    bound = (ZETA_SENS_LIGHT if mu <= 1.0 else ZETA_SENS) * zeta_error
+    if r.error + bound > rtol:
         # the sensitivity on the first grid, or (an answer of the heavy-intruder path) at its
         # Fokker–Planck order, a few ms
         if first is not None:
