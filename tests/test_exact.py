@@ -234,7 +234,9 @@ def test_heavy_large_omega_is_no_ce_solution_only_if_confirmed(args):
             # a value (ABOVE_RTOL at rtol 1e-6: the gas table's ζ* error, carried into .error)
             assert r.status in td.KEEPS_VALUE, kw
             assert abs(r.value / fine["dstar"] - 1) <= max(r.error, EXACT_FLOOR) + fine_err, kw
-            assert r.tau_v == pytest.approx(fine["tau_v"], rel=1e-4), kw
+            # τ_v: the grids' to 1e-4; where the heavy-intruder expansion answers (its stated error
+            # within rtol: at rtol 1e-2 here) its slowest mode is the Fokker–Planck one, O(1/μ)
+            assert r.tau_v == pytest.approx(fine["tau_v"], rel=1e-4 + 1.0 / args[1]), kw
         else:
             assert r.status == td.EXACT_UNRESOLVED, kw
 

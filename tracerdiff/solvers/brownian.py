@@ -44,6 +44,8 @@ SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this s
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
+SPLIT = 64                 # `shell`: the root bracket narrowed this many-fold per evaluation
+MARCH = 16                 # `shell`: the range's steps per evaluation
 
 _erf = np.frompyfunc(math.erf, 1, 1)
 
@@ -137,18 +139,19 @@ def shell(alpha, mu, scale, gas, zeta):
     _, H0 = _h(np.array([0.0]), a, s, zeta, gas)
     c_peak = 0.0
     if H0[0] < 0:
-        # the root of H: H grows with c (the friction rate of a faster impurity is larger)
+        # the root of H: H grows with c (the friction rate of a faster impurity is larger).
+        # Bracketed by doubling, then narrowed SPLIT-fold per vectorized evaluation (the emitted
+        # closed forms cost the same for one speed as for SPLIT: bisection took 80 calls)
         lo, hi = 0.0, 1.0
         while _h(np.array([hi]), a, s, zeta, gas)[1][0] < 0:
             lo, hi = hi, 2 * hi
             if hi > 1e12:
                 raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
-        for _ in range(80):
-            mid = 0.5 * (lo + hi)
-            if _h(np.array([mid]), a, s, zeta, gas)[1][0] < 0:
-                lo = mid
-            else:
-                hi = mid
+        while hi - lo > 4 * np.finfo(float).eps * hi:
+            cs = np.linspace(lo, hi, SPLIT + 1)[1:-1]
+            neg = _h(cs, a, s, zeta, gas)[1] < 0
+            k = int(np.count_nonzero(neg))          # H increases: the negative ones come first
+            lo, hi = (cs[k - 1] if k else lo), (cs[k] if k < cs.size else hi)
         c_peak = 0.5 * (lo + hi)
     # width: curvature of ln G at the peak (numerical derivative of d ln G/dc)
     eps = 1e-6 * max(c_peak, 1e-3)
@@ -162,22 +165,31 @@ def shell(alpha, mu, scale, gas, zeta):
         width = 1 / math.sqrt(kappa) if kappa > 0 else np.nan
         if not kappa > 1e-8:          # at the transition: quartic, use the fourth-root scale
             width = np.nan
-    # range: march ln G away from the peak in steps of a fraction of the local scale
+    # range: ln G away from the peak in steps of a fraction of the local scale, growing 1.25×,
+    # until it has fallen by DROP: MARCH steps at once per evaluation (8 Gauss points each)
     step0 = width if np.isfinite(width) else 0.05
+    t, w, _ = gauss_legendre(8)
 
     def march(direction):
-        cc, lg = c_peak, 0.0
-        step = step0 / 4
-        t, w, _ = gauss_legendre(8)
-        while lg > -DROP:
-            nxt = cc + direction * step
-            if nxt <= 0:
-                return 0.0
-            pts = cc + (nxt - cc) * t
-            lg += float(np.sum(_h(pts, a, s, zeta, gas)[0] * w) * (nxt - cc))
-            cc = nxt
-            step *= 1.25
-        return cc
+        cc, lg, step = c_peak, 0.0, step0 / 4
+        while True:
+            steps = step * 1.25 ** np.arange(MARCH)
+            ends = cc + direction * np.cumsum(steps)
+            starts = np.concatenate(([cc], ends[:-1]))
+            if direction < 0 and ends[-1] <= 0:
+                keep = ends > 0
+                if not keep.any():
+                    return 0.0
+                ends, starts = ends[keep], starts[keep]
+            pts = starts[:, None] + (ends - starts)[:, None] * t
+            piece = (_h(pts.ravel(), a, s, zeta, gas)[0].reshape(pts.shape) @ w) * (ends - starts)
+            run = lg + np.cumsum(piece)
+            below = np.nonzero(run <= -DROP)[0]
+            if below.size:
+                return float(ends[below[0]])
+            if direction < 0 and ends.size < MARCH:
+                return 0.0                          # reached c = 0 first
+            cc, lg, step = float(ends[-1]), float(run[-1]), step * 1.25 ** MARCH
     c_hi = march(+1)
     c_lo = march(-1) if c_peak > 0 else 0.0
     if not np.isfinite(width):

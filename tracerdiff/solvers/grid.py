@@ -725,9 +725,14 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
     # (where no finer grid resolves, the first grid is solved again with it)
     lazy = lazy and rtol is not None
-    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
+    if heavy and KM_ERROR / mu**2 <= (HEAVY_RTOL if rtol is None else rtol):
+        # the heavy-intruder expansion alone meets the tolerance: the cheapest answer, without
+        # the grids (which beyond μ_c fail and refine up to n = 109 first: 50 ms of a 52 ms point
+        # at μ ≥ 173, rtol 1e-3)
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
         return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
