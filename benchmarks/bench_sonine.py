@@ -104,7 +104,9 @@ STATUS_NAMES = {val: name for name, val in vars(td).items()
                 if name.isupper() and type(val) is int and val in td.REASONS}
 _COLORS = {"OK": "#d9f0d3", "NO_ROOT": "#404040", "NOT_CONVERGED": "#969696", "POLE": "#8c510a",
            "NO_CE_SOLUTION": "#d73027", "DET_NONPOSITIVE": "#fc8d59", "D_NONPOSITIVE": "#fee090",
-           "FLOAT_LOSS": "#4575b4", "SERIES_NOT_CONVERGED": "#91bfdb", "SERIES_DIVERGING": "#762a83"}
+           "FLOAT_LOSS": "#4575b4", "SERIES_NOT_CONVERGED": "#91bfdb", "SERIES_DIVERGING": "#762a83",
+           "ORDERED_PHASE": "#e7298a", "SONINE_INACCURATE": "#fbb4c9", "SLOW_RELAXATION": "#a6d96a",
+           "ABOVE_RTOL": "#a63603", "EXACT_UNRESOLVED": "#636363"}
 STATUS_COLORS = {c: _COLORS.get(n, "#e7298a") for c, n in STATUS_NAMES.items()}
 
 
