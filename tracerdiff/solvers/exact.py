@@ -16,7 +16,7 @@ from ..numerics.blas import one_thread
 from ..status import EXACT_UNRESOLVED, KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
-from .gas_fixed_point import ZETA_ERROR, ZETA_ERROR_2D, gas_exact, gas_tabulated
+from .gas_fixed_point import ZETA_ERROR_2D, gas_exact, gas_tabulated, zeta_error_tabulated
 from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
 from .maxwellian import zeta_star_gaussian
 
@@ -47,12 +47,12 @@ def _gas_exact(alpha22, dim):
 
 def zeta_error(alpha22, gas, zeta, dim):
     """The relative error of the background's ζ* (`background`): the spheres' gas table's stated
-    error, the disks' fixed-point tolerance or their Sonine stand-in's; 0 for a background given
+    error at α22 (`zeta_error_tabulated`), the disks' fixed-point tolerance or their Sonine stand-in's; 0 for a background given
     by the caller (gas, zeta), which is the model as stated."""
     if gas is not None or zeta is not None or alpha22 == 1.0:      # elastic: ζ* = 0, a_k = 0 exactly
         return 0.0
     if dim == 3:
-        return ZETA_ERROR
+        return zeta_error_tabulated(alpha22)
     return SONINE_2D_ZETA_ERROR if _gas_exact(alpha22, dim)[-1] == SONINE_GAS else ZETA_ERROR_2D
 
 

@@ -55,9 +55,8 @@ TOL = 1e-7                        # on every a_k and on γ − 1: above the floa
 GRID_2D = dict(n=80, m=48, q=24)
 TOL_2D = 1e-6
 MAXITER = 30
-# the relative error of ζ* each background carries into the exact solver's `.error` (exact.py):
-# the spheres' table's stated interpolation error, the disks' fixed-point tolerance
-ZETA_ERROR = table.ERROR_G
+# the relative error of ζ* the disks' background carries into the exact solver's `.error`
+# (exact.py): the fixed point's tolerance (spheres: `zeta_error_tabulated`)
 ZETA_ERROR_2D = TOL_2D
 K = GAS_K                         # the unknowns: a2 … a5 (the kernel's background) and ζ*
 
@@ -128,6 +127,14 @@ def _fixed_point(alpha22, dim, g):
 
 
 _TABLE = np.array([table.A2, table.A3, table.A4, table.A5, table.GAS_G]).T       # (degree + 1, K)
+
+
+def zeta_error_tabulated(alpha22):
+    """The relative error of the table's ζ* at α22: the smaller of its two stated bounds, ERROR_G
+    (relative, reached near α22 → 1 where ζ* → 0) and ERROR_ZETA/ζ* (absolute): 6e-8 at α22 = 0.7,
+    ERROR_G = 3.3e-7 above α22 ≈ 0.94."""
+    zeta = float(gas_tabulated(alpha22)[K - 1])
+    return min(table.ERROR_G, table.ERROR_ZETA / zeta) if zeta > 0 else table.ERROR_G
 
 
 def gas_tabulated(alpha22):

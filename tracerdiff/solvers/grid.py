@@ -626,22 +626,13 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
     n = grid.c.size
     G0, G1 = gain_matrices(grid, a, coef, m, q, dim)
     nu = loss_rate(grid.c, coef, dim)
-    drift = 0.5 * zeta * (dim * np.eye(n) + grid.c[:, None] * grid.ddc)
+    drift = _drift(grid, zeta, dim)
     L0 = s * (G0 - np.diag(nu)) - drift
     L1 = s * (G1 - np.diag(nu)) - drift
-    norm = 4 * np.pi * grid.weight * grid.c**2 if dim == 3 else 2 * np.pi * grid.weight * grid.c
     # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
     # it is implied by the others through number conservation (1 is a left null vector).
     k = int(np.argmin(np.abs(grid.c - c_norm)))
-    M = L0.copy()
-    M[k] = norm
-    rhs = np.zeros(n)
-    rhs[k] = 1.0
-    try:
-        phi1 = np.linalg.solve(M, rhs)
-    except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
-        phi1 = np.full(n, np.nan)
-    gamma = 2 * mu / dim * float(norm @ (grid.c**2 * phi1))
+    phi1, gamma = _null_vector(L0, grid, k, mu, dim)
     status = OK
     peak = np.max(np.abs(phi1))
     # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
@@ -650,8 +641,64 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
             and phi1.min() > -1e-8 * peak and 0 < gamma < np.inf):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
-                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim))
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim,
+                        mu=mu))
     return res
+
+
+def _drift(grid, zeta, dim):
+    """(ζ*/2)(d + c d/dc) on the grid: the HCS scaling term of (2.16), the only place ζ* enters."""
+    return 0.5 * zeta * (dim * np.eye(grid.c.size) + grid.c[:, None] * grid.ddc)
+
+
+def _norm(grid, dim):
+    """The weights of ∫ Φ d^dc on the grid."""
+    return 4 * np.pi * grid.weight * grid.c**2 if dim == 3 else 2 * np.pi * grid.weight * grid.c
+
+
+def _null_vector(L0, grid, k, mu, dim):
+    """(Φ1, γ): the null vector of L0 with its collocation row k replaced by ∫Φ1 = 1, and
+    γ = (2μ/d)⟨c²⟩ from it."""
+    norm = _norm(grid, dim)
+    M = L0.copy()
+    M[k] = norm
+    rhs = np.zeros(grid.c.size)
+    rhs[k] = 1.0
+    try:
+        phi1 = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
+        phi1 = np.full(grid.c.size, np.nan)
+    return phi1, 2 * mu / dim * float(norm @ (grid.c**2 * phi1))
+
+
+def _dstar(grid, psi, dim):
+    """D* of (D) from the l = 1 solution Ψ: −(4π/3)∫c³Ψ dc (disks: −(1/2)∫ c Ψ d²c)."""
+    if dim == 3:
+        return -4 * np.pi / 3 * float(grid.weight @ (grid.c**3 * psi))
+    return -np.pi * float(grid.weight @ (grid.c**2 * psi))
+
+
+@dataclass
+class _Perturbed:
+    gamma: float
+    dstar: float
+    status: int
+
+
+def zeta_perturbed(h, delta):
+    """γ and D* with the background's ζ* scaled by (1 + δ) on the grid and matrices of the solved
+    HCS h (ζ* enters only the drift: two small solves, no new gain matrices) — the sensitivity
+    the exact solver's `.error` takes for the background's ζ* error."""
+    o, grid = h.ops, h.grid
+    extra = delta * _drift(grid, o["zeta"], o["dim"])
+    phi1, gamma = _null_vector(o["L0"] - extra, grid, int(np.argmax(h.phi1)), o["mu"], o["dim"])
+    try:
+        psi = np.linalg.solve(o["L1"] - extra, grid.c * phi1)
+    except np.linalg.LinAlgError:
+        return _Perturbed(np.nan, np.nan, EXACT_UNRESOLVED)
+    dstar = _dstar(grid, psi, o["dim"])
+    ok = np.isfinite(gamma) and gamma > 0 and np.isfinite(dstar) and dstar > 0
+    return _Perturbed(gamma, dstar, OK if ok else EXACT_UNRESOLVED)
 
 
 def slowest(L1):
@@ -707,8 +754,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
         # the sensitivity on the first grid, or (an answer of the heavy-intruder path) at its
         # Fokker–Planck order, a few ms
         if first is not None:
-            p = diffusion_grid(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dict(DEFAULT_GRID, **grid), dim,
-                               slowest_mode=False)
+            p = zeta_perturbed(first.hcs, zeta_error)
         else:
             first = brownian.solve(alpha, mu, scale, gas, zeta)
             p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error))
@@ -860,10 +906,7 @@ def l1_solve(h, slowest_mode=True):
         lam = slowest(L1) if slowest_mode else -np.inf
     except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
         return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
-    if h.ops.get("dim", 3) == 3:
-        dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
-    else:                               # disks: D* = −(1/2) ∫ c Ψ d²c
-        dstar = -np.pi * float(h.grid.weight @ (h.c**2 * psi))
+    dstar = _dstar(h.grid, psi, h.ops.get("dim", 3))
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:
