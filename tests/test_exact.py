@@ -388,3 +388,37 @@ def test_hcs_order_auto_falls_back_to_the_exact_state():
     assert list(r.order[:2]) == [0, 0] and r.order[2] > 1
     for i in range(2):
         assert r.value[i] == pytest.approx(E.solve_hcs(a[i], mu[i], om[i]).gamma, rel=1e-12)
+
+
+@pytest.mark.parametrize("dim", [3, 2])
+def test_the_zeta_sensitivity_on_the_same_matrices_is_a_full_resolve(dim):
+    """grid.zeta_perturbed (ζ* scaled in the drift of the solved HCS's matrices) against the HCS
+    and l = 1 problem assembled and solved afresh at ζ*(1 + δ) on the same grid."""
+    from tracerdiff.solvers import grid as G
+    from tracerdiff.validate import collision_scale
+    delta = 1e-4
+    for al, mu, om in ((0.69, 1.9, 0.29), (0.54, 13.5, 1.76), (0.9, 1.0, 1.0)):
+        coef, z = E.background(al, 0.0, dim=dim)
+        s = float(collision_scale(om, 0.0, dim))
+        r = G.diffusion_grid(al, mu, s, coef, z, E.grid_options(refine=0), dim)
+        assert r.status in td.KEEPS_VALUE
+        p = G.zeta_perturbed(r.hcs, delta)
+        h = G.hcs_on(al, mu, s, coef, z * (1 + delta), r.hcs.grid, r.hcs.ops["m"], r.hcs.ops["q"],
+                     r.hcs.c[np.argmax(r.hcs.phi1)], dim)
+        full, _ = G.l1_solve(h, False)
+        assert p.gamma == pytest.approx(h.gamma, rel=1e-12) and p.dstar == pytest.approx(full.dstar, rel=1e-11)
+        assert abs(p.gamma / r.gamma - 1) > 10 * delta * 1e-3     # a real change, not a copy
+
+
+def test_the_error_covers_the_gas_tables_zeta_error():
+    """The default background's ζ* moved by its stated error changes D* and γ by no more than the
+    exact answer's `.error` (heavier impurities, where the change is largest)."""
+    from tracerdiff.solvers.gas_fixed_point import zeta_error_tabulated
+    for al, mu, om in ((0.54, 13.5, 1.76), (0.77, 12.0, 0.72), (0.32, 121.0, 8.79)):
+        r = E.diffusion(al, mu, om, rtol=1e-6, full_output=True)
+        coef, z = E.background(al, 0.0)
+        d = zeta_error_tabulated(al)
+        for sign in (1, -1):
+            q = E.diffusion(al, mu, om, gas=tuple(coef), zeta=z * (1 + sign * d), rtol=1e-6, full_output=True)
+            change = max(abs(q["dstar"] / r["dstar"] - 1), abs(q["gamma"] / r["gamma"] - 1))
+            assert change <= r["error"], (al, mu, om, change, r["error"])

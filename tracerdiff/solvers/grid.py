@@ -733,6 +733,9 @@ class ExactDiffusion:
 # spheres' light points then need no extra solve at rtol 1e-6)
 ZETA_SENS = 30.0
 ZETA_SENS_LIGHT = 2.0
+# the measured change is the first grid's (or the Fokker–Planck order's): the answer's own grid
+# moves it by ~1 % (0.6 % at α = 0.54, μ = 13.5, ω = 1.76), so it counts twice
+ZETA_MARGIN = 2.0
 
 
 def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True, zeta_error=0.0):
@@ -759,7 +762,7 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
             first = brownian.solve(alpha, mu, scale, gas, zeta)
             p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error))
         if p.status in (OK, SLOW_RELAXATION) and first.status in (OK, SLOW_RELAXATION):
-            bound = max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
+            bound = ZETA_MARGIN * max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
     r.error = r.error + bound
     return _graded(r, rtol)
 
