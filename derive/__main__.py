@@ -32,6 +32,7 @@ from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
 from .freegas2d import checks as freegas_checks_2d
 from .brownian import checks as brownian_checks
+from .brownian2d import checks as brownian_checks_2d
 from .galerkin import derive_all, N_MAX
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
@@ -112,6 +113,7 @@ def _build(timer, brownian_future):
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     timer.run("disks (d = 2): free-gas speed kernel (exact solver)", freegas_checks_2d)
+    timer.run("disks (d = 2): Fokker-Planck limit (heavy intruder)", brownian_checks_2d)
     if brownian_future is None:
         brownian = timer.run("step 7b: Fokker-Planck limit (heavy intruder)", lambda: _brownian_part()[0])
     else:

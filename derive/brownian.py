@@ -162,42 +162,100 @@ def _series(expr, order=SERIES_ORDER):
     return [coeffs.get(2 * j, sp.Integer(0)) for j in range(order)]
 
 
+def _cartesian(dim):
+    """The Cartesian coordinates (the last one the axis z > 0), r and the functions of r."""
+    xs = sp.symbols("x y", real=True)[:dim - 1]
+    z = sp.Symbol("z", positive=True)
+    X = (*xs, z)
+    r = sp.sqrt(sum(xi**2 for xi in X))
+    return X, r, tuple(sp.Function(n) for n in ("Ff", "Pf", "Rf", "Yf"))
+
+
+def _on_axis(e, X, fns):
+    """A Cartesian expression at x = y = 0, z = c, the functions of r and their derivatives as
+    the symbols F0, F1, …, Y3."""
+    e = e.subs({xi: 0 for xi in X[:-1]}).doit().subs(X[-1], c)
+    e = sp.expand(e)
+    rep = {}
+    for fn, base in zip(fns, ("F", "P", "R", "Y")):
+        for k in (3, 2, 1):
+            rep[sp.Derivative(fn(c), (c, k))] = sp.Symbol(f"{base}{k}")
+        rep[fn(c)] = sp.Symbol(f"{base}0")
+    return sp.expand(e.subs(rep))
+
+
 @lru_cache(maxsize=None)
-def radial_operators():
+def radial_operators(dim=3):
     """((k2, k1, k0) for l = 0, (k2, k1, k0) for l = 1): the Fokker–Planck operator (FP) with
     A_i = −a c F(c) ĉ_i, B_ij = a² [P δ_ij + c² R ĉ_i ĉ_j], applied to Φ(c) and to Ψ(c) ĉ_z,
     per unit a (the drift) and a² (the diffusion) separately: J_FP = a·drift + a²·diffusion,
     each a (k2, k1, k0) in F, F', P, P', P'', R, R', R'' (symbols F0, F1, P0, P1, P2, R0, R1,
-    R2), from the Cartesian derivatives on the z axis."""
-    x, y = sp.symbols("x y", real=True)
-    z = sp.Symbol("z", positive=True)
-    r = sp.sqrt(x**2 + y**2 + z**2)
-    Ff, Pf, Rf, Yf = (sp.Function(n) for n in ("Ff", "Pf", "Rf", "Yf"))
-    X = (x, y, z)
+    R2), from the Cartesian derivatives on the z axis, in `dim` dimensions (2: disks, ĉ_z =
+    cos φ, the l = 1 harmonic of the plane)."""
+    X, r, (Ff, Pf, Rf, Yf) = _cartesian(dim)
+    z = X[-1]
     out = []
     for l in (0, 1):
         f = Yf(r) * (z / r if l else 1)
-        drift = -sum(sp.diff(-Ff(r) * X[i] * f, X[i]) for i in range(3))
+        drift = -sum(sp.diff(-Ff(r) * X[i] * f, X[i]) for i in range(dim))
         diff = sum(sp.diff(((Pf(r) if i == j else 0) + Rf(r) * X[i] * X[j]) * f, X[i], X[j])
-                   for i in range(3) for j in range(3)) / 2
+                   for i in range(dim) for j in range(dim)) / 2
         res = []
         for e in (drift, diff):
-            e = e.subs({x: 0, y: 0}).doit().subs(z, c)
-            e = sp.expand(e)
-            # functions of r at r = c: derivatives as symbols
-            rep = {}
-            for fn, base in ((Ff, "F"), (Pf, "P"), (Rf, "R"), (Yf, "Y")):
-                for k in (3, 2, 1):
-                    rep[sp.Derivative(fn(c), (c, k))] = sp.Symbol(f"{base}{k}")
-                rep[fn(c)] = sp.Symbol(f"{base}0")
-            e = e.subs(rep)
-            e = sp.expand(e)
+            e = _on_axis(e, X, (Ff, Pf, Rf, Yf))
             Y = [sp.Symbol(f"Y{k}") for k in range(4)]
             ks = tuple(sp.factor(e.coeff(Y[k])) for k in (2, 1, 0))
             assert sp.expand(e - sum(k * Yk for k, Yk in zip(ks, (Y[2], Y[1], Y[0])))) == 0
             res.append(ks)
         out.append(tuple(res))
     return tuple(out)
+
+
+_SHIFT = (("F0", "F1"), ("P0", "P1"), ("P1", "P2"), ("R0", "R1"), ("R1", "R2"))
+
+
+def _d_values(e):
+    """d/dc of an expression in c and the moment values (F0 → F1, P0 → P1, …), which must not
+    need a derivative beyond those of MOMENT_NAMES."""
+    for name in ("F1", "P2", "R2"):
+        if e.has(sp.Symbol(name)):
+            raise AssertionError(f"d/dc needs the derivative of {name}")
+    return sp.expand(sp.diff(e, c) + sum(sp.diff(e, sp.Symbol(a)) * sp.Symbol(b) for a, b in _SHIFT))
+
+
+@lru_cache(maxsize=None)
+def zero_flux_form(dim=3):
+    """(B, B', B'', HF, HF', HR, HR'): the HCS equation (ζ*/2)∇·(cΦ) = s J_FP[Φ] (l = 0) in
+    `dim` dimensions has zero radial flux, s [A_z Φ − ½ ∂_j(B_zj Φ)] + (ζ*/2) c Φ = 0 on the z
+    axis, i.e. (B Φ)' = −c H Φ with H = HF/a + HR − ζ*/(s a²) (the quadrature (Q) of the
+    runtime), from the Cartesian flux; checked: its divergence is the l = 0 operator of
+    `radial_operators` (J_FP = −c^{1−d} (c^{d−1} flux)')."""
+    X, r, (Ff, Pf, Rf, Yf) = _cartesian(dim)
+    z = X[-1]
+    f = Yf(r)
+    drift = -Ff(r) * z * f                                     # A_z Φ per unit a
+    diff = -sum(sp.diff(((Pf(r) if j == dim - 1 else 0) + Rf(r) * z * X[j]) * f, X[j])
+                for j in range(dim)) / 2                       # −½ ∂_j (B_zj Φ) per unit a²
+    d0 = _on_axis(drift, X, (Ff, Pf, Rf, Yf))
+    dd = _on_axis(diff, X, (Ff, Pf, Rf, Yf))
+    Y0, Y1 = sp.Symbol("Y0"), sp.Symbol("Y1")
+    e1, e0 = dd.coeff(Y1), dd.coeff(Y0)
+    f0 = d0.coeff(Y0)
+    assert sp.expand(dd - e1 * Y1 - e0 * Y0) == 0 and sp.expand(d0 - f0 * Y0) == 0
+    B = sp.expand(-2 * e1)
+    dB = _d_values(B)
+    HF = sp.expand(-2 * f0 / c)
+    HR = sp.expand(-(2 * e0 + dB) / c)
+    # the divergence of the flux (drift per a, diffusion per a²) against the l = 0 operator
+    for flux, (k2, k1, k0) in (((f0, 0), radial_operators(dim)[0][0]), ((e0, e1), radial_operators(dim)[0][1])):
+        a0, a1 = flux
+        Y2 = sp.Symbol("Y2")
+        jfp = k2 * Y2 + k1 * Y1 + k0 * Y0
+        flux_e = a0 * Y0 + a1 * Y1
+        div = sp.expand(_d_values(flux_e) + sp.diff(flux_e, Y0) * Y1 + sp.diff(flux_e, Y1) * Y2
+                        + (dim - 1) * flux_e / c)
+        assert sp.expand(jfp + div) == 0, f"zero-flux form: divergence is not the l = 0 operator (d = {dim})"
+    return B, dB, _d_values(dB), HF, _d_values(HF), HR, _d_values(HR)
 
 
 def _with_derivatives(F, P, R):
@@ -370,6 +428,15 @@ def operators():
                   "(l = 0 drift k2, k1, k0, l = 0 diffusion k2, k1, k0, then the same for l = 1): the\n"
                   "radial Fokker–Planck operator k2 Y'' + k1 Y' + k0 Y per unit a (drift) and a²\n"
                   "(diffusion), from the moment values (F, F', P, P', P'', R, R', R'').")
+
+
+def zero_flux_kernel(dim):
+    """The zero-flux form (Q) in `dim` dimensions (brownian.zero_flux_form)."""
+    syms = [sp.Symbol(n) for n in ("F0", "F1", "P0", "P1", "P2", "R0", "R1", "R2")]
+    return Kernel("zero_flux", (c, *syms), tuple(e * (1 + 0 * c) for e in zero_flux_form(dim)),
+                  f"(B, B', B'', HF, HF', HR, HR') in d = {dim}: the HCS's zero radial flux (Q),\n"
+                  "(B Φ)' = −c H Φ with H = HF/a + HR − ζ*/(s a²), B the radial velocity diffusion per a²,\n"
+                  "from the moment values (F, F', P, P', P'', R, R', R'').")
 
 
 # --- the next Kramers–Moyal order: the third and fourth jump moments -------------------------

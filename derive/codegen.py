@@ -31,6 +31,8 @@ from .tables import TableSpec, render_table
 from .freegas import kernels as freegas_kernels
 from .freegas2d import kernels as freegas_kernels_2d
 from .brownian import km_operators as brownian_km_operators, kernels as brownian_kernels, operators as brownian_operators
+from .brownian import zero_flux_kernel
+from .brownian2d import kernels as brownian_kernels_2d
 from .gas_hcs import gas_hcs
 from .impurity_hcs import impurity_hcs
 from .limits import lambda_elastic, limits
@@ -222,6 +224,7 @@ def render_all(check_rows, brownian=None) -> dict:
     files["_sonine_tables_2d.py"] = render_sonine_tables(dim=2)
     files["_hcs_tables_2d.py"] = render_hcs_tables(dim=2)
     files["_brownian.py"] = render_brownian() if brownian is None else brownian
+    files["_brownian_2d.py"] = render_brownian_disks()
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     files[MANIFEST] = render_manifest(files)
     return files
@@ -275,7 +278,19 @@ def render_brownian() -> str:
         "The heavy-intruder limit of the tracer collision operator (derive/brownian.py): the jump\n"
         "moments of the collision rule (b8) in the gas f2 = f_M[1 + a2 S2 + … + a5 S5], as closed\n"
         "forms and Taylor polynomials in the speed, and the radial Fokker–Planck operators.\n",
-        brownian_kernels() + [brownian_operators(), brownian_km_operators()])
+        brownian_kernels() + [brownian_operators(), brownian_km_operators(), zero_flux_kernel(3)])
+
+
+def render_brownian_disks() -> str:
+    """generated/_brownian_2d.py: the heavy-intruder limit for hard disks (derive/brownian2d.py)."""
+    return render_kernel_module(
+        "derive/brownian2d.py (render)",
+        "The heavy-intruder limit of the tracer collision operator for hard disks (d = 2,\n"
+        "derive/brownian2d.py): the jump moments of the collision rule (b8) in the disks' gas\n"
+        "Φ2 = π^{-1} e^{-c²}[1 + a2 L2 + … + a5 L5] at Fokker–Planck order, as closed forms in i0e,\n"
+        "i1e and Taylor polynomials in the speed, the radial Fokker–Planck operators and the\n"
+        "zero-flux form (Q) in d = 2 (rates per n2 σ12 v0).\n",
+        brownian_kernels_2d())
 
 
 #: The tables of generated/, each one `derive.tables.TableSpec` (its layout is stated in the file).

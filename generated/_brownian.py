@@ -281,3 +281,12 @@ def km_operators(c):
     _t12 = (c*c*c*c)
     _t13 = (1/_t3)
     return (0, 24*_t0, 21, _t1, 60, _t2, _t4, _t5, 0, 0, 0, _t6, 3, 0, 240*_t0, 300, _t7, _t8, 360, _t9, _t10, _t11, _t12, -18*_t13, 18*_t0, 21, _t1, 60, _t2, _t4, _t5, 0, 0, -12*_t13, _t6, 3, -144*_t13, 144*_t0, 288, _t7, _t8, 360, _t9, _t10, _t11, _t12)
+
+
+def zero_flux(c, F0, F1, P0, P1, P2, R0, R1, R2):
+    """(B, B', B'', HF, HF', HR, HR') in d = 3: the HCS's zero radial flux (Q),
+    (B Φ)' = −c H Φ with H = HF/a + HR − ζ*/(s a²), B the radial velocity diffusion per a²,
+    from the moment values (F, F', P, P', P'', R, R', R'')."""
+    _t0 = c**2
+    _t1 = 2*R0
+    return (P0 + R0*_t0, P1 + R1*_t0 + _t1*c, P2 + 4*R1*c + R2*_t0 + _t1, 2*F0, 2*F1, _t1, 2*R1)
