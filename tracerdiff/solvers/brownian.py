@@ -36,6 +36,9 @@ import math
 import numpy as np
 
 from generated import _brownian as fp
+from generated import _brownian_2d as fp2
+
+from ..numerics.bessel import i01e
 
 from ..numerics.collocation import gauss_legendre, sinh_grid
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
@@ -44,22 +47,45 @@ SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this s
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
+MIN_N = 24            # the coarsest grid of the eigenvalue confirmation (`_confirmed_slowest`)
 
 _erf = np.frompyfunc(math.erf, 1, 1)
 
 
-def moments(c, gas):
+def _kernels(dim):
+    """The emitted module of the heavy-intruder limit in `dim` dimensions."""
+    if dim == 3:
+        return fp
+    if dim == 2:
+        return fp2
+    raise ValueError(f"dim must be 2 or 3, not {dim!r}")
+
+
+def moments(c, gas, dim=3):
     """(F, F', P, P', P'', R, R', R'') at the speeds c (array (8, c.size)): the Taylor
-    polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel)."""
+    polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel); dim = 2:
+    hard disks (generated/_brownian_2d.py, closed forms in e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
+    k = _kernels(dim)
     c = np.asarray(c, dtype=float)
     out = np.empty((8, c.size))
     lo = c < SERIES_SWITCH
     if lo.any():
-        out[:, lo] = np.array(np.broadcast_arrays(*fp.moments_series(c[lo], *gas)))
+        out[:, lo] = np.array(np.broadcast_arrays(*k.moments_series(c[lo], *gas)))
     if (~lo).any():
         ch = c[~lo]
-        out[:, ~lo] = np.array(np.broadcast_arrays(*fp.moments_closed(ch, _erf(ch).astype(float), *gas)))
+        if dim == 3:
+            out[:, ~lo] = np.array(np.broadcast_arrays(*k.moments_closed(ch, _erf(ch).astype(float), *gas)))
+        else:
+            j0, j1 = i01e(0.5 * ch * ch)
+            out[:, ~lo] = np.array(np.broadcast_arrays(*k.moments_closed(ch, j0, j1, *gas)))
     return out
+
+
+def zero_flux(c, a, s, zeta, M, dim=3):
+    """(B, B', B'', H, H') of (Q) at the speeds c from the moment values M (the emitted
+    zero-flux form: H = HF/a + HR − ζ*/(s a²))."""
+    B, dB, d2B, HF, dHF, HR, dHR = np.broadcast_arrays(*_kernels(dim).zero_flux(c, *M))
+    return B, dB, d2B, HF / a + HR - zeta / (s * a * a), dHF / a + dHR
 
 
 def km_functions(c, gas):
@@ -99,11 +125,10 @@ def _km_over_phi(l, c, D1, T, chi, y, a):
     return out
 
 
-def _h(c, a, s, zeta, gas):
+def _h(c, a, s, zeta, gas, dim=3):
     """d ln G/dc of (Q) and H(c)."""
-    F, _, P, _, _, R, _, _ = moments(c, gas)
-    H = 2 * F / a + 2 * R - zeta / (s * a * a)
-    return -c * H / (P + c * c * R), H
+    B, _, _, H, _ = zero_flux(c, a, s, zeta, moments(c, gas, dim), dim)
+    return -c * H / B, H
 
 
 @dataclass
@@ -129,23 +154,24 @@ class BrownianResult:
         return REASONS[self.status]
 
 
-def shell(alpha, mu, scale, gas, zeta):
+def shell(alpha, mu, scale, gas, zeta, dim=3):
     """(c_peak, width, c_lo, c_hi): the maximum of Φ of (Q), its width and the speed range where
-    ln Φ is within DROP of its maximum, from (Q) on a fine trial grid (positions only)."""
+    ln Φ is within DROP of its maximum, from (Q) on a fine trial grid (positions only); dim = 2:
+    hard disks."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
-    _, H0 = _h(np.array([0.0]), a, s, zeta, gas)
+    _, H0 = _h(np.array([0.0]), a, s, zeta, gas, dim)
     c_peak = 0.0
     if H0[0] < 0:
         # the root of H: H grows with c (the friction rate of a faster impurity is larger)
         lo, hi = 0.0, 1.0
-        while _h(np.array([hi]), a, s, zeta, gas)[1][0] < 0:
+        while _h(np.array([hi]), a, s, zeta, gas, dim)[1][0] < 0:
             lo, hi = hi, 2 * hi
             if hi > 1e12:
                 raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
         for _ in range(80):
             mid = 0.5 * (lo + hi)
-            if _h(np.array([mid]), a, s, zeta, gas)[1][0] < 0:
+            if _h(np.array([mid]), a, s, zeta, gas, dim)[1][0] < 0:
                 lo = mid
             else:
                 hi = mid
@@ -153,11 +179,11 @@ def shell(alpha, mu, scale, gas, zeta):
     # width: curvature of ln G at the peak (numerical derivative of d ln G/dc)
     eps = 1e-6 * max(c_peak, 1e-3)
     if c_peak > 0:
-        d = _h(np.array([c_peak - eps, c_peak + eps]), a, s, zeta, gas)[0]
+        d = _h(np.array([c_peak - eps, c_peak + eps]), a, s, zeta, gas, dim)[0]
         kappa = -(d[1] - d[0]) / (2 * eps)
         width = 1 / math.sqrt(max(kappa, 1e-300))
     else:
-        d = _h(np.array([eps]), a, s, zeta, gas)[0][0]
+        d = _h(np.array([eps]), a, s, zeta, gas, dim)[0][0]
         kappa = -d / eps
         width = 1 / math.sqrt(kappa) if kappa > 0 else np.nan
         if not kappa > 1e-8:          # at the transition: quartic, use the fourth-root scale
@@ -174,7 +200,7 @@ def shell(alpha, mu, scale, gas, zeta):
             if nxt <= 0:
                 return 0.0
             pts = cc + (nxt - cc) * t
-            lg += float(np.sum(_h(pts, a, s, zeta, gas)[0] * w) * (nxt - cc))
+            lg += float(np.sum(_h(pts, a, s, zeta, gas, dim)[0] * w) * (nxt - cc))
             cc = nxt
             step *= 1.25
         return cc
@@ -185,14 +211,15 @@ def shell(alpha, mu, scale, gas, zeta):
     return c_peak, width, c_lo, c_hi
 
 
-def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
-    """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)², gas =
-    (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds."""
+def _fp_order(alpha, mu, scale, gas, zeta, n, dim, where):
+    """The Fokker–Planck order on n collocation speeds placed by `where` = `shell`: a dict of the
+    grid, Φ_FP, (ln Φ)' and its derivative, the moment values, the radial operators, the l = 1
+    χ-operator L, χ, γ and D*."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
-    c_peak, width, c_lo, c_hi = shell(alpha, mu, scale, gas, zeta)
-    ordered = c_peak > 0
-    if ordered:
+    kern = _kernels(dim)
+    c_peak, width, c_lo, c_hi = where
+    if c_peak > 0:
         grid = sinh_grid(n, c_peak, width, c_lo, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
@@ -200,35 +227,79 @@ def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
     # ln G at the nodes: (Q) integrated from the peak, Gauss–Legendre per node
     t, w, _ = gauss_legendre(24)
     pts = c_peak + (c[:, None] - c_peak) * t
-    hv = _h(pts.ravel(), a, s, zeta, gas)[0].reshape(pts.shape)
+    hv = _h(pts.ravel(), a, s, zeta, gas, dim)[0].reshape(pts.shape)
     lnG = (hv @ w) * (c - c_peak)
-    M = moments(c, gas)
-    F, dF, P, dP, d2P, R, dR, d2R = M
-    B = P + c * c * R
-    dB = dP + 2 * c * R + c * c * dR
-    d2B = d2P + 2 * R + 4 * c * dR + c * c * d2R
+    M = moments(c, gas, dim)
+    B, dB, d2B, H, dH = zero_flux(c, a, s, zeta, M, dim)
     phi = np.exp(lnG - lnG.max()) / B
-    norm = 4 * np.pi * grid.weight * c**2
+    # ∫Φ d^dc = S_d ∫ c^{d−1} Φ dc, S_3 = 4π, S_2 = 2π
+    sphere = 4 * np.pi if dim == 3 else 2 * np.pi
+    norm = sphere * grid.weight * c**(dim - 1)
     phi /= norm @ phi
-    gamma = 2 * mu / 3 * float(norm @ (c**2 * phi))
+    gamma = 2 * mu / dim * float(norm @ (c**2 * phi))
     # g = (ln Φ)', g' from (Q)
-    H = 2 * F / a + 2 * R - zeta / (s * a * a)
-    dH = 2 * dF / a + 2 * dR
     h = -c * H / B
     dh = -(H + c * dH) / B + c * H * dB / B**2
     g = h - dB / B
     dg = dh - (d2B / B - (dB / B) ** 2)
-    k = np.array(np.broadcast_arrays(*fp.fp_operators(c, *M)))   # (12, n)
+    k = np.array(np.broadcast_arrays(*kern.fp_operators(c, *M)))   # (12, n)
     l1 = k[6:]
+    # the cooling drift (ζ*/2)(d + c d/dc)
     K2 = s * (a * l1[0] + a * a * l1[3])
     K1 = s * (a * l1[1] + a * a * l1[4]) - 0.5 * zeta * c
-    K0 = s * (a * l1[2] + a * a * l1[5]) - 1.5 * zeta
+    K0 = s * (a * l1[2] + a * a * l1[5]) - 0.5 * dim * zeta
     D1 = grid.ddc
     D2 = D1 @ D1
     L = (K2[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
          + K1[:, None] * (D1 + np.diag(g)) + np.diag(K0))
     chi = np.linalg.solve(L, c)
-    dstar = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * chi))
+    # D* = −(1/d) ∫ c Ψ d^dc
+    dstar = -sphere / dim * float(grid.weight @ (c**dim * phi * chi))
+    return dict(grid=grid, c=c, phi=phi, norm=norm, gamma=gamma, g=g, dg=dg, M=M, k=k, L=L, chi=chi,
+                dstar=dstar, D1=D1, D2=D2)
+
+
+def _slowest(L):
+    """The largest real part of the eigenvalues of L."""
+    ev = np.linalg.eigvals(L)
+    return float(ev[np.argmax(ev.real)].real)
+
+
+def _confirmed_slowest(lam, alpha, mu, scale, gas, zeta, n, dim, where):
+    """The slowest l = 1 eigenvalue, confirmed where the first grid has λ ≥ 0.  The χ-operator is
+    far from normal in the algebraic tail of Φ_FP (B ~ c³, (ln Φ)' ~ −1/(a c)), and its dense
+    eigenvalues there are ill-conditioned: spurious modes with Re λ > 0 that grow fast with n
+    (disks at α = 1, μ = 30: λ = 1.7, 17, 55 at n = 48, 56, 64, while n = 32, 40 give −0.1164 and
+    D* agrees to 1e-9 on all of them).  So λ ≥ 0 stands only where two successive coarser
+    grids (n − 8, n − 16, …, down to MIN_N) agree on it; a negative λ that two successive
+    coarser grids agree on replaces it."""
+    if lam < 0:
+        return lam
+    prev = lam
+    for m in range(n - 8, MIN_N - 1, -8):
+        cur = _slowest(_fp_order(alpha, mu, scale, gas, zeta, m, dim, where)["L"])
+        if abs(cur - prev) <= 1e-6 * max(abs(cur), 1e-3):
+            return cur
+        prev = cur
+    return lam
+
+
+def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N, dim=3):
+    """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)^{d−1}, gas =
+    (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds; dim = 2: hard disks
+    (Fokker–Planck order only: γ = γ_FP, D* = D*_FP, error O(1/μ))."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    s = scale
+    where = shell(alpha, mu, scale, gas, zeta, dim)
+    c_peak, width, c_lo, c_hi = where
+    ordered = c_peak > 0
+    o = _fp_order(alpha, mu, scale, gas, zeta, n, dim, where)
+    grid, c, phi, norm, gamma, g, dg, M, k, L, chi, dstar, D1, D2 = (
+        o[x] for x in ("grid", "c", "phi", "norm", "gamma", "g", "dg", "M", "k", "L", "chi", "dstar", "D1", "D2"))
+    lam = _confirmed_slowest(_slowest(L), alpha, mu, scale, gas, zeta, n, dim, where)
+    tau = -1.0 / lam if lam < 0 else np.inf
+    if dim == 2:
+        return _result(gamma, dstar, tau, lam, ordered, c_peak, width, c_lo, c_hi, c, phi, grid, gamma, dstar)
     # the next Kramers–Moyal order, as a first-order perturbation: L0 χ1 = −s (J3 + J4)[Φ]/Φ
     # with ∫Φ χ1 = 0, then L1 ψ1 = c χ1 − s (J3 + J4)_{l=1}[Φ χ]/Φ (χ-forms as above)
     g3 = D1 @ dg
@@ -251,13 +322,17 @@ def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N):
     rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a)
     psi1 = np.linalg.solve(L, rhs1)
     dstar1 = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * psi1))
-    ev = np.linalg.eigvals(L)
-    lam = float(ev[np.argmax(ev.real)].real)
-    tau = -1.0 / lam if lam < 0 else np.inf
+    return _result(gamma + gamma1, dstar + dstar1, tau, lam, ordered, c_peak, width, c_lo, c_hi,
+                   c, phi * (1 + chi1), grid, gamma, dstar)
+
+
+def _result(gamma, dstar, tau, lam, ordered, c_peak, width, c_lo, c_hi, c, phi, grid, gamma_fp, dstar_fp):
+    """The `BrownianResult` with its status from the slowest l = 1 eigenvalue λ (at
+    Fokker–Planck order) and D*."""
     status = OK
-    if not lam < 0 or not dstar > 0:
-        status, dstar = NO_CE_SOLUTION, np.nan
+    if not lam < 0 or not dstar_fp > 0:
+        status, dstar, dstar_fp = NO_CE_SOLUTION, np.nan, np.nan
     elif tau > SLOW_TAU:
         status = SLOW_RELAXATION
-    return BrownianResult(gamma + gamma1, dstar + dstar1, tau, status, ordered, c_peak, width, c_lo, c_hi,
-                          c, phi * (1 + chi1), grid, gamma, dstar)
+    return BrownianResult(gamma, dstar, tau, status, ordered, c_peak, width, c_lo, c_hi, c, phi, grid,
+                          gamma_fp, dstar_fp)
