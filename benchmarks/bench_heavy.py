@@ -8,8 +8,9 @@ Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, e
 (2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
 the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
-instead: coverage over N random points.  Run: `nice python benchmarks/bench_heavy.py [--quick]`
-(results/bench_heavy.txt).
+instead: coverage over N random points; (1b), (2b): the same overlap and elastic check for hard
+disks (dim = 2, Fokker–Planck order: error O(1/μ), grid.KM_ERROR_2D; `--2d`: these alone).
+Run: `nice python benchmarks/bench_heavy.py [--quick] [--2d]` (results/bench_heavy.txt).
 """
 import json
 import pathlib
@@ -20,7 +21,7 @@ import numpy as np
 
 import tracerdiff
 from tracerdiff.solvers import brownian, exact
-from tracerdiff.solvers.grid import KM_ERROR
+from tracerdiff.solvers.grid import KM_ERROR, KM_ERROR_2D
 from tracerdiff.status import REASONS
 from tracerdiff.validate import collision_scale, points
 
@@ -29,16 +30,16 @@ RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Plan
 CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
 
 
-def fp_point(al, mu, om):
-    coef, z = exact.background(al, 0.0)
-    return brownian.solve(al, mu, float(collision_scale(om)), coef, z)
+def fp_point(al, mu, om, dim=3):
+    coef, z = exact.background(al, 0.0, dim=dim)
+    return brownian.solve(al, mu, float(collision_scale(om, 0.0, dim)), coef, z, dim=dim)
 
 
-def grid_point(al, mu, om, rtol=1e-6):
+def grid_point(al, mu, om, rtol=1e-6, dim=3):
     """The exact grid solver (standard grids, then the heavy grids) at rtol, and whether the value
     is the grid's (not the heavy-intruder method's own, which the solver returns where no two
     grids agree)."""
-    r = exact.diffusion_points(points(al, mu, om, None, 0.0), rtol=rtol)
+    r = exact.diffusion_points(points(al, mu, om, None, 0.0, dim), rtol=rtol)
     ops = r["distribution"][0].ops or {}
     return float(r["gamma"][0]), float(r["dstar"][0]), float(r["error"][0]), int(r["status"][0]), \
         not ops.get("kramers_moyal", False)
@@ -72,6 +73,48 @@ def overlap():
             worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
     print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
           f"(grid.KM_ERROR = {KM_ERROR})")
+
+
+def overlap_2d():
+    """Disks: the exact 2-D grid solver (its standard grids, then the heavy grids) against the
+    heavy-intruder method at Fokker–Planck order (derive/brownian2d.py), error O(1/μ): the
+    relative differences times μ, and their maximum against grid.KM_ERROR_2D."""
+    print("\n(1b) overlap, disks (dim = 2): exact grid solver vs the heavy-intruder method at Fokker-Planck order;")
+    print("     relative differences and times mu")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>14} {'D* grid':>14} {'err':>8} st | "
+          f"{'gamma FP':>14} {'D* FP':>14} | {'FP dg':>9} {'FP dD':>9} | {'mu*dg':>7} {'mu*dD':>7} ph {'grid s':>6} {'FP ms':>6}")
+    pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0))
+           for mu in (30, 50, 100, 300)]
+    if QUICK:
+        pts = pts[::3]
+    worst = {}
+    for al, mu, om in pts:
+        t = time.perf_counter()
+        g, d, err, st, is_grid = grid_point(al, mu, om, dim=2)
+        dt = time.perf_counter() - t
+        t = time.perf_counter()
+        f = fp_point(al, mu, om, dim=2)
+        ft = time.perf_counter() - t
+        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        ok = is_grid and err <= 1e-6
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:14.8g} {d:14.8g} {err:8.1e} {st:2d} | "
+              f"{f.gamma:14.8g} {f.dstar:14.8g} | {dg:9.2e} {dd:9.2e} | {mu * dg:7.3f} {mu * dd:7.3f} "
+              f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f}"
+              + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
+        if ok and np.isfinite(dg) and np.isfinite(dd):
+            worst["g"] = max(worst.get("g", 0), abs(mu * dg))
+            worst["d"] = max(worst.get("d", 0), abs(mu * dd))
+    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
+          f"(grid.KM_ERROR_2D = {KM_ERROR_2D})")
+
+
+def elastic_2d():
+    print("\n(2b) elastic heavy disk (alpha = 1, omega = 1): FP against the 2-D Sonine D[10]")
+    for mu in (100, 300, 1000, 3000):
+        d10 = float(tracerdiff.diffusion(1.0, mu, 1.0, order=10, dim=2))
+        f = fp_point(1.0, mu, 1.0, dim=2)
+        print(f"mu {mu:6d}  D[10] {d10:.12f}  FP/D[10]-1 {f.dstar / d10 - 1:9.1e} (x mu^2: "
+              f"{mu**2 * (f.dstar / d10 - 1):7.3f}; gamma-1 {f.gamma - 1:8.1e})", flush=True)
 
 
 def elastic():
@@ -155,7 +198,13 @@ if __name__ == "__main__":
     if "--random" in sys.argv:
         random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
         sys.exit(0)
+    if "--2d" in sys.argv:
+        overlap_2d()
+        elastic_2d()
+        sys.exit(0)
     overlap()
+    overlap_2d()
     elastic()
+    elastic_2d()
     dsmc()
     coverage()

@@ -46,8 +46,8 @@ with 𝒜 = n2 ν0^{-1} v0^{-(d−1)} Ψ(c) ĉ the flux ∫v f1^(1) d^dv = −D�
 cos φ (K_1 the cos θ harmonic).  The kernel is generated/_freegas_2d.py (derive/freegas2d.py,
 per dθ: `_angular_integrals_2d`, ν(c) in e^{-z}I0, e^{-z}I1), on a disk gas in L_k^(0) (the
 tail-resolved one of gas_fixed_point.py, or the order-5 Sonine one, `sonine_background`: exact.py).
-The heavy-intruder method below is 3-D only: a disk grid that does not resolve Φ1 stays
-EXACT_UNRESOLVED.
+The heavy-intruder path below works for disks too (the Fokker–Planck order of
+derive/brownian2d.py places the grids; alone, its error is O(1/μ): KM_ERROR_2D/μ).
 
 Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
 term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
@@ -106,6 +106,11 @@ HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) 
 # elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
 # the tolerance, and where no two heavy grids agree.
 KM_ERROR = 30.0
+# Disks: the heavy-intruder method at Fokker–Planck order alone (derive/brownian2d.py), O(1/μ) off
+# the converged grid solution: |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8 over the 2-D overlap
+# points of benchmarks/bench_heavy.py ((1b): μ = 30 … 300, both phases; elastic: −2/μ², (2b)).
+# Its error estimate is KM_ERROR_2D/μ (about twice that).
+KM_ERROR_2D = 8.0
 # The heavy-intruder path works in float64 with μ², 1/a² and the collision scale in its
 # coefficients: beyond these it has no representable answer (EXACT_UNRESOLVED, not an
 # OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
@@ -125,6 +130,12 @@ def _finer_q(q, factor, a, dim):
     if _wide(a, dim) and q <= Q_WIDE_MAX:
         out = min(out, Q_WIDE_MAX)
     return out
+
+
+def km_error(mu, dim=3):
+    """The relative error estimate of the heavy-intruder method alone: KM_ERROR/μ² (spheres, the
+    next Kramers–Moyal order included), KM_ERROR_2D/μ (disks, Fokker–Planck order)."""
+    return KM_ERROR / mu**2 if dim == 3 else KM_ERROR_2D / mu
 
 
 def heavy_in_range(mu, scale):
@@ -542,7 +553,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)^{d−1}, gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
-    ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
+    ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
@@ -557,43 +568,43 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
-    if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
+    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
         if fine is not None:
             res = fine
         elif np.isfinite(fp.gamma):
             # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
-            err = KM_ERROR / mu**2
+            err = km_error(mu, dim)
             res = ExactHCS(fp.gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
-                           dict(heavy=True, kramers_moyal=True, error=err))
+                           dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
     return res
 
 
-def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None):
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3):
     """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
-    at its shell (ordered phase) or from c = 0 over its range (disordered)."""
-    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta) if fp is None else fp
+    at its shell (ordered phase) or from c = 0 over its range (disordered); dim = 2: hard disks."""
+    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta, dim) if fp is None else fp
     # from c = 0 even where Φ1 is a shell far from it: a grid cut at the shell's inner edge loses
     # the gain below it and grows spurious l = 1 modes there (Re λ > 0, moving with n)
     if c_peak > 0:
         grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
-    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim)
     res.ops["heavy"] = True
     return res
 
 
-def heavy_pair(alpha, mu, scale, gas, zeta):
+def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
-    fp = brownian.solve(alpha, mu, scale, gas, zeta)
-    if KM_ERROR / mu**2 <= HEAVY_RTOL:
+    fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+    if km_error(mu, dim) <= HEAVY_RTOL:
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
     for n, m, q in HEAVY_GRIDS:
-        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
             return h, prev, fp
         prev = h if h.status == OK else None
@@ -683,17 +694,17 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     up to two more refinements (a grid that does not resolve Φ1 is stepped over), then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
-    dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
+    dim = 2: hard disks (the heavy-intruder path at Fokker–Planck order).  lazy: with rtol, the first grid's slowest
     l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
     g = dict(DEFAULT_GRID, **grid)
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
     # (where no finer grid resolves, the first grid is solved again with it)
     lazy = lazy and rtol is not None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
-    heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
     if heavy and r.status == EXACT_UNRESOLVED:
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol)
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r
     used = r.hcs.ops
@@ -717,12 +728,12 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
             # finer grids, deterministic, are not tried again)
             r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
             if heavy and r.status == EXACT_UNRESOLVED:
-                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol)
             if r.status not in (OK, SLOW_RELAXATION):
                 return r
         r.error = np.inf
     if not r.error <= rtol and heavy:
-        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
+        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim)
         if h.error < r.error or not np.isfinite(r.error):
             r = h
     return _graded(r, rtol)
@@ -741,21 +752,21 @@ def _graded(r, rtol):
 
 
 @np.errstate(under="ignore")
-def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
-    """A heavy impurity: the heavy-intruder method (brownian.py) where its error KM_ERROR/μ² is
+def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
+    """A heavy impurity: the heavy-intruder method (brownian.py) where its error `km_error` is
     within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
     from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
     difference; where none do, whichever of the heavy-intruder method (with its error) and the
-    closest pair of successive grids has the smaller error."""
+    closest pair of successive grids has the smaller error.  dim = 2: hard disks."""
     tol = HEAVY_RTOL if rtol is None else rtol
-    fp = brownian.solve(alpha, mu, scale, gas, zeta)
-    km_err = KM_ERROR / mu**2
+    fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+    km_err = km_error(mu, dim)
     best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
         prev = None
         for n, m, q in HEAVY_GRIDS:
-            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
             r = l1_solve(h)[0] if h.status == OK else None
             if r is not None and prev is not None:
                 if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
@@ -767,7 +778,7 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
                 elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
                     return r          # two grids and the heavy-intruder method: no normal solution
             prev = r
-    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
+    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
     out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
     out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
     if best is not None and not best.error >= out.error:

@@ -1,0 +1,134 @@
+"""Heavy intruders in 2-D (hard disks): the Fokker–Planck limit (derive/brownian2d.py,
+solvers/brownian.py with dim=2) and the 2-D exact solver's heavy path, against independent
+numbers: the jump moments by direct quadrature of the collision rule over the gas and the unit
+circle, the elastic Maxwellian friction by hand, the elastic heavy disk's converged Sonine
+series D[10], the 2-D grid solver where it resolves, and points of the 2-D random sample that
+had no answer before (results/auto2d_sample_210.csv: EXACT_UNRESOLVED)."""
+import math
+
+import numpy as np
+import pytest
+
+import tracerdiff as td
+from tracerdiff.solvers import brownian, exact, grid
+from tracerdiff.status import ABOVE_RTOL, EXACT_UNRESOLVED, OK, SLOW_RELAXATION
+from tracerdiff.validate import collision_scale, points
+
+_GL = np.polynomial.legendre.leggauss(48)
+
+
+def _moments_quadrature(c, gas):
+    """(F, P, R) at speed c from the collision rule itself: A = ∫d²v2 f2 ∫dσ̂ Θ(σ̂·g)(σ̂·g) Δ,
+    B = ∫ … Δ Δ with Δ = −(σ̂·g) σ̂ per unit a (a² for B), f2 = π^{-1} e^{-v2²}[1 + Σ a_k
+    L_k(v2²)] (NumPy's Laguerre series).  In the relative velocity g = v − v2 (polar g, φ about
+    v = c ẑ, smooth in both: no kink), σ̂ at angle β from ĝ, β ∈ (−π/2, π/2): Gauss–Legendre in
+    g ∈ (0, c + 9), φ by the periodic trapezoidal rule, β by Gauss–Legendre."""
+    t, w = _GL
+    gl = (c + 9.0) * 0.5 * (t + 1)
+    wg = (c + 9.0) * 0.5 * w
+    nphi = 64
+    phi = 2 * np.pi * np.arange(nphi) / nphi
+    beta, wb = 0.5 * np.pi * t, 0.5 * np.pi * w
+    G, PH, BE = np.meshgrid(gl, phi, beta, indexing="ij")
+    W = np.einsum("i,j,k->ijk", wg * gl, np.full(nphi, 2 * np.pi / nphi), wb)
+    gz, gx = G * np.cos(PH), G * np.sin(PH)
+    v2z, v2x = c - gz, -gx
+    x2 = v2z**2 + v2x**2
+    f2 = np.exp(-x2) / np.pi * np.polynomial.laguerre.lagval(x2, [1.0, 0.0, *gas])
+    sz, sx = np.cos(PH + BE), np.sin(PH + BE)          # σ̂ at angle β from ĝ
+    sg = G * np.cos(BE)                                 # σ̂·g > 0
+    rate = W * f2 * sg
+    dz, dx = -sg * sz, -sg * sx
+    Az = np.sum(rate * dz)
+    Bxx, Bzz = np.sum(rate * dx * dx), np.sum(rate * dz * dz)
+    return np.array([-Az / c, Bxx, (Bzz - Bxx) / c**2])
+
+
+@pytest.mark.parametrize("c", [0.3, 1.2, 1.99, 2.01, 3.5])
+@pytest.mark.parametrize("gas", [(0.0,) * 4, (0.04, -0.012, 0.005, -0.002)])
+def test_jump_moments_match_quadrature_of_the_rule(c, gas):
+    F, _, P, _, _, R, _, _ = brownian.moments(np.array([c]), gas, dim=2)[:, 0]
+    np.testing.assert_allclose([F, P, R], _moments_quadrature(c, gas), rtol=1e-10)
+
+
+def test_jump_moment_derivatives_are_derivatives():
+    c = np.array([0.4, 1.5, 1.999, 2.001, 2.6, 4.0])
+    gas = (0.02, -0.01, 0.003, 0.001)
+    h = 1e-5
+    m = brownian.moments(c, gas, dim=2)
+    dp, dm = brownian.moments(c + h, gas, dim=2), brownian.moments(c - h, gas, dim=2)
+    for k, dk in ((0, 1), (2, 3), (3, 4), (5, 6), (6, 7)):
+        np.testing.assert_allclose(m[dk], (dp[k] - dm[k]) / (2 * h), rtol=1e-7, atol=1e-9)
+
+
+def test_small_speed_limits_friction_by_hand():
+    """Elastic Maxwellian gas, c → 0: ⟨|g| g⟩ → (3/2)⟨|v2|⟩ v with ⟨|v2|⟩ = √π/2 and the circle
+    integral ∫_{−π/2}^{π/2} cos³ = 4/3, so F(0) = √π per unit a; B(0) = ⟨|v2|³⟩(α3 + β3/2) with
+    ⟨|v2|³⟩ = 3√π/4, α3 = ∫cos³ sin² = 4/15, β3 = ∫cos⁵ − 2α3... = 4/5: P(0) = √π/2 = F(0)/2
+    (fluctuation–dissipation at the gas temperature, v0² = 2T/m2)."""
+    F, _, P, _, _, R, _, _ = brownian.moments(np.array([1e-8]), (0.0,) * 4, dim=2)[:, 0]
+    assert F == pytest.approx(math.sqrt(math.pi), rel=1e-12)
+    assert P == pytest.approx(math.sqrt(math.pi) / 2, rel=1e-12)
+    assert (3 * math.sqrt(math.pi) / 4) * (4 / 15 + 0.4) == pytest.approx(math.sqrt(math.pi) / 2)
+
+
+def test_large_speed_ballistic_drag():
+    """A fast intruder meets gas disks at rest: A → −a (4/3) |v| v, F/c → 4/3."""
+    c = np.array([30.0, 60.0])
+    F = brownian.moments(c, (0.0,) * 4, dim=2)[0]
+    np.testing.assert_allclose(F / c, 4 / 3, rtol=2e-3)
+
+
+def _fp(alpha, mu, omega):
+    coef, z = exact.background(alpha, 0.0, dim=2)
+    return brownian.solve(alpha, mu, float(collision_scale(omega, 0.0, 2)), coef, z, dim=2)
+
+
+@pytest.mark.parametrize("mu", [100.0, 300.0, 1000.0])
+def test_elastic_heavy_disk_against_sonine_series(mu):
+    """α = 1: D* of the Fokker–Planck limit against the 2-D Sonine D[10] (converged there);
+    within the method's stated error KM_ERROR_2D/μ, and in fact within 3/μ² (the elastic
+    difference is −2.0/μ² at μ = 30 … 1000: benchmarks/bench_heavy.py, (2b)); γ = 1."""
+    d10 = float(td.diffusion(1.0, mu, 1.0, dim=2, order=10))
+    r = _fp(1.0, mu, 1.0)
+    assert r.status in (OK, SLOW_RELAXATION)
+    assert abs(r.dstar / d10 - 1) < min(grid.km_error(mu, 2), 3 / mu**2)
+    assert abs(r.gamma - 1) < 3 / mu**2
+
+
+@pytest.mark.parametrize("alpha,mu,omega", [(0.9, 30.0, 1.0), (0.7, 100.0, 1.0), (0.5, 50.0, 3.0)])
+def test_overlap_with_the_2d_grid_solver(alpha, mu, omega):
+    """Where the 2-D grid solver resolves (its error ≤ 1e-6), the heavy-intruder method at
+    Fokker–Planck order agrees with it within its stated error KM_ERROR_2D/μ, γ and D*."""
+    r = exact.diffusion_points(points(alpha, mu, omega, None, 0.0, 2), rtol=1e-6)
+    assert int(r["status"][0]) in (OK, SLOW_RELAXATION)
+    assert not (r["distribution"][0].ops or {}).get("kramers_moyal", False)
+    f = _fp(alpha, mu, omega)
+    err = grid.km_error(mu, 2)
+    assert abs(f.gamma / float(r["gamma"][0]) - 1) < err
+    assert abs(f.dstar / float(r["dstar"][0]) - 1) < err
+
+
+# points of the 2-D random sample (benchmarks/auto2d_sample.py, seed 210) that were EXACT_UNRESOLVED
+_UNRESOLVED = [(0.6995525498, 480.9559156, 1.520931301), (0.3544955498, 150.5841723, 1.120345973),
+               (0.2763711745, 45.07679324, 0.1069987397), (0.8726611811, 85.85282974, 0.3082856011)]
+
+
+@pytest.mark.parametrize("alpha,mu,omega", _UNRESOLVED)
+def test_unresolved_sample_points_now_answer(alpha, mu, omega):
+    """The heavy path answers: a finite D* and γ with a finite `.error`, the status OK or
+    SLOW_RELAXATION where that error meets the default tolerance and ABOVE_RTOL where it does not
+    (the Fokker–Planck value alone, error KM_ERROR_2D/μ) — never an unflagged number."""
+    r = td.diffusion(alpha, mu, omega, order="exact", dim=2, full_output=True)
+    st, err, val = int(r.status), float(r.error), float(r.value)
+    assert st != EXACT_UNRESOLVED
+    assert np.isfinite(val) and val > 0 and np.isfinite(err)
+    if st == ABOVE_RTOL:
+        assert err > 1e-6
+    else:
+        assert st in (OK, SLOW_RELAXATION) and err <= 1e-3
+
+
+def test_dim_must_be_2_or_3():
+    with pytest.raises(ValueError, match="dim"):
+        brownian.moments(np.array([1.0]), (0.0,) * 4, dim=4)
