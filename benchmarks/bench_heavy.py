@@ -9,7 +9,7 @@ Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, e
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
 the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
 instead: coverage over N random points; (1b), (2b): the same overlap and elastic check for hard
-disks (dim = 2, Fokker–Planck order: error O(1/μ), grid.KM_ERROR_2D; `--2d`: these alone).
+disks (dim = 2, the same orders, grid.KM_ERROR_2D; `--2d`: these alone).
 Run: `nice python benchmarks/bench_heavy.py [--quick] [--2d]` (results/bench_heavy.txt).
 """
 import json
@@ -77,13 +77,14 @@ def overlap():
 
 def overlap_2d():
     """Disks: the exact 2-D grid solver (its standard grids, then the heavy grids) against the
-    heavy-intruder method at Fokker–Planck order (derive/brownian2d.py), error O(1/μ): the
-    relative differences times μ, and their maximum against grid.KM_ERROR_2D."""
-    print("\n(1b) overlap, disks (dim = 2): exact grid solver vs the heavy-intruder method at Fokker-Planck order;")
-    print("     relative differences and times mu")
-    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>14} {'D* grid':>14} {'err':>8} st | "
-          f"{'gamma FP':>14} {'D* FP':>14} | {'FP dg':>9} {'FP dD':>9} | {'mu*dg':>7} {'mu*dD':>7} ph {'grid s':>6} {'FP ms':>6}")
-    pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0))
+    heavy-intruder method (derive/brownian2d.py): Fokker–Planck order (FP, error O(1/μ)) and with
+    the next Kramers–Moyal order (KM, error O(1/μ²)); the maxima against grid.KM_ERROR_2D."""
+    print("\n(1b) overlap, disks (dim = 2): exact grid solver vs the heavy-intruder method (FP: Fokker-Planck")
+    print("     order; KM: with the next Kramers-Moyal order); relative differences times mu (FP), mu^2 (KM)")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>13} {'D* grid':>13} {'err':>8} st | "
+          f"{'gamma KM':>13} {'D* KM':>13} | {'KM dg':>9} {'KM dD':>9} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} ph {'grid s':>6} {'KM ms':>6}")
+    pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0), (0.3, 1.0))
            for mu in (30, 50, 100, 300)]
     if QUICK:
         pts = pts[::3]
@@ -97,24 +98,29 @@ def overlap_2d():
         ft = time.perf_counter() - t
         dg, dd = f.gamma / g - 1, f.dstar / d - 1
         ok = is_grid and err <= 1e-6
-        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:14.8g} {d:14.8g} {err:8.1e} {st:2d} | "
-              f"{f.gamma:14.8g} {f.dstar:14.8g} | {dg:9.2e} {dd:9.2e} | {mu * dg:7.3f} {mu * dd:7.3f} "
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.8g} {d:13.8g} {err:8.1e} {st:2d} | "
+              f"{f.gamma:13.8g} {f.dstar:13.8g} | {dg:9.2e} {dd:9.2e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} "
               f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f}"
               + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
         if ok and np.isfinite(dg) and np.isfinite(dd):
-            worst["g"] = max(worst.get("g", 0), abs(mu * dg))
-            worst["d"] = max(worst.get("d", 0), abs(mu * dd))
-    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
+            worst["fg"] = max(worst.get("fg", 0), abs(mu * (f.gamma_fp / g - 1)))
+            worst["fd"] = max(worst.get("fd", 0), abs(mu * (f.dstar_fp / d - 1)))
+            worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
+            worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
+    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('fg', np.nan):.2f}, D* {worst.get('fd', np.nan):.2f}; "
+          f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
           f"(grid.KM_ERROR_2D = {KM_ERROR_2D})")
 
 
 def elastic_2d():
-    print("\n(2b) elastic heavy disk (alpha = 1, omega = 1): FP against the 2-D Sonine D[10]")
-    for mu in (100, 300, 1000, 3000):
+    print("\n(2b) elastic heavy disk (alpha = 1, omega = 1): FP and KM against the 2-D Sonine D[10]")
+    for mu in (30, 100, 300, 1000, 3000):
         d10 = float(tracerdiff.diffusion(1.0, mu, 1.0, order=10, dim=2))
         f = fp_point(1.0, mu, 1.0, dim=2)
-        print(f"mu {mu:6d}  D[10] {d10:.12f}  FP/D[10]-1 {f.dstar / d10 - 1:9.1e} (x mu^2: "
-              f"{mu**2 * (f.dstar / d10 - 1):7.3f}; gamma-1 {f.gamma - 1:8.1e})", flush=True)
+        print(f"mu {mu:6d}  D[10] {d10:.12f}  FP/D[10]-1 {f.dstar_fp / d10 - 1:9.1e} (x mu^2: "
+              f"{mu**2 * (f.dstar_fp / d10 - 1):7.3f}; gamma-1 {f.gamma_fp - 1:8.1e})  KM/D[10]-1 "
+              f"{f.dstar / d10 - 1:9.1e} (gamma-1 {f.gamma - 1:8.1e})", flush=True)
 
 
 def elastic():

@@ -27,7 +27,7 @@ import sympy
 from . import SEPARATE, SYMPY_PIN, __version__
 from . import hcs_sonine
 from .check import paper_check
-from .codegen import MANIFEST, manifest_names, render_all, render_brownian
+from .codegen import MANIFEST, manifest_names, render_all, render_brownian, render_brownian_disks
 from .diffusion import sonine_system
 from .freegas import checks as freegas_checks
 from .freegas2d import checks as freegas_checks_2d
@@ -73,29 +73,48 @@ def _brownian_part():
     return render_brownian(), time.perf_counter() - t
 
 
+def _brownian_part_2d():
+    """Step 7d (disks) and generated/_brownian_2d.py: (text, seconds)."""
+    t = time.perf_counter()
+    brownian_checks_2d()
+    return render_brownian_disks(), time.perf_counter() - t
+
+
 def _start_brownian():
-    """Step 7b in a second process while the other steps run here (a pure function of the
+    """Steps 7b and 7d in other processes while the other steps run here (pure functions of the
     derivation: the same text either way), or None on a one-core machine or where processes
-    cannot be started; then it runs in line."""
+    cannot be started; then they run in line."""
     if (os.cpu_count() or 1) < 2:
-        return None, None
+        return None, (None, None)
     try:
-        pool = concurrent.futures.ProcessPoolExecutor(max_workers=1)
-        return pool, pool.submit(_brownian_part)
+        pool = concurrent.futures.ProcessPoolExecutor(max_workers=2)
+        return pool, (pool.submit(_brownian_part), pool.submit(_brownian_part_2d))
     except (OSError, NotImplementedError):
-        return None, None
+        return None, (None, None)
 
 
 def build(timer):
-    pool, future = _start_brownian()
+    pool, futures = _start_brownian()
     try:
-        return _build(timer, future)
+        return _build(timer, *futures)
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
 
 
-def _build(timer, brownian_future):
+def _waited(timer, name, future, inline):
+    """The text of a step run in another process (its time and the wait reported), or run here."""
+    if future is None:
+        return timer.run(name, lambda: inline()[0])
+    t = time.perf_counter()
+    text, seconds = future.result()
+    timer.steps.append((name, time.perf_counter() - t))
+    print(f"  {name:<46s} {seconds:7.2f} s in another process (waited {timer.steps[-1][1]:.2f} s)",
+          file=sys.stderr, flush=True)
+    return text
+
+
+def _build(timer, brownian_future, brownian_future_2d=None):
     timer.run("step 2: gas HCS (zeta2*, c2)", gas_hcs)
     timer.run("step 3: impurity HCS (lambda, Omega, c1, c11)", impurity_hcs)
     timer.run(f"step 3b: HCS Sonine tables to order {hcs_sonine.HCS_MAX}", hcs_sonine.derive_all)
@@ -113,16 +132,9 @@ def _build(timer, brownian_future):
     rows = timer.run("step 6: paper check", paper_check)
     timer.run("step 7: free-gas speed kernel (exact solver)", freegas_checks)
     timer.run("disks (d = 2): free-gas speed kernel (exact solver)", freegas_checks_2d)
-    timer.run("disks (d = 2): Fokker-Planck limit (heavy intruder)", brownian_checks_2d)
-    if brownian_future is None:
-        brownian = timer.run("step 7b: Fokker-Planck limit (heavy intruder)", lambda: _brownian_part()[0])
-    else:
-        t = time.perf_counter()
-        brownian, seconds = brownian_future.result()
-        timer.steps.append(("step 7b", time.perf_counter() - t))
-        print(f"  {'step 7b: Fokker-Planck limit (heavy intruder)':<46s} {seconds:7.2f} s in a second process "
-              f"(waited {timer.steps[-1][1]:.2f} s)", file=sys.stderr, flush=True)
-    files = timer.run("codegen: kernels + API", render_all, rows, brownian)
+    brownian = _waited(timer, "step 7b: Fokker-Planck limit (heavy intruder)", brownian_future, _brownian_part)
+    brownian_2d = _waited(timer, "step 7d: disks (d = 2), heavy intruder", brownian_future_2d, _brownian_part_2d)
+    files = timer.run("codegen: kernels + API", render_all, rows, brownian, brownian_2d)
     return rows, files
 
 

@@ -399,11 +399,12 @@ def _horner_even(e):
 KM_OPERATOR_SLOTS = (("p", 4), ("q", 4), ("u", 5), ("v", 5), ("w", 5))
 
 
-def km_operators():
+def km_operators(dim=3):
     """The radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f) for l = 0, 1 (`km_radial_operators`), as a
     kernel of c: for each l, the coefficients of p0 … p3, q0 … q3, u0 … u4, v0 … v4, w0 … w4
-    (the k-th derivative of p = T1 Y, q = T2 Y, u = N1 Y, v = U2 Y, w = U3 Y)."""
-    ops = km_radial_operators()
+    (the k-th derivative of p = T1 Y, q = T2 Y, u = N1 Y, v = U2 Y, w = U3 Y); in `dim`
+    dimensions."""
+    ops = km_radial_operators(dim)
     exprs = []
     for l in (0, 1):
         three, four = ops[l]
@@ -412,7 +413,8 @@ def km_operators():
             exprs.extend(both.get((name, k), sp.Integer(0)) * (1 + 0 * c) for k in range(nk))
     return Kernel("km_operators", (c,), tuple(exprs),
                   "For l = 0 then l = 1: the coefficients of p0…p3, q0…q3, u0…u4, v0…v4, w0…w4 in the\n"
-                  "radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f) (derive/brownian.py), 23 per l.")
+                  "radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f) (derive/brownian.py), 23 per l"
+                  + ("." if dim == 3 else f", d = {dim}."))
 
 
 def operators():
@@ -499,7 +501,7 @@ def km_moments():
 
 
 @lru_cache(maxsize=None)
-def km_radial_operators():
+def km_radial_operators(dim=3):
     """For l = 0, 1: the radial forms of ∂³·(C_3 f) and ∂⁴·(C_4 f), f = Y(c) (l = 0) or Y(c) ĉ_z
     (l = 1), as linear forms in p = T1 Y, q = T2 Y (third order) and u = N1 Y, v = U2 Y,
     w = U3 Y (fourth order) and their derivatives: dicts {(name, k): coefficient in c}.
@@ -511,8 +513,8 @@ def km_radial_operators():
     c^{j+m−n} Σ_k a_k j(j−1)…(j−k+1)."""
     import itertools
     x, y, z = sp.symbols("x y z", real=True)
-    X = (x, y, z)
-    rho = x**2 + y**2 + z**2
+    X = (x, y, z) if dim == 3 else (x, z)
+    rho = sum(xi**2 for xi in X)
 
     def d(i, j):
         return 1 if i == j else 0
@@ -530,13 +532,13 @@ def km_radial_operators():
     def apply(order, comp, fn):
         tot = sp.Poly(0, *X)
         # symmetric tensor, commuting derivatives: each index multiset once, times its count
-        for idx in itertools.combinations_with_replacement(range(3), order):
-            mult = sp.factorial(order) / sp.Mul(*[sp.factorial(idx.count(i)) for i in range(3)])
+        for idx in itertools.combinations_with_replacement(range(dim), order):
+            mult = sp.factorial(order) / sp.Mul(*[sp.factorial(idx.count(i)) for i in range(dim)])
             e = comp(*idx) * fn
             if e != 0:
-                tot += sp.Poly(e, *X).diff(*[(X[i], idx.count(i)) for i in range(3) if idx.count(i)]) * mult
+                tot += sp.Poly(e, *X).diff(*[(X[i], idx.count(i)) for i in range(dim) if idx.count(i)]) * mult
         # on the z axis: the terms free of x and y
-        return sp.Add(*(co * z**k for (i, j, k), co in tot.terms() if i == 0 and j == 0))
+        return sp.Add(*(co * z**m[-1] for m, co in tot.terms() if not any(m[:-1])))
 
     out = []
     for l in (0, 1):

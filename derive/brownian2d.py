@@ -49,7 +49,8 @@ from math import comb, factorial
 import sympy as sp
 
 from . import symbols as S
-from .brownian import MOMENT_NAMES, SERIES_ORDER, _horner, radial_operators, zero_flux_kernel
+from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, _horner, km_operators, radial_operators,
+                       zero_flux_kernel)
 from .emit import Kernel
 from .freegas import GAS
 from .zero_test import zero_residual
@@ -123,6 +124,18 @@ def _sonine(component, degree):
         coef = sum(sp.Rational(comb(k - 1, n - 1), factorial(n)) * derivs[n] for n in range(1, k + 1))
         total += ak * sp.expand(coef)
     return sp.expand(total)
+
+
+@lru_cache(maxsize=None)
+def maxwellian_moment(i, j):
+    """⟨|g| g_x^i g_z^j⟩ at v = c ẑ over the unit Maxwellian: (G) applied i times along x and j
+    times along z to m (the operators commute)."""
+    e = mean_distance()
+    for _ in range(i):
+        e = _conv(e, _X)
+    for _ in range(j):
+        e = _conv(e, _Z)
+    return _axis(e)
 
 
 @lru_cache(maxsize=None)
@@ -238,6 +251,15 @@ def checks():
         "P(0) = F(0)/2": zero_residual(series(Pm, 2)[0] - sp.sqrt(sp.pi) / 2),
         "(G) on 1: <g> = v": zero_residual(_axis(_conv(sp.Integer(1), _Z)) - c),
     }
+    # traces of the rank-3 and rank-4 circle integrals (d = 2): 4α4 + β4 = ∫cos⁵ = κ_4,
+    # double trace 8γ5 + 8δ5 + ε5 = ∫cos⁵ = κ_4
+    al4, be4, ga5, de5, ep5 = sigma_integrals_high()
+    out["circle rank-3 trace"] = zero_residual(4 * al4 + be4 - sigma_integrals(4)[0])
+    out["circle rank-4 trace"] = zero_residual(8 * ga5 + 8 * de5 + ep5 - sigma_integrals(4)[0])
+    # T1(0) by hand (module docstring of the next order): α4·(5/2)⟨|v|³⟩ + β4·(5/8)⟨|v|³⟩
+    T1m = km_moments()[0].subs(zero_gas)
+    out["T1(0) by hand"] = zero_residual(series(T1m, 2)[0] - (al4 * sp.Rational(5, 2) + be4 * sp.Rational(5, 8))
+                                         * 3 * sp.sqrt(sp.pi) / 4)
     # i_n e(z) ~ (2πz)^{-1/2} (1 − (4n² − 1)/(8z) + (4n² − 1)(4n² − 9)/(2 (8z)²)), z = c²/2
     zz = c**2 / 2
     big = {J: (1 - (4 * n * n - 1) / (8 * zz) + (4 * n * n - 1) * (4 * n * n - 9) / (2 * (8 * zz)**2))
@@ -246,10 +268,12 @@ def checks():
     lead = sp.expand((Fm.subs(big) / c).subs(c, 1 / y))          # F/c, a polynomial in y = 1/c
     out["F ~ 4c/3"] = zero_residual(lead.subs(y, 0) - kap2)
     closed, ser = moment_forms()
+    kc, ks = km_forms()
     args = (c, *GAS)
+    pairs = list(zip(MOMENT_NAMES, closed, ser)) + [(n, e, (co, False)) for n, e, co in zip(KM_NAMES, kc, ks)]
     with mp.workdps(60):
         gas_pt = [mp.mpf(1) / (10 * (k + 3)) for k in range(len(GAS))]
-        for name, e1, (co, odd) in zip(MOMENT_NAMES, closed, ser):
+        for name, e1, (co, odd) in pairs:
             f1 = sp.lambdify((c, J0, J1, *GAS), e1, modules="mpmath")
             f2 = sp.lambdify(args, _series_expr(co, odd), modules="mpmath")
             for x in (mp.mpf(1) / 2, mp.mpf(3) / 2):
@@ -262,6 +286,72 @@ def checks():
     return out
 
 
+# --- the next Kramers–Moyal order in 2-D: the third and fourth jump moments -----------------
+#
+# As in derive/brownian.py: M_3 = −a³ C_3, M_4 = a⁴ C_4 with
+#   C_3 = ⟨α4 |g|³ (δ g)_sym + β4 |g| g g g⟩ = T1 (δ x)_sym + T2 x x x,
+#   C_4 = ⟨γ5 |g|⁵ (δδ)_sym + δ5 |g|³ (δ g g)_sym + ε5 |g| g g g g⟩ = N1 (δδ)_sym + U2 (δ x x)_sym + U3 x⁴,
+# the circle integrals ∫dσ̂ Θ(x) x⁴ σ̂σ̂σ̂ = α4 (1 ĝ)_sym + β4 ĝĝĝ and ∫dσ̂ Θ(x) x⁵ σ̂σ̂σ̂σ̂ =
+# γ5 (1 1)_sym + δ5 (1 ĝĝ)_sym + ε5 ĝĝĝĝ; on the axis v = c ẑ of the plane (x the other axis):
+# zxx = T1 c, zzz = 3 T1 c + T2 c³, xxxx = 3 N1, xxzz = N1 + U2 c², zzzz = 3 N1 + 6 U2 c² + U3 c⁴.
+
+
+@lru_cache(maxsize=None)
+def sigma_integrals_high():
+    """(α4, β4, γ5, δ5, ε5) from the components in the frame ĝ = ẑ, σ̂ = (sin φ, cos φ), x = cos φ:
+    zxx = α4, zzz = 3α4 + β4, xxxx = 3γ5, xxzz = γ5 + δ5, zzzz = 3γ5 + 6δ5 + ε5."""
+    ph = sp.Symbol("phi", real=True)
+    lim = (ph, -sp.pi / 2, sp.pi / 2)
+    sx, sz = sp.sin(ph), sp.cos(ph)
+
+    def half(e):
+        return sp.integrate(sp.expand(e), lim)
+    al4 = half(sz**4 * sz * sx**2)
+    be4 = half(sz**4 * sz**3) - 3 * al4
+    ga5 = half(sz**5 * sx**4) / 3
+    de5 = half(sz**5 * sx**2 * sz**2) - ga5
+    ep5 = half(sz**5 * sz**4) - 3 * ga5 - 6 * de5
+    return tuple(sp.nsimplify(v) for v in (al4, be4, ga5, de5, ep5))
+
+
+def _mx(poly_xz, degree):
+    """The Sonine-gas average of |g| × a polynomial in g_x, g_z (homogeneous of `degree` − 1)."""
+    gx, gz = sp.symbols("g_x g_z")
+    p = sp.Poly(sp.expand(poly_xz), gx, gz)
+    tot = sp.Integer(0)
+    for (i, j), co in p.terms():
+        tot += co * maxwellian_moment(i, j)
+    return _sonine(sp.expand(tot), degree)
+
+
+@lru_cache(maxsize=None)
+def km_moments():
+    """(T1, T2, N1, U2, U3) of C_3, C_4 (above) for the disks' Sonine gas, Laurent polynomials in
+    c linear in i0e, i1e."""
+    al4, be4, ga5, de5, ep5 = sigma_integrals_high()
+    gx, gz = sp.symbols("g_x g_z")
+    g2 = gx**2 + gz**2
+    zxx = _mx(al4 * g2 * gz + be4 * gz * gx**2, 4)
+    zzz = _mx(3 * al4 * g2 * gz + be4 * gz**3, 4)
+    xxxx = _mx(3 * ga5 * g2**2 + 6 * de5 * g2 * gx**2 + ep5 * gx**4, 5)
+    xxzz = _mx(ga5 * g2**2 + de5 * g2 * (gx**2 + gz**2) + ep5 * gx**2 * gz**2, 5)
+    zzzz = _mx(3 * ga5 * g2**2 + 6 * de5 * g2 * gz**2 + ep5 * gz**4, 5)
+    T1 = sp.expand(zxx / c)
+    T2 = sp.expand((zzz - 3 * zxx) / c**3)
+    N1 = sp.expand(xxxx / 3)
+    U2 = sp.expand((xxzz - N1) / c**2)
+    U3 = sp.expand((zzzz - 3 * N1 - 6 * U2 * c**2) / c**4)
+    return T1, T2, N1, U2, U3
+
+
+@lru_cache(maxsize=None)
+def km_forms():
+    """(closed, series) of the five functions of brownian.KM_NAMES: closed forms and Taylor
+    coefficients in t = c² (all five are even in c)."""
+    closed = km_moments()
+    return closed, tuple(series(e) for e in closed)
+
+
 def kernels():
     """The emitted kernels of generated/_brownian_2d.py, after `checks` (refused if one fails):
     the moments as closed forms and Taylor polynomials, the radial Fokker–Planck operators and
@@ -270,6 +360,7 @@ def kernels():
     if bad:
         raise AssertionError(f"2-D Brownian-limit identities fail: {bad}")
     closed, ser = moment_forms()
+    kc, ks = km_forms()
     t = sp.Symbol("t")
     ser_t = [c * _horner(co, t) if odd else _horner(co, t) for co, odd in ser]
     ser_ref = tuple(_series_expr(co, odd) for co, odd in ser)
@@ -281,7 +372,14 @@ def kernels():
         Kernel("moments_series", (c, *GAS), tuple(ser_t),
                "The same eight functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
                lets=((t, c**2),), reference=ser_ref),
+        Kernel("km_closed", (c, J0, J1, *GAS), kc,
+               "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments for disks,\n"
+               "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
+        Kernel("km_series", (c, *GAS), tuple(_horner(co, t) for co in ks),
+               "The same five functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
+               lets=((t, c**2),), reference=tuple(_series_expr(co, False) for co in ks)),
         operators_kernel(2),
+        km_operators(2),
         zero_flux_kernel(2),
     ]
 

@@ -211,9 +211,9 @@ def render_index(ks) -> str:
             "__all__ = [\n" + "".join(f"    {n!r},\n" for n in names) + "]\n")
 
 
-def render_all(check_rows, brownian=None) -> dict:
-    """File name -> content of everything under generated/ (brownian: the text of
-    _brownian.py where it was rendered already, e.g. in a second process)."""
+def render_all(check_rows, brownian=None, brownian_2d=None) -> dict:
+    """File name -> content of everything under generated/ (brownian, brownian_2d: the texts of
+    _brownian.py, _brownian_2d.py where they were rendered already, e.g. in other processes)."""
     ks = kernels()
     files = {"_kernels.py": render_kernels(ks), "_sonine_tables.py": render_sonine_tables(),
              "_hcs_tables.py": render_hcs_tables(), "_hcs_d_tables.py": render_hcs_d_tables(),
@@ -224,7 +224,7 @@ def render_all(check_rows, brownian=None) -> dict:
     files["_sonine_tables_2d.py"] = render_sonine_tables(dim=2)
     files["_hcs_tables_2d.py"] = render_hcs_tables(dim=2)
     files["_brownian.py"] = render_brownian() if brownian is None else brownian
-    files["_brownian_2d.py"] = render_brownian_disks()
+    files["_brownian_2d.py"] = render_brownian_disks() if brownian_2d is None else brownian_2d
     files["paper_check.json"] = json.dumps([r.as_dict() for r in check_rows], indent=2, ensure_ascii=False) + "\n"
     files[MANIFEST] = render_manifest(files)
     return files

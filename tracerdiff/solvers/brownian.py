@@ -88,28 +88,34 @@ def zero_flux(c, a, s, zeta, M, dim=3):
     return B, dB, d2B, HF / a + HR - zeta / (s * a * a), dHF / a + dHR
 
 
-def km_functions(c, gas):
+def km_functions(c, gas, dim=3):
     """(T1, T2, N1, U2, U3) at the speeds c (array (5, c.size)): the third and fourth jump
-    moments (derive/brownian.py), Taylor polynomials below SERIES_SWITCH, closed forms above."""
+    moments (derive/brownian.py; dim = 2: derive/brownian2d.py), Taylor polynomials below
+    SERIES_SWITCH, closed forms above."""
+    k = _kernels(dim)
     c = np.asarray(c, dtype=float)
     out = np.empty((5, c.size))
     lo = c < SERIES_SWITCH
     if lo.any():
-        out[:, lo] = np.array(np.broadcast_arrays(*fp.km_series(c[lo], *gas)))
+        out[:, lo] = np.array(np.broadcast_arrays(*k.km_series(c[lo], *gas)))
     if (~lo).any():
         ch = c[~lo]
-        out[:, ~lo] = np.array(np.broadcast_arrays(*fp.km_closed(ch, _erf(ch).astype(float), *gas)))
+        if dim == 3:
+            out[:, ~lo] = np.array(np.broadcast_arrays(*k.km_closed(ch, _erf(ch).astype(float), *gas)))
+        else:
+            j0, j1 = i01e(0.5 * ch * ch)
+            out[:, ~lo] = np.array(np.broadcast_arrays(*k.km_closed(ch, j0, j1, *gas)))
     return out
 
 
 _KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))
 
 
-def _km_over_phi(l, c, D1, T, chi, y, a):
+def _km_over_phi(l, c, D1, T, chi, y, a, dim=3):
     """(J_3 + J_4)[Φ χ]/Φ at the nodes (per unit s): the radial forms of derive/brownian.py on
     p = T1 Φχ, …, the k-th derivative of (T χ Φ) over Φ by Leibniz from the derivatives of T χ
     (collocation) and y_j = Φ^{(j)}/Φ."""
-    ops = np.array(np.broadcast_arrays(*fp.km_operators(c)))[23 * l: 23 * (l + 1)]
+    ops = np.array(np.broadcast_arrays(*_kernels(dim).km_operators(c)))[23 * l: 23 * (l + 1)]
     out = np.zeros(c.size)
     row = 0
     for name, nk, fi, order in _KM_SLOTS:
@@ -287,7 +293,7 @@ def _confirmed_slowest(lam, alpha, mu, scale, gas, zeta, n, dim, where):
 def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N, dim=3):
     """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)^{d−1}, gas =
     (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds; dim = 2: hard disks
-    (Fokker–Planck order only: γ = γ_FP, D* = D*_FP, error O(1/μ))."""
+    (generated/_brownian_2d.py)."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
     where = shell(alpha, mu, scale, gas, zeta, dim)
@@ -298,30 +304,28 @@ def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N, dim=3):
         o[x] for x in ("grid", "c", "phi", "norm", "gamma", "g", "dg", "M", "k", "L", "chi", "dstar", "D1", "D2"))
     lam = _confirmed_slowest(_slowest(L), alpha, mu, scale, gas, zeta, n, dim, where)
     tau = -1.0 / lam if lam < 0 else np.inf
-    if dim == 2:
-        return _result(gamma, dstar, tau, lam, ordered, c_peak, width, c_lo, c_hi, c, phi, grid, gamma, dstar)
     # the next Kramers–Moyal order, as a first-order perturbation: L0 χ1 = −s (J3 + J4)[Φ]/Φ
     # with ∫Φ χ1 = 0, then L1 ψ1 = c χ1 − s (J3 + J4)_{l=1}[Φ χ]/Φ (χ-forms as above)
     g3 = D1 @ dg
     g4 = D1 @ g3
     y = [np.ones_like(c), g, g * g + dg, g**3 + 3 * g * dg + g3,
          g**4 + 6 * g * g * dg + 4 * g * g3 + 3 * dg * dg + g4]
-    T = km_functions(c, gas)
+    T = km_functions(c, gas, dim)
     l0 = k[:6]
     K2_0 = s * (a * l0[0] + a * a * l0[3])
     K1_0 = s * (a * l0[1] + a * a * l0[4]) - 0.5 * zeta * c
-    K0_0 = s * (a * l0[2] + a * a * l0[5]) - 1.5 * zeta
+    K0_0 = s * (a * l0[2] + a * a * l0[5]) - 0.5 * dim * zeta
     L0 = (K2_0[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
           + K1_0[:, None] * (D1 + np.diag(g)) + np.diag(K0_0))
-    rhs0 = -s * _km_over_phi(0, c, D1, T, np.ones_like(c), y, a)
+    rhs0 = -s * _km_over_phi(0, c, D1, T, np.ones_like(c), y, a, dim)
     kk = int(np.argmax(phi))
     L0[kk] = norm * phi
     rhs0[kk] = 0.0
     chi1 = np.linalg.solve(L0, rhs0)
-    gamma1 = 2 * mu / 3 * float(norm @ (c**2 * phi * chi1))
-    rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a)
+    gamma1 = 2 * mu / dim * float(norm @ (c**2 * phi * chi1))
+    rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a, dim)
     psi1 = np.linalg.solve(L, rhs1)
-    dstar1 = -4 * np.pi / 3 * float(grid.weight @ (c**3 * phi * psi1))
+    dstar1 = -(4 * np.pi if dim == 3 else 2 * np.pi) / dim * float(grid.weight @ (c**dim * phi * psi1))
     return _result(gamma + gamma1, dstar + dstar1, tau, lam, ordered, c_peak, width, c_lo, c_hi,
                    c, phi * (1 + chi1), grid, gamma, dstar)
 
