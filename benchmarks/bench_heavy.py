@@ -21,7 +21,7 @@ import numpy as np
 
 import tracerdiff
 from tracerdiff.solvers import brownian, exact
-from tracerdiff.solvers.grid import KM_ERROR, KM_ERROR_2D
+from tracerdiff.solvers.grid import FP_ERROR_2D, KM_ERROR, KM_ERROR_2D, heavy_alone
 from tracerdiff.status import REASONS
 from tracerdiff.validate import collision_scale, points
 
@@ -83,7 +83,8 @@ def overlap_2d():
     print("     order; KM: with the next Kramers-Moyal order); relative differences times mu (FP), mu^2 (KM)")
     print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>13} {'D* grid':>13} {'err':>8} st | "
           f"{'gamma KM':>13} {'D* KM':>13} | {'KM dg':>9} {'KM dD':>9} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
-          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} ph {'grid s':>6} {'KM ms':>6}")
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} ph {'grid s':>6} {'KM ms':>6} | {'spread':>8} {'alone err':>9} "
+          f"{'alone off':>9}")
     pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0), (0.3, 1.0))
            for mu in (30, 50, 100, 300)]
     if QUICK:
@@ -98,19 +99,25 @@ def overlap_2d():
         ft = time.perf_counter() - t
         dg, dd = f.gamma / g - 1, f.dstar / d - 1
         ok = is_grid and err <= 1e-6
+        ag, ad, ae = heavy_alone(f, mu, 2)
+        off = max(abs(ag / g - 1), abs(ad / d - 1))
         print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.8g} {d:13.8g} {err:8.1e} {st:2d} | "
               f"{f.gamma:13.8g} {f.dstar:13.8g} | {dg:9.2e} {dd:9.2e} | {mu * (f.gamma_fp / g - 1):8.3f} "
               f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} "
-              f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f}"
-              + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
-        if ok and np.isfinite(dg) and np.isfinite(dd):
+              f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f} | {f.spread:8.1e} {ae:9.1e} {off:9.1e}"
+              + ("" if not ok or off <= ae else " !") + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
+        if ok and f.spread > KM_ERROR_2D / mu**2:
+            worst["n_spread"] = worst.get("n_spread", 0) + 1     # the next order not resolved: not counted
+        elif ok and np.isfinite(dg) and np.isfinite(dd):
             worst["fg"] = max(worst.get("fg", 0), abs(mu * (f.gamma_fp / g - 1)))
             worst["fd"] = max(worst.get("fd", 0), abs(mu * (f.dstar_fp / d - 1)))
             worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
             worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
-    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('fg', np.nan):.2f}, D* {worst.get('fd', np.nan):.2f}; "
-          f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
-          f"(grid.KM_ERROR_2D = {KM_ERROR_2D})")
+    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('fg', np.nan):.2f}, D* {worst.get('fd', np.nan):.2f} "
+          f"(grid.FP_ERROR_2D = {FP_ERROR_2D}); max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, "
+          f"D* {worst.get('d', np.nan):.2f} (grid.KM_ERROR_2D = {KM_ERROR_2D}; {worst.get('n_spread', 0)} points "
+          f"with the next order's spread above KM_ERROR_2D/mu^2 not counted); '!': the heavy-intruder value "
+          f"alone (grid.heavy_alone) off by more than its error")
 
 
 def elastic_2d():

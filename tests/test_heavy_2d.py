@@ -41,14 +41,26 @@ def _moments_quadrature(c, gas):
     dz, dx = -sg * sz, -sg * sx
     Az = np.sum(rate * dz)
     Bxx, Bzz = np.sum(rate * dx * dx), np.sum(rate * dz * dz)
-    return np.array([-Az / c, Bxx, (Bzz - Bxx) / c**2])
+    # third and fourth moments: M_3 = −a³ C_3, M_4 = a⁴ C_4 (components on the axis v = c ẑ)
+    zxx, zzz = -np.sum(rate * dz * dx * dx), -np.sum(rate * dz**3)
+    xxxx, xxzz, zzzz = np.sum(rate * dx**4), np.sum(rate * dx * dx * dz * dz), np.sum(rate * dz**4)
+    T1, T2 = zxx / c, (zzz - 3 * zxx) / c**3
+    N1 = xxxx / 3
+    U2 = (xxzz - N1) / c**2
+    U3 = (zzzz - 3 * N1 - 6 * U2 * c**2) / c**4
+    return np.array([-Az / c, Bxx, (Bzz - Bxx) / c**2]), np.array([T1, T2, N1, U2, U3])
 
 
 @pytest.mark.parametrize("c", [0.3, 1.2, 1.99, 2.01, 3.5])
 @pytest.mark.parametrize("gas", [(0.0,) * 4, (0.04, -0.012, 0.005, -0.002)])
 def test_jump_moments_match_quadrature_of_the_rule(c, gas):
     F, _, P, _, _, R, _, _ = brownian.moments(np.array([c]), gas, dim=2)[:, 0]
-    np.testing.assert_allclose([F, P, R], _moments_quadrature(c, gas), rtol=1e-10)
+    fpr, km = _moments_quadrature(c, gas)
+    np.testing.assert_allclose([F, P, R], fpr, rtol=1e-10)
+    # the next order's five functions (T1, T2: third moment; N1, U2, U3: fourth), whose
+    # decomposition divides by up to c⁴ (cancellation at small c: an absolute floor)
+    np.testing.assert_allclose(brownian.km_functions(np.array([c]), gas, dim=2)[:, 0], km,
+                               rtol=1e-9, atol=1e-12 / c**4)
 
 
 def test_jump_moment_derivatives_are_derivatives():
@@ -84,29 +96,38 @@ def _fp(alpha, mu, omega):
     return brownian.solve(alpha, mu, float(collision_scale(omega, 0.0, 2)), coef, z, dim=2)
 
 
-@pytest.mark.parametrize("mu", [100.0, 300.0, 1000.0])
+@pytest.mark.parametrize("mu", [30.0, 100.0, 300.0, 1000.0])
 def test_elastic_heavy_disk_against_sonine_series(mu):
-    """α = 1: D* of the Fokker–Planck limit against the 2-D Sonine D[10] (converged there);
-    within the method's stated error KM_ERROR_2D/μ, and in fact within 3/μ² (the elastic
-    difference is −2.0/μ² at μ = 30 … 1000: benchmarks/bench_heavy.py, (2b)); γ = 1."""
+    """α = 1: D* of the heavy-intruder method against the 2-D Sonine D[10] (converged there):
+    the Fokker–Planck order within 3/μ² (its elastic difference is −2.0/μ²: benchmarks/
+    bench_heavy.py (2b)), with the next Kramers–Moyal order within the stated error
+    grid.km_error (KM_ERROR_2D/μ²) and in fact within 3/μ⁴ (observed 1.2–1.9/μ⁴; floor 1e-11
+    for D[10] and rounding); γ = 1 likewise."""
     d10 = float(td.diffusion(1.0, mu, 1.0, dim=2, order=10))
     r = _fp(1.0, mu, 1.0)
     assert r.status in (OK, SLOW_RELAXATION)
-    assert abs(r.dstar / d10 - 1) < min(grid.km_error(mu, 2), 3 / mu**2)
-    assert abs(r.gamma - 1) < 3 / mu**2
+    assert abs(r.dstar_fp / d10 - 1) < 3 / mu**2
+    assert abs(r.gamma_fp - 1) < 3 / mu**2
+    assert abs(r.dstar / d10 - 1) < min(grid.km_error(mu, 2), 3 / mu**4 + 1e-11)
+    assert abs(r.gamma - 1) < 3 / mu**4 + 1e-11
 
 
-@pytest.mark.parametrize("alpha,mu,omega", [(0.9, 30.0, 1.0), (0.7, 100.0, 1.0), (0.5, 50.0, 3.0)])
+@pytest.mark.parametrize("alpha,mu,omega", [(0.9, 30.0, 1.0), (0.7, 100.0, 1.0), (0.5, 50.0, 3.0),
+                                            (0.7, 30.0, 1.0), (0.9, 50.0, 3.0)])
 def test_overlap_with_the_2d_grid_solver(alpha, mu, omega):
-    """Where the 2-D grid solver resolves (its error ≤ 1e-6), the heavy-intruder method at
-    Fokker–Planck order agrees with it within its stated error KM_ERROR_2D/μ, γ and D*."""
+    """Where the 2-D grid solver resolves (its error ≤ 1e-6), the heavy-intruder method alone
+    (`grid.heavy_alone`: the next order, or the Fokker–Planck order where the next order is not
+    resolved, as at α = 0.7, μ = 30) agrees with it within its stated error, γ and D*; and the
+    Fokker–Planck order within FP_ERROR_2D/μ."""
     r = exact.diffusion_points(points(alpha, mu, omega, None, 0.0, 2), rtol=1e-6)
     assert int(r["status"][0]) in (OK, SLOW_RELAXATION)
     assert not (r["distribution"][0].ops or {}).get("kramers_moyal", False)
+    g, d = float(r["gamma"][0]), float(r["dstar"][0])
     f = _fp(alpha, mu, omega)
-    err = grid.km_error(mu, 2)
-    assert abs(f.gamma / float(r["gamma"][0]) - 1) < err
-    assert abs(f.dstar / float(r["dstar"][0]) - 1) < err
+    gamma, dstar, err = grid.heavy_alone(f, mu, 2)
+    assert err < 0.3
+    assert abs(gamma / g - 1) < err and abs(dstar / d - 1) < err
+    assert abs(f.gamma_fp / g - 1) < grid.FP_ERROR_2D / mu and abs(f.dstar_fp / d - 1) < grid.FP_ERROR_2D / mu
 
 
 # points of the 2-D random sample (benchmarks/auto2d_sample.py, seed 210) that were EXACT_UNRESOLVED

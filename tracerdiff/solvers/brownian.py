@@ -47,6 +47,12 @@ SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this s
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
+# disks: the next order on n = DEFAULT_N_2D nodes, checked on n − N_CHECK_2D (`BrownianResult.spread`):
+# where Φ_FP is a shell whose inner side reaches c = 0 (α = 0.7, μ = 30, ω = 1) the correction
+# converges slowly in n (D*_KM = 27194, 3948, 3085 at n = 48, 64, 80; D*_FP 4156.2 on all), elsewhere
+# to 1e-6 by n = 48
+DEFAULT_N_2D = 80
+N_CHECK_2D = 16
 MIN_N = 24            # the coarsest grid of the eigenvalue confirmation (`_confirmed_slowest`)
 
 _erf = np.frompyfunc(math.erf, 1, 1)
@@ -154,6 +160,7 @@ class BrownianResult:
     grid: object = field(repr=False, default=None)
     gamma_fp: float = np.nan  # the Fokker–Planck order alone (γ and D* include the next order)
     dstar_fp: float = np.nan
+    spread: float = 0.0       # disks: the next order's relative change from n − N_CHECK_2D nodes to n
 
     @property
     def reason(self):
@@ -290,13 +297,29 @@ def _confirmed_slowest(lam, alpha, mu, scale, gas, zeta, n, dim, where):
     return lam
 
 
-def solve(alpha, mu, scale, gas, zeta, n=DEFAULT_N, dim=3):
+def solve(alpha, mu, scale, gas, zeta, n=None, dim=3):
     """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)^{d−1}, gas =
-    (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds; dim = 2: hard disks
+    (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds (DEFAULT_N; disks:
+    DEFAULT_N_2D, and the next order's `spread` against n − N_CHECK_2D); dim = 2: hard disks
     (generated/_brownian_2d.py)."""
+    _kernels(dim)
+    where = shell(alpha, mu, scale, gas, zeta, dim)
+    if dim == 3:
+        return _solve(alpha, mu, scale, gas, zeta, DEFAULT_N if n is None else n, dim, where)
+    n = DEFAULT_N_2D if n is None else n
+    fine = _solve(alpha, mu, scale, gas, zeta, n, dim, where)
+    coarse = _solve(alpha, mu, scale, gas, zeta, n - N_CHECK_2D, dim, where)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fine.spread = float(max(abs(coarse.gamma / fine.gamma - 1), abs(coarse.dstar / fine.dstar - 1)))
+    if not np.isfinite(fine.spread):
+        fine.spread = np.inf
+    return fine
+
+
+def _solve(alpha, mu, scale, gas, zeta, n, dim, where):
+    """`solve` on n collocation speeds placed by `where` (`shell`)."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
-    where = shell(alpha, mu, scale, gas, zeta, dim)
     c_peak, width, c_lo, c_hi = where
     ordered = c_peak > 0
     o = _fp_order(alpha, mu, scale, gas, zeta, n, dim, where)

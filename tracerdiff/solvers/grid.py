@@ -106,11 +106,14 @@ HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) 
 # elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
 # the tolerance, and where no two heavy grids agree.
 KM_ERROR = 30.0
-# Disks: the heavy-intruder method at Fokker–Planck order alone (derive/brownian2d.py), O(1/μ) off
-# the converged grid solution: |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8 over the 2-D overlap
-# points of benchmarks/bench_heavy.py ((1b): μ = 30 … 300, both phases; elastic: −2/μ², (2b)).
-# Its error estimate is KM_ERROR_2D/μ (about twice that).
-KM_ERROR_2D = 8.0
+# Disks (derive/brownian2d.py), over the 2-D overlap points of benchmarks/bench_heavy.py ((1b):
+# μ = 30 … 300, both phases): with the next order |μ²(γ_KM/γ − 1)| ≤ 0.7, |μ²(D*_KM/D* − 1)| ≤ 12.3
+# (elastic: ≈ 2/μ⁴, (2b)), error estimate KM_ERROR_2D/μ² or the next order's change between two
+# collocation grids (brownian.BrownianResult.spread) if larger; at Fokker–Planck order alone
+# |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8, error estimate FP_ERROR_2D/μ, used where that is
+# the smaller (`heavy_alone`).  Both about twice the measured maxima.
+KM_ERROR_2D = 25.0
+FP_ERROR_2D = 8.0
 # The heavy-intruder path works in float64 with μ², 1/a² and the collision scale in its
 # coefficients: beyond these it has no representable answer (EXACT_UNRESOLVED, not an
 # OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
@@ -133,9 +136,22 @@ def _finer_q(q, factor, a, dim):
 
 
 def km_error(mu, dim=3):
-    """The relative error estimate of the heavy-intruder method alone: KM_ERROR/μ² (spheres, the
-    next Kramers–Moyal order included), KM_ERROR_2D/μ (disks, Fokker–Planck order)."""
-    return KM_ERROR / mu**2 if dim == 3 else KM_ERROR_2D / mu
+    """The relative error estimate of the heavy-intruder method alone with the next Kramers–Moyal
+    order: KM_ERROR/μ² (spheres), KM_ERROR_2D/μ² (disks; `heavy_alone` adds the grid spread)."""
+    return (KM_ERROR if dim == 3 else KM_ERROR_2D) / mu**2
+
+
+def heavy_alone(fp, mu, dim=3):
+    """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp: with the next
+    order (error `km_error`); for disks the error is at least the next order's spread between
+    two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, that order's values."""
+    err = km_error(mu, dim)
+    if dim == 3:
+        return fp.gamma, fp.dstar, err
+    err = max(err, fp.spread)
+    if FP_ERROR_2D / mu < err:
+        return fp.gamma_fp, fp.dstar_fp, FP_ERROR_2D / mu
+    return fp.gamma, fp.dstar, err
 
 
 def heavy_in_range(mu, scale):
@@ -574,8 +590,8 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             res = fine
         elif np.isfinite(fp.gamma):
             # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
-            err = km_error(mu, dim)
-            res = ExactHCS(fp.gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
+            gamma, _, err = heavy_alone(fp, mu, dim)
+            res = ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
                            dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
     return res
 
@@ -599,7 +615,7 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    if km_error(mu, dim) <= HEAVY_RTOL:
+    if heavy_alone(fp, mu, dim)[2] <= HEAVY_RTOL:
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
@@ -760,7 +776,7 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
     closest pair of successive grids has the smaller error.  dim = 2: hard disks."""
     tol = HEAVY_RTOL if rtol is None else rtol
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    km_err = km_error(mu, dim)
+    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim)
     best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
@@ -778,8 +794,8 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
                 elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
                     return r          # two grids and the heavy-intruder method: no normal solution
             prev = r
-    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
-    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
+    h = ExactHCS(fp_gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
+    out = ExactDiffusion(fp_dstar, fp_gamma, fp.tau_v, fp.status, h)
     out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
     if best is not None and not best.error >= out.error:
         return best
