@@ -173,11 +173,15 @@ def test_order_exact_dim2_result():
     assert t.status == td.OK and t.method == "exact" and t.value == pytest.approx(1.0, abs=1e-6)
 
 
-def test_heavy_disks_are_unresolved_not_a_number():
-    """The heavy-intruder path is 3-D only: where the disk grids do not resolve Φ1 the answer is
-    EXACT_UNRESOLVED (NaN)."""
+def test_heavy_disks_answer_with_their_error():
+    """Where the disk grids do not resolve Φ1 (α = 0.9, μ = 1000) the heavy-intruder path answers
+    (tests/test_heavy_2d.py checks its values): a finite D* whose error is the method's
+    KM_ERROR_2D/μ² = 2.5e-5 — ABOVE_RTOL at the default tolerance (1e-6), an answer at 1e-3."""
     r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True)
-    assert r.status == td.EXACT_UNRESOLVED and np.isnan(r.value)
+    assert r.status == td.ABOVE_RTOL and np.isfinite(r.value) and r.value > 0
+    assert r.error == pytest.approx(25.0 / 1000.0**2)
+    r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True, rtol=1e-3)
+    assert r.status in (td.OK, td.SLOW_RELAXATION) and r.error <= 1e-3
 
 
 def _dsmc_2d():
