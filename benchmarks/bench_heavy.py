@@ -9,7 +9,8 @@ Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, e
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
 the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
 instead: coverage over N random points; (1b), (2b): the same overlap and elastic check for hard
-disks (dim = 2, the same orders, grid.KM_ERROR_2D; `--2d`: these alone).
+disks (dim = 2, the same orders, grid.KM_ERROR_2D; `--2d`: these alone); (6) `--unresolved2d`
+alone: the EXACT_UNRESOLVED points of the 2-D sample results/auto2d_sample_210.csv, again.
 Run: `nice python benchmarks/bench_heavy.py [--quick] [--2d]` (results/bench_heavy.txt).
 """
 import json
@@ -207,7 +208,35 @@ def random_sample(n):
     print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
 
 
+def unresolved_2d(path="benchmarks/results/auto2d_sample_210.csv"):
+    """(6) disks: the points of the 2-D random sample (auto2d_sample.py) that were EXACT_UNRESOLVED
+    there, solved again as that sample does (order='exact', dim=2, default rtol): statuses, errors."""
+    rows = [ln.split(",") for ln in pathlib.Path(path).read_text().splitlines()
+            if ln and ln[0] not in "#a" and ln.split(",")[4] == "14"]
+    print(f"\n(6) disks: the {len(rows)} EXACT_UNRESOLVED points of {path}, again (default rtol)")
+    counts, errs, cost = {}, [], []
+    for r in rows:
+        al, mu, om = (float(x) for x in r[:3])
+        t = time.perf_counter()
+        res = tracerdiff.diffusion(al, mu, om, order="exact", dim=2, full_output=True)
+        cost.append(time.perf_counter() - t)
+        st = int(res.status)
+        finite = bool(np.isfinite(res.value) and np.isfinite(res.error))
+        key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+        counts[key] = counts.get(key, 0) + 1
+        if finite:
+            errs.append(float(res.error))
+    print("statuses:", counts)
+    if errs:
+        print(f"errors: median {np.median(errs):.1e}, max {max(errs):.1e}; at most 1e-6: {sum(e <= 1e-6 for e in errs)}, "
+              f"1e-3: {sum(e <= 1e-3 for e in errs)}, 1e-2: {sum(e <= 1e-2 for e in errs)} of {len(rows)}")
+    print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
+
+
 if __name__ == "__main__":
+    if "--unresolved2d" in sys.argv:
+        unresolved_2d()
+        sys.exit(0)
     if "--random" in sys.argv:
         random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
         sys.exit(0)

@@ -42,6 +42,12 @@ ballistic drag −a κ_2 |v| v).
 Near c = 0 the closed forms cancel (inverse powers of c), so Taylor polynomials in c are emitted
 as well (`brownian.SERIES_ORDER` terms; the runtime switches at brownian.SERIES_SWITCH).  The
 radial operators and the zero-flux form (Q) are those of derive/brownian.py with dim=2.
+
+Next order.  The third and fourth jump moments (`km_moments`: the five functions T1, T2, N1, U2,
+U3 of derive/brownian.py, from the rank-3, 4 circle integrals and ⟨|g| g_x^i g_z^j⟩, i + j ≤ 4, by
+(G)) and the radial forms of ∂³·(M_3 f), ∂⁴·(M_4 f) in d = 2 (brownian.km_radial_operators with
+dim=2); checked: the circle traces and T1(0) = (α4·5/2 + β4·5/8)⟨|v2|³⟩ by hand.  The runtime adds
+them as the first-order perturbation of the 3-D method.
 """
 from functools import lru_cache
 from math import comb, factorial

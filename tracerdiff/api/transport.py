@@ -155,8 +155,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
     dim : {3, 2}, optional
         Spatial dimension: 3 hard spheres (default), 2 hard disks (`reference_state`); for disks
         the Sonine orders 1 … N_MAX and "sonine" on the first Sonine HCS, "exact" (the
-        tail-resolving solver on the disks' kernel; for heavy disks the heavy-intruder path at
-        Fokker–Planck order, error KM_ERROR_2D/μ where it answers alone) and "auto" (the
+        tail-resolving solver on the disks' kernel; for heavy disks the heavy-intruder path
+        with the next Kramers–Moyal order, error KM_ERROR_2D/μ² where it answers alone) and
+        "auto" (the
         ladder D[1], D[2], D[N], exact with the disks' error model); improved reference states
         are NotImplementedError.
 

@@ -9,21 +9,28 @@ dependence kept (Santos & Dufty, PRL 87, 254301 (2001); Brey, Ruiz-Montero & Cub
 moments, O(1/μ) relative), is added as a first-order perturbation (`solve`): relative error
 O(1/μ²) (grid.KM_ERROR states the measured constant).
 
+Hard disks (dim = 2): the same method in d = 2 with the disks' jump moments and radial forms
+(derive/brownian2d.py, generated/_brownian_2d.py; rates per n2 σ12 v0): ∫Φ d^dc = S_d∫c^{d−1}Φ dc
+(S_3 = 4π, S_2 = 2π), γ = (2μ/d)⟨c²⟩, D* = −(1/d)∫cΨ d^dc, the drift (ζ*/2)(d + c d/dc); the
+next order is checked on a second grid (`BrownianResult.spread`, grid.heavy_alone).
+
 HCS (l = 0).  (ζ*/2)∇·(cΦ) = s J_FP[Φ] has zero radial flux, a first-order equation solved by
-quadrature: with B_zz = a²(P + c²R) and H(c) = 2F/a + 2R − ζ*/(s a²),
+quadrature: with B_zz = a²(P + c²R) and H(c) = 2F/a + (d − 1)R − ζ*/(s a²) (the emitted
+zero-flux form, derive/brownian.py `zero_flux_form`),
 
     Φ ∝ G(c)/(P + c² R),   d ln G/dc = −c H(c)/(P + c² R).                              (Q)
 
 H(0) > 0: Φ peaks at c = 0 (disordered); H(0) < 0: Φ is a shell at the root c_s of H (the
 Santos–Dufty ordered phase, width ~ (c_s H'(c_s)/(P + c_s²R))^{-1/2} ~ μ^{-1/2}).
-γ = (2μ/3)⟨c²⟩.
+γ = (2μ/d)⟨c²⟩.
 
-Diffusion (l = 1).  L1 Ψ = c Φ with L1 = s J_FP,1 − (ζ*/2)(3 + c d/dc), J_FP,1 the l = 1 radial
+Diffusion (l = 1).  L1 Ψ = c Φ with L1 = s J_FP,1 − (ζ*/2)(d + c d/dc), J_FP,1 the l = 1 radial
 Fokker–Planck operator; solved for χ = Ψ/Φ (smooth where Φ is a narrow Gaussian or shell) by
 collocation on a grid resolving Φ (a `SinhMap` at the shell in the ordered phase), no boundary
 rows: the weighted operator maps polynomials to polynomials (Hermite-like), so the decaying
-solution is the one represented.  D* = −(4π/3)∫c³ Φ χ dc; τ_v = −1/λ, λ the slowest eigenvalue
-(at Fokker–Planck order).
+solution is the one represented.  D* = −(4π/3)∫c³ Φ χ dc (disks: −π∫c²Φχ dc); τ_v = −1/λ, λ
+the slowest eigenvalue (at Fokker–Planck order, confirmed on coarser grids where λ ≥ 0:
+`_confirmed_slowest`).
 
 Next order.  With δJ = J_3 + J_4, Φ = Φ_FP (1 + χ1) and Ψ = Φ_FP (χ + ψ1) to first order:
 L0 χ1 = −s δJ[Φ_FP]/Φ_FP with ∫Φ_FP χ1 = 0, and L1 ψ1 = c χ1 − s δJ_1[Φ_FP χ]/Φ_FP (the χ-forms
@@ -39,7 +46,6 @@ from generated import _brownian as fp
 from generated import _brownian_2d as fp2
 
 from ..numerics.bessel import i01e
-
 from ..numerics.collocation import gauss_legendre, sinh_grid
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 

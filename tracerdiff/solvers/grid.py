@@ -46,8 +46,8 @@ with 𝒜 = n2 ν0^{-1} v0^{-(d−1)} Ψ(c) ĉ the flux ∫v f1^(1) d^dv = −D�
 cos φ (K_1 the cos θ harmonic).  The kernel is generated/_freegas_2d.py (derive/freegas2d.py,
 per dθ: `_angular_integrals_2d`, ν(c) in e^{-z}I0, e^{-z}I1), on a disk gas in L_k^(0) (the
 tail-resolved one of gas_fixed_point.py, or the order-5 Sonine one, `sonine_background`: exact.py).
-The heavy-intruder path below works for disks too (the Fokker–Planck order of
-derive/brownian2d.py places the grids; alone, its error is O(1/μ): KM_ERROR_2D/μ).
+The heavy-intruder path below works for disks too (derive/brownian2d.py: the Fokker–Planck order
+places the grids; alone, with the next order, its error is KM_ERROR_2D/μ², `heavy_alone`).
 
 Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
 term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
