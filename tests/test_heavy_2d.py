@@ -76,12 +76,11 @@ def test_jump_moment_derivatives_are_derivatives():
 def test_small_speed_limits_friction_by_hand():
     """Elastic Maxwellian gas, c → 0: ⟨|g| g⟩ → (3/2)⟨|v2|⟩ v with ⟨|v2|⟩ = √π/2 and the circle
     integral ∫_{−π/2}^{π/2} cos³ = 4/3, so F(0) = √π per unit a; B(0) = ⟨|v2|³⟩(α3 + β3/2) with
-    ⟨|v2|³⟩ = 3√π/4, α3 = ∫cos³ sin² = 4/15, β3 = ∫cos⁵ − 2α3... = 4/5: P(0) = √π/2 = F(0)/2
-    (fluctuation–dissipation at the gas temperature, v0² = 2T/m2)."""
+    ⟨|v2|³⟩ = 3√π/4, α3 = ∫cos³ sin² = 4/15, β3 = ∫cos⁵ − α3 = 4/5: P(0) = (3√π/4)(2/3) = √π/2 =
+    F(0)/2 (fluctuation–dissipation at the gas temperature, v0² = 2T/m2)."""
     F, _, P, _, _, R, _, _ = brownian.moments(np.array([1e-8]), (0.0,) * 4, dim=2)[:, 0]
     assert F == pytest.approx(math.sqrt(math.pi), rel=1e-12)
     assert P == pytest.approx(math.sqrt(math.pi) / 2, rel=1e-12)
-    assert (3 * math.sqrt(math.pi) / 4) * (4 / 15 + 0.4) == pytest.approx(math.sqrt(math.pi) / 2)
 
 
 def test_large_speed_ballistic_drag():
