@@ -280,12 +280,11 @@ def checks():
     with mp.workdps(60):
         gas_pt = [mp.mpf(1) / (10 * (k + 3)) for k in range(len(GAS))]
         for name, e1, (co, odd) in pairs:
-            f1 = sp.lambdify((c, J0, J1, *GAS), e1, modules="mpmath")
-            f2 = sp.lambdify(args, _series_expr(co, odd), modules="mpmath")
             for x in (mp.mpf(1) / 2, mp.mpf(3) / 2):
                 z = x * x / 2
-                v1 = f1(x, mp.exp(-z) * mp.besseli(0, z), mp.exp(-z) * mp.besseli(1, z), *gas_pt)
-                v2 = f2(x, *gas_pt)
+                vals = dict(zip(args, (x, *gas_pt)))
+                v1 = _mp_value(e1, {**vals, J0: mp.exp(-z) * mp.besseli(0, z), J1: mp.exp(-z) * mp.besseli(1, z)})
+                v2 = _mp_value(_series_expr(co, odd), vals)
                 # the truncation c^(2 SERIES_ORDER)/SERIES_ORDER! is ≈ 1e-26 at c = 3/2
                 tol = mp.mpf(10) ** (-30 if x < 1 else -22)
                 out[f"series {name} at {x}"] = 0 if abs(v1 - v2) < tol * max(1, abs(v1)) else v1 - v2
@@ -356,6 +355,28 @@ def km_forms():
     coefficients in t = c² (all five are even in c)."""
     closed = km_moments()
     return closed, tuple(series(e) for e in closed)
+
+
+def _mp_value(expr, values):
+    """An expanded sum of monomials (numbers, √π, symbols to integer powers) in mpmath at the
+    working precision: a term-by-term fold (lambdify prints each expression first, seconds)."""
+    import mpmath as mp
+
+    def val(e):
+        if e.is_Symbol:
+            return values[e]
+        if e.is_Rational:
+            return mp.mpf(e.p) / e.q
+        if e == sp.pi:
+            return mp.pi
+        if e.is_Pow:
+            return val(e.base) ** (mp.mpf(e.exp.p) / e.exp.q if e.exp.is_Rational else val(e.exp))
+        if e.is_Mul:
+            return mp.fprod(val(f) for f in e.args)
+        if e.is_Add:
+            return mp.fsum(val(f) for f in e.args)
+        raise TypeError(f"_mp_value: {e!r}")
+    return val(sp.expand(expr))
 
 
 def kernels():
