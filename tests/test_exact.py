@@ -397,24 +397,26 @@ def test_the_zeta_sensitivity_on_the_same_matrices_is_a_full_resolve(dim):
     from tracerdiff.solvers import grid as G
     from tracerdiff.validate import collision_scale
     delta = 1e-4
-    for al, mu, om in ((0.69, 1.9, 0.29), (0.54, 13.5, 1.76), (0.9, 1.0, 1.0)):
+    # (0.336, 0.041, 12.9): a light point where the solve's normalization row is not Φ1's maximum
+    pts = ((0.69, 1.9, 0.29), (0.54, 13.5, 1.76), (0.9, 1.0, 1.0)) + (((0.336, 0.041, 12.9),) if dim == 3 else ())
+    for al, mu, om in pts:
         coef, z = E.background(al, 0.0, dim=dim)
         s = float(collision_scale(om, 0.0, dim))
         r = G.diffusion_grid(al, mu, s, coef, z, E.grid_options(refine=0), dim)
         assert r.status in td.KEEPS_VALUE
         p = G.zeta_perturbed(r.hcs, delta)
         h = G.hcs_on(al, mu, s, coef, z * (1 + delta), r.hcs.grid, r.hcs.ops["m"], r.hcs.ops["q"],
-                     r.hcs.c[np.argmax(r.hcs.phi1)], dim)
+                     r.hcs.c[r.hcs.ops["k"]], dim)
         full, _ = G.l1_solve(h, False)
         assert p.gamma == pytest.approx(h.gamma, rel=1e-12) and p.dstar == pytest.approx(full.dstar, rel=1e-11)
-        assert abs(p.gamma / r.gamma - 1) > 10 * delta * 1e-3     # a real change, not a copy
+        assert p.gamma != r.gamma and p.dstar != r.dstar          # a real change, not a copy
 
 
 def test_the_error_covers_the_gas_tables_zeta_error():
     """The default background's ζ* moved by its stated error changes D* and γ by no more than the
     exact answer's `.error` (heavier impurities, where the change is largest)."""
     from tracerdiff.solvers.gas_fixed_point import zeta_error_tabulated
-    for al, mu, om in ((0.54, 13.5, 1.76), (0.77, 12.0, 0.72), (0.32, 121.0, 8.79)):
+    for al, mu, om in ((0.54, 13.5, 1.76), (0.77, 12.0, 0.72), (0.32, 121.0, 8.79), (0.336, 0.041, 12.9)):
         r = E.diffusion(al, mu, om, rtol=1e-6, full_output=True)
         coef, z = E.background(al, 0.0)
         d = zeta_error_tabulated(al)

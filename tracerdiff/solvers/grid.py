@@ -669,7 +669,7 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
                    dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim,
-                        mu=mu))
+                        mu=mu, k=k))
     return res
 
 
@@ -718,7 +718,9 @@ def zeta_perturbed(h, delta):
     the exact solver's `.error` takes for the background's ζ* error."""
     o, grid = h.ops, h.grid
     extra = delta * _drift(grid, o["zeta"], o["dim"])
-    phi1, gamma = _null_vector(o["L0"] - extra, grid, int(np.argmax(h.phi1)), o["mu"], o["dim"])
+    # the same normalization row as the solve (another row moves Φ1 by the grid's residual, which
+    # near the grid's resolution is larger than the ζ* effect itself)
+    phi1, gamma = _null_vector(o["L0"] - extra, grid, o["k"], o["mu"], o["dim"])
     try:
         psi = np.linalg.solve(o["L1"] - extra, grid.c * phi1)
     except np.linalg.LinAlgError:
