@@ -16,8 +16,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import tracerdiff as td                                    # noqa: E402
 from tracerdiff.solvers import exact as E                  # noqa: E402
+from tracerdiff.solvers import phase                       # noqa: E402
 from tracerdiff.solvers.grid import diffusion_point        # noqa: E402
 from tracerdiff.solvers.maxwellian import mu_c_estimate    # noqa: E402
+from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, mu_c_root   # noqa: E402
+from tracerdiff.validate import collision_scale            # noqa: E402
 from tracerdiff.validate import collision_scale            # noqa: E402
 
 POINTS = [  # (alpha, mu, omega): light, equal, heavy, strong dissipation, both sides of mu_c
@@ -169,52 +172,79 @@ def mu_c(alpha, omega, grid=dict(n=56, m=32, q=24), gas=None):
     return est, math.sqrt(lo * hi)
 
 
+def mu_c_root_at(alpha, omega, dim=3):
+    """μ_c by santos_dufty's root search on its finer grid, the exact solver's background (the
+    tail-resolved gas), α12 = α22 = α, φ = 0: off the table's nodes, a check of its curves."""
+    gas, zeta = E.background(alpha, 0.0, dim=dim)
+    return mu_c_root(alpha, gas, zeta / float(collision_scale(omega, 0.0, dim)), dim=dim)
+
+
 def mu_c_table(alphas=MU_C_ALPHAS, omegas=MU_C_OMEGAS, out=RESULTS):
-    """μ_c(α, ω) on the default gas (Sonine HCS to HCS_MAX) and on the first-Sonine gas (a2 = c2/2
-    of (2.15), ζ* of (3.21)), against the Maxwellian estimate; writes results/mu_c.csv and
-    results/mu_c.png."""
+    """μ_c(α, ω) of spheres and disks from the tables (generated/_phase_table.py, _phase_table_2d.py)
+    beside the Maxwellian estimate, with the root search itself at the points (α, ω) (and, spheres,
+    the first-Sonine gas: a2 = c2/2 of (2.15), ζ* of (3.21), by bisection); writes results/mu_c.csv
+    and results/mu_c.png."""
     print("\nSantos–Dufty point mu_c (maximum of Phi1 leaves c = 0) against the Maxwellian estimate "
-          "mu_c + 1 = (1+alpha)(1+omega)^2/(sqrt2 (1-alpha^2)), alpha12 = alpha22; gas HCS to Sonine "
-          f"order {td.HCS_MAX} (the default) and first-Sonine (2.15):")
+          "mu_c + 1 = 4 s (1+alpha)/(sqrt2 (1-alpha^2)), s = ((1+omega)/2)^2 (spheres), (1+omega)/2 (disks), "
+          "alpha12 = alpha22; the root search on the tail-resolved gas, the table, and (spheres) the "
+          "first-Sonine gas (2.15):")
     rows = []
     t0 = time.perf_counter()
-    for om in omegas:
-        for al in alphas:
-            est, mc = mu_c(al, om)
-            _, mc1 = mu_c(al, om, gas=(float(td.c2(al)) / 2,))
-            rows.append(dict(omega=om, alpha=al, estimate=est, mu_c=mc, ratio=mc / est, mu_c_first_sonine_gas=mc1))
-            print(f"  omega={om:<4} alpha={al:<4}: estimate {est:8.3f}   exact {mc:9.4f}   ratio {mc / est:.3f}   "
-                  f"(first-Sonine gas: {mc1:9.4f})", flush=True)
+    for dim in (3, 2):
+        for om in omegas:
+            for al in alphas:
+                est = float(mu_c_estimate(al, al, om, 0.0, dim))
+                mc = mu_c_root_at(al, om, dim)
+                e = phase.table_coordinates(np.array([al]), np.array([al]), np.array([om]), np.array([0.0]), dim)
+                tab = (float(phase.mu_c_table(np.array([al]), e, dim)[0])
+                       if phase.in_table(np.array([al]), np.array([al]), e, dim)[0] else math.nan)
+                mc1 = mu_c(al, om, gas=(float(td.c2(al)) / 2,))[1] if dim == 3 else math.nan
+                rows.append(dict(dim=dim, omega=om, alpha=al, estimate=est, mu_c=mc, mu_c_table=tab, ratio=mc / est,
+                                 mu_c_first_sonine_gas=mc1))
+                print(f"  d={dim} omega={om:<4} alpha={al:<4}: estimate {est:8.3f}   exact {mc:9.4f}   table {tab:9.4f} "
+                      f"(ln diff {math.log((tab + 1) / (mc + 1)):+.1e})   ratio {mc / est:.3f}   "
+                      f"(first-Sonine gas: {mc1:9.4f})", flush=True)
     wall = time.perf_counter() - t0
     print(f"  ({wall:.0f} s)")
     out.mkdir(parents=True, exist_ok=True)
+    cols = ("dim", "omega", "alpha", "estimate", "mu_c", "mu_c_table", "ratio", "mu_c_first_sonine_gas")
     with open(out / "mu_c.csv", "w") as fh:
-        fh.write(f"# bench_exact.mu_c_table: bisection of Phi1''(0) = 0 in log mu to 1e-5 on the grid n=56 m=32 q=24; "
-                 f"gas = Sonine HCS to order {td.HCS_MAX} (mu_c) or first Sonine (mu_c_first_sonine_gas); {wall:.0f} s\n")
-        fh.write("omega,alpha,estimate,mu_c,ratio,mu_c_first_sonine_gas\n")
+        fh.write(f"# bench_exact.mu_c_table: mu_c = santos_dufty.mu_c_root (the root of Phi1''(0) in ln mu on the grid "
+                 f"{CHECK_GRIDS[1]}, the tail-resolved gas); mu_c_table = phase.mu_c_table (generated/_phase_table*.py); "
+                 f"mu_c_first_sonine_gas: bisection on n=56 m=32 q=24 (spheres); {wall:.0f} s\n")
+        fh.write(",".join(cols) + "\n")
         for r in rows:
-            fh.write(",".join(f"{r[k]:.6g}" for k in ("omega", "alpha", "estimate", "mu_c", "ratio",
-                                                      "mu_c_first_sonine_gas")) + "\n")
+            fh.write(",".join(f"{r[k]:.6g}" for k in cols) + "\n")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.3))
-    fine = np.linspace(min(alphas), max(alphas), 200)
-    for om, c in zip(omegas, ("C0", "C1", "C2")):
-        rr = [r for r in rows if r["omega"] == om]
-        axes[0].plot(fine, mu_c_estimate(fine, fine, om), "--", color=c, lw=1,
-                     label=f"Maxwellian estimate, ω = {om:g}")
-        axes[0].plot([r["alpha"] for r in rr], [r["mu_c"] for r in rr], "o-", color=c,
-                     label=f"exact solver, ω = {om:g}")
-        axes[0].plot([r["alpha"] for r in rr], [r["mu_c_first_sonine_gas"] for r in rr], "x", color=c, ms=6)
-        axes[1].plot([r["alpha"] for r in rr], [r["ratio"] for r in rr], "o-", color=c, label=f"ω = {om:g}")
+    for dim, mk, ls in ((3, "o", "-"), (2, "s", ":")):
+        t = phase.table_2d if dim == 2 else phase.table
+        fine = np.linspace(max(min(alphas), t.ALPHA_LO), min(max(alphas), t.ALPHA_HI), 200)
+        name = "spheres" if dim == 3 else "disks"
+        for om, c in zip(omegas, ("C0", "C1", "C2")):
+            rr = [r for r in rows if r["omega"] == om and r["dim"] == dim]
+            o = np.full(fine.size, om)
+            est = mu_c_estimate(fine, fine, o, 0.0, dim)
+            e = phase.table_coordinates(fine, fine, o, np.zeros(fine.size), dim)
+            ok = phase.in_table(fine, fine, e, dim)
+            tab = np.full(fine.size, np.nan)
+            tab[ok] = phase.mu_c_table(fine[ok], e[ok], dim)
+            axes[0].plot(fine, est, "--" if dim == 3 else "-.", color=c, lw=0.8)
+            axes[0].plot(fine, tab, ls, color=c, lw=1.4, label=f"{name}, ω = {om:g}: table (— — estimate)")
+            axes[0].plot([r["alpha"] for r in rr], [r["mu_c"] for r in rr], mk, color=c, ms=4, mfc="none")
+            if dim == 3:
+                axes[0].plot([r["alpha"] for r in rr], [r["mu_c_first_sonine_gas"] for r in rr], "x", color=c, ms=5)
+            axes[1].plot(fine, tab / est, ls, color=c, lw=1.4, label=f"{name}, ω = {om:g}")
+            axes[1].plot([r["alpha"] for r in rr], [r["ratio"] for r in rr], mk, color=c, ms=4, mfc="none")
     axes[0].set(yscale="log", xlabel="α = α12 = α22", ylabel="μ_c",
-                title="Santos–Dufty point: max of Φ1 leaves c = 0 (× first-Sonine gas)")
+                title="Santos–Dufty point: lines the tables, markers the root search")
     axes[1].axhline(1, color="0.5", lw=0.8)
-    axes[1].set(xlabel="α = α12 = α22", ylabel="μ_c / estimate", title="exact over the Maxwellian estimate")
+    axes[1].set(xlabel="α = α12 = α22", ylabel="μ_c / estimate", title="located μ_c over the Maxwellian estimate")
     for ax in axes:
         ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     fig.savefig(out / "mu_c.png", dpi=120)
     plt.close(fig)

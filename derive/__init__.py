@@ -20,4 +20,5 @@ except PackageNotFoundError:        # a source tree that is not installed
 
 # generated/ files built by separate, numerical steps (not by `python -m derive`, which leaves them
 # alone and does not compare them): name -> the command that builds it
-SEPARATE = {"_phase_table.py": "python -m derive.phase_table", "_gas_table.py": "python -m derive.gas_table"}
+SEPARATE = {"_phase_table.py": "python -m derive.phase_table", "_phase_table_2d.py": "python -m derive.phase_table --dim 2",
+            "_gas_table.py": "python -m derive.gas_table"}

@@ -103,11 +103,12 @@ def mu_c_estimate(alpha, alpha22, omega, phi=0.0, dim=3):
         return 4.0 * collision_scale(om, ph, dim) * (1 + al) / (math.sqrt(2) * kernels.chi22(ph) * (1 - al22**2)) - 1
 
 
-def santos_dufty_coordinate(alpha12, r):
-    """E = μ_c + 1 of the Maxwellian estimate (`mu_c_estimate`) for a ratio r = ζ*/(χ12 (σ12/σ2)²)
+def santos_dufty_coordinate(alpha12, r, dim=3):
+    """E = μ_c + 1 of the Maxwellian estimate (`mu_c_estimate`) for a ratio r = ζ*/(χ12 (σ12/σ2)^{d−1})
     of the gas cooling rate to the collision scale: ν_a*(θ → ∞) = ζ*/2 reads E = (1 + α12) C/r with
-    C = 4 ζ*_M/(√2 (1 − α²)) = (8/3)√π, ζ*_M the Gaussian ζ* of (3.21) (the emitted kernel at α = 0)."""
-    c = 4.0 * float(kernels_of(3).zeta_star_dilute(0.0, 0.0)) / math.sqrt(2.0)
+    C = 4 ζ*_M/(√2 (1 − α²)), ζ*_M the Gaussian ζ* of (3.21) (the emitted kernel at α = 0):
+    (8/3)√π for spheres, 2√π for disks (ζ*_M = (√(2π)/2)(1 − α²))."""
+    c = 4.0 * float(kernels_of(dim).zeta_star_dilute(0.0, 0.0)) / math.sqrt(2.0)
     return (1.0 + alpha12) * c / r
 
 
