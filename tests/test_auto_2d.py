@@ -11,6 +11,7 @@ import pytest
 
 import tracerdiff as td
 from tracerdiff.api import models
+from tracerdiff.solvers import phase
 from tracerdiff.solvers.maxwellian import mu_c_estimate
 
 D1_SELF = 1.0 / (2.0 * np.sqrt(2.0 * np.pi))
@@ -59,9 +60,12 @@ def test_auto_against_the_exact_solver(alpha, mu, omega, rtol, rung):
 
 
 def test_auto_beyond_the_disks_mu_c_is_the_solver():
-    """Above the disks' Maxwellian μ_c estimate no Sonine rung is used (phase.ordered_phase for
-    dim=2): the exact solver answers, or NaN with its status."""
-    mu_c = float(mu_c_estimate(0.5, 0.5, 1.0, 0.0, dim=2))
+    """Above the disks' located μ_c (phase.ordered_phase for dim=2, its table 1.1–1.7 × above the
+    Maxwellian estimate in μ_c + 1) no Sonine rung is used: the exact solver answers, or NaN with
+    its status."""
+    a = np.array([0.5])
+    mu_c = float(phase.mu_c_table(a, phase.table_coordinates(a, a, np.array([1.0]), np.array([0.0]), dim=2), dim=2)[0])
+    assert mu_c > 1.2 * float(mu_c_estimate(0.5, 0.5, 1.0, 0.0, dim=2))
     r = _auto(0.5, 1.5 * mu_c, 1.0, 1e-2)
     assert r.method == "exact"
     assert np.isfinite(r.value) == (int(r.status) in td.KEEPS_VALUE)

@@ -42,7 +42,7 @@ def test_table_2d_states_its_range_and_error():
     assert "ERROR" in T2.__doc__ and "disk" in T2.__doc__
 
 
-@pytest.mark.parametrize("alpha, omega", [(0.137, 0.23), (0.4431, 3.7), (0.861, 0.61), (0.9552, 1.9)])
+@pytest.mark.parametrize("alpha, omega", [(0.137, 0.23), (0.4431, 3.7), (0.861, 0.61), (0.9552, 0.8)])
 def test_table_2d_off_node_against_the_root_search(alpha, omega):
     """Between the nodes: the root search on the table's grid within the stated ERROR in ln(μ_c + 1),
     and Φ1''(0) on a finer grid < 0 just below and > 0 just above (± the band)."""
