@@ -17,12 +17,14 @@ returns a plausible wrong number.
    against the Maxwellian-estimate cut it replaced and against no check), the fraction of points
    that need an exact 2-D solve, and OK-but-wrong D[1], D[2], D[10] on a sample near the located
    μ_c (μ + 1 within [0.6, 1.15] × (μ_c + 1), α = α22 ∈ [0.05, 0.97], ω ∈ [0.1, 10] log-uniform)
-   against the 2-D exact solver (cached in results/phase_sample_2d.csv), and on the 2-D samples of
-   benchmarks/auto2d_sample.py (results/auto2d_sample_210.csv, _211.csv).
+   against the 2-D exact solver (cached in results/phase_sample_2d.csv, seed 319, which chose the disks'
+   mu_c constant of api/models.py, and phase_sample_2d_320.csv, held out), and on the 2-D samples
+   of benchmarks/auto2d_sample.py (results/auto2d_sample_210.csv, _211.csv).
 """
 import argparse
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +32,8 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import tracerdiff as td                                   # noqa: E402
+from tracerdiff import reference                          # noqa: E402
+from tracerdiff.api import models                         # noqa: E402
 from tracerdiff.solvers import exact, phase               # noqa: E402
 from tracerdiff.solvers.maxwellian import mu_c_estimate   # noqa: E402
 from tracerdiff.status import OK                          # noqa: E402
@@ -187,7 +191,7 @@ def cost_2d(size, repeats):
 
 def near_sample_2d(m, seed=SEED + 300):
     """m points near the disks' located μ_c with the 2-D exact D* (cached)."""
-    path = RESULTS / "phase_sample_2d.csv"
+    path = RESULTS / ("phase_sample_2d.csv" if seed == SEED + 300 else f"phase_sample_2d_{seed}.csv")
     if path.exists():
         d = np.loadtxt(path, delimiter=",", skiprows=2)
         if d.shape[0] == m:
@@ -233,6 +237,18 @@ def honesty_2d(a, mu, om, dex, sex, label):
         print(f"   {order!s:<8} {ok.sum():6d} {int((err > 0.1).sum()):6d} {int((err > 0.01).sum()):6d}   "
               f"{int((ok & slab).sum()):6d} {int((ok & slab & (e_all > 0.1)).sum()):6d}   "
               f"{q[0]:.1e}, {q[1]:.1e}, {err.max() if err.size else np.nan:.1e}")
+        # the least constant C of the disks' (μ/μ_c,estimate)⁴ term (models.ERROR_MODELS[2].mu_c) that
+        # flags every OK value > 10 % off here, from the estimate without that term
+        pts = points(a, mu, om, None, 0.0, 2)
+        st = reference.build(pts, 1, check_ordered=True, mark=False)
+        f = models.mark_ordered(models.sonine_d(pts, order, st, 1e-6, 1e-6))
+        e0 = models.sonine_error(pts, order, f, 1e-6, 1e-6, replace(models.ERROR_MODELS[2], mu_c=0.0))
+        thr = models.flag_threshold(order, 2)
+        bad = (f.status == OK) & ok_ex & (np.abs(f.value / dex - 1) > 0.1) & (e0 <= thr)
+        x4 = (mu / mu_c_estimate(a, a, om, z, dim=2)) ** 4
+        need = float(np.max((thr - e0[bad]) / x4[bad])) if bad.any() else 0.0
+        print(f"     least mu_c constant that flags every OK value > 10 % off here: {need:.3f} "
+              f"(models: {models.ERROR_MODELS[2].mu_c})")
         for i in np.nonzero(ok & (e_all > 0.1))[0][:4]:
             print(f"     order {order}: OK but {e_all[i]:.0%} off at alpha={a[i]:.4f} mu={mu[i]:.5g} omega={om[i]:.4f} "
                   f"(mu_c {mc[i]:.4g}, estimate {est[i]:.4g})")
@@ -244,7 +260,8 @@ def dim2(size, repeats, near):
     print(f"\ndisks' mu_c table: alpha in [{t.ALPHA_LO}, {t.ALPHA_HI}], stated error {t.ERROR:.1e} in ln(mu_c + 1); "
           f"band ±{b.min():.1e} … ±{b.max():.1e}")
     cost_2d(size, repeats)
-    honesty_2d(*near_sample_2d(near), "near the located mu_c (results/phase_sample_2d.csv)")
+    honesty_2d(*near_sample_2d(near), f"near the located mu_c, seed {SEED + 300} (chose models.ERROR_MODELS[2].mu_c)")
+    honesty_2d(*near_sample_2d(near, SEED + 301), f"near the located mu_c, seed {SEED + 301} (held out)")
     for seed in (210, 211):
         d = np.loadtxt(RESULTS / f"auto2d_sample_{seed}.csv", delimiter=",", comments="#", skiprows=2)
         honesty_2d(d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(int), f"results/auto2d_sample_{seed}.csv")

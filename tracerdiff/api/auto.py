@@ -49,8 +49,8 @@ Hard disks (dim = 2): the ladder D[1] → D[2] → D[N] → exact (the N×N syst
 reference state is 3-D only), the same truncation estimates (at α = 1, where the first-Sonine state
 is exact, they cover the 2-D actual error with room: actual/estimate ≤ 0.83, 0.78, 0.52 for D[1],
 D[2], D[N] at rtol 1e-3; benchmarks/auto2d_calibrate.py) and the reference-state terms with the
-disks' constants (models.ERROR_MODELS[2], measured on the 2-D exact solver), μ_c the disks'
-Maxwellian estimate, beyond which every point goes to the exact solver.
+disks' constants (models.ERROR_MODELS[2], measured on the 2-D exact solver); beyond the disks'
+located μ_c (phase.ordered_phase) every point goes to the exact solver.
 """
 import numpy as np
 

@@ -58,15 +58,21 @@ class ErrorModel:
 # with the smallest mean log estimate that covers, at every point where the exact solver answers
 # and the first-Sonine state is not ordered, what each rung's truncation estimate leaves of its
 # actual error (≤ 5 %; 5-fold cross-validation: 99.8 % of left-out points covered).  It needs only
-# c1 = 0.21 and the gas term 1.1 |c2 − c2_M|: the |c2|, (μ/μ_c)⁴ and heavy terms fit to zero (for
-# disks every point above the Maxwellian μ_c estimate is taken as ordered, phase.ordered_phase).
+# c1 = 0.21 and the gas term 1.1 |c2 − c2_M|: the |c2|, (μ/μ_c)⁴ and heavy terms fit to zero (every
+# disk point above the Maxwellian μ_c estimate was then taken as ordered).  Since the check uses the
+# located μ_c (phase.ordered_phase, generated/_phase_table_2d.py: 1.1–1.9 × the estimate in μ_c + 1),
+# the points between the two are not ordered, and there D[1], D[2] can be 10–30 % off with small
+# truncation estimates: mu_c = 0.11 (μ/μ_c,estimate)⁴ is 1.2 × the least constant that flags every
+# OK value > 10 % off at seed 210 and the 300 points near μ_c of benchmarks/bench_phase.py --dim2
+# (seed 319; 0.086); the held-out seed 211 needs 0.097, the held-out near sample (seed 320) see
+# results/bench_phase_2d.txt.
 # Flag thresholds: the smallest estimate at an OK value > 10 % off (D[1] 0.156, D[2] 0.342,
 # D[10] 0.362, "sonine" none) / 1.2, as in 3-D.  Checked on the held-out seed 211
 # (benchmarks/bench_auto2d.py, results/bench_auto2d.txt): auto's actual error ≤ .error at all 811
 # points where the exact solver answers (rtol 1e-2, 1e-3, 1e-6); OK values > 10 % off with the
 # default check 0 for orders 1, 2, 10, "sonine" (186, 69, 1, 0 unchecked).
 ERROR_MODELS = {3: ErrorModel(HCS_C1, HCS_C2, HCS_MU_C, HCS_GAS_LIGHT, HCS_GAS_HEAVY, FLAG_D1, FLAG_DN),
-                2: ErrorModel(c1=0.21, c2=0.0, mu_c=0.0, gas_light=1.1, gas_heavy=0.0, flag_d1=0.12, flag_dn=0.28)}
+                2: ErrorModel(c1=0.21, c2=0.0, mu_c=0.11, gas_light=1.1, gas_heavy=0.0, flag_d1=0.12, flag_dn=0.28)}
 
 
 @dataclass
