@@ -118,3 +118,17 @@ def test_spheres_table_is_what_the_build_renders():
              wall=num(r"Built in ([0-9]+) s"))
     assert build.render(t, build.TABLES[3]) == text
     assert build.TABLES[3].out.name == "_phase_table.py" and build.TABLES[2].out.name == "_phase_table_2d.py"
+
+
+def test_off_table_disks_scan_and_single_points():
+    """α22 ≠ α12 (outside the table): a scan in μ (one root search) and single points (one exact
+    2-D solve each) agree with the shape of the exact Φ1 at 0.98 and 1.02 × (μ_c + 1)."""
+    a12, a22, omega = 0.5, 0.7, 1.0
+    mc = phase.mu_c_point(a12, a22, omega, 0.0, dim=2)
+    assert math.isfinite(mc) and mc > float(mu_c_estimate(a12, a22, omega, 0.0, dim=2))
+    lo, hi = (0.98 * (mc + 1) - 1, 1.02 * (mc + 1) - 1)
+    h_lo, h_hi = (exact.solve_hcs(a12, m, omega, alpha22=a22, dim=2, n=110, m=100, q=48, refine=0) for m in (lo, hi))
+    assert h_lo.peak_speed(20001) == 0.0 and h_hi.peak_speed(20001) > 0.1
+    scan = np.linspace(lo, hi, phase.SCAN)
+    assert list(phase.ordered_phase(a12, scan, omega, a22, 0.0, dim=2)) == list(scan > mc)
+    assert list(phase.ordered_phase(a12, np.array([lo, hi]), omega, a22, 0.0, dim=2)) == [False, True]

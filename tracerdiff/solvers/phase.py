@@ -19,8 +19,9 @@ for a scan in μ one root search per (α12, α22, ω, φ).
 Hard disks (dim = 2): the same lookup of their own table, generated/_phase_table_2d.py (`python -m
 derive.phase_table --dim 2`: the exact 2-D HCS on the tail-resolved disk gas, with its measured
 error), the same band and 2-D solves.  Where that gas has no solution (`gas_fixed_point.gas_exact`
-not OK at α22 below exact.ALPHA22_SONINE_2D) there is no exact μ_c: every point above the disks'
-Maxwellian estimate counts as ordered there.
+not OK at α22 below exact.ALPHA22_SONINE_2D; the table's build found none at its α) no exact solve
+decides: within the band the point counts as ordered, outside the table every point above the
+disks' Maxwellian estimate does.
 """
 from functools import lru_cache
 import math
@@ -51,7 +52,7 @@ BAND = 2.0 * table.ERROR
 BAND_2D = 2.0 * table_2d.ERROR
 SCAN = 8                   # outside the table: this many points sharing (α12, α22, ω, φ) get one root search
 # outside the table, μ + 1 > SURE × E is ordered without a solve: on the tables (μ_c + 1)/E ≤ e^1.024 = 2.78
-# (spheres), e^0.67 = 1.95 (disks)
+# (spheres), e^0.659 = 1.93 (disks)
 SURE = 3.0
 
 
@@ -186,8 +187,10 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
             out[j] = not _gas_resolved(float(al22[j]), dim) or _in_band(al[j], mu_[j], al22[j], om[j], ph[j], dim)
     # Beyond the heaviest tabulated μ_c (E above the table's range, or α12 > ALPHA_HI at α22 = α12)
     # the grids do not resolve a root search either: μ_c − (E − 1) is 2 … 3.5 at the table's heavy
-    # edge (spheres; disks 0.9 … 2.6), a few per cent of μ_c, and the whole slab E − 1 < μ counts as
+    # edge (disks 1.1 … 3.1, 4–5 % of μ_c), a few per cent of μ_c, and the whole slab E − 1 < μ counts as
     # ordered (NaN with ORDERED_PHASE where a Sonine value near μ_c would be poor anyway, never a wrong one).
+    # Disks further out (E ≳ 120, the finer grid only) have μ_c up to 1e-3 below E − 1 in ln(μ + 1)
+    # (α = 0.05, 0.5): that sliver counts as not ordered.
     rest = np.nonzero(live & ~inside)[0]
     heavy = (al[rest] == al22[rest]) & (al[rest] >= tab.ALPHA_LO)
     lo, hi = _lne_range(np.clip(al[rest], tab.ALPHA_LO, tab.ALPHA_HI), dim)
