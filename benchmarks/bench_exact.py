@@ -185,7 +185,7 @@ def mu_c_table(alphas=MU_C_ALPHAS, omegas=MU_C_OMEGAS, out=RESULTS):
     the first-Sonine gas: a2 = c2/2 of (2.15), ζ* of (3.21), by bisection); writes results/mu_c.csv
     and results/mu_c.png."""
     print("\nSantos–Dufty point mu_c (maximum of Phi1 leaves c = 0) against the Maxwellian estimate "
-          "mu_c + 1 = 4 s (1+alpha)/(sqrt2 (1-alpha^2)), s = ((1+omega)/2)^2 (spheres), (1+omega)/2 (disks), "
+          "mu_c + 1 = 4 s (1+alpha)/(sqrt2 (1-alpha^2)), s = chi12 (sigma12/sigma2)^(d-1) (validate.collision_scale), "
           "alpha12 = alpha22; the root search on the tail-resolved gas, the table, and (spheres) the "
           "first-Sonine gas (2.15):")
     rows = []
