@@ -175,8 +175,11 @@ plt.show()
 # Sonine D*), the DSMC D* by the chord of the mean-square displacement, errors = standard error
 # over replicas.  Asserted: γ within max(1 %, 3 s.e.) and D*[2] within 8 % (the second Sonine
 # approximation's error grows with dissipation and with the mass ratio; the deviations are the
-# numbers to read).  μ = 8, ω = 2, α = 0.5 lies beyond the Santos–Dufty point for disks: the
-# runtime returns NaN with status ORDERED_PHASE there, not a number (printed —).
+# numbers to read).  μ = 8, ω = 2, α = 0.5 lies above the disks' Maxwellian estimate of the
+# Santos–Dufty point (μ = 7.49) but below the located one (μ_c = 9.45, generated/_phase_table_2d.py):
+# not ordered, so the Sonine numbers are returned (the 2-D exact solver there: γ 6.0485, D* 3.6721,
+# both within the DSMC errors); D*[2], 6 % low, shows the second Sonine approximation tiring near
+# μ_c.  Beyond μ_c the runtime returns NaN with status ORDERED_PHASE, not a number (printed —).
 
 # %%
 data = Path.cwd().parent / "docs" / "data" / "validation_2d"
