@@ -8,8 +8,10 @@ Fokker–Planck order, error O(1/μ), and with the next Kramers–Moyal order, e
 (2) the elastic heavy tracer against the Sonine D[10]; (3) the committed DSMC heavy and
 transition points (docs/data/validation/ of the campaign branch, when present); (4) coverage:
 the status of every point of a (μ, α) map (ω = 1, 10) up to μ = 10⁴; (5) with `--random N`
-instead: coverage over N random points.  Run: `nice python benchmarks/bench_heavy.py [--quick]`
-(results/bench_heavy.txt).
+instead: coverage over N random points; (1b), (2b): the same overlap and elastic check for hard
+disks (dim = 2, the same orders, grid.KM_ERROR_2D; `--2d`: these alone); (6) `--unresolved2d`
+alone: the EXACT_UNRESOLVED points of the 2-D sample results/auto2d_sample_210.csv, again.
+Run: `nice python benchmarks/bench_heavy.py [--quick] [--2d]` (results/bench_heavy.txt).
 """
 import json
 import pathlib
@@ -20,7 +22,7 @@ import numpy as np
 
 import tracerdiff
 from tracerdiff.solvers import brownian, exact
-from tracerdiff.solvers.grid import KM_ERROR
+from tracerdiff.solvers.grid import FP_ERROR_2D, KM_ERROR, KM_ERROR_2D, heavy_alone
 from tracerdiff.status import REASONS
 from tracerdiff.validate import collision_scale, points
 
@@ -29,16 +31,16 @@ RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Plan
 CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
 
 
-def fp_point(al, mu, om):
-    coef, z = exact.background(al, 0.0)
-    return brownian.solve(al, mu, float(collision_scale(om)), coef, z)
+def fp_point(al, mu, om, dim=3):
+    coef, z = exact.background(al, 0.0, dim=dim)
+    return brownian.solve(al, mu, float(collision_scale(om, 0.0, dim)), coef, z, dim=dim)
 
 
-def grid_point(al, mu, om, rtol=1e-6):
+def grid_point(al, mu, om, rtol=1e-6, dim=3):
     """The exact grid solver (standard grids, then the heavy grids) at rtol, and whether the value
     is the grid's (not the heavy-intruder method's own, which the solver returns where no two
     grids agree)."""
-    r = exact.diffusion_points(points(al, mu, om, None, 0.0), rtol=rtol)
+    r = exact.diffusion_points(points(al, mu, om, None, 0.0, dim), rtol=rtol)
     ops = r["distribution"][0].ops or {}
     return float(r["gamma"][0]), float(r["dstar"][0]), float(r["error"][0]), int(r["status"][0]), \
         not ops.get("kramers_moyal", False)
@@ -72,6 +74,61 @@ def overlap():
             worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
     print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
           f"(grid.KM_ERROR = {KM_ERROR})")
+
+
+def overlap_2d():
+    """Disks: the exact 2-D grid solver (its standard grids, then the heavy grids) against the
+    heavy-intruder method (derive/brownian2d.py): Fokker–Planck order (FP, error O(1/μ)) and with
+    the next Kramers–Moyal order (KM, error O(1/μ²)); the maxima against grid.KM_ERROR_2D."""
+    print("\n(1b) overlap, disks (dim = 2): exact grid solver vs the heavy-intruder method (FP: Fokker-Planck")
+    print("     order; KM: with the next Kramers-Moyal order); relative differences times mu (FP), mu^2 (KM)")
+    print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>13} {'D* grid':>13} {'err':>8} st | "
+          f"{'gamma KM':>13} {'D* KM':>13} | {'KM dg':>9} {'KM dD':>9} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} ph {'grid s':>6} {'KM ms':>6} | {'spread':>8} {'alone err':>9} "
+          f"{'alone off':>9}")
+    pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0), (0.3, 1.0))
+           for mu in (30, 50, 100, 300)]
+    if QUICK:
+        pts = pts[::3]
+    worst = {}
+    for al, mu, om in pts:
+        t = time.perf_counter()
+        g, d, err, st, is_grid = grid_point(al, mu, om, dim=2)
+        dt = time.perf_counter() - t
+        t = time.perf_counter()
+        f = fp_point(al, mu, om, dim=2)
+        ft = time.perf_counter() - t
+        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        ok = is_grid and err <= 1e-6
+        ag, ad, ae = heavy_alone(f, mu, 2)
+        off = max(abs(ag / g - 1), abs(ad / d - 1))
+        print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.8g} {d:13.8g} {err:8.1e} {st:2d} | "
+              f"{f.gamma:13.8g} {f.dstar:13.8g} | {dg:9.2e} {dd:9.2e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} "
+              f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f} | {f.spread:8.1e} {ae:9.1e} {off:9.1e}"
+              + ("" if not ok or off <= ae else " !") + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
+        if ok and f.spread > KM_ERROR_2D / mu**2:
+            worst["n_spread"] = worst.get("n_spread", 0) + 1     # the next order not resolved: not counted
+        elif ok and np.isfinite(dg) and np.isfinite(dd):
+            worst["fg"] = max(worst.get("fg", 0), abs(mu * (f.gamma_fp / g - 1)))
+            worst["fd"] = max(worst.get("fd", 0), abs(mu * (f.dstar_fp / d - 1)))
+            worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
+            worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
+    print(f"max |mu (FP/grid - 1)|: gamma {worst.get('fg', np.nan):.2f}, D* {worst.get('fd', np.nan):.2f} "
+          f"(grid.FP_ERROR_2D = {FP_ERROR_2D}); max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, "
+          f"D* {worst.get('d', np.nan):.2f} (grid.KM_ERROR_2D = {KM_ERROR_2D}; {worst.get('n_spread', 0)} points "
+          f"with the next order's spread above KM_ERROR_2D/mu^2 not counted); '!': the heavy-intruder value "
+          f"alone (grid.heavy_alone) off by more than its error")
+
+
+def elastic_2d():
+    print("\n(2b) elastic heavy disk (alpha = 1, omega = 1): FP and KM against the 2-D Sonine D[10]")
+    for mu in (30, 100, 300, 1000, 3000):
+        d10 = float(tracerdiff.diffusion(1.0, mu, 1.0, order=10, dim=2))
+        f = fp_point(1.0, mu, 1.0, dim=2)
+        print(f"mu {mu:6d}  D[10] {d10:.12f}  FP/D[10]-1 {f.dstar_fp / d10 - 1:9.1e} (x mu^2: "
+              f"{mu**2 * (f.dstar_fp / d10 - 1):7.3f}; gamma-1 {f.gamma_fp - 1:8.1e})  KM/D[10]-1 "
+              f"{f.dstar / d10 - 1:9.1e} (gamma-1 {f.gamma - 1:8.1e})", flush=True)
 
 
 def elastic():
@@ -151,11 +208,45 @@ def random_sample(n):
     print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
 
 
+def unresolved_2d(path="benchmarks/results/auto2d_sample_210.csv"):
+    """(6) disks: the points of the 2-D random sample (auto2d_sample.py) that were EXACT_UNRESOLVED
+    there, solved again as that sample does (order='exact', dim=2, default rtol): statuses, errors."""
+    rows = [ln.split(",") for ln in pathlib.Path(path).read_text().splitlines()
+            if ln and ln[0] not in "#a" and ln.split(",")[4] == "14"]
+    print(f"\n(6) disks: the {len(rows)} EXACT_UNRESOLVED points of {path}, again (default rtol)")
+    counts, errs, cost = {}, [], []
+    for r in rows:
+        al, mu, om = (float(x) for x in r[:3])
+        t = time.perf_counter()
+        res = tracerdiff.diffusion(al, mu, om, order="exact", dim=2, full_output=True)
+        cost.append(time.perf_counter() - t)
+        st = int(res.status)
+        finite = bool(np.isfinite(res.value) and np.isfinite(res.error))
+        key = REASONS[st][:30] + (" (finite, with error)" if finite else "")
+        counts[key] = counts.get(key, 0) + 1
+        if finite:
+            errs.append(float(res.error))
+    print("statuses:", counts)
+    if errs:
+        print(f"errors: median {np.median(errs):.1e}, max {max(errs):.1e}; at most 1e-6: {sum(e <= 1e-6 for e in errs)}, "
+              f"1e-3: {sum(e <= 1e-3 for e in errs)}, 1e-2: {sum(e <= 1e-2 for e in errs)} of {len(rows)}")
+    print(f"cost per point: median {np.median(cost):.2f} s, max {max(cost):.1f} s")
+
+
 if __name__ == "__main__":
+    if "--unresolved2d" in sys.argv:
+        unresolved_2d()
+        sys.exit(0)
     if "--random" in sys.argv:
         random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
         sys.exit(0)
+    if "--2d" in sys.argv:
+        overlap_2d()
+        elastic_2d()
+        sys.exit(0)
     overlap()
+    overlap_2d()
     elastic()
+    elastic_2d()
     dsmc()
     coverage()

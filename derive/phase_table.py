@@ -40,6 +40,8 @@ from tracerdiff.solvers.maxwellian import santos_dufty_coordinate, zeta_star_gau
 from tracerdiff.solvers.santos_dufty import CHECK_GRIDS, lne_range, mu_c_root
 from tracerdiff.status import OK
 
+from . import refuse_installed_target
+
 ROOT = Path(__file__).resolve().parent.parent
 OUT = ROOT / "generated" / "_phase_table.py"
 OUT_2D = ROOT / "generated" / "_phase_table_2d.py"
@@ -224,6 +226,7 @@ def main(argv=None):
     a = p.parse_args(argv)
     spec = TABLES[a.dim]
     out = a.out or spec.out
+    refuse_installed_target(p.prog, out, spec.out)
     t = build(a.workers, spec)
     out.write_text(render(t, spec), encoding="utf-8")
     print(f"wrote {out}: error {t['error']:.2e} (grid {t['grid_err']:.2e}, off-node {t['off_err']:.2e}, "

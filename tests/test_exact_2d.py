@@ -16,6 +16,7 @@ from generated import _freegas_2d as fg2
 from generated import _kernels_2d as k2
 from tracerdiff.numerics.bessel import i01e
 from tracerdiff.solvers import exact as E
+from tracerdiff.solvers import grid
 from tracerdiff.solvers.gas_fixed_point import gas_exact
 from tracerdiff.solvers.grid import loss_rate
 from tracerdiff.status import OK
@@ -173,11 +174,17 @@ def test_order_exact_dim2_result():
     assert t.status == td.OK and t.method == "exact" and t.value == pytest.approx(1.0, abs=1e-6)
 
 
-def test_heavy_disks_are_unresolved_not_a_number():
-    """The heavy-intruder path is 3-D only: where the disk grids do not resolve Φ1 the answer is
-    EXACT_UNRESOLVED (NaN)."""
+def test_heavy_disks_answer_with_their_error():
+    """Where the disk grids do not resolve Φ1 (α = 0.9, μ = 1000) the heavy-intruder path answers
+    (tests/test_heavy_2d.py checks its values): a finite D* whose error is the method's
+    KM_ERROR_2D/μ² = 2.5e-5 plus the background's ζ* error carried through (bounded) — ABOVE_RTOL
+    at the default tolerance (1e-6), an answer at 1e-3."""
     r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True)
-    assert r.status == td.EXACT_UNRESOLVED and np.isnan(r.value)
+    assert r.status == td.ABOVE_RTOL and np.isfinite(r.value) and r.value > 0
+    km = 25.0 / 1000.0**2
+    assert km < r.error <= km + grid.ZETA_SENS * E.zeta_error(0.9, None, None, 2)
+    r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True, rtol=1e-3)
+    assert r.status in (td.OK, td.SLOW_RELAXATION) and r.error <= 1e-3
 
 
 def _dsmc_2d():
@@ -196,7 +203,9 @@ def test_against_the_2d_dsmc_set():
     assert len(pts) >= 10
     for d in pts:
         r = td.diffusion(d["alpha"], d["mu"], d["omega"], dim=2, order="exact", full_output=True)
-        assert r.status == td.OK, d["name"]
+        # a value with its error (ABOVE_RTOL at the default 1e-6 where the gas fixed point's ζ*
+        # tolerance, carried into .error, exceeds it)
+        assert r.status in td.KEEPS_VALUE and r.error < 1e-4, d["name"]
         assert abs(r.gamma - d["gamma"]) <= max(1e-3 * d["gamma"], 2 * d["gamma_err"]), d["name"]
         assert abs(r.value - d["D_star_raw"]) <= max(1.5e-3 * d["D_star_raw"], 2 * d["D_star_raw_err"]), d["name"]
 
@@ -219,7 +228,7 @@ def test_across_the_2d_transition_against_dsmc():
     for f in files:
         d = json.loads(f.read_text())
         r = td.diffusion(d["alpha"], d["mu"], d["omega"], dim=2, order="exact", full_output=True)
-        assert r.status in (td.OK, td.SLOW_RELAXATION), d["name"]
+        assert r.status in td.KEEPS_VALUE and r.error < 1e-4, d["name"]
         g = r.gamma / d["mu"]
         assert abs(g - d["gamma_over_mu"]) < 4 * d["gamma_over_mu_err"] + 1e-3 * g, d["name"]
         assert abs(1.5 * r.c1 - d["kurtosis_excess_imp"]) < 4 * d["kurtosis_excess_imp_err"] + 5e-3, d["name"]
@@ -237,7 +246,8 @@ def test_gas_fixed_point_and_d_are_continuous_in_alpha():
     p = (4.54668602895006, 0.6912529011165388)
     ra = td.diffusion(a, *p, order="exact", dim=2, full_output=True)
     rb = td.diffusion(b, *p, order="exact", dim=2, full_output=True)
-    assert int(ra.status) == OK and int(rb.status) == OK
+    assert int(ra.status) in td.KEEPS_VALUE and int(rb.status) in td.KEEPS_VALUE
+    assert max(ra.error, rb.error) < 1e-5
     assert float(ra.value) == pytest.approx(float(rb.value), rel=1e-5)
 
 

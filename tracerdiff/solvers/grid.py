@@ -46,8 +46,8 @@ with 𝒜 = n2 ν0^{-1} v0^{-(d−1)} Ψ(c) ĉ the flux ∫v f1^(1) d^dv = −D�
 cos φ (K_1 the cos θ harmonic).  The kernel is generated/_freegas_2d.py (derive/freegas2d.py,
 per dθ: `_angular_integrals_2d`, ν(c) in e^{-z}I0, e^{-z}I1), on a disk gas in L_k^(0) (the
 tail-resolved one of gas_fixed_point.py, or the order-5 Sonine one, `sonine_background`: exact.py).
-The heavy-intruder method below is 3-D only: a disk grid that does not resolve Φ1 stays
-EXACT_UNRESOLVED.
+The heavy-intruder path below works for disks too (derive/brownian2d.py: the Fokker–Planck order
+places the grids; alone, with the next order, its error is KM_ERROR_2D/μ², `heavy_alone`).
 
 Heavy impurities (a < HEAVY_A).  Where these grids do not resolve Φ1 (μ ≳ 100: the net collision
 term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point Φ1 is a shell of
@@ -72,7 +72,7 @@ from ..numerics.bessel import i01e
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
                                     sinh_grid)
-from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
+from ..status import ABOVE_RTOL, EXACT_UNRESOLVED, KEEPS_VALUE, NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 from ..validate import kernels_of
 from . import brownian, hcs_sonine
 from .hcs_sonine import HCS_MAX
@@ -106,6 +106,14 @@ HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) 
 # elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
 # the tolerance, and where no two heavy grids agree.
 KM_ERROR = 30.0
+# Disks (derive/brownian2d.py), over the 2-D overlap points of benchmarks/bench_heavy.py ((1b):
+# μ = 30 … 300, both phases): with the next order |μ²(γ_KM/γ − 1)| ≤ 0.7, |μ²(D*_KM/D* − 1)| ≤ 12.3
+# (elastic: ≈ 2/μ⁴, (2b)), error estimate KM_ERROR_2D/μ² or the next order's change between two
+# collocation grids (brownian.BrownianResult.spread) if larger; at Fokker–Planck order alone
+# |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8, error estimate FP_ERROR_2D/μ, used where that is
+# the smaller (`heavy_alone`).  Both about twice the measured maxima.
+KM_ERROR_2D = 25.0
+FP_ERROR_2D = 8.0
 # The heavy-intruder path works in float64 with μ², 1/a² and the collision scale in its
 # coefficients: beyond these it has no representable answer (EXACT_UNRESOLVED, not an
 # OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
@@ -125,6 +133,25 @@ def _finer_q(q, factor, a, dim):
     if _wide(a, dim) and q <= Q_WIDE_MAX:
         out = min(out, Q_WIDE_MAX)
     return out
+
+
+def km_error(mu, dim=3):
+    """The relative error estimate of the heavy-intruder method alone with the next Kramers–Moyal
+    order: KM_ERROR/μ² (spheres), KM_ERROR_2D/μ² (disks; `heavy_alone` adds the grid spread)."""
+    return (KM_ERROR if dim == 3 else KM_ERROR_2D) / mu**2
+
+
+def heavy_alone(fp, mu, dim=3):
+    """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp: with the next
+    order (error `km_error`); for disks the error is at least the next order's spread between
+    two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, that order's values."""
+    err = km_error(mu, dim)
+    if dim == 3:
+        return fp.gamma, fp.dstar, err
+    err = max(err, fp.spread)
+    if FP_ERROR_2D / mu < err:
+        return fp.gamma_fp, fp.dstar_fp, FP_ERROR_2D / mu
+    return fp.gamma, fp.dstar, err
 
 
 def heavy_in_range(mu, scale):
@@ -542,7 +569,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)^{d−1}, gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
-    ORDERED_GRID.  dim = 2: hard disks, without the (3-D) heavy-intruder fallback."""
+    ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
@@ -557,43 +584,43 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
-    if heavy and dim == 3 and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta)
+    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
         if fine is not None:
             res = fine
         elif np.isfinite(fp.gamma):
             # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
-            err = KM_ERROR / mu**2
-            res = ExactHCS(fp.gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
-                           dict(heavy=True, kramers_moyal=True, error=err))
+            gamma, _, err = heavy_alone(fp, mu, dim)
+            res = ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
+                           dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
     return res
 
 
-def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None):
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3):
     """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
-    at its shell (ordered phase) or from c = 0 over its range (disordered)."""
-    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta) if fp is None else fp
+    at its shell (ordered phase) or from c = 0 over its range (disordered); dim = 2: hard disks."""
+    c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta, dim) if fp is None else fp
     # from c = 0 even where Φ1 is a shell far from it: a grid cut at the shell's inner edge loses
     # the gain below it and grows spurious l = 1 modes there (Re λ > 0, moving with n)
     if c_peak > 0:
         grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
-    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim)
     res.ops["heavy"] = True
     return res
 
 
-def heavy_pair(alpha, mu, scale, gas, zeta):
+def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
-    fp = brownian.solve(alpha, mu, scale, gas, zeta)
-    if KM_ERROR / mu**2 <= HEAVY_RTOL:
+    fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+    if heavy_alone(fp, mu, dim)[2] <= HEAVY_RTOL:
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
     for n, m, q in HEAVY_GRIDS:
-        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
             return h, prev, fp
         prev = h if h.status == OK else None
@@ -626,22 +653,13 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
     n = grid.c.size
     G0, G1 = gain_matrices(grid, a, coef, m, q, dim)
     nu = loss_rate(grid.c, coef, dim)
-    drift = 0.5 * zeta * (dim * np.eye(n) + grid.c[:, None] * grid.ddc)
+    drift = _drift(grid, zeta, dim)
     L0 = s * (G0 - np.diag(nu)) - drift
     L1 = s * (G1 - np.diag(nu)) - drift
-    norm = 4 * np.pi * grid.weight * grid.c**2 if dim == 3 else 2 * np.pi * grid.weight * grid.c
     # null vector: one collocation equation (at the thermal speed) is replaced by ∫Φ1 = 1;
     # it is implied by the others through number conservation (1 is a left null vector).
     k = int(np.argmin(np.abs(grid.c - c_norm)))
-    M = L0.copy()
-    M[k] = norm
-    rhs = np.zeros(n)
-    rhs[k] = 1.0
-    try:
-        phi1 = np.linalg.solve(M, rhs)
-    except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
-        phi1 = np.full(n, np.nan)
-    gamma = 2 * mu / dim * float(norm @ (grid.c**2 * phi1))
+    phi1, gamma = _null_vector(L0, grid, k, mu, dim)
     status = OK
     peak = np.max(np.abs(phi1))
     # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
@@ -650,8 +668,64 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
             and phi1.min() > -1e-8 * peak and 0 < gamma < np.inf):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
-                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim))
+                   dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim,
+                        mu=mu))
     return res
+
+
+def _drift(grid, zeta, dim):
+    """(ζ*/2)(d + c d/dc) on the grid: the HCS scaling term of (2.16), the only place ζ* enters."""
+    return 0.5 * zeta * (dim * np.eye(grid.c.size) + grid.c[:, None] * grid.ddc)
+
+
+def _norm(grid, dim):
+    """The weights of ∫ Φ d^dc on the grid."""
+    return 4 * np.pi * grid.weight * grid.c**2 if dim == 3 else 2 * np.pi * grid.weight * grid.c
+
+
+def _null_vector(L0, grid, k, mu, dim):
+    """(Φ1, γ): the null vector of L0 with its collocation row k replaced by ∫Φ1 = 1, and
+    γ = (2μ/d)⟨c²⟩ from it."""
+    norm = _norm(grid, dim)
+    M = L0.copy()
+    M[k] = norm
+    rhs = np.zeros(grid.c.size)
+    rhs[k] = 1.0
+    try:
+        phi1 = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:       # a degenerate grid (extreme μ, ω or grid options)
+        phi1 = np.full(grid.c.size, np.nan)
+    return phi1, 2 * mu / dim * float(norm @ (grid.c**2 * phi1))
+
+
+def _dstar(grid, psi, dim):
+    """D* of (D) from the l = 1 solution Ψ: −(4π/3)∫c³Ψ dc (disks: −(1/2)∫ c Ψ d²c)."""
+    if dim == 3:
+        return -4 * np.pi / 3 * float(grid.weight @ (grid.c**3 * psi))
+    return -np.pi * float(grid.weight @ (grid.c**2 * psi))
+
+
+@dataclass
+class _Perturbed:
+    gamma: float
+    dstar: float
+    status: int
+
+
+def zeta_perturbed(h, delta):
+    """γ and D* with the background's ζ* scaled by (1 + δ) on the grid and matrices of the solved
+    HCS h (ζ* enters only the drift: two small solves, no new gain matrices) — the sensitivity
+    the exact solver's `.error` takes for the background's ζ* error."""
+    o, grid = h.ops, h.grid
+    extra = delta * _drift(grid, o["zeta"], o["dim"])
+    phi1, gamma = _null_vector(o["L0"] - extra, grid, int(np.argmax(h.phi1)), o["mu"], o["dim"])
+    try:
+        psi = np.linalg.solve(o["L1"] - extra, grid.c * phi1)
+    except np.linalg.LinAlgError:
+        return _Perturbed(np.nan, np.nan, EXACT_UNRESOLVED)
+    dstar = _dstar(grid, psi, o["dim"])
+    ok = np.isfinite(gamma) and gamma > 0 and np.isfinite(dstar) and dstar > 0
+    return _Perturbed(gamma, dstar, OK if ok else EXACT_UNRESOLVED)
 
 
 def slowest(L1):
@@ -676,26 +750,70 @@ class ExactDiffusion:
         return REASONS[self.status]
 
 
-def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True):
+# The background's ζ* error enters `.error` (`diffusion_point`): the impurity equations see ζ* only
+# as ζ*/s, and |∂ln X/∂ln ζ*| of X = γ, D* reached 8.2 over 285 random points (μ ≤ 1e3, both
+# dimensions; the a_k errors of the gas table move γ, D* by ≤ 3e-8, ζ*'s by up to 2.7e-6), 7.0 at
+# Fokker–Planck order over α = 0.05 … 0.99, μ = 1e2 … 1e4, ω = 0.5 … 20, and 12.3 at (0.9, 1000, 10).
+# The bound ZETA_SENS × (the ζ* error) is added where the answer meets rtol with it; where it
+# would not, the sensitivity is measured instead (one more first-grid solve at ζ*(1 + δ)).  Light
+# impurities (μ ≤ 1) see ζ* less: 1.45 at most over their 166 points, hence ZETA_SENS_LIGHT (the
+# spheres' light points then need no extra solve at rtol 1e-6)
+ZETA_SENS = 30.0
+ZETA_SENS_LIGHT = 2.0
+# the measured change is the first grid's (or the Fokker–Planck order's): the answer's own grid
+# moves it by ~1 % (0.6 % at α = 0.54, μ = 13.5, ω = 1.76), so it counts twice
+ZETA_MARGIN = 2.0
+
+
+def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True, zeta_error=0.0):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
     converges spectrally, so the finer grid's error is well below the difference); above rtol
     up to two more refinements (a grid that does not resolve Φ1 is stepped over), then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
-    dim = 2: hard disks (no heavy-intruder path).  lazy: with rtol, the first grid's slowest
-    l = 1 mode is left to the finer grid (where that fails, the point is solved again without)."""
+    dim = 2: hard disks (the heavy-intruder path with their own error constants).  lazy: with rtol, the first grid's slowest
+    l = 1 mode is left to the finer grid (where that fails, the point is solved again without).
+    zeta_error: the relative error of the background's ζ* (the gas table's, the fixed point's),
+    added to `.error` as its effect on γ and D* (`ZETA_SENS`)."""
+    r, first = _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy)
+    if rtol is None or not zeta_error or r.status not in KEEPS_VALUE or not np.isfinite(r.error):
+        return r
+    bound = (ZETA_SENS_LIGHT if mu <= 1.0 else ZETA_SENS) * zeta_error
+    if r.error + bound > rtol:
+        # the sensitivity on the first grid, or (an answer of the heavy-intruder path) at its
+        # Fokker–Planck order, a few ms
+        if first is not None:
+            p = zeta_perturbed(first.hcs, zeta_error)
+        else:
+            first = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+            p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dim=dim)
+        if p.status in (OK, SLOW_RELAXATION) and first.status in (OK, SLOW_RELAXATION):
+            bound = ZETA_MARGIN * max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
+    r.error = r.error + bound
+    return _graded(r, rtol)
+
+
+def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
+    """`diffusion_point` on its background as given: (the answer, the first grid's solution where
+    the answer stands on grids, else None)."""
     g = dict(DEFAULT_GRID, **grid)
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
     # (where no finer grid resolves, the first grid is solved again with it)
     lazy = lazy and rtol is not None
-    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
-    heavy = (dim == 3 and (1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
+    heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
+    if heavy and dim == 3 and km_error(mu) <= (HEAVY_RTOL if rtol is None else rtol):
+        # the heavy-intruder expansion alone meets the tolerance: the cheapest answer, without
+        # the grids (which beyond μ_c fail and refine up to n = 109 first: 50 ms of a 52 ms point
+        # at μ ≥ 173, rtol 1e-3)
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
+    r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
-        return r
+        return r, None
+    first = r
     used = r.hcs.ops
     size, a = (used["n"], used["m"], used["q"]), used["a"]
     refined = False
@@ -717,15 +835,15 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
             # finer grids, deterministic, are not tried again)
             r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
             if heavy and r.status == EXACT_UNRESOLVED:
-                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol)
+                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
             if r.status not in (OK, SLOW_RELAXATION):
-                return r
+                return r, None
         r.error = np.inf
     if not r.error <= rtol and heavy:
-        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol)
+        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim)
         if h.error < r.error or not np.isfinite(r.error):
-            r = h
-    return _graded(r, rtol)
+            r, first = h, None
+    return _graded(r, rtol), first
 
 
 def _graded(r, rtol):
@@ -741,21 +859,21 @@ def _graded(r, rtol):
 
 
 @np.errstate(under="ignore")
-def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
-    """A heavy impurity: the heavy-intruder method (brownian.py) where its error KM_ERROR/μ² is
+def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
+    """A heavy impurity: the heavy-intruder method (brownian.py) where its error `km_error` is
     within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
     from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
     difference; where none do, whichever of the heavy-intruder method (with its error) and the
-    closest pair of successive grids has the smaller error."""
+    closest pair of successive grids has the smaller error.  dim = 2: hard disks."""
     tol = HEAVY_RTOL if rtol is None else rtol
-    fp = brownian.solve(alpha, mu, scale, gas, zeta)
-    km_err = KM_ERROR / mu**2
+    fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim)
     best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
         prev = None
         for n, m, q in HEAVY_GRIDS:
-            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where)
+            h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
             r = l1_solve(h)[0] if h.status == OK else None
             if r is not None and prev is not None:
                 if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
@@ -767,8 +885,8 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None):
                 elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
                     return r          # two grids and the heavy-intruder method: no normal solution
             prev = r
-    h = ExactHCS(fp.gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True))
-    out = ExactDiffusion(fp.dstar, fp.gamma, fp.tau_v, fp.status, h)
+    h = ExactHCS(fp_gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
+    out = ExactDiffusion(fp_dstar, fp_gamma, fp.tau_v, fp.status, h)
     out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
     if best is not None and not best.error >= out.error:
         return best
@@ -818,10 +936,7 @@ def l1_solve(h, slowest_mode=True):
         lam = slowest(L1) if slowest_mode else -np.inf
     except np.linalg.LinAlgError:       # singular or non-finite L1: no answer on this grid
         return ExactDiffusion(np.nan, np.nan, np.nan, EXACT_UNRESOLVED, h), np.nan
-    if h.ops.get("dim", 3) == 3:
-        dstar = -4 * np.pi / 3 * float(h.grid.weight @ (h.c**3 * psi))
-    else:                               # disks: D* = −(1/2) ∫ c Ψ d²c
-        dstar = -np.pi * float(h.grid.weight @ (h.c**2 * psi))
+    dstar = _dstar(h.grid, psi, h.ops.get("dim", 3))
     tau = -1.0 / lam if lam < 0 else np.inf
     status = OK
     if not lam < 0 or not dstar > 0:
