@@ -115,8 +115,10 @@ PACKAGE_IMPORTS = {"generated": {"numpy", "math", "generated"},
 FORBIDDEN = {"tracerdiff": {"derive", "dsmc", "paper", "benchmarks"},
              "generated": {"derive", "tracerdiff", "dsmc"},
              "derive": {"dsmc"}}
-# the build steps, read from derive.SEPARATE ("python -m derive.phase_table" → derive/phase_table.py)
-DERIVE_BUILD_STEPS = {"derive/" + cmd.split()[-1].split(".", 1)[1].replace(".", "/") + ".py" for cmd in SEPARATE.values()}
+# the build steps, read from derive.SEPARATE ("python -m derive.phase_table [--dim 2]" → derive/phase_table.py:
+# the module after -m)
+DERIVE_BUILD_STEPS = {"derive/" + (w := cmd.split())[w.index("-m") + 1].split(".", 1)[1].replace(".", "/") + ".py"
+                      for cmd in SEPARATE.values()}
 
 
 def _package_modules():
