@@ -126,6 +126,31 @@ def _gain_emitted():
     return (h0, h0 * mu_u), ((w, w_split), (t, w**2))
 
 
+@lru_cache(maxsize=None)
+def gain_factored():
+    """The gain integrands factored for a θ rule that evaluates the gas marginal once per node for
+    both l (as derive/freegas.py `gain_factored` in 3-D): h_l = F(w(u)) (f_l + h_l u²), F(w) =
+    F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k} (`marginal`), f_0 = 2c', h_0 = 0 and, since T_1 = cos θ =
+    μ(u) is linear in u², f_1 = (c² + c'²)/c, h_1 = −1/c.  Returns ((p_0, …), (f_0, f_1, h_1)),
+    checked: F (f_l + h_l u²) is `gain_integrands` before w → w(u)."""
+    t = sp.Symbol("t")
+    poly = sp.Poly(sp.expand(marginal() * sp.exp(w**2)).subs(w**2, t), t)
+    p = tuple(sp.factor(poly.coeff_monomial(t**k) / A**2) for k in range(poly.degree() + 1))
+    _, mu_u, _ = geometry()
+    base = 2 * cp
+    leg = sp.Poly(sp.expand(base * mu_u), u)
+    if leg.degree() != 2 or leg.coeff_monomial(u) != 0:
+        raise AssertionError(f"T_1(μ(u)) factor not of the form f + h u²: {leg}")
+    factors = (base, sp.factor(leg.coeff_monomial(1)), sp.factor(leg.coeff_monomial(u**2)))
+    F = sp.exp(-w**2) * sum(pk * w**(2 * k) for k, pk in enumerate(p))
+    for T_l, (f, h) in zip((1, mu_u), ((factors[0], 0), factors[1:])):
+        g = base * transition_rate(2) * marginal() * T_l             # gain_integrands before w → w(u)
+        bad = zero_residual(sp.expand((F * (f + h * u**2) - g) * sp.exp(w**2)))
+        if bad != 0:
+            raise AssertionError(f"factored 2-D gain integrand differs from the derivation: {bad}")
+    return p, factors
+
+
 def maxwellian_mean_distance(x):
     """m(x) = ⟨|x − v|⟩ over π^{-1} e^{-v²} in the closed form (√π/2) e^{-x²/2}[(1 + x²) I0(x²/2)
     + x² I1(x²/2)] (module docstring; `checks` compares it with its series)."""
@@ -218,6 +243,7 @@ def kernels():
     if bad:
         raise AssertionError(f"2-D free-gas kernel identities fail: {bad}")
     (h0, h1), lets = _gain_emitted()
+    p, legendre = gain_factored()
     return [
         Kernel("gas_marginal", (w, *GAS), (marginal(),),
                "F∥(w): the 2-D gas distribution's one-dimensional marginal along any direction."),
@@ -225,6 +251,12 @@ def kernels():
                "(h0, h1): K_l(c, c') = ∫_0^π h_l dθ, the l = 0, 1 cos(lθ) parts of the transition\n"
                "kernel K(v' → v) = F∥(w)/a² (from c' to c) per dθ, at u = |v' − v| = u(θ).",
                lets=lets, reference=gain_integrands()),
+        Kernel("gain_profile_coefficients", (A, *GAS), p,
+               "(p_0, …, p_K): F(w) = F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k}, the gas factor of both gain\n"
+               "integrands: h_l = F(w(u)) (f_l + h_l u²) (`gain_legendre`; the same h_l as `gain_integrands`)."),
+        Kernel("gain_legendre", (c, cp), legendre,
+               "(f_0, f_1, h_1): the cos(lθ) factors of the gain integrands, h_0 = F f_0, h_1 = F (f_1 + h_1 u²)\n"
+               "(F of `gain_profile_coefficients`; cos θ is linear in u²)."),
         Kernel("loss_rate", (c, I0E, I1E, *GAS), (loss_rate(),),
                "ν(c) = 2 ∫ Φ2(v) |c − v| d²v, the collision frequency of an impurity of speed c\n"
                "(i0e, i1e = e^{-z} I0(z), e^{-z} I1(z) at z = c²/2, passed in: NumPy has no I1)."),

@@ -36,6 +36,23 @@ def gain_integrands(u, c, cp, a, a2, a3, a4, a5):
     return (2*_t6*cp, -_t6*(-c**2 - cp**2 + u**2)/c)
 
 
+def gain_profile_coefficients(a, a2, a3, a4, a5):
+    """(p_0, …, p_K): F(w) = F∥(w)/a² = e^{-w²} Σ_k p_k w^{2k}, the gas factor of both gain
+    integrands: h_l = F(w(u)) (f_l + h_l u²) (`gain_legendre`; the same h_l as `gain_integrands`)."""
+    _t0 = 70*a4
+    _t1 = 63*a5
+    _t2 = 1/(np.sqrt(np.pi)*a**2)
+    _t3 = (1/48)*_t2
+    return ((1/256)*_t2*(_t0 + _t1 + 96*a2 + 80*a3 + 256), -1/128*_t2*(192*a2 + 240*a3 + 280*a4 + 315*a5), (1/32)*_t2*(_t0 + 16*a2 + 40*a3 + 105*a5), -_t3*(_t1 + 8*a3 + 28*a4), _t3*(2*a4 + 9*a5), -1/120*_t2*a5)
+
+
+def gain_legendre(c, cp):
+    """(f_0, f_1, h_1): the cos(lθ) factors of the gain integrands, h_0 = F f_0, h_1 = F (f_1 + h_1 u²)
+    (F of `gain_profile_coefficients`; cos θ is linear in u²)."""
+    _t0 = (1/c)
+    return (2*cp, _t0*(c**2 + cp**2), -_t0)
+
+
 def loss_rate(c, i0e, i1e, a2, a3, a4, a5):
     """ν(c) = 2 ∫ Φ2(v) |c − v| d²v, the collision frequency of an impurity of speed c
     (i0e, i1e = e^{-z} I0(z), e^{-z} I1(z) at z = c²/2, passed in: NumPy has no I1)."""

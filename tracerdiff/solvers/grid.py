@@ -459,27 +459,63 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
         ends.append(np.where(low, t, y))
     start, span = ends[0], ends[1] - ends[0]          # y decreases with u: span < 0, |dθ/dy| below
     c_seg, cp_seg = cb[seg], cpf[seg]
-    out0, out1 = np.empty(seg.size), np.empty(seg.size)
+    # h_l = F(w(u)) (f_l + h_l u²) (derive/freegas2d.py `gain_factored`): per piece the two
+    # moments ∫F dθ, ∫F u² dθ of the one gas factor F = e^{-w²} Σ p_k w^{2k}, w = A/u − b u
+    # (A = (c'² − c²)/2 per piece), in place on (q, block) nodes — the same integrand values
+    # as `gain_integrands`
+    p = fg2.gain_profile_coefficients(a, *gas)
+    f0, f1, h1 = fg2.gain_legendre(c_seg, cp_seg)
+    A_seg = 0.5 * (cp_seg - c_seg) * (cp_seg + c_seg)
+    bw = (2 - a) / (2 * a)
+    m0, m2 = np.empty(seg.size), np.empty(seg.size)
     # nodes as (q, block): the long axis innermost (q is 12 … 48, a block thousands of pieces)
     step = max(1, _CHUNK // q)
     for rows, in_t in ((np.flatnonzero(low), True), (np.flatnonzero(~low), False)):
         for b0 in range(0, rows.size, step):
             r = rows[b0:b0 + step]
-            s_ = start[r] + tq[:, None] * span[r]                                   # (q, block)
+            s_ = np.multiply.outer(tq, span[r])
+            s_ += start[r]                                                          # (q, block)
             d_, r_ = d_s[r], rp[r]
             if in_t:
-                e = np.exp(s_)
-                inv = 1 / e
-                uu = (0.5 * d_) * (e + inv)
-                half = (0.25 * d_ / r_) * (e - inv)                                 # sin(θ/2) ≤ 1/√2
-                jac = uu / (r_ * np.sqrt(1.0 - half * half))
+                jac = np.exp(s_)
+                u2 = np.divide(1.0, jac)
+                uu = jac + u2
+                uu *= 0.5 * d_
+                jac -= u2
+                jac *= 0.25 * d_ / r_                                               # sin(θ/2) ≤ 1/√2
+                jac *= jac
+                np.subtract(1.0, jac, out=jac)
+                np.sqrt(jac, out=jac)
+                jac *= r_
+                np.divide(uu, jac, out=jac)                                         # u/(√(cc') cos(θ/2))
+                np.multiply(uu, uu, out=u2)
             else:
-                s2, r2 = s_s[r], 2 * r_
-                uu = np.sqrt(np.maximum((s2 - r2 * s_) * (s2 + r2 * s_), 0.0))
-                jac = -2.0 / np.sqrt(1.0 - s_ * s_)
-            h0, h1 = fg2.gain_integrands(uu, c_seg[r], cp_seg[r], a, *gas)
-            out0[r] = (wq @ (h0 * jac)) * span[r]
-            out1[r] = (wq @ (h1 * jac)) * span[r]
+                u2 = np.multiply(s_, 2 * r_)
+                jac = s_s[r] + u2
+                np.subtract(s_s[r], u2, out=u2)
+                u2 *= jac
+                np.maximum(u2, 0.0, out=u2)                                         # S² − 4cc'y²
+                uu = np.sqrt(u2)
+                np.multiply(s_, s_, out=jac)
+                np.subtract(1.0, jac, out=jac)
+                np.sqrt(jac, out=jac)
+                np.divide(-2.0, jac, out=jac)                                       # dθ/dy
+            t = np.divide(A_seg[r], uu, out=s_)
+            uu *= bw
+            t -= uu                                                                 # w(u)
+            t *= t
+            F = _horner(t, p)
+            np.negative(t, out=t)
+            np.exp(t, out=t)
+            F *= t
+            F *= jac
+            m0[r] = wq @ F
+            F *= u2
+            m2[r] = wq @ F
+    m0 *= span
+    m2 *= span
+    out0 = f0 * m0
+    out1 = f1 * m0 + h1 * m2
     k0 = np.bincount(seg, out0, cp.size).reshape(cp.shape)
     k1 = np.bincount(seg, out1, cp.size).reshape(cp.shape)
     return k0, k1
