@@ -128,6 +128,20 @@ def test_kernel_against_collision_rule_monte_carlo():
     assert wgt.mean() == pytest.approx(float(loss_rate(np.array([cp]), GAS, dim=2)[0]), rel=3e-3)
 
 
+@pytest.mark.parametrize("alpha, mu", [(0.6, 0.06), (0.9, 0.2), (0.8, 0.0589), (0.7, 0.001)])
+def test_light_q_rule_against_q64(alpha, mu):
+    """The light side's q = Q_WIDE (3/2 < a ≤ LIGHT_A_2D) at the rule's two edges (a = 1.509,
+    1.583, 1.700, 1.698): γ and D* within 1e-9 of a converged θ rule (q = 64) on the same grid."""
+    a = (1 + alpha) / (1 + mu)
+    assert grid.MID_A[1] < a <= grid.LIGHT_A_2D and grid.default_q(a, 2) == grid.Q_WIDE
+    for omega in (0.1, 10.0):
+        r, ref = (E.diffusion(alpha, mu, omega, dim=2, gas="sonine", full_output=True, q=q) for q in (None, 64))
+        assert r["status"] == ref["status"] == OK
+        for k in ("gamma", "dstar"):
+            assert float(r[k]) == pytest.approx(float(ref[k]), rel=1e-9, abs=0), k
+    assert grid.default_q(grid.LIGHT_A_2D + 0.01, 2) == grid.Q_ORDERED
+
+
 # --- elastic limits -------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("mu, omega", [(0.2, 0.5), (1.0, 1.0), (10.0, 2.0)])

@@ -82,7 +82,7 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE (disks: 24) for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: `default_q`: 12, or Q_WIDE (disks: LIGHT_A_2D) for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
 # loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
 # the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
@@ -90,6 +90,10 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 Q_WIDE = 16
 Q_WIDE_MAX = 24         # refinements outside 1/2 ≤ a ≤ 3/2 refine q up to this (`_finer_q`)
 Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 and for disks (else Q_WIDE), of disks outside
+# disks, light side: 16 Gauss–Legendre nodes per θ piece do for 3/2 < a ≤ LIGHT_A_2D (errors of γ
+# and D* against q = 64 ≤ 4e-10 at n = 40, 52, α = 0.6 … 1, μ ≥ 1e-3, ω = 0.1, 10; 3e-9 at
+# a = 1.77, 1e-7 at a = 1.9: beyond, Q_ORDERED); heavier than 1/2, Q_ORDERED (q = 16: ~1e-6)
+LIGHT_A_2D = 1.7
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
@@ -124,6 +128,14 @@ HEAVY_SCALE_MAX = 1e12
 def _wide(a, dim):
     """Whether the u integral has Gauss–Hermite pieces (spheres outside MID_A: `gain_matrices`)."""
     return dim == 3 and not MID_A[0] <= a <= MID_A[1]
+
+
+def default_q(a, dim):
+    """q of the first grid where none is asked for: 12 within MID_A, else Q_WIDE (spheres: with
+    the Gauss–Hermite pieces, `_wide`; disks up to LIGHT_A_2D) or Q_ORDERED (disks)."""
+    if MID_A[0] <= a <= MID_A[1]:
+        return 12
+    return Q_WIDE if dim == 3 or MID_A[1] < a <= LIGHT_A_2D else Q_ORDERED
 
 
 def _finer_q(q, factor, a, dim):
@@ -608,7 +620,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
+        q = default_q(a, dim)
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
