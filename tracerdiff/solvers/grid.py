@@ -321,8 +321,9 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
 
 def _horner(t, p):
     """Σ_k p_k t^k for an array t (in place on a new array)."""
-    F = np.full_like(t, p[-1])
-    for pk in p[-2::-1]:
+    F = np.multiply(t, p[-1])
+    F += p[-2]
+    for pk in p[-3::-1]:
         F *= t
         F += pk
     return F
@@ -480,52 +481,51 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
     A_seg = 0.5 * (cp_seg - c_seg) * (cp_seg + c_seg)
     bw = (2 - a) / (2 * a)
     m0, m2 = np.empty(seg.size), np.empty(seg.size)
+    # Only u² enters (w² = (A − b u²)²/u², the moments ∫F dθ, ∫F u² dθ).  t pieces: u = (δ/2)(e^t +
+    # e^{-t}) from e^{t + ln(δ/2)}, dθ/dt = 2u/√(S² − u²), S² − u² = 4cc' − δ² sinh²t (δ² sinh²t ≤
+    # 2cc' below u_m: no cancellation); y pieces: u² = S² − 4cc'y² (≥ S²/2 above u_m: none either),
+    # dθ/dy = −2/√(1 − y²); the constant factors ±2 per piece, with the span
+    fac = np.where(low, 2.0, -2.0) * span
+    shift = np.where(low, np.log(0.5 * d_s), 0.0)
+    P_seg = P[seg]
     # nodes as (q, block): the long axis innermost (q is 12 … 48, a block thousands of pieces)
     step = max(1, _CHUNK // q)
     for rows, in_t in ((np.flatnonzero(low), True), (np.flatnonzero(~low), False)):
         for b0 in range(0, rows.size, step):
             r = rows[b0:b0 + step]
             s_ = np.multiply.outer(tq, span[r])
-            s_ += start[r]                                                          # (q, block)
-            d_, r_ = d_s[r], rp[r]
+            s_ += start[r] + shift[r]                                               # (q, block)
             if in_t:
-                jac = np.exp(s_)
-                u2 = np.divide(1.0, jac)
-                uu = jac + u2
-                uu *= 0.5 * d_
-                jac -= u2
-                jac *= 0.25 * d_ / r_                                               # sin(θ/2) ≤ 1/√2
-                jac *= jac
-                np.subtract(1.0, jac, out=jac)
-                np.sqrt(jac, out=jac)
-                jac *= r_
-                np.divide(uu, jac, out=jac)                                         # u/(√(cc') cos(θ/2))
-                np.multiply(uu, uu, out=u2)
+                ep = np.exp(s_)                                                     # (δ/2) e^t
+                em = np.divide(0.25 * d_s[r] ** 2, ep)                              # (δ/2) e^{-t}
+                uu = ep + em
+                sq = np.subtract(ep, em, out=s_)                                    # δ sinh t
+                sq *= sq
+                np.subtract(4 * P_seg[r], sq, out=sq)
+                u2 = np.multiply(uu, uu, out=ep)
+                tmp = em
             else:
-                u2 = np.multiply(s_, 2 * r_)
-                jac = s_s[r] + u2
-                np.subtract(s_s[r], u2, out=u2)
-                u2 *= jac
-                np.maximum(u2, 0.0, out=u2)                                         # S² − 4cc'y²
-                uu = np.sqrt(u2)
-                np.multiply(s_, s_, out=jac)
-                np.subtract(1.0, jac, out=jac)
-                np.sqrt(jac, out=jac)
-                np.divide(-2.0, jac, out=jac)                                       # dθ/dy
-            t = np.divide(A_seg[r], uu, out=s_)
-            uu *= bw
-            t -= uu                                                                 # w(u)
-            t *= t
+                sq = np.multiply(s_, s_, out=s_)                                    # y²
+                u2 = np.multiply(sq, -4 * P_seg[r])
+                u2 += s_s[r] ** 2
+                np.subtract(1.0, sq, out=sq)
+                tmp = np.empty_like(u2)
+            np.sqrt(sq, out=sq)
+            np.multiply(u2, bw, out=tmp)
+            np.subtract(A_seg[r], tmp, out=tmp)                                     # w u = A − b u²
+            tmp *= tmp
+            t = np.divide(tmp, u2, out=tmp)                                         # w²
             F = _horner(t, p)
-            np.negative(t, out=t)
             np.exp(t, out=t)
-            F *= t
-            F *= jac
+            F /= t                                                                  # |w| ≤ W: e^{w²} ≤ e^{49}
+            if in_t:
+                F *= uu
+            F /= sq
             m0[r] = wq @ F
             F *= u2
             m2[r] = wq @ F
-    m0 *= span
-    m2 *= span
+    m0 *= fac
+    m2 *= fac
     out0 = f0 * m0
     out1 = f1 * m0 + h1 * m2
     k0 = np.bincount(seg, out0, cp.size).reshape(cp.shape)
