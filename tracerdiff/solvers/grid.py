@@ -443,7 +443,7 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
     over the u range [u_lo, u_hi] of the kernel's support, on three pieces split at u_c (the
     peak of F∥, as in 3-D) and u_m (θ = π/2), q Gauss–Legendre nodes each.  Below u_m in
     t = arccosh(u/δ), δ = |c − c'|: u = δ cosh t, sin(θ/2) = δ sinh t/(2√(cc')), dθ/dt =
-    u/(√(cc') cos(θ/2)) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
+    u/(√(cc') cos(θ/2)) = 2u/√(S² − u²) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
     3-D) and free of the inverse square root that dθ/du has at u = δ; above u_m in
     y = cos(θ/2) = √(S² − u²)/(2√(cc')), S = c + c': u = √(S² − 4cc' y²), dθ/dy = −2/√(1 − y²),
     smooth up to θ = π (y = 0), where dθ/du has the other one (and no sine per node)."""
