@@ -82,7 +82,7 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: 12, or Q_WIDE (disks: 24) for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: `default_q`: 12, or Q_WIDE (disks: LIGHT_A_2D) for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
 # loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
 # the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
@@ -90,6 +90,10 @@ CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds
 Q_WIDE = 16
 Q_WIDE_MAX = 24         # refinements outside 1/2 ≤ a ≤ 3/2 refine q up to this (`_finer_q`)
 Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 and for disks (else Q_WIDE), of disks outside
+# disks, light side: 16 Gauss–Legendre nodes per θ piece do for 3/2 < a ≤ LIGHT_A_2D (errors of γ
+# and D* against q = 64 ≤ 4e-10 at n = 40, 52, α = 0.6 … 1, μ ≥ 1e-3, ω = 0.1, 10; 3e-9 at
+# a = 1.77, 1e-7 at a = 1.9: beyond, Q_ORDERED); heavier than 1/2, Q_ORDERED (q = 16: ~1e-6)
+LIGHT_A_2D = 1.7
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
@@ -114,6 +118,11 @@ KM_ERROR = 30.0
 # the smaller (`heavy_alone`).  Both about twice the measured maxima.
 KM_ERROR_2D = 25.0
 FP_ERROR_2D = 8.0
+# ... but the spread is a two-grid difference of a correction that can converge slowly and not
+# monotonically in n (α = 0.7, μ = 30, ω = 1: D*_KM = 27194, 3948, 3085 at n = 48, 64, 80, and on
+# a background 2.5e-7 away in a_k a spread of 0.16 where the next order was 21 % off the grid):
+# above SPREAD_TRUST_2D the next order is not used at all, the Fokker–Planck order answers
+SPREAD_TRUST_2D = 1e-3
 # The heavy-intruder path works in float64 with μ², 1/a² and the collision scale in its
 # coefficients: beyond these it has no representable answer (EXACT_UNRESOLVED, not an
 # OverflowError); the physics asked of it ends far below (μ ≤ 1e4, ω ≤ 20: scale ≤ 110).
@@ -124,6 +133,14 @@ HEAVY_SCALE_MAX = 1e12
 def _wide(a, dim):
     """Whether the u integral has Gauss–Hermite pieces (spheres outside MID_A: `gain_matrices`)."""
     return dim == 3 and not MID_A[0] <= a <= MID_A[1]
+
+
+def default_q(a, dim):
+    """q of the first grid where none is asked for: 12 within MID_A, else Q_WIDE (spheres: with
+    the Gauss–Hermite pieces, `_wide`; disks up to LIGHT_A_2D) or Q_ORDERED (disks)."""
+    if MID_A[0] <= a <= MID_A[1]:
+        return 12
+    return Q_WIDE if dim == 3 or MID_A[1] < a <= LIGHT_A_2D else Q_ORDERED
 
 
 def _finer_q(q, factor, a, dim):
@@ -144,12 +161,13 @@ def km_error(mu, dim=3):
 def heavy_alone(fp, mu, dim=3):
     """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp: with the next
     order (error `km_error`); for disks the error is at least the next order's spread between
-    two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, that order's values."""
+    two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that spread is
+    above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck order's values."""
     err = km_error(mu, dim)
     if dim == 3:
         return fp.gamma, fp.dstar, err
     err = max(err, fp.spread)
-    if FP_ERROR_2D / mu < err:
+    if FP_ERROR_2D / mu < err or not fp.spread <= SPREAD_TRUST_2D:
         return fp.gamma_fp, fp.dstar_fp, FP_ERROR_2D / mu
     return fp.gamma, fp.dstar, err
 
@@ -309,8 +327,9 @@ def gain_matrices(grid, a, gas, m, q, dim=3):
 
 def _horner(t, p):
     """Σ_k p_k t^k for an array t (in place on a new array)."""
-    F = np.full_like(t, p[-1])
-    for pk in p[-2::-1]:
+    F = np.multiply(t, p[-1])
+    F += p[-2]
+    for pk in p[-3::-1]:
         F *= t
         F += pk
     return F
@@ -430,7 +449,7 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
     over the u range [u_lo, u_hi] of the kernel's support, on three pieces split at u_c (the
     peak of F∥, as in 3-D) and u_m (θ = π/2), q Gauss–Legendre nodes each.  Below u_m in
     t = arccosh(u/δ), δ = |c − c'|: u = δ cosh t, sin(θ/2) = δ sinh t/(2√(cc')), dθ/dt =
-    u/(√(cc') cos(θ/2)) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
+    u/(√(cc') cos(θ/2)) = 2u/√(S² − u²) — logarithmic in u for u ≫ δ (the layer w ≈ A/u near c' = c, as ln u in
     3-D) and free of the inverse square root that dθ/du has at u = δ; above u_m in
     y = cos(θ/2) = √(S² − u²)/(2√(cc')), S = c + c': u = √(S² − 4cc' y²), dθ/dy = −2/√(1 − y²),
     smooth up to θ = π (y = 0), where dθ/du has the other one (and no sine per node)."""
@@ -459,27 +478,62 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
         ends.append(np.where(low, t, y))
     start, span = ends[0], ends[1] - ends[0]          # y decreases with u: span < 0, |dθ/dy| below
     c_seg, cp_seg = cb[seg], cpf[seg]
-    out0, out1 = np.empty(seg.size), np.empty(seg.size)
+    # h_l = F(w(u)) (f_l + h_l u²) (derive/freegas2d.py `gain_factored`): per piece the two
+    # moments ∫F dθ, ∫F u² dθ of the one gas factor F = e^{-w²} Σ p_k w^{2k}, w = A/u − b u
+    # (A = (c'² − c²)/2 per piece), in place on (q, block) nodes — the same integrand values
+    # as `gain_integrands`
+    p = fg2.gain_profile_coefficients(a, *gas)
+    f0, f1, h1 = fg2.gain_legendre(c_seg, cp_seg)
+    A_seg = 0.5 * (cp_seg - c_seg) * (cp_seg + c_seg)
+    bw = (2 - a) / (2 * a)
+    m0, m2 = np.empty(seg.size), np.empty(seg.size)
+    # Only u² enters (w² = (A − b u²)²/u², the moments ∫F dθ, ∫F u² dθ).  t pieces: u = (δ/2)(e^t +
+    # e^{-t}) from e^{t + ln(δ/2)}, dθ/dt = 2u/√(S² − u²), S² − u² = 4cc' − δ² sinh²t (δ² sinh²t ≤
+    # 2cc' below u_m: no cancellation); y pieces: u² = S² − 4cc'y² (≥ S²/2 above u_m: none either),
+    # dθ/dy = −2/√(1 − y²); the constant factors ±2 per piece, with the span
+    fac = np.where(low, 2.0, -2.0) * span
+    shift = np.where(low, np.log(0.5 * d_s), 0.0)
+    P_seg = P[seg]
     # nodes as (q, block): the long axis innermost (q is 12 … 48, a block thousands of pieces)
     step = max(1, _CHUNK // q)
     for rows, in_t in ((np.flatnonzero(low), True), (np.flatnonzero(~low), False)):
         for b0 in range(0, rows.size, step):
             r = rows[b0:b0 + step]
-            s_ = start[r] + tq[:, None] * span[r]                                   # (q, block)
-            d_, r_ = d_s[r], rp[r]
+            s_ = np.multiply.outer(tq, span[r])
+            s_ += start[r] + shift[r]                                               # (q, block)
             if in_t:
-                e = np.exp(s_)
-                inv = 1 / e
-                uu = (0.5 * d_) * (e + inv)
-                half = (0.25 * d_ / r_) * (e - inv)                                 # sin(θ/2) ≤ 1/√2
-                jac = uu / (r_ * np.sqrt(1.0 - half * half))
+                ep = np.exp(s_)                                                     # (δ/2) e^t
+                em = np.divide(0.25 * d_s[r] ** 2, ep)                              # (δ/2) e^{-t}
+                uu = ep + em
+                sq = np.subtract(ep, em, out=s_)                                    # δ sinh t
+                sq *= sq
+                np.subtract(4 * P_seg[r], sq, out=sq)
+                u2 = np.multiply(uu, uu, out=ep)
+                tmp = em
             else:
-                s2, r2 = s_s[r], 2 * r_
-                uu = np.sqrt(np.maximum((s2 - r2 * s_) * (s2 + r2 * s_), 0.0))
-                jac = -2.0 / np.sqrt(1.0 - s_ * s_)
-            h0, h1 = fg2.gain_integrands(uu, c_seg[r], cp_seg[r], a, *gas)
-            out0[r] = (wq @ (h0 * jac)) * span[r]
-            out1[r] = (wq @ (h1 * jac)) * span[r]
+                sq = np.multiply(s_, s_, out=s_)                                    # y²
+                u2 = np.multiply(sq, -4 * P_seg[r])
+                u2 += s_s[r] ** 2
+                np.subtract(1.0, sq, out=sq)
+                tmp = np.empty_like(u2)
+            np.sqrt(sq, out=sq)
+            np.multiply(u2, bw, out=tmp)
+            np.subtract(A_seg[r], tmp, out=tmp)                                     # w u = A − b u²
+            tmp *= tmp
+            t = np.divide(tmp, u2, out=tmp)                                         # w²
+            F = _horner(t, p)
+            np.exp(t, out=t)
+            F /= t                                                                  # |w| ≤ W: e^{w²} ≤ e^{49}
+            if in_t:
+                F *= uu
+            F /= sq
+            m0[r] = wq @ F
+            F *= u2
+            m2[r] = wq @ F
+    m0 *= fac
+    m2 *= fac
+    out0 = f0 * m0
+    out1 = f1 * m0 + h1 * m2
     k0 = np.bincount(seg, out0, cp.size).reshape(cp.shape)
     k1 = np.bincount(seg, out1, cp.size).reshape(cp.shape)
     return k0, k1
@@ -572,7 +626,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
-        q = 12 if MID_A[0] <= a <= MID_A[1] else (Q_WIDE if dim == 3 else Q_ORDERED)
+        q = default_q(a, dim)
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
