@@ -74,6 +74,21 @@ class CountSolves:
             setattr(phase, k, f)
 
 
+def on_off_cost(f, a, mu, om, kw, repeats):
+    """(µs per point with the ordered-phase check, without it): medians of `repeats` alternating
+    calls of f over the points, after a warm-up call on ten of them."""
+    f(a[:10], mu[:10], om[:10], **kw)            # warm the caches
+    t_on, t_off = [], []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        f(a, mu, om, check_ordered=False, **kw)
+        t_off.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        f(a, mu, om, **kw)
+        t_on.append(time.perf_counter() - t)
+    return np.median(t_on) / a.size * 1e6, np.median(t_off) / a.size * 1e6
+
+
 def cost(size, repeats):
     print(f"1. default-path cost, {size} random points per domain, median of {repeats} repeats (µs per point)")
     print(f"   {'domain':<7} {'function':<22} {'check on':>9} {'check off':>9} {'ratio':>6} {'band solves':>11}")
@@ -82,17 +97,8 @@ def cost(size, repeats):
         a, mu, om = domain(name, size, rng)
         for label, f, kw in (("temperature_ratio", td.temperature_ratio, {}),
                              ("diffusion(order=2)", td.diffusion, dict(order=2))):
-            f(a[:10], mu[:10], om[:10], **kw)            # warm the caches
-            t_on, t_off = [], []
             with CountSolves() as c:
-                for _ in range(repeats):
-                    t = time.perf_counter()
-                    f(a, mu, om, check_ordered=False, **kw)
-                    t_off.append(time.perf_counter() - t)
-                    t = time.perf_counter()
-                    f(a, mu, om, **kw)
-                    t_on.append(time.perf_counter() - t)
-            on, off = np.median(t_on) / size * 1e6, np.median(t_off) / size * 1e6
+                on, off = on_off_cost(f, a, mu, om, kw, repeats)
             print(f"   {name:<7} {label:<22} {on:9.2f} {off:9.2f} {on / off:6.2f} {c.n // repeats:11d}")
 
 
@@ -163,16 +169,7 @@ def cost_2d(size, repeats):
     print(f"   {'function':<22} {'check on':>9} {'check off':>9} {'ratio':>6}")
     for label, f, kw in (("temperature_ratio", td.temperature_ratio, dict(dim=2)),
                          ("diffusion(order=2)", td.diffusion, dict(order=2, dim=2))):
-        f(a[:10], mu[:10], om[:10], **kw)
-        t_on, t_off = [], []
-        for _ in range(repeats):
-            t = time.perf_counter()
-            f(a, mu, om, check_ordered=False, **kw)
-            t_off.append(time.perf_counter() - t)
-            t = time.perf_counter()
-            f(a, mu, om, **kw)
-            t_on.append(time.perf_counter() - t)
-        on, off = np.median(t_on) / size * 1e6, np.median(t_off) / size * 1e6
+        on, off = on_off_cost(f, a, mu, om, kw, repeats)
         print(f"   {label:<22} {on:9.2f} {off:9.2f} {on / off:6.2f}")
     # points that need a solve, on a sample concentrated at the boundary
     a2, lo = rng.uniform(0.05, 0.97, size), None

@@ -55,7 +55,7 @@ import sympy as sp
 
 from . import symbols as S
 from .emit import Kernel
-from .freegas import GAS, _radial, gas_density
+from .freegas import GAS, gas_density, gaussian_split_moment
 from .moments import half_line_moment
 from .zero_test import zero_residual
 
@@ -109,7 +109,7 @@ def _gas_average(poly_ts):
     t = sp.Symbol("t_angle", real=True)
     shell, _ = _shell_mean(poly_ts)
     radial = sp.expand(4 * sp.pi * v**2 * gas_density(v**2) * sp.exp(v**2))   # × e^{-v²}
-    return sp.expand(_radial(radial * shell["in"], True) + _radial(radial * shell["out"], False))
+    return sp.expand(gaussian_split_moment(radial * shell["in"], True) + gaussian_split_moment(radial * shell["out"], False))
 
 
 @lru_cache(maxsize=None)
@@ -147,18 +147,24 @@ def _series(expr, order=SERIES_ORDER):
         if j:
             term = term * exp_s
         total = total + term
+    return even_coefficients(total, 14, order, "series")
+
+
+def even_coefficients(total, shift, order, what):
+    """The coefficients of c^0, c^2, … c^(2 order − 2) of the polynomial `total` = c^shift × an even
+    Laurent series: the inverse powers must cancel and the odd ones vanish (both checked)."""
     coeffs = {}
     for (p,), co in total.terms():
-        k = p - 14
+        k = p - shift
         if k < 0:
             if sp.simplify(co) != 0:
-                raise AssertionError(f"series: c^{k} does not cancel")
+                raise AssertionError(f"{what}: c^{k} does not cancel")
             continue
         if k <= 2 * order - 2:
             coeffs[k] = sp.expand(co)
     odd = [k for k, co in coeffs.items() if k % 2 and co != 0]
     if odd:
-        raise AssertionError(f"series: odd powers {odd}")
+        raise AssertionError(f"{what}: odd powers {odd}")
     return [coeffs.get(2 * j, sp.Integer(0)) for j in range(order)]
 
 
@@ -349,8 +355,8 @@ def kernels():
             else:
                 odd += co * t**(k // 2)
         ev, od = sp.Poly(even, t), sp.Poly(odd, t) if odd != 0 else None
-        h_even = _horner(list(reversed(ev.all_coeffs())), t)
-        ser_t.append(h_even + c * _horner(list(reversed(od.all_coeffs())), t) if od is not None else h_even)
+        h_even = horner(list(reversed(ev.all_coeffs())), t)
+        ser_t.append(h_even + c * horner(list(reversed(od.all_coeffs())), t) if od is not None else h_even)
     kc, ks = km_forms()
     return [
         Kernel("km_closed", (c, E, *GAS), kc,
@@ -376,7 +382,7 @@ def km_forms():
     return closed, series
 
 
-def _horner(coeffs, t):
+def horner(coeffs, t):
     """Σ_k coeffs[k] t^k in Horner form, built as it stands (sp.horner factors the symbolic
     coefficients first, which costs seconds per polynomial)."""
     h = sp.Integer(0)
@@ -393,7 +399,7 @@ def _horner_even(e):
     co = [sp.Integer(0)] * (deg // 2 + 1)
     for (k,), v in p.terms():
         co[k // 2] += v
-    return _horner(co, t)
+    return horner(co, t)
 
 
 KM_OPERATOR_SLOTS = (("p", 4), ("q", 4), ("u", 5), ("v", 5), ("w", 5))

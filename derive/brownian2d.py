@@ -55,8 +55,8 @@ from math import comb, factorial
 import sympy as sp
 
 from . import symbols as S
-from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, _horner, km_operators, radial_operators,
-                       zero_flux_kernel)
+from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, even_coefficients, horner, km_operators,
+                       radial_operators, zero_flux_kernel)
 from .emit import Kernel
 from .freegas import GAS
 from .zero_test import zero_residual
@@ -194,19 +194,7 @@ def series(expr, order=SERIES_ORDER):
         if j:
             term = term * s1
         total = total + term
-    coeffs = {}
-    for (p,), co in total.terms():
-        k = p - shift
-        if k < 0:
-            if sp.simplify(co) != 0:
-                raise AssertionError(f"2-D series: c^{k} does not cancel")
-            continue
-        if k <= 2 * order - 2:
-            coeffs[k] = sp.expand(co)
-    odd = [k for k, co in coeffs.items() if k % 2 and co != 0]
-    if odd:
-        raise AssertionError(f"2-D series: odd powers {odd}")
-    return [coeffs.get(2 * j, sp.Integer(0)) for j in range(order)]
+    return even_coefficients(total, shift, order, "2-D series")
 
 
 def _derived_series(co):
@@ -389,7 +377,7 @@ def kernels():
     closed, ser = moment_forms()
     kc, ks = km_forms()
     t = sp.Symbol("t")
-    ser_t = [c * _horner(co, t) if odd else _horner(co, t) for co, odd in ser]
+    ser_t = [c * horner(co, t) if odd else horner(co, t) for co, odd in ser]
     ser_ref = tuple(_series_expr(co, odd) for co, odd in ser)
     return [
         Kernel("moments_closed", (c, J0, J1, *GAS), closed,
@@ -402,7 +390,7 @@ def kernels():
         Kernel("km_closed", (c, J0, J1, *GAS), kc,
                "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments for disks,\n"
                "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
-        Kernel("km_series", (c, *GAS), tuple(_horner(co, t) for co in ks),
+        Kernel("km_series", (c, *GAS), tuple(horner(co, t) for co in ks),
                "The same five functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
                lets=((t, c**2),), reference=tuple(_series_expr(co, False) for co in ks)),
         operators_kernel(2),

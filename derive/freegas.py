@@ -171,7 +171,7 @@ def _gauss_moment_0c(n):
     return sp.Rational(n - 1, 2) * _gauss_moment_0c(n - 2) - c**(n - 1) * sp.exp(-c**2) / 2
 
 
-def _radial(poly_v, lo_c):
+def gaussian_split_moment(poly_v, lo_c):
     """∫ poly(v) e^{-v²} dv over [0, c] (lo_c=True) or [c, ∞), poly a polynomial in v (with c)."""
     p = sp.Poly(sp.expand(poly_v), v)
     out = sp.Integer(0)
@@ -210,7 +210,7 @@ def loss_rate():
     Returned with erf(c) → the symbol erf_c."""
     shell = _shell_mean()
     radial = sp.expand(4 * sp.pi * v**2 * gas_density(v**2) * sp.exp(v**2))   # × e^{-v²}
-    nu = sp.pi * (_radial(radial * shell["in"], True) + _radial(radial * shell["out"], False))
+    nu = sp.pi * (gaussian_split_moment(radial * shell["in"], True) + gaussian_split_moment(radial * shell["out"], False))
     return sp.collect(sp.expand(nu), [E, sp.exp(-c**2)], sp.factor)
 
 

@@ -138,3 +138,18 @@ def test_packages_import_one_way(pkg, path):
             assert top in PACKAGE_IMPORTS[pkg] or top == "__future__", f"{rel}:{node.lineno} imports {mod} (generated/ is NumPy only)"
         if pkg == "derive" and top == "tracerdiff":
             assert rel in DERIVE_BUILD_STEPS, f"{rel}:{node.lineno} imports the runtime outside derive's build steps"
+
+
+def _is_module(mod, name):
+    """Whether `from mod import name` names a module (a package's underscore module is its file)."""
+    return (ROOT / mod.replace(".", "/") / f"{name}.py").exists()
+
+
+@pytest.mark.parametrize("path", [p for pkg in ("derive", "dsmc") for p in sorted((ROOT / pkg).rglob("*.py"))
+                                  if "__pycache__" not in p.parts], ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_private_names_across_modules_in_derive_and_dsmc(path):
+    """As in the runtime: no `from x import _y` of a function or constant across derive/ and dsmc/
+    modules (their underscore modules, e.g. dsmc._numba, are files, allowed)."""
+    for node, mod, name in _imports(path):
+        if name and name.startswith("_") and not name.startswith("__") and not _is_module(mod, name):
+            pytest.fail(f"{path.relative_to(ROOT)}:{node.lineno} imports the private {mod}.{name}")
