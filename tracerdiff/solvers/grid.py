@@ -82,7 +82,7 @@ GAS_K = HCS_MAX            # the kernel's background f_M[1 + a2 S2 + … + a_K S
 W_CUT = 7.0                # |w| cut of the gas marginal: e^{-49} ≈ 5e-22
 SLOW_TAU = 100.0           # τ_v above this many 1/ν0: diffusion sets in only after hundreds of collisions
 CUT = 10.0                 # the speed range ends at CUT impurity thermal speeds √(γ/μ)
-# n speed nodes, m c' nodes per side, q u nodes per piece (None: `default_q`: 12, or Q_WIDE (disks: LIGHT_A_2D) for heavier
+# n speed nodes, m c' nodes per side, q u nodes per piece (None: `default_q`: 12, or Q_WIDE for heavier
 # impurities, a < 1/2, whose net collision term is an O(a²) difference of the gain and the
 # loss, and for light ones, a > 3/2, whose u range is long: there the Gauss–Hermite pieces take
 # the narrow Gaussians and 16 Legendre nodes do the rest as well as 24 did alone), scale = map
