@@ -186,7 +186,7 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
             # no exact solve on a gas that has none (disks): ordered, NaN rather than a doubtful value
             out[j] = not _gas_resolved(float(al22[j]), dim) or _in_band(al[j], mu_[j], al22[j], om[j], ph[j], dim)
     # Beyond the heaviest tabulated μ_c (E above the table's range, or α12 > ALPHA_HI at α22 = α12)
-    # the grids do not resolve a root search either: μ_c − (E − 1) is 2 … 3.5 at the table's heavy
+    # the grids do not resolve a root search either: μ_c − (E − 1) is 1.4 … 3.0 at the table's heavy
     # edge (disks 1.1 … 3.1, 4–5 % of μ_c), a few per cent of μ_c, and the whole slab E − 1 < μ counts as
     # ordered (NaN with ORDERED_PHASE where a Sonine value near μ_c would be poor anyway, never a wrong one).
     # Disks further out (E ≳ 120, the finer grid only) have μ_c up to 1e-3 below E − 1 in ln(μ + 1)
