@@ -102,12 +102,21 @@ def cost(size, repeats):
             print(f"   {name:<7} {label:<22} {on:9.2f} {off:9.2f} {on / off:6.2f} {c.n // repeats:11d}")
 
 
+def _cached_sample(path, m):
+    """(α, μ, ω, D*, status) of a sample CSV written earlier with m rows, else None."""
+    if not path.exists():
+        return None
+    d = np.loadtxt(path, delimiter=",", skiprows=2)
+    if d.shape[0] != m:
+        return None
+    return d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(int)
+
+
 def exact_sample(m, seed=SEED + 1):
     path = RESULTS / ("phase_sample.csv" if seed == SEED + 1 else f"phase_sample_{seed}.csv")
-    if path.exists():
-        d = np.loadtxt(path, delimiter=",", skiprows=2)
-        if d.shape[0] == m:
-            return d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(int)
+    cached = _cached_sample(path, m)
+    if cached is not None:
+        return cached
     rng = np.random.default_rng(seed)
     a, mu, om = domain("wide", m, rng)
     t = time.perf_counter()
@@ -189,10 +198,9 @@ def cost_2d(size, repeats):
 def near_sample_2d(m, seed=SEED + 300):
     """m points near the disks' located μ_c with the 2-D exact D* (cached)."""
     path = RESULTS / ("phase_sample_2d.csv" if seed == SEED + 300 else f"phase_sample_2d_{seed}.csv")
-    if path.exists():
-        d = np.loadtxt(path, delimiter=",", skiprows=2)
-        if d.shape[0] == m:
-            return d[:, 0], d[:, 1], d[:, 2], d[:, 3], d[:, 4].astype(int)
+    cached = _cached_sample(path, m)
+    if cached is not None:
+        return cached
     rng = np.random.default_rng(seed)
     a, om = rng.uniform(0.05, 0.97, 4 * m), 10 ** rng.uniform(-1, 1, 4 * m)
     E = phase.table_coordinates(a, a, om, np.zeros(a.size), dim=2)

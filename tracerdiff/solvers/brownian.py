@@ -80,18 +80,22 @@ def moments(c, gas, dim=3):
     polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel); dim = 2:
     hard disks (generated/_brownian_2d.py, closed forms in e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
     k = _kernels(dim)
+    return _series_or_closed(c, gas, dim, 8, k.moments_series, k.moments_closed)
+
+
+def _series_or_closed(c, gas, dim, rows, series, closed):
+    """The emitted functions at the speeds c (array (rows, c.size)): the Taylor polynomials
+    `series` below SERIES_SWITCH, the closed forms `closed` above, which take the special
+    functions of their dimension (erf(c); disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
     c = np.asarray(c, dtype=float)
-    out = np.empty((8, c.size))
+    out = np.empty((rows, c.size))
     lo = c < SERIES_SWITCH
     if lo.any():
-        out[:, lo] = np.array(np.broadcast_arrays(*k.moments_series(c[lo], *gas)))
+        out[:, lo] = np.array(np.broadcast_arrays(*series(c[lo], *gas)))
     if (~lo).any():
         ch = c[~lo]
-        if dim == 3:
-            out[:, ~lo] = np.array(np.broadcast_arrays(*k.moments_closed(ch, _erf(ch).astype(float), *gas)))
-        else:
-            j0, j1 = i01e(0.5 * ch * ch)
-            out[:, ~lo] = np.array(np.broadcast_arrays(*k.moments_closed(ch, j0, j1, *gas)))
+        special = (_erf(ch).astype(float),) if dim == 3 else i01e(0.5 * ch * ch)
+        out[:, ~lo] = np.array(np.broadcast_arrays(*closed(ch, *special, *gas)))
     return out
 
 
@@ -107,19 +111,7 @@ def km_functions(c, gas, dim=3):
     moments (derive/brownian.py; dim = 2: derive/brownian2d.py), Taylor polynomials below
     SERIES_SWITCH, closed forms above."""
     k = _kernels(dim)
-    c = np.asarray(c, dtype=float)
-    out = np.empty((5, c.size))
-    lo = c < SERIES_SWITCH
-    if lo.any():
-        out[:, lo] = np.array(np.broadcast_arrays(*k.km_series(c[lo], *gas)))
-    if (~lo).any():
-        ch = c[~lo]
-        if dim == 3:
-            out[:, ~lo] = np.array(np.broadcast_arrays(*k.km_closed(ch, _erf(ch).astype(float), *gas)))
-        else:
-            j0, j1 = i01e(0.5 * ch * ch)
-            out[:, ~lo] = np.array(np.broadcast_arrays(*k.km_closed(ch, j0, j1, *gas)))
-    return out
+    return _series_or_closed(c, gas, dim, 5, k.km_series, k.km_closed)
 
 
 _KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))
@@ -263,9 +255,7 @@ def _fp_order(alpha, mu, scale, gas, zeta, n, dim, where):
     M = moments(c, gas, dim)
     B, dB, d2B, H, dH = zero_flux(c, a, s, zeta, M, dim)
     phi = np.exp(lnG - lnG.max()) / B
-    # ∫Φ d^dc = S_d ∫ c^{d−1} Φ dc, S_3 = 4π, S_2 = 2π
-    sphere = 4 * np.pi if dim == 3 else 2 * np.pi
-    norm = sphere * grid.weight * c**(dim - 1)
+    norm = _SPHERE[dim] * grid.weight * c**(dim - 1)
     phi /= norm @ phi
     gamma = 2 * mu / dim * float(norm @ (c**2 * phi))
     # g = (ln Φ)', g' from (Q)
@@ -284,10 +274,17 @@ def _fp_order(alpha, mu, scale, gas, zeta, n, dim, where):
     L = (K2[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
          + K1[:, None] * (D1 + np.diag(g)) + np.diag(K0))
     chi = np.linalg.solve(L, c)
-    # D* = −(1/d) ∫ c Ψ d^dc
-    dstar = -sphere / dim * float(grid.weight @ (c**dim * phi * chi))
+    dstar = _dstar(grid, phi * chi, dim)
     return dict(grid=grid, c=c, phi=phi, norm=norm, gamma=gamma, g=g, dg=dg, M=M, k=k, L=L, chi=chi,
                 dstar=dstar, D1=D1, D2=D2)
+
+
+_SPHERE = {3: 4 * np.pi, 2: 2 * np.pi}     # ∫ d^dc = S_d ∫ c^{d−1} dc
+
+
+def _dstar(grid, psi, dim):
+    """D* = −(1/d) ∫ c Ψ d^dc of an l = 1 solution Ψ (Φχ) at the grid's speeds."""
+    return -_SPHERE[dim] / dim * float(grid.weight @ (grid.c**dim * psi))
 
 
 def _slowest(L):
@@ -366,7 +363,7 @@ def _solve(alpha, mu, scale, gas, zeta, n, dim, where):
     gamma1 = 2 * mu / dim * float(norm @ (c**2 * phi * chi1))
     rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a, dim)
     psi1 = np.linalg.solve(L, rhs1)
-    dstar1 = -(4 * np.pi if dim == 3 else 2 * np.pi) / dim * float(grid.weight @ (c**dim * phi * psi1))
+    dstar1 = _dstar(grid, phi * psi1, dim)
     return _result(gamma + gamma1, dstar + dstar1, tau, lam, ordered, c_peak, width, c_lo, c_hi,
                    c, phi * (1 + chi1), grid, gamma, dstar)
 

@@ -800,6 +800,7 @@ class ExactDiffusion:
     status: int
     hcs: ExactHCS = field(repr=False)
     error: float = np.nan          # estimated relative grid error (when asked for)
+    fp: object = field(default=None, repr=False)   # the heavy path's `brownian.BrownianResult` it stands on
 
     @property
     def reason(self):
@@ -837,12 +838,12 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
         return r
     bound = (ZETA_SENS_LIGHT if mu <= 1.0 else ZETA_SENS) * zeta_error
     if r.error + bound > rtol:
-        # the sensitivity on the first grid, or (an answer of the heavy-intruder path) at its
-        # Fokker–Planck order, a few ms
+        # the sensitivity on the first grid, or (an answer of the heavy-intruder path) on the
+        # Fokker–Planck solution it stands on, solved again at ζ*(1 + δ)
         if first is not None:
             p = zeta_perturbed(first.hcs, zeta_error)
         else:
-            first = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+            first = r.fp if r.fp is not None else brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
             p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dim=dim)
         if p.status in (OK, SLOW_RELAXATION) and first.status in (OK, SLOW_RELAXATION):
             bound = ZETA_MARGIN * max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
@@ -935,16 +936,19 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
                 if r.status in (OK, SLOW_RELAXATION) and prev.status in (OK, SLOW_RELAXATION):
                     r.error = max(abs(r.dstar / prev.dstar - 1), abs(r.gamma / prev.gamma - 1))
                     if r.error <= tol:
+                        r.fp = fp
                         return r
                     if best is None or r.error < best.error:
                         best = r
                 elif r.status == NO_CE_SOLUTION and prev.status == NO_CE_SOLUTION and fp.status == NO_CE_SOLUTION:
+                    r.fp = fp
                     return r          # two grids and the heavy-intruder method: no normal solution
             prev = r
     h = ExactHCS(fp_gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
-    out = ExactDiffusion(fp_dstar, fp_gamma, fp.tau_v, fp.status, h)
+    out = ExactDiffusion(fp_dstar, fp_gamma, fp.tau_v, fp.status, h, fp=fp)
     out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
     if best is not None and not best.error >= out.error:
+        best.fp = fp
         return best
     return out
 

@@ -45,11 +45,11 @@ __all__ = ["ordered_phase", "is_ordered", "band", "in_table", "mu_c_table", "mu_
            "BAND", "SCAN"]
 
 # half-width of the band in ln(μ+1) around the tabulated μ_c within which one solve decides:
-# twice the table's stated error (interpolation and grid, generated/_phase_table.py) — its bound
-# over the whole table, and (`band`) at each α12
+# twice the table's stated error (interpolation and grid, generated/_phase_table.py, _2d) — its
+# bound over the whole table (per dimension), and (`band`) at each α12
 _TABLES = {3: table, 2: table_2d}
-BAND = 2.0 * table.ERROR
-BAND_2D = 2.0 * table_2d.ERROR
+BANDS = {d: 2.0 * t.ERROR for d, t in _TABLES.items()}
+BAND = BANDS[3]
 SCAN = 8                   # outside the table: this many points sharing (α12, α22, ω, φ) get one root search
 # outside the table, μ + 1 > SURE × E is ordered without a solve: on the tables (μ_c + 1)/E ≤ e^1.024 = 2.78
 # (spheres), e^0.659 = 1.93 (disks)
@@ -175,7 +175,7 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
                              np.broadcast_arrays(alpha, mu, omega, alpha22, phi))
     E = table_coordinates(al, al22, om, ph, dim)
     out = np.zeros(al.size, dtype=bool)
-    live = np.isfinite(E) & (mu_ + 1.0 > E * math.exp(min(tab.LNR_MIN, 0.0) - 2.0 * tab.ERROR))
+    live = np.isfinite(E) & (mu_ + 1.0 > E * math.exp(min(tab.LNR_MIN, 0.0) - BANDS[dim]))
     inside = live & in_table(al, al22, E, dim)
     i = np.nonzero(inside)[0]
     if i.size:
