@@ -343,34 +343,16 @@ def kernels():
     if bad:
         raise AssertionError(f"Brownian-limit identities fail: {bad}")
     closed, ser = moment_forms()
-    t = sp.Symbol("t")
-    ser_t = []
-    for e in ser:
-        p = sp.Poly(e, c)
-        even = sp.Integer(0)
-        odd = sp.Integer(0)
-        for (k,), co in p.terms():
-            if k % 2 == 0:
-                even += co * t**(k // 2)
-            else:
-                odd += co * t**(k // 2)
-        ev, od = sp.Poly(even, t), sp.Poly(odd, t) if odd != 0 else None
-        h_even = horner(list(reversed(ev.all_coeffs())), t)
-        ser_t.append(h_even + c * horner(list(reversed(od.all_coeffs())), t) if od is not None else h_even)
     kc, ks = km_forms()
     return [
         Kernel("km_closed", (c, E, *GAS), kc,
                "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments,\n"
                "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
-        Kernel("km_series", (c, *GAS), tuple(_horner_even(e) for e in ks),
-               "The same five functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
-               lets=((sp.Symbol("t"), c**2),), reference=ks),
+        series_coefficients_kernel("km_series_coefficients", [_parities(e) for e in ks], KM_NAMES),
         Kernel("moments_closed", (c, E, *GAS), closed,
                "(F, F', P, P', P'', R, R', R'') at speed c ≥ SERIES_SWITCH: the jump moments of the\n"
                "collision rule, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R) (erf_c = erf(c))."),
-        Kernel("moments_series", (c, *GAS), tuple(ser_t),
-               "The same eight functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
-               lets=((t, c**2),), reference=ser),
+        series_coefficients_kernel("moments_series_coefficients", [_parities(e) for e in ser], MOMENT_NAMES),
     ]
 
 
@@ -382,24 +364,32 @@ def km_forms():
     return closed, series
 
 
-def horner(coeffs, t):
-    """Σ_k coeffs[k] t^k in Horner form, built as it stands (sp.horner factors the symbolic
-    coefficients first, which costs seconds per polynomial)."""
-    h = sp.Integer(0)
-    for co in reversed(coeffs):
-        h = sp.Add(sp.Mul(h, t, evaluate=False), co, evaluate=False) if h != 0 else co
-    return h
-
-
-def _horner_even(e):
-    """An even polynomial in c as a Horner polynomial in t = c²."""
-    t = sp.Symbol("t")
+def _parities(e):
+    """(even, odd): a polynomial in c as E(t) + c O(t), t = c², the coefficient lists of E and O."""
     p = sp.Poly(e, c)
     deg = p.degree()
-    co = [sp.Integer(0)] * (deg // 2 + 1)
+    even = [sp.Integer(0)] * (deg // 2 + 1)
+    odd = [sp.Integer(0)] * (deg // 2 + 1)
     for (k,), v in p.terms():
-        co[k // 2] += v
-    return horner(co, t)
+        (odd if k % 2 else even)[k // 2] += v
+    return even, odd
+
+
+def series_coefficients_kernel(name, parts, names):
+    """A kernel of the gas coefficients alone returning the Taylor coefficients of the functions
+    `names` below SERIES_SWITCH, each given as (even, odd) coefficient lists in t = c² (f = E(t) +
+    c O(t)), flat in the order (function, parity, power), zero-padded to one length K: the runtime
+    evaluates all of them in one Horner pass over an array (`solvers/brownian.py`), computing the
+    coefficients once per gas (one call per point, not one per speed array: the shell and its
+    range take ~16 evaluations of a point's moments)."""
+    K = max(len(co) for pair in parts for co in pair)
+    flat = []
+    for pair in parts:
+        for co in pair:
+            flat += list(co) + [sp.Integer(0)] * (K - len(co))
+    doc = (f"Taylor coefficients of ({', '.join(names)}) for c < SERIES_SWITCH: f = E(t) + c O(t),\n"
+           f"t = c²; flat in the order (function, E then O, power t^0 … t^{K - 1}), {len(parts)} × 2 × {K}.")
+    return Kernel(name, tuple(GAS), tuple(flat), doc, reference=tuple(flat))
 
 
 KM_OPERATOR_SLOTS = (("p", 4), ("q", 4), ("u", 5), ("v", 5), ("w", 5))

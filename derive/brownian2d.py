@@ -55,8 +55,8 @@ from math import comb, factorial
 import sympy as sp
 
 from . import symbols as S
-from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, even_coefficients, horner, km_operators,
-                       radial_operators, zero_flux_kernel)
+from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, even_coefficients, km_operators,
+                       radial_operators, series_coefficients_kernel, zero_flux_kernel)
 from .emit import Kernel
 from .freegas import GAS
 from .zero_test import zero_residual
@@ -376,23 +376,17 @@ def kernels():
         raise AssertionError(f"2-D Brownian-limit identities fail: {bad}")
     closed, ser = moment_forms()
     kc, ks = km_forms()
-    t = sp.Symbol("t")
-    ser_t = [c * horner(co, t) if odd else horner(co, t) for co, odd in ser]
-    ser_ref = tuple(_series_expr(co, odd) for co, odd in ser)
     return [
         Kernel("moments_closed", (c, J0, J1, *GAS), closed,
                "(F, F', P, P', P'', R, R', R'') at speed c ≥ SERIES_SWITCH: the jump moments of the\n"
                "collision rule for disks, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R) (i0e, i1e =\n"
                "e^{-z} I0(z), e^{-z} I1(z) at z = c²/2)."),
-        Kernel("moments_series", (c, *GAS), tuple(ser_t),
-               "The same eight functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
-               lets=((t, c**2),), reference=ser_ref),
+        series_coefficients_kernel("moments_series_coefficients",
+                                   [([], co) if odd else (co, []) for co, odd in ser], MOMENT_NAMES),
         Kernel("km_closed", (c, J0, J1, *GAS), kc,
                "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments for disks,\n"
                "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
-        Kernel("km_series", (c, *GAS), tuple(horner(co, t) for co in ks),
-               "The same five functions as Taylor polynomials in c, for c < SERIES_SWITCH.",
-               lets=((t, c**2),), reference=tuple(_series_expr(co, False) for co in ks)),
+        series_coefficients_kernel("km_series_coefficients", [(co, []) for co in ks], KM_NAMES),
         operators_kernel(2),
         km_operators(2),
         zero_flux_kernel(2),

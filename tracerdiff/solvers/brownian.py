@@ -38,6 +38,7 @@ of the Fokker–Planck operators), δJ by the radial forms of derive/brownian.py
 derivatives of Φ_FP as Φ^{(k)}/Φ from those of ln Φ_FP (smooth: no dynamic range).
 """
 from dataclasses import dataclass, field
+from functools import lru_cache
 import math
 
 import numpy as np
@@ -79,19 +80,37 @@ def moments(c, gas, dim=3):
     """(F, F', P, P', P'', R, R', R'') at the speeds c (array (8, c.size)): the Taylor
     polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel); dim = 2:
     hard disks (generated/_brownian_2d.py, closed forms in e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
-    k = _kernels(dim)
-    return _series_or_closed(c, gas, dim, 8, k.moments_series, k.moments_closed)
+    return _series_or_closed(c, gas, dim, 8, "moments_series_coefficients", _kernels(dim).moments_closed)
+
+
+@lru_cache(maxsize=64)
+def _taylor_coefficients(name, gas, dim, rows):
+    """The emitted Taylor coefficients `name` of the gas (a2, …, a5) as an array (rows, 2, K):
+    f = E(t) + c O(t), t = c² (derive/brownian.py `series_coefficients_kernel`), once per gas."""
+    return np.array(getattr(_kernels(dim), name)(*gas), dtype=float).reshape(rows, 2, -1)
+
+
+def _taylor(c, co):
+    """The polynomials of `_taylor_coefficients` at the speeds c: one Horner pass in t = c² over
+    all of them at once (array (rows, c.size))."""
+    t = c * c
+    acc = np.empty(co.shape[:2] + c.shape)
+    acc[...] = co[:, :, -1:]
+    for k in range(co.shape[2] - 2, -1, -1):
+        acc *= t
+        acc += co[:, :, k:k + 1]
+    return acc[:, 0] + c * acc[:, 1]
 
 
 def _series_or_closed(c, gas, dim, rows, series, closed):
-    """The emitted functions at the speeds c (array (rows, c.size)): the Taylor polynomials
-    `series` below SERIES_SWITCH, the closed forms `closed` above, which take the special
-    functions of their dimension (erf(c); disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
+    """The emitted functions at the speeds c (array (rows, c.size)): the Taylor polynomials of
+    the coefficients `series` below SERIES_SWITCH, the closed forms `closed` above, which take
+    the special functions of their dimension (erf(c); disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
     c = np.asarray(c, dtype=float)
     out = np.empty((rows, c.size))
     lo = c < SERIES_SWITCH
     if lo.any():
-        out[:, lo] = np.array(np.broadcast_arrays(*series(c[lo], *gas)))
+        out[:, lo] = _taylor(c[lo], _taylor_coefficients(series, tuple(float(g) for g in gas), dim, rows))
     if (~lo).any():
         ch = c[~lo]
         special = (_erf(ch).astype(float),) if dim == 3 else i01e(0.5 * ch * ch)
@@ -110,8 +129,7 @@ def km_functions(c, gas, dim=3):
     """(T1, T2, N1, U2, U3) at the speeds c (array (5, c.size)): the third and fourth jump
     moments (derive/brownian.py; dim = 2: derive/brownian2d.py), Taylor polynomials below
     SERIES_SWITCH, closed forms above."""
-    k = _kernels(dim)
-    return _series_or_closed(c, gas, dim, 5, k.km_series, k.km_closed)
+    return _series_or_closed(c, gas, dim, 5, "km_series_coefficients", _kernels(dim).km_closed)
 
 
 _KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))

@@ -860,11 +860,12 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
     lazy = lazy and rtol is not None
     heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
-    if heavy and dim == 3 and km_error(mu) <= (HEAVY_RTOL if rtol is None else rtol):
-        # the heavy-intruder expansion alone meets the tolerance: the cheapest answer, without
+    if heavy and km_error(mu, dim) <= (HEAVY_RTOL if rtol is None else rtol):
+        # the heavy-intruder expansion alone can meet the tolerance: the cheapest answer, without
         # the grids (which beyond μ_c fail and refine up to n = 109 first: 50 ms of a 52 ms point
-        # at μ ≥ 173, rtol 1e-3)
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol), rtol), None
+        # at μ ≥ 173, rtol 1e-3; disks: 42 of 60 ms at (0.9, 1000, 10)); where it does not after
+        # all (disks: the next order's spread), `heavy_diffusion` goes on to its own grids
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
         return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
