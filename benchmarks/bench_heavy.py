@@ -48,10 +48,11 @@ def grid_point(al, mu, om, rtol=1e-6, dim=3):
 
 def overlap():
     print("(1) overlap: exact grid solver vs the heavy-intruder method (FP: Fokker-Planck order; KM: with the")
-    print("    next Kramers-Moyal order); relative differences times mu (FP) and mu^2 (KM)")
+    print("    next Kramers-Moyal order, D* linear; res: D* resummed, the method's answer; est: its stated")
+    print("    error, grid.heavy_alone); relative differences times mu (FP) and mu^2 (KM, res)")
     print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>14} {'D* grid':>14} {'err':>8} st | "
-          f"{'gamma KM':>14} {'D* KM':>14} | {'KM dg':>8} {'KM dD':>8} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
-          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9}  s")
+          f"{'gamma KM':>14} {'D* res':>14} | {'KM dg':>8} {'res dD':>8} {'est':>8} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} {'mu2*dD res':>10}  s")
     pts = [(0.9, mu, 1.0) for mu in (30, 50, 100, 300, 1000)] + \
           [(0.95, mu, 3.0) for mu in (30, 100, 300, 1000)] + \
           [(0.9, mu, mu ** (1 / 3)) for mu in (30, 125, 300, 1000, 3000)] + \
@@ -63,17 +64,20 @@ def overlap():
         t = time.perf_counter()
         g, d, err, st, is_grid = grid_point(al, mu, om)
         f = fp_point(al, mu, om)
+        _, d_res, est = heavy_alone(f, mu)
         dt = time.perf_counter() - t
-        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        dg, dd, dr = f.gamma / g - 1, f.dstar / d - 1, d_res / d - 1
         print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:14.8g} {d:14.8g} {err:8.1e} {st:2d} | "
-              f"{f.gamma:14.8g} {f.dstar:14.8g} | {dg:8.1e} {dd:8.1e} | {mu * (f.gamma_fp / g - 1):8.3f} "
-              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} {dt:5.1f}"
-              + ("" if is_grid else "  (grid unresolved: KM value)"), flush=True)
+              f"{f.gamma:14.8g} {d_res:14.8g} | {dg:8.1e} {dr:8.1e} {est:8.1e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} {mu**2 * dr:10.3f} {dt:5.1f}"
+              + ("" if is_grid else "  (grid unresolved: the method's value)")
+              + ("" if not is_grid or max(abs(dg), abs(dr)) <= est + err else "  !"), flush=True)
         if is_grid and np.isfinite(dg):
             worst["g"] = max(worst.get("g", 0), abs(mu**2 * dg))
             worst["d"] = max(worst.get("d", 0), abs(mu**2 * dd))
-    print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* {worst.get('d', np.nan):.2f} "
-          f"(grid.KM_ERROR = {KM_ERROR})")
+            worst["r"] = max(worst.get("r", 0), abs(mu**2 * dr))
+    print(f"max |mu^2 (KM/grid - 1)|: gamma {worst.get('g', np.nan):.2f}, D* linear {worst.get('d', np.nan):.2f}, "
+          f"resummed {worst.get('r', np.nan):.2f} (grid.KM_ERROR = {KM_ERROR}); '!': off by more than est + err")
 
 
 def overlap_2d():
@@ -239,6 +243,9 @@ if __name__ == "__main__":
         sys.exit(0)
     if "--random" in sys.argv:
         random_sample(int(sys.argv[sys.argv.index("--random") + 1]))
+        sys.exit(0)
+    if "--overlap" in sys.argv:
+        overlap()
         sys.exit(0)
     if "--2d" in sys.argv:
         overlap_2d()

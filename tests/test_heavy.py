@@ -235,3 +235,61 @@ def test_elastic_heavy_method_against_sonine(mu):
     assert r.gamma == pytest.approx(1.0, abs=1e-6)
     # the Fokker–Planck order alone is O(1/μ²) off here (elastic: the O(1/μ) terms cancel)
     assert abs(r.dstar_fp / d10 - 1) > 10 * abs(r.dstar / d10 - 1)
+
+
+def _heavy(alpha, mu, omega, n=None):
+    coef, z = exact.background(alpha, 0.0)
+    return brownian.solve(alpha, mu, float(collision_scale(omega, 0.0, 3)), coef, z, n=n)
+
+
+@pytest.mark.parametrize("point", [(0.9, 100.0, 1.0), (0.5, 300.0, 5.0), (0.3, 300.0, 10.0)])
+def test_resummed_next_order_beyond_the_transition(point):
+    """Beyond the Santos–Dufty point the next order's linear form D*_FP(1 + ε) is off by ≈ −ε²
+    (μ²(D*_KM/D* − 1) ≈ −2 … −7.5), its resummation D*_FP/(1 − ε) (`dstar_resummed`) within
+    KM_ERROR/μ² — against the grid solver converged to 1e-6 (an independent discretization)."""
+    alpha, mu, omega = point
+    ref = exact.diffusion(alpha, mu, omega, rtol=1e-6, full_output=True)
+    assert ref["status"] in (OK, SLOW_RELAXATION) and ref["error"] * mu**2 < 0.1      # the grids', not the heavy method's
+    f = _heavy(alpha, mu, omega)
+    assert f.ordered and abs(f.correction) < grid.KM_NEAR
+    linear, resummed = abs(f.dstar / ref["dstar"] - 1), abs(f.dstar_resummed / ref["dstar"] - 1)
+    assert mu**2 * linear > 1.5                                   # the −ε² the linear form misses
+    assert resummed < grid.KM_ERROR / mu**2 and resummed < linear / 5
+    gamma, dstar, err = grid.heavy_alone(f, mu)
+    assert dstar == f.dstar_resummed and max(resummed, abs(gamma / ref["gamma"] - 1)) <= err
+
+
+def test_heavy_error_takes_the_collocation_tail():
+    """A point of the seed-1904 sample where the next order on 48 nodes is off by 2.9/μ² (above
+    KM_ERROR/μ²): the change to 64 nodes (`checked_spread`) puts the estimate above the actual
+    error, against the grid solver."""
+    alpha, mu, omega = 0.623347, 83.2511, 3.56793
+    ref = exact.diffusion(alpha, mu, omega, rtol=1e-6, full_output=True)
+    assert ref["error"] * mu**2 < 0.1
+    f = _heavy(alpha, mu, omega)
+    _, dstar, err = grid.heavy_alone(f, mu)
+    actual = abs(dstar / ref["dstar"] - 1)
+    assert actual > grid.KM_ERROR / mu**2            # the tail this test is about
+    assert actual <= err
+
+
+def test_heavy_error_near_the_transition_is_not_small():
+    """Near the Santos–Dufty point the next order is a large correction (|ε| ≥ KM_NEAR) and
+    neither form is accurate: the estimate grows with |ε| and stays above the actual error."""
+    alpha, mu, omega = 0.495, 21.7, 1.20
+    ref = exact.diffusion(alpha, mu, omega, rtol=1e-6, full_output=True)
+    assert ref["error"] * mu**2 < 0.1
+    f = _heavy(alpha, mu, omega)
+    assert abs(f.correction) >= grid.KM_NEAR
+    _, dstar, err = grid.heavy_alone(f, mu)
+    assert abs(dstar / ref["dstar"] - 1) <= err and err >= grid.KM_NEAR_FACTOR * grid.KM_NEAR
+
+
+def test_singular_node_set_is_stepped_over():
+    """At α = 0.815, μ = 25.8, ω = 5.84 the next order's collocation matrix on 64 nodes is
+    singular: the solve moves to 72 nodes and agrees with 56 and 80."""
+    alpha, mu, omega = 0.814879190397, 25.8341701767, 5.83732926958
+    r64, r56, r80 = (_heavy(alpha, mu, omega, n) for n in (64, 56, 80))
+    assert r64.status == OK
+    for r in (r56, r80):
+        assert abs(r64.dstar / r.dstar - 1) < 1e-8 and abs(r64.gamma / r.gamma - 1) < 1e-8

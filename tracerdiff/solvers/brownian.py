@@ -63,6 +63,8 @@ MARCH = 16                 # `shell`: the range's steps per evaluation
 DEFAULT_N_2D = 80
 N_CHECK_2D = 16
 MIN_N = 24            # the coarsest grid of the eigenvalue confirmation (`_confirmed_slowest`)
+RETRY_N = 8           # `_solve`: the nodes added where a node set's collocation matrices are singular
+N_CHECK = 16          # spheres: the next order checked on n + N_CHECK nodes where it answers (`checked_spread`)
 
 _erf = np.frompyfunc(math.erf, 1, 1)
 
@@ -85,21 +87,29 @@ def moments(c, gas, dim=3):
 
 @lru_cache(maxsize=64)
 def _taylor_coefficients(name, gas, dim, rows):
-    """The emitted Taylor coefficients `name` of the gas (a2, …, a5) as an array (rows, 2, K):
-    f = E(t) + c O(t), t = c² (derive/brownian.py `series_coefficients_kernel`), once per gas."""
-    return np.array(getattr(_kernels(dim), name)(*gas), dtype=float).reshape(rows, 2, -1)
+    """The emitted Taylor coefficients `name` of the gas (a2, …, a5), f = E(t) + c O(t), t = c²
+    (derive/brownian.py `series_coefficients_kernel`), once per gas, as (C, odd, S): the nonzero
+    parts (E or O of a function) as rows of C, whether each is odd, and the 0/1 matrix S that sums
+    them into the functions (each of these functions is even or odd: half the Horner work)."""
+    co = np.array(getattr(_kernels(dim), name)(*gas), dtype=float).reshape(rows, 2, -1)
+    part = np.argwhere(np.any(co != 0.0, axis=2))                   # (function, parity) pairs
+    S = np.zeros((rows, len(part)))
+    S[part[:, 0], np.arange(len(part))] = 1.0
+    return co[part[:, 0], part[:, 1]], part[:, 1].astype(bool), S
 
 
-def _taylor(c, co):
+def _taylor(c, coefficients):
     """The polynomials of `_taylor_coefficients` at the speeds c: one Horner pass in t = c² over
     all of them at once (array (rows, c.size))."""
+    C, odd, S = coefficients
     t = c * c
-    acc = np.empty(co.shape[:2] + c.shape)
-    acc[...] = co[:, :, -1:]
-    for k in range(co.shape[2] - 2, -1, -1):
+    acc = np.empty((C.shape[0], c.size))
+    acc[...] = C[:, -1:]
+    for k in range(C.shape[1] - 2, -1, -1):
         acc *= t
-        acc += co[:, :, k:k + 1]
-    return acc[:, 0] + c * acc[:, 1]
+        acc += C[:, k:k + 1]
+    acc[odd] *= c
+    return S @ acc
 
 
 def _series_or_closed(c, gas, dim, rows, series, closed):
@@ -179,10 +189,40 @@ class BrownianResult:
     gamma_fp: float = np.nan  # the Fokker–Planck order alone (γ and D* include the next order)
     dstar_fp: float = np.nan
     spread: float = 0.0       # disks: the next order's relative change from n − N_CHECK_2D nodes to n
+    inputs: tuple = field(repr=False, default=None)   # spheres: (alpha, mu, scale, gas, zeta, n, where) for `checked_spread`
 
     @property
     def reason(self):
         return REASONS[self.status]
+
+    def checked_spread(self):
+        """Spheres: the relative change of γ and the resummed D* from n to n + N_CHECK nodes, solved
+        on first use and kept (the next order's collocation error has a tail: at α = 0.62,
+        μ = 83.3, ω = 3.57, μ²(D*/D* − 1) = 2.9 at n = 48, 0.04 at n = 64, 80); disks: `spread`."""
+        if self.inputs is not None:
+            alpha, mu, scale, gas, zeta, n, where = self.inputs
+            self.inputs = None
+            other = _solve(alpha, mu, scale, gas, zeta, n + N_CHECK, 3, where)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                s = max(abs(other.gamma / self.gamma - 1), abs(other.dstar_resummed / self.dstar_resummed - 1))
+            self.spread = float(s) if np.isfinite(s) else np.inf
+        return self.spread
+
+    @property
+    def correction(self):
+        """ε = D*/D*_FP − 1: the next order's relative correction of D* (NaN without a D*)."""
+        return self.dstar / self.dstar_fp - 1.0 if self.dstar_fp > 0 else np.nan
+
+    @property
+    def dstar_resummed(self):
+        """D* with the next order resummed, D*_FP/(1 − ε) ([0/1] Padé in ε = `correction`): the
+        first-order perturbation D*_FP(1 + ε) is the linear term of 1/(1 − ε).  Beyond the
+        Santos–Dufty point D* is carried by the slowest l = 1 mode, D* ∝ 1/|λ|, and the next order
+        moves λ: the linear form misses the geometric rest, whose leading term is −ε², ≈ −(2/μ)²
+        there (its measured error, μ²(D*_KM/D* − 1) ≈ −2 … −7.5, is that term).  NaN where ε ≥ 1
+        (no pole-free resummation)."""
+        eps = self.correction
+        return self.dstar_fp / (1.0 - eps) if eps < 1.0 else np.nan
 
 
 def shell(alpha, mu, scale, gas, zeta, dim=3):
@@ -333,12 +373,16 @@ def _confirmed_slowest(lam, alpha, mu, scale, gas, zeta, n, dim, where):
 def solve(alpha, mu, scale, gas, zeta, n=None, dim=3):
     """The Fokker–Planck limit at one point: `BrownianResult`.  scale = χ12 (σ12/σ2)^{d−1}, gas =
     (a2, …, a5) and ζ* (with χ22) of the background, n collocation speeds (DEFAULT_N; disks:
-    DEFAULT_N_2D, and the next order's `spread` against n − N_CHECK_2D); dim = 2: hard disks
+    DEFAULT_N_2D, and the next order's `spread` against n − N_CHECK_2D; spheres: against n + N_CHECK
+    on demand, `checked_spread`); dim = 2: hard disks
     (generated/_brownian_2d.py)."""
     _kernels(dim)
     where = shell(alpha, mu, scale, gas, zeta, dim)
     if dim == 3:
-        return _solve(alpha, mu, scale, gas, zeta, DEFAULT_N if n is None else n, dim, where)
+        n = DEFAULT_N if n is None else n
+        out = _solve(alpha, mu, scale, gas, zeta, n, dim, where)
+        out.inputs = (alpha, mu, scale, gas, zeta, n, where)
+        return out
     n = DEFAULT_N_2D if n is None else n
     fine = _solve(alpha, mu, scale, gas, zeta, n, dim, where)
     coarse = _solve(alpha, mu, scale, gas, zeta, n - N_CHECK_2D, dim, where)
@@ -350,7 +394,17 @@ def solve(alpha, mu, scale, gas, zeta, n=None, dim=3):
 
 
 def _solve(alpha, mu, scale, gas, zeta, n, dim, where):
-    """`solve` on n collocation speeds placed by `where` (`shell`)."""
+    """`solve` on n collocation speeds placed by `where` (`shell`); on n + RETRY_N where the
+    collocation matrices of n are singular (an accident of the node set: at α = 0.815, μ = 25.8,
+    ω = 5.84 the next order's L0 at n = 64, while n = 56, 72 agree to 1e-10)."""
+    try:
+        return _solve_on(alpha, mu, scale, gas, zeta, n, dim, where)
+    except np.linalg.LinAlgError:
+        return _solve_on(alpha, mu, scale, gas, zeta, n + RETRY_N, dim, where)
+
+
+def _solve_on(alpha, mu, scale, gas, zeta, n, dim, where):
+    """`_solve` on exactly n nodes (LinAlgError where a collocation matrix is singular)."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
     c_peak, width, c_lo, c_hi = where

@@ -105,11 +105,30 @@ HEAVY_A = 0.2
 HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
 # The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
-# order) is O(1/μ²) off the converged grid solution: |μ²(γ_KM/γ − 1)| ≤ 15, |μ²(D*_KM/D* − 1)|
-# ≤ 8 over the overlap points of benchmarks/bench_heavy.py (μ = 30 … 1000, both phases; ≤ 1e-8
-# elastic).  Its error estimate is KM_ERROR/μ² (twice that); it answers alone where that meets
+# order) is O(1/μ²) off the converged grid solution, spheres: γ with the next order, D* with it
+# resummed (`BrownianResult.dstar_resummed`), over 1259 random points of benchmarks/km_calibrate.py
+# (α 0.05 … 1, μ 20 … 3000, ω 0.1 … 20, the grid reference within 1e-6; both phases):
+# |μ²(γ_KM/γ − 1)| ≤ KM_GAMMA_MEASURED, and |μ²(D*/D* − 1)| ≤ KM_DSTAR_MEASURED where the next
+# order's correction |ε| < KM_NEAR — the linear form D*_FP(1 + ε) reached 7.5 there.  Near the
+# Santos–Dufty point ε is large (the first order of a slowest mode moved by a fraction of
+# itself) and the error reached KM_NEAR_FACTOR_MEASURED |ε| (2.4 |ε| on a held-out sample, seed 13:
+# the resummation does not help there, nor does the linear form).  The error estimate (`heavy_alone`):
+# KM_ERROR/μ² (about twice the measured maxima; 1.17 held out), or KM_NEAR_FACTOR |ε| where |ε| ≥ KM_NEAR; below KM_MU_MIN
+# (not sampled) the earlier constant KM_ERROR_LOW/μ² if larger.  It answers alone where that meets
 # the tolerance, and where no two heavy grids agree.
-KM_ERROR = 30.0
+KM_GAMMA_MEASURED = 0.17
+KM_DSTAR_MEASURED = 1.15
+KM_NEAR_FACTOR_MEASURED = 1.84
+KM_ERROR = 2.5
+KM_NEAR = 0.03
+KM_NEAR_FACTOR = 5.0
+KM_MU_MIN = 20.0
+KM_ERROR_LOW = 30.0
+# ... and the next order's collocation error on DEFAULT_N nodes has a tail the sample's maxima do
+# not show (α = 0.62, μ = 83.3, ω = 3.57 of the seed-1904 sample: μ²(D*/D* − 1) = 2.9 at n = 48,
+# 0.04 at n = 64): the change to n + N_CHECK nodes, twice, bounds the error too (it was 0.99 of
+# the actual error there)
+KM_SPREAD_MARGIN = 2.0
 # Disks (derive/brownian2d.py), over the 2-D overlap points of benchmarks/bench_heavy.py ((1b):
 # μ = 30 … 300, both phases): with the next order |μ²(γ_KM/γ − 1)| ≤ 0.7, |μ²(D*_KM/D* − 1)| ≤ 12.3
 # (elastic: ≈ 2/μ⁴, (2b)), error estimate KM_ERROR_2D/μ² or the next order's change between two
@@ -153,19 +172,38 @@ def _finer_q(q, factor, a, dim):
 
 
 def km_error(mu, dim=3):
-    """The relative error estimate of the heavy-intruder method alone with the next Kramers–Moyal
-    order: KM_ERROR/μ² (spheres), KM_ERROR_2D/μ² (disks; `heavy_alone` adds the grid spread)."""
-    return (KM_ERROR if dim == 3 else KM_ERROR_2D) / mu**2
+    """The smallest relative error estimate the heavy-intruder method alone can have at μ (the
+    per-point one is `heavy_alone`'s): KM_ERROR/μ² (spheres; KM_ERROR_LOW/μ² below KM_MU_MIN),
+    KM_ERROR_2D/μ² (disks; `heavy_alone` adds the grid spread)."""
+    if dim == 3:
+        return (KM_ERROR if mu >= KM_MU_MIN else max(KM_ERROR, KM_ERROR_LOW)) / mu**2
+    return KM_ERROR_2D / mu**2
 
 
-def heavy_alone(fp, mu, dim=3):
-    """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp: with the next
-    order (error `km_error`); for disks the error is at least the next order's spread between
-    two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that spread is
-    above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck order's values."""
+def heavy_alone(fp, mu, dim=3, checked=True):
+    """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp.  Spheres: γ
+    with the next order, D* with it resummed (`dstar_resummed`), error `km_error`, or
+    KM_NEAR_FACTOR |ε| where the next order's correction |ε| ≥ KM_NEAR (near the Santos–Dufty
+    point), and at least the change on a second collocation grid (`checked_spread`; checked=False:
+    without it, a lower bound for deciding whether to ask); no estimate (inf) where that is 1 or
+    more or there is no resummed D*.  Disks: with the next order (error `km_error`), at least the next order's spread
+    between two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that
+    spread is above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck
+    order's values."""
     err = km_error(mu, dim)
     if dim == 3:
-        return fp.gamma, fp.dstar, err
+        if fp.status in (OK, SLOW_RELAXATION):
+            eps = fp.correction
+            if not abs(eps) < KM_NEAR:
+                err = max(err, KM_NEAR_FACTOR * abs(eps))
+            d = fp.dstar_resummed
+            # the next order's collocation error, where the rest leaves room for the answer
+            if not (np.isfinite(d) and err < 1):
+                err = np.inf
+            elif checked:
+                err = max(err, KM_SPREAD_MARGIN * fp.checked_spread())
+            return fp.gamma, d, err
+        return fp.gamma, fp.dstar_resummed, err
     err = max(err, fp.spread)
     if FP_ERROR_2D / mu < err or not fp.spread <= SPREAD_TRUST_2D:
         return fp.gamma_fp, fp.dstar_fp, FP_ERROR_2D / mu
@@ -669,7 +707,7 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    if heavy_alone(fp, mu, dim)[2] <= HEAVY_RTOL:
+    if heavy_alone(fp, mu, dim, checked=False)[2] <= HEAVY_RTOL and heavy_alone(fp, mu, dim)[2] <= HEAVY_RTOL:
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
@@ -860,15 +898,20 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
     lazy = lazy and rtol is not None
     heavy = ((1.0 + alpha) / (1.0 + mu) < HEAVY_A and g.get("refine", REFINE) > 0
              and heavy_in_range(mu, scale))
+    fp = None
     if heavy and km_error(mu, dim) <= (HEAVY_RTOL if rtol is None else rtol):
-        # the heavy-intruder expansion alone can meet the tolerance: the cheapest answer, without
-        # the grids (which beyond μ_c fail and refine up to n = 109 first: 50 ms of a 52 ms point
-        # at μ ≥ 173, rtol 1e-3; disks: 42 of 60 ms at (0.9, 1000, 10)); where it does not after
-        # all (disks: the next order's spread), `heavy_diffusion` goes on to its own grids
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
+        # the heavy-intruder expansion alone may meet the tolerance: where its error at this point
+        # (`heavy_alone`) does, the cheapest answer, without the grids (which beyond μ_c fail and
+        # refine up to n = 109 first: 50 ms of a 52 ms point at μ ≥ 173, rtol 1e-3; disks: 42 of
+        # 60 ms at (0.9, 1000, 10)); where it does not (near μ_c; disks: the next order's spread),
+        # the grids as for any point, the Fokker–Planck solution kept for the heavy path
+        fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+        tol = HEAVY_RTOL if rtol is None else rtol
+        if heavy_alone(fp, mu, dim, checked=False)[2] <= tol and heavy_alone(fp, mu, dim)[2] <= tol:
+            return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
-        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
     if rtol is None or r.status not in (OK, SLOW_RELAXATION):
         return r, None
     first = r
@@ -893,12 +936,12 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
             # finer grids, deterministic, are not tried again)
             r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
             if heavy and r.status == EXACT_UNRESOLVED:
-                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim), rtol), None
+                return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
             if r.status not in (OK, SLOW_RELAXATION):
                 return r, None
         r.error = np.inf
     if not r.error <= rtol and heavy:
-        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim)
+        h = heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp)
         if h.error < r.error or not np.isfinite(r.error):
             r, first = h, None
     return _graded(r, rtol), first
@@ -917,15 +960,18 @@ def _graded(r, rtol):
 
 
 @np.errstate(under="ignore")
-def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
-    """A heavy impurity: the heavy-intruder method (brownian.py) where its error `km_error` is
-    within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
+def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3, fp=None):
+    """A heavy impurity: the heavy-intruder method (brownian.py; its solution fp where the caller
+    has it) where its error (`heavy_alone`) is within rtol (HEAVY_RTOL if None); else the Fokker–Planck-placed grids (`heavy_hcs`), D* and γ
     from the first two successive HEAVY_GRIDS that agree to the tolerance, `.error` their
     difference; where none do, whichever of the heavy-intruder method (with its error) and the
     closest pair of successive grids has the smaller error.  dim = 2: hard disks."""
     tol = HEAVY_RTOL if rtol is None else rtol
-    fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim)
+    if fp is None:
+        fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim, checked=False)
+    if km_err <= tol:
+        km_err = heavy_alone(fp, mu, dim)[2]
     best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
@@ -947,7 +993,7 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3):
             prev = r
     h = ExactHCS(fp_gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
     out = ExactDiffusion(fp_dstar, fp_gamma, fp.tau_v, fp.status, h, fp=fp)
-    out.error = km_err if fp.status in (OK, SLOW_RELAXATION) else np.nan
+    out.error = heavy_alone(fp, mu, dim)[2] if fp.status in (OK, SLOW_RELAXATION) else np.nan
     if best is not None and not best.error >= out.error:
         best.fp = fp
         return best
