@@ -29,6 +29,10 @@ OUT = os.path.join(HERE, "results")
 FIELDS = ("alpha", "mu", "omega", "dstar_ref", "gamma_ref", "error_ref", "status_ref",
           "dstar_fp", "gamma_fp", "dstar_km", "gamma_km", "status_km", "ordered", "tau_v", "seconds")
 REF_FLOOR = 0.1
+# the background both methods see: spheres the default (tail-resolved) gas; disks the order-5
+# Sonine gas, given, so that `.error` is the grids' own (the disks' tail-resolved gas carries
+# its fixed-point tolerance, 1e-6 in ζ*, into `.error`, above what is measured here)
+GAS = {3: None, 2: "sonine"}
 MU_RANGE = (20.0, 3000.0)
 
 
@@ -48,8 +52,8 @@ def sample(seed, points, dim):
             if (1 + a) / (1 + m) >= grid.HEAVY_A:
                 continue
             t = time.perf_counter()
-            ref = exact.diffusion(a, m, o, rtol=1e-6, full_output=True, dim=dim)
-            coef, z = exact.background(a, 0.0, dim=dim)
+            ref = exact.diffusion(a, m, o, rtol=1e-6, full_output=True, dim=dim, gas=GAS[dim])
+            coef, z = exact.background(a, 0.0, gas=GAS[dim], dim=dim)
             f = brownian.solve(a, m, float(collision_scale(o, 0.0, dim)), coef, z, dim=dim)
             w.writerow([f"{x:.12g}" for x in (a, m, o, ref["dstar"], ref["gamma"], ref["error"])]
                        + [int(ref["status"])] + [f"{x:.12g}" for x in (f.dstar_fp, f.gamma_fp, f.dstar, f.gamma)]
@@ -82,18 +86,20 @@ def measures(d):
             m2 * e_res, e_res, eps)
 
 
-def report(seeds, check):
-    d, ok = load(seeds, 3)
+def report(seeds, check, dim=3):
+    d, ok = load(seeds, dim)
     g2, k2, r2, er, eps = measures(d)
     near = np.abs(eps) >= grid.KM_NEAR
-    print(f"calibration seeds {seeds}: {len(ok)} heavy points, {ok.sum()} with a reference (error × μ² ≤ {REF_FLOOR}), "
+    print(f"{'disks' if dim == 2 else 'spheres'}, calibration seeds {seeds}: {len(ok)} heavy points, {ok.sum()} with a reference (error × μ² ≤ {REF_FLOOR}), "
           f"{int(np.sum(ok & (d['ordered'] > 0)))} ordered, {int(np.sum(ok & near))} with |ε| ≥ KM_NEAR = {grid.KM_NEAR}")
     far = ok & ~near
-    print(f"  max |μ²(γ_KM/γ − 1)|                       {g2[ok].max():8.3f}   (grid.KM_GAMMA_MEASURED = {grid.KM_GAMMA_MEASURED})")
+    const = (f"KM_ERROR = {grid.KM_ERROR}, KM_NEAR_FACTOR = {grid.KM_NEAR_FACTOR}" if dim == 3 else
+             f"KM_ERROR_2D = {grid.KM_ERROR_2D}, KM_NEAR_FACTOR_2D = {grid.KM_NEAR_FACTOR_2D}")
+    print(f"  grid.{const}")
+    print(f"  max |μ²(γ_KM/γ − 1)|                       {g2[ok].max():8.3f}")
     print(f"  max |μ²(D*_KM/D* − 1)|,  |ε| < KM_NEAR     {k2[far].max():8.3f}   (the linear form)")
-    print(f"  max |μ²(D*_res/D* − 1)|, |ε| < KM_NEAR     {r2[far].max():8.3f}   (grid.KM_DSTAR_MEASURED = {grid.KM_DSTAR_MEASURED})")
-    print(f"  max |D*_res/D* − 1|/|ε|, |ε| ≥ KM_NEAR     {np.max(er[ok & near] / np.abs(eps[ok & near])):8.3f}   "
-          f"(grid.KM_NEAR_FACTOR_MEASURED = {grid.KM_NEAR_FACTOR_MEASURED})")
+    print(f"  max |μ²(D*_res/D* − 1)|, |ε| < KM_NEAR     {r2[far].max():8.3f}")
+    print(f"  max |D*_res/D* − 1|/|ε|, |ε| ≥ KM_NEAR     {np.max(er[ok & near] / np.abs(eps[ok & near])):8.3f}")
     for lo, hi in ((20, 50), (50, 150), (150, 500), (500, 3000)):
         s = far & (d["mu"] >= lo) & (d["mu"] < hi)
         if s.any():
@@ -101,16 +107,19 @@ def report(seeds, check):
                   f"|μ²(D*_KM/D* − 1)| {k2[s].max():7.3f}, |μ²(D*_res/D* − 1)| {r2[s].max():7.3f}")
     if check is None:
         return
-    d, ok = load(check, 3)
-    g2, k2, r2, er, eps = measures(d)
-    est = np.maximum(grid.KM_ERROR / d["mu"] ** 2,
-                     np.where(np.abs(eps) >= grid.KM_NEAR, grid.KM_NEAR_FACTOR * np.abs(eps), 0.0))
-    actual = np.maximum(g2, r2) / d["mu"] ** 2
-    bad = ok & (actual > est)
-    print(f"held out, seeds {check}: {ok.sum()} points with a reference; the error estimate (grid.heavy_alone: "
-          f"KM_ERROR = {grid.KM_ERROR}/μ², KM_NEAR_FACTOR = {grid.KM_NEAR_FACTOR} |ε|) below the actual error at "
-          f"{bad.sum()}; actual/estimate max {np.max(actual[ok] / est[ok]):.3f}, median {np.median(actual[ok] / est[ok]):.3g}")
-    print(f"  max |μ²(γ_KM/γ − 1)| {g2[ok].max():.3f}; max |μ²(D*_res/D* − 1)| at |ε| < KM_NEAR {r2[ok & (np.abs(eps) < grid.KM_NEAR)].max():.3f}")
+    d, ok = load(check, dim)
+    actual, est = [], []
+    for k in np.flatnonzero(ok):
+        a, m, o = d["alpha"][k], d["mu"][k], d["omega"][k]
+        coef, z = exact.background(a, 0.0, gas=GAS[dim], dim=dim)
+        f = brownian.solve(a, m, float(collision_scale(o, 0.0, dim)), coef, z, dim=dim)
+        g, ds, e = grid.heavy_alone(f, m, dim)
+        actual.append(max(abs(g / d["gamma_ref"][k] - 1), abs(ds / d["dstar_ref"][k] - 1)))
+        est.append(e)
+    actual, est = np.array(actual), np.array(est)
+    print(f"held out, seeds {check}: {ok.sum()} points with a reference; the method's stated error (grid.heavy_alone, "
+          f"as the solver answers) below its actual error at {np.sum(actual > est)}; actual/stated max "
+          f"{np.max(actual / est):.3f}, median {np.median(actual / est):.3g}; stated error ≤ 1e-3 at {np.sum(est <= 1e-3)}")
 
 
 def main():
@@ -122,7 +131,7 @@ def main():
     ap.add_argument("--check", type=int, nargs="+")
     a = ap.parse_args()
     if a.report:
-        report(a.report, a.check)
+        report(a.report, a.check, a.dim)
     elif a.seed is not None:
         print(sample(a.seed, a.points, a.dim))
     else:

@@ -191,11 +191,11 @@ def test_order_exact_dim2_result():
 def test_heavy_disks_answer_with_their_error():
     """Where the disk grids do not resolve Φ1 (α = 0.9, μ = 1000) the heavy-intruder path answers
     (tests/test_heavy_2d.py checks its values): a finite D* whose error is the method's
-    KM_ERROR_2D/μ² = 2.5e-5 plus the background's ζ* error carried through (bounded) — ABOVE_RTOL
+    KM_ERROR_2D/μ² = 8e-6 plus the background's ζ* error carried through (bounded) — ABOVE_RTOL
     at the default tolerance (1e-6), an answer at 1e-3."""
     r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True)
     assert r.status == td.ABOVE_RTOL and np.isfinite(r.value) and r.value > 0
-    km = 25.0 / 1000.0**2
+    km = grid.km_error(1000.0, 2)
     assert km < r.error <= km + grid.ZETA_SENS * E.zeta_error(0.9, None, None, 2)
     r = td.diffusion(0.9, 1000.0, 1.0, dim=2, order="exact", full_output=True, rtol=1e-3)
     assert r.status in (td.OK, td.SLOW_RELAXATION) and r.error <= 1e-3

@@ -155,3 +155,22 @@ def test_unresolved_sample_points_now_answer(alpha, mu, omega):
 def test_dim_must_be_2_or_3():
     with pytest.raises(ValueError, match="dim"):
         brownian.moments(np.array([1.0]), (0.0,) * 4, dim=4)
+
+
+@pytest.mark.parametrize("point", [(0.773205021843, 126.678128675, 7.2807525878),
+                                   (0.821491410024, 160.969557521, 0.901191839823)])
+def test_resummed_next_order_disks(point):
+    """Disks beyond the transition: the next order's linear D* is ≈ 4.5/μ² off the converged disk
+    grids, the resummed D*_FP/(1 − ε) within 0.1/μ², inside KM_ERROR_2D/μ² (the background given
+    as the Sonine gas, so the grids' `.error` is theirs alone)."""
+    alpha, mu, omega = point
+    ref = exact.diffusion(alpha, mu, omega, rtol=1e-6, full_output=True, dim=2, gas="sonine")
+    assert ref["status"] in (OK, SLOW_RELAXATION) and ref["error"] * mu**2 < 0.01
+    coef, z = exact.background(alpha, 0.0, gas="sonine", dim=2)
+    f = brownian.solve(alpha, mu, float(collision_scale(omega, 0.0, 2)), coef, z, dim=2)
+    assert f.ordered
+    assert mu**2 * abs(f.dstar / ref["dstar"] - 1) > 3
+    assert mu**2 * abs(f.dstar_resummed / ref["dstar"] - 1) < 0.1
+    gamma, dstar, err = grid.heavy_alone(f, mu, 2)
+    assert dstar == f.dstar_resummed
+    assert max(abs(dstar / ref["dstar"] - 1), abs(gamma / ref["gamma"] - 1)) <= err

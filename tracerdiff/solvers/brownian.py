@@ -387,7 +387,8 @@ def solve(alpha, mu, scale, gas, zeta, n=None, dim=3):
     fine = _solve(alpha, mu, scale, gas, zeta, n, dim, where)
     coarse = _solve(alpha, mu, scale, gas, zeta, n - N_CHECK_2D, dim, where)
     with np.errstate(invalid="ignore", divide="ignore"):
-        fine.spread = float(max(abs(coarse.gamma / fine.gamma - 1), abs(coarse.dstar / fine.dstar - 1)))
+        fine.spread = float(max(abs(coarse.gamma / fine.gamma - 1),
+                                abs(coarse.dstar_resummed / fine.dstar_resummed - 1)))
     if not np.isfinite(fine.spread):
         fine.spread = np.inf
     return fine

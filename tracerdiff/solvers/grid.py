@@ -106,19 +106,16 @@ HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
 # The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
 # order) is O(1/μ²) off the converged grid solution, spheres: γ with the next order, D* with it
-# resummed (`BrownianResult.dstar_resummed`), over 1259 random points of benchmarks/km_calibrate.py
-# (α 0.05 … 1, μ 20 … 3000, ω 0.1 … 20, the grid reference within 1e-6; both phases):
-# |μ²(γ_KM/γ − 1)| ≤ KM_GAMMA_MEASURED, and |μ²(D*/D* − 1)| ≤ KM_DSTAR_MEASURED where the next
-# order's correction |ε| < KM_NEAR — the linear form D*_FP(1 + ε) reached 7.5 there.  Near the
-# Santos–Dufty point ε is large (the first order of a slowest mode moved by a fraction of
-# itself) and the error reached KM_NEAR_FACTOR_MEASURED |ε| (2.4 |ε| on a held-out sample, seed 13:
-# the resummation does not help there, nor does the linear form).  The error estimate (`heavy_alone`):
-# KM_ERROR/μ² (about twice the measured maxima; 1.17 held out), or KM_NEAR_FACTOR |ε| where |ε| ≥ KM_NEAR; below KM_MU_MIN
-# (not sampled) the earlier constant KM_ERROR_LOW/μ² if larger.  It answers alone where that meets
-# the tolerance, and where no two heavy grids agree.
-KM_GAMMA_MEASURED = 0.17
-KM_DSTAR_MEASURED = 1.15
-KM_NEAR_FACTOR_MEASURED = 1.84
+# resummed (`BrownianResult.dstar_resummed`), over 519 random points of benchmarks/km_calibrate.py
+# (seeds 11, 12: α 0.05 … 1, μ 20 … 3000, ω 0.1 … 20, the grid reference within 0.1/μ²; both
+# phases): |μ²(γ_KM/γ − 1)| ≤ 0.17, and |μ²(D*/D* − 1)| ≤ 1.15 where the next order's correction
+# |ε| < KM_NEAR — the linear form D*_FP(1 + ε) reached 5.1 there.  Near the Santos–Dufty point ε is
+# large (the first order of a slowest mode moved by a fraction of itself) and the error reached
+# 1.84 |ε| (2.4 |ε| held out, seed 13: the resummation does not help there, nor does the linear
+# form).  The error estimate (`heavy_alone`): KM_ERROR/μ² (about twice the measured maxima; 1.17
+# held out), or KM_NEAR_FACTOR |ε| where |ε| ≥ KM_NEAR; below KM_MU_MIN (not sampled) the earlier
+# constant KM_ERROR_LOW/μ² if larger.  It answers alone where that meets the tolerance, and where
+# no two heavy grids agree.
 KM_ERROR = 2.5
 KM_NEAR = 0.03
 KM_NEAR_FACTOR = 5.0
@@ -129,13 +126,18 @@ KM_ERROR_LOW = 30.0
 # 0.04 at n = 64): the change to n + N_CHECK nodes, twice, bounds the error too (it was 0.99 of
 # the actual error there)
 KM_SPREAD_MARGIN = 2.0
-# Disks (derive/brownian2d.py), over the 2-D overlap points of benchmarks/bench_heavy.py ((1b):
-# μ = 30 … 300, both phases): with the next order |μ²(γ_KM/γ − 1)| ≤ 0.7, |μ²(D*_KM/D* − 1)| ≤ 12.3
-# (elastic: ≈ 2/μ⁴, (2b)), error estimate KM_ERROR_2D/μ² or the next order's change between two
-# collocation grids (brownian.BrownianResult.spread) if larger; at Fokker–Planck order alone
-# |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8, error estimate FP_ERROR_2D/μ, used where that is
-# the smaller (`heavy_alone`).  Both about twice the measured maxima.
-KM_ERROR_2D = 25.0
+# Disks (derive/brownian2d.py), over 233 random heavy points of benchmarks/km_calibrate.py --dim 2
+# (seed 21, on the order-5 Sonine gas, the grids converged to 1e-6 as reference): with the next
+# order |μ²(γ_KM/γ − 1)| ≤ 0.64, and D* resummed (as spheres: `BrownianResult.dstar_resummed`)
+# |μ²(D*/D* − 1)| ≤ 4.1 where |ε| < KM_NEAR (linear form: 15.7; elastic ≈ 2/μ⁴, (2b) of
+# benchmarks/bench_heavy.py), ≤ 2.76 |ε| where |ε| ≥ KM_NEAR; error estimate KM_ERROR_2D/μ², or
+# KM_NEAR_FACTOR_2D |ε| near μ_c, or the next order's change between two collocation grids
+# (brownian.BrownianResult.spread) if larger — held out (seed 22, 180 points) never below the
+# actual error (the spread takes the one point beyond 8/μ², 41/μ² at α = 0.16, μ = 21).  At
+# Fokker–Planck order alone |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8, error estimate
+# FP_ERROR_2D/μ, used where that is the smaller (`heavy_alone`).  All about twice the measured maxima.
+KM_ERROR_2D = 8.0
+KM_NEAR_FACTOR_2D = 6.0
 FP_ERROR_2D = 8.0
 # ... but the spread is a two-grid difference of a correction that can converge slowly and not
 # monotonically in n (α = 0.7, μ = 30, ω = 1: D*_KM = 27194, 3948, 3085 at n = 48, 64, 80, and on
@@ -186,7 +188,8 @@ def heavy_alone(fp, mu, dim=3, checked=True):
     KM_NEAR_FACTOR |ε| where the next order's correction |ε| ≥ KM_NEAR (near the Santos–Dufty
     point), and at least the change on a second collocation grid (`checked_spread`; checked=False:
     without it, a lower bound for deciding whether to ask); no estimate (inf) where that is 1 or
-    more or there is no resummed D*.  Disks: with the next order (error `km_error`), at least the next order's spread
+    more or there is no resummed D*.  Disks: the same values (error `km_error`, or
+    KM_NEAR_FACTOR_2D |ε| near μ_c), at least the next order's spread
     between two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that
     spread is above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck
     order's values."""
@@ -204,10 +207,14 @@ def heavy_alone(fp, mu, dim=3, checked=True):
                 err = max(err, KM_SPREAD_MARGIN * fp.checked_spread())
             return fp.gamma, d, err
         return fp.gamma, fp.dstar_resummed, err
+    if fp.status in (OK, SLOW_RELAXATION) and not abs(fp.correction) < KM_NEAR:
+        err = max(err, KM_NEAR_FACTOR_2D * abs(fp.correction))
     err = max(err, fp.spread)
-    if FP_ERROR_2D / mu < err or not fp.spread <= SPREAD_TRUST_2D:
+    d = fp.dstar_resummed
+    if FP_ERROR_2D / mu < err or not fp.spread <= SPREAD_TRUST_2D or (fp.status in (OK, SLOW_RELAXATION)
+                                                                    and not np.isfinite(d)):
         return fp.gamma_fp, fp.dstar_fp, FP_ERROR_2D / mu
-    return fp.gamma, fp.dstar, err
+    return fp.gamma, d, err
 
 
 def heavy_in_range(mu, scale):
