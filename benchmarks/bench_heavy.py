@@ -31,16 +31,16 @@ RTOL_COVERAGE = 1e-2       # coverage: a value with a two-grid (or Fokker–Plan
 CAMPAIGN = pathlib.Path("/work/wt/campaign/docs/data/validation")
 
 
-def fp_point(al, mu, om, dim=3):
-    coef, z = exact.background(al, 0.0, dim=dim)
+def fp_point(al, mu, om, dim=3, gas=None):
+    coef, z = exact.background(al, 0.0, gas=gas, dim=dim)
     return brownian.solve(al, mu, float(collision_scale(om, 0.0, dim)), coef, z, dim=dim)
 
 
-def grid_point(al, mu, om, rtol=1e-6, dim=3):
+def grid_point(al, mu, om, rtol=1e-6, dim=3, gas=None):
     """The exact grid solver (standard grids, then the heavy grids) at rtol, and whether the value
     is the grid's (not the heavy-intruder method's own, which the solver returns where no two
     grids agree)."""
-    r = exact.diffusion_points(points(al, mu, om, None, 0.0, dim), rtol=rtol)
+    r = exact.diffusion_points(points(al, mu, om, None, 0.0, dim), rtol=rtol, gas=gas)
     ops = r["distribution"][0].ops or {}
     return float(r["gamma"][0]), float(r["dstar"][0]), float(r["error"][0]), int(r["status"][0]), \
         not ops.get("kramers_moyal", False)
@@ -83,12 +83,16 @@ def overlap():
 def overlap_2d():
     """Disks: the exact 2-D grid solver (its standard grids, then the heavy grids) against the
     heavy-intruder method (derive/brownian2d.py): Fokker–Planck order (FP, error O(1/μ)) and with
-    the next Kramers–Moyal order (KM, error O(1/μ²)); the maxima against grid.KM_ERROR_2D."""
+    the next Kramers–Moyal order (KM, error O(1/μ²); D* resummed, the linear form's μ² error
+    beside it); the maxima against grid.KM_ERROR_2D.  Both on the order-5 Sonine gas of disks,
+    given, so that the grids' `.error` is theirs (the tail-resolved disks' gas carries its
+    fixed-point tolerance, 1e-6 in ζ*, into `.error`: no grid value to 1e-6 anywhere)."""
     print("\n(1b) overlap, disks (dim = 2): exact grid solver vs the heavy-intruder method (FP: Fokker-Planck")
-    print("     order; KM: with the next Kramers-Moyal order); relative differences times mu (FP), mu^2 (KM)")
+    print("     order; KM: with the next Kramers-Moyal order, D* resummed; lin: its linear form); relative")
+    print("     differences times mu (FP), mu^2 (KM); both on the disks' order-5 Sonine gas")
     print(f"{'alpha':>5} {'mu':>6} {'omega':>5} | {'gamma grid':>13} {'D* grid':>13} {'err':>8} st | "
           f"{'gamma KM':>13} {'D* KM':>13} | {'KM dg':>9} {'KM dD':>9} | {'mu*dg FP':>8} {'mu*dD FP':>8} "
-          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} ph {'grid s':>6} {'KM ms':>6} | {'spread':>8} {'alone err':>9} "
+          f"{'mu2*dg KM':>9} {'mu2*dD KM':>9} {'lin':>8} ph {'grid s':>6} {'KM ms':>6} | {'spread':>8} {'alone err':>9} "
           f"{'alone off':>9}")
     pts = [(al, mu, om) for al, om in ((0.9, 1.0), (0.7, 1.0), (0.5, 3.0), (0.9, 3.0), (0.95, 8.0), (0.3, 1.0))
            for mu in (30, 50, 100, 300)]
@@ -97,18 +101,18 @@ def overlap_2d():
     worst = {}
     for al, mu, om in pts:
         t = time.perf_counter()
-        g, d, err, st, is_grid = grid_point(al, mu, om, dim=2)
+        g, d, err, st, is_grid = grid_point(al, mu, om, dim=2, gas="sonine")
         dt = time.perf_counter() - t
         t = time.perf_counter()
-        f = fp_point(al, mu, om, dim=2)
+        f = fp_point(al, mu, om, dim=2, gas="sonine")
         ft = time.perf_counter() - t
-        dg, dd = f.gamma / g - 1, f.dstar / d - 1
+        dg, dd, dl = f.gamma / g - 1, f.dstar_resummed / d - 1, f.dstar / d - 1
         ok = is_grid and err <= 1e-6
         ag, ad, ae = heavy_alone(f, mu, 2)
         off = max(abs(ag / g - 1), abs(ad / d - 1))
         print(f"{al:5.2f} {mu:6.0f} {om:5.2f} | {g:13.8g} {d:13.8g} {err:8.1e} {st:2d} | "
-              f"{f.gamma:13.8g} {f.dstar:13.8g} | {dg:9.2e} {dd:9.2e} | {mu * (f.gamma_fp / g - 1):8.3f} "
-              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} "
+              f"{f.gamma:13.8g} {f.dstar_resummed:13.8g} | {dg:9.2e} {dd:9.2e} | {mu * (f.gamma_fp / g - 1):8.3f} "
+              f"{mu * (f.dstar_fp / d - 1):8.3f} {mu**2 * dg:9.3f} {mu**2 * dd:9.3f} {mu**2 * dl:8.3f} "
               f"{'o' if f.ordered else 'd':>2} {dt:6.1f} {ft * 1e3:6.1f} | {f.spread:8.1e} {ae:9.1e} {off:9.1e}"
               + ("" if not ok or off <= ae else " !") + ("" if ok else "  (no grid value to 1e-6)"), flush=True)
         if ok and f.spread > KM_ERROR_2D / mu**2:

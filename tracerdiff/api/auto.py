@@ -42,7 +42,7 @@ and its reported error is rtol itself: the two-grid difference is no bound — a
 seed-20 sample the actual difference from the default (rtol 1e-6) solve was up to 3.6·10³ × the
 two-grid estimate (and 24× at the 95th percentile), yet below 0.42 rtol at every point.  Where no
 model meets rtol: the exact solver's best answer with its own estimate as `.error` and status
-ABOVE_RTOL (heavy impurities, whose heavy-intruder error 30/μ² and finest grids stay above rtol),
+ABOVE_RTOL (heavy impurities, whose heavy-intruder error (grid.heavy_alone) and finest grids stay above rtol),
 or NaN with its status (EXACT_UNRESOLVED, NO_CE_SOLUTION); rtol < EXACT_FLOOR leaves only D[N].
 
 Hard disks (dim = 2): the ladder D[1] → D[2] → D[N] → exact (the N×N system on an improved
