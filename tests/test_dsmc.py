@@ -152,6 +152,7 @@ def test_cli_bad_input_exits_2(tmp_path):
 SMALL = dict(workers=1)
 
 
+@pytest.mark.long_run
 def test_elastic_self_diffusion(tmp_path):
     """μ = ω = α = 1: D/D0[1] against the converged elastic Chapman–Enskog value 1.0195.
 
@@ -198,6 +199,7 @@ def test_gas_a2_against_sonine(alpha, tmp_path):
     assert abs(r.zeta_star / zeta_star_321(alpha) - 1) < 0.01 + 4 * r.zeta_star_err / r.zeta_star
 
 
+@pytest.mark.long_run
 def test_long_run_stays_in_the_hcs():
     """≥ 200 τ (over 1000 collisions per particle): γ, a2 and ζ* do not drift (halves agree to 4σ)."""
     cfg = dsmc.Settings(mu=2, omega=1, alpha=0.7, gas=5000, impurities=2000, replicas=1,
@@ -215,6 +217,7 @@ def test_long_run_stays_in_the_hcs():
     assert rep["majorant_violations"] == 0
 
 
+@pytest.mark.long_run
 def test_halving_the_sweep_length_changes_nothing(tmp_path):
     """The scheme has no time step; Δτ (dt) only sets the recording/unit-reset interval."""
     kw = dict(gas=6_000, impurities=12_000, replicas=2, measure=80, seed=21, dir=tmp_path, **SMALL)

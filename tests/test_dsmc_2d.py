@@ -125,6 +125,7 @@ def test_disk_elastic_collision_rate_is_the_hand_formula():
     assert rep["majorant_violations"] == 0
 
 
+@pytest.mark.long_run
 def test_disk_elastic_self_diffusion(tmp_path, report):
     """μ = ω = α = 1: D* against the converged elastic Boltzmann–Lorentz value for disks,
     DISK_SELF_DIFFUSION · 1/(2√(2π)); 0.003 allows for its last digit and the estimators' bias."""
@@ -141,6 +142,7 @@ def test_disk_elastic_self_diffusion(tmp_path, report):
     report["disks, elastic D*/D*[1] (GK)"] = f"{r.D_star_gk / d1:.4f} ± {r.D_star_gk_err / d1:.4f} (converged {DISK_SELF_DIFFUSION})"
 
 
+@pytest.mark.long_run
 def test_disk_lorentz_limit(tmp_path, report):
     """μ → 0 (a light disk among heavy ones: fixed scatterers, speed conserved at each collision):
     D = (1/2)⟨v²/ν_tr(v)⟩ with the transport rate ν_tr(v) = nσv ∫cos θ · 2cos²θ dθ = (8/3)nσv, so

@@ -10,6 +10,8 @@ Hard disks (dim = 2, `Points.dim`): the same with the disks' kernel, a_k of L_k^
 χ's, ζ* of d = 2; the tail-resolved gas where `gas_exact(α22, 2)` converges, the order-5 Sonine
 gas of disks above ALPHA22_SONINE_2D and where it does not.
 """
+from functools import lru_cache
+
 import numpy as np
 
 from ..numerics.blas import one_thread
@@ -35,9 +37,11 @@ SONINE_2D_ZETA_ERROR = 2e-6
 SONINE_GAS = -1      # _gas_exact's code where the Sonine gas is the background by design (disks, α22 ≥ 0.92)
 
 
+@lru_cache(maxsize=1024)
 def _gas_exact(alpha22, dim):
     """The tail-resolved gas: spheres from its table (`gas_tabulated`), disks by `gas_exact` where it
-    is sought (α22 < ALPHA22_SONINE_2D); SONINE_GAS above; elsewhere the solver's failing status."""
+    is sought (α22 < ALPHA22_SONINE_2D); SONINE_GAS above; elsewhere the solver's failing status.
+    Kept per (α22, dim): each point asks three times (its status, its background, its ζ* error)."""
     if dim == 3:
         return tuple(v[()] for v in gas_tabulated(alpha22))
     if alpha22 >= ALPHA22_SONINE_2D and alpha22 != 1.0:
