@@ -273,9 +273,9 @@ def test_heavy_error_takes_the_collocation_tail():
     assert actual <= err
 
 
-def test_heavy_error_near_the_transition_is_not_small():
-    """Near the Santos–Dufty point the next order is a large correction (|ε| ≥ KM_NEAR) and
-    neither form is accurate: the estimate grows with |ε| and stays above the actual error."""
+def test_heavy_error_of_a_large_correction_is_not_small():
+    """Where the next order is a large correction (|ε| ≥ KM_NEAR: here μ = 21.7, beyond μ_c) neither
+    form is accurate: the estimate grows with |ε| and stays above the actual error."""
     alpha, mu, omega = 0.495, 21.7, 1.20
     ref = exact.diffusion(alpha, mu, omega, rtol=1e-6, full_output=True)
     assert ref["error"] * mu**2 < 0.1

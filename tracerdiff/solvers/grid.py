@@ -109,8 +109,9 @@ HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) 
 # resummed (`BrownianResult.dstar_resummed`), over 519 random points of benchmarks/km_calibrate.py
 # (seeds 11, 12: α 0.05 … 1, μ 20 … 3000, ω 0.1 … 20, the grid reference within 0.1/μ²; both
 # phases): |μ²(γ_KM/γ − 1)| ≤ 0.17, and |μ²(D*/D* − 1)| ≤ 1.15 where the next order's correction
-# |ε| < KM_NEAR — the linear form D*_FP(1 + ε) reached 5.1 there.  Near the Santos–Dufty point ε is
-# large (the first order of a slowest mode moved by a fraction of itself) and the error reached
+# |ε| < KM_NEAR — the linear form D*_FP(1 + ε) reached 5.1 there.  Where ε is large (measured at
+# μ ≈ 20–50, 2–6 μ_c, γ ≈ 10²–10³: the first order of a slowest mode moved by a fraction of
+# itself; at μ ≲ 67 also ε ≈ −2/μ deep beyond μ_c, accurate but counted here) the error reached
 # 1.84 |ε| (2.4 |ε| held out, seed 13: the resummation does not help there, nor does the linear
 # form).  The error estimate (`heavy_alone`): KM_ERROR/μ² (about twice the measured maxima; 1.17
 # held out), or KM_NEAR_FACTOR |ε| where |ε| ≥ KM_NEAR; below KM_MU_MIN (not sampled) the earlier
@@ -131,7 +132,7 @@ KM_SPREAD_MARGIN = 2.0
 # order |μ²(γ_KM/γ − 1)| ≤ 0.64, and D* resummed (as spheres: `BrownianResult.dstar_resummed`)
 # |μ²(D*/D* − 1)| ≤ 4.1 where |ε| < KM_NEAR (linear form: 15.7; elastic ≈ 2/μ⁴, (2b) of
 # benchmarks/bench_heavy.py), ≤ 2.76 |ε| where |ε| ≥ KM_NEAR; error estimate KM_ERROR_2D/μ², or
-# KM_NEAR_FACTOR_2D |ε| near μ_c, or the next order's change between two collocation grids
+# KM_NEAR_FACTOR_2D |ε| where |ε| ≥ KM_NEAR, or the next order's change between two collocation grids
 # (brownian.BrownianResult.spread) if larger — held out (seed 22, 180 points) never below the
 # actual error (the spread takes the one point beyond 8/μ², 41/μ² at α = 0.16, μ = 21).  At
 # Fokker–Planck order alone |μ(γ_FP/γ − 1)| ≤ 0.8, |μ(D*_FP/D* − 1)| ≤ 3.8, error estimate
@@ -185,11 +186,11 @@ def km_error(mu, dim=3):
 def heavy_alone(fp, mu, dim=3, checked=True):
     """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp.  Spheres: γ
     with the next order, D* with it resummed (`dstar_resummed`), error `km_error`, or
-    KM_NEAR_FACTOR |ε| where the next order's correction |ε| ≥ KM_NEAR (near the Santos–Dufty
-    point), and at least the change on a second collocation grid (`checked_spread`; checked=False:
+    KM_NEAR_FACTOR |ε| where the next order's correction is large, |ε| ≥ KM_NEAR (moderate μ
+    beyond μ_c), and at least the change on a second collocation grid (`checked_spread`; checked=False:
     without it, a lower bound for deciding whether to ask); no estimate (inf) where that is 1 or
     more or there is no resummed D*.  Disks: the same values (error `km_error`, or
-    KM_NEAR_FACTOR_2D |ε| near μ_c), at least the next order's spread
+    KM_NEAR_FACTOR_2D |ε| where |ε| ≥ KM_NEAR), at least the next order's spread
     between two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that
     spread is above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck
     order's values."""
@@ -910,7 +911,7 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
         # the heavy-intruder expansion alone may meet the tolerance: where its error at this point
         # (`heavy_alone`) does, the cheapest answer, without the grids (which beyond μ_c fail and
         # refine up to n = 109 first: 50 ms of a 52 ms point at μ ≥ 173, rtol 1e-3; disks: 42 of
-        # 60 ms at (0.9, 1000, 10)); where it does not (near μ_c; disks: the next order's spread),
+        # 60 ms at (0.9, 1000, 10)); where it does not (a large correction ε; disks: the next order's spread),
         # the grids as for any point, the Fokker–Planck solution kept for the heavy path
         fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
         tol = HEAVY_RTOL if rtol is None else rtol
