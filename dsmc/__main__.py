@@ -65,6 +65,7 @@ def main(argv=None) -> int:
                   impurities=a.impurities, replicas=a.replicas, relax=a.relax, measure=a.measure,
                   window=a.window, seed=a.seed, dt=a.dt, dim=a.dim, engine=a.engine, workers=a.workers,
                   scheduler=a.scheduler, dir=a.dir, progress=not a.quiet, strict=a.strict)
+        _cli.finished()
     except ValueError as exc:
         sys.stderr.write(f"{p.prog}: error: {exc}\n")     # one line naming the argument
         return 2
@@ -77,6 +78,10 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f"\n{p.prog}: interrupted before any replica started\n")
         return _cli.interrupted_status()
+    if _cli.signalled():
+        # the signal came as the last replica was stored and the redelivery found nothing left
+        # to stop: the result is complete, and the exit status still says the run was signalled
+        sys.stderr.write(f"{p.prog}: signalled after the last replica was stored: the result is complete\n")
     print(res.summary(), file=sys.stderr if a.json == "-" else sys.stdout)
     try:
         if a.json:
@@ -87,7 +92,7 @@ def main(argv=None) -> int:
         sys.stderr.write(f"{p.prog}: error: cannot write {exc.filename}: {exc.strerror} (the replicas are "
                          f"stored: rerun to write it)\n")
         return 1
-    return 0
+    return _cli.interrupted_status() if _cli.signalled() else 0
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 import warnings
 from pathlib import Path
 
@@ -15,11 +16,36 @@ from .runner import ENGINE_VERSION, SCHEME, VERSION
 
 #: exit status after a signal, as a shell reports a process killed by it (128 + number)
 _SIGNALLED: list[int] = []
+#: a KeyboardInterrupt raised while the interpreter runs a finalizer is printed as "Exception
+#: ignored" and lost (seen in CI: SIGINT during the ZipFile.__del__ of an np.load, and the run went
+#: on to exit 0): the signal is sent again every REDELIVER_S seconds until the command has taken
+#: one (`interrupted_status`)
+REDELIVER_S = 0.5
+_TAKEN = threading.Event()
 
 
 def _on_signal(signum, frame):
+    if _TAKEN.is_set() or isinstance(sys.exc_info()[1], KeyboardInterrupt):
+        return                    # taken, the run over, or one on its way (an except or finally block)
     _SIGNALLED.append(signum)
+    if len(_SIGNALLED) == 1:
+        threading.Thread(target=_redeliver, args=(signum,), daemon=True).start()
     raise KeyboardInterrupt       # → the run stops its workers and says what it kept
+
+
+def _redeliver(signum):
+    while not _TAKEN.wait(REDELIVER_S):
+        os.kill(os.getpid(), signum)
+
+
+def finished() -> None:
+    """The run has returned: a signal now (or one sent again) has nothing left to stop."""
+    _TAKEN.set()
+
+
+def signalled() -> bool:
+    """Whether a signal arrived (taken or lost in a finalizer)."""
+    return bool(_SIGNALLED)
 
 
 def install_signal_handlers() -> None:
@@ -44,6 +70,8 @@ def unwritable(path) -> str | None:
 
 
 def interrupted_status() -> int:
+    """128 + the signal's number (SIGINT where none was recorded); the interrupt counts as taken."""
+    _TAKEN.set()
     return 128 + (_SIGNALLED[-1] if _SIGNALLED else signal.SIGINT)
 
 

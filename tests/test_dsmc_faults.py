@@ -57,6 +57,44 @@ def _same(a, b):
 
 
 # ----------------------------------------------------------------------------- signals
+_LOST_SIGNAL = """
+import os, signal, sys, time
+from dsmc import _cli
+_cli.install_signal_handlers()
+
+
+class Finalized:
+    def __del__(self):
+        # the signal arrives while the interpreter runs this finalizer: its KeyboardInterrupt
+        # is printed as "Exception ignored" and lost
+        os.kill(os.getpid(), signal.SIGTERM)
+        t = time.monotonic()
+        while time.monotonic() - t < 0.2:
+            pass
+
+
+try:
+    Finalized()
+    t = time.monotonic()
+    while time.monotonic() - t < 20:
+        time.sleep(0.01)
+except KeyboardInterrupt:
+    sys.exit(_cli.interrupted_status())
+sys.exit(0)
+"""
+
+
+@linux_only
+def test_a_signal_lost_in_a_finalizer_is_delivered_again():
+    """CI once saw SIGINT land in the ZipFile.__del__ of an np.load: the KeyboardInterrupt was
+    printed as ignored and the run went on to exit 0.  The handler sends the signal again until
+    one is taken: the command still stops with 128 + SIGTERM."""
+    p = subprocess.run([sys.executable, "-c", _LOST_SIGNAL], env=ENV, capture_output=True, text=True,
+                       timeout=60)
+    assert "Exception ignored" in p.stderr          # the first interrupt was lost, as in CI
+    assert p.returncode == 128 + signal.SIGTERM, p.stderr
+
+
 @linux_only
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
 def test_a_signalled_run_stops_its_workers_and_says_what_it_kept(sig, tmp_path):
