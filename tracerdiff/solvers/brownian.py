@@ -47,6 +47,7 @@ from generated import _brownian as fp
 from generated import _brownian_2d as fp2
 
 from ..numerics.bessel import i01e
+from ..numerics.special import erf
 from ..numerics.collocation import gauss_legendre, sinh_grid
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 
@@ -65,8 +66,6 @@ N_CHECK_2D = 16
 MIN_N = 24            # the coarsest grid of the eigenvalue confirmation (`_confirmed_slowest`)
 RETRY_N = 8           # `_solve`: the nodes added where a node set's collocation matrices are singular
 N_CHECK = 16          # spheres: the next order checked on n + N_CHECK nodes where it answers (`checked_spread`)
-
-_erf = np.frompyfunc(math.erf, 1, 1)
 
 
 def _kernels(dim):
@@ -123,7 +122,7 @@ def _series_or_closed(c, gas, dim, rows, series, closed):
         out[:, lo] = _taylor(c[lo], _taylor_coefficients(series, tuple(float(g) for g in gas), dim, rows))
     if (~lo).any():
         ch = c[~lo]
-        special = (_erf(ch).astype(float),) if dim == 3 else i01e(0.5 * ch * ch)
+        special = (erf(ch),) if dim == 3 else i01e(0.5 * ch * ch)
         out[:, ~lo] = np.array(np.broadcast_arrays(*closed(ch, *special, *gas)))
     return out
 

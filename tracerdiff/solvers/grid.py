@@ -69,6 +69,7 @@ from generated import _hcs_tables_2d as _H2
 from generated import _kernels as kernels
 
 from ..numerics.bessel import i01e
+from ..numerics.special import erf
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
                                     sinh_grid)
@@ -183,31 +184,30 @@ def km_error(mu, dim=3):
     return KM_ERROR_2D / mu**2
 
 
-def heavy_alone(fp, mu, dim=3, checked=True):
+def heavy_alone(fp, mu, dim=3, tol=None):
     """(γ, D*, error) of the heavy-intruder method alone from its `BrownianResult` fp.  Spheres: γ
     with the next order, D* with it resummed (`dstar_resummed`), error `km_error`, or
     KM_NEAR_FACTOR |ε| where the next order's correction is large, |ε| ≥ KM_NEAR (moderate μ
-    beyond μ_c), and at least the change on a second collocation grid (`checked_spread`; checked=False:
-    without it, a lower bound for deciding whether to ask); no estimate (inf) where that is 1 or
-    more or there is no resummed D*.  Disks: the same values (error `km_error`, or
+    beyond μ_c), and at least the change on a second collocation grid (`checked_spread`, solved only
+    where the rest meets tol when tol is given: else the rest alone, already above tol); no estimate
+    (inf) where that is 1 or more or there is no resummed D*.  Disks: the same values (error `km_error`, or
     KM_NEAR_FACTOR_2D |ε| where |ε| ≥ KM_NEAR), at least the next order's spread
     between two grids, and where the Fokker–Planck order's FP_ERROR_2D/μ is smaller, or that
     spread is above SPREAD_TRUST_2D (the correction not converged in n), the Fokker–Planck
     order's values."""
     err = km_error(mu, dim)
     if dim == 3:
+        d = fp.dstar_resummed
         if fp.status in (OK, SLOW_RELAXATION):
             eps = fp.correction
             if not abs(eps) < KM_NEAR:
                 err = max(err, KM_NEAR_FACTOR * abs(eps))
-            d = fp.dstar_resummed
             # the next order's collocation error, where the rest leaves room for the answer
             if not (np.isfinite(d) and err < 1):
                 err = np.inf
-            elif checked:
+            elif tol is None or err <= tol:
                 err = max(err, KM_SPREAD_MARGIN * fp.checked_spread())
-            return fp.gamma, d, err
-        return fp.gamma, fp.dstar_resummed, err
+        return fp.gamma, d, err
     if fp.status in (OK, SLOW_RELAXATION) and not abs(fp.correction) < KM_NEAR:
         err = max(err, KM_NEAR_FACTOR_2D * abs(fp.correction))
     err = max(err, fp.spread)
@@ -585,16 +585,13 @@ def _angular_integrals_2d(ci, cp, u_lo, u_c, u_hi, live, a, gas, q):
     return k0, k1
 
 
-_erf = np.frompyfunc(math.erf, 1, 1)
-
-
 def loss_rate(c, gas, dim=3):
     """ν(c), the impurity's collision rate at speed c in the gas background (a2, …, a5); dim = 2:
     the disks' ν of derive/freegas2d.py, its Bessel functions e^{-z}I0, e^{-z}I1 (z = c²/2) by
     `numerics.bessel.i01e`."""
     if dim == 2:
         return fg2.loss_rate(c, *i01e(0.5 * c * c), *gas)
-    return fg.loss_rate(c, _erf(c).astype(float), *gas)
+    return fg.loss_rate(c, erf(c), *gas)
 
 
 @dataclass
@@ -715,7 +712,7 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    if heavy_alone(fp, mu, dim, checked=False)[2] <= HEAVY_RTOL and heavy_alone(fp, mu, dim)[2] <= HEAVY_RTOL:
+    if heavy_alone(fp, mu, dim, HEAVY_RTOL)[2] <= HEAVY_RTOL:
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
@@ -915,7 +912,7 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
         # the grids as for any point, the Fokker–Planck solution kept for the heavy path
         fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
         tol = HEAVY_RTOL if rtol is None else rtol
-        if heavy_alone(fp, mu, dim, checked=False)[2] <= tol and heavy_alone(fp, mu, dim)[2] <= tol:
+        if heavy_alone(fp, mu, dim, tol)[2] <= tol:
             return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
@@ -977,9 +974,7 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3, fp=None):
     tol = HEAVY_RTOL if rtol is None else rtol
     if fp is None:
         fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim, checked=False)
-    if km_err <= tol:
-        km_err = heavy_alone(fp, mu, dim)[2]
+    fp_gamma, fp_dstar, km_err = heavy_alone(fp, mu, dim, tol)
     best = None
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
