@@ -1,16 +1,17 @@
 """Speed of the exact solver, this tree against a reference revision, side by side in one run.
 
     python benchmarks/bench_exact_speed.py [--ref main] [--points 200] [--repeats 7] [--seed 7]
+                                           [--rtol 1e-6] [--mu-max 1e3] [--omega-max 10]
 
 The reference revision is exported with `git archive` into a temporary directory; two worker
 processes (this tree and the reference, each with its own tree first on sys.path) answer the same
 requests, alternating which goes first, so that load on the machine hits both alike.  Each
-request is `tracerdiff.diffusion(α, μ, ω, order="exact", full_output=True)` (rtol 1e-6: γ and D*
-with the two-grid error estimate `.error`).
+request is `tracerdiff.diffusion(α, μ, ω, order="exact", rtol=rtol, full_output=True)` (γ and D*
+with the error estimate `.error`; rtol 1e-6 by default, the exact solver's own default).
 
 Printed: the single-point cost (median over repeats) at the profile points; median / mean / max
 per point over a random sample (α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], ω log-uniform
-[0.1, 10]), for all points and split at a = (1+α)/(1+μ) = 0.2 (the heavy path below); and the
+[0.1, 10]; --mu-max, --omega-max widen it, e.g. to the issue-19 sample's 1e4 and 20), for all points and split at a = (1+α)/(1+μ) = 0.2 (the heavy path below) and 0.01 (μ ≳ 100); and the
 agreement, max over points of max(|D*_new/D*_ref − 1|, |γ_new/γ_ref − 1|) over the reference's
 stated error `.error` (≤ 1: equal within the reference's grid error), with the statuses.
 Both workers run on one core (OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = 1) unless --blas-threads.
@@ -39,7 +40,7 @@ for line in sys.stdin:
     times, cpu = [], []
     for _ in range(req["repeats"]):
         t0, c0 = time.perf_counter(), time.process_time()
-        r = td.diffusion(req["alpha"], req["mu"], req["omega"], order="exact", full_output=True)
+        r = td.diffusion(req["alpha"], req["mu"], req["omega"], order="exact", rtol=req["rtol"], full_output=True)
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     f = lambda x: float(x) if math.isfinite(float(x)) else None
@@ -57,8 +58,8 @@ class Worker:
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         self.file = json.loads(self.p.stdout.readline())["file"]
 
-    def ask(self, alpha, mu, omega, repeats=1):
-        self.p.stdin.write(json.dumps(dict(alpha=alpha, mu=mu, omega=omega, repeats=repeats)) + "\n")
+    def ask(self, alpha, mu, omega, repeats=1, rtol=1e-6):
+        self.p.stdin.write(json.dumps(dict(alpha=alpha, mu=mu, omega=omega, repeats=repeats, rtol=rtol)) + "\n")
         self.p.stdin.flush()
         return json.loads(self.p.stdout.readline())
 
@@ -76,14 +77,14 @@ def export(ref, where):
     return rev.stdout.strip()
 
 
-def both(new, old, point, repeats, k):
+def both(new, old, point, repeats, k, rtol):
     """(new answer, old answer), the order alternating with k."""
     if k % 2:
-        o = old.ask(*point, repeats)
-        n = new.ask(*point, repeats)
+        o = old.ask(*point, repeats, rtol)
+        n = new.ask(*point, repeats, rtol)
     else:
-        n = new.ask(*point, repeats)
-        o = old.ask(*point, repeats)
+        n = new.ask(*point, repeats, rtol)
+        o = old.ask(*point, repeats, rtol)
     return n, o
 
 
@@ -110,6 +111,9 @@ def main():
     ap.add_argument("--points", type=int, default=200)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--rtol", type=float, default=1e-6)
+    ap.add_argument("--mu-max", type=float, default=1e3)
+    ap.add_argument("--omega-max", type=float, default=10.0)
     ap.add_argument("--blas-threads", action="store_true",
                     help="leave OMP/OPENBLAS_NUM_THREADS as they are (default: 1, the cost on one core)")
     args = ap.parse_args()
@@ -121,16 +125,16 @@ def main():
         new, old = Worker(ROOT, not args.blas_threads), Worker(tmp, not args.blas_threads)
         print(f"new: this tree ({here}{' + uncommitted changes' if dirty else ''}), {new.file}")
         print(f"old: {args.ref} ({rev}), exported to {old.file}")
-        print("diffusion(α, μ, ω, order='exact', full_output=True): γ and D* with .error (rtol 1e-6); "
+        print(f"diffusion(α, μ, ω, order='exact', rtol={args.rtol:g}, full_output=True): γ and D* with .error; "
               + ("BLAS threads as in the environment\n" if args.blas_threads else "one core (OMP/OPENBLAS_NUM_THREADS=1)\n"))
         for k, p in enumerate(PROFILE_POINTS):        # warm-up: imports, gas tables, caches
-            both(new, old, p, 1, k)
+            both(new, old, p, 1, k, args.rtol)
         print(f"single point, median of {args.repeats} (alternating old/new):")
         print(f"  {'(α, μ, ω)':>20} {'a':>6} {'old ms':>9} {'new ms':>9} {'old/new':>8}   {'CPU old':>8} {'CPU new':>8} "
               f"{'old/new':>8} {'|Δ|/err_old':>11} {'err_new':>8}")
         for k, p in enumerate(PROFILE_POINTS):
             reps = args.repeats if (1 + p[0]) / (1 + p[1]) >= 0.2 else max(1, args.repeats // 3)
-            n, o = both(new, old, p, reps, k)
+            n, o = both(new, old, p, reps, k, args.rtol)
             tn, to = np.median(n["t"]) * 1e3, np.median(o["t"]) * 1e3
             cn, co = np.median(n["cpu"]) * 1e3, np.median(o["cpu"]) * 1e3
             dev = deviation(n, o) / o["err"] if o["err"] else np.nan
@@ -138,11 +142,13 @@ def main():
                   f"{co / cn:8.2f} {dev:11.2e} {n['err'] or np.nan:8.1e}")
         rng = np.random.default_rng(args.seed)
         m = args.points
-        al, mu, om = rng.uniform(0.05, 1, m), 10 ** rng.uniform(-3, 3, m), 10 ** rng.uniform(-1, 1, m)
+        al = rng.uniform(0.05, 1, m)
+        mu = 10 ** rng.uniform(-3, np.log10(args.mu_max), m)
+        om = 10 ** rng.uniform(-1, np.log10(args.omega_max), m)
         a = (1 + al) / (1 + mu)
         tn, to, cn, co, dev, both_bars, mism = np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), []
         for i in range(m):
-            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i)
+            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i, args.rtol)
             tn[i], to[i], cn[i], co[i] = n["t"][0], o["t"][0], n["cpu"][0], o["cpu"][0]
             d = deviation(n, o)
             dev[i] = d / o["err"] if (o["err"] and np.isfinite(d)) else (0.0 if d == 0 else np.inf)
@@ -152,11 +158,14 @@ def main():
                 mism.append((round(float(al[i]), 4), float(f"{mu[i]:.4g}"), float(f"{om[i]:.4g}"), o["status"], n["status"]))
         new.close()
         old.close()
-    print(f"\nrandom sample: {m} points (seed {args.seed}; α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], "
-          f"ω log-uniform [0.1, 10]), one solve each")
+    print(f"\nrandom sample: {m} points (seed {args.seed}; α ∈ [0.05, 1], μ log-uniform [1e-3, {args.mu_max:g}], "
+          f"ω log-uniform [0.1, {args.omega_max:g}]), one solve each")
     for label, (t_old, t_new) in (("wall", (to, tn)), ("CPU", (co, cn))):
         print(f" {label} time:")
-        for name, sel in (("all", np.ones(m, bool)), ("a >= 0.2", a >= 0.2), ("a < 0.2 (heavy)", a < 0.2)):
+        for name, sel in (("all", np.ones(m, bool)), ("a >= 0.2", a >= 0.2), ("a < 0.2 (heavy)", a < 0.2),
+                          ("0.01 <= a < 0.2", (a >= 0.01) & (a < 0.2)), ("a < 0.01", a < 0.01)):
+            if not sel.any():
+                continue
             print(f"  {name:>16} ({sel.sum():3d}):  old {stats(t_old[sel])}")
             print(f"  {'':>16}        new {stats(t_new[sel])}   old/new of medians "
                   f"{np.median(t_old[sel]) / np.median(t_new[sel]):.2f}, of means {t_old[sel].mean() / t_new[sel].mean():.2f}")

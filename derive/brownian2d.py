@@ -55,11 +55,13 @@ from math import comb, factorial
 import sympy as sp
 
 from . import symbols as S
-from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, even_coefficients, km_operators,
-                       radial_operators, series_coefficients_kernel, zero_flux_kernel)
+from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, closed_coefficients_kernel, even_coefficients,
+                       km_operators, radial_operators, series_coefficients_kernel, zero_flux_kernel)
 from .emit import Kernel
+from .laurent import ASYMPTOTIC_SWITCH, asymptotic_form, asymptotic_kernel
 from .freegas import GAS
 from .zero_test import zero_residual
+
 
 c = S.c_speed
 J0, J1 = S.i0e_z, S.i1e_z
@@ -276,6 +278,14 @@ def checks():
                 # the truncation c^(2 SERIES_ORDER)/SERIES_ORDER! is ≈ 1e-26 at c = 3/2
                 tol = mp.mpf(10) ** (-30 if x < 1 else -22)
                 out[f"series {name} at {x}"] = 0 if abs(v1 - v2) < tol * max(1, abs(v1)) else v1 - v2
+        # the large-c expansions against the closed forms at the switch and beyond: within 1e-17
+        for name, e1 in list(zip(MOMENT_NAMES, closed)) + list(zip(KM_NAMES, kc)):
+            for x in (mp.mpf(ASYMPTOTIC_SWITCH), mp.mpf(4 * ASYMPTOTIC_SWITCH)):
+                z = x * x / 2
+                vals = dict(zip(args, (x, *gas_pt)))
+                v1 = _mp_value(e1, {**vals, J0: mp.exp(-z) * mp.besseli(0, z), J1: mp.exp(-z) * mp.besseli(1, z)})
+                v2 = mp.fsum(_mp_value(co, vals) * x**j for j, co in asymptotic_form(e1).items())
+                out[f"asymptotic {name} at {x}"] = 0 if abs(v1 - v2) < mp.mpf(10) ** -17 * abs(v1) else v1 - v2
     return out
 
 
@@ -377,15 +387,16 @@ def kernels():
     closed, ser = moment_forms()
     kc, ks = km_forms()
     return [
-        Kernel("moments_closed", (c, J0, J1, *GAS), closed,
-               "(F, F', P, P', P'', R, R', R'') at speed c ≥ SERIES_SWITCH: the jump moments of the\n"
-               "collision rule for disks, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R) (i0e, i1e =\n"
-               "e^{-z} I0(z), e^{-z} I1(z) at z = c²/2)."),
+        # the jump moments for disks, A_z = −a c F, B_xx = a² P, B_zz = a² (P + c² R), over the
+        # bases i0e, i1e = e^{-z} I0(z), e^{-z} I1(z) at z = c²/2
+        closed_coefficients_kernel("moments_closed_coefficients", closed, MOMENT_NAMES, (J0, J1)),
+        asymptotic_kernel("moments_asymptotic_coefficients", closed, MOMENT_NAMES),
         series_coefficients_kernel("moments_series_coefficients",
                                    [([], co) if odd else (co, []) for co, odd in ser], MOMENT_NAMES),
-        Kernel("km_closed", (c, J0, J1, *GAS), kc,
-               "(T1, T2, N1, U2, U3) at c ≥ SERIES_SWITCH: the third and fourth jump moments for disks,\n"
-               "M_3 = −a³ [T1 (δ x)_sym + T2 xxx], M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]."),
+        # the third and fourth jump moments for disks, M_3 = −a³ [T1 (δ x)_sym + T2 xxx],
+        # M_4 = a⁴ [N1 (δδ)_sym + U2 (δ xx)_sym + U3 xxxx]
+        closed_coefficients_kernel("km_closed_coefficients", kc, KM_NAMES, (J0, J1)),
+        asymptotic_kernel("km_asymptotic_coefficients", kc, KM_NAMES),
         series_coefficients_kernel("km_series_coefficients", [(co, []) for co in ks], KM_NAMES),
         operators_kernel(2),
         km_operators(2),

@@ -174,3 +174,49 @@ def test_resummed_next_order_disks(point):
     gamma, dstar, err = grid.heavy_alone(f, mu, 2)
     assert dstar == f.dstar_resummed
     assert max(abs(dstar / ref["dstar"] - 1), abs(gamma / ref["gamma"] - 1)) <= err
+
+
+def _mp_closed(e, x, gas):
+    """A closed form of derive/ (in c, e^{-z}I0, e^{-z}I1, the gas) at 60 digits (mpmath Bessel)."""
+    import mpmath as mp
+    import sympy as sp
+    from derive import symbols as S
+    from derive.freegas import GAS
+    with mp.workdps(60):
+        z = mp.mpf(x) ** 2 / 2
+        f = sp.lambdify((S.c_speed, S.i0e_z, S.i1e_z, *GAS), e, modules="mpmath")
+        return float(f(mp.mpf(x), mp.exp(-z) * mp.besseli(0, z), mp.exp(-z) * mp.besseli(1, z),
+                       *(mp.mpf(g) for g in gas)))
+
+
+@pytest.mark.parametrize("c", [5.0, 7.99, 8.0, 40.0, 150.0, 600.0, 2500.0])
+def test_jump_moments_at_large_speeds_against_mpmath(c):
+    """The closed forms in e^{-z}I0, e^{-z}I1 cancel at large c (in float64 1e-10 off at c = 40,
+    O(1) at c = 500, where the ordered shell of a heavy disk lies): from c = 8 the runtime takes
+    their large-c expansion.  Against the derived closed forms at 60 digits (below the switch the
+    float64 closed forms are within 2e-14 there, a small derivative of 7.99 the worst)."""
+    from derive import brownian2d as d2
+    gas = (0.04, -0.012, 0.005, -0.002)
+    closed, _ = d2.moment_forms()
+    kc, _ = d2.km_forms()
+    rtol = 1e-14 if c >= brownian.ASYMPTOTIC_SWITCH_2D else 5e-14
+    want = np.array([_mp_closed(e, c, gas) for e in closed])
+    np.testing.assert_allclose(brownian.moments(np.array([c]), gas, dim=2)[:, 0], want, rtol=rtol)
+    want = np.array([_mp_closed(e, c, gas) for e in kc])
+    np.testing.assert_allclose(brownian.km_functions(np.array([c]), gas, dim=2)[:, 0], want, rtol=rtol)
+
+
+@pytest.mark.parametrize("c", [5.0, 8.0, 100.0, 1000.0])
+def test_disk_loss_rate_at_large_speeds_against_mpmath(c):
+    """The grid solver's ν(c) for disks (the same cancellation: 6e-11 at c = 100, 6e-5 at c = 1000
+    in the closed form), against the derived closed form at 60 digits."""
+    from derive import freegas2d as f2
+    gas = (0.04, -0.012, 0.005, -0.002)
+    assert grid.loss_rate(np.array([c]), gas, dim=2)[0] == pytest.approx(_mp_closed(f2.loss_rate(), c, gas), rel=1e-14)
+
+
+def test_runtime_switches_to_the_expansions_where_derive_checked_them():
+    """derive/laurent.py checks the large-c expansions from ASYMPTOTIC_SWITCH on; the runtime's
+    switch must not lie below it."""
+    from derive import laurent
+    assert brownian.ASYMPTOTIC_SWITCH_2D >= laurent.ASYMPTOTIC_SWITCH

@@ -49,13 +49,16 @@ from generated import _brownian_2d as fp2
 from ..numerics.bessel import i01e
 from ..numerics.special import erf
 from ..numerics.collocation import gauss_legendre, sinh_grid
+from ..numerics.laurent import asymptotic_coefficients, closed_coefficients, inverse_power_sum, laurent_sum
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 
 SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this speed, closed forms above
+ASYMPTOTIC_SWITCH_2D = 8.0  # derive/brownian2d.py: disks, the large-c expansions from this speed on
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
-SPLIT = 64                 # `shell`: the root bracket narrowed this many-fold per evaluation
+SPLIT = 64                 # `shell`: the root bracket narrowed this many-fold by one evaluation ...
+MAX_NEWTON = 60            # ... then Newton steps (bisection where a step leaves the bracket) at most
 MARCH = 16                 # `shell`: the range's steps per evaluation
 # disks: the next order on n = DEFAULT_N_2D nodes, checked on n − N_CHECK_2D (`BrownianResult.spread`):
 # where Φ_FP is a shell whose inner side reaches c = 0 (α = 0.7, μ = 30, ω = 1) the correction
@@ -81,7 +84,7 @@ def moments(c, gas, dim=3):
     """(F, F', P, P', P'', R, R', R'') at the speeds c (array (8, c.size)): the Taylor
     polynomials below SERIES_SWITCH, the closed forms above (where they do not cancel); dim = 2:
     hard disks (generated/_brownian_2d.py, closed forms in e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
-    return _series_or_closed(c, gas, dim, 8, "moments_series_coefficients", _kernels(dim).moments_closed)
+    return _series_or_closed(c, gas, dim, 8, "moments")
 
 
 @lru_cache(maxsize=64)
@@ -111,19 +114,32 @@ def _taylor(c, coefficients):
     return S @ acc
 
 
-def _series_or_closed(c, gas, dim, rows, series, closed):
-    """The emitted functions at the speeds c (array (rows, c.size)): the Taylor polynomials of
-    the coefficients `series` below SERIES_SWITCH, the closed forms `closed` above, which take
-    the special functions of their dimension (erf(c); disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2)."""
+# the emitted coefficient kernels per family of functions: (Taylor, closed, disks' large-c)
+_FAMILIES = {"moments": ("moments_series_coefficients", "moments_closed_coefficients", "moments_asymptotic_coefficients"),
+             "km": ("km_series_coefficients", "km_closed_coefficients", "km_asymptotic_coefficients")}
+
+
+def _series_or_closed(c, gas, dim, rows, family):
+    """The emitted functions of `family` at the speeds c (array (rows, c.size)): the Taylor
+    polynomials below SERIES_SWITCH, the closed forms above, which take the special functions of
+    their dimension (erf(c), e^{-c²}; disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2), and for disks
+    from ASYMPTOTIC_SWITCH_2D on their large-c expansions (where the closed forms cancel)."""
     c = np.asarray(c, dtype=float)
+    series, closed, asymptotic = _FAMILIES[family]
+    g = tuple(float(x) for x in gas)
     out = np.empty((rows, c.size))
     lo = c < SERIES_SWITCH
+    hi = (c >= ASYMPTOTIC_SWITCH_2D) if dim == 2 else np.zeros(c.shape, bool)
+    mid = ~lo & ~hi
     if lo.any():
-        out[:, lo] = _taylor(c[lo], _taylor_coefficients(series, tuple(float(g) for g in gas), dim, rows))
-    if (~lo).any():
-        ch = c[~lo]
-        special = (erf(ch),) if dim == 3 else i01e(0.5 * ch * ch)
-        out[:, ~lo] = np.array(np.broadcast_arrays(*closed(ch, *special, *gas)))
+        out[:, lo] = _taylor(c[lo], _taylor_coefficients(series, g, dim, rows))
+    if mid.any():
+        ch = c[mid]
+        with np.errstate(under="ignore"):
+            special = (erf(ch), np.exp(-ch * ch)) if dim == 3 else i01e(0.5 * ch * ch)
+        out[:, mid] = laurent_sum(ch, special, closed_coefficients(getattr(_kernels(dim), closed), g, rows))
+    if hi.any():
+        out[:, hi] = inverse_power_sum(c[hi], asymptotic_coefficients(getattr(fp2, asymptotic), g, rows))
     return out
 
 
@@ -138,36 +154,46 @@ def km_functions(c, gas, dim=3):
     """(T1, T2, N1, U2, U3) at the speeds c (array (5, c.size)): the third and fourth jump
     moments (derive/brownian.py; dim = 2: derive/brownian2d.py), Taylor polynomials below
     SERIES_SWITCH, closed forms above."""
-    return _series_or_closed(c, gas, dim, 5, "km_series_coefficients", _kernels(dim).km_closed)
+    return _series_or_closed(c, gas, dim, 5, "km")
 
 
 _KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))
+# the emitted operator row of (derivative order k, slot) in one l's 23 rows of `km_operators` (23: none)
+_KM_ROWS = np.full((5, len(_KM_SLOTS)), 23)
+for _s, (_name, _nk, _fi, _order) in enumerate(_KM_SLOTS):
+    _KM_ROWS[:_nk, _s] = sum(nk for _, nk, _, _ in _KM_SLOTS[:_s]) + np.arange(_nk)
+_KM_FUNCTION = np.array([fi for _, _, fi, _ in _KM_SLOTS])
+_KM_THIRD = np.array([order == 3 for _, _, _, order in _KM_SLOTS])
 
 
 def _km_over_phi(l, c, D1, T, chi, y, a, dim=3):
     """(J_3 + J_4)[Φ χ]/Φ at the nodes (per unit s): the radial forms of derive/brownian.py on
     p = T1 Φχ, …, the k-th derivative of (T χ Φ) over Φ by Leibniz from the derivatives of T χ
-    (collocation) and y_j = Φ^{(j)}/Φ."""
+    (collocation) and y_j = Φ^{(j)}/Φ — all five slots at once."""
     ops = np.array(np.broadcast_arrays(*_kernels(dim).km_operators(c)))[23 * l: 23 * (l + 1)]
-    out = np.zeros(c.size)
-    row = 0
-    for name, nk, fi, order in _KM_SLOTS:
-        f = T[fi] * chi
-        der = [f]
-        for _ in range(nk - 1):
-            der.append(D1 @ der[-1])
-        pref = a**3 / 6 if order == 3 else a**4 / 24
-        for k in range(nk):
-            dk = sum(math.comb(k, j) * der[k - j] * y[j] for j in range(k + 1))
-            out += pref * ops[row + k] * dk
-        row += nk
-    return out
+    der = [T[_KM_FUNCTION] * chi]                                     # (slot, node)
+    for _ in range(4):
+        der.append(der[-1] @ D1.T)
+    leibniz = np.zeros((5,) + der[0].shape)                           # (k, slot, node)
+    for k in range(5):
+        for j in range(k + 1):
+            leibniz[k] += math.comb(k, j) * der[k - j] * y[j]
+    weights = np.vstack([ops, np.zeros((1, c.size))])[_KM_ROWS]      # (k, slot, node), 0 beyond a slot's order
+    pref = np.where(_KM_THIRD, a**3 / 6, a**4 / 24)
+    return np.einsum("ksn,ksn,s->n", weights, leibniz, pref)
 
 
 def _h(c, a, s, zeta, gas, dim=3):
     """d ln G/dc of (Q) and H(c)."""
     B, _, _, H, _ = zero_flux(c, a, s, zeta, moments(c, gas, dim), dim)
     return -c * H / B, H
+
+
+def _h_newton(c, a, s, zeta, gas, dim=3):
+    """(H, H', κ) at the speeds c: H of (Q), its derivative, and κ = −(d ln G/dc)' =
+    (H + c H')/B − c H B'/B² (the curvature of ln G, 1/width² at a root of H)."""
+    B, dB, _, H, dH = zero_flux(c, a, s, zeta, moments(c, gas, dim), dim)
+    return H, dH, (H + c * dH) / B - c * H * dB / (B * B)
 
 
 @dataclass
@@ -201,7 +227,7 @@ class BrownianResult:
         if self.inputs is not None:
             alpha, mu, scale, gas, zeta, n, where = self.inputs
             self.inputs = None
-            other = _solve(alpha, mu, scale, gas, zeta, n + N_CHECK, 3, where)
+            other = _solve(alpha, mu, scale, gas, zeta, n + N_CHECK, 3, where, slowest_mode=False)
             with np.errstate(invalid="ignore", divide="ignore"):
                 s = max(abs(other.gamma / self.gamma - 1), abs(other.dstar_resummed / self.dstar_resummed - 1))
             self.spread = float(s) if np.isfinite(s) else np.inf
@@ -230,35 +256,38 @@ def shell(alpha, mu, scale, gas, zeta, dim=3):
     hard disks."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
-    _, H0 = _h(np.array([0.0]), a, s, zeta, gas, dim)
+    H0, _, kappa = (v[0] for v in _h_newton(np.array([0.0]), a, s, zeta, gas, dim))
     c_peak = 0.0
-    if H0[0] < 0:
+    if H0 < 0:
         # the root of H: H grows with c (the friction rate of a faster impurity is larger).
-        # Bracketed by doubling, then narrowed SPLIT-fold per vectorized evaluation (the emitted
-        # closed forms cost the same for one speed as for SPLIT: bisection took 80 calls)
+        # Bracketed by doubling, narrowed SPLIT-fold by one vectorized evaluation, then Newton
+        # steps in the bracket (H' emitted with H; a step leaving the bracket bisects): ~4
+        # evaluations where bisection in SPLIT-fold rounds took ~9 to the same 4 ulp
         lo, hi = 0.0, 1.0
         while _h(np.array([hi]), a, s, zeta, gas, dim)[1][0] < 0:
             lo, hi = hi, 2 * hi
             if hi > 1e12:
                 raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
-        while hi - lo > 4 * np.finfo(float).eps * hi:
-            cs = np.linspace(lo, hi, SPLIT + 1)[1:-1]
-            neg = _h(cs, a, s, zeta, gas, dim)[1] < 0
-            k = int(np.count_nonzero(neg))          # H increases: the negative ones come first
-            lo, hi = (cs[k - 1] if k else lo), (cs[k] if k < cs.size else hi)
+        cs = np.linspace(lo, hi, SPLIT + 1)[1:-1]
+        k = int(np.count_nonzero(_h(cs, a, s, zeta, gas, dim)[1] < 0))   # H increases: negatives first
+        lo, hi = (cs[k - 1] if k else lo), (cs[k] if k < cs.size else hi)
         c_peak = 0.5 * (lo + hi)
-    # width: curvature of ln G at the peak (numerical derivative of d ln G/dc)
-    eps = 1e-6 * max(c_peak, 1e-3)
-    if c_peak > 0:
-        d = _h(np.array([c_peak - eps, c_peak + eps]), a, s, zeta, gas, dim)[0]
-        kappa = -(d[1] - d[0]) / (2 * eps)
+        for _ in range(MAX_NEWTON):
+            H, dH, kappa = (float(v[0]) for v in _h_newton(np.array([c_peak]), a, s, zeta, gas, dim))
+            if H < 0:
+                lo = c_peak
+            else:
+                hi = c_peak
+            step = H / dH if dH > 0 else math.inf
+            if abs(step) <= 4 * np.finfo(float).eps * c_peak or hi - lo <= 4 * np.finfo(float).eps * hi:
+                break
+            nxt = c_peak - step
+            c_peak = nxt if lo < nxt < hi else 0.5 * (lo + hi)
+        # width: the curvature of ln G at the peak (κ of the last evaluation, at c_peak)
         width = 1 / math.sqrt(max(kappa, 1e-300))
     else:
-        d = _h(np.array([eps]), a, s, zeta, gas, dim)[0][0]
-        kappa = -d / eps
-        width = 1 / math.sqrt(kappa) if kappa > 0 else np.nan
-        if not kappa > 1e-8:          # at the transition: quartic, use the fourth-root scale
-            width = np.nan
+        # at c = 0, κ = H(0)/B(0); at the transition (κ → 0) the peak is quartic: the range's scale
+        width = 1 / math.sqrt(kappa) if kappa > 1e-8 else np.nan
     # range: ln G away from the peak in steps of a fraction of the local scale, growing 1.25×,
     # until it has fallen by DROP: MARCH steps at once per evaluation (8 Gauss points each)
     step0 = width if np.isfinite(width) else 0.05
@@ -393,17 +422,18 @@ def solve(alpha, mu, scale, gas, zeta, n=None, dim=3):
     return fine
 
 
-def _solve(alpha, mu, scale, gas, zeta, n, dim, where):
+def _solve(alpha, mu, scale, gas, zeta, n, dim, where, slowest_mode=True):
     """`solve` on n collocation speeds placed by `where` (`shell`); on n + RETRY_N where the
     collocation matrices of n are singular (an accident of the node set: at α = 0.815, μ = 25.8,
-    ω = 5.84 the next order's L0 at n = 64, while n = 56, 72 agree to 1e-10)."""
+    ω = 5.84 the next order's L0 at n = 64, while n = 56, 72 agree to 1e-10).  slowest_mode=False:
+    γ and D* alone (τ_v NaN, the status from D*), for a second grid that checks them."""
     try:
-        return _solve_on(alpha, mu, scale, gas, zeta, n, dim, where)
+        return _solve_on(alpha, mu, scale, gas, zeta, n, dim, where, slowest_mode)
     except np.linalg.LinAlgError:
-        return _solve_on(alpha, mu, scale, gas, zeta, n + RETRY_N, dim, where)
+        return _solve_on(alpha, mu, scale, gas, zeta, n + RETRY_N, dim, where, slowest_mode)
 
 
-def _solve_on(alpha, mu, scale, gas, zeta, n, dim, where):
+def _solve_on(alpha, mu, scale, gas, zeta, n, dim, where, slowest_mode=True):
     """`_solve` on exactly n nodes (LinAlgError where a collocation matrix is singular)."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
@@ -412,8 +442,11 @@ def _solve_on(alpha, mu, scale, gas, zeta, n, dim, where):
     o = _fp_order(alpha, mu, scale, gas, zeta, n, dim, where)
     grid, c, phi, norm, gamma, g, dg, M, k, L, chi, dstar, D1, D2 = (
         o[x] for x in ("grid", "c", "phi", "norm", "gamma", "g", "dg", "M", "k", "L", "chi", "dstar", "D1", "D2"))
-    lam = _confirmed_slowest(_slowest(L), alpha, mu, scale, gas, zeta, n, dim, where)
-    tau = -1.0 / lam if lam < 0 else np.inf
+    if slowest_mode:
+        lam = _confirmed_slowest(_slowest(L), alpha, mu, scale, gas, zeta, n, dim, where)
+        tau = -1.0 / lam if lam < 0 else np.inf
+    else:
+        lam, tau = -np.inf, np.nan
     # the next Kramers–Moyal order, as a first-order perturbation: L0 χ1 = −s (J3 + J4)[Φ]/Φ
     # with ∫Φ χ1 = 0, then L1 ψ1 = c χ1 − s (J3 + J4)_{l=1}[Φ χ]/Φ (χ-forms as above)
     g3 = D1 @ dg

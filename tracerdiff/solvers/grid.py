@@ -70,6 +70,7 @@ from generated import _kernels as kernels
 
 from ..numerics.bessel import i01e
 from ..numerics.special import erf
+from ..numerics.laurent import asymptotic_coefficients, inverse_power_sum
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
                                     sinh_grid)
@@ -590,7 +591,18 @@ def loss_rate(c, gas, dim=3):
     the disks' ν of derive/freegas2d.py, its Bessel functions e^{-z}I0, e^{-z}I1 (z = c²/2) by
     `numerics.bessel.i01e`."""
     if dim == 2:
-        return fg2.loss_rate(c, *i01e(0.5 * c * c), *gas)
+        # from ASYMPTOTIC_SWITCH_2D on the large-c expansion: the closed form in e^{-z}I0, e^{-z}I1
+        # cancels there (6e-11 at c = 100, 6e-5 at c = 1000; derive/laurent.py)
+        c = np.asarray(c, dtype=float)
+        out = np.empty(c.shape)
+        hi = c >= brownian.ASYMPTOTIC_SWITCH_2D
+        lo = ~hi
+        if lo.any():
+            out[lo] = fg2.loss_rate(c[lo], *i01e(0.5 * c[lo] ** 2), *gas)
+        if hi.any():
+            coef = asymptotic_coefficients(fg2.loss_rate_asymptotic_coefficients, tuple(float(g) for g in gas), 1)
+            out[hi] = inverse_power_sum(c[hi], coef)[0]
+        return out
     return fg.loss_rate(c, erf(c), *gas)
 
 

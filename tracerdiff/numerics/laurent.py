@@ -1,0 +1,44 @@
+"""Emitted coefficient arrays of Laurent polynomials in the speed c, evaluated over arrays of speeds
+(derive/laurent.py): the heavy-intruder moments' closed forms, and the disks' large-c expansions
+where their closed forms in e^{-z}I0, e^{-z}I1 cancel."""
+from functools import lru_cache
+
+import numpy as np
+
+__all__ = ["closed_coefficients", "laurent_sum", "asymptotic_coefficients", "inverse_power_sum"]
+
+
+@lru_cache(maxsize=128)
+def closed_coefficients(kernel, gas, rows):
+    """(C, K) of an emitted `closed_coefficients_kernel` at the gas (a2, …, a5), once per gas: C of
+    shape (rows, 3 (2K + 1)) against the stacked bases (1, s1, s2) × c^{−K … K}."""
+    co = np.array(kernel(*gas), dtype=float).reshape(rows, 3, -1)
+    return co.reshape(rows, -1), (co.shape[2] - 1) // 2
+
+
+def laurent_sum(c, special, coefficients):
+    """Σ_b s_b Σ_k C[:, b, k] c^k at the speeds c > 0 for the bases s = (1, *special), from
+    `closed_coefficients`: one matrix product over the stacked powers c^{−K} … c^K."""
+    C, K = coefficients
+    up = np.cumprod(np.broadcast_to(c, (K, c.size)), axis=0)                  # c^1 … c^K
+    down = np.cumprod(np.broadcast_to(1.0 / c, (K, c.size)), axis=0)[::-1]    # c^{−K} … c^{−1}
+    powers = np.concatenate([down, np.ones((1, c.size)), up])
+    return C @ np.concatenate([powers] + [powers * s for s in special])
+
+
+@lru_cache(maxsize=128)
+def asymptotic_coefficients(kernel, gas, rows):
+    """(C, J) of an emitted `asymptotic_kernel` at the gas, once per gas: f = c^J Σ_i C[f, i] c^{−i}
+    (the kernel gives J first)."""
+    co = np.array(kernel(*gas), dtype=float)
+    return co[1:].reshape(rows, -1), int(co[0])
+
+
+def inverse_power_sum(c, coefficients):
+    """c^J Σ_i C[:, i] c^{−i} at the speeds c > 0, from `asymptotic_coefficients`: one matrix
+    product over the powers of 1/c."""
+    C, top = coefficients
+    powers = np.ones((C.shape[1], c.size))
+    with np.errstate(under="ignore"):
+        powers[1:] = np.cumprod(np.broadcast_to(1.0 / c, (C.shape[1] - 1, c.size)), axis=0)
+    return (C @ powers) * c**top
