@@ -424,3 +424,30 @@ def test_the_error_covers_the_gas_tables_zeta_error():
             q = E.diffusion(al, mu, om, gas=tuple(coef), zeta=z * (1 + sign * d), rtol=1e-6, full_output=True)
             change = max(abs(q["dstar"] / r["dstar"] - 1), abs(q["gamma"] / r["gamma"] - 1))
             assert change <= r["error"], (al, mu, om, change, r["error"])
+
+
+@pytest.mark.parametrize("point", [(0.9, 1.0, 1.0), (0.7, 0.125, 0.5), (0.3315, 1.7174, 0.2342),
+                                   (0.0890, 11.017, 0.10829), (0.1085, 9.2407, 0.16364)])
+def test_a_loose_tolerance_answer_is_within_it_of_the_converged_one(point):
+    """rtol 1e-3: light impurities start on the coarse grid (grid.first_grid, its relaxed resolution
+    check), heavier ones on the default ladder with the strict check — at (0.089, 11.0, 0.108), deep
+    in the ordered phase, a relaxed check on the finer grids accepted a pair whose difference
+    (2.9e-4) understated the error (6.2e-4).  Reference: the same point converged to rtol 1e-7
+    (within 1e-5: the gas table's ζ* error counts there)."""
+    loose = td.diffusion(*point, order="exact", rtol=1e-3, full_output=True)
+    fine = td.diffusion(*point, order="exact", rtol=1e-7, full_output=True)
+    assert fine.status in td.KEEPS_VALUE and fine.error < 1e-5
+    err = max(abs(loose.value / fine.value - 1), abs(loose.reference.gamma / fine.reference.gamma - 1))
+    assert err <= 1e-3
+    if (1 + point[0]) / (1 + point[1]) < 0.2:            # the default ladder: its two-grid estimate holds
+        assert err <= loose.error
+
+
+def test_the_coarse_first_grid_only_where_no_grid_is_asked_for():
+    from tracerdiff.solvers import grid as G
+    light, heavy = 0.95, 0.05
+    assert G.first_grid({}, 1e-3, light)["n"] < G.DEFAULT_GRID["n"]
+    assert G.first_grid({}, 1e-6, light)["n"] == G.DEFAULT_GRID["n"]     # tight tolerances: as before
+    assert G.first_grid({}, 1e-3, heavy)["n"] == G.DEFAULT_GRID["n"]
+    assert G.first_grid({"n": 40}, 1e-3, light)["n"] == 40
+    assert G.first_grid({"n": 64, "m": None}, 1e-3, light)["m"] == G.DEFAULT_GRID["m"]

@@ -19,7 +19,7 @@ from ..status import EXACT_UNRESOLVED, KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
 from .gas_fixed_point import ZETA_ERROR_2D, gas_exact, gas_tabulated, zeta_error_tabulated
-from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, hcs_point, sonine_background
+from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, first_grid, hcs_point, sonine_background
 from .maxwellian import zeta_star_gaussian
 
 __all__ = ["background", "zeta_error", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
@@ -111,14 +111,15 @@ def background(alpha22, phi, gas=None, zeta=None, dim=3):
 GRID_LIMITS = dict(n=(4, 400), m=(2, 240), q=(2, 160), scale=(0.1, 100.0), cut=(2.0, 100.0), refine=(0, 5))
 
 
-def grid_options(n=DEFAULT_GRID["n"], m=DEFAULT_GRID["m"], q=DEFAULT_GRID["q"], scale=DEFAULT_GRID["scale"],
-                 cut=DEFAULT_GRID["cut"], refine=REFINE):
-    """The grid options, validated (ranges: GRID_LIMITS): n speed nodes, m c' nodes per side, q u
-    nodes per piece (None: chosen from the mass ratio), scale (map length over the thermal
-    speed), cut (speed range in thermal speeds), refine (retries on finer grids)."""
+def grid_options(n=None, m=None, q=DEFAULT_GRID["q"], scale=DEFAULT_GRID["scale"], cut=DEFAULT_GRID["cut"],
+                 refine=REFINE):
+    """The grid options, validated (ranges: GRID_LIMITS): n speed nodes, m c' nodes per side (None:
+    DEFAULT_GRID's, or with a tolerance from rtol: grid.first_grid), q u nodes per piece (None:
+    chosen from the mass ratio), scale (map length over the thermal speed), cut (speed range in
+    thermal speeds), refine (retries on finer grids)."""
     L = GRID_LIMITS
-    out = dict(n=count("n", n, *L["n"]), m=count("m", m, *L["m"]), q=None if q is None else count("q", q, *L["q"]),
-               refine=count("refine", refine, *L["refine"]))
+    out = dict(n=None if n is None else count("n", n, *L["n"]), m=None if m is None else count("m", m, *L["m"]),
+               q=None if q is None else count("q", q, *L["q"]), refine=count("refine", refine, *L["refine"]))
     for name, x in (("scale", scale), ("cut", cut)):
         v = scalar_real(name, x)
         if not L[name][0] <= v <= L[name][1]:
@@ -138,7 +139,7 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, d
     pts = points(alpha, mu, omega, alpha22, phi, dim)
     if not pts.scalar:
         raise ValueError("solve_hcs takes one point (scalar alpha, mu, omega): use diffusion or hcs_points for arrays")
-    g = grid_options(**grid)
+    g = first_grid(grid_options(**grid), None)
     al, mu_, om, al22, ph = pts.point(0)
     coef, z = background(al22, ph, gas, zeta, pts.dim)
     s = float(collision_scale(om, ph, pts.dim))
@@ -152,7 +153,7 @@ def hcs_points(pts, gas=None, grid=None):
     status, zeta (the background's ζ*), a (n, GAS_K + 1: 1, 0, a2 … a5 of the background, NaN where
     the tail-resolved gas has no solution), b (the Sonine moments 1, 0, b2 … b5 of Φ1), and the
     `ExactHCS` objects ("distribution", an object array)."""
-    g = grid_options(**(grid or {}))
+    g = first_grid(grid_options(**(grid or {})), None)
     n = pts.size
     out = dict(gamma=np.full(n, np.nan), status=np.zeros(n, dtype=np.int8), zeta=np.full(n, np.nan),
                a=np.full((n, GAS_K + 1), np.nan), b=np.full((n, GAS_K + 1), np.nan),

@@ -97,6 +97,18 @@ Q_ORDERED = 24             # q of ORDERED_GRID within 1/2 ≤ a ≤ 3/2 and for 
 # a = 1.77, 1e-7 at a = 1.9: beyond, Q_ORDERED); heavier than 1/2, Q_ORDERED (q = 16: ~1e-6)
 LIGHT_A_2D = 1.7
 DEFAULT_GRID = dict(n=40, m=24, q=None, scale=2.5, cut=CUT)
+# Resolution: a grid resolves Φ1 where its tail at the last node and its most negative value are
+# below RESOLUTION of the peak.  From rtol COARSE_RTOL on (n, m not given, a ≥ HEAVY_A: heavier
+# impurities' coarse grids mostly do not resolve, one grid more) the first grid is COARSE_GRID, and on grids coarser than DEFAULT_GRID the check is RESOLUTION_RTOL × rtol: such a
+# grid is judged by the two-grid estimate, not by collocation noise of ~1e-6 of the peak where Φ1
+# is ~0, which fails most n = 28 grids at 1e-8 (where it does not resolve, the default grid and its
+# refinements follow, as without it).  Not on the finer grids: in the ordered phase a relaxed check
+# there accepted pairs whose difference understated the error (α = 0.089, μ = 11.0, ω = 0.108:
+# n = 78, 101 differ by 2.9e-4, 6.2e-4 from the converged answer).
+RESOLUTION = 1e-8
+RESOLUTION_RTOL = 1e-2
+COARSE_RTOL = 1e-3
+COARSE_GRID = dict(n=28, m=16)
 ORDERED_GRID = dict(n=56, m=32, q=Q_ORDERED)   # the default where Φ1''(0) > 0 (ordered phase)
 REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to confirm it): up to this many retries on a 1.4× finer grid (n = 40 → 109; the deep ordered phase, α = 0.9, μ = 60, needs n ≈ 110)
 # Heavy impurities (a = (1+α12)/(1+μ) below HEAVY_A, μ ≳ 10) where the grids above do not resolve
@@ -174,6 +186,23 @@ def _finer_q(q, factor, a, dim):
     if _wide(a, dim) and q <= Q_WIDE_MAX:
         out = min(out, Q_WIDE_MAX)
     return out
+
+
+def resolution(rtol):
+    """The resolution check's threshold for the tolerance rtol (None: RESOLUTION)."""
+    return RESOLUTION if rtol is None else max(RESOLUTION, RESOLUTION_RTOL * rtol)
+
+
+def first_grid(grid, rtol, a=None):
+    """The grid options of a solve to rtol: DEFAULT_GRID where `grid` gives none (n or m None:
+    COARSE_GRID where rtol ≥ COARSE_RTOL, neither is given and the impurity is not heavy, a ≥
+    HEAVY_A), with the `resolution` of rtol."""
+    g = dict(DEFAULT_GRID, **{k: v for k, v in grid.items() if v is not None or k == "q"})
+    if (grid.get("n") is None and grid.get("m") is None and rtol is not None and rtol >= COARSE_RTOL
+            and a is not None and a >= HEAVY_A):
+        g.update(COARSE_GRID)
+    g["resolution"] = resolution(rtol)
+    return g
 
 
 def km_error(mu, dim=3):
@@ -674,27 +703,35 @@ _SONINE_2D = [np.array(_H2.SPEED_SONINE[k]) for k in range(GAS_K + 1)]
 _SONINE_NORM_2D = [float(sum(c * _H2.MOMENT[p][k] for p, c in enumerate(_SONINE_2D[k]))) for k in range(GAS_K + 1)]
 
 
-def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True, dim=3):
+def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True, dim=3,
+              resolution=RESOLUTION):
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)^{d−1}, gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
-    ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order)."""
+    ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order);
+    resolution: the threshold of each grid's resolution check (`hcs_on`)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = default_q(a, dim)
-    res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
+    res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
         q_ord = Q_WIDE if _wide(a, dim) else ORDERED_GRID["q"]
         n, m, q = ORDERED_GRID["n"], max(m, ORDERED_GRID["m"]), max(q, q_ord)
-        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
+    if refine and res.status == EXACT_UNRESOLVED and n < DEFAULT_GRID["n"]:
+        # a coarse first grid (`first_grid`) that does not resolve Φ1: the default grid, then its
+        # refinements (from the coarse one, 1.4× steps land on grids that converge more slowly in
+        # the ordered phase: at α = 0.9, μ = 50, ω = 1 six grids to rtol 1e-3, where these take four)
+        n, m = DEFAULT_GRID["n"], max(m, DEFAULT_GRID["m"])
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
         n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
-        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim)
+        res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim, resolution)
         if fine is not None:
             res = fine
         elif np.isfinite(fp.gamma):
@@ -705,7 +742,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     return res
 
 
-def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3):
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3, resolution=RESOLUTION):
     """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
     at its shell (ordered phase) or from c = 0 over its range (disordered); dim = 2: hard disks."""
     c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta, dim) if fp is None else fp
@@ -715,12 +752,12 @@ def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3):
         grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
-    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim, resolution)
     res.ops["heavy"] = True
     return res
 
 
-def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
+def heavy_pair(alpha, mu, scale, gas, zeta, dim=3, resolution=RESOLUTION):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
@@ -729,7 +766,7 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
     for n, m, q in HEAVY_GRIDS:
-        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim, resolution)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
             return h, prev, fp
         prev = h if h.status == OK else None
@@ -743,17 +780,19 @@ def _thermal_speed(alpha, mu, scale, zeta, dim):
 
 
 @np.errstate(under="ignore")      # e^{-w²}, e^{-c²} and the tail of Φ1 underflow by design
-def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim=3):
+def hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim=3, resolution=RESOLUTION):
     """The impurity HCS on one grid (no refinement): Φ1 as the null vector of L0, γ from it."""
     a = (1.0 + alpha) / (1.0 + mu)
     coef, s = tuple(gas), scale
     thermal = _thermal_speed(float(alpha), float(mu), float(s), float(zeta), dim)
     L = map_scale * thermal
-    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal, dim)
+    # the relaxed check only on grids coarser than the default (`first_grid`, and its finer partner)
+    res = resolution if n < DEFAULT_GRID["n"] else RESOLUTION
+    return hcs_on(alpha, mu, scale, gas, zeta, mapped_grid(n, L, cut * thermal), m, q, thermal, dim, res)
 
 
 @np.errstate(under="ignore")
-def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
+def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3, resolution=RESOLUTION):
     """The impurity HCS on a given `Grid`: Φ1 as the null vector of L0 (the normalization row at
     the node nearest the speed c_norm, where Φ1 is large), γ from it; dim = 2: hard disks (the
     drift (ζ*/2)(d + c d/dc), ∫Φ1 d^dc = 1 and γ = (2μ/d)⟨c²⟩ of the module docstring)."""
@@ -771,10 +810,10 @@ def hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_norm, dim=3):
     phi1, gamma = _null_vector(L0, grid, k, mu, dim)
     status = OK
     peak = np.max(np.abs(phi1))
-    # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative
-    # (and a temperature must be one)
-    if not (np.all(np.isfinite(phi1)) and np.abs(phi1[-1]) < 1e-8 * peak
-            and phi1.min() > -1e-8 * peak and 0 < gamma < np.inf):
+    # resolution: the tail must have decayed at the last nodes and Φ1 must not go negative beyond
+    # `resolution` of the peak (and a temperature must be one)
+    if not (np.all(np.isfinite(phi1)) and np.abs(phi1[-1]) < resolution * peak
+            and phi1.min() > -resolution * peak and 0 < gamma < np.inf):
         status = EXACT_UNRESOLVED
     res = ExactHCS(gamma if status == OK else np.nan, status, grid.c, phi1, grid,
                    dict(L1=L1, L0=L0, s=s, zeta=zeta, a=a, a2=coef[0], gas=coef, nu=nu, n=n, m=m, q=q, dim=dim,
@@ -880,7 +919,10 @@ ZETA_MARGIN = 2.0
 def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=True, zeta_error=0.0):
     """One point.  rtol given: a second solve on a 1.3× finer grid; the finer result is returned
     and the difference of the two is its error estimate `.error` (conservative: the method
-    converges spectrally, so the finer grid's error is well below the difference); above rtol
+    converges spectrally, so the finer grid's error is well below the difference — an estimate,
+    no bound: from rtol COARSE_RTOL on, light impurities start on COARSE_GRID (`first_grid`), whose
+    pair with its 1.3× partner understated the error at 1 of 330 sample points at rtol 1e-3, by
+    1.6×, the answer still within rtol/7 of the converged one); above rtol
     up to two more refinements (a grid that does not resolve Φ1 is stepped over), then for a heavy impurity the heavy-intruder path (`heavy_diffusion`),
     and the answer with the smaller error estimate: ABOVE_RTOL (value and `.error` kept) where
     that is still above rtol, EXACT_UNRESOLVED (NaN) where there is no error estimate at all.
@@ -909,7 +951,8 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
 def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
     """`diffusion_point` on its background as given: (the answer, the first grid's solution where
     the answer stands on grids, else None)."""
-    g = dict(DEFAULT_GRID, **grid)
+    g = first_grid(grid, rtol, (1.0 + alpha) / (1.0 + mu))
+    g0 = g
     # with rtol the first grid's slowest mode is not computed: the finer grid's is the answer's
     # (where no finer grid resolves, the first grid is solved again with it)
     lazy = lazy and rtol is not None
@@ -951,7 +994,7 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
         if lazy:
             # no finer grid resolved: the first grid's own slowest mode decides after all (the
             # finer grids, deterministic, are not tried again)
-            r = diffusion_grid(alpha, mu, scale, gas, zeta, dict(DEFAULT_GRID, **grid), dim)
+            r = diffusion_grid(alpha, mu, scale, gas, zeta, g0, dim)
             if heavy and r.status == EXACT_UNRESOLVED:
                 return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
             if r.status not in (OK, SLOW_RELAXATION):
@@ -1024,9 +1067,13 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
     grids have them, n = 56 … 100 agree on τ_v = 44.84).  NO_CE_SOLUTION only where the last two grids both have no normal solution
     and agree on the slowest eigenvalue; where they disagree, or refine = 0, EXACT_UNRESOLVED.
     slowest_mode=False: a first grid with D* > 0 is returned without its slowest mode (`l1_solve`)."""
+    if g.get("n") is None or g.get("m") is None:         # grid options as `exact.grid_options` leaves them
+        g = first_grid(g, None)
     refine = g.get("refine", REFINE)
     n, m, q = g["n"], g["m"], g["q"]
-    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim)
+    res = g.get("resolution", RESOLUTION)
+    h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim,
+                  resolution=res)
     r, lam = l1_solve(h, slowest_mode)
     if r.status != OK and not slowest_mode:
         r, lam = l1_solve(h)
@@ -1037,7 +1084,8 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
         prev = lam
         used = r.hcs.ops
         n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"], dim)
-        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim)
+        h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim,
+                      resolution=res)
         r, lam = l1_solve(h)
     # without a second grid (refine=0) nothing confirms the growing mode
     if r.status == NO_CE_SOLUTION and (prev is None or
