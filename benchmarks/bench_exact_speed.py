@@ -1,13 +1,14 @@
 """Speed of the exact solver, this tree against a reference revision, side by side in one run.
 
     python benchmarks/bench_exact_speed.py [--ref main] [--points 200] [--repeats 7] [--seed 7]
-                                           [--rtol 1e-6] [--mu-max 1e3] [--omega-max 10]
+                                           [--rtol 1e-6] [--mu-max 1e3] [--omega-max 10] [--order exact]
 
 The reference revision is exported with `git archive` into a temporary directory; two worker
 processes (this tree and the reference, each with its own tree first on sys.path) answer the same
 requests, alternating which goes first, so that load on the machine hits both alike.  Each
 request is `tracerdiff.diffusion(α, μ, ω, order="exact", rtol=rtol, full_output=True)` (γ and D*
-with the error estimate `.error`; rtol 1e-6 by default, the exact solver's own default).
+with the error estimate `.error`; rtol 1e-6 by default, the exact solver's own default); --order auto
+times `order="auto"` instead (its ladder, the exact solver where it needs it).
 
 Printed: the single-point cost (median over repeats) at the profile points; median / mean / max
 per point over a random sample (α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], ω log-uniform
@@ -40,7 +41,7 @@ for line in sys.stdin:
     times, cpu = [], []
     for _ in range(req["repeats"]):
         t0, c0 = time.perf_counter(), time.process_time()
-        r = td.diffusion(req["alpha"], req["mu"], req["omega"], order="exact", rtol=req["rtol"], full_output=True)
+        r = td.diffusion(req["alpha"], req["mu"], req["omega"], order=req["order"], rtol=req["rtol"], full_output=True)
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
     f = lambda x: float(x) if math.isfinite(float(x)) else None
@@ -58,8 +59,9 @@ class Worker:
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         self.file = json.loads(self.p.stdout.readline())["file"]
 
-    def ask(self, alpha, mu, omega, repeats=1, rtol=1e-6):
-        self.p.stdin.write(json.dumps(dict(alpha=alpha, mu=mu, omega=omega, repeats=repeats, rtol=rtol)) + "\n")
+    def ask(self, alpha, mu, omega, repeats=1, rtol=1e-6, order="exact"):
+        self.p.stdin.write(json.dumps(dict(alpha=alpha, mu=mu, omega=omega, repeats=repeats, rtol=rtol,
+                                           order=order)) + "\n")
         self.p.stdin.flush()
         return json.loads(self.p.stdout.readline())
 
@@ -77,14 +79,14 @@ def export(ref, where):
     return rev.stdout.strip()
 
 
-def both(new, old, point, repeats, k, rtol):
+def both(new, old, point, repeats, k, rtol, order="exact"):
     """(new answer, old answer), the order alternating with k."""
     if k % 2:
-        o = old.ask(*point, repeats, rtol)
-        n = new.ask(*point, repeats, rtol)
+        o = old.ask(*point, repeats, rtol, order)
+        n = new.ask(*point, repeats, rtol, order)
     else:
-        n = new.ask(*point, repeats, rtol)
-        o = old.ask(*point, repeats, rtol)
+        n = new.ask(*point, repeats, rtol, order)
+        o = old.ask(*point, repeats, rtol, order)
     return n, o
 
 
@@ -114,6 +116,7 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-6)
     ap.add_argument("--mu-max", type=float, default=1e3)
     ap.add_argument("--omega-max", type=float, default=10.0)
+    ap.add_argument("--order", default="exact", choices=("exact", "auto"))
     ap.add_argument("--blas-threads", action="store_true",
                     help="leave OMP/OPENBLAS_NUM_THREADS as they are (default: 1, the cost on one core)")
     args = ap.parse_args()
@@ -125,16 +128,16 @@ def main():
         new, old = Worker(ROOT, not args.blas_threads), Worker(tmp, not args.blas_threads)
         print(f"new: this tree ({here}{' + uncommitted changes' if dirty else ''}), {new.file}")
         print(f"old: {args.ref} ({rev}), exported to {old.file}")
-        print(f"diffusion(α, μ, ω, order='exact', rtol={args.rtol:g}, full_output=True): γ and D* with .error; "
+        print(f"diffusion(α, μ, ω, order={args.order!r}, rtol={args.rtol:g}, full_output=True): γ and D* with .error; "
               + ("BLAS threads as in the environment\n" if args.blas_threads else "one core (OMP/OPENBLAS_NUM_THREADS=1)\n"))
         for k, p in enumerate(PROFILE_POINTS):        # warm-up: imports, gas tables, caches
-            both(new, old, p, 1, k, args.rtol)
+            both(new, old, p, 1, k, args.rtol, args.order)
         print(f"single point, median of {args.repeats} (alternating old/new):")
         print(f"  {'(α, μ, ω)':>20} {'a':>6} {'old ms':>9} {'new ms':>9} {'old/new':>8}   {'CPU old':>8} {'CPU new':>8} "
               f"{'old/new':>8} {'|Δ|/err_old':>11} {'err_new':>8}")
         for k, p in enumerate(PROFILE_POINTS):
             reps = args.repeats if (1 + p[0]) / (1 + p[1]) >= 0.2 else max(1, args.repeats // 3)
-            n, o = both(new, old, p, reps, k, args.rtol)
+            n, o = both(new, old, p, reps, k, args.rtol, args.order)
             tn, to = np.median(n["t"]) * 1e3, np.median(o["t"]) * 1e3
             cn, co = np.median(n["cpu"]) * 1e3, np.median(o["cpu"]) * 1e3
             dev = deviation(n, o) / o["err"] if o["err"] else np.nan
@@ -148,7 +151,7 @@ def main():
         a = (1 + al) / (1 + mu)
         tn, to, cn, co, dev, both_bars, mism = np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), []
         for i in range(m):
-            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i, args.rtol)
+            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i, args.rtol, args.order)
             tn[i], to[i], cn[i], co[i] = n["t"][0], o["t"][0], n["cpu"][0], o["cpu"][0]
             d = deviation(n, o)
             dev[i] = d / o["err"] if (o["err"] and np.isfinite(d)) else (0.0 if d == 0 else np.inf)
