@@ -2,19 +2,21 @@
 
     python benchmarks/bench_exact_speed.py [--ref main] [--points 200] [--repeats 7] [--seed 7]
                                            [--rtol 1e-6] [--mu-max 1e3] [--omega-max 10] [--order exact]
+                                           [--dim 3]
 
 The reference revision is exported with `git archive` into a temporary directory; two worker
 processes (this tree and the reference, each with its own tree first on sys.path) answer the same
 requests, alternating which goes first, so that load on the machine hits both alike.  Each
 request is `tracerdiff.diffusion(α, μ, ω, order="exact", rtol=rtol, full_output=True)` (γ and D*
 with the error estimate `.error`; rtol 1e-6 by default, the exact solver's own default); --order auto
-times `order="auto"` instead (its ladder, the exact solver where it needs it).
+times `order="auto"` instead (its ladder, the exact solver where it needs it); --dim 2 hard disks.
 
 Printed: the single-point cost (median over repeats) at the profile points; median / mean / max
 per point over a random sample (α ∈ [0.05, 1], μ log-uniform [1e-3, 1e3], ω log-uniform
 [0.1, 10]; --mu-max, --omega-max widen it, e.g. to the issue-19 sample's 1e4 and 20), for all points and split at a = (1+α)/(1+μ) = 0.2 (the heavy path below) and 0.01 (μ ≳ 100); and the
 agreement, max over points of max(|D*_new/D*_ref − 1|, |γ_new/γ_ref − 1|) over the reference's
-stated error `.error` (≤ 1: equal within the reference's grid error), with the statuses.
+stated error `.error` (≤ 1: equal within the reference's grid error), with the statuses (−1: the
+revision raised there).
 Both workers run on one core (OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = 1) unless --blas-threads.
 """
 import argparse
@@ -39,11 +41,19 @@ print(json.dumps({"file": td.__file__}), flush=True)
 for line in sys.stdin:
     req = json.loads(line)
     times, cpu = [], []
-    for _ in range(req["repeats"]):
-        t0, c0 = time.perf_counter(), time.process_time()
-        r = td.diffusion(req["alpha"], req["mu"], req["omega"], order=req["order"], rtol=req["rtol"], full_output=True)
+    try:
+        for _ in range(req["repeats"]):
+            t0, c0 = time.perf_counter(), time.process_time()
+            r = td.diffusion(req["alpha"], req["mu"], req["omega"], order=req["order"], rtol=req["rtol"],
+                             dim=req["dim"], full_output=True)
+            times.append(time.perf_counter() - t0)
+            cpu.append(time.process_time() - c0)
+    except Exception as exc:       # a revision that raises at a point: no value there, status -1
         times.append(time.perf_counter() - t0)
         cpu.append(time.process_time() - c0)
+        print(json.dumps({"t": times, "cpu": cpu, "d": None, "g": None, "err": None, "status": -1,
+                          "raised": repr(exc)[:200]}), flush=True)
+        continue
     f = lambda x: float(x) if math.isfinite(float(x)) else None
     print(json.dumps({"t": times, "cpu": cpu, "d": f(r.value), "g": f(r.reference.gamma), "err": f(r.error),
                       "status": int(r.status)}), flush=True)
@@ -59,9 +69,9 @@ class Worker:
                                   stdin=subprocess.PIPE, stdout=subprocess.PIPE)
         self.file = json.loads(self.p.stdout.readline())["file"]
 
-    def ask(self, alpha, mu, omega, repeats=1, rtol=1e-6, order="exact"):
+    def ask(self, alpha, mu, omega, repeats=1, rtol=1e-6, order="exact", dim=3):
         self.p.stdin.write(json.dumps(dict(alpha=alpha, mu=mu, omega=omega, repeats=repeats, rtol=rtol,
-                                           order=order)) + "\n")
+                                           order=order, dim=dim)) + "\n")
         self.p.stdin.flush()
         return json.loads(self.p.stdout.readline())
 
@@ -79,14 +89,14 @@ def export(ref, where):
     return rev.stdout.strip()
 
 
-def both(new, old, point, repeats, k, rtol, order="exact"):
+def both(new, old, point, repeats, k, rtol, order="exact", dim=3):
     """(new answer, old answer), the order alternating with k."""
     if k % 2:
-        o = old.ask(*point, repeats, rtol, order)
-        n = new.ask(*point, repeats, rtol, order)
+        o = old.ask(*point, repeats, rtol, order, dim)
+        n = new.ask(*point, repeats, rtol, order, dim)
     else:
-        n = new.ask(*point, repeats, rtol, order)
-        o = old.ask(*point, repeats, rtol, order)
+        n = new.ask(*point, repeats, rtol, order, dim)
+        o = old.ask(*point, repeats, rtol, order, dim)
     return n, o
 
 
@@ -117,6 +127,7 @@ def main():
     ap.add_argument("--mu-max", type=float, default=1e3)
     ap.add_argument("--omega-max", type=float, default=10.0)
     ap.add_argument("--order", default="exact", choices=("exact", "auto"))
+    ap.add_argument("--dim", type=int, default=3, choices=(2, 3))
     ap.add_argument("--blas-threads", action="store_true",
                     help="leave OMP/OPENBLAS_NUM_THREADS as they are (default: 1, the cost on one core)")
     args = ap.parse_args()
@@ -128,16 +139,16 @@ def main():
         new, old = Worker(ROOT, not args.blas_threads), Worker(tmp, not args.blas_threads)
         print(f"new: this tree ({here}{' + uncommitted changes' if dirty else ''}), {new.file}")
         print(f"old: {args.ref} ({rev}), exported to {old.file}")
-        print(f"diffusion(α, μ, ω, order={args.order!r}, rtol={args.rtol:g}, full_output=True): γ and D* with .error; "
+        print(f"diffusion(α, μ, ω, order={args.order!r}, rtol={args.rtol:g}, dim={args.dim}, full_output=True): γ and D* with .error; "
               + ("BLAS threads as in the environment\n" if args.blas_threads else "one core (OMP/OPENBLAS_NUM_THREADS=1)\n"))
         for k, p in enumerate(PROFILE_POINTS):        # warm-up: imports, gas tables, caches
-            both(new, old, p, 1, k, args.rtol, args.order)
+            both(new, old, p, 1, k, args.rtol, args.order, args.dim)
         print(f"single point, median of {args.repeats} (alternating old/new):")
         print(f"  {'(α, μ, ω)':>20} {'a':>6} {'old ms':>9} {'new ms':>9} {'old/new':>8}   {'CPU old':>8} {'CPU new':>8} "
               f"{'old/new':>8} {'|Δ|/err_old':>11} {'err_new':>8}")
         for k, p in enumerate(PROFILE_POINTS):
             reps = args.repeats if (1 + p[0]) / (1 + p[1]) >= 0.2 else max(1, args.repeats // 3)
-            n, o = both(new, old, p, reps, k, args.rtol, args.order)
+            n, o = both(new, old, p, reps, k, args.rtol, args.order, args.dim)
             tn, to = np.median(n["t"]) * 1e3, np.median(o["t"]) * 1e3
             cn, co = np.median(n["cpu"]) * 1e3, np.median(o["cpu"]) * 1e3
             dev = deviation(n, o) / o["err"] if o["err"] else np.nan
@@ -151,7 +162,7 @@ def main():
         a = (1 + al) / (1 + mu)
         tn, to, cn, co, dev, both_bars, mism = np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), np.zeros(m), []
         for i in range(m):
-            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i, args.rtol, args.order)
+            n, o = both(new, old, (float(al[i]), float(mu[i]), float(om[i])), 1, i, args.rtol, args.order, args.dim)
             tn[i], to[i], cn[i], co[i] = n["t"][0], o["t"][0], n["cpu"][0], o["cpu"][0]
             d = deviation(n, o)
             dev[i] = d / o["err"] if (o["err"] and np.isfinite(d)) else (0.0 if d == 0 else np.inf)

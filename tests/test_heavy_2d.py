@@ -220,3 +220,16 @@ def test_runtime_switches_to_the_expansions_where_derive_checked_them():
     switch must not lie below it."""
     from derive import laurent
     assert brownian.ASYMPTOTIC_SWITCH_2D >= laurent.ASYMPTOTIC_SWITCH
+
+
+def test_a_deep_ordered_heavy_disk_answers():
+    """(0.217, 4113, 0.462): the shell at c ≈ 10³.  With the closed forms there (O(1) off in float64)
+    ln Φ never fell by DROP and the range's march ran to c ≈ 1e154, where the Bessel quadrature
+    asked for an array beyond memory: a ValueError from `diffusion` for valid input.  Now a value
+    with its error, consistent with the Fokker–Planck order within that order's own FP_ERROR_2D/μ."""
+    alpha, mu, omega = 0.21707677816593718, 4112.740837658943, 0.46205805254413473
+    r = td.diffusion(alpha, mu, omega, order="exact", rtol=1e-3, dim=2, full_output=True)
+    assert r.status in (OK, SLOW_RELAXATION) and np.isfinite(r.value) and r.error <= 1e-3
+    fp = _fp(alpha, mu, omega)
+    assert abs(r.value / fp.dstar_fp - 1) <= grid.FP_ERROR_2D / mu
+    assert abs(r.reference.gamma / fp.gamma_fp - 1) <= grid.FP_ERROR_2D / mu
