@@ -293,3 +293,20 @@ def test_singular_node_set_is_stepped_over():
     assert r64.status == OK
     for r in (r56, r80):
         assert abs(r64.dstar / r.dstar - 1) < 1e-8 and abs(r64.gamma / r.gamma - 1) < 1e-8
+
+
+def test_below_grid_skip_the_heavy_path_answers_the_hcs_converged():
+    """a < GRID_SKIP_A: the exact HCS comes from the heavy path (the regular grids fail first there,
+    or resolve on a grid that is not converged: at (0.5644, 134.8, 7.147) the first resolved regular
+    grid, n = 78, gave γ 5.5e-5 off).  Reference: the regular rational-map grid at n = 141, another
+    discretization, converged (n = 109 and 141 agree to 5e-9)."""
+    from tracerdiff.solvers import grid as G
+    from tracerdiff.validate import collision_scale
+    alpha, mu, omega = 0.5644, 134.8, 7.147
+    assert (1 + alpha) / (1 + mu) < G.GRID_SKIP_A
+    coef, z = exact.background(alpha, 0.0)
+    s = float(collision_scale(omega, 0.0, 3))
+    ref = G.hcs_grid(alpha, mu, s, coef, z, 141, 84, 24, G.DEFAULT_GRID["scale"], G.CUT)
+    assert ref.status == OK
+    gamma = td.temperature_ratio(alpha, mu, omega, hcs_order="exact")
+    assert gamma == pytest.approx(ref.gamma, rel=1e-8)

@@ -54,7 +54,7 @@ term is an O(a) difference of gain and loss, and beyond the Santos–Dufty point
 width ~μ^{-1/2} at speeds of the gas thermal speed), the heavy-intruder method (brownian.py:
 the Kramers–Moyal expansion to the order after Fokker–Planck) places the grid, a sinh map at
 its shell (`heavy_hcs`), or answers alone where its O(1/μ²) error is within the tolerance
-(`heavy_diffusion`).  benchmarks/bench_heavy.py prints the overlap between the two.
+(`heavy_diffusion`); below GRID_SKIP_A the regular grids are not tried first.  benchmarks/bench_heavy.py prints the overlap between the two.
 """
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -116,6 +116,12 @@ REFINE = 3                 # on EXACT_UNRESOLVED (and on no normal solution, to 
 # speed and width (or at c = 0 over its range); two successive grids (n, m, q) of HEAVY_GRIDS
 # that agree to HEAVY_RTOL give the answer and its error.
 HEAVY_A = 0.2
+# ... and below GRID_SKIP_A the regular grids are not tried at all: for μ ≳ 70 they fail (and
+# refine to n = 109) before the heavy path answers.  Side by side on random points at rtol 1e-6,
+# the same statuses and errors (|ΔD*| ≤ 0.05 of the two error bars): a < 0.01 median 96 → 72 ms,
+# 0.01 ≤ a < 0.03 94 → 67 ms, disks ×1.2; from a ≈ 0.03 on the regular grids are the cheaper
+# (0.03 … 0.06: 53 → 77 ms if skipped, 0.06 … 0.12: 11 → 63 ms and larger errors)
+GRID_SKIP_A = 0.03
 HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
 # The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
@@ -713,6 +719,29 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = default_q(a, dim)
+    heavy = heavy and refine and a < HEAVY_A and heavy_in_range(mu, scale)
+    # below GRID_SKIP_A the regular grids would only fail first: the heavy path, the grids only
+    # where it has nothing at all
+    res = None if heavy and a < GRID_SKIP_A else _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut,
+                                                               refine, dim, resolution)
+    if heavy and (res is None or res.status == EXACT_UNRESOLVED):
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim, resolution)
+        if fine is not None:
+            res = fine
+        elif np.isfinite(fp.gamma):
+            # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
+            gamma, _, err = heavy_alone(fp, mu, dim)
+            res = ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
+                           dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
+        elif res is None:
+            res = _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution)
+    return res
+
+
+def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution):
+    """`hcs_point` on the regular (rational-map) grids: the first, ORDERED_GRID beyond the
+    Santos–Dufty point, the default grid after an unresolved coarse one, then the refinements."""
+    a = (1.0 + alpha) / (1.0 + mu)
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
@@ -730,15 +759,6 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
             break
         n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
-    if heavy and refine and res.status == EXACT_UNRESOLVED and a < HEAVY_A and heavy_in_range(mu, scale):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim, resolution)
-        if fine is not None:
-            res = fine
-        elif np.isfinite(fp.gamma):
-            # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
-            gamma, _, err = heavy_alone(fp, mu, dim)
-            res = ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
-                           dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
     return res
 
 
@@ -969,6 +989,8 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
         tol = HEAVY_RTOL if rtol is None else rtol
         if heavy_alone(fp, mu, dim, tol)[2] <= tol:
             return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
+    if heavy and (1.0 + alpha) / (1.0 + mu) < GRID_SKIP_A:      # the regular grids would only fail first
+        return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
     r = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim, slowest_mode=not lazy)
     if heavy and r.status == EXACT_UNRESOLVED:
         return _graded(heavy_diffusion(alpha, mu, scale, gas, zeta, rtol, dim, fp), rtol), None
