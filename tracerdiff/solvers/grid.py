@@ -715,7 +715,8 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
     ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order);
-    resolution: the threshold of each grid's resolution check (`hcs_on`)."""
+    resolution: the threshold of the regular grids' resolution check (`hcs_grid`; the heavy grids
+    keep RESOLUTION)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = default_q(a, dim)
@@ -725,7 +726,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     res = None if heavy and a < GRID_SKIP_A else _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut,
                                                                refine, dim, resolution)
     if heavy and (res is None or res.status == EXACT_UNRESOLVED):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim, resolution)
+        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
         if fine is not None:
             res = fine
         elif np.isfinite(fp.gamma):
@@ -762,7 +763,7 @@ def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, d
     return res
 
 
-def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3, resolution=RESOLUTION):
+def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3):
     """The impurity HCS on the grid the Fokker–Planck limit places (`brownian.shell`): a sinh map
     at its shell (ordered phase) or from c = 0 over its range (disordered); dim = 2: hard disks."""
     c_peak, width, c_lo, c_hi = brownian.shell(alpha, mu, scale, gas, zeta, dim) if fp is None else fp
@@ -772,12 +773,12 @@ def heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, fp=None, dim=3, resolution=R
         grid = sinh_grid(n, c_peak, width, 0.0, c_hi)
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
-    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim, resolution)
+    res = hcs_on(alpha, mu, scale, gas, zeta, grid, m, q, c_peak if c_peak > 0 else width, dim)
     res.ops["heavy"] = True
     return res
 
 
-def heavy_pair(alpha, mu, scale, gas, zeta, dim=3, resolution=RESOLUTION):
+def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
     """(finer, coarser, fp): the first two successive HEAVY_GRIDS on which Φ1 is resolved and γ
     agrees to HEAVY_RTOL, and the Fokker–Planck solution; (None, None, fp) where none do."""
     fp = brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
@@ -786,7 +787,7 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3, resolution=RESOLUTION):
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
     for n, m, q in HEAVY_GRIDS:
-        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim, resolution)
+        h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
             return h, prev, fp
         prev = h if h.status == OK else None
