@@ -53,7 +53,7 @@ from ..numerics.laurent import asymptotic_coefficients, closed_coefficients, inv
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 
 SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this speed, closed forms above
-ASYMPTOTIC_SWITCH_2D = 8.0  # derive/brownian2d.py: disks, the large-c expansions from this speed on
+ASYMPTOTIC_SWITCH_2D = 8.0  # derive/laurent.py: disks, the large-c expansions from this speed on
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
@@ -158,10 +158,20 @@ def km_functions(c, gas, dim=3):
 
 
 _KM_SLOTS = (("p", 4, 0, 3), ("q", 4, 1, 3), ("u", 5, 2, 4), ("v", 5, 3, 4), ("w", 5, 4, 4))
-# the emitted operator row of (derivative order k, slot) in one l's 23 rows of `km_operators` (23: none)
-_KM_ROWS = np.full((5, len(_KM_SLOTS)), 23)
-for _s, (_name, _nk, _fi, _order) in enumerate(_KM_SLOTS):
-    _KM_ROWS[:_nk, _s] = sum(nk for _, nk, _, _ in _KM_SLOTS[:_s]) + np.arange(_nk)
+
+
+def _km_rows():
+    """The emitted operator row of (derivative order k, slot) in one l's 23 rows of `km_operators`
+    (23, a zero row, beyond a slot's order)."""
+    rows = np.full((5, len(_KM_SLOTS)), 23)
+    start = 0
+    for slot, (_, nk, _, _) in enumerate(_KM_SLOTS):
+        rows[:nk, slot] = start + np.arange(nk)
+        start += nk
+    return rows
+
+
+_KM_ROWS = _km_rows()
 _KM_FUNCTION = np.array([fi for _, _, fi, _ in _KM_SLOTS])
 _KM_THIRD = np.array([order == 3 for _, _, _, order in _KM_SLOTS])
 
