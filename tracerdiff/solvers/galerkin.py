@@ -70,12 +70,8 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None, dim=3):
     heavy impurities).  Returns (values, rounding bound), both of shape (points, len(pairs)).
     """
     L = _LAYOUTS[dim]
-    pairs = list(pairs)
-    rows = np.concatenate([np.arange(*L.ROWS[p]) for p in pairs])
-    starts = np.cumsum([0] + [L.ROWS[p][1] - L.ROWS[p][0] for p in pairs])[:-1]
-    KT, KA = L.KT[rows].T, L.KT_ABS[rows].T
-    kr = L.K_OF[rows] + L.DEG_A * L.R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
-    keys = [L.C.index[p] for p in pairs]
+    pairs = tuple(tuple(p) for p in pairs)
+    rows, starts, KT, KA, kr, keys = _entry_layout(pairs, dim)
     n = tau.size
     if chunk is None:        # points per block: keep the (points × rows) work arrays in cache
         chunk = int(np.clip(2**18 // rows.size, 64, 4096))
@@ -95,6 +91,20 @@ def collision_entries(pairs, tau, om, a, c2, chunk=None, dim=3):
         y *= np.concatenate([ap, ap * np.abs(c)[:, None]], axis=1)[:, kr]
         bound[sl] = np.add.reduceat(y, starts, axis=1) * (2 * _EPS * scale)
     return val, bound
+
+
+@functools.lru_cache(maxsize=256)
+def _entry_layout(pairs, dim):
+    """The table rows of the entries `pairs` (a tuple of (i, j)) and what `collision_entries`
+    gathers from them: kept per pairs (an order walk asks for the same few dozen sets at every
+    point batch, and for one point this index work was half the cost of an entry evaluation)."""
+    L = _LAYOUTS[dim]
+    rows = np.concatenate([np.arange(*L.ROWS[p]) for p in pairs])
+    starts = np.cumsum([0] + [L.ROWS[p][1] - L.ROWS[p][0] for p in pairs])[:-1]
+    KT, KA = L.KT[rows].T, L.KT_ABS[rows].T
+    kr = L.K_OF[rows] + L.DEG_A * L.R_OF[rows]       # column of a^k c2^r in [a^k, a^k c2]
+    keys = [L.C.index[p] for p in pairs]
+    return rows, starts, KT, KA, kr, keys
 
 
 def solve(N, theta, a, c1, c2, zeta, pack, dim=3):
@@ -227,30 +237,41 @@ def _d_layout():
                            Q=q_of, QS=np.unique(q_of))     # QS: the powers of 1 − τ that occur
 
 
+@functools.lru_cache(maxsize=256)
+def _d_entry_layout(pairs, ks):
+    """For the entries `pairs` and the gas coefficients ks present: the entries inside the table
+    (positions into pairs), the table's columns of them (C and its float32 bound), and each
+    column's a_k (1−τ)^q slot — kept per (pairs, ks), as `_entry_layout`."""
+    D = _d_layout()
+    out = [m for m, (i, j) in enumerate(pairs) if i < D.N and j < D.N]
+    if not ks or not out:
+        return out, None, None, None
+    ents = np.array([pairs[m][0] * D.N + pairs[m][1] for m in out])
+    cols = np.concatenate([k * D.NE + ents for k in ks])
+    # column -> its a_k (1−τ)^q in the small per-point table [k, q]
+    kq = np.repeat(ks, len(out)) * D.QS.size + np.searchsorted(D.QS, D.Q[cols])
+    return out, D.C[:, cols], D.C_ABS32[:, cols], kq
+
+
 def d_collision_extra(pairs, tau, om, a, gas_coef, chunk=None):
     """Σ_{k in GAS_K_D} a_k C^(k)_ij, the gas Sonine terms of the collision entries of (3.11)
     (derive/hcs_sonine.py), for the (i, j) in pairs (zero where i or j ≥ N_GAS_D; a gas
     coefficient that is zero at every point, hcs_order < HCS_MAX, skipped): values and a
     rounding bound (`_D_ROUND` Σ|terms|), (n, len(pairs)); units and scale as galerkin's C_ij."""
     D = _d_layout()
-    pairs = list(pairs)
+    pairs = tuple(tuple(p) for p in pairs)
     n = tau.size
     val = np.zeros((n, len(pairs)))
     bound = np.zeros((n, len(pairs)))
-    ks = [m for m, k in enumerate(D.K) if np.any(gas_coef[:, k])]
-    out = [m for m, (i, j) in enumerate(pairs) if i < D.N and j < D.N]
+    ks = tuple(m for m, k in enumerate(D.K) if np.any(gas_coef[:, k]))
+    out, C, CA, kq = _d_entry_layout(pairs, ks)
     if not ks or not out or not n:
         return val, bound
     ne = len(out)
-    ents = np.array([pairs[m][0] * D.N + pairs[m][1] for m in out])
-    cols = np.concatenate([k * D.NE + ents for k in ks])
-    C, CA = D.C[:, cols], D.C_ABS32[:, cols]
-    # column -> its a_k (1−τ)^q in the small per-point table [k, q]
-    kq = np.repeat(ks, ne) * D.QS.size + np.searchsorted(D.QS, D.Q[cols])
     g = gas_coef[:, [D.K[0] + m for m in range(D.NK)]]
     pmax, lmax = D.P.max() + 1, D.L.max() + 1
     if chunk is None:        # points per block: keep the (points × monomials) work arrays in cache
-        chunk = int(np.clip(2**18 // max(D.C.shape[0], cols.size), 64, 4096))
+        chunk = int(np.clip(2**18 // max(D.C.shape[0], C.shape[1]), 64, 4096))
     for s in range(0, n, chunk):
         sl = slice(s, min(n, s + chunk))
         t, w, x = tau[sl], om[sl], a[sl]
