@@ -2,8 +2,11 @@
 
 The ladder, by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
 state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 4, 5, the
-cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (median 11 ms, mean
-68 ms per point on the seed-1904 random sample of benchmarks/honesty_sample.py; bench_honesty.py).  Estimated relative error of a first-Sonine model = its
+cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (at rtol 1e-3 median
+8 ms, mean 14 ms per point over the issue-19 domain, benchmarks/results/bench_exact_speed_1e-3.txt;
+at its default 1e-6 median 14 ms, mean 46 ms, bench_exact_speed_session.txt).  Per call the ladder
+itself costs ~10–20 ms on one point (its Sonine systems, a few dozen array operations per order):
+batch points into one call.  Estimated relative error of a first-Sonine model = its
 truncation in the Chapman–Enskog series + the error of its reference state (the first-Sonine
 HCS γ, c1 and the linear c2):
 
