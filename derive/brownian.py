@@ -55,7 +55,7 @@ import sympy as sp
 
 from . import symbols as S
 from .emit import Kernel
-from .laurent import laurent_terms
+from .laurent import closed_coefficients_kernel
 from .freegas import GAS, gas_density, gaussian_split_moment
 from .moments import half_line_moment
 from .zero_test import zero_residual
@@ -401,30 +401,6 @@ def series_coefficients_kernel(name, parts, names):
             flat += list(co) + [sp.Integer(0)] * (K - len(co))
     doc = (f"Taylor coefficients of ({', '.join(names)}) for c < SERIES_SWITCH: f = E(t) + c O(t),\n"
            f"t = c²; flat in the order (function, E then O, power t^0 … t^{K - 1}), {len(parts)} × 2 × {K}.")
-    return Kernel(name, tuple(GAS), tuple(flat), doc, reference=tuple(flat))
-
-
-def closed_coefficients_kernel(name, exprs, names, specials):
-    """A kernel of the gas coefficients alone returning the closed forms `exprs` (functions
-    `names`, for c ≥ SERIES_SWITCH) as Laurent polynomials in c over the bases 1 and `specials`
-    (symbols standing for the special functions of c, e.g. erf(c), e^{-c²}): f = Σ_b s_b(c)
-    Σ_k C[f, b, k] c^k, k = −K … K, flat in the order (function, basis 1 then `specials`, power),
-    zero-padded to one K.  The runtime evaluates all of them at an array of speeds by one matrix
-    product over the powers (`solvers/brownian.py`): ~20 array operations where the expressions
-    take ~200, each a pass over the speeds; refused unless the sum rebuilds every expression."""
-    bases = (sp.Integer(1), *specials)
-    table = [laurent_terms(e, specials) for e in exprs]
-    K = max(abs(k) for rows in table for _, k in rows)
-    flat = []
-    for e, rows in zip(exprs, table):
-        rebuilt = sum(co * bases[b] * c**k for (b, k), co in rows.items())
-        if sp.expand(rebuilt - e) != 0:
-            raise AssertionError(f"{name}: the coefficients do not rebuild {e}")
-        for b in range(len(bases)):
-            flat += [sp.expand(rows.get((b, k), 0)) for k in range(-K, K + 1)]
-    doc = (f"Closed forms of ({', '.join(names)}) for c ≥ SERIES_SWITCH: f = Σ_b s_b Σ_k C[f, b, k] c^k,\n"
-           f"bases s_b = (1, {', '.join(str(x) for x in specials)}), k = −{K} … {K}; flat in the order\n"
-           f"(function, basis, power), {len(exprs)} × {len(bases)} × {2 * K + 1}.")
     return Kernel(name, tuple(GAS), tuple(flat), doc, reference=tuple(flat))
 
 

@@ -55,10 +55,10 @@ from math import comb, factorial
 import sympy as sp
 
 from . import symbols as S
-from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, closed_coefficients_kernel, even_coefficients,
-                       km_operators, radial_operators, series_coefficients_kernel, zero_flux_kernel)
+from .brownian import (KM_NAMES, MOMENT_NAMES, SERIES_ORDER, even_coefficients, km_operators, radial_operators,
+                       series_coefficients_kernel, zero_flux_kernel)
 from .emit import Kernel
-from .laurent import ASYMPTOTIC_SWITCH, asymptotic_form, asymptotic_kernel
+from .laurent import asymptotic_kernel, asymptotic_residuals, closed_coefficients_kernel
 from .freegas import GAS
 from .zero_test import zero_residual
 
@@ -278,14 +278,9 @@ def checks():
                 # the truncation c^(2 SERIES_ORDER)/SERIES_ORDER! is ≈ 1e-26 at c = 3/2
                 tol = mp.mpf(10) ** (-30 if x < 1 else -22)
                 out[f"series {name} at {x}"] = 0 if abs(v1 - v2) < tol * max(1, abs(v1)) else v1 - v2
-        # the large-c expansions against the closed forms at the switch and beyond: within 1e-17
-        for name, e1 in list(zip(MOMENT_NAMES, closed)) + list(zip(KM_NAMES, kc)):
-            for x in (mp.mpf(ASYMPTOTIC_SWITCH), mp.mpf(4 * ASYMPTOTIC_SWITCH)):
-                z = x * x / 2
-                vals = dict(zip(args, (x, *gas_pt)))
-                v1 = _mp_value(e1, {**vals, J0: mp.exp(-z) * mp.besseli(0, z), J1: mp.exp(-z) * mp.besseli(1, z)})
-                v2 = mp.fsum(_mp_value(co, vals) * x**j for j, co in asymptotic_form(e1).items())
-                out[f"asymptotic {name} at {x}"] = 0 if abs(v1 - v2) < mp.mpf(10) ** -17 * abs(v1) else v1 - v2
+    # the large-c expansions against the closed forms at the switch and beyond: within 1e-17
+    out.update(asymptotic_residuals(list(zip(MOMENT_NAMES, closed)) + list(zip(KM_NAMES, kc)),
+                                    {g: sp.Rational(1, 10 * (k + 3)) for k, g in enumerate(GAS)}))
     return out
 
 

@@ -55,7 +55,7 @@ import sympy as sp
 from . import symbols as S
 from .emit import Kernel
 from .freegas import GAS, geometry
-from .laurent import ASYMPTOTIC_SWITCH, asymptotic_form, asymptotic_kernel
+from .laurent import asymptotic_kernel, asymptotic_residuals
 from .moments import half_line_moment
 from .sonine import phi2 as paper_phi2, sonine_poly
 from .zero_test import zero_residual
@@ -235,16 +235,7 @@ def checks():
     nu0 = sp.series(nu, c, 0, 1).removeO()
     out["nu(0) = 2 <v>"] = zero_residual(sp.expand(nu0 - 2 * disk(v * gas_density(v**2))))
     # the large-c expansion against the closed form at the switch and beyond (60 digits): ≤ 1e-17
-    import mpmath as mp
-    with mp.workdps(60):
-        for x in (mp.mpf(ASYMPTOTIC_SWITCH), mp.mpf(4 * ASYMPTOTIC_SWITCH)):
-            z = x * x / 2
-            vals = {c: x, I0E: mp.exp(-z) * mp.besseli(0, z), I1E: mp.exp(-z) * mp.besseli(1, z),
-                    **{g: mp.mpf(1) / (10 * (k + 3)) for k, g in enumerate(GAS)}}
-            closed = sp.lambdify((c, I0E, I1E, *GAS), loss_rate(), modules="mpmath")(*vals.values())
-            big = mp.fsum(sp.lambdify(GAS, co, modules="mpmath")(*[vals[g] for g in GAS]) * x**j
-                          for j, co in asymptotic_form(loss_rate()).items())
-            out[f"nu: asymptotic at c = {x}"] = 0 if abs(big - closed) < mp.mpf(10) ** -17 * abs(closed) else big - closed
+    out.update(asymptotic_residuals([("nu", loss_rate())], {g: sp.Rational(1, 10 * (k + 3)) for k, g in enumerate(GAS)}))
     return out
 
 

@@ -44,6 +44,30 @@ def laurent_terms(e, specials):
     return rows
 
 
+def closed_coefficients_kernel(name, exprs, names, specials):
+    """A kernel of the gas coefficients alone returning the closed forms `exprs` (functions
+    `names`, for c ≥ SERIES_SWITCH) as Laurent polynomials in c over the bases 1 and `specials`
+    (symbols standing for the special functions of c, e.g. erf(c), e^{-c²}): f = Σ_b s_b(c)
+    Σ_k C[f, b, k] c^k, k = −K … K, flat in the order (function, basis 1 then `specials`, power),
+    zero-padded to one K.  The runtime evaluates all of them at an array of speeds by one matrix
+    product over the powers (`solvers/brownian.py`): ~20 array operations where the expressions
+    take ~200, each a pass over the speeds; refused unless the sum rebuilds every expression."""
+    bases = (sp.Integer(1), *specials)
+    table = [laurent_terms(e, specials) for e in exprs]
+    K = max(abs(k) for rows in table for _, k in rows)
+    flat = []
+    for e, rows in zip(exprs, table):
+        rebuilt = sum(co * bases[b] * c**k for (b, k), co in rows.items())
+        if sp.expand(rebuilt - e) != 0:
+            raise AssertionError(f"{name}: the coefficients do not rebuild {e}")
+        for b in range(len(bases)):
+            flat += [sp.expand(rows.get((b, k), 0)) for k in range(-K, K + 1)]
+    doc = (f"Closed forms of ({', '.join(names)}) for c ≥ SERIES_SWITCH: f = Σ_b s_b Σ_k C[f, b, k] c^k,\n"
+           f"bases s_b = (1, {', '.join(str(x) for x in specials)}), k = −{K} … {K}; flat in the order\n"
+           f"(function, basis, power), {len(exprs)} × {len(bases)} × {2 * K + 1}.")
+    return Kernel(name, tuple(GAS), tuple(flat), doc, reference=tuple(flat))
+
+
 def _bessel_asymptotic(n, m):
     """(−1)^m a_m(n) of e^{-z}I_n(z) ~ (2πz)^{-1/2} Σ_m (−1)^m a_m(n) z^{-m},
     a_m(n) = Π_{i ≤ m} (4n² − (2i − 1)²)/(m! 8^m) (Abramowitz & Stegun 9.7.1)."""
@@ -88,4 +112,25 @@ def asymptotic_kernel(name, exprs, names):
            f"{len(exprs)} × {top - low + 1}.")
     return Kernel(name, tuple(GAS), tuple(flat), doc, reference=tuple(flat))
 
+
+def asymptotic_residuals(named, gas_values, digits=60, tol=1e-17):
+    """The large-c expansions (`asymptotic_form`) of the closed forms `named` ((name, expression)
+    pairs, Laurent in c over 1, J0, J1) against those closed forms at ASYMPTOTIC_SWITCH and 4× it,
+    both summed in mpmath at `digits` with the Bessel functions of mpmath, the gas coefficients at
+    gas_values: {"asymptotic <name> at <c>": 0 where they agree within tol, else the difference}."""
+    import mpmath as mp
+    out = {}
+    with mp.workdps(digits):
+        def num(co):
+            return mp.mpf(str(sp.N(sp.sympify(co).xreplace(gas_values), digits + 5)))
+        for name, e in named:
+            rows = {key: num(co) for key, co in laurent_terms(e, (J0, J1)).items()}
+            big = {j: num(co) for j, co in asymptotic_form(e).items()}
+            for x in (mp.mpf(ASYMPTOTIC_SWITCH), mp.mpf(4 * ASYMPTOTIC_SWITCH)):
+                z = x * x / 2
+                basis = (mp.mpf(1), mp.exp(-z) * mp.besseli(0, z), mp.exp(-z) * mp.besseli(1, z))
+                closed = mp.fsum(co * basis[b] * x**k for (b, k), co in rows.items())
+                expansion = mp.fsum(co * x**j for j, co in big.items())
+                out[f"asymptotic {name} at {x}"] = 0 if abs(expansion - closed) < tol * abs(closed) else expansion - closed
+    return out
 
