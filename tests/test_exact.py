@@ -377,7 +377,7 @@ def test_across_the_transition_against_long_dsmc_runs():
 def test_hcs_order_auto_falls_back_to_the_exact_state():
     """hcs_order="auto" where the Sonine HCS series does not converge (a light impurity, α = 0.5,
     μ = 0.01, ω = 0.5; strong dissipation, α = 0.3): the exact reference state, not NaN — γ equal to
-    the exact solver's, order 0; where the series converges (α = 0.8, μ = 5, ω = 2) the Sonine γ."""
+    the exact state's, order 0, with its estimate; where the series converges (α = 0.8, μ = 5, ω = 2) the Sonine γ."""
     a, mu, om = np.array([0.5, 0.3, 0.8]), np.array([0.01, 0.5, 5.0]), np.array([0.5, 1.0, 2.0])
     # the Sonine series alone (no fallback): the sequence of γ over M does not settle at the first two
     th0 = theta_gaussian(mu, a, td.zeta_star(a) / ((1 + om) / 2) ** 2)
@@ -386,8 +386,12 @@ def test_hcs_order_auto_falls_back_to_the_exact_state():
     r = td.temperature_ratio(a, mu, om, hcs_order="auto", full_output=True)
     assert np.all(r.status == td.OK)
     assert list(r.order[:2]) == [0, 0] and r.order[2] > 1
+    ex = td.temperature_ratio(a[:2], mu[:2], om[:2], hcs_order="exact", full_output=True)
     for i in range(2):
-        assert r.value[i] == pytest.approx(E.solve_hcs(a[i], mu[i], om[i]).gamma, rel=1e-12)
+        # the exact state at the same hcs_rtol (its γ on the checking grid), and the first grid's
+        # γ within its estimate
+        assert r.value[i] == pytest.approx(ex.value[i], rel=1e-12) and r.error[i] == ex.error[i]
+        assert abs(r.value[i] / E.solve_hcs(a[i], mu[i], om[i]).gamma - 1) <= r.error[i] <= 1e-4
 
 
 @pytest.mark.parametrize("dim", [3, 2])

@@ -135,8 +135,12 @@ def test_above_rtol_keeps_the_value_with_its_error():
     assert np.isfinite(r.value) and km < r.error <= km + grid.ZETA_SENS * exact.zeta_error(DEEP[0], None, None, 3)
     loose = td.diffusion(*DEEP, order="exact", rtol=1e-4, full_output=True)
     assert int(loose.status) in (OK, SLOW_RELAXATION) and loose.value == r.value
-    g = td.temperature_ratio(*DEEP, hcs_order="exact", full_output=True)
-    assert int(g.status) == ABOVE_RTOL and np.isfinite(g.error)
+    # γ alone to hcs_rtol: ABOVE_RTOL at 1e-6, as D; OK at its default 1e-4, the same value (its
+    # estimate there takes the ζ* term as the bound, not measured: larger, still within 1e-4)
+    g = td.temperature_ratio(*DEEP, hcs_order="exact", hcs_rtol=1e-6, full_output=True)
+    assert int(g.status) == ABOVE_RTOL and np.isfinite(g.error) and g.error > 1e-6
+    g4 = td.temperature_ratio(*DEEP, hcs_order="exact", full_output=True)
+    assert int(g4.status) == OK and g4.value == g.value and g.error <= g4.error <= 1e-4
     coef, z = exact.background(DEEP[0], 0.0)
     s = float(collision_scale(DEEP[2]))
     fp = brownian.solve(DEEP[0], DEEP[1], s, coef, z)

@@ -144,9 +144,13 @@ def exact_state(pts, r):
     kept = np.isin(hcs_status, KEEPS_VALUE)
     ordered = np.array([bool(kept[i]) and phase.is_ordered(dist[i]) for i in range(n)], dtype=bool)
     # γ of a resolved HCS even where the D solve on it was not resolved (r["gamma"] is NaN there);
-    # the error of a heavy-intruder HCS above the grids' tolerance (ABOVE_RTOL), else not estimated
+    # its error: the solves' estimate where they made one (with a tolerance: `hcs_points`' of γ,
+    # `diffusion_points`' of γ and D* together), else that of a heavy-intruder HCS above the
+    # grids' tolerance (ABOVE_RTOL), else not estimated
     gamma = np.array([d.gamma if kept[i] else np.nan for i, d in enumerate(dist)])
-    error = np.array([d.ops.get("error", np.nan) if hcs_status[i] == ABOVE_RTOL else np.nan
+    solved = r.get("error", np.full(n, np.nan))
+    error = np.array([solved[i] if kept[i] and np.isfinite(solved[i]) else
+                      d.ops.get("error", np.nan) if hcs_status[i] == ABOVE_RTOL else np.nan
                       for i, d in enumerate(dist)])
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = pts.mu / gamma
@@ -167,7 +171,7 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
         raise NotImplementedError(f"dim={pts.dim}: for hard disks the reference state is available at the Sonine "
                                   f"orders (hcs_order 1 … HCS_MAX) and 'exact' only, got hcs_order={hcs_order!r}")
     if hcs_order == "exact":
-        return exact_state(pts, exact.hcs_points(pts))
+        return exact_state(pts, exact.hcs_points(pts, rtol=hcs_rtol))
     c2, zeta = first_sonine.gas(pts.alpha22, pts.phi, sonine_corrections, pts.dim)
     if hcs_order == 1:
         if equipartition:
@@ -189,10 +193,11 @@ def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartitio
     ordered = np.zeros(n, dtype=bool)
     if check_ordered and not equipartition:
         ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi, dim=pts.dim) & (status == OK)
+    error = np.full(n, np.nan)
     if hcs_order == "auto":
-        method = _exact_fallback(pts, theta, zeta, a, b, status, order, ordered)
+        method = _exact_fallback(pts, theta, zeta, a, b, status, order, ordered, hcs_rtol, error)
     gamma = pts.mu / theta
-    state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, nan, ordered, bool(equipartition), pts)
+    state = ReferenceState(gamma, theta, zeta, a, b, status, method, order, error, ordered, bool(equipartition), pts)
     return state.marked() if mark else state
 
 
@@ -202,7 +207,7 @@ AUTO_FALLBACK = (HCS_SERIES_NOT_CONVERGED, HCS_SERIES_DIVERGING, HCS_NOT_CONVERG
                  HCS_NOT_A_DISTRIBUTION)
 
 
-def _exact_fallback(pts, theta, zeta, a, b, status, order, ordered):
+def _exact_fallback(pts, theta, zeta, a, b, status, order, ordered, rtol=None, error=None):
     """hcs_order="auto" where the Sonine HCS does not converge to hcs_rtol or the point is beyond
     the Santos–Dufty point (`ordered`, found by the check): the exact reference state in place
     (θ, ζ*, a_k, b_k, status, order 0 and `ordered` of the exact Φ1 written into the arrays
@@ -213,10 +218,12 @@ def _exact_fallback(pts, theta, zeta, a, b, status, order, ordered):
     if not bad.size:
         return "sonine"
     sub = pts.take(bad)
-    ex = exact_state(sub, exact.hcs_points(sub))
+    ex = exact_state(sub, exact.hcs_points(sub, rtol=rtol))
     ordered[bad] = ex.ordered
     gas = np.array([[1.0, 0.0, *sonine_background(x)[:-1]] for x in sub.alpha22])
     theta[bad], zeta[bad], status[bad], order[bad] = ex.theta, ex.zeta_star, ex.status, 0
+    if error is not None:
+        error[bad] = ex.error
     zeta[bad] = np.where(np.isfinite(ex.zeta_star), ex.zeta_star,
                          [sonine_background(x)[-1] * float(k) for x, k in zip(sub.alpha22, sub.chi22)])
     a[bad] = np.where(np.isnan(ex.gas_sonine), gas[:, :a.shape[1]], ex.gas_sonine[:, :a.shape[1]])

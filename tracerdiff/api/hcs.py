@@ -47,7 +47,9 @@ def reference_state(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, alpha2
         only where the exact solver has no answer either); "exact": the tail-resolving solution
         (no Sonine truncation).
     hcs_rtol : float, optional
-        Tolerance of hcs_order="auto" (default 1e-4).
+        Tolerance of hcs_order="auto" (the change of γ between Sonine orders) and of the exact
+        reference state ("exact", and the exact points of "auto": γ checked on a 1.3× finer grid,
+        `error` its estimated relative error, ABOVE_RTOL above it); default 1e-4.
     check_ordered : bool, optional
         For the Sonine orders: mark points beyond the Santos–Dufty point ORDERED_PHASE (NaN γ and
         b_k there: no Sonine order around a Maxwellian at rest applies). Default True.

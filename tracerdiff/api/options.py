@@ -58,8 +58,8 @@ def reference_options(hcs_order, hcs_rtol, sonine_corrections, check_ordered, eq
     sonine = flag("sonine_corrections", sonine_corrections)
     check = flag("check_ordered", check_ordered)
     equi = flag("equipartition", equipartition)
-    if hcs_rtol is not None and hcs != "auto":
-        raise ValueError(f"hcs_rtol applies to hcs_order='auto' only (got hcs_order={hcs!r})")
+    if hcs_rtol is not None and hcs not in ("auto", "exact"):
+        raise ValueError(f"hcs_rtol applies to hcs_order='auto' and 'exact' only (got hcs_order={hcs!r})")
     rtol = DEFAULT_HCS_RTOL if hcs_rtol is None else tolerance("hcs_rtol", hcs_rtol)
     if hcs != 1 and not sonine:
         raise ValueError(f"sonine_corrections=False sets c1 = c2 = 0 (the Gaussian HCS of the first Sonine "

@@ -19,7 +19,8 @@ from ..status import EXACT_UNRESOLVED, KEEPS_VALUE, OK, floats_quiet
 from ..validate import (collision_scale, count, dimension, flag, kernels_of, packing, points, restitution,
                         scalar_real, tolerance)
 from .gas_fixed_point import ZETA_ERROR_2D, gas_exact, gas_tabulated, zeta_error_tabulated
-from .grid import CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, first_grid, hcs_point, sonine_background
+from .grid import (CUT, DEFAULT_GRID, GAS_K, REFINE, diffusion_point, first_grid, hcs_checked, hcs_point,
+                   sonine_background)
 from .maxwellian import zeta_star_gaussian
 
 __all__ = ["background", "zeta_error", "solve_hcs", "diffusion", "hcs_points", "diffusion_points", "GRID_OPTIONS", "GRID_LIMITS"]
@@ -148,15 +149,18 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, d
 
 
 @one_thread()           # small dense matrices: BLAS threads only wait (numerics/blas.py)
-def hcs_points(pts, gas=None, grid=None):
+def hcs_points(pts, gas=None, grid=None, rtol=None):
     """The exact impurity HCS at every point of a flat `Points`: dict of flat arrays gamma,
-    status, zeta (the background's ζ*), a (n, GAS_K + 1: 1, 0, a2 … a5 of the background, NaN where
-    the tail-resolved gas has no solution), b (the Sonine moments 1, 0, b2 … b5 of Φ1), and the
+    status, error (rtol given: γ's estimated relative error, `grid.hcs_checked` — its two-grid
+    difference plus the background ζ*'s error, ABOVE_RTOL above rtol; else NaN, one grid), zeta
+    (the background's ζ*), a (n, GAS_K + 1: 1, 0, a2 … a5 of the background, NaN where the
+    tail-resolved gas has no solution), b (the Sonine moments 1, 0, b2 … b5 of Φ1), and the
     `ExactHCS` objects ("distribution", an object array)."""
-    g = first_grid(grid_options(**(grid or {})), None)
+    opts = grid_options(**(grid or {}))
+    g = first_grid(opts, None)
     n = pts.size
-    out = dict(gamma=np.full(n, np.nan), status=np.zeros(n, dtype=np.int8), zeta=np.full(n, np.nan),
-               a=np.full((n, GAS_K + 1), np.nan), b=np.full((n, GAS_K + 1), np.nan),
+    out = dict(gamma=np.full(n, np.nan), status=np.zeros(n, dtype=np.int8), error=np.full(n, np.nan),
+               zeta=np.full(n, np.nan), a=np.full((n, GAS_K + 1), np.nan), b=np.full((n, GAS_K + 1), np.nan),
                distribution=np.empty(n, dtype=object))
     for i in range(n):
         al, mu_, om, al22, ph = pts.point(i)
@@ -165,8 +169,12 @@ def hcs_points(pts, gas=None, grid=None):
             continue
         coef, z = background(al22, ph, gas, dim=pts.dim)
         s = float(collision_scale(om, ph, pts.dim))
-        h = hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
-                      g["refine"], dim=pts.dim)
+        if rtol is None:
+            h = hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
+                          g["refine"], dim=pts.dim)
+        else:
+            h = hcs_checked(al, mu_, s, coef, z, opts, rtol, pts.dim, zeta_error(al22, gas, None, pts.dim))
+            out["error"][i] = h.ops.get("error", np.nan) if h.ops else np.nan
         out["status"][i], out["distribution"][i] = h.status, h
         if gas is not None or _gas_exact(al22, pts.dim)[-1] in (OK, SONINE_GAS):
             out["a"][i] = (1.0, 0.0, *coef)

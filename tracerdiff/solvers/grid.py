@@ -726,9 +726,10 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     res = None if heavy and a < GRID_SKIP_A else _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut,
                                                                refine, dim, resolution)
     if heavy and (res is None or res.status == EXACT_UNRESOLVED):
-        fine, _, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
+        fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
         if fine is not None:
             res = fine
+            res.ops["error"] = abs(fine.gamma / coarse.gamma - 1)       # the pair's difference
         elif np.isfinite(fp.gamma):
             # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
             gamma, _, err = heavy_alone(fp, mu, dim)
@@ -737,6 +738,63 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
         elif res is None:
             res = _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution)
     return res
+
+
+def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
+    """The impurity HCS at one point with the estimated error of its γ (ops["error"]), to rtol: as
+    `diffusion_point` for γ and D*, on the first grid of rtol (`first_grid`) and its HCS refinements
+    (`hcs_point`), then up to three 1.3× finer grids (one that does not resolve Φ1 is stepped over):
+    the finer answer, its error the change of γ (an estimate, no bound: the method converges
+    spectrally); a heavy-intruder answer of `hcs_point` carries its own (the agreeing heavy grids'
+    difference, or the method alone's `heavy_alone`); where the regular grids do not meet rtol and
+    the impurity is heavy, the heavy path's if smaller; plus the background ζ*'s error
+    (`_zeta_bound`).  ABOVE_RTOL (value kept) where the estimate is above rtol, EXACT_UNRESOLVED
+    (NaN) where there is none."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    g = first_grid(grid, rtol, a)
+    q = default_q(a, dim) if g["q"] is None else g["q"]
+    refine = g.get("refine", REFINE)
+    h = hcs_point(alpha, mu, scale, gas, zeta, g["n"], g["m"], q, g["scale"], g["cut"], refine, dim=dim,
+                  resolution=g["resolution"])
+    if h.status not in KEEPS_VALUE:
+        return h
+    first = None
+    if not h.ops.get("heavy"):
+        first, refined = h, False
+        n, m, q = h.ops["n"], h.ops["m"], h.ops["q"]
+        for _ in range(3):
+            n, m, q = int(1.3 * n), int(1.3 * m), _finer_q(q, 1.3, a, dim)
+            fine = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], dim, g["resolution"])
+            if fine.status != OK:
+                continue
+            fine.ops["error"] = abs(fine.gamma / h.gamma - 1)
+            h, refined = fine, True
+            if h.ops["error"] <= rtol:
+                break
+        if not refined:
+            h.ops["error"] = np.inf
+        heavy = a < HEAVY_A and refine > 0 and heavy_in_range(mu, scale)
+        if not h.ops["error"] <= rtol and heavy:
+            fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
+            if fine is not None:
+                other, err = fine, abs(fine.gamma / coarse.gamma - 1)
+            else:
+                gamma, _, err = heavy_alone(fp, mu, dim)
+                other = ExactHCS(gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
+            if np.isfinite(other.gamma) and err < h.ops["error"]:
+                h, first = other, None
+                h.ops["error"] = err
+    err = h.ops.get("error", np.inf)
+    if np.isfinite(err) and zeta_error:
+        err += _zeta_bound(err, rtol, alpha, mu, scale, gas, zeta, dim, zeta_error, first, None, with_dstar=False)
+    h.ops["error"] = err
+    if err <= rtol:
+        h.status = OK
+    elif np.isfinite(err):
+        h.status = ABOVE_RTOL
+    else:
+        h.status, h.gamma = EXACT_UNRESOLVED, np.nan
+    return h
 
 
 def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution):
@@ -954,19 +1012,29 @@ def diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol=None, dim=3, lazy=Tr
     r, first = _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy)
     if rtol is None or not zeta_error or r.status not in KEEPS_VALUE or not np.isfinite(r.error):
         return r
-    bound = (ZETA_SENS_LIGHT if mu <= 1.0 else ZETA_SENS) * zeta_error
-    if r.error + bound > rtol:
-        # the sensitivity on the first grid, or (an answer of the heavy-intruder path) on the
-        # Fokker–Planck solution it stands on, solved again at ζ*(1 + δ)
-        if first is not None:
-            p = zeta_perturbed(first.hcs, zeta_error)
-        else:
-            first = r.fp if r.fp is not None else brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
-            p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dim=dim)
-        if p.status in (OK, SLOW_RELAXATION) and first.status in (OK, SLOW_RELAXATION):
-            bound = ZETA_MARGIN * max(abs(p.dstar / first.dstar - 1), abs(p.gamma / first.gamma - 1))
-    r.error = r.error + bound
+    r.error = r.error + _zeta_bound(r.error, rtol, alpha, mu, scale, gas, zeta, dim, zeta_error, first, r.fp,
+                                    with_dstar=True)
     return _graded(r, rtol)
+
+
+def _zeta_bound(error, rtol, alpha, mu, scale, gas, zeta, dim, zeta_error, first, fp, with_dstar):
+    """The background ζ*'s error in an estimate (`diffusion_point`, `hcs_checked`): ZETA_SENS (light:
+    ZETA_SENS_LIGHT) × zeta_error, or where error plus that exceeds rtol the change measured at
+    ζ*(1 + δ) times ZETA_MARGIN — on the first grid's solution `first` (an `ExactDiffusion`, or
+    an `ExactHCS` for γ alone), or (an answer of the heavy-intruder path, first None) on the
+    Fokker–Planck solution fp it stands on (solved here where None); of γ and, with_dstar, of D*."""
+    bound = (ZETA_SENS_LIGHT if mu <= 1.0 else ZETA_SENS) * zeta_error
+    if error + bound <= rtol:
+        return bound
+    if first is not None:
+        p = zeta_perturbed(getattr(first, "hcs", first), zeta_error)
+    else:
+        first = fp if fp is not None else brownian.solve(alpha, mu, scale, gas, zeta, dim=dim)
+        p = brownian.solve(alpha, mu, scale, gas, zeta * (1.0 + zeta_error), dim=dim)
+    if p.status not in (OK, SLOW_RELAXATION) or first.status not in (OK, SLOW_RELAXATION):
+        return bound
+    change = abs(p.gamma / first.gamma - 1)
+    return ZETA_MARGIN * (max(change, abs(p.dstar / first.dstar - 1)) if with_dstar else change)
 
 
 def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
