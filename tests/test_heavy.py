@@ -314,3 +314,42 @@ def test_below_grid_skip_the_heavy_path_answers_the_hcs_converged():
     assert ref.status == OK
     gamma = td.temperature_ratio(alpha, mu, omega, hcs_order="exact")
     assert gamma == pytest.approx(ref.gamma, rel=1e-8)
+
+
+@pytest.mark.parametrize("point", [(0.841, 22.7, 1.91, 3), (0.722, 20.1, 1.44, 2), (0.9, 1000.0, 10.0, 3),
+                                   (0.95, 300.0, 0.5, 3)])
+def test_ln_g_at_the_nodes_against_a_fine_quadrature(point):
+    """ln G of (Q) at the collocation nodes (`brownian._ln_g`, the intervals between nodes summed
+    outward from the peak) against the defining integral by a composite rule (400 pieces × 16
+    Gauss–Legendre points from the peak to each node).  The earlier one rule of 24 points per node
+    over [c_peak, c_j] was up to 3e-5 off at the first two (a tail over ~2000 widths)."""
+    from tracerdiff.numerics.collocation import gauss_legendre, sinh_grid
+    al, mu, om, dim = point
+    coef, z = exact.background(al, 0.0, dim=dim)
+    s = float(collision_scale(om, 0.0, dim))
+    a = (1 + al) / (1 + mu)
+    c_peak, width, c_lo, c_hi = brownian.shell(al, mu, s, coef, z, dim)
+    grid_ = sinh_grid(48, c_peak, width, c_lo, c_hi) if c_peak > 0 else sinh_grid(48, 0.0, c_hi / 2, 0.0, c_hi)
+    got = brownian._ln_g(grid_.c, c_peak, a, s, z, coef, dim)
+    t, w, _ = gauss_legendre(16)
+    for cj, g in zip(grid_.c, got):
+        e = np.linspace(c_peak, cj, 401)
+        pts = e[:-1, None] + np.diff(e)[:, None] * t
+        ref = float(((brownian._h(pts.ravel(), a, s, z, coef, dim)[0].reshape(pts.shape) @ w) * np.diff(e)).sum())
+        assert abs(g - ref) <= 1e-12 * max(1.0, abs(ref)), (cj, g, ref)
+
+
+def test_taylor_polynomials_against_mpmath():
+    """The moments' Taylor polynomials (`brownian._taylor`, one matrix product over the powers of
+    c²) against the same coefficients summed in mpmath at 40 digits, below SERIES_SWITCH."""
+    import mpmath as mp
+    coef, _ = exact.background(0.5, 0.0)
+    C, odd, S = brownian._taylor_coefficients("moments_series_coefficients", tuple(coef), 3, 8)
+    c = np.linspace(0.01, brownian.SERIES_SWITCH * (1 - 1e-9), 41)
+    got = brownian._taylor(c, (C, odd, S))
+    with mp.workdps(40):
+        ref = np.array([[float(sum(S[i, r] * sum(mp.mpf(C[r, k]) * mp.mpf(x) ** (2 * k) for k in range(C.shape[1]))
+                                   * (mp.mpf(x) if odd[r] else 1) for r in range(C.shape[0])))
+                         for x in c] for i in range(S.shape[0])])
+    scale = np.max(np.abs(ref), axis=1, keepdims=True)
+    assert np.max(np.abs(got - ref) / scale) < 1e-14

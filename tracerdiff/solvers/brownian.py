@@ -60,6 +60,8 @@ DEFAULT_N = 48
 SPLIT = 64                 # `shell`: the root bracket narrowed this many-fold by one evaluation ...
 MAX_NEWTON = 60            # ... then Newton steps (bisection where a step leaves the bracket) at most
 MARCH = 16                 # `shell`: the range's steps per evaluation
+BRACKET_BATCH = 8          # `shell`: the bracket's doublings 1, 2, 4, … evaluated this many at once ...
+BRACKET_MAX = 40           # ... up to 2^39 (beyond 1e12 no shell)
 # disks: the next order on n = DEFAULT_N_2D nodes, checked on n − N_CHECK_2D (`BrownianResult.spread`):
 # where Φ_FP is a shell whose inner side reaches c = 0 (α = 0.7, μ = 30, ω = 1) the correction
 # converges slowly in n (D*_KM = 27194, 3948, 3085 at n = 48, 64, 80; D*_FP 4156.2 on all), elsewhere
@@ -101,15 +103,14 @@ def _taylor_coefficients(name, gas, dim, rows):
 
 
 def _taylor(c, coefficients):
-    """The polynomials of `_taylor_coefficients` at the speeds c: one Horner pass in t = c² over
-    all of them at once (array (rows, c.size))."""
+    """The polynomials of `_taylor_coefficients` at the speeds c (array (rows, c.size)): one matrix
+    product of the coefficients over the powers 1, t, …, t^{K−1} of t = c² (a Horner pass of K
+    steps cost ~70 µs of array calls even for one speed, the Newton steps of `shell`; the rounding
+    is the same order, Σ|a_k| t^k ε, t < SERIES_SWITCH²)."""
     C, odd, S = coefficients
-    t = c * c
-    acc = np.empty((C.shape[0], c.size))
-    acc[...] = C[:, -1:]
-    for k in range(C.shape[1] - 2, -1, -1):
-        acc *= t
-        acc += C[:, k:k + 1]
+    powers = np.ones((C.shape[1], c.size))
+    powers[1:] = np.cumprod(np.broadcast_to(c * c, (C.shape[1] - 1, c.size)), axis=0)
+    acc = C @ powers
     acc[odd] *= c
     return S @ acc
 
@@ -176,11 +177,11 @@ _KM_FUNCTION = np.array([fi for _, _, fi, _ in _KM_SLOTS])
 _KM_THIRD = np.array([order == 3 for _, _, _, order in _KM_SLOTS])
 
 
-def _km_over_phi(l, c, D1, T, chi, y, a, dim=3):
+def _km_over_phi(ops, c, D1, T, chi, y, a):
     """(J_3 + J_4)[Φ χ]/Φ at the nodes (per unit s): the radial forms of derive/brownian.py on
     p = T1 Φχ, …, the k-th derivative of (T χ Φ) over Φ by Leibniz from the derivatives of T χ
-    (collocation) and y_j = Φ^{(j)}/Φ — all five slots at once."""
-    ops = np.array(np.broadcast_arrays(*_kernels(dim).km_operators(c)))[23 * l: 23 * (l + 1)]
+    (collocation) and y_j = Φ^{(j)}/Φ — all five slots at once; ops the 23 operator rows of l
+    (`km_operators` at c, rows 23 l … 23 l + 22)."""
     der = [T[_KM_FUNCTION] * chi]                                     # (slot, node)
     for _ in range(4):
         der.append(der[-1] @ D1.T)
@@ -273,11 +274,17 @@ def shell(alpha, mu, scale, gas, zeta, dim=3):
         # Bracketed by doubling, narrowed SPLIT-fold by one vectorized evaluation, then Newton
         # steps in the bracket (H' emitted with H; a step leaving the bracket bisects): ~4
         # evaluations where bisection in SPLIT-fold rounds took ~9 to the same 4 ulp
-        lo, hi = 0.0, 1.0
-        while _h(np.array([hi]), a, s, zeta, gas, dim)[1][0] < 0:
-            lo, hi = hi, 2 * hi
-            if hi > 1e12:
-                raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
+        lo, hi = 0.0, None
+        for k0 in range(0, BRACKET_MAX, BRACKET_BATCH):      # the doublings, a batch per evaluation
+            cand = 2.0 ** np.arange(k0, min(k0 + BRACKET_BATCH, BRACKET_MAX))
+            neg = _h(cand, a, s, zeta, gas, dim)[1] < 0
+            if not neg.all():
+                j = int(np.argmin(neg))                       # the first doubling with H ≥ 0
+                lo, hi = (cand[j - 1] if j else lo), cand[j]
+                break
+            lo = cand[-1]
+        if hi is None:
+            raise ArithmeticError("no shell speed below 1e12 thermal speeds of the gas")
         cs = np.linspace(lo, hi, SPLIT + 1)[1:-1]
         k = int(np.count_nonzero(_h(cs, a, s, zeta, gas, dim)[1] < 0))   # H increases: negatives first
         lo, hi = (cs[k - 1] if k else lo), (cs[k] if k < cs.size else hi)
@@ -330,6 +337,30 @@ def shell(alpha, mu, scale, gas, zeta, dim=3):
     return c_peak, width, c_lo, c_hi
 
 
+LN_G_POINTS = 8            # `_ln_g`: Gauss–Legendre points per interval between nodes
+
+
+def _ln_g(c, c_peak, a, s, zeta, gas, dim):
+    """ln G of (Q) at the (ascending) nodes c, 0 at the peak: d ln G/dc integrated outward from the
+    peak over the intervals between successive nodes (LN_G_POINTS Gauss–Legendre points each, summed
+    in order), one evaluation of the integrand for all of them — a third of the points that one
+    rule of 24 per node from the peak took (at n = 48: 384 against 1152; γ, D* the same to ~1e-13)."""
+    k = int(np.searchsorted(c, c_peak))          # c[:k] < c_peak <= c[k:]
+    right, none = c.size - k, np.zeros(0)
+    starts = np.concatenate(([c_peak], c[k:-1]) if right else (none,)), np.concatenate(([c_peak], c[k - 1:0:-1]) if k else (none,))
+    starts = np.concatenate(starts)
+    ends = np.concatenate((c[k:], c[k - 1::-1] if k else none))
+    t, w, _ = gauss_legendre(LN_G_POINTS)
+    span = ends - starts
+    hv = _h((starts[:, None] + span[:, None] * t).ravel(), a, s, zeta, gas, dim)[0].reshape(span.size, t.size)
+    piece = (hv @ w) * span
+    lnG = np.empty(c.size)
+    lnG[k:] = np.cumsum(piece[:right])
+    if k:
+        lnG[k - 1::-1] = np.cumsum(piece[right:])
+    return lnG
+
+
 def _fp_order(alpha, mu, scale, gas, zeta, n, dim, where):
     """The Fokker–Planck order on n collocation speeds placed by `where` = `shell`: a dict of the
     grid, Φ_FP, (ln Φ)' and its derivative, the moment values, the radial operators, the l = 1
@@ -343,11 +374,7 @@ def _fp_order(alpha, mu, scale, gas, zeta, n, dim, where):
     else:
         grid = sinh_grid(n, 0.0, c_hi / 2, 0.0, c_hi)
     c = grid.c
-    # ln G at the nodes: (Q) integrated from the peak, Gauss–Legendre per node
-    t, w, _ = gauss_legendre(24)
-    pts = c_peak + (c[:, None] - c_peak) * t
-    hv = _h(pts.ravel(), a, s, zeta, gas, dim)[0].reshape(pts.shape)
-    lnG = (hv @ w) * (c - c_peak)
+    lnG = _ln_g(c, c_peak, a, s, zeta, gas, dim)
     M = moments(c, gas, dim)
     B, dB, d2B, H, dH = zero_flux(c, a, s, zeta, M, dim)
     phi = np.exp(lnG - lnG.max()) / B
@@ -470,13 +497,14 @@ def _solve_on(alpha, mu, scale, gas, zeta, n, dim, where, slowest_mode=True):
     K0_0 = s * (a * l0[2] + a * a * l0[5]) - 0.5 * dim * zeta
     L0 = (K2_0[:, None] * (D2 + 2 * g[:, None] * D1 + np.diag(dg + g * g))
           + K1_0[:, None] * (D1 + np.diag(g)) + np.diag(K0_0))
-    rhs0 = -s * _km_over_phi(0, c, D1, T, np.ones_like(c), y, a, dim)
+    ops = np.array(np.broadcast_arrays(*_kernels(dim).km_operators(c)))     # both l at once
+    rhs0 = -s * _km_over_phi(ops[:23], c, D1, T, np.ones_like(c), y, a)
     kk = int(np.argmax(phi))
     L0[kk] = norm * phi
     rhs0[kk] = 0.0
     chi1 = np.linalg.solve(L0, rhs0)
     gamma1 = 2 * mu / dim * float(norm @ (c**2 * phi * chi1))
-    rhs1 = c * chi1 - s * _km_over_phi(1, c, D1, T, chi, y, a, dim)
+    rhs1 = c * chi1 - s * _km_over_phi(ops[23:46], c, D1, T, chi, y, a)
     psi1 = np.linalg.solve(L, rhs1)
     dstar1 = _dstar(grid, phi * psi1, dim)
     return _result(gamma + gamma1, dstar + dstar1, tau, lam, ordered, c_peak, width, c_lo, c_hi,
