@@ -5,7 +5,14 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["closed_coefficients", "laurent_sum", "asymptotic_coefficients", "inverse_power_sum"]
+__all__ = ["closed_coefficients", "laurent_sum", "asymptotic_coefficients", "inverse_power_sum", "piecewise",
+           "ASYMPTOTIC_SWITCH_2D"]
+
+# disks: from this speed on the large-c expansions stand in for the closed forms in e^{-z}I0, e^{-z}I1
+# (which cancel: 4e-10 off at c = 40, O(1) at c = 500) — the heavy-intruder moments and next-order
+# moments (solvers/brownian.py) and the grid solver's loss rate (solvers/grid.py); derive/laurent.py
+# checks the expansions from its own switch on, not above this one (tests/test_heavy_2d.py)
+ASYMPTOTIC_SWITCH_2D = 8.0
 
 
 @lru_cache(maxsize=128)
@@ -42,3 +49,17 @@ def inverse_power_sum(c, coefficients):
     with np.errstate(under="ignore"):
         powers[1:] = np.cumprod(np.broadcast_to(1.0 / c, (C.shape[1] - 1, c.size)), axis=0)
     return (C @ powers) * c**top
+
+
+def piecewise(c, edges, pieces, rows):
+    """f at the speeds c (array (rows, c.size)) from pieces[k] on [edges[k − 1], edges[k]) (edges
+    ascending; the first piece below edges[0], the last from edges[-1] on): each piece maps an array
+    of speeds to its values (rows, size) and is called only where it has speeds."""
+    c = np.asarray(c, dtype=float).ravel()
+    out = np.empty((rows, c.size))
+    where = np.searchsorted(np.asarray(edges, dtype=float), c, side="right")
+    for k, f in enumerate(pieces):
+        sel = where == k
+        if sel.any():
+            out[:, sel] = f(c[sel])
+    return out

@@ -49,11 +49,11 @@ from generated import _brownian_2d as fp2
 from ..numerics.bessel import i01e
 from ..numerics.special import erf
 from ..numerics.collocation import gauss_legendre, sinh_grid
-from ..numerics.laurent import asymptotic_coefficients, closed_coefficients, inverse_power_sum, laurent_sum
+from ..numerics.laurent import (ASYMPTOTIC_SWITCH_2D, asymptotic_coefficients, closed_coefficients,
+                                inverse_power_sum, laurent_sum, piecewise)
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 
 SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this speed, closed forms above
-ASYMPTOTIC_SWITCH_2D = 8.0  # derive/laurent.py: disks, the large-c expansions from this speed on
 DROP = 80.0                # the speed range: where ln Φ has fallen this many e-folds below its maximum
 SLOW_TAU = 100.0           # as the grid solver: τ_v above this many 1/ν0 is SLOW_RELAXATION
 DEFAULT_N = 48
@@ -125,23 +125,24 @@ def _series_or_closed(c, gas, dim, rows, family):
     polynomials below SERIES_SWITCH, the closed forms above, which take the special functions of
     their dimension (erf(c), e^{-c²}; disks e^{-z}I0(z), e^{-z}I1(z), z = c²/2), and for disks
     from ASYMPTOTIC_SWITCH_2D on their large-c expansions (where the closed forms cancel)."""
-    c = np.asarray(c, dtype=float)
     series, closed, asymptotic = _FAMILIES[family]
     g = tuple(float(x) for x in gas)
-    out = np.empty((rows, c.size))
-    lo = c < SERIES_SWITCH
-    hi = (c >= ASYMPTOTIC_SWITCH_2D) if dim == 2 else np.zeros(c.shape, bool)
-    mid = ~lo & ~hi
-    if lo.any():
-        out[:, lo] = _taylor(c[lo], _taylor_coefficients(series, g, dim, rows))
-    if mid.any():
-        ch = c[mid]
+
+    def taylor(x):
+        return _taylor(x, _taylor_coefficients(series, g, dim, rows))
+
+    def closed_form(x):
         with np.errstate(under="ignore"):
-            special = (erf(ch), np.exp(-ch * ch)) if dim == 3 else i01e(0.5 * ch * ch)
-        out[:, mid] = laurent_sum(ch, special, closed_coefficients(getattr(_kernels(dim), closed), g, rows))
-    if hi.any():
-        out[:, hi] = inverse_power_sum(c[hi], asymptotic_coefficients(getattr(fp2, asymptotic), g, rows))
-    return out
+            special = (erf(x), np.exp(-x * x)) if dim == 3 else i01e(0.5 * x * x)
+        return laurent_sum(x, special, closed_coefficients(getattr(_kernels(dim), closed), g, rows))
+
+    if dim == 3:
+        return piecewise(c, (SERIES_SWITCH,), (taylor, closed_form), rows)
+
+    def large(x):
+        return inverse_power_sum(x, asymptotic_coefficients(getattr(fp2, asymptotic), g, rows))
+
+    return piecewise(c, (SERIES_SWITCH, ASYMPTOTIC_SWITCH_2D), (taylor, closed_form, large), rows)
 
 
 def zero_flux(c, a, s, zeta, M, dim=3):

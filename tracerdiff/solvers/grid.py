@@ -70,7 +70,7 @@ from generated import _kernels as kernels
 
 from ..numerics.bessel import i01e
 from ..numerics.special import erf
-from ..numerics.laurent import asymptotic_coefficients, inverse_power_sum
+from ..numerics.laurent import ASYMPTOTIC_SWITCH_2D, asymptotic_coefficients, inverse_power_sum, piecewise
 from ..numerics.collocation import (Grid, contract_interpolation, differentiation_matrix, gauss_legendre,
                                     gauss_laguerre, half_range_hermite, interpolation_matrix, mapped_grid,
                                     sinh_grid)
@@ -629,15 +629,10 @@ def loss_rate(c, gas, dim=3):
         # from ASYMPTOTIC_SWITCH_2D on the large-c expansion: the closed form in e^{-z}I0, e^{-z}I1
         # cancels there (6e-11 at c = 100, 6e-5 at c = 1000; derive/laurent.py)
         c = np.asarray(c, dtype=float)
-        out = np.empty(c.shape)
-        hi = c >= brownian.ASYMPTOTIC_SWITCH_2D
-        lo = ~hi
-        if lo.any():
-            out[lo] = fg2.loss_rate(c[lo], *i01e(0.5 * c[lo] ** 2), *gas)
-        if hi.any():
-            coef = asymptotic_coefficients(fg2.loss_rate_asymptotic_coefficients, tuple(float(g) for g in gas), 1)
-            out[hi] = inverse_power_sum(c[hi], coef)[0]
-        return out
+        g = tuple(float(x) for x in gas)
+        closed = lambda x: fg2.loss_rate(x, *i01e(0.5 * x * x), *g)[None]
+        large = lambda x: inverse_power_sum(x, asymptotic_coefficients(fg2.loss_rate_asymptotic_coefficients, g, 1))
+        return piecewise(c, (ASYMPTOTIC_SWITCH_2D,), (closed, large), 1)[0].reshape(c.shape)
     return fg.loss_rate(c, erf(c), *gas)
 
 
