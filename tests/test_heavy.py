@@ -353,3 +353,26 @@ def test_taylor_polynomials_against_mpmath():
                          for x in c] for i in range(S.shape[0])])
     scale = np.max(np.abs(ref), axis=1, keepdims=True)
     assert np.max(np.abs(got - ref) / scale) < 1e-14
+
+
+def test_deep_ordered_grid_starts_up_its_ladder_without_skipping_an_answer():
+    """`grid.start_steps`: deep beyond μ_c (c_s/w of the Fokker–Planck peak above START_RATIO[1])
+    the first regular grid is n = 109; the three it skips (n = 40, 56, 78) do not resolve Φ1 there,
+    and the answer is bit for bit the one of the whole ladder (the grid given, so not predicted)."""
+    alpha, mu, omega = 0.386, 32.04, 0.348
+    coef, z = exact.background(alpha, 0.0)
+    s = float(collision_scale(omega, 0.0, 3))
+    a = (1 + alpha) / (1 + mu)
+    assert grid.GRID_SKIP_A <= a < grid.HEAVY_A
+    assert grid.start_steps(alpha, mu, s, coef, z) == 3
+    n, m, q = grid.DEFAULT_GRID["n"], grid.DEFAULT_GRID["m"], grid.default_q(a, 3)
+    for _ in range(3):
+        assert grid.hcs_grid(alpha, mu, s, coef, z, n, m, q, grid.DEFAULT_GRID["scale"], grid.CUT).status \
+            == EXACT_UNRESOLVED
+        n, m, q = int(1.4 * n), int(1.4 * m), grid._finer_q(q, 1.4, a, 3)
+    for rtol in (1e-3, 1e-6):
+        jumped = exact.diffusion(alpha, mu, omega, rtol=rtol, full_output=True)
+        walked = exact.diffusion(alpha, mu, omega, rtol=rtol, full_output=True, n=40, m=24)
+        assert all(jumped[k] == walked[k] for k in ("dstar", "gamma", "status", "error"))
+    # the disordered phase (no shell) starts where it did
+    assert grid.start_steps(0.9, 10.0, s, coef, z) == 0

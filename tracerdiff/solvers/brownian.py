@@ -262,10 +262,10 @@ class BrownianResult:
         return self.dstar_fp / (1.0 - eps) if eps < 1.0 else np.nan
 
 
-def shell(alpha, mu, scale, gas, zeta, dim=3):
-    """(c_peak, width, c_lo, c_hi): the maximum of Φ of (Q), its width and the speed range where
-    ln Φ is within DROP of its maximum, from (Q) on a fine trial grid (positions only); dim = 2:
-    hard disks."""
+def peak(alpha, mu, scale, gas, zeta, dim=3):
+    """(c_peak, width) of (Q): the speed of the maximum of Φ (0 in the disordered phase, H(0) > 0;
+    else the root of H) and its width (the curvature of ln G there; NaN at the transition, where
+    the peak at 0 is quartic) — `shell` without the speed range."""
     a = (1.0 + alpha) / (1.0 + mu)
     s = scale
     H0, _, kappa = (v[0] for v in _h_newton(np.array([0.0]), a, s, zeta, gas, dim))
@@ -306,6 +306,16 @@ def shell(alpha, mu, scale, gas, zeta, dim=3):
     else:
         # at c = 0, κ = H(0)/B(0); at the transition (κ → 0) the peak is quartic: the range's scale
         width = 1 / math.sqrt(kappa) if kappa > 1e-8 else np.nan
+    return c_peak, width
+
+
+def shell(alpha, mu, scale, gas, zeta, dim=3):
+    """(c_peak, width, c_lo, c_hi): the maximum of Φ of (Q), its width (`peak`) and the speed range
+    where ln Φ is within DROP of its maximum, from (Q) on a fine trial grid (positions only); dim = 2:
+    hard disks."""
+    a = (1.0 + alpha) / (1.0 + mu)
+    s = scale
+    c_peak, width = peak(alpha, mu, scale, gas, zeta, dim)
     # range: ln G away from the peak in steps of a fraction of the local scale, growing 1.25×,
     # until it has fallen by DROP: MARCH steps at once per evaluation (8 Gauss points each)
     step0 = width if np.isfinite(width) else 0.05

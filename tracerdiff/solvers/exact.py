@@ -145,7 +145,7 @@ def solve_hcs(alpha, mu, omega, *, alpha22=None, phi=0.0, gas=None, zeta=None, d
     coef, z = background(al22, ph, gas, zeta, pts.dim)
     s = float(collision_scale(om, ph, pts.dim))
     return hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
-                     g["refine"], dim=pts.dim)
+                     g["refine"], dim=pts.dim, predict=g["predict"])
 
 
 @one_thread()           # small dense matrices: BLAS threads only wait (numerics/blas.py)
@@ -171,7 +171,7 @@ def hcs_points(pts, gas=None, grid=None, rtol=None):
         s = float(collision_scale(om, ph, pts.dim))
         if rtol is None:
             h = hcs_point(al, mu_, s, coef, z, g["n"], g["m"], g["q"], g["scale"], g["cut"],
-                          g["refine"], dim=pts.dim)
+                          g["refine"], dim=pts.dim, predict=g["predict"])
         else:
             h = hcs_checked(al, mu_, s, coef, z, opts, rtol, pts.dim, zeta_error(al22, gas, None, pts.dim))
             out["error"][i] = h.ops.get("error", np.nan) if h.ops else np.nan

@@ -122,6 +122,13 @@ HEAVY_A = 0.2
 # 0.01 ≤ a < 0.03 94 → 67 ms, disks ×1.2; from a ≈ 0.03 on the regular grids are the cheaper
 # (0.03 … 0.06: 53 → 77 ms if skipped, 0.06 … 0.12: 11 → 63 ms and larger errors)
 GRID_SKIP_A = 0.03
+# ... and above it, deep in the ordered phase, the first regular grid starts up its refinement
+# ladder (`start_steps`) where the Fokker–Planck shell's c_s/w says the grids below do not resolve
+# Φ1: over 570 random points with 0.03 ≤ a < 0.2 (μ 3 … 160, ω 0.1 … 20) a grid below n = 78
+# resolved up to c_s/w = 5.8, below n = 109 up to 7.7 (and n = 40 up to 4.4); START_RATIO keeps
+# ~0.4 above those (139 of the 570 start higher, none above the first grid that resolves): the same
+# grids and answers bit for bit, without the unresolved ones (~5–10 ms of a 30–60 ms point)
+START_RATIO = (6.2, 8.2)
 HEAVY_GRIDS = ((80, 48, 24), (112, 64, 32), (140, 80, 40), (180, 100, 48))
 HEAVY_RTOL = 1e-6          # the two heavy grids must agree to this (γ and D*) for an answer
 # The heavy-intruder method (solvers/brownian.py: Fokker–Planck plus the next Kramers–Moyal
@@ -202,12 +209,14 @@ def resolution(rtol):
 def first_grid(grid, rtol, a=None):
     """The grid options of a solve to rtol: DEFAULT_GRID where `grid` gives none (n or m None:
     COARSE_GRID where rtol ≥ COARSE_RTOL, neither is given and the impurity is not heavy, a ≥
-    HEAVY_A), with the `resolution` of rtol."""
+    HEAVY_A), with the `resolution` of rtol, and "predict": neither n nor m given, so that the
+    regular grids of a heavier impurity may start further up their ladder (`start_steps`)."""
     g = dict(DEFAULT_GRID, **{k: v for k, v in grid.items() if v is not None or k == "q"})
-    if (grid.get("n") is None and grid.get("m") is None and rtol is not None and rtol >= COARSE_RTOL
-            and a is not None and a >= HEAVY_A):
+    chosen = grid.get("n") is None and grid.get("m") is None
+    if chosen and rtol is not None and rtol >= COARSE_RTOL and a is not None and a >= HEAVY_A:
         g.update(COARSE_GRID)
     g["resolution"] = resolution(rtol)
+    g["predict"] = chosen          # the first grid may start further up its ladder (`start_steps`)
     return g
 
 
@@ -705,13 +714,14 @@ _SONINE_NORM_2D = [float(sum(c * _H2.MOMENT[p][k] for p, c in enumerate(_SONINE_
 
 
 def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=REFINE, heavy=True, dim=3,
-              resolution=RESOLUTION):
+              resolution=RESOLUTION, predict=False):
     """The impurity HCS at one point: `ExactHCS`.  scale = χ12 (σ12/σ2)^{d−1}, gas = (a2, …, a5) and
     ζ* (with χ22) of the background; on EXACT_UNRESOLVED the grid is refined (n, m, q × 1.4) up
     to `refine` times, and where Φ1''(0) > 0 (beyond the Santos–Dufty point) it starts from
     ORDERED_GRID.  dim = 2: hard disks (the heavy-intruder fallback at Fokker–Planck order);
     resolution: the threshold of the regular grids' resolution check (`hcs_grid`; the heavy grids
-    keep RESOLUTION)."""
+    keep RESOLUTION); predict: the grid (n, m, q) was not asked for, and may start further up its
+    refinement ladder where the grids below would not resolve Φ1 (`start_steps`)."""
     a = (1.0 + alpha) / (1.0 + mu)
     if q is None:
         q = default_q(a, dim)
@@ -719,7 +729,7 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     # below GRID_SKIP_A the regular grids would only fail first: the heavy path, the grids only
     # where it has nothing at all
     res = None if heavy and a < GRID_SKIP_A else _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut,
-                                                               refine, dim, resolution)
+                                                               refine, dim, resolution, predict)
     if heavy and (res is None or res.status == EXACT_UNRESOLVED):
         fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
         if fine is not None:
@@ -750,7 +760,7 @@ def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
     q = default_q(a, dim) if g["q"] is None else g["q"]
     refine = g.get("refine", REFINE)
     h = hcs_point(alpha, mu, scale, gas, zeta, g["n"], g["m"], q, g["scale"], g["cut"], refine, dim=dim,
-                  resolution=g["resolution"])
+                  resolution=g["resolution"], predict=g["predict"])
     if h.status not in KEEPS_VALUE:
         return h
     first = None
@@ -792,10 +802,32 @@ def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
     return h
 
 
-def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution):
-    """`hcs_point` on the regular (rational-map) grids: the first, ORDERED_GRID beyond the
+def start_steps(alpha, mu, scale, gas, zeta):
+    """How many 1.4× refinements up the first regular grid starts (spheres, GRID_SKIP_A ≤ a < HEAVY_A,
+    the grid not asked for): deep beyond the Santos–Dufty point Φ1 is a shell the default grid and
+    the first refinements do not resolve, and the Fokker–Planck peak (`brownian.peak`: speed c_s,
+    width w, ~0.4 ms) says how deep — 2 steps (n = 78) from c_s/w = START_RATIO[0], 3 (n = 109)
+    from START_RATIO[1]; 0 in the disordered phase."""
+    try:
+        c_s, w = brownian.peak(alpha, mu, scale, gas, zeta)
+    except ArithmeticError:
+        return 0
+    if not (c_s > 0 and w > 0):
+        return 0
+    r = c_s / w
+    return 3 if r >= START_RATIO[1] else 2 if r >= START_RATIO[0] else 0
+
+
+def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution, predict=False):
+    """`hcs_point` on the regular (rational-map) grids: the first (with predict, `start_steps`
+    refinements up: the refinements it skips are taken from the budget), ORDERED_GRID beyond the
     Santos–Dufty point, the default grid after an unresolved coarse one, then the refinements."""
     a = (1.0 + alpha) / (1.0 + mu)
+    if predict and refine and dim == 3 and GRID_SKIP_A <= a < HEAVY_A:
+        steps = min(start_steps(alpha, mu, scale, gas, zeta), refine)
+        for _ in range(steps):
+            n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
+        refine -= steps
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
         # beyond the Santos–Dufty point Φ1 is a shell, not a peak at 0: it needs a finer grid
@@ -1159,7 +1191,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
     n, m, q = g["n"], g["m"], g["q"]
     res = g.get("resolution", RESOLUTION)
     h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], refine, heavy=False, dim=dim,
-                  resolution=res)
+                  resolution=res, predict=g.get("predict", False))
     r, lam = l1_solve(h, slowest_mode)
     if r.status != OK and not slowest_mode:
         r, lam = l1_solve(h)
