@@ -376,3 +376,24 @@ def test_deep_ordered_grid_starts_up_its_ladder_without_skipping_an_answer():
         assert all(jumped[k] == walked[k] for k in ("dstar", "gamma", "status", "error"))
     # the disordered phase (no shell) starts where it did
     assert grid.start_steps(0.9, 10.0, s, coef, z) == 0
+
+
+def test_heavy_ladder_skips_a_last_grid_without_partner(monkeypatch):
+    """`heavy_diffusion`: an answer needs two successive resolved heavy grids, so after an
+    unresolved one the last (costliest) grid is not solved.  At (0.404, 972, 0.755), deep in the
+    ordered phase, none of the first three resolves Φ1 (checked here); the answer is the heavy-intruder
+    method's alone, with its stated error — what the whole ladder gave (no pair resolves)."""
+    alpha, mu, omega = 0.404, 972.1, 0.755
+    coef, z = exact.background(alpha, 0.0)
+    s = float(collision_scale(omega, 0.0, 3))
+    fp = brownian.solve(alpha, mu, s, coef, z)
+    where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
+    for n, m, q in grid.HEAVY_GRIDS[:-1]:
+        assert grid.heavy_hcs(alpha, mu, s, coef, z, n, m, q, where).status == EXACT_UNRESOLVED
+    asked = []
+    solve = grid.heavy_hcs
+    monkeypatch.setattr(grid, "heavy_hcs", lambda *a, **k: asked.append(a[5:8]) or solve(*a, **k))
+    r = grid.heavy_diffusion(alpha, mu, s, coef, z, 1e-6, fp=fp)
+    assert asked == [tuple(g) for g in grid.HEAVY_GRIDS[:-1]]
+    gamma, dstar, err = grid.heavy_alone(fp, mu)
+    assert (r.gamma, r.dstar, r.error) == (gamma, dstar, err) and err > 1e-6

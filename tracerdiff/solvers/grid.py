@@ -871,7 +871,9 @@ def heavy_pair(alpha, mu, scale, gas, zeta, dim=3):
         return None, None, fp             # the heavy-intruder method is accurate enough alone
     where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
     prev = None
-    for n, m, q in HEAVY_GRIDS:
+    for k, (n, m, q) in enumerate(HEAVY_GRIDS):
+        if prev is None and k == len(HEAVY_GRIDS) - 1:
+            break                         # the last grid has no resolved partner: it could not answer
         h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
         if h.status == OK and prev is not None and abs(h.gamma / prev.gamma - 1) <= HEAVY_RTOL:
             return h, prev, fp
@@ -1152,7 +1154,12 @@ def heavy_diffusion(alpha, mu, scale, gas, zeta, rtol=None, dim=3, fp=None):
     if not km_err <= tol:
         where = (fp.shell, fp.width, fp.c_lo, fp.c_hi)
         prev = None
-        for n, m, q in HEAVY_GRIDS:
+        for k, (n, m, q) in enumerate(HEAVY_GRIDS):
+            if prev is None and k == len(HEAVY_GRIDS) - 1:
+                # an answer needs two successive resolved grids: after an unresolved one the last
+                # grid (the costliest, ~70–100 ms) could only be solved in vain — deep in the ordered
+                # phase at small ω, where none resolves, a third of the heavy points of a random sample
+                break
             h = heavy_hcs(alpha, mu, scale, gas, zeta, n, m, q, where, dim)
             r = l1_solve(h)[0] if h.status == OK else None
             if r is not None and prev is not None:
