@@ -207,23 +207,37 @@ def sinh_grid(n, c0, w, c_lo, c_hi):
     return _grid(n, SinhMap(float(c0), float(w), float(c_lo), float(c_hi)), 1.0)
 
 
+_CONTRACT_BLOCK = 1 << 17     # `contract_interpolation`: values of 1/(xp − x) per block of rows (1 MB)
+
+
 def contract_interpolation(v, xp, x, lam, ok):
     """G[:, l, j] = Σ_m v[:, l, m] P[:, m, j] with P the barycentric interpolation from the nodes
     x to the points xp (`interpolation_matrix`), without forming P: P[i, m, j] =
     (λ_j/(xp_im − x_j))/S_im, so G[i, l, j] = λ_j Σ_m (v_ilm/S_im)/(xp_im − x_j).  Points with
     ok False contribute nothing; a point on a node takes that node's value.  Returns the
     slices G[:, l] as a tuple over l."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        R = xp[..., None] - x                                                       # (n, 2m, n)
-        np.reciprocal(R, out=R)
-        S = R @ lam
     v = np.where(ok[:, None, :], v, 0.0)
-    hit = ~np.isfinite(S)
-    w = v / S[:, None, :]
-    if hit.any():
-        R[hit] = 0.0
-        w[np.broadcast_to(hit[:, None, :], w.shape)] = 0.0
-    G = (w @ R) * lam
-    for i, m in zip(*np.nonzero(hit)):
-        G[i, :, int(np.argmax(xp[i, m] == x))] += v[i, :, m]
+    n, k = xp.shape
+    G = np.empty((n, v.shape[1], x.size))
+    # by blocks of rows i, R = 1/(xp − x) in one reused buffer of ~_CONTRACT_BLOCK values: the whole
+    # (n, 2m, n) array is 52 MB on the largest heavy grid, and its fresh pages cost more than the
+    # arithmetic (each row's values and products are the same either way)
+    rows = max(1, _CONTRACT_BLOCK // max(1, k * x.size))
+    buf = np.empty((min(rows, n), k, x.size))
+    for b0 in range(0, n, rows):
+        blk = slice(b0, min(b0 + rows, n))
+        R = buf[:blk.stop - b0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            np.subtract(xp[blk, :, None], x, out=R)                                # (rows, 2m, n)
+            np.reciprocal(R, out=R)
+            S = R @ lam
+        hit = ~np.isfinite(S)
+        w = v[blk] / S[:, None, :]
+        if hit.any():
+            R[hit] = 0.0
+            w[np.broadcast_to(hit[:, None, :], w.shape)] = 0.0
+        G[blk] = w @ R
+        G[blk] *= lam
+        for i, m in zip(*np.nonzero(hit)):
+            G[b0 + i, :, int(np.argmax(xp[b0 + i, m] == x))] += v[b0 + i, :, m]
     return tuple(G[:, l] for l in range(G.shape[1]))
