@@ -22,6 +22,9 @@ _SIGNALLED: list[int] = []
 #: one (`interrupted_status`)
 REDELIVER_S = 0.5
 _TAKEN = threading.Event()
+#: ... and such a lost KeyboardInterrupt is not printed (its "Exception ignored" traceback came
+#: out of dask's Future.__del__ in CI, around the run's one line): it is counted here instead
+_LOST: list[str] = []
 
 
 def _on_signal(signum, frame):
@@ -48,10 +51,20 @@ def signalled() -> bool:
     return bool(_SIGNALLED)
 
 
+def _unraisable(args) -> None:
+    """sys.unraisablehook: our own interrupt, raised in a finalizer and lost there, is counted
+    (`_LOST`) and sent again (`_redeliver`), not printed; anything else as Python prints it."""
+    if isinstance(args.exc_value, KeyboardInterrupt) and _SIGNALLED:
+        _LOST.append(repr(args.object))
+        return
+    sys.__unraisablehook__(args)
+
+
 def install_signal_handlers() -> None:
     """SIGTERM behaves like Ctrl-C: the run stops every worker and reports what is stored."""
     signal.signal(signal.SIGTERM, _on_signal)
     signal.signal(signal.SIGINT, _on_signal)
+    sys.unraisablehook = _unraisable
 
 
 def unwritable(path) -> str | None:

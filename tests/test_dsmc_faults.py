@@ -66,7 +66,7 @@ _cli.install_signal_handlers()
 class Finalized:
     def __del__(self):
         # the signal arrives while the interpreter runs this finalizer: its KeyboardInterrupt
-        # is printed as "Exception ignored" and lost
+        # is lost there (Python would print it as "Exception ignored")
         os.kill(os.getpid(), signal.SIGTERM)
         t = time.monotonic()
         while time.monotonic() - t < 0.2:
@@ -79,6 +79,7 @@ try:
     while time.monotonic() - t < 20:
         time.sleep(0.01)
 except KeyboardInterrupt:
+    print(len(_cli._LOST))
     sys.exit(_cli.interrupted_status())
 sys.exit(0)
 """
@@ -88,11 +89,38 @@ sys.exit(0)
 def test_a_signal_lost_in_a_finalizer_is_delivered_again():
     """CI once saw SIGINT land in the ZipFile.__del__ of an np.load: the KeyboardInterrupt was
     printed as ignored and the run went on to exit 0.  The handler sends the signal again until
-    one is taken: the command still stops with 128 + SIGTERM."""
+    one is taken: the command still stops with 128 + SIGTERM; the lost one is counted, not
+    printed (CI saw its traceback from dask's Future.__del__ around the run's one line)."""
     p = subprocess.run([sys.executable, "-c", _LOST_SIGNAL], env=ENV, capture_output=True, text=True,
                        timeout=60)
-    assert "Exception ignored" in p.stderr          # the first interrupt was lost, as in CI
+    assert p.stdout.strip() == "1"                  # the first interrupt was lost, as in CI
     assert p.returncode == 128 + signal.SIGTERM, p.stderr
+    assert "Exception ignored" not in p.stderr and "KeyboardInterrupt" not in p.stderr, p.stderr
+
+
+def test_other_unraisable_exceptions_are_still_printed(capsys):
+    """The hook keeps Python's report for everything but a lost interrupt of a signal taken: a
+    finalizer's ValueError, and a KeyboardInterrupt where no signal came (not ours to hide)."""
+    import gc
+    from dsmc import _cli
+    assert not _cli.signalled()
+
+    class Raises:
+        def __init__(self, exc):
+            self.exc = exc
+
+        def __del__(self):
+            raise self.exc
+
+    before = sys.unraisablehook
+    sys.unraisablehook = _cli._unraisable
+    try:
+        for exc, text in ((ValueError("boom"), "ValueError: boom"), (KeyboardInterrupt(), "KeyboardInterrupt")):
+            Raises(exc)
+            gc.collect()
+            assert text in capsys.readouterr().err
+    finally:
+        sys.unraisablehook = before
 
 
 @linux_only
