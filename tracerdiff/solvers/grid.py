@@ -201,6 +201,12 @@ def _finer_q(q, factor, a, dim):
     return out
 
 
+def _finer(n, m, q, factor, a, dim):
+    """(n, m, q) of the next finer grid: n and m × factor, q by `_finer_q` (the refinements 1.4×,
+    the two-grid checks 1.3×)."""
+    return int(factor * n), int(factor * m), _finer_q(q, factor, a, dim)
+
+
 def resolution(rtol):
     """The resolution check's threshold for the tolerance rtol (None: RESOLUTION)."""
     return RESOLUTION if rtol is None else max(RESOLUTION, RESOLUTION_RTOL * rtol)
@@ -731,18 +737,27 @@ def hcs_point(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut=CUT, refine=R
     res = None if heavy and a < GRID_SKIP_A else _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut,
                                                                refine, dim, resolution, predict)
     if heavy and (res is None or res.status == EXACT_UNRESOLVED):
-        fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
-        if fine is not None:
-            res = fine
-            res.ops["error"] = abs(fine.gamma / coarse.gamma - 1)       # the pair's difference
-        elif np.isfinite(fp.gamma):
-            # the heavy-intruder method alone, ABOVE_RTOL where its error is above the grids' tolerance
-            gamma, _, err = heavy_alone(fp, mu, dim)
-            res = ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
-                           dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
+        h = _heavy_path_hcs(alpha, mu, scale, gas, zeta, dim)
+        if h is not None:
+            res = h
         elif res is None:
             res = _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, dim, resolution)
     return res
+
+
+def _heavy_path_hcs(alpha, mu, scale, gas, zeta, dim):
+    """The HCS of the heavy path (`heavy_pair`), ops["error"] its estimated error of γ: the first two
+    agreeing heavy grids (the finer, their difference), else the heavy-intruder method alone
+    (`heavy_alone`; ABOVE_RTOL where that is above HEAVY_RTOL); None where the method has no γ."""
+    fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
+    if fine is not None:
+        fine.ops["error"] = abs(fine.gamma / coarse.gamma - 1)
+        return fine
+    if not np.isfinite(fp.gamma):
+        return None
+    gamma, _, err = heavy_alone(fp, mu, dim)
+    return ExactHCS(gamma, OK if err <= HEAVY_RTOL else ABOVE_RTOL, fp.c, fp.phi1, fp.grid,
+                    dict(heavy=True, kramers_moyal=True, error=err, dim=dim))
 
 
 def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
@@ -768,7 +783,7 @@ def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
         first, refined = h, False
         n, m, q = h.ops["n"], h.ops["m"], h.ops["q"]
         for _ in range(3):
-            n, m, q = int(1.3 * n), int(1.3 * m), _finer_q(q, 1.3, a, dim)
+            n, m, q = _finer(n, m, q, 1.3, a, dim)
             fine = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], dim, g["resolution"])
             if fine.status != OK:
                 continue
@@ -780,15 +795,9 @@ def hcs_checked(alpha, mu, scale, gas, zeta, grid, rtol, dim=3, zeta_error=0.0):
             h.ops["error"] = np.inf
         heavy = a < HEAVY_A and refine > 0 and heavy_in_range(mu, scale)
         if not h.ops["error"] <= rtol and heavy:
-            fine, coarse, fp = heavy_pair(alpha, mu, scale, gas, zeta, dim)
-            if fine is not None:
-                other, err = fine, abs(fine.gamma / coarse.gamma - 1)
-            else:
-                gamma, _, err = heavy_alone(fp, mu, dim)
-                other = ExactHCS(gamma, OK, fp.c, fp.phi1, fp.grid, dict(heavy=True, kramers_moyal=True, dim=dim))
-            if np.isfinite(other.gamma) and err < h.ops["error"]:
+            other = _heavy_path_hcs(alpha, mu, scale, gas, zeta, dim)
+            if other is not None and other.ops["error"] < h.ops["error"]:
                 h, first = other, None
-                h.ops["error"] = err
     err = h.ops.get("error", np.inf)
     if np.isfinite(err) and zeta_error:
         err += _zeta_bound(err, rtol, alpha, mu, scale, gas, zeta, dim, zeta_error, first, None, with_dstar=False)
@@ -826,7 +835,7 @@ def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, d
     if predict and refine and dim == 3 and GRID_SKIP_A <= a < HEAVY_A:
         steps = min(start_steps(alpha, mu, scale, gas, zeta), refine)
         for _ in range(steps):
-            n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
+            n, m, q = _finer(n, m, q, 1.4, a, dim)
         refine -= steps
     res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     if refine and res.status == OK and res.curvature0() > 0 and n < ORDERED_GRID["n"]:
@@ -843,7 +852,7 @@ def _regular_hcs(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, refine, d
     for _ in range(refine):
         if res.status != EXACT_UNRESOLVED:
             break
-        n, m, q = int(1.4 * n), int(1.4 * m), _finer_q(q, 1.4, a, dim)
+        n, m, q = _finer(n, m, q, 1.4, a, dim)
         res = hcs_grid(alpha, mu, scale, gas, zeta, n, m, q, map_scale, cut, dim, resolution)
     return res
 
@@ -1101,7 +1110,7 @@ def _diffusion_point(alpha, mu, scale, gas, zeta, grid, rtol, dim, lazy):
     # up to three 1.3× finer grids; one on which Φ1 is not resolved is stepped over (a light
     # impurity at α = 0.17, μ = 0.0016, ω = 3: n = 52 has negative values, n = 40, 67, 87 agree)
     for attempt in range(3):
-        size = (int(1.3 * size[0]), int(1.3 * size[1]), _finer_q(size[2], 1.3, a, dim))
+        size = _finer(*size, 1.3, a, dim)
         g = dict(g, n=size[0], m=size[1], q=size[2], refine=0)
         fine = diffusion_grid(alpha, mu, scale, gas, zeta, g, dim)
         if fine.status not in (OK, SLOW_RELAXATION):
@@ -1208,7 +1217,7 @@ def diffusion_grid(alpha, mu, scale, gas, zeta, g, dim=3, slowest_mode=True):
             return r
         prev = lam
         used = r.hcs.ops
-        n, m, q = int(1.4 * used["n"]), int(1.4 * used["m"]), _finer_q(used["q"], 1.4, used["a"], dim)
+        n, m, q = _finer(used["n"], used["m"], used["q"], 1.4, used["a"], dim)
         h = hcs_point(alpha, mu, scale, gas, zeta, n, m, q, g["scale"], g["cut"], 0, heavy=False, dim=dim,
                       resolution=res)
         r, lam = l1_solve(h)
