@@ -6,13 +6,22 @@ from functools import lru_cache
 import numpy as np
 
 __all__ = ["closed_coefficients", "laurent_sum", "asymptotic_coefficients", "inverse_power_sum", "piecewise",
-           "ASYMPTOTIC_SWITCH_2D"]
+           "power_rows", "ASYMPTOTIC_SWITCH_2D"]
 
 # disks: from this speed on the large-c expansions stand in for the closed forms in e^{-z}I0, e^{-z}I1
 # (which cancel: 4e-10 off at c = 40, O(1) at c = 500) — the heavy-intruder moments and next-order
 # moments (solvers/brownian.py) and the grid solver's loss rate (solvers/grid.py); derive/laurent.py
 # checks the expansions from its own switch on, not above this one (tests/test_heavy_2d.py)
 ASYMPTOTIC_SWITCH_2D = 8.0
+
+
+def power_rows(x, count):
+    """The powers x^0, x^1, …, x^(count − 1) of the values x, as rows (array (count, x.size)), by
+    repeated multiplication: the basis every coefficient array here is a matrix product against."""
+    out = np.ones((count, x.size))
+    with np.errstate(under="ignore"):
+        out[1:] = np.cumprod(np.broadcast_to(x, (count - 1, x.size)), axis=0)
+    return out
 
 
 @lru_cache(maxsize=128)
@@ -27,9 +36,7 @@ def laurent_sum(c, special, coefficients):
     """Σ_b s_b Σ_k C[:, b, k] c^k at the speeds c > 0 for the bases s = (1, *special), from
     `closed_coefficients`: one matrix product over the stacked powers c^{−K} … c^K."""
     C, K = coefficients
-    up = np.cumprod(np.broadcast_to(c, (K, c.size)), axis=0)                  # c^1 … c^K
-    down = np.cumprod(np.broadcast_to(1.0 / c, (K, c.size)), axis=0)[::-1]    # c^{−K} … c^{−1}
-    powers = np.concatenate([down, np.ones((1, c.size)), up])
+    powers = np.concatenate([power_rows(1.0 / c, K + 1)[:0:-1], power_rows(c, K + 1)])   # c^{−K} … c^K
     return C @ np.concatenate([powers] + [powers * s for s in special])
 
 
@@ -45,10 +52,7 @@ def inverse_power_sum(c, coefficients):
     """c^J Σ_i C[:, i] c^{−i} at the speeds c > 0, from `asymptotic_coefficients`: one matrix
     product over the powers of 1/c."""
     C, top = coefficients
-    powers = np.ones((C.shape[1], c.size))
-    with np.errstate(under="ignore"):
-        powers[1:] = np.cumprod(np.broadcast_to(1.0 / c, (C.shape[1] - 1, c.size)), axis=0)
-    return (C @ powers) * c**top
+    return (C @ power_rows(1.0 / c, C.shape[1])) * c**top
 
 
 def piecewise(c, edges, pieces, rows):

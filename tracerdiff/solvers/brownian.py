@@ -50,7 +50,7 @@ from ..numerics.bessel import i01e
 from ..numerics.special import erf
 from ..numerics.collocation import gauss_legendre, sinh_grid
 from ..numerics.laurent import (ASYMPTOTIC_SWITCH_2D, asymptotic_coefficients, closed_coefficients,
-                                inverse_power_sum, laurent_sum, piecewise)
+                                inverse_power_sum, laurent_sum, piecewise, power_rows)
 from ..status import NO_CE_SOLUTION, OK, REASONS, SLOW_RELAXATION
 
 SERIES_SWITCH = 2.0        # derive/brownian.py: Taylor polynomials below this speed, closed forms above
@@ -108,9 +108,7 @@ def _taylor(c, coefficients):
     steps cost ~70 µs of array calls even for one speed, the Newton steps of `shell`; the rounding
     is the same order, Σ|a_k| t^k ε, t < SERIES_SWITCH²)."""
     C, odd, S = coefficients
-    powers = np.ones((C.shape[1], c.size))
-    powers[1:] = np.cumprod(np.broadcast_to(c * c, (C.shape[1] - 1, c.size)), axis=0)
-    acc = C @ powers
+    acc = C @ power_rows(c * c, C.shape[1])
     acc[odd] *= c
     return S @ acc
 
