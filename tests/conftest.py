@@ -22,6 +22,14 @@ def record(module, key, value):
 
 
 @pytest.fixture
+def no_exact_table(monkeypatch):
+    """order="auto" without its first rung, the exact table (solvers/exact_table.py): for the tests
+    of the Sonine ladder and of the solver behind it, which the table would answer for."""
+    from tracerdiff.solvers import exact_table
+    monkeypatch.setattr(exact_table, "_TABLE", False)
+
+
+@pytest.fixture
 def report(request):
     """dict-like: report[key] = value records a measured figure under the test's module."""
     class _Section(dict):

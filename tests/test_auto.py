@@ -16,6 +16,8 @@ import tracerdiff as td
 from tracerdiff.solvers import exact as E
 
 FINE = dict(n=80, m=48, q=32, refine=0)
+# the ladder behind the exact table (tests/test_exact_table.py tests that rung)
+pytestmark = pytest.mark.usefixtures("no_exact_table")
 
 
 def _exact(alpha, mu, omega):

@@ -135,7 +135,7 @@ def test_an_installed_package_is_not_rewritten(tmp_path, monkeypatch, capsys):
     assert (site / "generated" / "_kernels.py").read_text() == "installed\n"
 
 
-@pytest.mark.parametrize("step", ["gas_table", "phase_table"])
+@pytest.mark.parametrize("step", ["gas_table", "phase_table", "exact_table"])
 def test_an_installed_package_is_not_rewritten_by_a_build_step(step, tmp_path, monkeypatch, capsys):
     """The numerical build steps (derive.SEPARATE) refuse their default target outside a source
     checkout, like `python -m derive`, before any solve; --out elsewhere is taken."""

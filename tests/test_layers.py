@@ -20,7 +20,8 @@ RANK = {"validate": 0, "status": 0, "numerics": 1, "solvers": 2, "reference": 3,
 
 # function-local imports that are deliberate: optional dependencies, and tables too large to
 # parse on the paths that never use them (the reason stands next to each in the source)
-LAZY = {("tracerdiff/solvers/galerkin.py", "generated._hcs_d_tables")}
+LAZY = {("tracerdiff/solvers/galerkin.py", "generated._hcs_d_tables"),
+        ("tracerdiff/solvers/exact_table.py", "generated._exact_table")}
 
 
 def _modules():

@@ -25,11 +25,11 @@ from .solvers import exact, first_sonine, hcs_sonine, phase
 from .solvers.hcs_sonine import HCS_MAX
 from .solvers.maxwellian import theta_gaussian
 from .solvers.grid import sonine_background
-from .status import (ABOVE_RTOL, HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
+from .status import (ABOVE_RTOL, EXACT_UNRESOLVED, HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
                      HCS_SERIES_NOT_CONVERGED, KEEPS_VALUE, OK, ORDERED_PHASE, reasons_of)
 from .validate import Points
 
-__all__ = ["ReferenceState", "build", "marked", "exact_state", "HCS_ORDERS"]
+__all__ = ["ReferenceState", "build", "marked", "exact_state", "table_state", "HCS_ORDERS"]
 
 HCS_ORDERS = tuple(range(1, HCS_MAX + 1)) + ("auto", "exact")
 
@@ -54,7 +54,7 @@ class ReferenceState:
     status : ndarray of int8
         tracerdiff.status codes.
     method : str
-        "first_sonine", "gaussian", "sonine" or "exact".
+        "first_sonine", "gaussian", "sonine", "exact" or "exact table" (mixed ones "mixed").
     order : ndarray of int
         The HCS Sonine order used per point (1 for the first Sonine approximation, 0 for exact).
     error : ndarray
@@ -156,6 +156,31 @@ def exact_state(pts, r):
         theta = pts.mu / gamma
     return ReferenceState(gamma, theta, r["zeta"], r["a"], r["b"], hcs_status, "exact",
                           np.zeros(n, dtype=np.int16), error, ordered, False, pts, dist)
+
+
+def table_state(pts, gamma, error):
+    """The reference state of the exact table (solvers/exact_table.py) at the flat points pts (α22 =
+    α12, φ = 0, spheres): its γ and stated error, ζ* and the a_k of the tail-resolved gas (the
+    table's background), no b_k (NaN: the table holds no Φ1), `ordered` from the μ_c table
+    (`phase.ordered_lookup`)."""
+    n = pts.size
+    a = np.full((n, HCS_MAX + 1), np.nan)
+    zeta = np.full(n, np.nan)
+    alphas, inverse = np.unique(pts.alpha22, return_inverse=True)
+    for k, al in enumerate(alphas):
+        gas, z = exact.background(float(al), 0.0)
+        row = np.zeros(HCS_MAX + 1)
+        row[0] = 1.0
+        row[2:2 + len(gas)] = gas[:HCS_MAX - 1]
+        a[inverse == k], zeta[inverse == k] = row, z
+    b = np.full((n, HCS_MAX + 1), np.nan)
+    gamma = np.asarray(gamma, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta = pts.mu / gamma
+    status = np.where(np.isfinite(gamma), OK, EXACT_UNRESOLVED).astype(np.int8)
+    return ReferenceState(gamma, theta, zeta, a, b, status, "exact table", np.zeros(n, dtype=np.int16),
+                          np.asarray(error, dtype=float), phase.ordered_lookup(pts.alpha, pts.mu, pts.omega), False,
+                          pts, np.full(n, None, dtype=object))
 
 
 def build(pts, hcs_order=1, hcs_rtol=1e-4, sonine_corrections=True, equipartition=False, check_ordered=True,

@@ -61,13 +61,13 @@ from .. import reference
 from ..solvers.hcs_sonine import HCS_MAX
 from ..status import ABOVE_RTOL, OK
 from .models import (HCS_C1, HCS_C2, HCS_GAS_HEAVY, HCS_GAS_LIGHT, HCS_MU_C, Flat, exact_d, reference_error,
-                     sonine_d)
+                     sonine_d, table_d)
 
 __all__ = ["auto_d", "AUTO_METHODS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT", "HCS_GAS_HEAVY",
            "EXACT_FLOOR", "HCS_STEP", "IMPROVED_ORDERS"]
 
 EXACT_FLOOR = 1e-8
-AUTO_METHODS = ("D[1]", "D[2]", "D[N]", "D[N] hcs_order=M", "exact")
+AUTO_METHODS = ("exact table", "D[1]", "D[2]", "D[N]", "D[N] hcs_order=M", "exact")
 IMPROVED_ORDERS = tuple(range(4, HCS_MAX + 1))      # the M tried on the improved rung, cheapest first
 HCS_STEP = 5.0      # the improved rung's reference-state error: HCS_STEP × |D_M − D_{M−1}|/D_M (see module doc)
 
@@ -124,12 +124,37 @@ def improved_rung(pts, idx, rtol, float_rtol):
 
 
 def auto_d(pts, rtol, float_rtol):
-    """order="auto" at flat points: a `Flat` with per-point method ("D[1]", "D[2]", "D[N]",
-    "D[N] hcs_order=M" or "exact"), the estimated error, the Sonine order (0 for exact), the
-    reference state of the model used (the first-Sonine one, the order-M one, or the exact one
-    where the solver answered) and the diagnostics tau_v (exact solver only, NaN elsewhere) and
-    hcs_order (M of the improved rung, 1 for the first-Sonine rungs, 0 for exact).  Beyond the
-    Santos–Dufty point only the solver answers."""
+    """order="auto" at flat points: a `Flat` with per-point method ("exact table", "D[1]", "D[2]",
+    "D[N]", "D[N] hcs_order=M" or "exact"), the estimated error, the Sonine order (0 for exact and
+    the table), the reference state of the model used (the table's, the first-Sonine one, the
+    order-M one, or the exact one where the solver answered) and the diagnostics tau_v (exact
+    solver and table, NaN elsewhere) and hcs_order (M of the improved rung, 1 for the
+    first-Sonine rungs, 0 for exact and the table).  The exact table first, where it answers within
+    rtol (a lookup, ~10 µs per point: cheaper than deciding any Sonine rung, whose error estimate
+    needs D[2], D[3] and the ordered-phase check); the Sonine ladder and the solver at the rest.
+    Beyond the Santos–Dufty point only the table and the solver answer."""
+    tab = table_d(pts, rtol)
+    took = np.isfinite(tab.value)
+    if not took.any():
+        return _ladder(pts, rtol, float_rtol)
+    n = pts.size
+    value, error, status = tab.value.copy(), tab.error.copy(), tab.status.copy()
+    method = np.full(n, AUTO_METHODS[0], dtype=object)
+    order = np.zeros(n, dtype=np.int16)
+    hcs = np.zeros(n, dtype=np.int16)
+    tau_v = tab.diagnostics["tau_v"].copy()
+    state = tab.state
+    i = np.nonzero(~took)[0]
+    if i.size:
+        r = _ladder(pts.take(i), rtol, float_rtol)
+        value[i], error[i], status[i], method[i], order[i] = r.value, r.error, r.status, r.method, r.order
+        hcs[i], tau_v[i] = r.diagnostics["hcs_order"], r.diagnostics["tau_v"]
+        state = _splice(state, i, r.state)
+    return Flat(value, status, method, error, order, state, {"tau_v": tau_v, "hcs_order": hcs})
+
+
+def _ladder(pts, rtol, float_rtol):
+    """`auto_d` without the table: the Sonine rungs, then the exact solver."""
     n = pts.size
     cand, state = sonine_candidates(pts, rtol, float_rtol)
     value, error, tau_v = np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan)
@@ -140,7 +165,7 @@ def auto_d(pts, rtol, float_rtol):
     todo = np.ones(n, dtype=bool)
     for k, (flat, e) in enumerate(cand):
         pick = todo & ~state.ordered & (flat.status == OK) & (e <= rtol)
-        value[pick], error[pick], method[pick], order[pick] = flat.value[pick], e[pick], AUTO_METHODS[k], \
+        value[pick], error[pick], method[pick], order[pick] = flat.value[pick], e[pick], AUTO_METHODS[k + 1], \
             flat.order[pick]
         hcs[pick] = 1
         todo &= ~pick

@@ -11,9 +11,10 @@ from functools import lru_cache
 import numpy as np
 
 from .. import reference
-from ..solvers import exact, first_sonine, galerkin, hcs_sonine
+from ..solvers import exact, exact_table, first_sonine, galerkin, hcs_sonine
+from ..solvers.grid import SLOW_TAU
 from ..solvers.maxwellian import mu_c_estimate
-from ..status import INACCURATE, OK, ORDERED_PHASE, SONINE_INACCURATE
+from ..status import EXACT_UNRESOLVED, INACCURATE, OK, ORDERED_PHASE, SLOW_RELAXATION, SONINE_INACCURATE
 
 __all__ = ["Flat", "sonine_d", "exact_d", "mark_ordered", "mark_inaccurate", "sonine_error", "reference_error",
            "flag_threshold", "ErrorModel", "ERROR_MODELS", "HCS_C1", "HCS_C2", "HCS_MU_C", "HCS_GAS_LIGHT",
@@ -179,6 +180,32 @@ def mark_ordered(flat):
     status = np.where(o, ORDERED_PHASE, flat.status).astype(np.int8)
     return Flat(np.where(o, np.nan, flat.value), status, flat.method, np.where(o, np.nan, flat.error),
                 flat.order, flat.state.marked(), flat.diagnostics)
+
+
+def table_d(pts, rtol):
+    """D* of the exact table (solvers/exact_table.py) where it answers within rtol: spheres, α22 =
+    α12, φ = 0, inside its domain, its leaf's stated error ≤ rtol and τ_v clear of SLOW_TAU by its
+    own error (the status is then OK or SLOW_RELAXATION); elsewhere NaN with status
+    EXACT_UNRESOLVED (the caller solves those).  error: the leaf's stated error; diagnostics: tau_v."""
+    n = pts.size
+    nan = np.full(n, np.nan)
+    status = np.full(n, EXACT_UNRESOLVED, dtype=np.int8)
+    value, gamma, tau, err = nan.copy(), nan.copy(), nan.copy(), np.full(n, np.inf)
+    use = np.zeros(n, dtype=bool)
+    if pts.dim == 3 and exact_table.available():
+        i = np.nonzero((pts.alpha == pts.alpha22) & (pts.phi == 0))[0]
+        if i.size:
+            d, g, t, e, te = exact_table.lookup(pts.alpha[i], pts.mu[i], pts.omega[i])
+            slow = t > SLOW_TAU * np.exp(te)
+            fast = t < SLOW_TAU * np.exp(-te)
+            ok = (e <= rtol) & (slow | fast) & np.isfinite(d) & np.isfinite(g)
+            j = i[ok]
+            value[j], gamma[j], tau[j], err[j] = d[ok], g[ok], t[ok], e[ok]
+            status[j] = np.where(slow[ok], SLOW_RELAXATION, OK)
+            use[j] = True
+    state = reference.table_state(pts, np.where(use, gamma, np.nan), np.where(use, err, np.nan))
+    return Flat(value, status, "exact table", np.where(use, err, np.nan), np.zeros(n, dtype=np.int16), state,
+                {"tau_v": tau})
 
 
 def exact_d(pts, rtol, sonine_corrections=True):

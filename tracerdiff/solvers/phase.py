@@ -211,3 +211,18 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
         else:
             out[idx] = [_point_is_ordered(key[0], float(mu_[j]), key[2], key[1], key[3], dim) for j in idx]
     return out.reshape(shape)
+
+
+def ordered_lookup(alpha, mu, omega, dim=3):
+    """Boolean mask of `ordered_phase` at α22 = α12, φ = 0 without any solve: μ > μ_c of the table
+    inside it, μ + 1 > E (the Maxwellian estimate) outside — within the table's `band` of μ_c the
+    sign of the table's value (the flag of an answer that is valid on both sides: the exact table's,
+    solvers/exact_table.py)."""
+    al, mu_, om = (np.ravel(np.asarray(x, dtype=float)) for x in np.broadcast_arrays(alpha, mu, omega))
+    E = table_coordinates(al, al, om, np.zeros_like(al), dim)
+    out = mu_ + 1.0 > E
+    inside = in_table(al, al, E, dim)
+    i = np.nonzero(inside)[0]
+    if i.size:
+        out[i] = mu_[i] > mu_c_table(al[i], E[i], dim)
+    return out

@@ -1,0 +1,178 @@
+"""The exact solver's answer as a checked table: γ, D* and τ_v of `order="exact"` by lookup.
+
+Spheres, α22 = α12 = α, φ = 0, the tail-resolved gas (the solver's default background).  The
+impurity problem depends on the point through α, s = (σ12/σ2)² = ((1 + ω)/2)² and μ (grid.py); the
+table is piecewise Chebyshev in the coordinates
+
+    u = −ln(1 − α),   σ = ln s,   y = ln μ − t_c(α, σ),
+
+y measured from the Santos–Dufty crossover: t_c = ln(μ_FP + SHIFT), μ_FP + 1 = (1 + α)/a_c the
+Fokker–Planck transition, where H(0) of the zero-flux form (Q) of solvers/brownian.py changes sign:
+H_F(0)/a + H_R(0) − ζ*/(s a²) = 0 (H_F, H_R of the gas at c = 0; exact μ_c lies 0.9 … 1.6 above
+μ_FP over the μ_c table, hence SHIFT), so that the crossover, smoothed over ~μ_c^{-1/2} in ln μ,
+lies near y = 0 everywhere instead of cutting obliquely through the boxes; u, because towards the
+elastic limit the point depends on α chiefly through ζ* ∝ 1 − α² (and μ_c ∝ 1/(1 − α)).  H_F(0), H_R(0) and ζ*
+are Chebyshev series in α (ALIGN).
+
+The boxes come from adaptive bisection (derive/exact_table.py, a separate build step): each leaf a
+tensor Chebyshev interpolant of ln D*, ln γ, ln τ_v at its degree, checked at random points
+inside it against the solver; its stated error (`ERROR`, relative, of γ and D*) is twice the largest
+checked difference plus the largest `.error` of the solver at its nodes and checks.  The leaves
+are found by descending the bisection tree (vectorized over points).
+"""
+import math
+from pathlib import Path
+
+import numpy as np
+from numpy.polynomial import chebyshev as C
+
+SHIFT = 1.2
+ALPHA_LO, ALPHA_HI = 0.05, 0.99
+OMEGA_LO, OMEGA_HI = 0.1, 20.0
+SIGMA_LO, SIGMA_HI = 2.0 * math.log((1.0 + OMEGA_LO) / 2.0), 2.0 * math.log((1.0 + OMEGA_HI) / 2.0)
+MU_LO, MU_HI = 1e-3, 1e4
+Y_LO, Y_HI = -17.5, 9.0
+U_LO, U_HI = -math.log(1.0 - ALPHA_LO), -math.log(1.0 - ALPHA_HI)
+
+
+def alpha_coordinate(alpha):
+    return 2.0 * (np.asarray(alpha, dtype=float) - ALPHA_LO) / (ALPHA_HI - ALPHA_LO) - 1.0
+
+
+def center(alpha, sigma, align):
+    """t_c(α, σ) = ln(μ_FP + SHIFT) of the module docstring; align = the Chebyshev coefficients in
+    α of (H_F(0), H_R(0), ζ*)."""
+    t = alpha_coordinate(alpha)
+    hf, hr, zeta = (C.chebval(t, np.asarray(c, dtype=float)) for c in align)
+    q = zeta / np.exp(sigma)
+    # a_c, the positive root of H_R a² + H_F a − q = 0, in the form without cancellation
+    a_c = 2.0 * q / (hf + np.sqrt(hf * hf + 4.0 * hr * q))
+    return np.log(np.maximum((1.0 + np.asarray(alpha, dtype=float)) / a_c - 1.0 + SHIFT, 0.05))
+
+
+def coordinates(alpha, mu, omega, align):
+    """(u, σ, y) of the points (arrays, stacked on the last axis)."""
+    alpha = np.asarray(alpha, dtype=float)
+    sigma = 2.0 * np.log((1.0 + np.asarray(omega, dtype=float)) / 2.0)
+    y = np.log(np.asarray(mu, dtype=float)) - center(alpha, sigma, align)
+    return np.stack(np.broadcast_arrays(-np.log1p(-alpha), sigma, y), axis=-1)
+
+
+def point(u, sigma, y, align):
+    """(α, μ, ω) of table coordinates (the inverse of `coordinates`)."""
+    alpha = -np.expm1(-np.asarray(u, dtype=float))
+    mu = np.exp(y + center(alpha, sigma, align))
+    return alpha, mu, 2.0 * np.exp(0.5 * sigma) - 1.0
+
+
+def chebyshev_nodes(deg):
+    """The deg + 1 Chebyshev points of the first kind on [−1, 1], descending."""
+    return np.cos(np.pi * (np.arange(deg + 1) + 0.5) / (deg + 1))
+
+
+def tensor_coefficients(values):
+    """Coefficients c[i, j, k] of Σ c T_i T_j T_k through the values at the tensor Chebyshev nodes
+    (values[..., i, j, k] at `chebyshev_nodes` of each axis; leading axes are kept)."""
+    c = np.asarray(values, dtype=float)
+    for ax in range(-3, 0):
+        n = c.shape[ax]
+        inv = np.linalg.inv(C.chebvander(chebyshev_nodes(n - 1), n - 1))
+        c = np.moveaxis(np.tensordot(inv, np.moveaxis(c, ax, 0), axes=1), 0, ax)
+    return c
+
+
+def box_local(x, lo, hi):
+    """Coordinates x (…, 3) mapped to [−1, 1]³ of the boxes [lo, hi]."""
+    return 2.0 * (x - lo) / (hi - lo) - 1.0
+
+
+def tensor_evaluate(coef, t):
+    """Σ c[p, …, i, j, k] T_i(t0) T_j(t1) T_k(t2) per point p: coef (P, F, I, J, K), t (P, 3) → (P, F)."""
+    va = C.chebvander(t[:, 0], coef.shape[2] - 1)
+    vs = C.chebvander(t[:, 1], coef.shape[3] - 1)
+    vy = C.chebvander(t[:, 2], coef.shape[4] - 1)
+    return np.einsum("pfijk,pi,pj,pk->pf", coef, va, vs, vy, optimize=True)
+
+
+_TABLE = None
+
+
+def _table():
+    """The emitted table (generated/_exact_table.py and its .npy), loaded on first use: (module,
+    coefficients) or None where it has not been built."""
+    global _TABLE
+    if _TABLE is None:
+        try:
+            # on first use, not at import: its module and coefficients are megabytes that only
+            # order="auto" reads
+            from generated import _exact_table as t
+        except ImportError:
+            _TABLE = False
+        else:
+            coef = np.load(Path(t.__file__).with_suffix(".npy"))
+            _TABLE = (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
+                      np.array(t.ERROR), np.array(t.TAU_ERROR))
+    return _TABLE or None
+
+
+def available():
+    """Whether the table has been built (`python -m derive.exact_table`)."""
+    return _table() is not None
+
+
+def leaves(x):
+    """The leaf index of each point x (P, 3) of table coordinates, −1 outside every leaf."""
+    t, _, nodes, *_ = _table()
+    P = x.shape[0]
+    edges = (np.asarray(t.INITIAL_U), np.asarray(t.INITIAL_SIGMA), np.asarray(t.INITIAL_Y))
+    inside = np.ones(P, dtype=bool)
+    idx = []
+    for ax, e in enumerate(edges):
+        k = np.searchsorted(e, x[:, ax], side="right") - 1
+        inside &= (x[:, ax] >= e[0]) & (x[:, ax] <= e[-1])
+        idx.append(np.clip(k, 0, e.size - 2))
+    shape = tuple(e.size - 1 for e in edges)
+    node = np.asarray(t.ROOTS)[np.ravel_multi_index(idx, shape)]
+    axis = nodes[:, 0].astype(int)
+    for _ in range(64):
+        a = axis[node]
+        live = a >= 0
+        if not live.any():
+            break
+        n = node[live]
+        go_left = x[live, a[live]] < nodes[n, 1]
+        node[live] = np.where(go_left, nodes[n, 2], nodes[n, 3]).astype(int)
+    leaf = nodes[node, 4].astype(int)
+    return np.where(inside & (axis[node] == -1), leaf, -1)
+
+
+CHUNK = 2048        # points per evaluation block (P × 3 × 441 coefficients gathered)
+
+
+def lookup(alpha, mu, omega):
+    """(D*, γ, τ_v, error, ln τ_v error) at the points (flat arrays; α22 = α12, φ = 0, spheres, the
+    tail-resolved gas): NaN values and inf errors outside the table's domain (α ∈ [ALPHA_LO,
+    ALPHA_HI], ω ∈ [OMEGA_LO, OMEGA_HI], μ ∈ [MU_LO, MU_HI]) or where its leaf has no answer."""
+    t, coef, _, lo, hi, const, error, tau_error = _table()
+    alpha, mu, omega = (np.asarray(v, dtype=float).ravel() for v in (alpha, mu, omega))
+    P = alpha.size
+    out = np.full((P, 3), np.nan)
+    err, terr = np.full(P, np.inf), np.full(P, np.inf)
+    dom = ((alpha >= ALPHA_LO) & (alpha <= ALPHA_HI) & (omega >= OMEGA_LO) & (omega <= OMEGA_HI)
+           & (mu >= MU_LO) & (mu <= MU_HI))
+    i = np.nonzero(dom)[0]
+    if i.size:
+        x = coordinates(alpha[i], mu[i], omega[i], t.ALIGN)
+        leaf = leaves(x)
+        ok = leaf >= 0
+        ok[ok] = np.isfinite(error[leaf[ok]])
+        i, x, leaf = i[ok], x[ok], leaf[ok]
+        for s in range(0, i.size, CHUNK):
+            sl = slice(s, s + CHUNK)
+            f = leaf[sl]
+            v = tensor_evaluate(coef[f].astype(float), box_local(x[sl], lo[f], hi[f])) + const[f]
+            out[i[sl]] = v
+        err[i], terr[i] = error[leaf], tau_error[leaf]
+    with np.errstate(over="ignore"):
+        vals = np.exp(out)
+    return vals[:, 0], vals[:, 1], vals[:, 2], err, terr
