@@ -8,9 +8,11 @@ missing ones), so an interrupted build loses at most the batch in flight.
 
 Adaptive bisection in the coordinates (u, σ, y) of solvers/exact_table.py: the domain starts as
 INITIAL boxes; each box is interpolated at DEG (tensor Chebyshev points of the first kind) and
-checked at CHECKS random points inside it (seeded by the box's name); its error is twice the
-largest difference of ln D*, ln γ between the interpolant and the solver at the checks, plus the
-largest solver `.error` at its nodes and checks.  A box above TARGET is halved along the axis whose
+checked at CHECKS random points inside it (seeded by the box's name); its error (for the halving)
+is the larger of twice the largest difference of ln D*, ln γ between the interpolant and the
+solver at the checks and the size of its last Chebyshev order (`tail`), plus the largest solver
+`.error` at its nodes and checks; the table states ERROR_MARGIN times that difference instead of
+twice (a box's largest error lies between its checks).  A box above TARGET is halved along the axis whose
 last two Chebyshev orders are largest, down to MAX_DEPTH halvings; a box whose μ range misses
 [MU_LO, MU_HI] is not solved.  Leaves keep their error; the runtime answers from a leaf only where
 that error is within the caller's rtol.
@@ -47,6 +49,7 @@ INITIAL_Y = (T.Y_LO, -8.75, -4.0, -1.0, 0.0, 1.0, 4.0, T.Y_HI)
 INITIAL_U = (T.U_LO, 0.5 * (T.U_LO + T.U_HI), T.U_HI)
 INITIAL_SIGMA = (T.SIGMA_LO, 0.5 * (T.SIGMA_LO + T.SIGMA_HI), T.SIGMA_HI)
 BATCH = 24                 # boxes solved (and cached) together
+ERROR_MARGIN = 3.0         # the stated error: this × the largest checked difference (+ the solver's, the rounding)
 SOLVER_DEPTH = 5           # a box whose solver errors exceed TARGET is halved only this deep (to localize them)
 NAN_DEPTH = 4              # a box with a node the solver does not answer is halved only this deep
 MAX_BOXES = 1200           # the campaign's budget of solved boxes
@@ -129,8 +132,8 @@ def judge(box, vals):
     fit = T.tensor_evaluate(np.broadcast_to(coef, (checks.shape[0],) + coef.shape), checks)
     diff = np.abs(fit - chk[:, :3])
     interp = float(np.max(diff[:, :2]))
-    box.update(coef=coef, interp=interp, tau_error=float(np.max(diff[:, 2])),
-               solver_error=float(np.max(v[:, 4])), error=2.0 * interp + float(np.max(v[:, 4])))
+    box.update(coef=coef, interp=interp, tau_error=float(np.max(diff[:, 2])), solver_error=float(np.max(v[:, 4])))
+    box["error"] = split_error(box)
     tails = []
     for ax in range(3):
         sl = [slice(None)] * 4
@@ -141,16 +144,37 @@ def judge(box, vals):
     return box
 
 
+def tail(coef, rows=slice(0, 2)):
+    """The root-mean-square size of the last Chebyshev order (the shell of coefficients with some
+    index at its axis's degree), the larger of ln D* and ln γ (rows; 2: ln τ_v): where the series has converged the
+    rest it leaves out is of that size (it tells what checks between nodes miss near a box's
+    faces: on the seed-1904 sample the checks alone, 3×, covered the actual error at 97.8 % of the
+    points, with the tail 99.9 %)."""
+    c = np.asarray(coef, dtype=float)[rows]
+    last = np.zeros(c.shape[1:], dtype=bool)
+    last[-1, :, :] = last[:, -1, :] = last[:, :, -1] = True
+    return float(np.sqrt(np.sum(c[:, last] ** 2, axis=1)).max())
+
+
+def split_error(b):
+    """A box's error for the halving: max(2 × the checked difference, `tail`) + the solver's."""
+    return max(2.0 * b["interp"], tail(b["coef"])) + b["solver_error"]
+
+
+def stated_error(b):
+    """A leaf's stated error: max(ERROR_MARGIN × the checked difference, `tail`) + the solver's."""
+    return max(ERROR_MARGIN * b["interp"], tail(b["coef"])) + b["solver_error"]
+
+
 def wants_split(b):
-    """Above TARGET from its interpolation, where that is above the solver's own errors too (to
-    MAX_DEPTH), or from the solver's own errors at its
-    nodes (to SOLVER_DEPTH: where they are large, halving localizes them), or without an answer
-    at a node (to NAN_DEPTH)."""
+    """Above TARGET (`split_error`) from its interpolation, where that is above the solver's own
+    errors too (to MAX_DEPTH), or from the solver's own errors at its nodes (to SOLVER_DEPTH:
+    where they are large, halving localizes them), or without an answer at a node (to NAN_DEPTH)."""
     if b["coef"] is None:
         return b["depth"] < NAN_DEPTH
-    if b["error"] <= TARGET:
+    if split_error(b) <= TARGET:
         return False
-    if 2.0 * b["interp"] > max(0.5 * TARGET, b["solver_error"]):
+    if max(2.0 * b["interp"], tail(b["coef"])) > max(0.5 * TARGET, b["solver_error"]):
         return b["depth"] < MAX_DEPTH
     return b["depth"] < SOLVER_DEPTH
 
@@ -280,8 +304,8 @@ def build(cache, align, align_err):
         # storing the non-constant coefficients in float32: at most Σ|c − c32| off in ln D*, ln γ
         rounding = float(np.max(np.sum(np.abs(c - c32.astype(float)), axis=(1, 2, 3))[:2]))
         coef[i] = c32
-        error[i] = b["error"] + rounding
-        tau_error[i] = 2.0 * b["tau_error"] + rounding
+        error[i] = stated_error(b) + rounding
+        tau_error[i] = max(ERROR_MARGIN * b["tau_error"], tail(b["coef"], slice(2, 3))) + rounding
     return dict(roots=roots, nodes=nodes, lo=[b["lo"] for b in leaves], hi=[b["hi"] for b in leaves], const=const,
                 coef=coef.astype(np.float32), error=error, tau_error=tau_error, align=align, align_err=align_err,
                 solves=sum(len(b["values"]) for b in boxes.values()), boxes=len(boxes), leaves=len(leaves),
@@ -302,8 +326,9 @@ tail-resolved gas): read by tracerdiff/solvers/exact_table.py, which says what t
 leaves ({t["usable"]} with an answer).  Each leaf: a tensor Chebyshev interpolant of degree {DEG}
 in its box [LO, HI] of (u, σ, y); CONST its constant terms (ln D*, ln γ, ln τ_v), the other
 coefficients in _exact_table.npy (float32, leaf × quantity × i × j × k).  ERROR: the leaf's stated
-relative error of D* and γ (twice the largest difference from the solver at {CHECKS} random points
-inside it, plus the solver's largest `.error` there and at the nodes, plus the float32 rounding);
+relative error of D* and γ (the larger of {ERROR_MARGIN:g} × the largest difference from the solver at
+{CHECKS} random points inside it and the r.m.s. size of its last Chebyshev order, plus the solver's
+largest `.error` there and at the nodes, plus the float32 rounding);
 median {q[0]:.1e}, 90 % {q[1]:.1e}, max {q[2]:.1e}; inf: no answer (a node the solver did not
 answer).  TAU_ERROR: of ln τ_v.  ALIGN: the Chebyshev coefficients in α of H_F(0), H_R(0), ζ*
 (degree {DEG_ALIGN}, within {t["align_err"]:.1e} of direct values).  The tree: ROOTS the initial boxes

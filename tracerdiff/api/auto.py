@@ -1,6 +1,10 @@
 """order="auto": the cheapest diffusion model whose estimated relative error meets rtol.
 
-The ladder, by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
+First the exact table (solvers/exact_table.py: the exact solver's γ, D*, τ_v interpolated, ~10 µs
+per point batched; spheres, α22 = α12, φ = 0 inside its domain) where its stated error meets rtol
+and τ_v is clear of SLOW_TAU by its own error: cheaper than deciding any Sonine rung (whose
+estimate needs D[2], D[3], the reference state and the ordered-phase check) and as accurate as
+it says.  Then, at the other points, the ladder by cost per point: D[1], D[2], the converged D[N] (all on the first-Sonine reference
 state; ~1 µs, ~1 µs, ~0.1 ms), D[N] on the order-M Sonine reference state (M = 4, 5, the
 cheapest M that meets rtol; ~0.4 ms per point batched), then the exact solver (at rtol 1e-3 median
 8 ms, mean 14 ms per point over the issue-19 domain, benchmarks/results/bench_exact_speed_1e-3.txt;

@@ -118,7 +118,9 @@ def diffusion(alpha: ArrayLike, mu: ArrayLike, omega: ArrayLike, *, order: int |
         (3.11); with hcs_order > 1 every order uses it (it also takes a_3 … a_M, b_3 … b_M).
         "sonine": the smallest N whose next order changes D by ≤ rtol (SERIES_NOT_CONVERGED at
         N_MAX, SERIES_DIVERGING where the corrections grow again: at strong dissipation the series
-        is asymptotic).  "auto": the cheapest of D[1], D[2], D[N], D[N] on the order-M Sonine HCS
+        is asymptotic).  "auto": the exact table (the exact solver's answer interpolated, spheres
+        with alpha22 = alpha and phi = 0, where its stated error is ≤ rtol; method "exact table"),
+        else the cheapest of D[1], D[2], D[N], D[N] on the order-M Sonine HCS
         (M = 4, 5; spheres only) and the exact solver whose estimated relative error is ≤ rtol
         (`tracerdiff.api.auto`).  "exact": the tail-resolving
         solver (no Sonine truncation of the HCS or of (3.11)), grid error ≤ rtol.

@@ -109,10 +109,15 @@ def _table():
         except ImportError:
             _TABLE = False
         else:
-            coef = np.load(Path(t.__file__).with_suffix(".npy"))
-            _TABLE = (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
-                      np.array(t.ERROR), np.array(t.TAU_ERROR))
+            _TABLE = load(t, np.load(Path(t.__file__).with_suffix(".npy")))
     return _TABLE or None
+
+
+def load(t, coef):
+    """The table as `lookup` reads it, from its module t (or any namespace with its names) and the
+    coefficient array."""
+    return (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
+            np.array(t.ERROR), np.array(t.TAU_ERROR))
 
 
 def available():
