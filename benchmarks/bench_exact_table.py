@@ -46,6 +46,8 @@ def auto_cost(a, mu, om, rtol, table):
     if not table:
         T._TABLE = False
     try:
+        # warm: the first call of each rung loads its tables (galerkin's lazy entries: ~0.3 s once)
+        td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
         t, r = timed(lambda: td.diffusion(a, mu, om, order="auto", rtol=rtol, full_output=True), repeats=1)
     finally:
         T._TABLE = saved

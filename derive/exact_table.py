@@ -50,7 +50,7 @@ INITIAL_U = (T.U_LO, 0.5 * (T.U_LO + T.U_HI), T.U_HI)
 INITIAL_SIGMA = (T.SIGMA_LO, 0.5 * (T.SIGMA_LO + T.SIGMA_HI), T.SIGMA_HI)
 BATCH = 24                 # boxes solved (and cached) together
 ERROR_MARGIN = 3.0         # the stated error: this × the largest checked difference (+ the solver's, the rounding)
-SOLVER_DEPTH = 5           # a box whose solver errors exceed TARGET is halved only this deep (to localize them)
+SOLVER_DEPTH = 8           # a box whose solver errors exceed TARGET is halved only this deep (to localize them)
 NAN_DEPTH = 4              # a box with a node the solver does not answer is halved only this deep
 MAX_BOXES = 1200           # the campaign's budget of solved boxes
 

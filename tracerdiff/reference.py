@@ -24,6 +24,7 @@ import numpy as np
 from .solvers import exact, first_sonine, hcs_sonine, phase
 from .solvers.hcs_sonine import HCS_MAX
 from .solvers.maxwellian import theta_gaussian
+from .solvers.gas_fixed_point import gas_tabulated
 from .solvers.grid import sonine_background
 from .status import (ABOVE_RTOL, EXACT_UNRESOLVED, HCS_NO_SOLUTION, HCS_NOT_A_DISTRIBUTION, HCS_NOT_CONVERGED, HCS_SERIES_DIVERGING,
                      HCS_SERIES_NOT_CONVERGED, KEEPS_VALUE, OK, ORDERED_PHASE, reasons_of)
@@ -164,15 +165,10 @@ def table_state(pts, gamma, error):
     table's background), no b_k (NaN: the table holds no Φ1), `ordered` from the μ_c table
     (`phase.ordered_lookup`)."""
     n = pts.size
-    a = np.full((n, HCS_MAX + 1), np.nan)
-    zeta = np.full(n, np.nan)
-    alphas, inverse = np.unique(pts.alpha22, return_inverse=True)
-    for k, al in enumerate(alphas):
-        gas, z = exact.background(float(al), 0.0)
-        row = np.zeros(HCS_MAX + 1)
-        row[0] = 1.0
-        row[2:2 + len(gas)] = gas[:HCS_MAX - 1]
-        a[inverse == k], zeta[inverse == k] = row, z
+    *coef, zeta, _ = gas_tabulated(pts.alpha22)           # the exact solver's background (`exact.background`)
+    a = np.zeros((n, HCS_MAX + 1))
+    a[:, 0] = 1.0
+    a[:, 2:2 + len(coef)] = np.stack(coef, axis=1)[:, :HCS_MAX - 1]
     b = np.full((n, HCS_MAX + 1), np.nan)
     gamma = np.asarray(gamma, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):

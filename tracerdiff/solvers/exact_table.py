@@ -43,7 +43,7 @@ def center(alpha, sigma, align):
     """t_c(α, σ) = ln(μ_FP + SHIFT) of the module docstring; align = the Chebyshev coefficients in
     α of (H_F(0), H_R(0), ζ*)."""
     t = alpha_coordinate(alpha)
-    hf, hr, zeta = (C.chebval(t, np.asarray(c, dtype=float)) for c in align)
+    hf, hr, zeta = (C.chebval(t, c) for c in np.asarray(align, dtype=float))
     q = zeta / np.exp(sigma)
     # a_c, the positive root of H_R a² + H_F a − q = 0, in the form without cancellation
     a_c = 2.0 * q / (hf + np.sqrt(hf * hf + 4.0 * hr * q))
@@ -91,7 +91,11 @@ def tensor_evaluate(coef, t):
     va = C.chebvander(t[:, 0], coef.shape[2] - 1)
     vs = C.chebvander(t[:, 1], coef.shape[3] - 1)
     vy = C.chebvander(t[:, 2], coef.shape[4] - 1)
-    return np.einsum("pfijk,pi,pj,pk->pf", coef, va, vs, vy, optimize=True)
+    # contracted axis by axis, the last first (one batched matrix product each; einsum's path
+    # search alone cost ~0.3 ms a call)
+    r = np.matmul(coef, vy[:, None, None, :, None])[..., 0]          # (P, F, I, J)
+    r = np.matmul(r, vs[:, None, :, None])[..., 0]                    # (P, F, I)
+    return np.matmul(r, va[:, :, None])[..., 0]                       # (P, F)
 
 
 _TABLE = None
@@ -117,7 +121,7 @@ def load(t, coef):
     """The table as `lookup` reads it, from its module t (or any namespace with its names) and the
     coefficient array."""
     return (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
-            np.array(t.ERROR), np.array(t.TAU_ERROR))
+            np.array(t.ERROR), np.array(t.TAU_ERROR), np.array(t.ALIGN, dtype=float))
 
 
 def available():
@@ -158,7 +162,7 @@ def lookup(alpha, mu, omega):
     """(D*, γ, τ_v, error, ln τ_v error) at the points (flat arrays; α22 = α12, φ = 0, spheres, the
     tail-resolved gas): NaN values and inf errors outside the table's domain (α ∈ [ALPHA_LO,
     ALPHA_HI], ω ∈ [OMEGA_LO, OMEGA_HI], μ ∈ [MU_LO, MU_HI]) or where its leaf has no answer."""
-    t, coef, _, lo, hi, const, error, tau_error = _table()
+    t, coef, _, lo, hi, const, error, tau_error, align = _table()
     alpha, mu, omega = (np.asarray(v, dtype=float).ravel() for v in (alpha, mu, omega))
     P = alpha.size
     out = np.full((P, 3), np.nan)
@@ -167,7 +171,7 @@ def lookup(alpha, mu, omega):
            & (mu >= MU_LO) & (mu <= MU_HI))
     i = np.nonzero(dom)[0]
     if i.size:
-        x = coordinates(alpha[i], mu[i], omega[i], t.ALIGN)
+        x = coordinates(alpha[i], mu[i], omega[i], align)
         leaf = leaves(x)
         ok = leaf >= 0
         ok[ok] = np.isfinite(error[leaf[ok]])
