@@ -112,8 +112,9 @@ assert conv.status == td.OK
 # %% [markdown]
 # At strong dissipation the series is asymptotic: at α = 0.5 the even and odd orders approach two
 # limits 0.2 % apart, and `order="sonine"` says SERIES_DIVERGING instead of returning a number.
-# `order="auto"` picks the cheapest model whose estimated error meets rtol — D[1], D[2], the
-# converged D[N] or the tail-resolving exact solver (tracerdiff/exact.py) — and reports it:
+# `order="auto"` picks the cheapest model whose estimated error meets rtol — the exact table (the
+# tail-resolving solver's answer by lookup, with its stated error), D[1], D[2], the converged D[N]
+# or the exact solver itself (tracerdiff/solvers/exact.py) — and reports it:
 
 # %%
 for rt in (1e-2, 1e-3):

@@ -297,10 +297,12 @@ def test_sonine_orders_beyond_santos_dufty_point_are_nan():
     assert td.diffusion(0.7, 8.0, 1.0, order=2, check_accuracy=False, full_output=True).status == td.OK
 
 
+@pytest.mark.usefixtures("no_exact_table")
 def test_auto_picks_cheapest_honest_model():
-    """order="auto": elastic heavy impurity → D[1] at rtol 1e-2, D[2] at 1e-4 (error estimates checked
-    against the exact solver, covers the actual error); strongly inelastic light impurity at
-    rtol 1e-4 → the exact solver; beyond μ_c → exact (no Sonine order applies)."""
+    """order="auto" behind its exact table (tests/test_exact_table.py): elastic heavy impurity → D[1]
+    at rtol 1e-2, D[2] at 1e-4 (error estimates checked against the exact solver, covers the actual
+    error); strongly inelastic light impurity at rtol 1e-4 → the exact solver; beyond μ_c → exact
+    (no Sonine order applies)."""
     pts = ([1.0, 0.5, 0.7], [10.0, 0.125, 15.0], [1.0, 0.5, 1.0])
     r = td.diffusion(*pts, order="auto", rtol=1e-4, full_output=True)
     assert list(r.method) == ["D[2]", "exact", "exact"]
