@@ -43,11 +43,14 @@ def timed(f, repeats=5):
 
 def auto_cost(a, mu, om, rtol, table):
     saved = T._TABLE
+    # warm: the first call of each rung loads its tables (galerkin's lazy entries: ~0.3 s once), the
+    # ladder's with the table off
+    T._TABLE = False
+    td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
+    T._TABLE = saved
     if not table:
         T._TABLE = False
     try:
-        # warm: the first call of each rung loads its tables (galerkin's lazy entries: ~0.3 s once)
-        td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
         t, r = timed(lambda: td.diffusion(a, mu, om, order="auto", rtol=rtol, full_output=True), repeats=1)
     finally:
         T._TABLE = saved

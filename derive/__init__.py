@@ -25,7 +25,7 @@ except PackageNotFoundError:        # a source tree that is not installed
 # alone and does not compare them): name -> the command that builds it
 SEPARATE = {"_phase_table.py": "python -m derive.phase_table", "_phase_table_2d.py": "python -m derive.phase_table --dim 2",
             "_gas_table.py": "python -m derive.gas_table", "_exact_table.py": "python -m derive.exact_table",
-            "_exact_table.npy": "python -m derive.exact_table"}
+            "_exact_table.npy": "python -m derive.exact_table", "_exact_table_errors.npy": "python -m derive.exact_table"}
 
 ROOT = Path(__file__).resolve().parent.parent
 

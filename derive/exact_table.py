@@ -293,10 +293,14 @@ def build(cache, align, align_err):
     coef = np.zeros((len(leaves),) + shape)
     const = np.zeros((len(leaves), 3))
     error = np.full(len(leaves), math.inf)
+    interp = np.full(len(leaves), math.inf)
     tau_error = np.full(len(leaves), math.inf)
+    node_error = np.full((len(leaves),) + shape[1:], np.inf)
+    n = int(np.prod(shape[1:]))
     for i, b in enumerate(leaves):
         if b["coef"] is None:
             continue
+        node_error[i] = np.array(b["values"])[:n, 4].reshape(shape[1:])
         c = np.array(b["coef"], dtype=float)
         const[i] = c[:, 0, 0, 0]
         c[:, 0, 0, 0] = 0.0
@@ -305,9 +309,11 @@ def build(cache, align, align_err):
         rounding = float(np.max(np.sum(np.abs(c - c32.astype(float)), axis=(1, 2, 3))[:2]))
         coef[i] = c32
         error[i] = stated_error(b) + rounding
+        interp[i] = max(ERROR_MARGIN * b["interp"], tail(b["coef"])) + rounding
         tau_error[i] = max(ERROR_MARGIN * b["tau_error"], tail(b["coef"], slice(2, 3))) + rounding
     return dict(roots=roots, nodes=nodes, lo=[b["lo"] for b in leaves], hi=[b["hi"] for b in leaves], const=const,
-                coef=coef.astype(np.float32), error=error, tau_error=tau_error, align=align, align_err=align_err,
+                coef=coef.astype(np.float32), error=error, interp=interp, node_error=node_error.astype(np.float32),
+                tau_error=tau_error, align=align, align_err=align_err,
                 solves=sum(len(b["values"]) for b in boxes.values()), boxes=len(boxes), leaves=len(leaves),
                 usable=len(usable), seconds=sum(b["time"] for b in boxes.values()))
 
@@ -330,7 +336,10 @@ relative error of D* and γ (the larger of {ERROR_MARGIN:g} × the largest diffe
 {CHECKS} random points inside it and the r.m.s. size of its last Chebyshev order, plus the solver's
 largest `.error` there and at the nodes, plus the float32 rounding);
 median {q[0]:.1e}, 90 % {q[1]:.1e}, max {q[2]:.1e}; inf: no answer (a node the solver did not
-answer).  TAU_ERROR: of ln τ_v.  ALIGN: the Chebyshev coefficients in α of H_F(0), H_R(0), ζ*
+answer).  INTERP_ERROR: its part that bounds the table against the solver (all but the solver's
+`.error`); the runtime adds the solver's own `.error` at the 8 nodes around the point
+(_exact_table_errors.npy, leaf × i × j × k: where the solver's error varies across a leaf, the
+largest node's does not stand for all of it).  TAU_ERROR: of ln τ_v.  ALIGN: the Chebyshev coefficients in α of H_F(0), H_R(0), ζ*
 (degree {DEG_ALIGN}, within {t["align_err"]:.1e} of direct values).  The tree: ROOTS the initial boxes
 (INITIAL_U × INITIAL_SIGMA × INITIAL_Y, last index fastest), NODES (axis, middle, left, right,
 leaf): axis −1 a leaf, −2 outside the strip of μ ∈ [MU_LO, MU_HI] (no answer).
@@ -348,6 +357,7 @@ LO = {rows(t["lo"])}
 HI = {rows(t["hi"])}
 CONST = {rows(t["const"])}
 ERROR = {fl(t["error"])}
+INTERP_ERROR = {fl(t["interp"])}
 TAU_ERROR = {fl(t["tau_error"])}
 '''
 
@@ -378,6 +388,7 @@ def main(argv=None):
     t = build(args.cache, align, align_err)
     out.write_text(render(t), encoding="utf-8")
     np.save(out.with_suffix(".npy"), t["coef"])
+    np.save(out.with_name(out.stem + "_errors.npy"), t["node_error"])
     print(f"wrote {out} and {out.with_suffix('.npy')}: {t['leaves']} leaves", file=sys.stderr)
 
 

@@ -37,7 +37,7 @@ def built(tmp_path, monkeypatch):
     t = DX.build(tmp_path / "cache", ALIGN, 0.0)
     ns = types.SimpleNamespace()
     exec(compile(DX.render(t), "_exact_table", "exec"), ns.__dict__)
-    return leaves, t, T.load(ns, t["coef"])
+    return leaves, t, T.load(ns, t["coef"], t["node_error"])
 
 
 def test_the_built_table_reproduces_the_function_to_its_stated_error(built, monkeypatch):

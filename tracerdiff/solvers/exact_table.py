@@ -16,9 +16,14 @@ are Chebyshev series in α (ALIGN).
 
 The boxes come from adaptive bisection (derive/exact_table.py, a separate build step): each leaf a
 tensor Chebyshev interpolant of ln D*, ln γ, ln τ_v at its degree, checked at random points
-inside it against the solver; its stated error (`ERROR`, relative, of γ and D*) is twice the largest
-checked difference plus the largest `.error` of the solver at its nodes and checks.  The leaves
-are found by descending the bisection tree (vectorized over points).
+inside it against the solver.  The stated error at a point (relative, of γ and D*) is the leaf's
+bound on the table against the solver (`INTERP_ERROR`: the larger of 3 × the largest checked
+difference and the r.m.s. size of its last Chebyshev order) plus the solver's own `.error` at the
+2 × 2 × 2 nodes around the point (`node_error_near`: the checks say the table follows the
+solver there, so what remains is the solver's own estimate, and where that varies across a leaf —
+deep in the ordered phase at small ω one corner of a leaf has 0.2, the rest 1e-5 — its largest
+node's does not stand for all of it).  The leaves are found by descending the bisection tree
+(vectorized over points).
 """
 import math
 from pathlib import Path
@@ -113,15 +118,37 @@ def _table():
         except ImportError:
             _TABLE = False
         else:
-            _TABLE = load(t, np.load(Path(t.__file__).with_suffix(".npy")))
+            f = Path(t.__file__)
+            _TABLE = load(t, np.load(f.with_suffix(".npy")), np.load(f.with_name(f.stem + "_errors.npy")))
     return _TABLE or None
 
 
-def load(t, coef):
-    """The table as `lookup` reads it, from its module t (or any namespace with its names) and the
-    coefficient array."""
+def load(t, coef, node_error):
+    """The table as `lookup` reads it, from its module t (or any namespace with its names), the
+    coefficient array and the solver's errors at the nodes."""
     return (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
-            np.array(t.ERROR), np.array(t.TAU_ERROR), np.array(t.ALIGN, dtype=float))
+            np.array(t.INTERP_ERROR), np.array(t.TAU_ERROR), np.array(t.ALIGN, dtype=float),
+            np.asarray(node_error, dtype=float))
+
+
+def node_error_near(node_error, t):
+    """The largest of the solver's errors at the 2 × 2 × 2 nodes around each point (local coordinates
+    t (P, 3) in its leaf; node_error (P, I, J, K) the leaf's, nodes descending as `chebyshev_nodes`;
+    beyond the outermost node along an axis its two outermost)."""
+    P = t.shape[0]
+    idx = []
+    for ax in range(3):
+        n = node_error.shape[ax + 1]
+        asc = chebyshev_nodes(n - 1)[::-1]
+        k = np.clip(np.searchsorted(asc, t[:, ax]), 1, n - 1)
+        idx.append((n - 1 - (k - 1), n - 1 - k))          # the bracketing pair, as descending indices
+    p = np.arange(P)
+    out = np.zeros(P)
+    for i in idx[0]:
+        for j in idx[1]:
+            for k in idx[2]:
+                out = np.maximum(out, node_error[p, i, j, k])
+    return out
 
 
 def available():
@@ -162,7 +189,7 @@ def lookup(alpha, mu, omega):
     """(D*, γ, τ_v, error, ln τ_v error) at the points (flat arrays; α22 = α12, φ = 0, spheres, the
     tail-resolved gas): NaN values and inf errors outside the table's domain (α ∈ [ALPHA_LO,
     ALPHA_HI], ω ∈ [OMEGA_LO, OMEGA_HI], μ ∈ [MU_LO, MU_HI]) or where its leaf has no answer."""
-    t, coef, _, lo, hi, const, error, tau_error, align = _table()
+    t, coef, _, lo, hi, const, interp, tau_error, align, node_error = _table()
     alpha, mu, omega = (np.asarray(v, dtype=float).ravel() for v in (alpha, mu, omega))
     P = alpha.size
     out = np.full((P, 3), np.nan)
@@ -174,14 +201,15 @@ def lookup(alpha, mu, omega):
         x = coordinates(alpha[i], mu[i], omega[i], align)
         leaf = leaves(x)
         ok = leaf >= 0
-        ok[ok] = np.isfinite(error[leaf[ok]])
+        ok[ok] = np.isfinite(interp[leaf[ok]])
         i, x, leaf = i[ok], x[ok], leaf[ok]
         for s in range(0, i.size, CHUNK):
             sl = slice(s, s + CHUNK)
             f = leaf[sl]
-            v = tensor_evaluate(coef[f].astype(float), box_local(x[sl], lo[f], hi[f])) + const[f]
-            out[i[sl]] = v
-        err[i], terr[i] = error[leaf], tau_error[leaf]
+            local = box_local(x[sl], lo[f], hi[f])
+            out[i[sl]] = tensor_evaluate(coef[f].astype(float), local) + const[f]
+            err[i[sl]] = interp[f] + node_error_near(node_error[f], local)
+        terr[i] = tau_error[leaf]
     with np.errstate(over="ignore"):
         vals = np.exp(out)
     return vals[:, 0], vals[:, 1], vals[:, 2], err, terr
