@@ -176,6 +176,13 @@ def auto_report(d, s, rtol, sonine_only=False):
             st = d["status"][idx].astype(np.int8)
             return Flat(dex[idx], st, "exact", np.nan_to_num(dex_err[idx], nan=np.inf), np.zeros(idx.size, np.int16),
                         base, {"tau_v": d["tau_v"][idx]})
+    # warm: the first call of a rung loads its tables (galerkin's lazy entries, ~0.3 s once; the
+    # exact table's): the ladder with the table off, then as timed
+    from tracerdiff.solvers import exact_table
+    saved, exact_table._TABLE = exact_table._table(), False
+    td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
+    exact_table._TABLE = saved
+    td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
     t = time.perf_counter()
     with ExactTimer(replace) as ext:
         r = td.diffusion(a, mu, om, order="auto", rtol=rtol, full_output=True)
