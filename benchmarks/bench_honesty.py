@@ -19,7 +19,8 @@ error above 1e-6) count for coverage (0.) but are not used as a reference.
    samples, seed 20 used to choose the thresholds, seed 21 held out): OK count, OK values more
    than 10 % / 1 % off the exact solver, quantiles of |D/D_exact − 1| over the OK values;
    default (check_accuracy=None), before (check_accuracy=False) and the strict check (True).
-3. order="auto" at rtol 1e-3 and 1e-6 on the first S points of the sample: mean cost per point
+3. The exact table over the whole sample (one call: cost per point, coverage, honesty), then
+   order="auto" at rtol 1e-3 and 1e-6 on the first S points of the sample: mean cost per point
    and the part spent in the exact solver, the methods chosen, coverage (finite where the exact
    solver answers) and honesty (|D/D_exact − 1| ≤ .error + the reference's own two-grid error).
    Then the Sonine rungs alone on the whole sample (the exact solver's points replaced by the
@@ -214,6 +215,26 @@ def auto_report(d, s, rtol, sonine_only=False):
                   f"median .error {np.median(e[k]):.1e}")
 
 
+def table_report(d):
+    """The batched exact answer: the exact table (solvers/exact_table.py, auto's first rung) over the
+    whole sample, one call (median of 5), its coverage and its honesty against the cached solver."""
+    from tracerdiff.solvers import exact_table
+    a, mu, om = d["alpha"], d["mu"], d["omega"]
+    exact_table.lookup(a[:10], mu[:10], om[:10])
+    ts = []
+    for _ in range(5):
+        t = time.perf_counter()
+        dd, g, _, e, _ = exact_table.lookup(a, mu, om)
+        ts.append(time.perf_counter() - t)
+    ref = d["answers"]
+    err = np.abs(dd / d["dstar_exact"] - 1)
+    print(f"\n   the exact table (γ, D*, τ_v with .error), {a.size} points per call: {np.median(ts) / a.size * 1e6:.1f} µs per "
+          f"point; within rtol 1e-3 at {np.mean(e <= 1e-3):.1%} of the points, 1e-4 at {np.mean(e <= 1e-4):.1%}, "
+          f"1e-6 at {np.mean(e <= 1e-6):.1%}; D* within .error (+ ref error) at "
+          f"{np.mean(err[ref & (e <= 1e-3)] <= e[ref & (e <= 1e-3)] + np.nan_to_num(d['error'][ref & (e <= 1e-3)])):.2%} "
+          f"of the {int((ref & (e <= 1e-3)).sum())} where the solver answers")
+
+
 def hcs_auto_report(d, s):
     n = min(s, d["alpha"].size)
     a, mu, om, g = (d[k][:n] for k in ("alpha", "mu", "omega", "gamma"))
@@ -258,6 +279,7 @@ def main():
                      p[:, 0], p[:, 1], p[:, 2], p[:, 3], ans)
     if not args.skip_auto:
         print("\n3. order='auto'")
+        table_report(d)
         for rtol in (1e-3, 1e-6):
             auto_report(d, args.auto_points, rtol)
         for rtol in (1e-3, 1e-6):

@@ -26,9 +26,9 @@ def test_coordinates_invert():
     """`point` inverts `coordinates` (the campaign places its nodes with one, the runtime finds
     them with the other)."""
     a, mu, om = _sample(50, 1)
-    t = __import__("generated._exact_table", fromlist=["ALIGN"])
-    x = T.coordinates(a, mu, om, t.ALIGN)
-    a2, mu2, om2 = T.point(x[:, 0], x[:, 1], x[:, 2], t.ALIGN)
+    align = pytest.importorskip("generated._exact_table").ALIGN
+    x = T.coordinates(a, mu, om, align)
+    a2, mu2, om2 = T.point(x[:, 0], x[:, 1], x[:, 2], align)
     assert np.allclose(a2, a, rtol=1e-13) and np.allclose(mu2, mu, rtol=1e-12) and np.allclose(om2, om, rtol=1e-13)
 
 
