@@ -21,6 +21,7 @@ Not a test: it measures, prints the figures and writes CSV + PNG into benchmarks
    of copies (the orders interleaved within each repeat); the exact solver (order="exact")
    on the refinement grids n = 24 … 80 of bench_exact.py (median of 3 single-point calls; its
    grid error = the change from n = 80) and order="auto" at rtol 1e-2, 1e-4, 1e-6 (likewise);
+   the exact table (solvers/exact_table.py, auto's first rung) vectorized over the copies as D[N];
    the mpmath evaluation (γ by
    Newton on (c11), the 10×10 system from the exact entries of derive/galerkin.py,
    mpmath.lu_solve; one point, median of 3 timings, setup excluded); DSMC (dsmc.run, one
@@ -582,6 +583,20 @@ def cmd_speed(a):
                 err_rows("auto", f"auto rtol={rt:g}", float(res.value), cost, status=STATUS_NAMES[int(res.status)],
                          auto_method=str(res.method), auto_error=float(res.error),
                          timing="median of 3 single-point calls")
+            # the exact table (auto's first rung) vectorized over the copies, as the D[N] rows
+            from tracerdiff.solvers import exact_table
+            if exact_table.available():
+                cp = [np.full(copies, x) for x in (alpha, mu, om)]
+                exact_table.lookup(*(x[:10] for x in cp))
+                ts = []
+                for _ in range(repeats):
+                    t0 = time.perf_counter()
+                    tv, _, _, te, _ = exact_table.lookup(*cp)
+                    ts.append((time.perf_counter() - t0) / copies)
+                if np.isfinite(tv[0]):
+                    err_rows("table", "exact table", float(tv[0]), statistics.median(ts), status="OK",
+                             table_error=float(te[0]),
+                             timing=f"median of {repeats} vectorized exact_table.lookup calls on {copies} copies / {copies}")
             err_rows("mpmath", "mpmath 50 digits", d_ref, statistics.median(mp_times), status="OK",
                      order_used=N_MAX, timing="one point, median of 3 (γ Newton + 100 entries + lu_solve)",
                      guard_digits=ref["guard"])
@@ -630,6 +645,8 @@ def cmd_speed(a):
             note += f" order {r['order_used']}"
         if r["kind"] == "auto":
             note += f" method {r['auto_method']}, estimated error {r['auto_error']:.1e}"
+        if r["kind"] == "table":
+            note += f" stated error {r['table_error']:.1e}"
         if r["kind"] == "exact" and math.isfinite(r.get("grid_error", math.nan)):
             note += f" change from n=80: {r['grid_error']:.1e}"
         print(f"{r['point']:<22} {r['label']:<18} {r['cost_s']:>13.3e} {str(r.get('status', '')):<22} "
@@ -677,6 +694,9 @@ def plot_speed(a, tag, mu, om, alpha, rows, ds, d_ref, trunc):
             if math.isfinite(r["value"]):
                 ax.plot(r["cost_s"], max(r[key], floor), mk, color="#c51b7d", mec="k", ms=8,
                         label=f"{r['label']} → {r['auto_method']} (est. {r['auto_error']:.0e})")
+        for r in [r for r in rows if r["kind"] == "table"]:
+            ax.plot(r["cost_s"], max(r[key], floor), "h", color="#e08214", mec="k", ms=9,
+                    label=f"exact table, batched (stated error {r['table_error']:.0e})")
         mpr = [r for r in rows if r["kind"] == "mpmath"]
         for r in mpr:
             ax.plot(r["cost_s"], max(r[key], floor), "*", color="#762a83", ms=13, label="mpmath 50 digits")
