@@ -39,6 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import tracerdiff as td                                   # noqa: E402
 import tracerdiff.api.auto as auto_mod                    # noqa: E402
+from tracerdiff.solvers import exact_table                # noqa: E402
 from tracerdiff import reference                          # noqa: E402
 from tracerdiff.api.models import Flat                    # noqa: E402
 from tracerdiff.status import (ABOVE_RTOL, EXACT_UNRESOLVED, KEEPS_VALUE, NO_CE_SOLUTION, OK,  # noqa: E402
@@ -179,7 +180,6 @@ def auto_report(d, s, rtol, sonine_only=False):
                         base, {"tau_v": d["tau_v"][idx]})
     # warm: the first call of a rung loads its tables (galerkin's lazy entries, ~0.3 s once; the
     # exact table's): the ladder with the table off, then as timed
-    from tracerdiff.solvers import exact_table
     saved, exact_table._TABLE = exact_table._table(), False
     td.diffusion(a[:20], mu[:20], om[:20], order="auto", rtol=rtol)
     exact_table._TABLE = saved
@@ -218,7 +218,6 @@ def auto_report(d, s, rtol, sonine_only=False):
 def table_report(d):
     """The batched exact answer: the exact table (solvers/exact_table.py, auto's first rung) over the
     whole sample, one call (median of 5), its coverage and its honesty against the cached solver."""
-    from tracerdiff.solvers import exact_table
     a, mu, om = d["alpha"], d["mu"], d["omega"]
     exact_table.lookup(a[:10], mu[:10], om[:10])
     ts = []

@@ -163,7 +163,7 @@ def table_state(pts, gamma, error):
     """The reference state of the exact table (solvers/exact_table.py) at the flat points pts (α22 =
     α12, φ = 0, spheres): its γ and stated error, ζ* and the a_k of the tail-resolved gas (the
     table's background), no b_k (NaN: the table holds no Φ1), `ordered` from the μ_c table
-    (`phase.ordered_lookup`)."""
+    (`phase.ordered_phase` without solves)."""
     n = pts.size
     *coef, zeta, _ = gas_tabulated(pts.alpha22)           # the exact solver's background (`exact.background`)
     a = np.zeros((n, HCS_MAX + 1))
@@ -174,8 +174,9 @@ def table_state(pts, gamma, error):
     with np.errstate(divide="ignore", invalid="ignore"):
         theta = pts.mu / gamma
     status = np.where(np.isfinite(gamma), OK, EXACT_UNRESOLVED).astype(np.int8)
+    ordered = phase.ordered_phase(pts.alpha, pts.mu, pts.omega, pts.alpha22, pts.phi, pts.dim, solve=False)
     return ReferenceState(gamma, theta, zeta, a, b, status, "exact table", np.zeros(n, dtype=np.int16),
-                          np.asarray(error, dtype=float), phase.ordered_lookup(pts.alpha, pts.mu, pts.omega), False,
+                          np.asarray(error, dtype=float), ordered, False,
                           pts, np.full(n, None, dtype=object))
 
 

@@ -28,8 +28,12 @@ node's does not stand for all of it).  The leaves are found by descending the bi
 import math
 from pathlib import Path
 
+from dataclasses import dataclass
+
 import numpy as np
 from numpy.polynomial import chebyshev as C
+
+from ..numerics.chebyshev import nodes as chebyshev_nodes   # first kind, descending
 
 SHIFT = 1.2
 ALPHA_LO, ALPHA_HI = 0.05, 0.99
@@ -70,11 +74,6 @@ def point(u, sigma, y, align):
     return alpha, mu, 2.0 * np.exp(0.5 * sigma) - 1.0
 
 
-def chebyshev_nodes(deg):
-    """The deg + 1 Chebyshev points of the first kind on [−1, 1], descending."""
-    return np.cos(np.pi * (np.arange(deg + 1) + 0.5) / (deg + 1))
-
-
 def tensor_coefficients(values):
     """Coefficients c[i, j, k] of Σ c T_i T_j T_k through the values at the tensor Chebyshev nodes
     (values[..., i, j, k] at `chebyshev_nodes` of each axis; leading axes are kept)."""
@@ -103,12 +102,34 @@ def tensor_evaluate(coef, t):
     return np.matmul(r, va[:, :, None])[..., 0]                       # (P, F)
 
 
+@dataclass(frozen=True)
+class Table:
+    """The table as `lookup` reads it (`load`): the tree (per node its axis, middle, children and
+    leaf), the leaves' boxes, constant terms, coefficients, bounds and node errors, the alignment."""
+    module: object
+    coef: np.ndarray
+    axis: np.ndarray
+    middle: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    leaf: np.ndarray
+    roots: np.ndarray
+    edges: tuple
+    lo: np.ndarray
+    hi: np.ndarray
+    const: np.ndarray
+    interp: np.ndarray
+    tau_error: np.ndarray
+    align: np.ndarray
+    node_error: np.ndarray
+
+
 _TABLE = None
 
 
 def _table():
-    """The emitted table (generated/_exact_table.py and its .npy), loaded on first use: (module,
-    coefficients) or None where it has not been built."""
+    """The emitted table (generated/_exact_table.py and its .npy files), loaded on first use: a
+    `Table`, or None where it has not been built."""
     global _TABLE
     if _TABLE is None:
         try:
@@ -124,11 +145,14 @@ def _table():
 
 
 def load(t, coef, node_error):
-    """The table as `lookup` reads it, from its module t (or any namespace with its names), the
-    coefficient array and the solver's errors at the nodes."""
-    return (t, coef, np.array(t.NODES, dtype=float), np.array(t.LO), np.array(t.HI), np.array(t.CONST),
-            np.array(t.INTERP_ERROR), np.array(t.TAU_ERROR), np.array(t.ALIGN, dtype=float),
-            np.asarray(node_error, dtype=float))
+    """The `Table` from its module t (or any namespace with its names), the coefficient array and
+    the solver's errors at the nodes."""
+    tree = np.array(t.NODES, dtype=float)
+    ints = tree[:, [0, 2, 3, 4]].astype(np.intp)
+    return Table(t, coef, ints[:, 0], tree[:, 1], ints[:, 1], ints[:, 2], ints[:, 3], np.asarray(t.ROOTS, dtype=np.intp),
+                 tuple(np.asarray(e, dtype=float) for e in (t.INITIAL_U, t.INITIAL_SIGMA, t.INITIAL_Y)),
+                 np.array(t.LO), np.array(t.HI), np.array(t.CONST), np.array(t.INTERP_ERROR), np.array(t.TAU_ERROR),
+                 np.array(t.ALIGN, dtype=float), np.asarray(node_error, dtype=float))
 
 
 def node_error_near(node_error, t):
@@ -158,28 +182,22 @@ def available():
 
 def leaves(x):
     """The leaf index of each point x (P, 3) of table coordinates, −1 outside every leaf."""
-    t, _, nodes, *_ = _table()
-    P = x.shape[0]
-    edges = (np.asarray(t.INITIAL_U), np.asarray(t.INITIAL_SIGMA), np.asarray(t.INITIAL_Y))
-    inside = np.ones(P, dtype=bool)
+    t = _table()
+    inside = np.ones(x.shape[0], dtype=bool)
     idx = []
-    for ax, e in enumerate(edges):
+    for ax, e in enumerate(t.edges):
         k = np.searchsorted(e, x[:, ax], side="right") - 1
         inside &= (x[:, ax] >= e[0]) & (x[:, ax] <= e[-1])
         idx.append(np.clip(k, 0, e.size - 2))
-    shape = tuple(e.size - 1 for e in edges)
-    node = np.asarray(t.ROOTS)[np.ravel_multi_index(idx, shape)]
-    axis = nodes[:, 0].astype(int)
+    node = t.roots[np.ravel_multi_index(idx, tuple(e.size - 1 for e in t.edges))]
     for _ in range(64):
-        a = axis[node]
+        a = t.axis[node]
         live = a >= 0
         if not live.any():
             break
         n = node[live]
-        go_left = x[live, a[live]] < nodes[n, 1]
-        node[live] = np.where(go_left, nodes[n, 2], nodes[n, 3]).astype(int)
-    leaf = nodes[node, 4].astype(int)
-    return np.where(inside & (axis[node] == -1), leaf, -1)
+        node[live] = np.where(x[live, a[live]] < t.middle[n], t.left[n], t.right[n])
+    return np.where(inside & (t.axis[node] == -1), t.leaf[node], -1)
 
 
 CHUNK = 2048        # points per evaluation block (P × 3 × 441 coefficients gathered)
@@ -189,7 +207,7 @@ def lookup(alpha, mu, omega):
     """(D*, γ, τ_v, error, ln τ_v error) at the points (flat arrays; α22 = α12, φ = 0, spheres, the
     tail-resolved gas): NaN values and inf errors outside the table's domain (α ∈ [ALPHA_LO,
     ALPHA_HI], ω ∈ [OMEGA_LO, OMEGA_HI], μ ∈ [MU_LO, MU_HI]) or where its leaf has no answer."""
-    t, coef, _, lo, hi, const, interp, tau_error, align, node_error = _table()
+    t = _table()
     alpha, mu, omega = (np.asarray(v, dtype=float).ravel() for v in (alpha, mu, omega))
     P = alpha.size
     out = np.full((P, 3), np.nan)
@@ -198,18 +216,18 @@ def lookup(alpha, mu, omega):
            & (mu >= MU_LO) & (mu <= MU_HI))
     i = np.nonzero(dom)[0]
     if i.size:
-        x = coordinates(alpha[i], mu[i], omega[i], align)
+        x = coordinates(alpha[i], mu[i], omega[i], t.align)
         leaf = leaves(x)
         ok = leaf >= 0
-        ok[ok] = np.isfinite(interp[leaf[ok]])
+        ok[ok] = np.isfinite(t.interp[leaf[ok]])
         i, x, leaf = i[ok], x[ok], leaf[ok]
         for s in range(0, i.size, CHUNK):
             sl = slice(s, s + CHUNK)
             f = leaf[sl]
-            local = box_local(x[sl], lo[f], hi[f])
-            out[i[sl]] = tensor_evaluate(coef[f].astype(float), local) + const[f]
-            err[i[sl]] = interp[f] + node_error_near(node_error[f], local)
-        terr[i] = tau_error[leaf]
+            local = box_local(x[sl], t.lo[f], t.hi[f])
+            out[i[sl]] = tensor_evaluate(t.coef[f].astype(float), local) + t.const[f]
+            err[i[sl]] = t.interp[f] + node_error_near(t.node_error[f], local)
+        terr[i] = t.tau_error[leaf]
     with np.errstate(over="ignore"):
         vals = np.exp(out)
     return vals[:, 0], vals[:, 1], vals[:, 2], err, terr

@@ -153,7 +153,7 @@ def _gas_resolved(alpha22, dim):
     return dim == 3 or alpha22 >= ALPHA22_SONINE_2D or gas_exact(alpha22, dim)[-1] == OK
 
 
-def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
+def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3, solve=True):
     """Boolean mask: the impurity is beyond the Santos–Dufty point μ_c (Φ1's maximum off c = 0);
     arrays of equal shape.
 
@@ -167,7 +167,11 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
 
     Hard disks (dim = 2): the same with the disks' table and 2-D solves; where a solve would be
     needed on a disk gas without a tail-resolved solution (no exact μ_c): ordered within the band,
-    ordered above the disks' Maxwellian estimate outside the table."""
+    ordered above the disks' Maxwellian estimate outside the table.
+
+    solve=False: no solve at all — within the band the sign of the table's value, elsewhere above
+    the Maxwellian estimate (the flag of an answer that is valid on both sides: the exact table's,
+    solvers/exact_table.py, whose points all lie in the table or beyond its heavy edge)."""
     dim = dimension(dim)
     tab = _TABLES[dim]
     shape = np.broadcast(alpha, mu, omega, alpha22, phi).shape
@@ -181,8 +185,8 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
     if i.size:
         t = np.log((mu_[i] + 1.0) / (mu_c_table(al[i], E[i], dim) + 1.0))
         b = band(al[i], dim)
-        out[i] = t > b
-        for j in i[np.abs(t) <= b]:
+        out[i] = t > (b if solve else 0.0)
+        for j in (i[np.abs(t) <= b] if solve else ()):
             # no exact solve on a gas that has none (disks): ordered, NaN rather than a doubtful value
             out[j] = not _gas_resolved(float(al22[j]), dim) or _in_band(al[j], mu_[j], al22[j], om[j], ph[j], dim)
     # Beyond the heaviest tabulated μ_c (E above the table's range, or α12 > ALPHA_HI at α22 = α12)
@@ -203,7 +207,7 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
     for j in rest[~heavy & ~sure]:
         groups.setdefault((float(al[j]), float(al22[j]), float(om[j]), float(ph[j])), []).append(j)
     for key, idx in groups.items():
-        if not _gas_resolved(key[1], dim):      # no exact μ_c: ordered above the Maxwellian estimate
+        if not solve or not _gas_resolved(key[1], dim):   # no exact μ_c: above the Maxwellian estimate
             out[idx] = mu_[idx] > mu_c_estimate(key[0], key[1], key[2], key[3], dim=dim)
         elif len(idx) >= SCAN:            # a scan in μ: one root search for all its points
             m = mu_c_point(*key, dim=dim)
@@ -212,17 +216,3 @@ def ordered_phase(alpha, mu, omega, alpha22, phi, dim=3):
             out[idx] = [_point_is_ordered(key[0], float(mu_[j]), key[2], key[1], key[3], dim) for j in idx]
     return out.reshape(shape)
 
-
-def ordered_lookup(alpha, mu, omega, dim=3):
-    """Boolean mask of `ordered_phase` at α22 = α12, φ = 0 without any solve: μ > μ_c of the table
-    inside it, μ + 1 > E (the Maxwellian estimate) outside — within the table's `band` of μ_c the
-    sign of the table's value (the flag of an answer that is valid on both sides: the exact table's,
-    solvers/exact_table.py)."""
-    al, mu_, om = (np.ravel(np.asarray(x, dtype=float)) for x in np.broadcast_arrays(alpha, mu, omega))
-    E = table_coordinates(al, al, om, np.zeros_like(al), dim)
-    out = mu_ + 1.0 > E
-    inside = in_table(al, al, E, dim)
-    i = np.nonzero(inside)[0]
-    if i.size:
-        out[i] = mu_[i] > mu_c_table(al[i], E[i], dim)
-    return out
