@@ -116,7 +116,8 @@ def in_strip(lo, hi, align):
 
 
 def judge(box, vals):
-    """Fit the box from its node values; its error, and the axis to halve."""
+    """Fit the box from its node values: its coefficients, the checked differences, the solver's
+    largest error and the axis to halve (its error is `split_error`)."""
     n = int(np.prod([d + 1 for d in DEG]))
     v = np.array(vals)
     node, chk = v[:n], v[n:]
@@ -125,7 +126,7 @@ def judge(box, vals):
     box["time"] = float(v[:, 5].sum())
     box["status"] = sorted(set(int(s) for s in v[:, 3]))
     if not finite:
-        box.update(coef=None, error=math.inf, axis=int(np.argmax(np.array(box["hi"]) - np.array(box["lo"]))))
+        box.update(coef=None, axis=int(np.argmax(np.array(box["hi"]) - np.array(box["lo"]))))
         return box
     coef = T.tensor_coefficients(np.stack([node[:, k].reshape(shape) for k in range(3)]))   # (3, I, J, K)
     _, checks = box_points(box["lo"], box["hi"], box["name"])
@@ -133,7 +134,6 @@ def judge(box, vals):
     diff = np.abs(fit - chk[:, :3])
     interp = float(np.max(diff[:, :2]))
     box.update(coef=coef, interp=interp, tau_error=float(np.max(diff[:, 2])), solver_error=float(np.max(v[:, 4])))
-    box["error"] = split_error(box)
     tails = []
     for ax in range(3):
         sl = [slice(None)] * 4
